@@ -1,0 +1,26 @@
+//! The commands behind the CLI: load, compute, write, summarise.
+
+mod sweep;
+
+use crate::cli::{Cli, Command};
+use crate::Error;
+use std::path::{Path, PathBuf};
+
+/// Runs one command; `Ok` carries the exit code (0, or 1 for an optimisation
+/// that did not converge).
+pub fn run(cli: Cli) -> Result<u8, Error> {
+    match cli.command {
+        Command::Sweep { config, out } => sweep::run(&config, out.as_deref()),
+    }
+}
+
+/// `results/<stem of path>/` unless `out` is given.
+pub(crate) fn output_dir(path: &Path, out: Option<&Path>) -> PathBuf {
+    match out {
+        Some(o) => o.to_path_buf(),
+        None => {
+            let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "hpopt".into());
+            PathBuf::from("results").join(stem)
+        }
+    }
+}

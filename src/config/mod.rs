@@ -1,0 +1,13 @@
+//! Configuration files: raw serde structs close to the TOML
+//! (`deny_unknown_fields`, so typos are errors) converted once into
+//! validated types. Every error names the file, the key, the value and what
+//! would be valid.
+
+mod error;
+mod geometry_file;
+mod raw;
+
+pub use error::ConfigError;
+pub use geometry_file::{load_geometry, parse_geometry, GeometryFile, SweepMethod};
+#[allow(unused_imports)]
+pub(crate) use geometry_file::{read_text, vec3};

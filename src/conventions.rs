@@ -1,0 +1,194 @@
+//! Frames, sides, sign rules and units: every convention of hpopt lives here.
+//!
+//! * Units: millimetres, newtons, degrees in every file and report; radians
+//!   only inside computations.
+//! * Frames: `iso8855` (x forward, y left, z up) and `adams` (x rearward,
+//!   y right, z up). Both are right-handed and share z, so one is the other
+//!   turned 180° about z: a geometry written in either describes the same
+//!   mechanism. Every value hpopt reports is in the geometry's own frame.
+//! * Side: a corner is a left corner when its wheel centre lies on the
+//!   frame's left (y > 0 in `iso8855`, y < 0 in `adams`). The *outward*
+//!   unit vector `o` points away from the vehicle centreline on that side.
+//! * Travel: positive in bump (jounce), the wheel centre moving up relative
+//!   to the body, measured from design.
+//! * Camber: positive when the top of the wheel leans outboard. With `a` the
+//!   outward unit spin axis, camber = −asin(a·z).
+//! * Toe: positive toe-in (the front of the wheel points to the centreline).
+//!   With `f` the forward unit vector, toe = atan2(a·f, a·o).
+//! * Ride-height change: positive when the body sits higher.
+
+use nalgebra::Vector3;
+use std::fmt;
+
+/// Millimetres per metre is not needed: everything is in mm. Degrees per radian.
+pub const DEG_PER_RAD: f64 = 180.0 / std::f64::consts::PI;
+
+/// The coordinate frame a geometry is written in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+pub enum Frame {
+    /// x forward, y left, z up.
+    #[serde(rename = "iso8855")]
+    Iso8855,
+    /// x rearward, y right, z up (Adams/Car global coordinates).
+    #[serde(rename = "adams")]
+    Adams,
+}
+
+impl Frame {
+    /// The names accepted in files, for error messages.
+    pub const NAMES: &'static str = "\"adams\" or \"iso8855\"";
+
+    /// Parses a frame name as written in a geometry file.
+    pub fn parse(name: &str) -> Option<Frame> {
+        match name {
+            "iso8855" => Some(Frame::Iso8855),
+            "adams" => Some(Frame::Adams),
+            _ => None,
+        }
+    }
+
+    /// The file name of the frame.
+    pub fn name(self) -> &'static str {
+        match self {
+            Frame::Iso8855 => "iso8855",
+            Frame::Adams => "adams",
+        }
+    }
+
+    /// Unit vector pointing forward (direction of travel), in this frame.
+    pub fn forward(self) -> Vector3<f64> {
+        match self {
+            Frame::Iso8855 => Vector3::x(),
+            Frame::Adams => -Vector3::x(),
+        }
+    }
+
+    /// Unit vector pointing to the vehicle's left, in this frame.
+    pub fn left(self) -> Vector3<f64> {
+        match self {
+            Frame::Iso8855 => Vector3::y(),
+            Frame::Adams => -Vector3::y(),
+        }
+    }
+
+    /// Unit vector pointing up (the same in both frames).
+    pub fn up(self) -> Vector3<f64> {
+        Vector3::z()
+    }
+
+    /// Expresses a point given in `self` in the frame `to`.
+    pub fn convert(self, to: Frame, p: Vector3<f64>) -> Vector3<f64> {
+        if self == to {
+            p
+        } else {
+            // 180° about z, its own inverse.
+            Vector3::new(-p.x, -p.y, p.z)
+        }
+    }
+}
+
+impl fmt::Display for Frame {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Which side of the vehicle a corner is on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Side {
+    Left,
+    Right,
+}
+
+impl Side {
+    /// The side of a wheel centre at `p` in `frame`; `None` on the centreline.
+    pub fn of_point(frame: Frame, p: &Vector3<f64>) -> Option<Side> {
+        let l = p.dot(&frame.left());
+        if l > 0.0 {
+            Some(Side::Left)
+        } else if l < 0.0 {
+            Some(Side::Right)
+        } else {
+            None
+        }
+    }
+
+    /// Unit vector pointing outboard on this side, in `frame`.
+    pub fn outward(self, frame: Frame) -> Vector3<f64> {
+        match self {
+            Side::Left => frame.left(),
+            Side::Right => -frame.left(),
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::Left => "left",
+            Side::Right => "right",
+        }
+    }
+}
+
+/// The frame-dependent unit vectors of one corner: forward `f`, outward `o`,
+/// up `z`. Every angle in [`crate::metrics`] is computed from these.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CornerAxes {
+    pub forward: Vector3<f64>,
+    pub outward: Vector3<f64>,
+    pub up: Vector3<f64>,
+}
+
+impl CornerAxes {
+    pub fn new(frame: Frame, side: Side) -> CornerAxes {
+        CornerAxes {
+            forward: frame.forward(),
+            outward: side.outward(frame),
+            up: frame.up(),
+        }
+    }
+
+    /// Camber in radians of the outward unit spin axis `a` (+ top outboard).
+    pub fn camber(&self, a: &Vector3<f64>) -> f64 {
+        -a.dot(&self.up).clamp(-1.0, 1.0).asin()
+    }
+
+    /// Toe in radians of the outward unit spin axis `a` (+ toe-in).
+    pub fn toe(&self, a: &Vector3<f64>) -> f64 {
+        a.dot(&self.forward).atan2(a.dot(&self.outward))
+    }
+
+    /// The outward unit spin axis of a wheel with the given camber and toe
+    /// (radians): the inverse of [`CornerAxes::camber`] and [`CornerAxes::toe`].
+    pub fn spin_axis(&self, camber: f64, toe: f64) -> Vector3<f64> {
+        let ground = self.outward * toe.cos() + self.forward * toe.sin();
+        ground * camber.cos() - self.up * camber.sin()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Round trip of angles through a spin axis; 1e-12 rad is rounding.
+    #[test]
+    fn spin_axis_round_trip() {
+        const TOL: f64 = 1e-12;
+        for frame in [Frame::Adams, Frame::Iso8855] {
+            for side in [Side::Left, Side::Right] {
+                let ax = CornerAxes::new(frame, side);
+                let a = ax.spin_axis(-0.025, 0.003);
+                assert!((ax.camber(&a) + 0.025).abs() < TOL);
+                assert!((ax.toe(&a) - 0.003).abs() < TOL);
+            }
+        }
+    }
+
+    #[test]
+    fn frame_conversion_is_an_involution() {
+        let p = Vector3::new(1.0, -2.0, 3.0);
+        let q = Frame::Adams.convert(Frame::Iso8855, p);
+        assert_eq!(q, Vector3::new(-1.0, 2.0, 3.0));
+        assert_eq!(Frame::Iso8855.convert(Frame::Adams, q), p);
+    }
+}

@@ -1,0 +1,29 @@
+//! The crate's error type: one variant per layer, composed with `#[from]`.
+//! Every error is bad input or an unusable environment: exit code 2.
+
+use crate::config::ConfigError;
+use crate::kinematics::SolveError;
+use crate::report::OutputError;
+
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    #[error("{context}: {source}")]
+    Solve {
+        context: String,
+        #[source]
+        source: SolveError,
+    },
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    #[error("{0}")]
+    Usage(String),
+}
+
+impl Error {
+    /// The process exit code for this error.
+    pub fn exit_code(&self) -> u8 {
+        2
+    }
+}

@@ -1,0 +1,24 @@
+//! Roll-centre height, the paper's Eqs. (14)–(18).
+//!
+//! Single corner, roll centre Rc on the vehicle centreline (lateral
+//! coordinate 0). N is the contact point fixed to the knuckle at its design
+//! position N0, so v_N = v_B0 + ω × (N − B0) (Eq. 12). Rc lies on the line
+//! through N perpendicular to v_N in the transverse plane (Eq. 14:
+//! v_N·r_NRc = 0), hence with y the frame's lateral axis
+//!
+//! Rch = −v_N,y·(Rc,y − N,y)/v_N,z = v_N,y·N,y/v_N,z    (Eq. 18),
+//!
+//! the height of Rc above N. Both factors of the numerator change sign
+//! together under a change of frame or side, so Rch does not.
+
+use crate::geometry::Geometry;
+use crate::kinematics::twist::Twist;
+use crate::kinematics::KnucklePose;
+
+/// Roll-centre height above the knuckle-fixed contact point N, mm.
+pub fn height(geo: &Geometry, pose: &KnucklePose, twist: &Twist) -> f64 {
+    let n = pose.point(&geo.wheel_centre, &geo.contact_design);
+    let v = twist.velocity_of(&n, &pose.centre);
+    let lat = geo.frame.left();
+    v.dot(&lat) * n.dot(&lat) / v.dot(&geo.axes.up)
+}

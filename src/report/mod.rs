@@ -1,0 +1,10 @@
+//! Reports: one column schema feeding CSV headers (and plot labels), the
+//! CSV writers and the atomic output directory.
+
+pub mod columns;
+pub mod output;
+pub mod sweep_csv;
+pub mod sweep_summary;
+
+pub use output::{write_atomically, OutputError, Replace};
+pub use sweep_summary::summary_text;
