@@ -9,10 +9,11 @@ use nalgebra::{Matrix6, Vector6};
 /// Pivots below this fraction of the largest entry mark the matrix singular.
 const SINGULAR_RELATIVE_PIVOT: f64 = 1e-12;
 
-/// LU factors of a 6×6 matrix: `P·M = L·U`, L unit lower, stored packed.
+/// LU factors of a 6×6 matrix: `P·M = L·U`, L unit lower, stored packed
+/// row-major (plain arrays: the elimination loops have fixed bounds).
 #[derive(Debug, Clone, Copy)]
 pub struct Lu6 {
-    lu: Matrix6<f64>,
+    lu: [[f64; 6]; 6],
     perm: [usize; 6],
 }
 
@@ -24,32 +25,40 @@ impl Lu6 {
     /// Factorises `m`; `Err(Singular)` when a pivot is below
     /// [`SINGULAR_RELATIVE_PIVOT`] times the largest entry.
     pub fn factor(m: &Matrix6<f64>) -> Result<Lu6, Singular> {
-        let mut a = *m;
+        let mut a = [[0.0; 6]; 6];
+        let mut scale = 0.0_f64;
+        for (r, row) in a.iter_mut().enumerate() {
+            for (c, v) in row.iter_mut().enumerate() {
+                *v = m[(r, c)];
+                scale = scale.max(v.abs());
+            }
+        }
         let mut perm = [0, 1, 2, 3, 4, 5];
-        let scale = a.amax();
         if !(scale.is_finite() && scale > 0.0) {
             return Err(Singular);
         }
+        let tiny = SINGULAR_RELATIVE_PIVOT * scale;
         for k in 0..6 {
             let mut p = k;
             for r in k + 1..6 {
-                if a[(r, k)].abs() > a[(p, k)].abs() {
+                if a[r][k].abs() > a[p][k].abs() {
                     p = r;
                 }
             }
-            if a[(p, k)].abs() <= SINGULAR_RELATIVE_PIVOT * scale {
+            if a[p][k].abs() <= tiny {
                 return Err(Singular);
             }
             if p != k {
-                a.swap_rows(p, k);
+                a.swap(p, k);
                 perm.swap(p, k);
             }
-            let piv = a[(k, k)];
-            for r in k + 1..6 {
-                let f = a[(r, k)] / piv;
-                a[(r, k)] = f;
+            let pivot_row = a[k];
+            let inv = 1.0 / pivot_row[k];
+            for row in a.iter_mut().skip(k + 1) {
+                let f = row[k] * inv;
+                row[k] = f;
                 for c in k + 1..6 {
-                    a[(r, c)] -= f * a[(k, c)];
+                    row[c] -= f * pivot_row[c];
                 }
             }
         }
@@ -58,39 +67,41 @@ impl Lu6 {
 
     /// Solves M·x = b.
     pub fn solve(&self, b: &Vector6<f64>) -> Vector6<f64> {
-        let mut x = Vector6::from_fn(|i, _| b[self.perm[i]]);
-        for i in 1..6 {
-            let mut s = x[i];
+        let a = &self.lu;
+        let mut x = [0.0; 6];
+        for i in 0..6 {
+            let mut s = b[self.perm[i]];
             for j in 0..i {
-                s -= self.lu[(i, j)] * x[j];
+                s -= a[i][j] * x[j];
             }
             x[i] = s;
         }
         for i in (0..6).rev() {
             let mut s = x[i];
             for j in i + 1..6 {
-                s -= self.lu[(i, j)] * x[j];
+                s -= a[i][j] * x[j];
             }
-            x[i] = s / self.lu[(i, i)];
+            x[i] = s / a[i][i];
         }
-        x
+        Vector6::from(x)
     }
 
     /// Solves Mᵀ·y = b (for adjoints).
     pub fn solve_transpose(&self, b: &Vector6<f64>) -> Vector6<f64> {
         // Mᵀ = Uᵀ Lᵀ P: solve Uᵀ z = b, Lᵀ w = z, y = Pᵀ w.
-        let mut z = *b;
+        let a = &self.lu;
+        let mut z = [0.0; 6];
         for i in 0..6 {
-            let mut s = z[i];
+            let mut s = b[i];
             for j in 0..i {
-                s -= self.lu[(j, i)] * z[j];
+                s -= a[j][i] * z[j];
             }
-            z[i] = s / self.lu[(i, i)];
+            z[i] = s / a[i][i];
         }
         for i in (0..6).rev() {
             let mut s = z[i];
             for j in i + 1..6 {
-                s -= self.lu[(j, i)] * z[j];
+                s -= a[j][i] * z[j];
             }
             z[i] = s;
         }

@@ -1,6 +1,6 @@
 //! The knuckle pose: wheel-centre position and rotation from design.
 
-use nalgebra::{Matrix3, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3, Vector6};
 
 /// Pose of the knuckle relative to its design pose. A knuckle-fixed point
 /// with design position p0 is at `centre + rot·(p0 − centre_design)`.
@@ -37,12 +37,17 @@ impl KnucklePose {
     }
 
     /// Moves the pose by a spatial increment (δc, δθ): the wheel centre
-    /// by δc, the body rotated by the rotation vector δθ about the centre.
+    /// by δc, the body rotated by about δθ about the centre.
+    ///
+    /// The rotation is the retraction q ← normalise(q + ½·(0, δθ)⊗q), which
+    /// agrees with exp(δθ) to second order (error O(|δθ|³)) and is an exact
+    /// rotation: the pose stays rigid, and Newton's method converges
+    /// quadratically with any such retraction.
     pub fn displace(&mut self, delta: &Vector6<f64>) {
         self.centre += Vector3::new(delta[0], delta[1], delta[2]);
-        let dtheta = Vector3::new(delta[3], delta[4], delta[5]);
-        self.rotation = UnitQuaternion::from_scaled_axis(dtheta) * self.rotation;
-        self.rotation.renormalize();
+        let half = Quaternion::from_parts(0.0, Vector3::new(delta[3], delta[4], delta[5]) * 0.5);
+        let q = self.rotation.into_inner();
+        self.rotation = UnitQuaternion::new_normalize(q + half * q);
         self.rot = self.rotation.to_rotation_matrix().into_inner();
     }
 }

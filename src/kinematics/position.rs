@@ -73,14 +73,26 @@ pub enum SolveError {
     },
 }
 
+/// Chord iterations with a nearby factorisation before full Newton takes over.
+const CHORD_ITERATIONS: usize = 4;
+
 /// Newton iterations from `pose` (updated in place) to the target `travel`.
+///
+/// With `near`, the factors of a Jacobian at a nearby pose (the previous
+/// sweep step), the first corrections reuse them (chord method: linear
+/// convergence at the rate of the Jacobians' difference, ~1e-3 for a 1 mm
+/// step); while a correction fails to shrink by 10×, full Newton takes over.
+/// The Jacobian is always factorised afresh at the converged pose.
 pub fn newton(
     geo: &Geometry,
     pose: &mut KnucklePose,
     travel: f64,
     s: &NewtonSettings,
+    near: Option<&Lu6>,
 ) -> Result<Converged, NewtonFailure> {
     let mut it = 0;
+    let mut chord = near.copied();
+    let mut last_step = f64::INFINITY;
     loop {
         let b = knuckle_points(geo, pose);
         let r = residual(geo, &b, pose, travel);
@@ -93,8 +105,9 @@ pub fn newton(
         if !error.is_finite() {
             return Err(fail(false));
         }
-        let lu = Lu6::factor(&jacobian(geo, &b, pose)).map_err(|_| fail(true))?;
-        if error <= s.tolerance_mm && r[5].abs() <= s.tolerance_mm {
+        let converged = error <= s.tolerance_mm && r[5].abs() <= s.tolerance_mm;
+        if converged {
+            let lu = Lu6::factor(&jacobian(geo, &b, pose)).map_err(|_| fail(true))?;
             return Ok(Converged {
                 iterations: it,
                 lu,
@@ -105,7 +118,16 @@ pub fn newton(
         if it == s.max_iterations {
             return Err(fail(false));
         }
+        let lu = match chord {
+            Some(lu) if it < CHORD_ITERATIONS => lu,
+            _ => Lu6::factor(&jacobian(geo, &b, pose)).map_err(|_| fail(true))?,
+        };
         let delta: Vector6<f64> = lu.solve(&(-r));
+        let step = delta.norm();
+        if chord.is_some() && step > 0.1 * last_step {
+            chord = None;
+        }
+        last_step = step;
         let dc = Vector3::new(delta[0], delta[1], delta[2]).norm();
         if !(dc.is_finite() && dc <= s.max_increment_mm) {
             return Err(fail(false));

@@ -12,7 +12,7 @@ use super::twist::Twist;
 use super::lu6::Lu6;
 use super::KnucklePose;
 use crate::geometry::{Geometry, LINKS};
-use nalgebra::{Matrix6, Vector3};
+use nalgebra::{Matrix6, Vector3, Vector6};
 
 /// The travel grid of a sweep (validated: finite, `min < max`, `steps ≥ 2`).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -50,13 +50,16 @@ pub struct KinematicState {
     pub link_error: f64,
     /// Newton iterations of the last attempt.
     pub iterations: usize,
+    /// Rate of change of the twist along travel, estimated from the last
+    /// two solved states (for the second-order predictor; zero at design).
+    twist_rate: Vector6<f64>,
 }
 
 impl KinematicState {
     /// The design state: travel 0, design pose.
     pub fn design(geo: &Geometry, s: &NewtonSettings) -> Result<KinematicState, SolveError> {
         let mut pose = KnucklePose::design(geo.wheel_centre);
-        let c = newton(geo, &mut pose, 0.0, s).map_err(|f| unreachable_error(geo, 0.0, 0.0, f))?;
+        let c = newton(geo, &mut pose, 0.0, s, None).map_err(|f| unreachable_error(geo, 0.0, 0.0, f))?;
         Ok(KinematicState {
             travel: 0.0,
             pose,
@@ -65,6 +68,7 @@ impl KinematicState {
             lu: c.lu,
             link_error: c.link_error,
             iterations: c.iterations,
+            twist_rate: Vector6::zeros(),
         })
     }
 
@@ -78,6 +82,7 @@ impl KinematicState {
             lu: Lu6::factor(&Matrix6::identity()).expect("identity is regular"),
             link_error: f64::NAN,
             iterations: 0,
+            twist_rate: Vector6::zeros(),
         }
     }
 
@@ -89,15 +94,18 @@ impl KinematicState {
             if (target - self.travel).abs() <= h.abs() {
                 h = target - self.travel;
             }
+            // Second-order predictor: x + h·τ + h²/2·τ'.
             let mut pose = self.pose;
-            pose.displace(&(self.twist.to_vector() * h));
+            pose.displace(&((self.twist.to_vector() + self.twist_rate * (0.5 * h)) * h));
             let z = if h == target - self.travel { target } else { self.travel + h };
-            match newton(geo, &mut pose, z, s) {
+            match newton(geo, &mut pose, z, s, Some(&self.lu)) {
                 Ok(c) => {
+                    let twist = Twist::solve(&c.lu);
+                    self.twist_rate = (twist.to_vector() - self.twist.to_vector()) / (z - self.travel);
                     self.travel = z;
                     self.pose = pose;
                     self.points = c.points;
-                    self.twist = Twist::solve(&c.lu);
+                    self.twist = twist;
                     self.lu = c.lu;
                     self.link_error = c.link_error;
                     self.iterations = c.iterations;
