@@ -8,7 +8,11 @@ use hpopt::metrics::{evaluate_all, StepMetrics};
 use std::path::Path;
 
 fn bench_sweep(c: &mut Criterion) {
-    let file = load_geometry(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/configs/five_link.toml"))).expect("reference geometry loads");
+    let file = load_geometry(Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/configs/five_link.toml"
+    )))
+    .expect("reference geometry loads");
     let geo = file.geometry;
     let spec = file.sweep;
     let s = NewtonSettings::default();
@@ -16,7 +20,8 @@ fn bench_sweep(c: &mut Criterion) {
     let mut rows: Vec<StepMetrics> = Vec::with_capacity(spec.steps);
     c.bench_function("exact_sweep_201_steps_all_metrics", |b| {
         b.iter(|| {
-            ws.solve(black_box(&geo), &spec, &s).expect("reference sweep solves");
+            ws.solve(black_box(&geo), &spec, &s)
+                .expect("reference sweep solves");
             evaluate_all(&geo, &ws, &mut rows);
             black_box(rows.last().map(|m| m.camber_deg))
         })

@@ -19,7 +19,10 @@ pub(crate) fn output_dir(path: &Path, out: Option<&Path>) -> PathBuf {
     match out {
         Some(o) => o.to_path_buf(),
         None => {
-            let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "hpopt".into());
+            let stem = path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "hpopt".into());
             PathBuf::from("results").join(stem)
         }
     }

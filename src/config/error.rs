@@ -29,7 +29,12 @@ pub enum ConfigError {
 }
 
 impl ConfigError {
-    pub(crate) fn invalid(path: &std::path::Path, key: impl Into<String>, value: impl std::fmt::Debug, expected: impl Into<String>) -> ConfigError {
+    pub(crate) fn invalid(
+        path: &std::path::Path,
+        key: impl Into<String>,
+        value: impl std::fmt::Debug,
+        expected: impl Into<String>,
+    ) -> ConfigError {
         ConfigError::Invalid {
             path: path.to_path_buf(),
             key: key.into(),

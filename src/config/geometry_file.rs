@@ -55,7 +55,12 @@ pub(crate) fn vec3(path: &Path, key: &str, v: &[f64]) -> Result<Vector3<f64>, Co
         ));
     }
     if let Some(bad) = v.iter().find(|x| !x.is_finite()) {
-        return Err(ConfigError::invalid(path, key, v, format!("every coordinate must be a finite number (mm); {bad} is not")));
+        return Err(ConfigError::invalid(
+            path,
+            key,
+            v,
+            format!("every coordinate must be a finite number (mm); {bad} is not"),
+        ));
     }
     Ok(Vector3::new(v[0], v[1], v[2]))
 }
@@ -64,12 +69,21 @@ fn finite(path: &Path, key: &str, v: f64, unit: &str) -> Result<f64, ConfigError
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(ConfigError::invalid(path, key, v, format!("must be a finite number ({unit})")))
+        Err(ConfigError::invalid(
+            path,
+            key,
+            v,
+            format!("must be a finite number ({unit})"),
+        ))
     }
 }
 
 /// Validates a raw `[sweep]` table over `base` (the defaults).
-pub(crate) fn sweep_spec(path: &Path, raw: &RawSweep, base: (SweepSpec, SweepMethod)) -> Result<(SweepSpec, SweepMethod), ConfigError> {
+pub(crate) fn sweep_spec(
+    path: &Path,
+    raw: &RawSweep,
+    base: (SweepSpec, SweepMethod),
+) -> Result<(SweepSpec, SweepMethod), ConfigError> {
     let (mut spec, mut method) = base;
     if let Some(t) = &raw.travel {
         if t.len() != 2 || !t.iter().all(|x| x.is_finite()) || t[0] >= t[1] {
@@ -85,13 +99,23 @@ pub(crate) fn sweep_spec(path: &Path, raw: &RawSweep, base: (SweepSpec, SweepMet
     }
     if let Some(n) = raw.steps {
         if !(2..=MAX_STEPS).contains(&n) {
-            return Err(ConfigError::invalid(path, "sweep.steps", n, format!("expected a whole number of steps from 2 to {MAX_STEPS}")));
+            return Err(ConfigError::invalid(
+                path,
+                "sweep.steps",
+                n,
+                format!("expected a whole number of steps from 2 to {MAX_STEPS}"),
+            ));
         }
         spec.steps = n as usize;
     }
     let step = match raw.step_mm {
         Some(h) if !(h.is_finite() && h > 0.0 && h <= 10.0) => {
-            return Err(ConfigError::invalid(path, "sweep.step_mm", h, "expected a step in (0, 10] mm"));
+            return Err(ConfigError::invalid(
+                path,
+                "sweep.step_mm",
+                h,
+                "expected a step in (0, 10] mm",
+            ));
         }
         Some(h) => Some(h),
         None => None,
@@ -103,13 +127,27 @@ pub(crate) fn sweep_spec(path: &Path, raw: &RawSweep, base: (SweepSpec, SweepMet
             }
         }
         Some("exact") => method = SweepMethod::Exact,
-        Some("velocity") => method = SweepMethod::Velocity { step_mm: step.unwrap_or(0.1) },
+        Some("velocity") => {
+            method = SweepMethod::Velocity {
+                step_mm: step.unwrap_or(0.1),
+            }
+        }
         Some(other) => {
-            return Err(ConfigError::invalid(path, "sweep.method", other, "expected \"exact\" or \"velocity\""));
+            return Err(ConfigError::invalid(
+                path,
+                "sweep.method",
+                other,
+                "expected \"exact\" or \"velocity\"",
+            ));
         }
     }
     if step.is_some() && method == SweepMethod::Exact {
-        return Err(ConfigError::invalid(path, "sweep.step_mm", step.unwrap_or_default(), "applies only with method = \"velocity\""));
+        return Err(ConfigError::invalid(
+            path,
+            "sweep.step_mm",
+            step.unwrap_or_default(),
+            "applies only with method = \"velocity\"",
+        ));
     }
     Ok((spec, method))
 }
@@ -128,7 +166,12 @@ pub fn parse_geometry(text: &str, path: &Path) -> Result<GeometryFile, ConfigErr
         message: e.to_string().trim_end().to_string(),
     })?;
     let frame = Frame::parse(&raw.suspension.frame).ok_or_else(|| {
-        ConfigError::invalid(path, "suspension.frame", &raw.suspension.frame, format!("expected {}", Frame::NAMES))
+        ConfigError::invalid(
+            path,
+            "suspension.frame",
+            &raw.suspension.frame,
+            format!("expected {}", Frame::NAMES),
+        )
     })?;
     if raw.links.len() != LINKS {
         return Err(ConfigError::invalid(
@@ -142,9 +185,14 @@ pub fn parse_geometry(text: &str, path: &Path) -> Result<GeometryFile, ConfigErr
     for (i, l) in raw.links.iter().enumerate() {
         let a = vec3(path, &format!("links[{i}].chassis"), &l.chassis)?;
         let b = vec3(path, &format!("links[{i}].knuckle"), &l.knuckle)?;
-        links.push((l.name.clone().unwrap_or_else(|| format!("link {}", i + 1)), a, b));
+        links.push((
+            l.name.clone().unwrap_or_else(|| format!("link {}", i + 1)),
+            a,
+            b,
+        ));
     }
-    let links: [(String, Vector3<f64>, Vector3<f64>); LINKS] = std::array::from_fn(|i| links[i].clone());
+    let links: [(String, Vector3<f64>, Vector3<f64>); LINKS] =
+        std::array::from_fn(|i| links[i].clone());
     let w = &raw.wheel;
     let centre = vec3(path, "wheel.centre", &w.centre)?;
     let axis = match (&w.axis_point, w.camber_deg, w.toe_deg) {
@@ -164,7 +212,12 @@ pub fn parse_geometry(text: &str, path: &Path) -> Result<GeometryFile, ConfigErr
     };
     let s = &raw.spring;
     if !(1..=LINKS as i64).contains(&s.link) {
-        return Err(ConfigError::invalid(path, "spring.link", s.link, "expected a link number 1..5"));
+        return Err(ConfigError::invalid(
+            path,
+            "spring.link",
+            s.link,
+            "expected a link number 1..5",
+        ));
     }
     let spring = Spring {
         link: (s.link - 1) as usize,
@@ -173,10 +226,27 @@ pub fn parse_geometry(text: &str, path: &Path) -> Result<GeometryFile, ConfigErr
         rate: s.rate,
         corner_load: s.corner_load,
     };
-    let geometry = Geometry::new(raw.suspension.name.clone(), frame, links, centre, axis, w.radius, spring).map_err(|source| ConfigError::Geometry {
+    let geometry = Geometry::new(
+        raw.suspension.name.clone(),
+        frame,
+        links,
+        centre,
+        axis,
+        w.radius,
+        spring,
+    )
+    .map_err(|source| ConfigError::Geometry {
         path: path.to_path_buf(),
         source,
     })?;
-    let (sweep, method) = sweep_spec(path, &raw.sweep.unwrap_or_default(), (DEFAULT_SWEEP, SweepMethod::Exact))?;
-    Ok(GeometryFile { geometry, sweep, method })
+    let (sweep, method) = sweep_spec(
+        path,
+        &raw.sweep.unwrap_or_default(),
+        (DEFAULT_SWEEP, SweepMethod::Exact),
+    )?;
+    Ok(GeometryFile {
+        geometry,
+        sweep,
+        method,
+    })
 }

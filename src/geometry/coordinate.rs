@@ -138,10 +138,7 @@ mod tests {
         for c in Coordinate::link_coordinates() {
             let back: Coordinate = c.to_string().parse().unwrap();
             assert_eq!(back, c);
-            assert_eq!(
-                Coordinate::link_coordinates()[c.link_index().unwrap()],
-                c
-            );
+            assert_eq!(Coordinate::link_coordinates()[c.link_index().unwrap()], c);
         }
         assert_eq!("A5.z".parse::<Coordinate>().unwrap().link_index(), Some(14));
         assert!("A6.z".parse::<Coordinate>().is_err());

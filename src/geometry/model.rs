@@ -97,7 +97,10 @@ fn check_finite(what: &str, p: &Vector3<f64>) -> Result<(), GeometryError> {
     if p.iter().all(|v| v.is_finite()) {
         Ok(())
     } else {
-        Err(GeometryError::NonFinite(format!("{what} = {:?}", p.as_slice())))
+        Err(GeometryError::NonFinite(format!(
+            "{what} = {:?}",
+            p.as_slice()
+        )))
     }
 }
 
@@ -227,7 +230,10 @@ impl Geometry {
 
     /// The spring point C at design.
     pub fn spring_point_design(&self) -> Vector3<f64> {
-        let (a, b) = (self.chassis[self.spring.link], self.knuckle[self.spring.link]);
+        let (a, b) = (
+            self.chassis[self.spring.link],
+            self.knuckle[self.spring.link],
+        );
         a + (b - a) * self.spring.at
     }
 
@@ -248,7 +254,15 @@ impl Geometry {
             WheelAxis::Point(_) => WheelAxis::Point(centre - self.spin_axis),
             angles => angles,
         };
-        Geometry::new(self.name.clone(), self.frame, links, centre, axis, self.radius, self.spring)
+        Geometry::new(
+            self.name.clone(),
+            self.frame,
+            links,
+            centre,
+            axis,
+            self.radius,
+            self.spring,
+        )
     }
 
     /// The same corner written in another frame.
@@ -272,8 +286,16 @@ impl Geometry {
             ..self.spring
         };
         // A rigid map or a mirror of a valid corner is a valid corner.
-        Geometry::new(self.name.clone(), frame, links, f(self.wheel_centre), axis, self.radius, spring)
-            .expect("a mapped valid geometry stays valid")
+        Geometry::new(
+            self.name.clone(),
+            frame,
+            links,
+            f(self.wheel_centre),
+            axis,
+            self.radius,
+            spring,
+        )
+        .expect("a mapped valid geometry stays valid")
     }
 
     /// All hard-point coordinates named in reports: A1..A5, B1..B5, then B0.

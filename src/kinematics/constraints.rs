@@ -22,7 +22,12 @@ pub fn knuckle_points(geo: &Geometry, pose: &KnucklePose) -> [Vector3<f64>; LINK
 }
 
 /// Residual Φ at `pose` for the target `travel`.
-pub fn residual(geo: &Geometry, b: &[Vector3<f64>; LINKS], pose: &KnucklePose, travel: f64) -> Vector6<f64> {
+pub fn residual(
+    geo: &Geometry,
+    b: &[Vector3<f64>; LINKS],
+    pose: &KnucklePose,
+    travel: f64,
+) -> Vector6<f64> {
     let mut r = Vector6::zeros();
     for i in 0..LINKS {
         r[i] = (b[i] - geo.chassis[i]).norm() - geo.link_lengths[i];

@@ -120,7 +120,10 @@ mod tests {
     /// Residuals of a well-conditioned system; 1e-12 is rounding.
     #[test]
     fn solves_and_transposed_solves() {
-        let m = Matrix6::from_fn(|i, j| ((i * 7 + j * 3) % 5) as f64 + if i == j { 4.0 } else { 0.0 } - 1.5 * (j == 0) as u8 as f64);
+        let m = Matrix6::from_fn(|i, j| {
+            ((i * 7 + j * 3) % 5) as f64 + if i == j { 4.0 } else { 0.0 }
+                - 1.5 * (j == 0) as u8 as f64
+        });
         let b = Vector6::new(1.0, -2.0, 3.0, 0.5, 0.0, 7.0);
         let lu = Lu6::factor(&m).unwrap();
         assert!((m * lu.solve(&b) - b).amax() < 1e-12);

@@ -7,9 +7,9 @@
 //! predictor x + twist·Δt. A Newton attempt that fails halves the sub-step
 //! (continuation); below `min_step_mm` the travel is unreachable.
 
+use super::lu6::Lu6;
 use super::position::{newton, NewtonSettings, SolveError};
 use super::twist::Twist;
-use super::lu6::Lu6;
 use super::KnucklePose;
 use crate::geometry::{Geometry, LINKS};
 use nalgebra::{Matrix6, Vector3, Vector6};
@@ -59,7 +59,8 @@ impl KinematicState {
     /// The design state: travel 0, design pose.
     pub fn design(geo: &Geometry, s: &NewtonSettings) -> Result<KinematicState, SolveError> {
         let mut pose = KnucklePose::design(geo.wheel_centre);
-        let c = newton(geo, &mut pose, 0.0, s, None).map_err(|f| unreachable_error(geo, 0.0, 0.0, f))?;
+        let c = newton(geo, &mut pose, 0.0, s, None)
+            .map_err(|f| unreachable_error(geo, 0.0, 0.0, f))?;
         Ok(KinematicState {
             travel: 0.0,
             pose,
@@ -87,7 +88,12 @@ impl KinematicState {
     }
 
     /// Continues this state to `target` travel (continuation with step halving).
-    pub fn advance(&mut self, geo: &Geometry, target: f64, s: &NewtonSettings) -> Result<(), SolveError> {
+    pub fn advance(
+        &mut self,
+        geo: &Geometry,
+        target: f64,
+        s: &NewtonSettings,
+    ) -> Result<(), SolveError> {
         let full = target - self.travel;
         let mut h = full;
         while self.travel != target {
@@ -97,11 +103,16 @@ impl KinematicState {
             // Second-order predictor: x + h·τ + h²/2·τ'.
             let mut pose = self.pose;
             pose.displace(&((self.twist.to_vector() + self.twist_rate * (0.5 * h)) * h));
-            let z = if h == target - self.travel { target } else { self.travel + h };
+            let z = if h == target - self.travel {
+                target
+            } else {
+                self.travel + h
+            };
             match newton(geo, &mut pose, z, s, Some(&self.lu)) {
                 Ok(c) => {
                     let twist = Twist::solve(&c.lu);
-                    self.twist_rate = (twist.to_vector() - self.twist.to_vector()) / (z - self.travel);
+                    self.twist_rate =
+                        (twist.to_vector() - self.twist.to_vector()) / (z - self.travel);
                     self.travel = z;
                     self.pose = pose;
                     self.points = c.points;
@@ -125,7 +136,12 @@ impl KinematicState {
     }
 }
 
-fn unreachable_error(geo: &Geometry, travel: f64, reached: f64, f: super::position::NewtonFailure) -> SolveError {
+fn unreachable_error(
+    geo: &Geometry,
+    travel: f64,
+    reached: f64,
+    f: super::position::NewtonFailure,
+) -> SolveError {
     SolveError::Unreachable {
         travel,
         reached,
@@ -149,12 +165,20 @@ impl SweepWorkspace {
     }
 
     /// Solves every step of `spec`; on success `states[j]` is step j.
-    pub fn solve(&mut self, geo: &Geometry, spec: &SweepSpec, s: &NewtonSettings) -> Result<(), SolveError> {
+    pub fn solve(
+        &mut self,
+        geo: &Geometry,
+        spec: &SweepSpec,
+        s: &NewtonSettings,
+    ) -> Result<(), SolveError> {
         let design = KinematicState::design(geo, s)?;
         self.states.clear();
-        self.states.resize(spec.steps, KinematicState::placeholder(geo));
+        self.states
+            .resize(spec.steps, KinematicState::placeholder(geo));
         // First index with travel ≥ 0.
-        let split = (0..spec.steps).find(|&j| spec.travel(j) >= 0.0).unwrap_or(spec.steps);
+        let split = (0..spec.steps)
+            .find(|&j| spec.travel(j) >= 0.0)
+            .unwrap_or(spec.steps);
         let mut st = design;
         for j in split..spec.steps {
             st.advance(geo, spec.travel(j), s)?;

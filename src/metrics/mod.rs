@@ -64,7 +64,11 @@ pub fn evaluate(geo: &Geometry, st: &KinematicState) -> StepMetrics {
 
 /// Evaluates every solved state of `ws` into `out` (cleared first; no
 /// allocation once `out` has the capacity).
-pub fn evaluate_all(geo: &Geometry, ws: &crate::kinematics::SweepWorkspace, out: &mut Vec<StepMetrics>) {
+pub fn evaluate_all(
+    geo: &Geometry,
+    ws: &crate::kinematics::SweepWorkspace,
+    out: &mut Vec<StepMetrics>,
+) {
     out.clear();
     out.extend(ws.states.iter().map(|st| evaluate(geo, st)));
 }

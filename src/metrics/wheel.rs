@@ -31,7 +31,12 @@ pub struct WheelState {
 }
 
 /// The lowest point of a disc of radius `r` at `centre` with unit axis `a`.
-pub fn lowest_point(centre: &Vector3<f64>, a: &Vector3<f64>, up: &Vector3<f64>, r: f64) -> Vector3<f64> {
+pub fn lowest_point(
+    centre: &Vector3<f64>,
+    a: &Vector3<f64>,
+    up: &Vector3<f64>,
+    r: f64,
+) -> Vector3<f64> {
     let down = -up + a * a.dot(up);
     centre + down * (r / down.norm())
 }
@@ -45,9 +50,12 @@ pub fn wheel_state(geo: &Geometry, pose: &KnucklePose, twist: &Twist) -> WheelSt
     let az = a.dot(&ax.up);
     let camber_rate = -a_dot.dot(&ax.up) / (1.0 - az * az).sqrt();
     let (af, ao) = (a.dot(&ax.forward), a.dot(&ax.outward));
-    let toe_rate = (a_dot.dot(&ax.forward) * ao - af * a_dot.dot(&ax.outward)) / (af * af + ao * ao);
+    let toe_rate =
+        (a_dot.dot(&ax.forward) * ao - af * a_dot.dot(&ax.outward)) / (af * af + ao * ao);
     let contact_point = lowest_point(&pose.centre, &a, &ax.up, geo.radius);
-    let camber_eq13 = ((pose.centre - contact_point).dot(&ax.outward) / geo.radius).clamp(-1.0, 1.0).asin();
+    let camber_eq13 = ((pose.centre - contact_point).dot(&ax.outward) / geo.radius)
+        .clamp(-1.0, 1.0)
+        .asin();
     WheelState {
         spin_axis: a,
         camber,

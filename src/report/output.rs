@@ -29,14 +29,24 @@ fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
 }
 
 /// Writes `files` (name, contents) into `dir` atomically.
-pub fn write_atomically(dir: &Path, files: &[(String, Vec<u8>)], replace: Replace) -> Result<(), OutputError> {
+pub fn write_atomically(
+    dir: &Path,
+    files: &[(String, Vec<u8>)],
+    replace: Replace,
+) -> Result<(), OutputError> {
     let parent = match dir.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
     std::fs::create_dir_all(&parent).map_err(io_err(dir))?;
-    let base = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
-    let stamp = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_nanos()).unwrap_or(0);
+    let base = dir
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out".into());
+    let stamp = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_nanos())
+        .unwrap_or(0);
     let staging = parent.join(format!(".{base}.tmp-{}-{stamp}", std::process::id()));
     let result = stage_and_move(dir, &staging, files, replace);
     if staging.exists() {
@@ -45,7 +55,12 @@ pub fn write_atomically(dir: &Path, files: &[(String, Vec<u8>)], replace: Replac
     result
 }
 
-fn stage_and_move(dir: &Path, staging: &Path, files: &[(String, Vec<u8>)], replace: Replace) -> Result<(), OutputError> {
+fn stage_and_move(
+    dir: &Path,
+    staging: &Path,
+    files: &[(String, Vec<u8>)],
+    replace: Replace,
+) -> Result<(), OutputError> {
     std::fs::create_dir(staging).map_err(io_err(dir))?;
     for (name, bytes) in files {
         let p = staging.join(name);
@@ -57,7 +72,10 @@ fn stage_and_move(dir: &Path, staging: &Path, files: &[(String, Vec<u8>)], repla
     if dir.exists() && !dir.is_dir() {
         return Err(OutputError {
             path: dir.to_path_buf(),
-            source: std::io::Error::new(std::io::ErrorKind::AlreadyExists, "it exists and is not a directory"),
+            source: std::io::Error::new(
+                std::io::ErrorKind::AlreadyExists,
+                "it exists and is not a directory",
+            ),
         });
     }
     if !dir.exists() {

@@ -20,7 +20,11 @@ pub fn sweep_csv(rows: &[StepMetrics]) -> Vec<u8> {
     // Writing to a Vec cannot fail.
     let _ = w.write_record(SWEEP_COLUMNS.iter().map(|c| c.header));
     for m in rows {
-        let _ = w.write_record(SWEEP_COLUMNS.iter().map(|c| format_value(c.header, (c.get)(m))));
+        let _ = w.write_record(
+            SWEEP_COLUMNS
+                .iter()
+                .map(|c| format_value(c.header, (c.get)(m))),
+        );
     }
     w.into_inner().unwrap_or_default()
 }

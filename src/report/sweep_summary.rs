@@ -51,11 +51,24 @@ pub fn summary_text(geo: &Geometry, spec: &SweepSpec, rows: &[StepMetrics]) -> S
         "design: camber {:+.4} deg, toe {:+.4} deg, roll centre {:.2} mm, motion ratio {:.4}, spring {:.3} mm",
         design.camber_deg, design.toe_deg, design.roll_centre_height, design.motion_ratio, design.spring_length
     );
-    let _ = writeln!(s, "{:<24} {:>12} {:>10} {:>12} {:>10}", "", "min", "at mm", "max", "at mm");
-    for h in ["camber_deg", "toe_deg", "roll_centre_height_mm", "motion_ratio"] {
+    let _ = writeln!(
+        s,
+        "{:<24} {:>12} {:>10} {:>12} {:>10}",
+        "", "min", "at mm", "max", "at mm"
+    );
+    for h in [
+        "camber_deg",
+        "toe_deg",
+        "roll_centre_height_mm",
+        "motion_ratio",
+    ] {
         if let Some(c) = column(h) {
             let ((lo, tlo), (hi, thi)) = extremes(rows, c.get);
-            let _ = writeln!(s, "{:<24} {:>12.4} {:>+10.1} {:>12.4} {:>+10.1}", h, lo, tlo, hi, thi);
+            let _ = writeln!(
+                s,
+                "{:<24} {:>12.4} {:>+10.1} {:>12.4} {:>+10.1}",
+                h, lo, tlo, hi, thi
+            );
         }
     }
     s

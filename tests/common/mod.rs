@@ -1,0 +1,66 @@
+//! Shared helpers of the integration tests.
+#![allow(dead_code)]
+
+use hpopt::config::{load_geometry, parse_geometry, GeometryFile};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+pub fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+pub fn reference_path() -> PathBuf {
+    repo().join("configs/five_link.toml")
+}
+
+pub fn reference() -> GeometryFile {
+    load_geometry(&reference_path()).expect("the reference geometry loads")
+}
+
+pub fn reference_text() -> String {
+    std::fs::read_to_string(reference_path()).expect("reference geometry readable")
+}
+
+/// The reference file with `from` replaced by `to` (which must occur).
+pub fn edited(from: &str, to: &str) -> String {
+    let t = reference_text();
+    assert!(
+        t.contains(from),
+        "test edit target `{from}` not in the reference file"
+    );
+    t.replacen(from, to, 1)
+}
+
+pub fn parse(text: &str) -> Result<GeometryFile, hpopt::config::ConfigError> {
+    parse_geometry(text, Path::new("test.toml"))
+}
+
+/// Runs the real binary in `dir`.
+pub fn hpopt(dir: &Path, args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_hpopt"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .expect("the hpopt binary runs")
+}
+
+/// Reads a CSV into a header and rows of numbers.
+pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut r = csv::Reader::from_path(path).expect("csv opens");
+    let headers = r
+        .headers()
+        .expect("csv has headers")
+        .iter()
+        .map(String::from)
+        .collect();
+    let rows = r
+        .records()
+        .map(|rec| {
+            rec.expect("csv row")
+                .iter()
+                .map(|v| v.parse::<f64>().expect("numeric cell"))
+                .collect()
+        })
+        .collect();
+    (headers, rows)
+}
