@@ -32,5 +32,6 @@ pub mod geometry;
 pub mod kinematics;
 pub mod metrics;
 pub mod report;
+pub mod sensitivity;
 
 pub use error::Error;

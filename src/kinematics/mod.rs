@@ -22,6 +22,7 @@ pub mod pose;
 pub mod position;
 pub mod sweep;
 pub mod twist;
+pub mod velocity_method;
 
 pub use pose::KnucklePose;
 pub use position::{NewtonSettings, SolveError};

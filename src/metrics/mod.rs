@@ -42,23 +42,61 @@ pub struct StepMetrics {
 
 /// Evaluates every parameter of a solved state.
 pub fn evaluate(geo: &Geometry, st: &KinematicState) -> StepMetrics {
-    let w = wheel::wheel_state(geo, &st.pose, &st.twist);
-    let sp = spring::spring_state(geo, st);
-    StepMetrics {
+    let c = st.pose.centre;
+    let n = st.pose.point(&geo.wheel_centre, &geo.contact_design);
+    let b_s = st.points[geo.spring.link];
+    let parts = KnuckleParts {
         travel: st.travel,
-        wheel_centre: st.pose.centre,
+        centre: c,
+        spin_axis: st.pose.direction(&geo.spin_axis),
+        contact_fixed: n,
+        contact_fixed_velocity: st.twist.velocity_of(&n, &c),
+        spring_joint: b_s,
+        spring_joint_velocity: st.twist.velocity_of(&b_s, &c),
+        angular_velocity: st.twist.angular,
+        link_error: st.link_error,
+    };
+    evaluate_parts(geo, &parts)
+}
+
+/// What the parameters need of a knuckle: positions and velocities per unit
+/// travel. The exact solve gives them from a rigid pose and twist; the
+/// paper's velocity method from its integrated points.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KnuckleParts {
+    pub travel: f64,
+    pub centre: Vector3<f64>,
+    /// Outward unit spin axis.
+    pub spin_axis: Vector3<f64>,
+    /// The knuckle-fixed contact point N (design contact point moved with the knuckle).
+    pub contact_fixed: Vector3<f64>,
+    pub contact_fixed_velocity: Vector3<f64>,
+    /// The spring link's knuckle joint.
+    pub spring_joint: Vector3<f64>,
+    pub spring_joint_velocity: Vector3<f64>,
+    pub angular_velocity: Vector3<f64>,
+    pub link_error: f64,
+}
+
+/// Evaluates every parameter from [`KnuckleParts`].
+pub fn evaluate_parts(geo: &Geometry, p: &KnuckleParts) -> StepMetrics {
+    let w = wheel::wheel_state(geo, &p.centre, &p.spin_axis, &p.angular_velocity);
+    let sp = spring::spring_state(geo, &p.spring_joint, &p.spring_joint_velocity);
+    StepMetrics {
+        travel: p.travel,
+        wheel_centre: p.centre,
         contact_point: w.contact_point,
         half_track_change: (w.contact_point - geo.contact_design).dot(&geo.axes.outward),
         camber_deg: w.camber * DEG_PER_RAD,
         camber_eq13_deg: w.camber_eq13 * DEG_PER_RAD,
         toe_deg: w.toe * DEG_PER_RAD,
-        roll_centre_height: roll_centre::height(geo, &st.pose, &st.twist),
+        roll_centre_height: roll_centre::height(geo, &p.contact_fixed, &p.contact_fixed_velocity),
         spring_point: sp.point,
         spring_length: sp.length,
         motion_ratio: sp.motion_ratio,
         camber_gain_deg_per_mm: w.camber_rate * DEG_PER_RAD,
         bump_steer_deg_per_mm: w.toe_rate * DEG_PER_RAD,
-        link_length_error: st.link_error,
+        link_length_error: p.link_error,
     }
 }
 

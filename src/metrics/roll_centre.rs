@@ -12,13 +12,11 @@
 //! together under a change of frame or side, so Rch does not.
 
 use crate::geometry::Geometry;
-use crate::kinematics::twist::Twist;
-use crate::kinematics::KnucklePose;
+use nalgebra::Vector3;
 
-/// Roll-centre height above the knuckle-fixed contact point N, mm.
-pub fn height(geo: &Geometry, pose: &KnucklePose, twist: &Twist) -> f64 {
-    let n = pose.point(&geo.wheel_centre, &geo.contact_design);
-    let v = twist.velocity_of(&n, &pose.centre);
+/// Roll-centre height above the knuckle-fixed contact point at `n`, whose
+/// velocity per unit travel is `v_n`, mm.
+pub fn height(geo: &Geometry, n: &Vector3<f64>, v_n: &Vector3<f64>) -> f64 {
     let lat = geo.frame.left();
-    v.dot(&lat) * n.dot(&lat) / v.dot(&geo.axes.up)
+    v_n.dot(&lat) * n.dot(&lat) / v_n.dot(&geo.axes.up)
 }

@@ -7,7 +7,6 @@
 //! compression per unit bump).
 
 use crate::geometry::Geometry;
-use crate::kinematics::KinematicState;
 use nalgebra::Vector3;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -17,12 +16,11 @@ pub struct SpringState {
     pub motion_ratio: f64,
 }
 
-pub fn spring_state(geo: &Geometry, st: &KinematicState) -> SpringState {
-    let k = geo.spring.link;
-    let a = geo.chassis[k];
-    let b = st.points[k];
+/// Spring values for the spring link's knuckle joint at `b` moving at `v_b`
+/// per unit travel.
+pub fn spring_state(geo: &Geometry, b: &Vector3<f64>, v_b: &Vector3<f64>) -> SpringState {
+    let a = geo.chassis[geo.spring.link];
     let point = a + (b - a) * geo.spring.at;
-    let v_b = st.twist.velocity_of(&b, &st.pose.centre);
     let v_c = v_b * geo.spring.at;
     let d = point - geo.spring.body;
     let length = d.norm();

@@ -11,9 +11,8 @@
 //! * the paper's Eq. (13), γ13 = asin((B0 − N)·o / r): the front-view
 //!   camber from the wheel-centre and contact-point lateral positions.
 
+use crate::conventions::CornerAxes;
 use crate::geometry::Geometry;
-use crate::kinematics::twist::Twist;
-use crate::kinematics::KnucklePose;
 use nalgebra::Vector3;
 
 /// Orientation values of the wheel at one pose (radians, mm).
@@ -41,19 +40,32 @@ pub fn lowest_point(
     centre + down * (r / down.norm())
 }
 
-pub fn wheel_state(geo: &Geometry, pose: &KnucklePose, twist: &Twist) -> WheelState {
+/// First-order changes (dγ, dτ) of camber and toe for a change `da` of the
+/// unit spin axis `a` (the formulas of the module docs with ȧ → da).
+pub fn angle_changes(ax: &CornerAxes, a: &Vector3<f64>, da: &Vector3<f64>) -> (f64, f64) {
+    let az = a.dot(&ax.up);
+    let d_camber = -da.dot(&ax.up) / (1.0 - az * az).sqrt();
+    let (af, ao) = (a.dot(&ax.forward), a.dot(&ax.outward));
+    let d_toe = (da.dot(&ax.forward) * ao - af * da.dot(&ax.outward)) / (af * af + ao * ao);
+    (d_camber, d_toe)
+}
+
+/// Wheel values for the wheel centre `centre`, outward unit spin axis `a`
+/// and knuckle angular velocity per unit travel `omega`.
+pub fn wheel_state(
+    geo: &Geometry,
+    centre: &Vector3<f64>,
+    a: &Vector3<f64>,
+    omega: &Vector3<f64>,
+) -> WheelState {
     let ax = &geo.axes;
-    let a = pose.direction(&geo.spin_axis);
-    let a_dot = twist.angular.cross(&a);
+    let a = *a;
+    let a_dot = omega.cross(&a);
     let camber = ax.camber(&a);
     let toe = ax.toe(&a);
-    let az = a.dot(&ax.up);
-    let camber_rate = -a_dot.dot(&ax.up) / (1.0 - az * az).sqrt();
-    let (af, ao) = (a.dot(&ax.forward), a.dot(&ax.outward));
-    let toe_rate =
-        (a_dot.dot(&ax.forward) * ao - af * a_dot.dot(&ax.outward)) / (af * af + ao * ao);
-    let contact_point = lowest_point(&pose.centre, &a, &ax.up, geo.radius);
-    let camber_eq13 = ((pose.centre - contact_point).dot(&ax.outward) / geo.radius)
+    let (camber_rate, toe_rate) = angle_changes(ax, &a, &a_dot);
+    let contact_point = lowest_point(centre, &a, &ax.up, geo.radius);
+    let camber_eq13 = ((centre - contact_point).dot(&ax.outward) / geo.radius)
         .clamp(-1.0, 1.0)
         .asin();
     WheelState {

@@ -64,3 +64,32 @@ pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
         .collect();
     (headers, rows)
 }
+
+/// A small deterministic generator (SplitMix64) for fixed-seed tests.
+pub struct SplitMix(pub u64);
+
+impl SplitMix {
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [-1, 1).
+    pub fn symmetric(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
+}
+
+/// The reference geometry with every link joint moved by up to ±`mm`.
+pub fn perturbed(seed: u64, mm: f64) -> hpopt::geometry::Geometry {
+    let g = reference().geometry;
+    let mut rng = SplitMix(seed);
+    let moves: Vec<_> = hpopt::geometry::Coordinate::link_coordinates()
+        .into_iter()
+        .map(|c| (c, g.coordinate(c) + mm * rng.symmetric()))
+        .collect();
+    g.with_coordinates(&moves)
+        .expect("a perturbed corner is valid")
+}
