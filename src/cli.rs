@@ -31,5 +31,42 @@ pub enum Command {
         /// Output directory [default: results/<config file stem>/].
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
+        /// Also run the paper's velocity-vector method with steps of 1, 0.1
+        /// and 0.01 mm and write its link-length drift (the paper's Fig. 10,
+        /// fig10_link_drift.csv) and its wheel-centre and contact-point paths
+        /// against the exact ones (Fig. 6/11, fig6_11_paths.csv).
+        #[arg(long)]
+        compare: bool,
+    },
+    /// Sensitivities of every kinematic parameter to every hard point.
+    ///
+    /// Prints the paper's Table 1 (Eq. 22: d(outward y of B0)/dz per mm of
+    /// each coordinate, at design) and writes it to
+    /// DIR/sensitivity_table1.csv; writes d(parameter)/d(coordinate) at
+    /// every travel step to DIR/sensitivity.csv (long form); checks the
+    /// table the paper's way by moving joints 5 mm
+    /// (DIR/sensitivity_validation.csv). With --metric, ranks the
+    /// coordinates by their influence on that parameter over the sweep.
+    Sensitivity {
+        /// Geometry file (TOML), e.g. configs/five_link.toml.
+        config: PathBuf,
+        /// Output directory [default: results/<config file stem>/].
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Parameter to rank the coordinates for: a sweep.csv column
+        /// (camber_deg, toe_deg, roll_centre_height_mm, motion_ratio, ...),
+        /// the unit suffix optional (camber).
+        #[arg(long, value_name = "NAME")]
+        metric: Option<String>,
+        /// Restrict to these coordinates (repeatable), like A5.z
+        /// [default: all 30 of A1..A5, B1..B5].
+        #[arg(long = "coordinate", value_name = "POINT.AXIS")]
+        coordinates: Vec<String>,
+        /// How many ranked coordinates to print.
+        #[arg(long, default_value_t = 10)]
+        top: usize,
+        /// Move for the validation of Table 1, mm.
+        #[arg(long, default_value_t = 5.0, value_name = "MM")]
+        validate_mm: f64,
     },
 }

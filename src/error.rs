@@ -17,6 +17,18 @@ pub enum Error {
     },
     #[error(transparent)]
     Output(#[from] OutputError),
+    #[error("{context}: {source}")]
+    VelocityMethod {
+        context: String,
+        #[source]
+        source: crate::kinematics::velocity_method::SingularSystem,
+    },
+    #[error("{context}: {source}")]
+    Validation {
+        context: String,
+        #[source]
+        source: crate::sensitivity::validation::ValidationError,
+    },
     #[error("{0}")]
     Usage(String),
 }

@@ -1,5 +1,6 @@
 //! The commands behind the CLI: load, compute, write, summarise.
 
+mod sensitivity;
 mod sweep;
 
 use crate::cli::{Cli, Command};
@@ -10,7 +11,26 @@ use std::path::{Path, PathBuf};
 /// that did not converge).
 pub fn run(cli: Cli) -> Result<u8, Error> {
     match cli.command {
-        Command::Sweep { config, out } => sweep::run(&config, out.as_deref()),
+        Command::Sweep {
+            config,
+            out,
+            compare,
+        } => sweep::run(&config, out.as_deref(), compare),
+        Command::Sensitivity {
+            config,
+            out,
+            metric,
+            coordinates,
+            top,
+            validate_mm,
+        } => sensitivity::run(&sensitivity::Options {
+            config: &config,
+            out: out.as_deref(),
+            metric: metric.as_deref(),
+            coordinates: &coordinates,
+            top,
+            validate_mm,
+        }),
     }
 }
 

@@ -123,6 +123,28 @@ pub fn column(header: &str) -> Option<&'static Column> {
     SWEEP_COLUMNS.iter().find(|c| c.header == header)
 }
 
+/// Unit suffixes a metric may be named without (`camber` for `camber_deg`).
+const UNIT_SUFFIXES: [&str; 3] = ["_deg_per_mm", "_deg", "_mm"];
+
+/// Whether a column is a kinematic parameter with a meaningful derivative
+/// (not the travel itself, not the solver's link error).
+pub fn is_parameter(c: &Column) -> bool {
+    c.header != "travel_mm" && c.header != "link_length_error_mm"
+}
+
+/// Resolves a parameter by its CSV header or by its header without the unit
+/// suffix; the error lists the valid names.
+pub fn parameter(name: &str) -> Result<&'static Column, String> {
+    SWEEP_COLUMNS
+        .iter()
+        .filter(|c| is_parameter(c))
+        .find(|c| c.header == name || UNIT_SUFFIXES.iter().any(|s| c.header.strip_suffix(s) == Some(name)))
+        .ok_or_else(|| {
+            let valid: Vec<&str> = SWEEP_COLUMNS.iter().filter(|c| is_parameter(c)).map(|c| c.header).collect();
+            format!("unknown metric `{name}`; valid: {} (the unit suffix may be left off, e.g. `camber`)", valid.join(", "))
+        })
+}
+
 /// All headers joined, for error messages.
 pub fn headers() -> String {
     SWEEP_COLUMNS

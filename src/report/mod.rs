@@ -2,7 +2,9 @@
 //! CSV writers and the atomic output directory.
 
 pub mod columns;
+pub mod compare_csv;
 pub mod output;
+pub mod sensitivity_csv;
 pub mod sweep_csv;
 pub mod sweep_summary;
 

@@ -28,3 +28,21 @@ pub fn sweep_csv(rows: &[StepMetrics]) -> Vec<u8> {
     }
     w.into_inner().unwrap_or_default()
 }
+
+/// The CSV of the paper's velocity method: the sweep columns plus the
+/// signed length change of each link (`link_1_drift_mm` …).
+pub fn velocity_csv(rows: &[crate::kinematics::velocity_method::VelocityStep]) -> Vec<u8> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header: Vec<String> = SWEEP_COLUMNS.iter().map(|c| c.header.to_string()).collect();
+    header.extend((1..=5).map(|i| format!("link_{i}_drift_mm")));
+    let _ = w.write_record(&header);
+    for s in rows {
+        let mut rec: Vec<String> = SWEEP_COLUMNS
+            .iter()
+            .map(|c| format_value(c.header, (c.get)(&s.metrics)))
+            .collect();
+        rec.extend(s.drift.iter().map(|d| format!("{d:.9e}")));
+        let _ = w.write_record(&rec);
+    }
+    w.into_inner().unwrap_or_default()
+}

@@ -20,6 +20,7 @@ pub mod curves;
 pub mod paper_table;
 pub mod ranking;
 pub mod tangent;
+pub mod validation;
 
 pub use curves::CurveSensitivities;
 pub use tangent::{Direct, Tangent};

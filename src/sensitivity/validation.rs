@@ -1,0 +1,125 @@
+//! The paper's check of its sensitivity table (Fig. 15–16): move single
+//! joints by a few mm, re-solve, and compare the actual change of the
+//! wheel-centre path and of camber with the linear prediction.
+//!
+//! Predicted: m_j(p + Δ) ≈ m_j(p) + (dm_j/dp)·Δ with the exact sensitivities;
+//! for the design slope of the outward wheel-centre path the prediction of
+//! Table 1 (T·Δ) is reported beside the actual change.
+
+use super::paper_table::PaperTable;
+use super::tangent::{coordinate_tangent, Direct};
+use crate::geometry::{Coordinate, Geometry, GeometryError};
+use crate::kinematics::{KinematicState, NewtonSettings, SolveError, SweepSpec, SweepWorkspace};
+use crate::metrics::{evaluate, StepMetrics};
+
+/// Why a validation could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum ValidationError {
+    #[error("the moved geometry is invalid: {0}")]
+    Geometry(#[from] GeometryError),
+    #[error(transparent)]
+    Solve(#[from] SolveError),
+}
+
+/// One compared value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ValidationRow {
+    pub travel: f64,
+    pub metric: &'static str,
+    pub baseline: f64,
+    pub predicted: f64,
+    pub actual: f64,
+}
+
+/// One moved coordinate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ValidationCase {
+    pub coordinate: Coordinate,
+    pub delta: f64,
+    /// Table 1 entry, 1/mm.
+    pub table_entry: f64,
+    /// Predicted (T·Δ) and actual change of the outward design slope dy/dz.
+    pub slope_predicted: f64,
+    pub slope_actual: f64,
+    pub rows: Vec<ValidationRow>,
+}
+
+/// The outward lateral wheel-centre displacement from design, mm.
+fn outward(geo: &Geometry, m: &StepMetrics) -> f64 {
+    (m.wheel_centre - geo.wheel_centre).dot(&geo.axes.outward)
+}
+
+/// The coordinates the paper's way picks from Table 1: the most influential,
+/// the most influential of the opposite sign, and the least influential.
+pub fn pick(table: &PaperTable) -> Vec<Coordinate> {
+    let mut all: Vec<(Coordinate, f64)> = Coordinate::link_coordinates()
+        .into_iter()
+        .filter_map(|c| table.get(c.point, c.axis).map(|v| (c, v)))
+        .collect();
+    all.sort_by(|a, b| b.1.abs().total_cmp(&a.1.abs()).then(a.0.cmp(&b.0)));
+    let mut out = Vec::new();
+    if let Some(&(top, v)) = all.first() {
+        out.push(top);
+        if let Some(&(opp, _)) = all.iter().find(|(_, w)| w * v < 0.0) {
+            out.push(opp);
+        }
+    }
+    if let Some(&(least, _)) = all.last() {
+        out.push(least);
+    }
+    out
+}
+
+/// Moves each coordinate by `delta` and compares predicted with actual.
+pub fn validate(
+    geo: &Geometry,
+    spec: &SweepSpec,
+    s: &NewtonSettings,
+    table: &PaperTable,
+    coords: &[Coordinate],
+    delta: f64,
+) -> Result<Vec<ValidationCase>, ValidationError> {
+    let mut base = SweepWorkspace::new();
+    base.solve(geo, spec, s)?;
+    let design = KinematicState::design(geo, s)?;
+    let out_y = geo.axes.outward;
+    let mut cases = Vec::new();
+    for &c in coords {
+        let Some(direct) = Direct::of(c) else {
+            continue;
+        };
+        let moved = geo.with_coordinates(&[(c, geo.coordinate(c) + delta)])?;
+        let mut ws = SweepWorkspace::new();
+        ws.solve(&moved, spec, s)?;
+        let moved_design = KinematicState::design(&moved, s)?;
+        let table_entry = table.get(c.point, c.axis).unwrap_or(f64::NAN);
+        let mut rows = Vec::new();
+        for (st0, st1) in base.states.iter().zip(&ws.states) {
+            let (m0, m1) = (evaluate(geo, st0), evaluate(&moved, st1));
+            let d = coordinate_tangent(geo, st0, direct).metrics;
+            rows.push(ValidationRow {
+                travel: st0.travel,
+                metric: "wheel_centre_outward_mm",
+                baseline: outward(geo, &m0),
+                predicted: outward(geo, &m0) + d.wheel_centre.dot(&out_y) * delta,
+                actual: outward(geo, &m1),
+            });
+            rows.push(ValidationRow {
+                travel: st0.travel,
+                metric: "camber_deg",
+                baseline: m0.camber_deg,
+                predicted: m0.camber_deg + d.camber_deg * delta,
+                actual: m1.camber_deg,
+            });
+        }
+        cases.push(ValidationCase {
+            coordinate: c,
+            delta,
+            table_entry,
+            slope_predicted: table_entry * delta,
+            slope_actual: (moved_design.twist.linear - design.twist.linear).dot(&out_y),
+            rows,
+        });
+    }
+    Ok(cases)
+}
