@@ -1,24 +1,21 @@
-use hpopt::config::load_geometry;
-use hpopt::kinematics::{NewtonSettings, SweepWorkspace};
-use hpopt::metrics::evaluate_all;
+use hpopt::optimise::evaluator::Evaluator;
 fn main() {
-    let f = load_geometry(std::path::Path::new("configs/five_link.toml")).unwrap();
-    let mut ws = SweepWorkspace::new();
-    let mut rows = Vec::with_capacity(201);
-    let n: usize = std::env::args()
-        .nth(1)
-        .map(|s| s.parse().unwrap())
-        .unwrap_or(1);
-    let t = std::time::Instant::now();
-    for _ in 0..n {
-        ws.solve(&f.geometry, &f.sweep, &NewtonSettings::default())
-            .unwrap();
-        evaluate_all(&f.geometry, &ws, &mut rows);
-    }
-    println!("{:?} per sweep", t.elapsed() / n as u32);
-    let its: Vec<usize> = ws.states.iter().map(|s| s.iterations).collect();
+    let path = std::env::args().nth(1).unwrap();
+    let study = hpopt::config::load_study(std::path::Path::new(&path)).unwrap();
+    let ev = Evaluator::new(&study).unwrap();
+    let r = hpopt::optimise::augmented_lagrangian::solve(&study, &ev).unwrap();
     println!(
-        "mean iterations {}",
-        its.iter().sum::<usize>() as f64 / its.len() as f64
+        "{:?} it {} outer {} ev {} kkt {:e} viol {:e} t {}",
+        r.status,
+        r.iterations,
+        r.outer_iterations,
+        r.evaluations,
+        r.kkt,
+        r.max_violation,
+        r.wall_time_s
     );
+    println!("{:?}", r.x);
+    for l in r.log.iter().take(10) {
+        println!("{l}");
+    }
 }

@@ -69,4 +69,38 @@ pub enum Command {
         #[arg(long, default_value_t = 5.0, value_name = "MM")]
         validate_mm: f64,
     },
+    /// Optimise hard points as a study file says (objective, variables, constraints).
+    ///
+    /// Writes results/<study name>/ (or DIR): summary.json and summary.md
+    /// (status, objective, every variable and constraint before and after),
+    /// joints.csv (relocated joints), curves.csv (baseline and optimum
+    /// curves), study.toml (the resolved study), geometry.toml and
+    /// optimum_geometry.toml. Exit code 0 converged, 1 not converged or
+    /// infeasible (results still written), 2 bad input.
+    Run {
+        /// Study file (TOML), e.g. configs/min_camber.toml.
+        study: PathBuf,
+        /// Output directory [default: results/<study name>/]; replaced whole.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Write every QP of the qp method as JSON into DIR (P, q, A, b, cones, bounds).
+        #[arg(long, value_name = "DIR")]
+        dump_qp: Option<PathBuf>,
+    },
+    /// Evaluate a hand-picked relocation of hard points, as the paper did (Fig. 15-18).
+    ///
+    /// CONFIG is a geometry file or a study file (whose sweep, objective
+    /// and constraints are then reported). Writes the same summary.json,
+    /// summary.md, joints.csv and curves.csv as `run`, with baseline and
+    /// relocated columns, to results/<config stem>_relocated/ (or DIR).
+    Relocate {
+        /// Geometry or study file (TOML).
+        config: PathBuf,
+        /// A move, COORDINATE=DELTA in mm, e.g. A5.z=+5 (repeatable).
+        #[arg(long = "move", value_name = "POINT.AXIS=MM", required = true)]
+        moves: Vec<String>,
+        /// Output directory [default: results/<config stem>_relocated/]; replaced whole.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+    },
 }

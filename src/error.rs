@@ -29,6 +29,14 @@ pub enum Error {
         #[source]
         source: crate::sensitivity::validation::ValidationError,
     },
+    #[error("{context}: the baseline geometry cannot be evaluated: {source}")]
+    Baseline {
+        context: String,
+        #[source]
+        source: crate::optimise::evaluator::Rejection,
+    },
+    #[error("{context}: the optimiser failed: {message}")]
+    Optimiser { context: String, message: String },
     #[error("{0}")]
     Usage(String),
 }

@@ -31,6 +31,7 @@ mod error;
 pub mod geometry;
 pub mod kinematics;
 pub mod metrics;
+pub mod optimise;
 pub mod report;
 pub mod sensitivity;
 

@@ -1,5 +1,7 @@
 //! The commands behind the CLI: load, compute, write, summarise.
 
+mod relocate;
+mod run;
 mod sensitivity;
 mod sweep;
 
@@ -31,6 +33,12 @@ pub fn run(cli: Cli) -> Result<u8, Error> {
             top,
             validate_mm,
         }),
+        Command::Run {
+            study,
+            out,
+            dump_qp,
+        } => run::run(&study, out.as_deref(), dump_qp.as_deref()),
+        Command::Relocate { config, moves, out } => relocate::run(&config, &moves, out.as_deref()),
     }
 }
 

@@ -6,8 +6,9 @@
 mod error;
 mod geometry_file;
 mod raw;
+mod study_file;
 
 pub use error::ConfigError;
+pub(crate) use geometry_file::read_text;
 pub use geometry_file::{load_geometry, parse_geometry, GeometryFile, SweepMethod};
-#[allow(unused_imports)]
-pub(crate) use geometry_file::{read_text, vec3};
+pub use study_file::{load_study, parse_study};

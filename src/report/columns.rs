@@ -14,6 +14,12 @@ pub struct Column {
     pub get: fn(&StepMetrics) -> f64,
 }
 
+impl std::fmt::Debug for Column {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Column({})", self.header)
+    }
+}
+
 /// Every column of `sweep.csv`, in order.
 pub const SWEEP_COLUMNS: &[Column] = &[
     Column {

@@ -3,8 +3,10 @@
 
 pub mod columns;
 pub mod compare_csv;
+pub mod geometry_toml;
 pub mod output;
 pub mod sensitivity_csv;
+pub mod study_report;
 pub mod sweep_csv;
 pub mod sweep_summary;
 

@@ -93,3 +93,19 @@ pub fn perturbed(seed: u64, mm: f64) -> hpopt::geometry::Geometry {
     g.with_coordinates(&moves)
         .expect("a perturbed corner is valid")
 }
+
+/// A study file text in a temp dir, its geometry pointing at the reference file.
+pub fn study_in(dir: &Path, name: &str, body: &str) -> PathBuf {
+    let text = format!(
+        "geometry = {:?}\nname = {name:?}\n{body}",
+        reference_path().display().to_string()
+    );
+    let p = dir.join(format!("{name}.toml"));
+    std::fs::write(&p, text).expect("study written");
+    p
+}
+
+pub fn read_json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).expect("json file readable"))
+        .expect("valid json")
+}

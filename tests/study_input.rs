@@ -1,0 +1,156 @@
+//! Bad study files: a clear message naming the file, key and value, exit
+//! code 2, nothing written.
+
+mod common;
+
+fn rejects(body: &str, needles: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    let p = common::study_in(dir.path(), "bad", body);
+    let out = common::hpopt(dir.path(), &["run", p.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("bad.toml"), "{err}");
+    for n in needles {
+        assert!(err.contains(n), "expected `{n}` in: {err}");
+    }
+    assert!(!dir.path().join("results").exists());
+}
+
+const OBJ: &str = "[objective]\nmetric = \"camber\"\nmeasure = \"rms\"\n";
+
+fn with(vars: &str, cons: &str) -> String {
+    format!("{OBJ}{vars}{cons}")
+}
+
+const VAR: &str = "[[variables]]\npoint = \"A5.z\"\nbounds = [-5.0, 5.0]\n";
+
+#[test]
+fn an_unknown_constraint_metric_lists_the_valid_ones() {
+    rejects(
+        &with(
+            VAR,
+            "[[constraints]]\nmetric = \"roll_center_height\"\nmax = 100.0\n",
+        ),
+        &[
+            "constraints[0].metric",
+            "roll_center_height",
+            "ride_height_change",
+            "toe_range",
+        ],
+    );
+}
+
+#[test]
+fn an_unknown_objective_metric_is_named() {
+    rejects(
+        &format!("[objective]\nmetric = \"cambre\"\n{VAR}"),
+        &["objective", "cambre", "camber_deg"],
+    );
+}
+
+#[test]
+fn an_unknown_point_is_named() {
+    rejects(
+        &with(
+            "[[variables]]\npoint = \"C5.z\"\nbounds = [-5.0, 5.0]\n",
+            "",
+        ),
+        &["variables[0].point", "C5.z", "A1..A5"],
+    );
+}
+
+#[test]
+fn the_wheel_centre_is_not_a_variable() {
+    rejects(
+        &with(
+            "[[variables]]\npoint = \"B0.z\"\nbounds = [-5.0, 5.0]\n",
+            "",
+        ),
+        &["variables[0].point", "B0"],
+    );
+}
+
+#[test]
+fn empty_bounds_are_rejected() {
+    rejects(
+        &with("[[variables]]\npoint = \"A5.z\"\nbounds = [2.0, 2.0]\n", ""),
+        &["variables[0].bounds", "[2.0, 2.0]", "empty or inverted"],
+    );
+}
+
+#[test]
+fn inverted_bounds_are_rejected() {
+    rejects(
+        &with(
+            "[[variables]]\npoint = \"A5.z\"\nbounds = [5.0, -5.0]\n",
+            "",
+        ),
+        &["variables[0].bounds", "[5.0, -5.0]", "inverted"],
+    );
+}
+
+#[test]
+fn a_duplicate_variable_is_rejected() {
+    rejects(
+        &with(&format!("{VAR}{VAR}"), ""),
+        &["variables[1].point", "A5.z", "already a variable"],
+    );
+}
+
+#[test]
+fn a_study_without_variables_is_rejected() {
+    rejects(OBJ, &["variables", "at least one"]);
+}
+
+#[test]
+fn inverted_constraint_limits_are_rejected() {
+    rejects(
+        &with(
+            VAR,
+            "[[constraints]]\nmetric = \"toe_range\"\nmin = 2.0\nmax = 1.0\n",
+        ),
+        &["constraints[0]", "inverted"],
+    );
+}
+
+#[test]
+fn an_unknown_solver_is_rejected() {
+    rejects(
+        &format!("{}[solver]\nmethod = \"newton\"\n", with(VAR, "")),
+        &["solver.method", "newton", "\"lbfgs\" or \"qp\""],
+    );
+}
+
+#[test]
+fn an_unknown_key_is_rejected() {
+    rejects(
+        &format!(
+            "{}[[constraints]]\nmetric = \"toe_range\"\nmaximum = 1.0\n",
+            with(VAR, "")
+        ),
+        &["unknown field", "maximum"],
+    );
+}
+
+#[test]
+fn a_bad_move_is_rejected() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = common::reference_path();
+    for (m, needle) in [
+        ("A5.z", "no `=`"),
+        ("A5.q=1", "unknown coordinate"),
+        ("A5.z=up", "not a number"),
+        ("B0.z=1", "cannot be relocated"),
+    ] {
+        let out = common::hpopt(
+            dir.path(),
+            &["relocate", cfg.to_str().unwrap(), "--move", m],
+        );
+        assert_eq!(out.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains(needle) && err.contains(m.split('=').next().unwrap()),
+            "{err}"
+        );
+    }
+}
