@@ -20,6 +20,7 @@ pub mod augmented_lagrangian;
 pub mod evaluator;
 pub mod measures;
 pub mod projected_lbfgs;
+pub mod qp_step;
 pub mod result;
 pub mod ride_height;
 pub mod sqp;
