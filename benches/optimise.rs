@@ -22,7 +22,11 @@ fn end_to_end(path: &str, method: SolverMethod) -> usize {
         result: Some(&result),
         label: "optimum",
     };
-    c.files().iter().map(|(_, b)| b.len()).sum()
+    c.files()
+        .expect("report builds")
+        .iter()
+        .map(|(_, b)| b.len())
+        .sum()
 }
 
 fn bench(c: &mut Criterion) {

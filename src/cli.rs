@@ -53,7 +53,7 @@ pub enum Command {
         /// Output directory [default: results/<config file stem>/].
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
-        /// Parameter to rank the coordinates for: a sweep.csv column
+        /// Parameter to rank the coordinates for [default: camber_deg]: a sweep.csv column
         /// (camber_deg, toe_deg, roll_centre_height_mm, motion_ratio, ...),
         /// the unit suffix optional (camber).
         #[arg(long, value_name = "NAME")]

@@ -37,6 +37,8 @@ pub enum Error {
     },
     #[error("{context}: the optimiser failed: {message}")]
     Optimiser { context: String, message: String },
+    #[error("cannot draw the report: {0}")]
+    Report(String),
     #[error("{0}")]
     Usage(String),
 }

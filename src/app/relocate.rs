@@ -124,7 +124,11 @@ pub fn run(config: &Path, moves: &[String], out: Option<&Path>) -> Result<u8, Er
     let dir = out
         .map(Path::to_path_buf)
         .unwrap_or_else(|| PathBuf::from("results").join(format!("{stem}_relocated")));
-    write_atomically(&dir, &cmp.files(), Replace::Directory)?;
+    write_atomically(
+        &dir,
+        &cmp.files().map_err(Error::Report)?,
+        Replace::Directory,
+    )?;
     super::run::print_summary(&cmp);
     println!("wrote {}/", dir.display());
     Ok(0)

@@ -61,7 +61,11 @@ pub fn run(path: &Path, out: Option<&Path>, dump_qp: Option<&Path>) -> Result<u8
     let dir = out
         .map(Path::to_path_buf)
         .unwrap_or_else(|| PathBuf::from("results").join(&study.name));
-    write_atomically(&dir, &cmp.files(), Replace::Directory)?;
+    write_atomically(
+        &dir,
+        &cmp.files().map_err(Error::Report)?,
+        Replace::Directory,
+    )?;
     print_summary(&cmp);
     println!(
         "{} iterations, {} evaluations, {:.3} s, KKT {:.2e}, violation {:.2e}",

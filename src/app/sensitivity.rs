@@ -45,7 +45,7 @@ pub fn link_coordinates(names: &[String]) -> Result<Vec<Coordinate>, Error> {
 }
 
 pub fn run(o: &Options) -> Result<u8, Error> {
-    let column = o.metric.map(parameter).transpose().map_err(Error::Usage)?;
+    let column = parameter(o.metric.unwrap_or("camber_deg")).map_err(Error::Usage)?;
     let coords = link_coordinates(o.coordinates)?;
     if !(o.validate_mm.is_finite() && o.validate_mm != 0.0 && o.validate_mm.abs() <= 50.0) {
         return Err(Error::Usage(format!(
@@ -87,23 +87,74 @@ pub fn run(o: &Options) -> Result<u8, Error> {
         ),
     ];
     let mut text = table1_text(&table, geo.frame.name());
-    if let Some(col) = column {
-        let ranked = rank(&sens, col);
-        files.push((
-            "sensitivity_ranking.csv".to_string(),
-            ranking_csv(col, &ranked),
-        ));
-        text.push('\n');
-        text.push_str(&ranking_text(
-            col,
-            &ranked,
-            file.sweep.travel_min,
-            file.sweep.travel_max,
-            o.top,
-        ));
-    }
+    let ranked = rank(&sens, column);
+    files.push((
+        "sensitivity_ranking.csv".to_string(),
+        ranking_csv(column, &ranked),
+    ));
+    let ranking = ranking_text(
+        column,
+        &ranked,
+        file.sweep.travel_min,
+        file.sweep.travel_max,
+        o.top,
+    );
     text.push('\n');
-    text.push_str(&validation_text(&cases));
+    text.push_str(&ranking);
+    let validation = validation_text(&cases);
+    text.push('\n');
+    text.push_str(&validation);
+    let shown: Vec<_> = ranked.iter().take(o.top.max(1)).collect();
+    let bars = crate::report::plots::bar_chart(
+        &format!("Influence on {} (RMS over the sweep)", column.header),
+        &format!("RMS of d({})/d(coordinate) per mm", column.header),
+        &shown
+            .iter()
+            .map(|i| i.coordinate.to_string())
+            .collect::<Vec<_>>(),
+        &shown.iter().map(|i| i.rms).collect::<Vec<_>>(),
+        "RMS sensitivity",
+    )
+    .map_err(Error::Report)?;
+    files.push(("sensitivity_ranking.svg".to_string(), bars.into_bytes()));
+    let table_rows: Vec<Vec<String>> = table
+        .rows
+        .iter()
+        .map(|(p, v)| {
+            vec![
+                p.to_string(),
+                format!("{:.4e}", v[0]),
+                format!("{:.4e}", v[1]),
+                format!("{:.4e}", v[2]),
+            ]
+        })
+        .collect();
+    let sections = vec![
+        (
+            "Table 1".to_string(),
+            format!(
+                "<p>{}</p>{}",
+                crate::report::html::esc(crate::report::sensitivity_csv::TABLE1_CAPTION),
+                crate::report::html::table(&["joint", "x", "y", "z"], &table_rows)
+            ),
+        ),
+        (
+            "Ranking".to_string(),
+            format!("<pre>{}</pre>", crate::report::html::esc(&ranking)),
+        ),
+        (
+            "Validation".to_string(),
+            format!("<pre>{}</pre>", crate::report::html::esc(&validation)),
+        ),
+    ];
+    files.push((
+        "sensitivity_report.html".to_string(),
+        crate::report::html::page(
+            &format!("hpopt sensitivity: {}", geo.name),
+            &sections,
+            &["sensitivity_ranking.svg".to_string()],
+        ),
+    ));
     let dir = super::output_dir(o.config, o.out);
     write_atomically(&dir, &files, Replace::Files)?;
     print!("{text}");

@@ -74,9 +74,42 @@ pub fn run(config: &Path, out: Option<&Path>, compare: bool) -> Result<u8, Error
             ));
         }
     }
+    let summary = crate::report::summary_text(geo, &file.sweep, &rows);
+    let label = match file.method {
+        SweepMethod::Exact => "exact",
+        SweepMethod::Velocity { .. } => "velocity method",
+    };
+    let plots = crate::report::plots::curve_plots(&rows, label, &[], "").map_err(Error::Report)?;
+    let names: Vec<String> = plots.iter().map(|(n, _)| n.clone()).collect();
+    files.extend(plots.into_iter().map(|(n, svg)| (n, svg.into_bytes())));
+    let body = format!(
+        "<pre>{}{}</pre>",
+        crate::report::html::esc(&summary),
+        crate::report::html::esc(&notes)
+    );
+    let data: String = files
+        .iter()
+        .map(|(n, _)| {
+            format!(
+                "<li><a href=\"{0}\">{0}</a></li>",
+                crate::report::html::esc(n)
+            )
+        })
+        .collect();
+    files.push((
+        "report.html".to_string(),
+        crate::report::html::page(
+            &format!("hpopt sweep: {}", geo.name),
+            &[
+                ("Summary".to_string(), body),
+                ("Files".to_string(), format!("<ul>{data}</ul>")),
+            ],
+            &names,
+        ),
+    ));
     let dir = super::output_dir(config, out);
     write_atomically(&dir, &files, Replace::Files)?;
-    print!("{}", crate::report::summary_text(geo, &file.sweep, &rows));
+    print!("{summary}");
     print!("{notes}");
     for (name, _) in &files {
         println!("wrote {}", dir.join(name).display());

@@ -396,7 +396,9 @@ pub fn solve(
     }
     let final_values = inequality_values(study, &ineqs, &s);
     let mut violation = max_violation(&final_values);
-    if !matches!(status, Status::Converged | Status::MaxIterations) && violation > settings.feasibility_tolerance {
+    if !matches!(status, Status::Converged | Status::MaxIterations)
+        && violation > settings.feasibility_tolerance
+    {
         status = Status::Infeasible;
     }
     let reported = match status {

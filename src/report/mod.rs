@@ -4,7 +4,9 @@
 pub mod columns;
 pub mod compare_csv;
 pub mod geometry_toml;
+pub mod html;
 pub mod output;
+pub mod plots;
 pub mod sensitivity_csv;
 pub mod study_report;
 pub mod sweep_csv;

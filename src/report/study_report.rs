@@ -381,8 +381,184 @@ impl Comparison<'_> {
         s
     }
 
+    /// `report.html`: status, objective, relocated joints, variables,
+    /// constraints, metrics and the plots.
+    pub fn report_html(&self, plots: &[String]) -> Vec<u8> {
+        let j = self.summary_json();
+        let num = |v: &Value| {
+            v.as_f64()
+                .map(|x| format!("{x:.6}"))
+                .unwrap_or_else(|| "-".into())
+        };
+        let st = self.study;
+        let mut sections = Vec::new();
+        let status = match self.result {
+            Some(r) => format!(
+                "<p>Status <b>{}</b>, solver {}, {} iterations ({} outer), {} evaluations, {:.3} s; KKT measure {:.3e}; largest constraint violation {:.3e}.</p>",
+                r.status,
+                st.solver.method.name(),
+                r.iterations,
+                r.outer_iterations,
+                r.evaluations,
+                r.wall_time_s,
+                r.kkt,
+                r.max_violation
+            ),
+            None => "<p>Hand relocation, evaluated without optimisation.</p>".to_string(),
+        };
+        sections.push((
+            "Status".to_string(),
+            format!(
+                "<p>Geometry: {} ({} corner, frame {}).</p>{status}",
+                super::html::esc(&st.geometry.name),
+                st.geometry.side.name(),
+                st.geometry.frame
+            ),
+        ));
+        let o = &j["objective"];
+        sections.push((
+            "Objective".to_string(),
+            super::html::table(
+                &["metric", "unit", "baseline", self.label, "change %"],
+                &[vec![
+                    st.objective.name(),
+                    st.objective.unit().into(),
+                    num(&o["baseline"]),
+                    num(&o["optimum"]),
+                    format!(
+                        "{:+.2}",
+                        100.0
+                            * (o["optimum"].as_f64().unwrap_or(f64::NAN)
+                                / o["baseline"].as_f64().unwrap_or(f64::NAN)
+                                - 1.0)
+                    ),
+                ]],
+            ),
+        ));
+        let joints = String::from_utf8(self.joints_csv()).unwrap_or_default();
+        let mut lines = joints.lines();
+        let header: Vec<String> = lines
+            .next()
+            .unwrap_or("")
+            .split(',')
+            .map(String::from)
+            .collect();
+        let rows: Vec<Vec<String>> = lines
+            .map(|l| l.split(',').map(String::from).collect())
+            .collect();
+        let hdr: Vec<&str> = header.iter().map(String::as_str).collect();
+        sections.push((
+            "Relocated joints (mm)".to_string(),
+            super::html::table(&hdr, &rows),
+        ));
+        let vars: Vec<Vec<String>> = j["variables"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .map(|v| {
+                vec![
+                    v["coordinate"].as_str().unwrap_or("").to_string(),
+                    num(&v["baseline"]),
+                    num(&v["optimum"]),
+                    num(&v["delta"]),
+                    num(&v["lower"]),
+                    num(&v["upper"]),
+                    v["active_bound"].as_str().unwrap_or("").to_string(),
+                ]
+            })
+            .collect();
+        sections.push((
+            "Variables (mm)".to_string(),
+            super::html::table(
+                &[
+                    "coordinate",
+                    "baseline",
+                    self.label,
+                    "delta",
+                    "lower",
+                    "upper",
+                    "active bound",
+                ],
+                &vars,
+            ),
+        ));
+        if !st.constraints.is_empty() {
+            let cons: Vec<Vec<String>> = j["constraints"]
+                .as_array()
+                .into_iter()
+                .flatten()
+                .map(|c| {
+                    vec![
+                        c["metric"].as_str().unwrap_or("").to_string(),
+                        c["unit"].as_str().unwrap_or("").to_string(),
+                        num(&c["baseline"]),
+                        num(&c["optimum"]),
+                        num(&c["min"]),
+                        num(&c["max"]),
+                        if c["active"].as_bool() == Some(true) {
+                            "active".into()
+                        } else {
+                            String::new()
+                        },
+                    ]
+                })
+                .collect();
+            sections.push((
+                "Constraints".to_string(),
+                super::html::table(
+                    &["metric", "unit", "baseline", self.label, "min", "max", ""],
+                    &cons,
+                ),
+            ));
+        }
+        let mets: Vec<Vec<String>> = SUMMARY_METRICS
+            .iter()
+            .map(|k| {
+                let m = &j["metrics"][*k];
+                vec![
+                    k.to_string(),
+                    m["unit"].as_str().unwrap_or("").to_string(),
+                    num(&m["baseline"]),
+                    num(&m["optimum"]),
+                ]
+            })
+            .collect();
+        sections.push((
+            "Kinematic metrics".to_string(),
+            super::html::table(&["metric", "unit", "baseline", self.label], &mets),
+        ));
+        if let Some(r) = self.result {
+            if !r.log.is_empty() {
+                sections.push((
+                    "Log".to_string(),
+                    format!("<pre>{}</pre>", super::html::esc(&r.log.join("\n"))),
+                ));
+            }
+        }
+        super::html::page(
+            &format!("hpopt {}: {}", j["kind"].as_str().unwrap_or(""), st.name),
+            &sections,
+            plots,
+        )
+    }
+
     /// Every file of the report: (name, contents).
-    pub fn files(&self) -> Vec<(String, Vec<u8>)> {
+    pub fn files(&self) -> Result<Vec<(String, Vec<u8>)>, String> {
+        let mut files = self.data_files();
+        let plots = super::plots::curve_plots(
+            &self.baseline.rows,
+            "baseline",
+            &self.candidate.rows,
+            self.label,
+        )?;
+        let names: Vec<String> = plots.iter().map(|(n, _)| n.clone()).collect();
+        files.extend(plots.into_iter().map(|(n, svg)| (n, svg.into_bytes())));
+        files.push(("report.html".into(), self.report_html(&names)));
+        Ok(files)
+    }
+
+    /// The data files of the report (no plots): (name, contents).
+    pub fn data_files(&self) -> Vec<(String, Vec<u8>)> {
         let st = self.study;
         let travel = (st.sweep.travel_min, st.sweep.travel_max);
         let moved = st
