@@ -103,4 +103,21 @@ pub enum Command {
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
     },
+    /// Repeat an optimisation over box sizes and subsets of joints, in parallel.
+    ///
+    /// Answers how much of the objective can be won for how much hard-point
+    /// movement, and which joints are worth moving. Writes
+    /// results/<name>/ (or DIR): cases.csv, tradeoff.csv, subsets_ranked.csv,
+    /// summary.md, summary.json, tradeoff.svg, subsets.svg, report.html.
+    /// Shows a progress bar on stderr when it is a terminal.
+    Study {
+        /// Bound-study file (TOML), e.g. configs/bound_study.toml.
+        file: PathBuf,
+        /// Output directory [default: results/<name>/]; replaced whole.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Worker threads [default: one per core]; results do not depend on it.
+        #[arg(long, default_value_t = 0, value_name = "N")]
+        threads: usize,
+    },
 }

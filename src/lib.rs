@@ -34,5 +34,6 @@ pub mod metrics;
 pub mod optimise;
 pub mod report;
 pub mod sensitivity;
+pub mod study;
 
 pub use error::Error;

@@ -154,3 +154,53 @@ fn a_bad_move_is_rejected() {
         );
     }
 }
+
+fn rejects_bound_study(body: &str, needles: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    let study = common::repo().join("configs/min_camber.toml");
+    let p = dir.path().join("bs.toml");
+    std::fs::write(
+        &p,
+        format!(
+            "study = {:?}\nname = \"bs\"\n{body}",
+            study.display().to_string()
+        ),
+    )
+    .unwrap();
+    let out = common::hpopt(dir.path(), &["study", p.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    for n in needles {
+        assert!(err.contains(n), "expected `{n}` in: {err}");
+    }
+    assert!(!dir.path().join("results").exists());
+}
+
+#[test]
+fn bound_study_errors_name_the_key() {
+    rejects_bound_study(
+        "[boxes]\nsizes = [0.0, 1.0]\n",
+        &["bs.toml", "boxes.sizes", "> 0 mm"],
+    );
+    rejects_bound_study(
+        "[boxes]\nrange = [5.0, 1.0]\n",
+        &["boxes.range", "smallest ≤ largest"],
+    );
+    rejects_bound_study(
+        "[subsets]\ncandidates = [\"A5.z\", \"A5.z\"]\nsizes = [1]\nbounds = [-1.0, 1.0]\n",
+        &["subsets.candidates[1]", "once"],
+    );
+    rejects_bound_study(
+        "[subsets]\ncandidates = [\"A5.z\"]\nsizes = [2]\nbounds = [-1.0, 1.0]\n",
+        &["subsets.sizes", "from 1 to the number of candidates (1)"],
+    );
+    rejects_bound_study(
+        "[subsets]\nlist = [[\"Q1.z\"]]\nbounds = [-1.0, 1.0]\n",
+        &["subsets.list[0][0]", "Q1.z"],
+    );
+    rejects_bound_study("", &["a bound study needs a [boxes] table"]);
+    rejects_bound_study(
+        "solver = \"simplex\"\n[boxes]\nsizes = [1.0]\n",
+        &["solver", "simplex"],
+    );
+}

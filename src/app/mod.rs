@@ -3,6 +3,7 @@
 mod relocate;
 mod run;
 mod sensitivity;
+mod study;
 mod sweep;
 
 use crate::cli::{Cli, Command};
@@ -39,6 +40,7 @@ pub fn run(cli: Cli) -> Result<u8, Error> {
             dump_qp,
         } => run::run(&study, out.as_deref(), dump_qp.as_deref()),
         Command::Relocate { config, moves, out } => relocate::run(&config, &moves, out.as_deref()),
+        Command::Study { file, out, threads } => study::run(&file, out.as_deref(), threads),
     }
 }
 

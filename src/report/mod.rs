@@ -1,6 +1,7 @@
 //! Reports: one column schema feeding CSV headers (and plot labels), the
 //! CSV writers and the atomic output directory.
 
+pub mod bound_study_report;
 pub mod columns;
 pub mod compare_csv;
 pub mod geometry_toml;

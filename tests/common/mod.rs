@@ -109,3 +109,19 @@ pub fn read_json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).expect("json file readable"))
         .expect("valid json")
 }
+
+/// Reads a CSV as strings (for files with text columns).
+pub fn read_csv_loose(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut r = csv::Reader::from_path(path).expect("csv opens");
+    let headers = r
+        .headers()
+        .expect("csv has headers")
+        .iter()
+        .map(String::from)
+        .collect();
+    let rows = r
+        .records()
+        .map(|rec| rec.expect("csv row").iter().map(String::from).collect())
+        .collect();
+    (headers, rows)
+}

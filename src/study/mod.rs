@@ -1,0 +1,14 @@
+//! Parameter bound studies: one optimisation study repeated over box sizes
+//! and over subsets of candidate coordinates, cases in parallel (rayon).
+//!
+//! It answers the designer's question: how much of the objective can be won
+//! for how much hard-point movement (the trade-off of box half-width against
+//! the optimum), and which joints are worth moving (the subsets ranked by
+//! their optimum). Each case is an independent, deterministic optimisation,
+//! so the results do not depend on the number of threads.
+
+mod cases;
+mod runner;
+
+pub use cases::{case_study, BoundStudy, CaseKind};
+pub use runner::{run_cases, CaseOutcome};
