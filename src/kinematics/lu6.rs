@@ -1,20 +1,45 @@
-//! A 6×6 LU factorisation with partial pivoting, on the stack.
+//! Factorisation of the 6×6 position Jacobian J by its structure, on the
+//! stack.
 //!
-//! The position solve, the twist and the sensitivities all solve with the
-//! same 6×6 Jacobian, several right-hand sides each; this keeps one
-//! factorisation and never allocates.
+//! J's rows are [ê_iᵀ, (r_i × ê_i)ᵀ] for the five links and
+//! [0, 0, 1, 0, 0, 0] for the wheel-centre height (z is up in both frames).
+//! So J·x = b gives x_z = b_6 at once, and the rest is the 5×5 system
+//! K·u = b_{1..5} − ê_z·b_6 in u = (x_x, x_y, θ_x, θ_y, θ_z), with K's rows
+//! [ê_x, ê_y, m_x, m_y, m_z]: one 5×5 LU with partial pivoting instead of
+//! a 6×6 one. The position solve, the twist and the sensitivities all
+//! solve with the same factors, several right-hand sides each; nothing
+//! allocates.
 
 use nalgebra::{Matrix6, Vector6};
 
-/// Pivots below this fraction of the largest entry mark the matrix singular.
+/// Pivots below this fraction of the largest entry of K mark J singular.
 const SINGULAR_RELATIVE_PIVOT: f64 = 1e-12;
 
-/// LU factors of a 6×6 matrix: `P·M = L·U`, L unit lower, stored packed
-/// row-major (plain arrays: the elimination loops have fixed bounds).
+/// The five link rows [ê_iᵀ, m_iᵀ] of J (the height row is implied).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JacobianRows(pub [[f64; 6]; 5]);
+
+impl JacobianRows {
+    /// The full 6×6 matrix J.
+    pub fn matrix(&self) -> Matrix6<f64> {
+        Matrix6::from_fn(|r, c| {
+            if r < 5 {
+                self.0[r][c]
+            } else if c == 2 {
+                1.0
+            } else {
+                0.0
+            }
+        })
+    }
+}
+
+/// LU factors of J: P·K = L·U packed row-major, and the ê_z column.
 #[derive(Debug, Clone, Copy)]
 pub struct Lu6 {
-    lu: [[f64; 6]; 6],
-    perm: [usize; 6],
+    lu: [[f64; 5]; 5],
+    perm: [usize; 5],
+    ez: [f64; 5],
 }
 
 /// The matrix has a pivot too small to trust.
@@ -22,94 +47,93 @@ pub struct Lu6 {
 pub struct Singular;
 
 impl Lu6 {
-    /// Factorises `m`; `Err(Singular)` when a pivot is below
-    /// [`SINGULAR_RELATIVE_PIVOT`] times the largest entry.
-    pub fn factor(m: &Matrix6<f64>) -> Result<Lu6, Singular> {
-        let mut a = [[0.0; 6]; 6];
+    /// Factorises J given by its link rows; `Err(Singular)` when a pivot
+    /// of K is below [`SINGULAR_RELATIVE_PIVOT`] times K's largest entry.
+    pub fn factor(rows: &JacobianRows) -> Result<Lu6, Singular> {
+        let mut a = [[0.0; 5]; 5];
+        let mut ez = [0.0; 5];
         let mut scale = 0.0_f64;
-        for (r, row) in a.iter_mut().enumerate() {
-            for (c, v) in row.iter_mut().enumerate() {
-                *v = m[(r, c)];
+        for (i, row) in rows.0.iter().enumerate() {
+            a[i] = [row[0], row[1], row[3], row[4], row[5]];
+            ez[i] = row[2];
+            for v in &a[i] {
                 scale = scale.max(v.abs());
             }
         }
-        let mut perm = [0, 1, 2, 3, 4, 5];
         if !(scale.is_finite() && scale > 0.0) {
             return Err(Singular);
         }
         let tiny = SINGULAR_RELATIVE_PIVOT * scale;
-        for k in 0..6 {
+        let mut l = [[0.0; 5]; 5];
+        let mut perm = [0, 1, 2, 3, 4];
+        for k in 0..5 {
             let mut p = k;
-            for r in k + 1..6 {
-                if a[r][k].abs() > a[p][k].abs() {
+            let mut best = a[k][k].abs();
+            for (r, row) in a.iter().enumerate().skip(k + 1) {
+                if row[k].abs() > best {
+                    best = row[k].abs();
                     p = r;
                 }
             }
-            if a[p][k].abs() <= tiny {
+            if best <= tiny {
                 return Err(Singular);
             }
             if p != k {
                 a.swap(p, k);
+                l.swap(p, k);
                 perm.swap(p, k);
             }
-            let pivot_row = a[k];
-            let inv = 1.0 / pivot_row[k];
-            for row in a.iter_mut().skip(k + 1) {
-                let f = row[k] * inv;
-                row[k] = f;
-                for c in k + 1..6 {
-                    row[c] -= f * pivot_row[c];
+            let pivot = a[k];
+            let inv = 1.0 / pivot[k];
+            for r in k + 1..5 {
+                let f = a[r][k] * inv;
+                l[r][k] = f;
+                let row = &mut a[r];
+                for c in 0..5 {
+                    row[c] -= f * pivot[c];
                 }
             }
         }
-        Ok(Lu6 { lu: a, perm })
+        for r in 1..5 {
+            a[r][..r].copy_from_slice(&l[r][..r]);
+        }
+        Ok(Lu6 { lu: a, perm, ez })
     }
 
-    /// Solves M·x = b.
+    /// Factors of a regular stand-in (K = I), for preallocated buffers.
+    pub fn placeholder() -> Lu6 {
+        let mut lu = [[0.0; 5]; 5];
+        for (i, row) in lu.iter_mut().enumerate() {
+            row[i] = 1.0;
+        }
+        Lu6 {
+            lu,
+            perm: [0, 1, 2, 3, 4],
+            ez: [0.0; 5],
+        }
+    }
+
+    /// Solves J·x = b.
     pub fn solve(&self, b: &Vector6<f64>) -> Vector6<f64> {
         let a = &self.lu;
-        let mut x = [0.0; 6];
-        for i in 0..6 {
-            let mut s = b[self.perm[i]];
+        let z = b[5];
+        let mut y = [0.0; 5];
+        for i in 0..5 {
+            let p = self.perm[i];
+            let mut s = b[p] - self.ez[p] * z;
             for j in 0..i {
-                s -= a[i][j] * x[j];
+                s -= a[i][j] * y[j];
             }
-            x[i] = s;
+            y[i] = s;
         }
-        for i in (0..6).rev() {
-            let mut s = x[i];
-            for j in i + 1..6 {
-                s -= a[i][j] * x[j];
+        for i in (0..5).rev() {
+            let mut s = y[i];
+            for j in i + 1..5 {
+                s -= a[i][j] * y[j];
             }
-            x[i] = s / a[i][i];
+            y[i] = s / a[i][i];
         }
-        Vector6::from(x)
-    }
-
-    /// Solves Mᵀ·y = b (for adjoints).
-    pub fn solve_transpose(&self, b: &Vector6<f64>) -> Vector6<f64> {
-        // Mᵀ = Uᵀ Lᵀ P: solve Uᵀ z = b, Lᵀ w = z, y = Pᵀ w.
-        let a = &self.lu;
-        let mut z = [0.0; 6];
-        for i in 0..6 {
-            let mut s = b[i];
-            for j in 0..i {
-                s -= a[j][i] * z[j];
-            }
-            z[i] = s / a[i][i];
-        }
-        for i in (0..6).rev() {
-            let mut s = z[i];
-            for j in i + 1..6 {
-                s -= a[j][i] * z[j];
-            }
-            z[i] = s;
-        }
-        let mut y = Vector6::zeros();
-        for i in 0..6 {
-            y[self.perm[i]] = z[i];
-        }
-        y
+        Vector6::new(y[0], y[1], z, y[2], y[3], y[4])
     }
 }
 
@@ -117,23 +141,34 @@ impl Lu6 {
 mod tests {
     use super::*;
 
-    /// Residuals of a well-conditioned system; 1e-12 is rounding.
+    fn rows() -> JacobianRows {
+        JacobianRows([
+            [0.31, -0.92, 0.22, 120.0, 40.0, -15.0],
+            [0.42, -0.88, 0.21, -30.0, 10.0, 80.0],
+            [-0.46, -0.86, -0.19, 60.0, -110.0, 5.0],
+            [0.09, -0.99, 0.03, -20.0, 0.5, 140.0],
+            [-0.18, -0.98, 0.04, 90.0, 30.0, 60.0],
+        ])
+    }
+
+    /// Residual of J·x = b with the structured factors; 1e-12 is rounding.
     #[test]
-    fn solves_and_transposed_solves() {
-        let m = Matrix6::from_fn(|i, j| {
-            ((i * 7 + j * 3) % 5) as f64 + if i == j { 4.0 } else { 0.0 }
-                - 1.5 * (j == 0) as u8 as f64
-        });
+    fn solves_the_full_system() {
+        let r = rows();
+        let lu = Lu6::factor(&r).unwrap();
         let b = Vector6::new(1.0, -2.0, 3.0, 0.5, 0.0, 7.0);
-        let lu = Lu6::factor(&m).unwrap();
-        assert!((m * lu.solve(&b) - b).amax() < 1e-12);
-        assert!((m.transpose() * lu.solve_transpose(&b) - b).amax() < 1e-12);
+        let x = lu.solve(&b);
+        assert!(
+            (r.matrix() * x - b).amax() < 1e-12,
+            "{}",
+            r.matrix() * x - b
+        );
     }
 
     #[test]
     fn singular_is_reported() {
-        let mut m = Matrix6::identity();
-        m[(3, 3)] = 0.0;
-        assert_eq!(Lu6::factor(&m).unwrap_err(), Singular);
+        let mut r = rows();
+        r.0[3] = r.0[1];
+        assert_eq!(Lu6::factor(&r).unwrap_err(), Singular);
     }
 }

@@ -1,6 +1,13 @@
 //! The knuckle pose: wheel-centre position and rotation from design.
+//!
+//! Increments are spatial: (δc, δθ) moves the wheel centre by δc and turns
+//! the body by the rotation vector δθ about it. The rotation is applied by
+//! the Cayley transform R(w) = I + 4/(4 + |w|²)·(W + W²/2), W = [w]×: an
+//! exact rotation (so the pose stays rigid) that agrees with exp(W) to
+//! second order, which is all Newton's method and the second-order
+//! predictor need, at a fraction of the cost of trigonometric maps.
 
-use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{Matrix3, Vector3, Vector6};
 
 /// Pose of the knuckle relative to its design pose. A knuckle-fixed point
 /// with design position p0 is at `centre + rot·(p0 − centre_design)`.
@@ -9,9 +16,15 @@ pub struct KnucklePose {
     /// Wheel-centre position B0.
     pub centre: Vector3<f64>,
     /// Rotation from design.
-    pub rotation: UnitQuaternion<f64>,
-    /// `rotation` as a matrix, kept in step with it.
     pub rot: Matrix3<f64>,
+}
+
+/// The Cayley rotation of the rotation vector `w`.
+#[inline]
+pub fn cayley(w: &Vector3<f64>) -> Matrix3<f64> {
+    let wm = w.cross_matrix();
+    let k = 4.0 / (4.0 + w.norm_squared());
+    Matrix3::identity() + (wm + wm * wm * 0.5) * k
 }
 
 impl KnucklePose {
@@ -19,7 +32,6 @@ impl KnucklePose {
     pub fn design(centre: Vector3<f64>) -> KnucklePose {
         KnucklePose {
             centre,
-            rotation: UnitQuaternion::identity(),
             rot: Matrix3::identity(),
         }
     }
@@ -36,18 +48,28 @@ impl KnucklePose {
         self.rot * d0
     }
 
-    /// Moves the pose by a spatial increment (δc, δθ): the wheel centre
-    /// by δc, the body rotated by about δθ about the centre.
-    ///
-    /// The rotation is the retraction q ← normalise(q + ½·(0, δθ)⊗q), which
-    /// agrees with exp(δθ) to second order (error O(|δθ|³)) and is an exact
-    /// rotation: the pose stays rigid, and Newton's method converges
-    /// quadratically with any such retraction.
+    /// Moves the pose by a spatial increment (δc, δθ).
+    #[inline]
     pub fn displace(&mut self, delta: &Vector6<f64>) {
         self.centre += Vector3::new(delta[0], delta[1], delta[2]);
-        let half = Quaternion::from_parts(0.0, Vector3::new(delta[3], delta[4], delta[5]) * 0.5);
-        let q = self.rotation.into_inner();
-        self.rotation = UnitQuaternion::new_normalize(q + half * q);
-        self.rot = self.rotation.to_rotation_matrix().into_inner();
+        self.rot = cayley(&Vector3::new(delta[3], delta[4], delta[5])) * self.rot;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The Cayley map is an exact rotation and matches exp to second
+    /// order: for |w| = 1e-2 the difference is ~|w|³/12 ≈ 1e-7.
+    #[test]
+    fn cayley_is_a_rotation_close_to_exp() {
+        let w = Vector3::new(0.004, -0.007, 0.0055);
+        let r = cayley(&w);
+        assert!((r.transpose() * r - Matrix3::identity()).amax() < 1e-15);
+        assert!((r.determinant() - 1.0).abs() < 1e-15);
+        let e = nalgebra::Rotation3::from_scaled_axis(w).into_inner();
+        assert!((r - e).amax() < 2e-7);
+        assert!((r - e).amax() > 1e-9, "second order, not exact");
     }
 }

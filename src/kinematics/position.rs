@@ -6,7 +6,7 @@
 //! height error likewise. The Jacobian is factorised once more at the
 //! converged pose; that factorisation gives the twist and the sensitivities.
 
-use super::constraints::{jacobian, knuckle_points, residual, worst_link};
+use super::constraints::{jacobian, knuckle_points, links, residual, worst_link};
 use super::lu6::Lu6;
 use super::KnucklePose;
 use crate::geometry::{Geometry, LINKS};
@@ -91,11 +91,12 @@ pub fn newton(
     near: Option<&Lu6>,
 ) -> Result<Converged, NewtonFailure> {
     let mut it = 0;
-    let mut chord = near.copied();
+    let mut chord = near;
     let mut last_step = f64::INFINITY;
     loop {
         let b = knuckle_points(geo, pose);
-        let r = residual(geo, &b, pose, travel);
+        let l = links(geo, &b);
+        let r = residual(geo, &l, pose, travel);
         let (link, error) = worst_link(&r);
         let fail = |singular| NewtonFailure {
             link,
@@ -107,7 +108,7 @@ pub fn newton(
         }
         let converged = error <= s.tolerance_mm && r[5].abs() <= s.tolerance_mm;
         if converged {
-            let lu = Lu6::factor(&jacobian(geo, &b, pose)).map_err(|_| fail(true))?;
+            let lu = Lu6::factor(&jacobian(&l, &b, pose)).map_err(|_| fail(true))?;
             return Ok(Converged {
                 iterations: it,
                 lu,
@@ -118,9 +119,13 @@ pub fn newton(
         if it == s.max_iterations {
             return Err(fail(false));
         }
+        let fresh;
         let lu = match chord {
             Some(lu) if it < CHORD_ITERATIONS => lu,
-            _ => Lu6::factor(&jacobian(geo, &b, pose)).map_err(|_| fail(true))?,
+            _ => {
+                fresh = Lu6::factor(&jacobian(&l, &b, pose)).map_err(|_| fail(true))?;
+                &fresh
+            }
         };
         let delta: Vector6<f64> = lu.solve(&(-r));
         let step = delta.norm();

@@ -3,8 +3,9 @@
 //! Travel steps t_j = t_min + j·(t_max − t_min)/(steps − 1). The solve
 //! starts from the design pose (travel 0, exact by construction) and
 //! marches outward: the steps with t_j ≥ 0 in ascending order, the others
-//! in descending order, each warm-started from its neighbour by the tangent
-//! predictor x + twist·Δt. A Newton attempt that fails halves the sub-step
+//! in descending order, each warm-started from its neighbour by the
+//! predictor x + h·τ + h²/2·τ' + h³/6·τ'' (τ the twist, its derivatives
+//! from divided differences over the last three states). A Newton attempt that fails halves the sub-step
 //! (continuation); below `min_step_mm` the travel is unreachable.
 
 use super::lu6::Lu6;
@@ -12,7 +13,7 @@ use super::position::{newton, NewtonSettings, SolveError};
 use super::twist::Twist;
 use super::KnucklePose;
 use crate::geometry::{Geometry, LINKS};
-use nalgebra::{Matrix6, Vector3, Vector6};
+use nalgebra::{Vector3, Vector6};
 
 /// The travel grid of a sweep (validated: finite, `min < max`, `steps ≥ 2`).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -50,9 +51,19 @@ pub struct KinematicState {
     pub link_error: f64,
     /// Newton iterations of the last attempt.
     pub iterations: usize,
-    /// Rate of change of the twist along travel, estimated from the last
-    /// two solved states (for the second-order predictor; zero at design).
+}
+
+/// A state marching along travel, with the history its predictor needs.
+#[derive(Debug, Clone, Copy)]
+pub struct Marcher {
+    pub state: KinematicState,
+    /// Divided difference of the twist over the last two states.
     twist_rate: Vector6<f64>,
+    /// The predictor's estimates of dτ/dz and d²τ/dz² at the state.
+    twist_slope: Vector6<f64>,
+    twist_curvature: Vector6<f64>,
+    /// Travel of the state before this one (NaN: none).
+    prev_travel: f64,
 }
 
 impl KinematicState {
@@ -69,7 +80,6 @@ impl KinematicState {
             lu: c.lu,
             link_error: c.link_error,
             iterations: c.iterations,
-            twist_rate: Vector6::zeros(),
         })
     }
 
@@ -80,46 +90,88 @@ impl KinematicState {
             pose: KnucklePose::design(geo.wheel_centre),
             points: geo.knuckle,
             twist: Twist::zero(),
-            lu: Lu6::factor(&Matrix6::identity()).expect("identity is regular"),
+            lu: Lu6::placeholder(),
             link_error: f64::NAN,
             iterations: 0,
-            twist_rate: Vector6::zeros(),
         }
     }
 
-    /// Continues this state to `target` travel (continuation with step halving).
+    /// Continues this state to `target` travel (continuation with step
+    /// halving; the predictor starts without history).
     pub fn advance(
         &mut self,
         geo: &Geometry,
         target: f64,
         s: &NewtonSettings,
     ) -> Result<(), SolveError> {
-        let full = target - self.travel;
+        let mut m = Marcher::new(*self);
+        m.advance(geo, target, s)?;
+        *self = m.state;
+        Ok(())
+    }
+}
+
+impl Marcher {
+    /// Starts a march at `state`, without predictor history.
+    pub fn new(state: KinematicState) -> Marcher {
+        Marcher {
+            state,
+            twist_rate: Vector6::zeros(),
+            twist_slope: Vector6::zeros(),
+            twist_curvature: Vector6::zeros(),
+            prev_travel: f64::NAN,
+        }
+    }
+
+    /// Continues to `target` travel (continuation with step halving).
+    pub fn advance(
+        &mut self,
+        geo: &Geometry,
+        target: f64,
+        s: &NewtonSettings,
+    ) -> Result<(), SolveError> {
+        let full = target - self.state.travel;
         let mut h = full;
-        while self.travel != target {
-            if (target - self.travel).abs() <= h.abs() {
-                h = target - self.travel;
+        while self.state.travel != target {
+            let st = &mut self.state;
+            if (target - st.travel).abs() <= h.abs() {
+                h = target - st.travel;
             }
-            // Second-order predictor: x + h·τ + h²/2·τ'.
-            let mut pose = self.pose;
-            pose.displace(&((self.twist.to_vector() + self.twist_rate * (0.5 * h)) * h));
-            let z = if h == target - self.travel {
+            // Third-order predictor: x + h·τ + h²/2·τ' + h³/6·τ''.
+            let mut pose = st.pose;
+            pose.displace(
+                &((st.twist.to_vector()
+                    + self.twist_slope * (0.5 * h)
+                    + self.twist_curvature * (h * h / 6.0))
+                    * h),
+            );
+            let z = if h == target - st.travel {
                 target
             } else {
-                self.travel + h
+                st.travel + h
             };
-            match newton(geo, &mut pose, z, s, Some(&self.lu)) {
+            match newton(geo, &mut pose, z, s, Some(&st.lu)) {
                 Ok(c) => {
                     let twist = Twist::solve(&c.lu);
-                    self.twist_rate =
-                        (twist.to_vector() - self.twist.to_vector()) / (z - self.travel);
-                    self.travel = z;
-                    self.pose = pose;
-                    self.points = c.points;
-                    self.twist = twist;
-                    self.lu = c.lu;
-                    self.link_error = c.link_error;
-                    self.iterations = c.iterations;
+                    // Divided differences of the twist over the last three states.
+                    let rate = (twist.to_vector() - st.twist.to_vector()) / (z - st.travel);
+                    if self.prev_travel.is_finite() {
+                        let second = (rate - self.twist_rate) / (z - self.prev_travel);
+                        self.twist_slope = rate + second * (z - st.travel);
+                        self.twist_curvature = second * 2.0;
+                    } else {
+                        self.twist_slope = rate;
+                        self.twist_curvature = Vector6::zeros();
+                    }
+                    self.twist_rate = rate;
+                    self.prev_travel = st.travel;
+                    st.travel = z;
+                    st.pose = pose;
+                    st.points = c.points;
+                    st.twist = twist;
+                    st.lu = c.lu;
+                    st.link_error = c.link_error;
+                    st.iterations = c.iterations;
                     if c.iterations <= 3 && h.abs() < full.abs() {
                         h *= 2.0;
                     }
@@ -127,7 +179,7 @@ impl KinematicState {
                 Err(f) => {
                     h *= 0.5;
                     if h.abs() < s.min_step_mm {
-                        return Err(unreachable_error(geo, target, self.travel, f));
+                        return Err(unreachable_error(geo, target, st.travel, f));
                     }
                 }
             }
@@ -179,15 +231,15 @@ impl SweepWorkspace {
         let split = (0..spec.steps)
             .find(|&j| spec.travel(j) >= 0.0)
             .unwrap_or(spec.steps);
-        let mut st = design;
+        let mut m = Marcher::new(design);
         for j in split..spec.steps {
-            st.advance(geo, spec.travel(j), s)?;
-            self.states[j] = st;
+            m.advance(geo, spec.travel(j), s)?;
+            self.states[j] = m.state;
         }
-        let mut st = design;
+        let mut m = Marcher::new(design);
         for j in (0..split).rev() {
-            st.advance(geo, spec.travel(j), s)?;
-            self.states[j] = st;
+            m.advance(geo, spec.travel(j), s)?;
+            self.states[j] = m.state;
         }
         Ok(())
     }
