@@ -47,7 +47,7 @@ fn same(a: &[StepMetrics], b: &[StepMetrics]) {
 #[test]
 fn iso8855_gives_the_same_curves() {
     let f = common::reference();
-    let iso = f.geometry.in_frame(Frame::Iso8855);
+    let iso = f.geometry.in_frame(Frame::Iso8855).unwrap();
     assert_eq!(
         iso.side,
         Side::Left,
@@ -103,7 +103,7 @@ fn the_same_corner_written_as_an_iso8855_file_gives_the_same_curves() {
 #[test]
 fn the_mirrored_right_corner_gives_the_same_curves() {
     let f = common::reference();
-    let right = f.geometry.mirrored();
+    let right = f.geometry.mirrored().unwrap();
     assert_eq!(right.side, Side::Right);
     let s = NewtonSettings::default();
     let a = sweep_metrics(&f.geometry, &f.sweep, &s).unwrap();

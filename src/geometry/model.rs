@@ -5,7 +5,7 @@
 //! design contact point N0 = B0 + r·d, the lowest point of the wheel disc,
 //! with d = normalise(−z + (a·z)·a) the downward direction in the wheel plane.
 
-use super::{Axis, Coordinate, PointId};
+use super::{Coordinate, PointId};
 use crate::conventions::{CornerAxes, Frame, Side, DEG_PER_RAD};
 use nalgebra::Vector3;
 
@@ -266,16 +266,20 @@ impl Geometry {
     }
 
     /// The same corner written in another frame.
-    pub fn in_frame(&self, frame: Frame) -> Geometry {
+    pub fn in_frame(&self, frame: Frame) -> Result<Geometry, GeometryError> {
         self.mapped(frame, |p| self.frame.convert(frame, p))
     }
 
     /// The mirror-image corner on the other side (lateral coordinate negated).
-    pub fn mirrored(&self) -> Geometry {
+    pub fn mirrored(&self) -> Result<Geometry, GeometryError> {
         self.mapped(self.frame, |p| Vector3::new(p.x, -p.y, p.z))
     }
 
-    fn mapped(&self, frame: Frame, f: impl Fn(Vector3<f64>) -> Vector3<f64>) -> Geometry {
+    fn mapped(
+        &self,
+        frame: Frame,
+        f: impl Fn(Vector3<f64>) -> Vector3<f64>,
+    ) -> Result<Geometry, GeometryError> {
         let links = self.links().map(|(n, a, b)| (n, f(a), f(b)));
         let axis = match self.wheel_axis {
             WheelAxis::Point(p) => WheelAxis::Point(f(p)),
@@ -295,19 +299,5 @@ impl Geometry {
             self.radius,
             spring,
         )
-        .expect("a mapped valid geometry stays valid")
-    }
-
-    /// All hard-point coordinates named in reports: A1..A5, B1..B5, then B0.
-    pub fn named_points(&self) -> Vec<PointId> {
-        let mut v: Vec<PointId> = (0..LINKS).map(PointId::A).collect();
-        v.extend((0..LINKS).map(PointId::B));
-        v.push(PointId::B0);
-        v
-    }
-
-    /// Coordinate names for error messages.
-    pub fn axis_names() -> [&'static str; 3] {
-        [Axis::X.name(), Axis::Y.name(), Axis::Z.name()]
     }
 }

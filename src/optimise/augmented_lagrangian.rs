@@ -112,7 +112,12 @@ impl BoxProblem for AlProblem<'_, '_> {
         &self.upper
     }
     fn value_gradient(&self, x: &DVector<f64>) -> Result<(f64, DVector<f64>), String> {
-        let s = self.ev.solve(x.as_slice()).map_err(|e| e.to_string())?;
+        let s = self.ev.solve(x.as_slice()).map_err(|e| {
+            format!(
+                "trial point rejected ({}): {e}",
+                self.ev.describe(x.as_slice())
+            )
+        })?;
         let study = self.ev.study;
         let (f, gf) = s.metric(&study.objective);
         let mut value = f;

@@ -125,7 +125,6 @@ pub struct Evaluator<'a> {
     settings: NewtonSettings,
     ws: RefCell<SweepWorkspace>,
     evaluations: RefCell<usize>,
-    rejections: RefCell<Vec<String>>,
 }
 
 impl<'a> Evaluator<'a> {
@@ -138,7 +137,6 @@ impl<'a> Evaluator<'a> {
             settings,
             ws: RefCell::new(SweepWorkspace::new()),
             evaluations: RefCell::new(0),
-            rejections: RefCell::new(Vec::new()),
         })
     }
 
@@ -146,28 +144,22 @@ impl<'a> Evaluator<'a> {
         *self.evaluations.borrow()
     }
 
-    /// Rejected trial points, as log lines.
-    pub fn rejections(&self) -> Vec<String> {
-        self.rejections.borrow().clone()
-    }
-
-    /// Solves the candidate at `x`; a rejection is logged.
+    /// Solves the candidate at `x`; `Err` when its geometry does not
+    /// assemble.
     pub fn solve(&self, x: &[f64]) -> Result<Solved, Rejection> {
         *self.evaluations.borrow_mut() += 1;
-        let r = self.solve_inner(x);
-        if let Err(e) = &r {
-            let at: Vec<String> = self
-                .study
-                .variables
-                .iter()
-                .zip(x)
-                .map(|(v, x)| format!("{}={:.4}", v.coordinate, x))
-                .collect();
-            self.rejections
-                .borrow_mut()
-                .push(format!("trial point rejected ({}): {e}", at.join(", ")));
-        }
-        r
+        self.solve_inner(x)
+    }
+
+    /// The variables' values, for log lines.
+    pub fn describe(&self, x: &[f64]) -> String {
+        self.study
+            .variables
+            .iter()
+            .zip(x)
+            .map(|(v, x)| format!("{}={:.4}", v.coordinate, x))
+            .collect::<Vec<_>>()
+            .join(", ")
     }
 
     fn solve_inner(&self, x: &[f64]) -> Result<Solved, Rejection> {

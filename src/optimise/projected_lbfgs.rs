@@ -247,3 +247,110 @@ impl<O: BoxProblem> Solver<O, LbfgsState> for ProjectedLbfgs {
         ))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use argmin::core::{Executor, State};
+
+    /// The shared test problem: a rotated, badly scaled quadratic bowl
+    /// f = (x0 − 3)² + 10·(x1 + x0 − 1)², whose unconstrained minimum
+    /// (3, −2) lies outside the box [−1, 2] × [−1, 1]; points where
+    /// `reject` holds are "not assembling" and rejected.
+    struct Bowl {
+        lower: Vec<f64>,
+        upper: Vec<f64>,
+        reject: fn(&DVector<f64>) -> bool,
+    }
+
+    impl BoxProblem for Bowl {
+        fn lower(&self) -> &[f64] {
+            &self.lower
+        }
+        fn upper(&self) -> &[f64] {
+            &self.upper
+        }
+        fn value_gradient(&self, x: &DVector<f64>) -> Result<(f64, DVector<f64>), String> {
+            if (self.reject)(x) {
+                return Err(format!("({}, {}) does not assemble", x[0], x[1]));
+            }
+            let (a, b) = (x[0] - 3.0, x[1] + x[0] - 1.0);
+            Ok((
+                a * a + 10.0 * b * b,
+                DVector::from_vec(vec![2.0 * a + 20.0 * b, 20.0 * b]),
+            ))
+        }
+    }
+
+    fn f(x: &DVector<f64>) -> f64 {
+        (x[0] - 3.0).powi(2) + 10.0 * (x[1] + x[0] - 1.0).powi(2)
+    }
+
+    fn run(
+        x0: Vec<f64>,
+        reject: fn(&DVector<f64>) -> bool,
+    ) -> (DVector<f64>, Vec<String>, Option<TerminationReason>) {
+        let p = Bowl {
+            lower: vec![-1.0, -1.0],
+            upper: vec![2.0, 1.0],
+            reject,
+        };
+        let res = Executor::new(p, ProjectedLbfgs::new(1e-10))
+            .configure(|s: LbfgsState| s.param(DVector::from_vec(x0)).max_iters(200))
+            .run()
+            .unwrap();
+        (
+            res.state.get_param().unwrap().clone(),
+            res.solver.log.clone(),
+            res.state.get_termination_reason().cloned(),
+        )
+    }
+
+    /// The box optimum: x0 at its upper bound 2, x1 = 1 − x0 = −1 at its
+    /// lower bound (both active, KKT exact); 1e-9 is the tolerance's scale.
+    #[test]
+    fn reaches_the_box_optimum_with_bounds_exact() {
+        let (x, _, reason) = run(vec![0.0, 0.0], |_| false);
+        assert_eq!(reason, Some(TerminationReason::SolverConverged));
+        assert_eq!(x[0], 2.0, "upper bound held exactly");
+        assert_eq!(x[1], -1.0, "lower bound held exactly");
+    }
+
+    /// A region the descent path runs into (the valley x1 = 1 − x0 near
+    /// the optimum) does not assemble: trial points there are rejected,
+    /// logged, and the step shortened; the iterate never enters it and the
+    /// objective still falls.
+    #[test]
+    fn rejected_trial_points_shorten_the_step_and_are_logged() {
+        let reject: fn(&DVector<f64>) -> bool = |x| x[0] > 1.7 && x[1] > -0.95;
+        let x0 = vec![-1.0, 1.0];
+        let (x, log, reason) = run(x0.clone(), reject);
+        assert!(reason.is_some(), "the solver ends with a reason");
+        assert!(
+            log.iter()
+                .any(|l| l.contains("does not assemble") && l.contains("step shortened")),
+            "{log:?}"
+        );
+        assert!(!reject(&x), "the reported point assembles: {x}");
+        assert!(
+            f(&x) < 0.5 * f(&DVector::from_vec(x0)),
+            "the objective falls: {}",
+            f(&x)
+        );
+    }
+
+    #[test]
+    fn projected_gradient_is_zero_at_an_active_bound() {
+        let x = DVector::from_vec(vec![2.0, 0.0]);
+        let g = DVector::from_vec(vec![-5.0, 0.0]);
+        assert_eq!(
+            projected_gradient_norm(&x, &g, &[-1.0, -1.0], &[2.0, 1.0]),
+            0.0
+        );
+        let g = DVector::from_vec(vec![5.0, 0.0]);
+        assert_eq!(
+            projected_gradient_norm(&x, &g, &[-1.0, -1.0], &[2.0, 1.0]),
+            3.0
+        );
+    }
+}

@@ -150,12 +150,3 @@ pub fn parameter(name: &str) -> Result<&'static Column, String> {
             format!("unknown metric `{name}`; valid: {} (the unit suffix may be left off, e.g. `camber`)", valid.join(", "))
         })
 }
-
-/// All headers joined, for error messages.
-pub fn headers() -> String {
-    SWEEP_COLUMNS
-        .iter()
-        .map(|c| c.header)
-        .collect::<Vec<_>>()
-        .join(", ")
-}
