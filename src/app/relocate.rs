@@ -2,7 +2,7 @@
 
 use crate::config::{load_geometry, load_study, read_text};
 use crate::geometry::{Coordinate, PointId};
-use crate::optimise::evaluator::Evaluator;
+use crate::optimise::evaluate_baseline;
 use crate::optimise::measures::StudyMetric;
 use crate::optimise::study::{SolverSettings, Study, Variable};
 use crate::report::study_report::Comparison;
@@ -88,16 +88,7 @@ pub fn run(config: &Path, moves: &[String], out: Option<&Path>) -> Result<u8, Er
         })
         .collect();
     let ctx = || config.display().to_string();
-    let ev = Evaluator::new(&study).map_err(|source| Error::Baseline {
-        context: ctx(),
-        source,
-    })?;
-    let baseline = ev
-        .solve(&study.baseline())
-        .map_err(|source| Error::Baseline {
-            context: ctx(),
-            source,
-        })?;
+    let (ev, baseline) = evaluate_baseline(&study)?;
     let x: Vec<f64> = study
         .variables
         .iter()

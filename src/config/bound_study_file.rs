@@ -14,7 +14,7 @@
 //! bounds = [-10.0, 10.0]         # mm, relative to the baseline
 //! ```
 
-use super::geometry_file::read_text;
+use super::geometry_file::{check_name, parse_toml, read_text};
 use super::{load_study, ConfigError};
 use crate::geometry::{Coordinate, PointId};
 use crate::optimise::study::SolverMethod;
@@ -85,24 +85,8 @@ fn combinations(items: &[Coordinate], k: usize) -> Vec<Vec<Coordinate>> {
 /// Reads and validates a bound-study file and the study it repeats.
 pub fn load_bound_study(path: &Path) -> Result<BoundStudy, ConfigError> {
     let text = read_text(path)?;
-    let raw: RawBoundStudy = toml::from_str(&text).map_err(|e| ConfigError::Parse {
-        path: path.to_path_buf(),
-        message: e.to_string().trim_end().to_string(),
-    })?;
-    if raw.name.is_empty()
-        || !raw
-            .name
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-' || c == '.')
-        || raw.name.starts_with('.')
-    {
-        return Err(ConfigError::invalid(
-            path,
-            "name",
-            &raw.name,
-            "expected a folder name of letters, digits, '_', '-' or '.'",
-        ));
-    }
+    let raw: RawBoundStudy = parse_toml(&text, path)?;
+    check_name(path, &raw.name)?;
     let mut base = load_study(&path.parent().unwrap_or(Path::new(".")).join(&raw.study))?;
     match raw.solver.as_deref() {
         None => {}

@@ -39,6 +39,31 @@ pub(crate) fn read_text(path: &Path) -> Result<String, ConfigError> {
     })
 }
 
+/// Parses TOML text into a raw table; the error shows the line.
+pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(
+    text: &str,
+    path: &Path,
+) -> Result<T, ConfigError> {
+    toml::from_str(text).map_err(|e| ConfigError::Parse {
+        path: path.to_path_buf(),
+        message: e.to_string().trim_end().to_string(),
+    })
+}
+
+/// A results-folder name: letters, digits, '_', '-', '.', not hidden.
+pub(crate) fn check_name(path: &Path, name: &str) -> Result<(), ConfigError> {
+    let ok = !name.is_empty()
+        && !name.starts_with('.')
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-' || c == '.');
+    if ok {
+        Ok(())
+    } else {
+        Err(ConfigError::invalid(path, "name", name, "expected a folder name of letters, digits, '_', '-' or '.' (results go to results/<name>/)"))
+    }
+}
+
 /// Reads and validates a geometry file.
 pub fn load_geometry(path: &Path) -> Result<GeometryFile, ConfigError> {
     parse_geometry(&read_text(path)?, path)
@@ -161,10 +186,7 @@ pub const DEFAULT_SWEEP: SweepSpec = SweepSpec {
 
 /// Validates the text of a geometry file; `path` names it in errors.
 pub fn parse_geometry(text: &str, path: &Path) -> Result<GeometryFile, ConfigError> {
-    let raw: RawGeometryFile = toml::from_str(text).map_err(|e| ConfigError::Parse {
-        path: path.to_path_buf(),
-        message: e.to_string().trim_end().to_string(),
-    })?;
+    let raw: RawGeometryFile = parse_toml(text, path)?;
     let frame = Frame::parse(&raw.suspension.frame).ok_or_else(|| {
         ConfigError::invalid(
             path,

@@ -11,7 +11,7 @@
 //!          kkt_tolerance, feasibility_tolerance
 //! ```
 
-use super::geometry_file::{read_text, sweep_spec};
+use super::geometry_file::{check_name, parse_toml, read_text, sweep_spec};
 use super::raw::RawSweep;
 use super::{load_geometry, ConfigError};
 use crate::geometry::{Coordinate, PointId};
@@ -104,19 +104,8 @@ fn tolerance(path: &Path, key: &str, v: Option<f64>, default: f64) -> Result<f64
 
 /// Validates the text of a study file; `path` names it and anchors the geometry path.
 pub fn parse_study(text: &str, path: &Path) -> Result<Study, ConfigError> {
-    let raw: RawStudy = toml::from_str(text).map_err(|e| ConfigError::Parse {
-        path: path.to_path_buf(),
-        message: e.to_string().trim_end().to_string(),
-    })?;
-    if raw.name.is_empty()
-        || !raw
-            .name
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-' || c == '.')
-        || raw.name.starts_with('.')
-    {
-        return Err(ConfigError::invalid(path, "name", &raw.name, "expected a folder name of letters, digits, '_', '-' or '.' (results go to results/<name>/)"));
-    }
+    let raw: RawStudy = parse_toml(text, path)?;
+    check_name(path, &raw.name)?;
     let geo_path = path.parent().unwrap_or(Path::new(".")).join(&raw.geometry);
     let gfile = load_geometry(&geo_path)?;
     let (sweep, method) = sweep_spec(

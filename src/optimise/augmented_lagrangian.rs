@@ -70,6 +70,21 @@ pub fn inequality_values(study: &Study, ineqs: &[Inequality], s: &Solved) -> Vec
         .collect()
 }
 
+/// The multiplier of each constraint from those of its inequalities:
+/// λ_max − λ_min (+ pushes down on the metric).
+pub fn constraint_multipliers(study: &Study, ineqs: &[Inequality], lambda: &[f64]) -> Vec<f64> {
+    (0..study.constraints.len())
+        .map(|i| {
+            ineqs
+                .iter()
+                .zip(lambda)
+                .filter(|(q, _)| q.index == i)
+                .map(|(q, l)| q.sign * l)
+                .sum()
+        })
+        .collect()
+}
+
 /// Largest violation max(0, c_i).
 pub fn max_violation(values: &[(f64, Vec<f64>)]) -> f64 {
     values.iter().map(|(c, _)| c.max(0.0)).fold(0.0, f64::max)
@@ -242,19 +257,7 @@ pub fn solve(study: &Study, ev: &Evaluator) -> Result<OptimisationResult, argmin
             .or(least_violating.map(|(_, p)| p))
             .unwrap_or(x),
     };
-    let multipliers = study
-        .constraints
-        .iter()
-        .enumerate()
-        .map(|(i, _)| {
-            ineqs
-                .iter()
-                .zip(&lambda)
-                .filter(|(q, _)| q.index == i)
-                .map(|(q, l)| q.sign * l)
-                .sum()
-        })
-        .collect();
+    let multipliers = constraint_multipliers(study, &ineqs, &lambda);
     Ok(OptimisationResult {
         status,
         x: reported.as_slice().to_vec(),

@@ -33,12 +33,9 @@ use evaluator::{Evaluator, Solved};
 use std::path::Path;
 use study::{SolverMethod, Study};
 
-/// Runs a study's optimisation; returns the result with the baseline and
-/// optimum evaluations.
-pub fn optimise(
-    study: &Study,
-    dump_qp: Option<&Path>,
-) -> Result<(OptimisationResult, Solved, Solved), Error> {
+/// The evaluator of a study and its evaluated baseline; an error when the
+/// baseline itself does not assemble (bad input).
+pub fn evaluate_baseline(study: &Study) -> Result<(Evaluator<'_>, Solved), Error> {
     let ctx = || study.path.display().to_string();
     let ev = Evaluator::new(study).map_err(|source| Error::Baseline {
         context: ctx(),
@@ -50,6 +47,17 @@ pub fn optimise(
             context: ctx(),
             source,
         })?;
+    Ok((ev, baseline))
+}
+
+/// Runs a study's optimisation; returns the result with the baseline and
+/// optimum evaluations.
+pub fn optimise(
+    study: &Study,
+    dump_qp: Option<&Path>,
+) -> Result<(OptimisationResult, Solved, Solved), Error> {
+    let ctx = || study.path.display().to_string();
+    let (ev, baseline) = evaluate_baseline(study)?;
     let result = match study.solver.method {
         SolverMethod::Lbfgs => {
             augmented_lagrangian::solve(study, &ev).map_err(|e| Error::Optimiser {

@@ -16,7 +16,7 @@
 //! multipliers) is within tolerance.
 
 use super::augmented_lagrangian::{
-    bounds, inequalities, inequality_values, max_violation, Inequality,
+    bounds, constraint_multipliers, inequalities, inequality_values, max_violation, Inequality,
 };
 use super::evaluator::{Evaluator, Solved};
 use super::measures::{Measure, StudyMetric};
@@ -408,19 +408,7 @@ pub fn solve(
     if let Ok(rs) = ev.solve(&reported) {
         violation = max_violation(&inequality_values(study, &ineqs, &rs));
     }
-    let multipliers = study
-        .constraints
-        .iter()
-        .enumerate()
-        .map(|(i, _)| {
-            ineqs
-                .iter()
-                .zip(&duals)
-                .filter(|(q, _)| q.index == i)
-                .map(|(q, l)| q.sign * l)
-                .sum()
-        })
-        .collect();
+    let multipliers = constraint_multipliers(study, &ineqs, &duals);
     Ok(OptimisationResult {
         status,
         x: reported,

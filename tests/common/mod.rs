@@ -46,18 +46,11 @@ pub fn hpopt(dir: &Path, args: &[&str]) -> std::process::Output {
 
 /// Reads a CSV into a header and rows of numbers.
 pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let mut r = csv::Reader::from_path(path).expect("csv opens");
-    let headers = r
-        .headers()
-        .expect("csv has headers")
+    let (headers, rows) = read_csv_loose(path);
+    let rows = rows
         .iter()
-        .map(String::from)
-        .collect();
-    let rows = r
-        .records()
-        .map(|rec| {
-            rec.expect("csv row")
-                .iter()
+        .map(|r| {
+            r.iter()
                 .map(|v| v.parse::<f64>().expect("numeric cell"))
                 .collect()
         })
