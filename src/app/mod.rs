@@ -44,6 +44,23 @@ pub fn run(cli: Cli) -> Result<u8, Error> {
     }
 }
 
+/// Writes a line to stdout, ignoring a closed pipe (`hpopt … | head` must
+/// not panic).
+macro_rules! sayln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout().lock(), $($arg)*);
+    }};
+}
+/// Writes to stdout, ignoring a closed pipe.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stdout().lock(), $($arg)*);
+    }};
+}
+pub(crate) use {say, sayln};
+
 /// `results/<stem of path>/` unless `out` is given.
 pub(crate) fn output_dir(path: &Path, out: Option<&Path>) -> PathBuf {
     match out {

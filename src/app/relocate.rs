@@ -121,6 +121,6 @@ pub fn run(config: &Path, moves: &[String], out: Option<&Path>) -> Result<u8, Er
         Replace::Directory,
     )?;
     super::run::print_summary(&cmp);
-    println!("wrote {}/", dir.display());
+    super::sayln!("wrote {}/", dir.display());
     Ok(0)
 }

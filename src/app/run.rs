@@ -10,13 +10,13 @@ use std::path::{Path, PathBuf};
 /// Prints the short summary of a comparison.
 pub fn print_summary(c: &Comparison) {
     let j = c.summary_json();
-    println!(
+    super::sayln!(
         "{} {}: status {}",
         j["kind"].as_str().unwrap_or(""),
         c.study.name,
         j["status"].as_str().unwrap_or("")
     );
-    println!(
+    super::sayln!(
         "objective {} ({}): baseline {:.6} -> {} {:.6}",
         c.study.objective.name(),
         c.study.objective.unit(),
@@ -25,7 +25,7 @@ pub fn print_summary(c: &Comparison) {
         j["objective"]["optimum"].as_f64().unwrap_or(f64::NAN)
     );
     for v in j["variables"].as_array().into_iter().flatten() {
-        println!(
+        super::sayln!(
             "  {:<6} {:>10.3} -> {:>10.3} ({:+.3} mm){}",
             v["coordinate"].as_str().unwrap_or(""),
             v["baseline"].as_f64().unwrap_or(f64::NAN),
@@ -38,7 +38,7 @@ pub fn print_summary(c: &Comparison) {
         );
     }
     for (name, m) in j["metrics"].as_object().into_iter().flatten() {
-        println!(
+        super::sayln!(
             "  {:<28} {:>12.4} -> {:>12.4} {}",
             name,
             m["baseline"].as_f64().unwrap_or(f64::NAN),
@@ -67,10 +67,14 @@ pub fn run(path: &Path, out: Option<&Path>, dump_qp: Option<&Path>) -> Result<u8
         Replace::Directory,
     )?;
     print_summary(&cmp);
-    println!(
+    super::sayln!(
         "{} iterations, {} evaluations, {:.3} s, KKT {:.2e}, violation {:.2e}",
-        result.iterations, result.evaluations, result.wall_time_s, result.kkt, result.max_violation
+        result.iterations,
+        result.evaluations,
+        result.wall_time_s,
+        result.kkt,
+        result.max_violation
     );
-    println!("wrote {}/", dir.display());
+    super::sayln!("wrote {}/", dir.display());
     Ok(result.status.exit_code())
 }

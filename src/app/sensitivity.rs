@@ -157,9 +157,9 @@ pub fn run(o: &Options) -> Result<u8, Error> {
     ));
     let dir = super::output_dir(o.config, o.out);
     write_atomically(&dir, &files, Replace::Files)?;
-    print!("{text}");
+    super::say!("{text}");
     for (name, _) in &files {
-        println!("wrote {}", dir.join(name).display());
+        super::sayln!("wrote {}", dir.join(name).display());
     }
     Ok(0)
 }

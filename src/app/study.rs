@@ -31,7 +31,7 @@ pub fn run(file: &Path, out: Option<&Path>, threads: usize) -> Result<u8, Error>
         &report.files().map_err(Error::Report)?,
         Replace::Directory,
     )?;
-    print!(
+    super::say!(
         "{}",
         report
             .summary_md()
@@ -39,7 +39,7 @@ pub fn run(file: &Path, out: Option<&Path>, threads: usize) -> Result<u8, Error>
             .next()
             .unwrap_or("")
     );
-    println!("wrote {}/", dir.display());
+    super::sayln!("wrote {}/", dir.display());
     let all_ok = outcomes.iter().all(|o| o.status.is_ok());
     Ok(if all_ok { 0 } else { 1 })
 }

@@ -109,10 +109,10 @@ pub fn run(config: &Path, out: Option<&Path>, compare: bool) -> Result<u8, Error
     ));
     let dir = super::output_dir(config, out);
     write_atomically(&dir, &files, Replace::Files)?;
-    print!("{summary}");
-    print!("{notes}");
+    super::say!("{summary}");
+    super::say!("{notes}");
     for (name, _) in &files {
-        println!("wrote {}", dir.join(name).display());
+        super::sayln!("wrote {}", dir.join(name).display());
     }
     Ok(0)
 }

@@ -154,12 +154,26 @@ impl BoxProblem for AlProblem<'_, '_> {
 
 /// Runs the L-BFGS method on `study` from its baseline.
 pub fn solve(study: &Study, ev: &Evaluator) -> Result<OptimisationResult, argmin::core::Error> {
+    solve_from(study, ev, &study.baseline(), None)
+}
+
+/// Runs the L-BFGS method from `x0`, with starting multipliers `lambda0`
+/// (one per inequality of [`inequalities`]; zero when `None`).
+pub fn solve_from(
+    study: &Study,
+    ev: &Evaluator,
+    x0: &[f64],
+    lambda0: Option<&[f64]>,
+) -> Result<OptimisationResult, argmin::core::Error> {
     let t0 = Instant::now();
     let ineqs = inequalities(study);
     let (lower, upper) = bounds(study);
     let settings = &study.solver;
-    let mut x = project(&DVector::from_vec(study.baseline()), &lower, &upper);
-    let mut lambda = vec![0.0; ineqs.len()];
+    let mut x = project(&DVector::from_vec(x0.to_vec()), &lower, &upper);
+    let mut lambda = match lambda0 {
+        Some(l) if l.len() == ineqs.len() => l.iter().map(|v| v.max(0.0)).collect(),
+        _ => vec![0.0; ineqs.len()],
+    };
     let mut mu = MU_START;
     let mut prev_violation = f64::INFINITY;
     let mut iterations = 0;

@@ -40,7 +40,10 @@ const ETA_ACCEPT: f64 = 0.1;
 const ETA_GROW: f64 = 0.75;
 /// Iterates this close to a bound (mm) are put on it: the interior-point
 /// QP stops a hair inside, and an active bound should read exactly.
-const SNAP_MM: f64 = 1e-7;
+const SNAP_MM: f64 = 1e-9;
+/// Steps shorter than this (mm) do not update the Hessian: their gradient
+/// differences are dominated by the solves' rounding.
+const BFGS_MIN_STEP_MM: f64 = 1e-4;
 /// Curvature of the starting Hessian when no Gauss–Newton term exists.
 const IDENTITY_CURVATURE: f64 = 1e-3;
 
@@ -200,6 +203,23 @@ fn snap(x: &[f64], d: &[f64], lower: &[f64], upper: &[f64]) -> Vec<f64> {
         .collect()
 }
 
+/// Σ max(0, c_k + ∇c_kᵀδ): the ℓ1 violation the linearised constraints
+/// predict after the step δ (a range limit through its epigraph).
+fn linear_violation(lin: &[LinearInequality], d: &[f64]) -> f64 {
+    let dot = |g: &[f64]| g.iter().zip(d).map(|(a, b)| a * b).sum::<f64>();
+    lin.iter()
+        .map(|c| match &c.range {
+            Some((r, jac, limit)) => {
+                let v: Vec<f64> = r.iter().zip(jac).map(|(r, g)| r + dot(g)).collect();
+                let range = v.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+                    - v.iter().cloned().fold(f64::INFINITY, f64::min);
+                (range - limit).max(0.0)
+            }
+            None => (c.value + dot(&c.grad)).max(0.0),
+        })
+        .sum()
+}
+
 fn l1_violation(values: &[(f64, Vec<f64>)]) -> f64 {
     values.iter().map(|(c, _)| c.max(0.0)).sum()
 }
@@ -325,8 +345,12 @@ pub fn solve(
             break;
         }
         let viol1 = l1_violation(&values);
-        let pred = (f - obj.predict(&sol.step, &hessian)) + nu * (viol1 - slack_sum);
+        // The model's decrease for the step actually taken (snapping onto a
+        // bound moves a variable by up to SNAP_MM beyond the QP's step).
         let xt = snap(&x, &sol.step, &lower, &upper);
+        let taken: Vec<f64> = (0..n).map(|i| xt[i] - x[i]).collect();
+        let pred =
+            (f - obj.predict(&taken, &hessian)) + nu * (viol1 - linear_violation(&lin, &taken));
         let merit = |st: &Solved| {
             model(study, st).value() + nu * l1_violation(&inequality_values(study, &ineqs, st))
         };
@@ -334,7 +358,8 @@ pub fn solve(
         let mut accepted: Option<(Vec<f64>, Solved, f64)> = None;
         match ev.solve(&xt) {
             Err(e) => log.push(format!(
-                "iteration {iterations}: trial point rejected ({e}); trust region shrunk"
+                "iteration {iterations}: trial point rejected ({}): {e}; trust region shrunk",
+                ev.describe(&xt)
             )),
             Ok(st) => {
                 let rho = if pred > 0.0 {
@@ -374,7 +399,9 @@ pub fn solve(
                 let g_new =
                     lagrangian_gradient(study, &sn, &inequality_values(study, &ineqs, &sn), &duals);
                 let y: Vec<f64> = (0..n).map(|i| g_new[i] - g_old[i]).collect();
-                damped_bfgs(&mut hessian, &step, &y);
+                if step.iter().fold(0.0_f64, |m, v| m.max(v.abs())) >= BFGS_MIN_STEP_MM {
+                    damped_bfgs(&mut hessian, &step, &y);
+                }
                 x = xn;
                 s = sn;
                 if rho > ETA_GROW && step_len >= 0.99 * radius {
@@ -393,6 +420,25 @@ pub fn solve(
     }
     if status == Status::Unsolved {
         status = Status::MaxIterations;
+    }
+    if status == Status::Stalled
+        && max_violation(&inequality_values(study, &ineqs, &s)) <= settings.feasibility_tolerance
+    {
+        // The trust region collapsed short of the KKT tolerance at a feasible
+        // point (the model is no longer trustworthy at the solves' rounding):
+        // finish with the augmented-Lagrangian L-BFGS, warm-started with the
+        // QP's multipliers.
+        log.push(format!(
+            "iteration {iterations}: trust region collapsed at a feasible point (KKT {kkt:.2e}); finishing with the augmented-Lagrangian L-BFGS from there"
+        ));
+        let mut polished = super::augmented_lagrangian::solve_from(study, ev, &x, Some(&duals))
+            .map_err(|e| e.to_string())?;
+        log.append(&mut polished.log);
+        polished.log = log;
+        polished.iterations += iterations;
+        polished.wall_time_s = t0.elapsed().as_secs_f64();
+        polished.evaluations = ev.evaluations();
+        return Ok(polished);
     }
     let final_values = inequality_values(study, &ineqs, &s);
     let mut violation = max_violation(&final_values);
