@@ -20,7 +20,12 @@
 //! * [`config`]: TOML files, raw → validated.
 //! * [`kinematics`]: constraints, Newton position solve, twist, sweep.
 //! * [`metrics`]: camber, toe, contact point, roll centre, motion ratio.
-//! * [`report`]: column schema, CSV, summaries, atomic output.
+//! * [`sensitivity`]: exact derivatives of every curve with respect to every
+//!   hard point (implicit function theorem), the paper's Table 1 (Eq. 20–22).
+//! * [`optimise`]: studies, metrics with gradients, ride height, the
+//!   projected L-BFGS / augmented-Lagrangian and Clarabel SQP methods.
+//! * [`study`]: parameter bound studies in parallel.
+//! * [`report`]: column schema, CSV, summaries, SVG plots, HTML, atomic output.
 //! * [`app`], [`cli`]: the command-line tool.
 
 pub mod app;

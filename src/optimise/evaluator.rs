@@ -8,7 +8,7 @@ use super::study::Study;
 use crate::geometry::GeometryError;
 use crate::kinematics::{KinematicState, NewtonSettings, SolveError, SweepWorkspace};
 use crate::metrics::{evaluate, evaluate_all, StepMetrics};
-use crate::sensitivity::tangent::{coordinate_tangent, Direct};
+use crate::sensitivity::tangent::{Direct, StepBasis};
 use crate::sensitivity::CurveSensitivities;
 use std::cell::RefCell;
 
@@ -175,9 +175,10 @@ impl<'a> Evaluator<'a> {
         evaluate_all(&geo, &ws, &mut rows);
         let dstate = KinematicState::design(&geo, &self.settings)?;
         let design = evaluate(&geo, &dstate);
+        let basis = StepBasis::new(&geo, &dstate);
         let design_tangents = directs
             .iter()
-            .map(|d| coordinate_tangent(&geo, &dstate, *d).metrics)
+            .map(|d| basis.coordinate(*d).metrics)
             .collect();
         let ride_height = ride_height_change(&geo, &dstate, &self.pre, &directs, &self.settings)?;
         Ok(Solved {

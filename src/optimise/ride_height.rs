@@ -14,7 +14,7 @@
 use crate::geometry::Geometry;
 use crate::kinematics::{KinematicState, NewtonSettings, SolveError};
 use crate::metrics::evaluate;
-use crate::sensitivity::tangent::{coordinate_tangent, travel_tangent, Direct};
+use crate::sensitivity::tangent::{Direct, StepBasis};
 
 /// Newton iterations for z*, and the relative load tolerance.
 const MAX_ITERATIONS: usize = 30;
@@ -66,16 +66,17 @@ pub fn ride_height_change(
     for _ in 0..MAX_ITERATIONS {
         st.advance(geo, z, s)?;
         let m = evaluate(geo, &st);
+        let basis = StepBasis::new(geo, &st);
         let spring_force = pre.force + pre.rate * (pre.length - m.spring_length);
         let load = spring_force * m.motion_ratio;
         let dz_load = pre.rate * m.motion_ratio * m.motion_ratio
-            + spring_force * travel_tangent(geo, &st).metrics.motion_ratio;
+            + spring_force * basis.travel().metrics.motion_ratio;
         let err = load - pre.load;
         if err.abs() <= LOAD_REL_TOL * pre.load {
             let grad = directs
                 .iter()
                 .map(|d| {
-                    let t = coordinate_tangent(geo, &st, *d).metrics;
+                    let t = basis.coordinate(*d).metrics;
                     (-pre.rate * t.spring_length * m.motion_ratio + spring_force * t.motion_ratio)
                         / dz_load
                 })

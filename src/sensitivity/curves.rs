@@ -1,7 +1,7 @@
 //! Sensitivities of every curve: d(parameter at step j)/d(coordinate k) for
 //! every step of a solved sweep and every requested coordinate.
 
-use super::tangent::{coordinate_tangent, Direct};
+use super::tangent::{Direct, StepBasis};
 use crate::geometry::{Coordinate, Geometry};
 use crate::kinematics::SweepWorkspace;
 use crate::metrics::StepMetrics;
@@ -35,9 +35,10 @@ impl CurveSensitivities {
         self.steps = ws.states.len();
         self.values.clear();
         for st in &ws.states {
+            let basis = StepBasis::new(geo, st);
             for c in &self.coordinates {
                 if let Some(d) = Direct::of(*c) {
-                    self.values.push(coordinate_tangent(geo, st, d).metrics);
+                    self.values.push(basis.coordinate(d).metrics);
                 }
             }
         }
