@@ -211,7 +211,7 @@ impl BoundStudyReport<'_> {
     pub fn summary_md(&self) -> String {
         let bs = self.study;
         let mut s = format!(
-            "# hpopt bound study: {}\n\nBase study: {} (objective {}, {} constraints, solver {}). {} cases in {:.2} s on {} threads.\n\n",
+            "# hpopt bound study: {}\n\nBase study: {} (objective {}, {} constraints, solver {}). {} cases in {:.2} s (threads: {}).\n\n",
             bs.name,
             bs.base.name,
             bs.base.objective.name(),
