@@ -136,11 +136,21 @@ mod tests {
     #[test]
     fn names_round_trip() {
         for c in Coordinate::link_coordinates() {
-            let back: Coordinate = c.to_string().parse().unwrap();
+            let back: Coordinate = c.to_string().parse().expect("a written name parses back");
             assert_eq!(back, c);
-            assert_eq!(Coordinate::link_coordinates()[c.link_index().unwrap()], c);
+            assert_eq!(
+                Coordinate::link_coordinates()
+                    [c.link_index().expect("a link coordinate has an index")],
+                c
+            );
         }
-        assert_eq!("A5.z".parse::<Coordinate>().unwrap().link_index(), Some(14));
+        assert_eq!(
+            "A5.z"
+                .parse::<Coordinate>()
+                .expect("A5.z is valid")
+                .link_index(),
+            Some(14)
+        );
         assert!("A6.z".parse::<Coordinate>().is_err());
         assert!("B0.w".parse::<Coordinate>().is_err());
     }

@@ -155,7 +155,7 @@ mod tests {
     #[test]
     fn solves_the_full_system() {
         let r = rows();
-        let lu = Lu6::factor(&r).unwrap();
+        let lu = Lu6::factor(&r).expect("the test Jacobian is regular");
         let b = Vector6::new(1.0, -2.0, 3.0, 0.5, 0.0, 7.0);
         let x = lu.solve(&b);
         assert!(

@@ -227,10 +227,11 @@ mod tests {
             env!("CARGO_MANIFEST_DIR"),
             "/configs/five_link.toml"
         )))
-        .unwrap();
+        .expect("the reference geometry loads");
         let g = &f.geometry;
-        let q = velocities(g, &VelocityPoints::design(g)).unwrap();
-        let st = crate::kinematics::KinematicState::design(g, &Default::default()).unwrap();
+        let q = velocities(g, &VelocityPoints::design(g)).expect("[A] is regular at design");
+        let st = crate::kinematics::KinematicState::design(g, &Default::default())
+            .expect("the design assembles");
         assert!((q[V_B0X] - st.twist.linear.x).abs() < 1e-10);
         assert!((q[V_B0Y] - st.twist.linear.y).abs() < 1e-10);
         for k in 0..3 {

@@ -298,9 +298,12 @@ mod tests {
         let res = Executor::new(p, ProjectedLbfgs::new(1e-10))
             .configure(|s: LbfgsState| s.param(DVector::from_vec(x0)).max_iters(200))
             .run()
-            .unwrap();
+            .expect("the solver runs on the test problem");
         (
-            res.state.get_param().unwrap().clone(),
+            res.state
+                .get_param()
+                .expect("the solver keeps an iterate")
+                .clone(),
             res.solver.log.clone(),
             res.state.get_termination_reason().cloned(),
         )
