@@ -23,6 +23,7 @@ fn end_to_end(name: &str, method: Option<SolverMethod>) -> usize {
     let run = optimise(study, None).expect("study runs");
     let outcome = run.outcome(study);
     let data = RunData {
+        pareto: None,
         study,
         outcome: &outcome,
         baseline: &run.baseline,

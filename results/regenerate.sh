@@ -18,6 +18,7 @@ $hp run configs/min_camber.toml
 $hp run configs/dw_bump_steer.toml
 $hp run configs/macpherson_camber.toml
 $hp run configs/dw_min_camber.toml
+$hp run configs/pareto.toml
 $hp study configs/bound_study.toml
 # sensitivity.csv is large and regenerated on demand, not committed.
 rm -f results/five_link_sensitivity/sensitivity.csv

@@ -109,6 +109,7 @@ pub fn run(config: &Path, moves: &[String], out: Option<&Path>) -> Result<u8, Er
     })?;
     let outcome = RunOutcome::new(&study, &baseline, &relocated, None);
     let data = RunData {
+        pareto: None,
         study: &study,
         outcome: &outcome,
         baseline: &baseline,

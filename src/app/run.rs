@@ -40,7 +40,17 @@ pub fn run(path: &Path, out: Option<&Path>, dump_qp: Option<&Path>) -> Result<u8
         source: Box::new(source),
     })?;
     let outcome = run.outcome(study);
+    let front = match &sf.pareto {
+        None => None,
+        Some(spec) => Some(hpopt::optimise::pareto::front(study, &run, spec).map_err(
+            |source| Error::Optimise {
+                context: ctx(path),
+                source: Box::new(source),
+            },
+        )?),
+    };
     let data = RunData {
+        pareto: front.as_ref(),
         study,
         outcome: &outcome,
         baseline: &run.baseline,
@@ -54,5 +64,10 @@ pub fn run(path: &Path, out: Option<&Path>, dump_qp: Option<&Path>) -> Result<u8
     write_result_dir(&dir, &files, "run", &[path, &sf.geometry_file.path])?;
     say!("{}", data.text());
     super::sayln!("wrote {}/", dir.display());
-    Ok(run.result.status.exit_code())
+    let front_ok = front.as_ref().is_none_or(|f| f.all_converged());
+    Ok(if front_ok {
+        run.result.status.exit_code()
+    } else {
+        1
+    })
 }

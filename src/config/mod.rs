@@ -20,6 +20,6 @@ pub use geometry_file::{
 };
 pub use study_file::{
     geometry_path, load_study, parse_study, read_raw_study, study_from_parts, RawConstraint,
-    RawImport, RawObjective, RawSolver, RawStudy, RawVariable, StudyFile,
+    RawImport, RawObjective, RawPareto, RawSolver, RawStudy, RawTerm, RawVariable, StudyFile,
 };
 pub use text::read_text;

@@ -17,11 +17,14 @@ use super::raw::RawSweep;
 use super::text::{check_name, parse_toml, read_text};
 use super::{load_geometry, ConfigError, SweepMethod};
 use crate::optimise::measures::StudyMetric;
+use crate::optimise::pareto::ParetoSpec;
+use crate::optimise::target::{TargetCurve, TargetShape, Term, WeightedSum};
 use crate::optimise::{
     Constraint, Objective, SolverMethod, SolverSettings, Study, StudyError, Variable,
 };
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -41,6 +44,23 @@ pub struct RawStudy {
     /// "model.sub"`); read by [`crate::import::load_study`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub import: Option<RawImport>,
+    /// `[pareto]`: a front of the objective against a second measure.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pareto: Option<RawPareto>,
+}
+
+/// `[pareto]` of a study: `against = "toe_range"`, `points = 20`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawPareto {
+    /// The second measure (a constraint metric name).
+    pub against: String,
+    #[serde(default = "default_front_points")]
+    pub points: i64,
+}
+
+fn default_front_points() -> i64 {
+    20
 }
 
 /// `[import]` of a study whose geometry is a foreign file.
@@ -69,9 +89,38 @@ pub struct RawImport {
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawObjective {
+    /// The catalogue metric (empty for `measure = "weighted"`).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
     pub metric: String,
     #[serde(default = "default_measure")]
     pub measure: String,
+    /// `measure = "target"`: points `[travel_mm, value]` or `[travel_mm, value, weight]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target: Option<Vec<Vec<f64>>>,
+    /// `measure = "target"`: the target's value at design (default: the baseline's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target_design: Option<f64>,
+    /// `measure = "target"`: the target's gain per mm of travel.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target_gain: Option<f64>,
+    /// `measure = "weighted"`: the terms, each normalised by its baseline value.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub terms: Vec<RawTerm>,
+}
+
+/// One `[[objective.terms]]` table of a weighted objective.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawTerm {
+    pub metric: String,
+    #[serde(default = "default_measure")]
+    pub measure: String,
+    #[serde(default = "default_weight")]
+    pub weight: f64,
+}
+
+fn default_weight() -> f64 {
+    1.0
 }
 
 fn default_measure() -> String {
@@ -120,6 +169,8 @@ pub struct StudyFile {
     /// The geometry file it names.
     pub geometry_file: GeometryFile,
     pub study: Study,
+    /// The Pareto front it asks for, if any.
+    pub pareto: Option<ParetoSpec>,
     /// The file as read (written back, resolved, by reports).
     pub raw: RawStudy,
 }
@@ -247,18 +298,7 @@ pub fn study_from_parts(
             "a study uses the exact solve; remove `method` (here or in the geometry file)",
         ));
     }
-    let metric =
-        StudyMetric::objective(&raw.objective.metric, &raw.objective.measure).map_err(|e| {
-            ConfigError::invalid(
-                path,
-                "objective",
-                format!(
-                    "metric = {:?}, measure = {:?}",
-                    raw.objective.metric, raw.objective.measure
-                ),
-                e,
-            )
-        })?;
+    let (metric, pending) = objective(path, &raw.objective, &sw.sweep)?;
     if raw.variables.is_empty() {
         return Err(ConfigError::invalid(path, "variables", "[]", "a study needs at least one [[variables]] table (point = \"A5.z\", bounds = [-5.0, 5.0])"));
     }
@@ -353,23 +393,263 @@ pub fn study_from_parts(
         solver,
     )
     .map_err(|e| study_error(path, &raw, e))?;
-    if !relative.is_empty() {
-        resolve_changes(path, &raw, &mut study, &relative)?;
+    if !relative.is_empty() || pending != Pending::None {
+        resolve_baseline(path, &raw, &mut study, &relative, pending)?;
     }
+    let pareto = match &raw.pareto {
+        None => None,
+        Some(rp) => Some(pareto_spec(path, rp, &study)?),
+    };
     Ok(StudyFile {
         path: path.to_path_buf(),
         geometry_file: gfile,
         study,
+        pareto,
         raw,
     })
 }
 
-/// Sets the limits of `change` constraints from the baseline's values.
-fn resolve_changes(
+/// The `[pareto]` table, checked against the study.
+fn pareto_spec(path: &Path, rp: &RawPareto, study: &Study) -> Result<ParetoSpec, ConfigError> {
+    let against = StudyMetric::parse(&rp.against)
+        .map_err(|e| ConfigError::invalid(path, "pareto.against", &rp.against, e))?;
+    if against == study.objective.metric {
+        return Err(ConfigError::invalid(
+            path,
+            "pareto.against",
+            &rp.against,
+            "the second measure must differ from the objective",
+        ));
+    }
+    if let Some(why) = crate::optimise::study::unavailable(&study.geometry, &against) {
+        return Err(ConfigError::invalid(
+            path,
+            "pareto.against",
+            &rp.against,
+            why,
+        ));
+    }
+    if !(2..=200).contains(&rp.points) {
+        return Err(ConfigError::invalid(
+            path,
+            "pareto.points",
+            rp.points,
+            "expected a whole number of front points from 2 to 200",
+        ));
+    }
+    Ok(ParetoSpec {
+        against,
+        points: rp.points as usize,
+    })
+}
+
+/// What of the objective waits for the baseline's values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Pending {
+    None,
+    /// A weighted sum's normalisation.
+    Scales,
+    /// A gain target's design value.
+    TargetDesign,
+}
+
+/// The objective of an `[objective]` table.
+fn objective(
+    path: &Path,
+    o: &RawObjective,
+    sweep: &crate::kinematics::SweepSpec,
+) -> Result<(StudyMetric, Pending), ConfigError> {
+    let curve_only = |key: &str, present: bool| {
+        if present {
+            Err(ConfigError::invalid(
+                path,
+                format!("objective.{key}"),
+                "given",
+                format!(
+                    "`{key}` belongs to measure = \"target\" or \"weighted\", not measure = {:?}",
+                    o.measure
+                ),
+            ))
+        } else {
+            Ok(())
+        }
+    };
+    match o.measure.as_str() {
+        "weighted" => {
+            curve_only(
+                "target",
+                o.target.is_some() || o.target_design.is_some() || o.target_gain.is_some(),
+            )?;
+            if !o.metric.is_empty() {
+                return Err(ConfigError::invalid(path, "objective.metric", &o.metric, "a weighted objective names its metrics in [[objective.terms]] (metric, measure, weight); remove objective.metric"));
+            }
+            if o.terms.is_empty() || o.terms.len() > 50 {
+                return Err(ConfigError::invalid(path, "objective.terms", o.terms.len(), "measure = \"weighted\" needs 1 to 50 [[objective.terms]] tables (metric = \"camber\", measure = \"rms\", weight = 1.0)"));
+            }
+            let mut terms = Vec::with_capacity(o.terms.len());
+            for (i, t) in o.terms.iter().enumerate() {
+                let m = StudyMetric::objective(&t.metric, &t.measure).map_err(|e| {
+                    ConfigError::invalid(
+                        path,
+                        format!("objective.terms[{i}]"),
+                        format!("metric = {:?}, measure = {:?}", t.metric, t.measure),
+                        e,
+                    )
+                })?;
+                if !m.is_smooth() {
+                    return Err(ConfigError::invalid(path, format!("objective.terms[{i}].measure"), &t.measure, "a weighted sum takes smooth terms (\"rms\" or \"value\"); a range or absolute value belongs in a constraint or a [pareto] front"));
+                }
+                if !(t.weight.is_finite() && t.weight > 0.0 && t.weight <= 1e6) {
+                    return Err(ConfigError::invalid(
+                        path,
+                        format!("objective.terms[{i}].weight"),
+                        t.weight,
+                        "expected a weight in (0, 1e6]",
+                    ));
+                }
+                terms.push(Term {
+                    metric: m,
+                    weight: t.weight,
+                    scale: 1.0,
+                    written: (t.metric.clone(), t.measure.clone()),
+                });
+            }
+            Ok((
+                StudyMetric::Weighted(Arc::new(WeightedSum { terms })),
+                Pending::Scales,
+            ))
+        }
+        "target" => {
+            curve_only("terms", !o.terms.is_empty())?;
+            let metric = crate::metrics::Metric::parse(&o.metric)
+                .map_err(|e| ConfigError::invalid(path, "objective.metric", &o.metric, e))?;
+            let (shape, pending) = match (&o.target, o.target_design, o.target_gain) {
+                (Some(points), None, None) => (
+                    TargetShape::Points(target_points(path, points, sweep)?),
+                    Pending::None,
+                ),
+                (None, design, Some(gain)) => {
+                    if !(gain.is_finite() && gain.abs() <= 1e6) {
+                        return Err(ConfigError::invalid(
+                            path,
+                            "objective.target_gain",
+                            gain,
+                            "expected a finite gain per mm within ±1e6",
+                        ));
+                    }
+                    match design {
+                        Some(d) if !(d.is_finite() && d.abs() <= 1e6) => {
+                            return Err(ConfigError::invalid(
+                                path,
+                                "objective.target_design",
+                                d,
+                                "expected a finite value within ±1e6",
+                            ));
+                        }
+                        Some(d) => (TargetShape::Gain { design: d, gain }, Pending::None),
+                        None => (
+                            TargetShape::Gain { design: 0.0, gain },
+                            Pending::TargetDesign,
+                        ),
+                    }
+                }
+                _ => {
+                    return Err(ConfigError::invalid(path, "objective.target", "missing or mixed", "measure = \"target\" needs either `target = [[travel_mm, value], ...]` (optionally a third column: weight) or `target_gain` (per mm) with an optional `target_design` (default: the baseline's value)"));
+                }
+            };
+            Ok((
+                StudyMetric::Target(Arc::new(TargetCurve { metric, shape })),
+                pending,
+            ))
+        }
+        _ => {
+            curve_only(
+                "target",
+                o.target.is_some() || o.target_design.is_some() || o.target_gain.is_some(),
+            )?;
+            curve_only("terms", !o.terms.is_empty())?;
+            let m = StudyMetric::objective(&o.metric, &o.measure).map_err(|e| {
+                ConfigError::invalid(
+                    path,
+                    "objective",
+                    format!("metric = {:?}, measure = {:?}", o.metric, o.measure),
+                    e,
+                )
+            })?;
+            Ok((m, Pending::None))
+        }
+    }
+}
+
+/// The points of `objective.target`, checked: 2 to 10000 rows of
+/// `[travel, value(, weight)]`, travel increasing, covering the sweep.
+fn target_points(
+    path: &Path,
+    points: &[Vec<f64>],
+    sweep: &crate::kinematics::SweepSpec,
+) -> Result<Vec<[f64; 3]>, ConfigError> {
+    let key = "objective.target";
+    if points.len() < 2 || points.len() > 10_000 {
+        return Err(ConfigError::invalid(
+            path,
+            key,
+            format!("{} points", points.len()),
+            "expected 2 to 10000 points [travel_mm, value] or [travel_mm, value, weight]",
+        ));
+    }
+    let mut out = Vec::with_capacity(points.len());
+    for (i, p) in points.iter().enumerate() {
+        let k = format!("{key}[{i}]");
+        if !(p.len() == 2 || p.len() == 3) || !p.iter().all(|v| v.is_finite() && v.abs() <= 1e6) {
+            return Err(ConfigError::invalid(path, &k, p, "expected [travel_mm, value] or [travel_mm, value, weight], finite numbers within ±1e6"));
+        }
+        let w = p.get(2).copied().unwrap_or(1.0);
+        if w < 0.0 {
+            return Err(ConfigError::invalid(path, &k, p, "a weight must be ≥ 0"));
+        }
+        if let Some(prev) = out.last().map(|q: &[f64; 3]| q[0]) {
+            if p[0] <= prev {
+                return Err(ConfigError::invalid(
+                    path,
+                    &k,
+                    p,
+                    format!("travel must increase from point to point (the previous is {prev} mm)"),
+                ));
+            }
+        }
+        out.push([p[0], p[1], w]);
+    }
+    let (lo, hi) = (out[0][0], out[out.len() - 1][0]);
+    if sweep.min < lo || sweep.max > hi {
+        return Err(ConfigError::invalid(
+            path,
+            key,
+            format!("travel {lo} to {hi} mm"),
+            format!(
+                "the target must cover the sweep, {} to {} mm; add points or narrow [sweep] travel",
+                sweep.min, sweep.max
+            ),
+        ));
+    }
+    if out.iter().all(|p| p[2] == 0.0) {
+        return Err(ConfigError::invalid(
+            path,
+            key,
+            "all weights 0",
+            "at least one point needs a positive weight",
+        ));
+    }
+    Ok(out)
+}
+
+/// Resolves what waits for the baseline: the limits of `change`
+/// constraints, a weighted sum's scales, a gain target's design value.
+fn resolve_baseline(
     path: &Path,
     raw: &RawStudy,
     study: &mut Study,
     relative: &[(usize, f64, f64)],
+    pending: Pending,
 ) -> Result<(), ConfigError> {
     let (_, base) = crate::optimise::evaluate_baseline(study).map_err(|e| {
         ConfigError::invalid(
@@ -379,6 +659,40 @@ fn resolve_changes(
             format!("the baseline must evaluate to resolve `change` limits: {e}"),
         )
     })?;
+    let mut objective = study.objective.clone();
+    match (&objective.metric, pending) {
+        (StudyMetric::Weighted(w), Pending::Scales) => {
+            let mut w = (**w).clone();
+            for (i, t) in w.terms.iter_mut().enumerate() {
+                let v = base.value(&t.metric).value;
+                if !v.is_finite() {
+                    return Err(ConfigError::invalid(path, format!("objective.terms[{i}]"), t.metric.name(), format!("the baseline's value is not a finite number ({v}), so it cannot normalise the term")));
+                }
+                t.scale = if v.abs() > 1e-12 { v.abs() } else { 1.0 };
+            }
+            objective.metric = StudyMetric::Weighted(Arc::new(w));
+        }
+        (StudyMetric::Target(t), Pending::TargetDesign) => {
+            let v = base.design[t.metric];
+            if !v.is_finite() {
+                return Err(ConfigError::invalid(
+                    path,
+                    "objective.target_design",
+                    "(baseline)",
+                    format!(
+                        "the baseline's {} at design is not a finite number; give target_design",
+                        t.metric.key()
+                    ),
+                ));
+            }
+            let mut t = (**t).clone();
+            if let TargetShape::Gain { design, .. } = &mut t.shape {
+                *design = v;
+            }
+            objective.metric = StudyMetric::Target(Arc::new(t));
+        }
+        _ => {}
+    }
     let mut constraints = study.constraints.clone();
     for &(i, lo, hi) in relative {
         let v = base.value(&constraints[i].metric).value;
@@ -400,7 +714,7 @@ fn resolve_changes(
         study.name.clone(),
         study.geometry.clone(),
         study.sweep,
-        study.objective.clone(),
+        objective,
         study.variables.clone(),
         constraints,
         study.solver,

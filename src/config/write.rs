@@ -6,7 +6,7 @@ use super::raw::{
     RawArm, RawGeometryFile, RawLink, RawPoint, RawRack, RawRoll, RawSpring, RawSteering,
     RawSteeringAxis, RawStrut, RawSuspension, RawSweep, RawVehicle, RawWheel,
 };
-use super::study_file::{RawConstraint, RawObjective, RawSolver, RawStudy, RawVariable};
+use super::study_file::{RawConstraint, RawObjective, RawSolver, RawStudy, RawTerm, RawVariable};
 use crate::geometry::{AxisSpec, Axle, Geometry, MountSpec, Mounting};
 use crate::kinematics::SweepSpec;
 use crate::optimise::Study;
@@ -169,10 +169,7 @@ pub fn study_to_raw(study: &Study, geometry: &str) -> RawStudy {
             steps: Some(study.sweep.steps as i64),
             ..RawSweep::default()
         }),
-        objective: RawObjective {
-            metric: study.objective.written.0.clone(),
-            measure: study.objective.written.1.clone(),
-        },
+        objective: objective_to_raw(&study.objective),
         variables: study
             .variables
             .iter()
@@ -199,5 +196,50 @@ pub fn study_to_raw(study: &Study, geometry: &str) -> RawStudy {
             feasibility_tolerance: Some(sv.feasibility_tolerance),
         }),
         import: None,
+        pareto: None,
     }
+}
+
+/// The `[objective]` table of a typed objective (a target's design value
+/// and a weighted sum's scales as resolved; scales are recomputed from the
+/// baseline when read back).
+fn objective_to_raw(o: &crate::optimise::Objective) -> RawObjective {
+    use crate::optimise::measures::StudyMetric;
+    use crate::optimise::target::TargetShape;
+    let mut r = RawObjective {
+        metric: o.written.0.clone(),
+        measure: o.written.1.clone(),
+        target: None,
+        target_design: None,
+        target_gain: None,
+        terms: Vec::new(),
+    };
+    match &o.metric {
+        StudyMetric::Target(t) => {
+            r.metric = t.metric.key().to_string();
+            r.measure = "target".into();
+            match &t.shape {
+                TargetShape::Points(p) => r.target = Some(p.iter().map(|q| q.to_vec()).collect()),
+                TargetShape::Gain { design, gain } => {
+                    r.target_design = Some(*design);
+                    r.target_gain = Some(*gain);
+                }
+            }
+        }
+        StudyMetric::Weighted(w) => {
+            r.metric = String::new();
+            r.measure = "weighted".into();
+            r.terms = w
+                .terms
+                .iter()
+                .map(|t| RawTerm {
+                    metric: t.written.0.clone(),
+                    measure: t.written.1.clone(),
+                    weight: t.weight,
+                })
+                .collect();
+        }
+        _ => {}
+    }
+    r
 }

@@ -43,7 +43,21 @@ impl Solved {
     /// A study metric with its gradient and structure.
     pub fn value(&self, m: &StudyMetric) -> Value {
         let n = self.x.len();
-        match *m {
+        match m {
+            StudyMetric::Target(t) => self.target_value(t),
+            StudyMetric::Weighted(w) => {
+                let mut value = 0.0;
+                let mut gradient = vec![0.0; n];
+                for term in &w.terms {
+                    let v = self.value(&term.metric);
+                    let f = term.weight / term.scale;
+                    value += f * v.value;
+                    for (g, d) in gradient.iter_mut().zip(&v.gradient) {
+                        *g += f * d;
+                    }
+                }
+                Value::smooth(value, gradient)
+            }
             StudyMetric::RideHeightChange => {
                 let (v, g) = self
                     .ride_height
@@ -51,7 +65,7 @@ impl Solved {
                     .unwrap_or((f64::NAN, vec![f64::NAN; n]));
                 Value::smooth(v, g)
             }
-            StudyMetric::Curve { metric, measure } => {
+            &StudyMetric::Curve { metric, measure } => {
                 let design_grad: Vec<f64> =
                     self.design_tangents.iter().map(|t| t[metric]).collect();
                 let m0 = self.design[metric];
@@ -127,6 +141,40 @@ impl Solved {
         }
     }
 
+    /// The target-curve objective of [`super::target`]: weighted mean
+    /// square of r_j = m_j − τ(t_j), with its least-squares structure.
+    fn target_value(&self, t: &super::target::TargetCurve) -> Value {
+        let n = self.x.len();
+        let m = t.metric;
+        let (mut r, mut w, mut jac) = (Vec::new(), Vec::new(), Vec::new());
+        for (j, row) in self.rows.iter().enumerate() {
+            // The study checked that the sweep lies within the target.
+            let (tau, wj) = t.at(row[Metric::Travel]).unwrap_or((f64::NAN, 0.0));
+            r.push(row[m] - tau);
+            w.push(wj);
+            jac.push((0..n).map(|k| self.sens.at(j, k)[m]).collect::<Vec<f64>>());
+        }
+        let total: f64 = w.iter().sum();
+        let weights: Vec<f64> = w.iter().map(|x| x / total).collect();
+        let value = r.iter().zip(&weights).map(|(r, w)| w * r * r).sum();
+        let gradient = (0..n)
+            .map(|k| {
+                (0..r.len())
+                    .map(|j| 2.0 * weights[j] * r[j] * jac[j][k])
+                    .sum()
+            })
+            .collect();
+        Value {
+            value,
+            gradient,
+            structure: Structure::LeastSquares {
+                residuals: r,
+                jacobian: jac,
+                weights,
+            },
+        }
+    }
+
     /// The per-step residuals r_j = m_j − m_0 of a curve and their
     /// gradients (rows of the Jacobian).
     pub fn residuals(&self, metric: Metric) -> (Vec<f64>, Vec<Vec<f64>>) {
@@ -179,7 +227,7 @@ impl<'a> StudyProblem<'a> {
                 .collect(),
             coords: study.variables.iter().map(|v| v.coordinate).collect(),
             groups: Groups::of(&study.needed()),
-            ride_height: study.metrics().contains(&StudyMetric::RideHeightChange),
+            ride_height: study.needs_ride_height(),
             ws: RefCell::new(SweepWorkspace::new()),
         })
     }

@@ -18,7 +18,9 @@
 //! `<key>_abs`; `roll_centre_range` and `wheel_centre_lateral_range`
 //! stand for the roll-centre height's and the wheel centre's lateral range.
 
+use super::target::{TargetCurve, WeightedSum};
 use crate::metrics::Metric;
+use std::sync::Arc;
 
 /// How a parameter's curve is reduced to one number.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -31,10 +33,17 @@ pub enum Measure {
 }
 
 /// A scalar metric of a study: objective or constraint.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum StudyMetric {
-    Curve { metric: Metric, measure: Measure },
+    Curve {
+        metric: Metric,
+        measure: Measure,
+    },
     RideHeightChange,
+    /// Weighted mean square from a target curve ([`super::target`]).
+    Target(Arc<TargetCurve>),
+    /// Weighted sum of normalised metrics ([`super::target`]).
+    Weighted(Arc<WeightedSum>),
 }
 
 /// The constraint and summary metric names, for error messages.
@@ -110,6 +119,8 @@ impl StudyMetric {
     pub fn name(&self) -> String {
         match self {
             StudyMetric::RideHeightChange => "ride_height_change".into(),
+            StudyMetric::Target(t) => format!("{}_target", t.metric.key()),
+            StudyMetric::Weighted(_) => "weighted_sum".into(),
             StudyMetric::Curve { metric, measure } => {
                 let base = metric.key();
                 match measure {
@@ -127,26 +138,55 @@ impl StudyMetric {
         match self {
             StudyMetric::RideHeightChange => "mm",
             StudyMetric::Curve { metric, .. } => metric.unit(),
+            StudyMetric::Target(t) => match t.metric.unit() {
+                "deg" => "deg²",
+                "mm" => "mm²",
+                "deg/mm" => "(deg/mm)²",
+                "deg/deg" => "(deg/deg)²",
+                "%" => "%²",
+                "N/mm" => "(N/mm)²",
+                "mm/rad" => "(mm/rad)²",
+                _ => "-",
+            },
+            StudyMetric::Weighted(_) => "-",
         }
     }
 
-    /// The catalogue metric it reads, if any.
+    /// The catalogue metric it reads, if it reads one.
     pub fn metric(&self) -> Option<Metric> {
         match self {
             StudyMetric::Curve { metric, .. } => Some(*metric),
-            StudyMetric::RideHeightChange => None,
+            StudyMetric::Target(t) => Some(t.metric),
+            StudyMetric::RideHeightChange | StudyMetric::Weighted(_) => None,
+        }
+    }
+
+    /// Every catalogue metric it reads.
+    pub fn metrics(&self) -> Vec<Metric> {
+        match self {
+            StudyMetric::Weighted(w) => w.terms.iter().flat_map(|t| t.metric.metrics()).collect(),
+            other => other.metric().into_iter().collect(),
+        }
+    }
+
+    /// Whether it needs the ride-height change.
+    pub fn needs_ride_height(&self) -> bool {
+        match self {
+            StudyMetric::RideHeightChange => true,
+            StudyMetric::Weighted(w) => w.terms.iter().any(|t| t.metric.needs_ride_height()),
+            _ => false,
         }
     }
 
     /// Whether it can be non-differentiable (a range or an absolute value).
     pub fn is_smooth(&self) -> bool {
-        !matches!(
-            self,
-            StudyMetric::Curve {
-                measure: Measure::Range | Measure::AbsAtDesign,
-                ..
+        match self {
+            StudyMetric::Curve { measure, .. } => {
+                !matches!(measure, Measure::Range | Measure::AbsAtDesign)
             }
-        )
+            StudyMetric::Weighted(w) => w.terms.iter().all(|t| t.metric.is_smooth()),
+            _ => true,
+        }
     }
 }
 

@@ -21,6 +21,7 @@ pub mod kkt;
 pub mod lbfgs;
 pub mod measures;
 pub mod outcome;
+pub mod pareto;
 pub mod problem;
 pub mod qp;
 pub mod result;
@@ -28,6 +29,7 @@ pub mod ride_height;
 pub mod settings;
 pub mod sqp;
 pub mod study;
+pub mod target;
 
 pub use evaluator::{Rejection, Solved, StudyProblem};
 pub use outcome::RunOutcome;
@@ -45,6 +47,8 @@ pub enum OptimiseError {
     Baseline(Rejection),
     #[error("the reported point cannot be evaluated: {0}")]
     Reported(Rejection),
+    #[error("a derived study is not valid: {0}")]
+    Setup(StudyError),
 }
 
 /// The result of an optimisation with the evaluated baseline and optimum.

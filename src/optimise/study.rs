@@ -34,7 +34,7 @@ impl Variable {
 }
 
 /// A two-sided or one-sided constraint min ≤ metric ≤ max.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Constraint {
     pub metric: StudyMetric,
     pub min: Option<f64>,
@@ -86,6 +86,14 @@ pub fn unavailable(geo: &Geometry, m: &StudyMetric) -> Option<String> {
                 metric.unavailable_reason()
             )
         }),
+        StudyMetric::Target(t) => unavailable(
+            geo,
+            &StudyMetric::Curve {
+                metric: t.metric,
+                measure: super::measures::Measure::AtDesign,
+            },
+        ),
+        StudyMetric::Weighted(w) => w.terms.iter().find_map(|t| unavailable(geo, &t.metric)),
     }
 }
 
@@ -212,15 +220,20 @@ impl Study {
 
     /// Every study metric the study evaluates: objective, then constraints.
     pub fn metrics(&self) -> Vec<StudyMetric> {
-        std::iter::once(self.objective.metric)
-            .chain(self.constraints.iter().map(|c| c.metric))
+        std::iter::once(self.objective.metric.clone())
+            .chain(self.constraints.iter().map(|c| c.metric.clone()))
             .collect()
+    }
+
+    /// Whether any study metric needs the ride-height change.
+    pub fn needs_ride_height(&self) -> bool {
+        self.metrics().iter().any(|m| m.needs_ride_height())
     }
 
     /// The catalogue metrics whose derivatives the study needs.
     pub fn needed(&self) -> Vec<Metric> {
-        let mut v: Vec<Metric> = self.metrics().iter().filter_map(|m| m.metric()).collect();
-        if self.metrics().contains(&StudyMetric::RideHeightChange) {
+        let mut v: Vec<Metric> = self.metrics().iter().flat_map(|m| m.metrics()).collect();
+        if self.needs_ride_height() {
             v.extend([Metric::SpringLength, Metric::MotionRatio]);
         }
         v

@@ -153,6 +153,7 @@ pub fn curve_plots(
                 label: s.label.clone(),
                 x: 0.0,
                 y: q.value(geo, r),
+                legend: false,
             })
             .collect();
         let chart = Chart {

@@ -17,6 +17,7 @@ pub mod html;
 pub mod output;
 #[cfg(feature = "cli")]
 pub mod pages;
+pub mod pareto_report;
 #[cfg(feature = "cli")]
 pub mod plots;
 pub mod roll_report;

@@ -392,6 +392,11 @@ pub fn run_pages(d: &RunData, files: &mut Files) -> Result<(), ReportError> {
         "Kinematic metrics".to_string(),
         table(&["metric", "unit", "baseline", o.label], &mets),
     ));
+    if let Some(p) = d.pareto() {
+        files.push(("pareto.svg".into(), p.svg()?.into_bytes()));
+        plots.insert(0, "pareto.svg".into());
+        sections.push(("Pareto front".to_string(), p.html()));
+    }
     let data: Vec<String> = files
         .iter()
         .map(|(n, _)| n.clone())

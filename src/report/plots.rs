@@ -17,11 +17,13 @@ pub struct Series<'a> {
     pub y: &'a [f64],
 }
 
-/// A marked point (the design point of a curve).
+/// A marked point: the design point of a curve (`legend: false`, one
+/// shared legend entry), or a named point with its own legend entry.
 pub struct Marker {
     pub label: String,
     pub x: f64,
     pub y: f64,
+    pub legend: bool,
 }
 
 /// A horizontal limit line.
@@ -176,12 +178,17 @@ pub fn line_chart(file: &str, c: &Chart) -> Result<String, PlotError> {
             entries.push((l.label.clone(), grey, true));
         }
         for (i, m) in c.markers.iter().enumerate() {
-            let col = COLOURS[i % COLOURS.len()];
+            // Design points take their curve's colour; named points the next free ones.
+            let k = if m.legend { c.series.len() + i } else { i };
+            let col = COLOURS[k % COLOURS.len()];
             chart
                 .draw_series(std::iter::once(Circle::new((m.x, m.y), 5, col.filled())))
                 .map_err(|x| e(x.to_string()))?;
+            if m.legend {
+                entries.push((format!("● {}", m.label), col, false));
+            }
         }
-        if !c.markers.is_empty() {
+        if c.markers.iter().any(|m| !m.legend) {
             entries.push(("● design point".to_string(), RGBColor(0, 0, 0), false));
         }
         legend(&side, &entries).map_err(&e)?;

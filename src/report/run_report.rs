@@ -16,6 +16,18 @@ pub struct RunData<'a> {
     pub outcome: &'a RunOutcome,
     pub baseline: &'a Solved,
     pub candidate: &'a Solved,
+    /// The study's Pareto front, when it asks for one.
+    pub pareto: Option<&'a crate::optimise::pareto::Front>,
+}
+
+impl<'a> RunData<'a> {
+    /// The front's report, if there is a front.
+    pub fn pareto(&self) -> Option<super::pareto_report::ParetoData<'a>> {
+        self.pareto.map(|front| super::pareto_report::ParetoData {
+            study: self.study,
+            front,
+        })
+    }
 }
 
 /// The metrics of `curves.csv`.
@@ -177,6 +189,9 @@ impl RunData<'_> {
                     crate::optimise::Reported::LeastViolating => "the least-violating iterate",
                 }
             );
+        }
+        if let Some(p) = self.pareto() {
+            s.push_str(&p.text());
         }
         s
     }
@@ -397,14 +412,22 @@ impl RunData<'_> {
             ),
         )
         .map_err(toml_err("candidate geometry"))?;
-        Ok(vec![
+        let mut md = self.markdown();
+        let mut pareto_files = Vec::new();
+        if let Some(p) = self.pareto() {
+            md.push_str(&p.markdown());
+            pareto_files = p.data_files()?;
+        }
+        let mut files = vec![
             ("summary.json".into(), json("summary.json", o)?),
-            ("summary.md".into(), self.markdown().into_bytes()),
+            ("summary.md".into(), md.into_bytes()),
             ("joints.csv".into(), self.joints_csv()),
             ("curves.csv".into(), self.curves_csv()),
             ("study.toml".into(), study_toml.into_bytes()),
             ("geometry.toml".into(), base_geo.into_bytes()),
             (format!("{}_geometry.toml", o.label), cand_geo.into_bytes()),
-        ])
+        ];
+        files.extend(pareto_files);
+        Ok(files)
     }
 }
