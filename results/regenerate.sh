@@ -20,5 +20,6 @@ $hp run configs/macpherson_camber.toml
 $hp run configs/dw_min_camber.toml
 $hp run configs/pareto.toml
 $hp study configs/bound_study.toml
+$hp tolerance configs/five_link.toml --tolerances configs/tolerances.toml
 # sensitivity.csv is large and regenerated on demand, not committed.
 rm -f results/five_link_sensitivity/sensitivity.csv

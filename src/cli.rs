@@ -198,4 +198,41 @@ pub enum Command {
         #[arg(long, default_value_t = 0, value_name = "N")]
         threads: usize,
     },
+    /// How manufacturing tolerances on the hard points move the curves and specs.
+    ///
+    /// Two methods side by side: linear (σ of every metric at every step
+    /// from the exact sensitivities) and Monte Carlo with exact sweeps
+    /// (seeded; results do not depend on --threads). Writes
+    /// results/<name>/ (or DIR): tolerance.csv, contributions.csv,
+    /// summary.json, summary.md, envelope_<metric>.svg, report.html. With
+    /// --shard K/N only the samples i with i mod N = K run, into a shard
+    /// folder for `hpopt merge`.
+    Tolerance {
+        /// Geometry file (TOML), e.g. configs/five_link.toml.
+        geometry: PathBuf,
+        /// Tolerance file (TOML), e.g. configs/tolerances.toml.
+        #[arg(long, value_name = "FILE")]
+        tolerances: PathBuf,
+        /// Monte Carlo samples [default: the file's `samples`, else 10000].
+        #[arg(long, value_name = "N")]
+        samples: Option<usize>,
+        /// Worker threads [default: one per core; at most 256]; results do not depend on it.
+        #[arg(long, default_value_t = 0, value_name = "N")]
+        threads: usize,
+        /// Run shard K of N (0 ≤ K < N): the samples i with i mod N = K.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+        /// Output folder [default: results/<name>/, or results/<name>_shard_K_of_N/]; replaced whole.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+    },
+    /// Merge the shard folders of `hpopt tolerance --shard` into the whole run's results.
+    Merge {
+        /// The shard folders (every shard of one run, once each).
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        /// Output folder [default: results/<name>/]; replaced whole.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+    },
 }

@@ -8,6 +8,7 @@ mod run;
 mod sensitivity;
 mod study;
 mod sweep;
+mod tolerance;
 
 pub use error::Error;
 
@@ -86,6 +87,22 @@ pub fn run(cli: Cli) -> Result<u8, Error> {
         } => run::run(&study, out.as_deref(), dump_qp.as_deref()),
         Command::Relocate { config, moves, out } => relocate::run(&config, &moves, out.as_deref()),
         Command::Study { file, out, threads } => study::run(&file, out.as_deref(), threads),
+        Command::Tolerance {
+            geometry,
+            tolerances,
+            samples,
+            threads,
+            shard,
+            out,
+        } => tolerance::run(
+            &geometry,
+            &tolerances,
+            samples,
+            threads,
+            shard.as_deref(),
+            out.as_deref(),
+        ),
+        Command::Merge { shards, out } => tolerance::merge(&shards, out.as_deref()),
     }
 }
 

@@ -9,6 +9,7 @@ mod geometry_file;
 pub mod raw;
 mod study_file;
 mod text;
+mod tolerance_file;
 pub mod write;
 
 pub use bound_study_file::{
@@ -23,3 +24,7 @@ pub use study_file::{
     RawImport, RawObjective, RawPareto, RawSolver, RawStudy, RawTerm, RawVariable, StudyFile,
 };
 pub use text::read_text;
+pub use tolerance_file::{
+    load_tolerances, tolerances_from_raw, RawBand, RawSpec, RawTolerances, ToleranceFile,
+    DEFAULT_SAMPLES,
+};

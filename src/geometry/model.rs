@@ -921,6 +921,28 @@ impl Geometry {
         Geometry::assemble(self.s.clone(), pts)
     }
 
+    /// The mechanism as built with points off their nominal places: the
+    /// points moved as [`Geometry::with_coordinates`] moves them, but every
+    /// rod keeps this geometry's length and the strut its knuckle-fixed
+    /// axis direction (parts are made to drawing; the hard points that
+    /// locate them are off), so the design pose, static camber and toe
+    /// included, follows from a fresh solve at travel 0.
+    pub fn as_built(&self, moves: &[(Coordinate, f64)]) -> Result<Geometry, GeometryError> {
+        let mut g = self.with_coordinates(moves)?;
+        g.design.rod_lengths.clone_from(&self.design.rod_lengths);
+        if let (Some(a), Some(b)) = (&mut g.design.strut, &self.design.strut) {
+            a.axis = b.axis;
+            a.normals = b.normals;
+            a.length = b.length;
+        }
+        for (k, row) in g.rod_rows.iter_mut().enumerate() {
+            if let (Some(row), ConstraintRow::Rod(i)) = (row, self.s.rows[k]) {
+                row.length = self.design.rod_lengths[i];
+            }
+        }
+        Ok(g)
+    }
+
     /// The spec this geometry was built from, at its current points.
     pub fn spec(&self) -> GeometrySpec {
         let s = &self.s;

@@ -24,6 +24,7 @@ pub mod roll_report;
 pub mod run_report;
 pub mod sensitivity_report;
 pub mod sweep_report;
+pub mod tolerance_report;
 
 pub use error::ReportError;
 pub use output::{is_result_dir, write_file_atomic, write_result_dir, OutputError, MARKER};

@@ -13,6 +13,7 @@ use super::roll_report::RollData;
 use super::run_report::{variable_note, verdict, RunData};
 use super::sensitivity_report::{SensitivityData, TABLE1_CAPTION};
 use super::sweep_report::SweepData;
+use super::tolerance_report::ToleranceData;
 use crate::metrics::roll::RollStep;
 use crate::metrics::{Metric, MetricRow};
 use crate::optimise::measures::{Measure, StudyMetric};
@@ -693,6 +694,124 @@ pub fn roll_pages(d: &RollData, files: &mut Files) -> Result<(), ReportError> {
     files.push((
         "report.html".into(),
         page(&format!("hpopt roll: {}", d.geo.name()), &sections, &plots),
+    ));
+    Ok(())
+}
+
+/// The envelope plots and report of a tolerance analysis.
+pub fn tolerance_pages(d: &ToleranceData, files: &mut Files) -> Result<(), ReportError> {
+    let a = d.analysis;
+    let travel: Vec<f64> = d.linear.nominal.iter().map(|r| r[Metric::Travel]).collect();
+    let mut svgs = Vec::new();
+    for (ci, &m) in a.curves.iter().enumerate() {
+        let st = d.curve_stats(ci);
+        let nominal: Vec<f64> = d.linear.nominal.iter().map(|r| r[m]).collect();
+        let lo: Vec<f64> = d
+            .linear
+            .nominal
+            .iter()
+            .zip(&d.linear.sigma)
+            .map(|(r, s)| r[m] - 3.0 * s[m])
+            .collect();
+        let hi: Vec<f64> = d
+            .linear
+            .nominal
+            .iter()
+            .zip(&d.linear.sigma)
+            .map(|(r, s)| r[m] + 3.0 * s[m])
+            .collect();
+        let qlo: Vec<f64> = st.iter().map(|s| s.q_low).collect();
+        let qhi: Vec<f64> = st.iter().map(|s| s.q_high).collect();
+        let file = format!("envelope_{}.svg", m.key());
+        let chart = Chart {
+            title: format!("{}: tolerance envelope", m.key()),
+            x_label: "wheel travel (mm, + bump)".into(),
+            y_label: m.label().to_string(),
+            series: vec![
+                Series {
+                    label: "nominal".into(),
+                    x: &travel,
+                    y: &nominal,
+                },
+                Series {
+                    label: "linear −3σ".into(),
+                    x: &travel,
+                    y: &lo,
+                },
+                Series {
+                    label: "linear +3σ".into(),
+                    x: &travel,
+                    y: &hi,
+                },
+                Series {
+                    label: "MC 0.135 %".into(),
+                    x: &travel,
+                    y: &qlo,
+                },
+                Series {
+                    label: "MC 99.865 %".into(),
+                    x: &travel,
+                    y: &qhi,
+                },
+            ],
+            markers: Vec::new(),
+            limits: Vec::new(),
+        };
+        let svg = line_chart(&file, &chart)?;
+        svgs.push((file, svg));
+    }
+    let plots = push_svgs(files, svgs);
+    let s = d.summary();
+    let mut sections = vec![(
+        "Summary".to_string(),
+        format!("<pre>{}</pre>", esc(&d.text())),
+    )];
+    if !s.specs.is_empty() {
+        let rows: Vec<Vec<String>> = s
+            .specs
+            .iter()
+            .map(|sp| {
+                vec![
+                    sp.metric.clone(),
+                    sp.unit.into(),
+                    sp.min.map(|v| fixed(v, 4)).unwrap_or_else(|| "-".into()),
+                    sp.max.map(|v| fixed(v, 4)).unwrap_or_else(|| "-".into()),
+                    fixed(sp.nominal, 5),
+                    fixed(sp.linear_sigma, 5),
+                    fixed(sp.monte_carlo.sigma, 5),
+                    format!("{:.2} %", 100.0 * sp.pass_rate),
+                ]
+            })
+            .collect();
+        sections.push((
+            "Specs".to_string(),
+            table(
+                &[
+                    "spec",
+                    "unit",
+                    "min",
+                    "max",
+                    "nominal",
+                    "linear σ",
+                    "MC σ",
+                    "pass",
+                ],
+                &rows,
+            ),
+        ));
+    }
+    sections.push((
+        "Files".to_string(),
+        links(&[
+            "tolerance.csv".to_string(),
+            "contributions.csv".to_string(),
+            "summary.json".to_string(),
+            "summary.md".to_string(),
+        ]),
+    ));
+    files.push((
+        "report.html".into(),
+        page(&format!("hpopt tolerance: {}", d.name), &sections, &plots),
     ));
     Ok(())
 }

@@ -97,6 +97,32 @@ impl TangentWorkspace {
         }
     }
 
+    /// As [`TangentWorkspace::new`] for coordinates of the mechanism as
+    /// built ([`Geometry::as_built`]): the rods' lengths and the strut's
+    /// axis direction do not follow the moved points.
+    pub fn as_built(geo: &Geometry, coordinates: &[Coordinate]) -> TangentWorkspace {
+        let dirs: Vec<Direction> = coordinates
+            .iter()
+            .map(|c| Direction::Coordinate(*c))
+            .collect();
+        let mut ws = TangentWorkspace::new(geo, &dirs);
+        for chunk in &mut ws.chunks {
+            let d = &mut chunk.design;
+            for k in 0..LANES {
+                let mut clear = |x: &mut D| x.eps[k] = 0.0;
+                d.rod_lengths.iter_mut().for_each(&mut clear);
+                if let Some(s) = &mut d.strut {
+                    s.axis.iter_mut().for_each(&mut clear);
+                    for n in &mut s.normals {
+                        n.iter_mut().for_each(&mut clear);
+                    }
+                    clear(&mut s.length);
+                }
+            }
+        }
+        ws
+    }
+
     /// The number of directions.
     pub fn len(&self) -> usize {
         self.count

@@ -12,3 +12,4 @@ mod runner;
 
 pub use cases::{binomial, case_study, combinations, BoundStudy, CaseKind};
 pub use runner::{run_case, run_cases, CaseOutcome, CaseStatus, RunError, MAX_THREADS};
+pub mod tolerance;

@@ -1,0 +1,401 @@
+//! The tolerance file (TOML) of `hpopt tolerance GEOMETRY --tolerances
+//! FILE`, validated into a [`ToleranceAnalysis`].
+//!
+//! ```toml
+//! name = "five_link_tolerances"     # results go to results/<name>/
+//! samples = 10000                   # Monte Carlo samples (--samples overrides)
+//! seed = 2026                       # sample i draws from (seed, i) alone
+//! curves = ["camber", "toe", "roll_centre_height"]   # Monte Carlo curves (default)
+//! [[bands]]                         # later bands override earlier ones
+//! points = ["*"]                    # "*" every movable hard point, a point "A5", a coordinate "A5.z"
+//! band = 0.5                        # ± mm
+//! distribution = "normal"           # 3σ = band; or "uniform" on ±band
+//! [[specs]]                         # a sample passes when every spec holds
+//! metric = "toe_range"              # a study metric (value at design, _rms, _range, _abs)
+//! max = 0.5
+//! [[specs]]
+//! metric = "camber"
+//! change = [-0.25, 0.25]            # relative to the nominal value
+//! ```
+//!
+//! The sweep is the geometry file's `[sweep]`, or the file's own `[sweep]`.
+
+use super::geometry_file::{sweep_spec, GeometryFile, Sweeps};
+use super::raw::RawSweep;
+use super::text::{check_name, parse_toml, read_text};
+use super::{ConfigError, SweepMethod};
+use crate::geometry::Coordinate;
+use crate::metrics::Metric;
+use crate::optimise::measures::StudyMetric;
+use crate::study::tolerance::{
+    measure_value, Band, Distribution, Spec, ToleranceAnalysis, MAX_SAMPLES,
+};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawTolerances {
+    pub name: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub samples: Option<i64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<i64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub curves: Option<Vec<String>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<RawSweep>,
+    pub bands: Vec<RawBand>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub specs: Vec<RawSpec>,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawBand {
+    pub points: Vec<String>,
+    pub band: f64,
+    #[serde(default = "default_distribution")]
+    pub distribution: String,
+}
+
+fn default_distribution() -> String {
+    "normal".into()
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSpec {
+    pub metric: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub change: Option<Vec<f64>>,
+}
+
+/// A validated tolerance file.
+#[derive(Debug, Clone)]
+pub struct ToleranceFile {
+    pub path: PathBuf,
+    pub name: String,
+    pub samples: usize,
+    pub analysis: ToleranceAnalysis,
+    /// The spec names as written.
+    pub spec_names: Vec<String>,
+    pub raw: RawTolerances,
+}
+
+/// Default Monte Carlo sample count.
+pub const DEFAULT_SAMPLES: usize = 10_000;
+
+/// Reads a tolerance file for the geometry `gfile`.
+pub fn load_tolerances(path: &Path, gfile: &GeometryFile) -> Result<ToleranceFile, ConfigError> {
+    let raw: RawTolerances = parse_toml(&read_text(path)?, path)?;
+    tolerances_from_raw(raw, path, gfile)
+}
+
+fn coordinates_of(
+    path: &Path,
+    key: &str,
+    item: &str,
+    gfile: &GeometryFile,
+) -> Result<Vec<Coordinate>, ConfigError> {
+    let geo = &gfile.geometry;
+    if item == "*" {
+        return Ok(geo.movable_coordinates());
+    }
+    if item.contains('.') {
+        let c = geo
+            .parse_coordinate(item)
+            .map_err(|e| ConfigError::invalid(path, key, item, e))?;
+        if let Some(why) = geo.immovable_reason(c) {
+            return Err(ConfigError::invalid(path, key, item, why));
+        }
+        return Ok(vec![c]);
+    }
+    let all = geo.movable_coordinates();
+    let id = geo.point_id(item).ok_or_else(|| {
+        let names: Vec<String> = geo
+            .points()
+            .iter()
+            .filter(|p| p.movable)
+            .map(|p| p.name.clone())
+            .collect();
+        ConfigError::invalid(
+            path,
+            key,
+            item,
+            format!(
+                "expected \"*\", a movable point ({}) or a coordinate such as \"A5.z\"",
+                names.join(", ")
+            ),
+        )
+    })?;
+    let v: Vec<Coordinate> = all.into_iter().filter(|c| c.point == id).collect();
+    if v.is_empty() {
+        return Err(ConfigError::invalid(
+            path,
+            key,
+            item,
+            "this point cannot move (it only sets the wheel's static angles, or no element uses it)",
+        ));
+    }
+    Ok(v)
+}
+
+/// Validates a raw tolerance file against a geometry.
+pub fn tolerances_from_raw(
+    raw: RawTolerances,
+    path: &Path,
+    gfile: &GeometryFile,
+) -> Result<ToleranceFile, ConfigError> {
+    check_name(path, &raw.name)?;
+    let sw = sweep_spec(
+        path,
+        &raw.sweep.clone().unwrap_or_default(),
+        Sweeps {
+            sweep: gfile.sweep,
+            rack: None,
+            method: gfile.method,
+        },
+        false,
+    )?;
+    if sw.method != SweepMethod::Exact {
+        return Err(ConfigError::invalid(
+            path,
+            "sweep.method",
+            "velocity",
+            "tolerance analysis uses the exact solve; remove `method`",
+        ));
+    }
+    let samples = match raw.samples {
+        None => DEFAULT_SAMPLES,
+        Some(n) if n >= 2 && n as u64 <= MAX_SAMPLES as u64 => n as usize,
+        Some(n) => {
+            return Err(ConfigError::invalid(
+                path,
+                "samples",
+                n,
+                format!("expected a whole number of samples from 2 to {MAX_SAMPLES}"),
+            ))
+        }
+    };
+    let seed = match raw.seed {
+        None => 1,
+        Some(s) if s >= 0 => s as u64,
+        Some(s) => {
+            return Err(ConfigError::invalid(
+                path,
+                "seed",
+                s,
+                "expected a whole number ≥ 0",
+            ))
+        }
+    };
+    let geo = &gfile.geometry;
+    if raw.bands.is_empty() || raw.bands.len() > 1000 {
+        return Err(ConfigError::invalid(
+            path,
+            "bands",
+            raw.bands.len(),
+            "expected 1 to 1000 [[bands]] tables (points = [\"*\"], band = 0.5)",
+        ));
+    }
+    let mut bands: Vec<Band> = Vec::new();
+    for (i, b) in raw.bands.iter().enumerate() {
+        let bkey = format!("bands[{i}].band");
+        if !(b.band.is_finite() && b.band > 0.0 && b.band <= 100.0) {
+            return Err(ConfigError::invalid(
+                path,
+                &bkey,
+                b.band,
+                "expected a band in (0, 100] mm (± about the nominal)",
+            ));
+        }
+        let distribution = Distribution::parse(&b.distribution).ok_or_else(|| {
+            ConfigError::invalid(
+                path,
+                format!("bands[{i}].distribution"),
+                &b.distribution,
+                "expected \"normal\" (3σ = band) or \"uniform\" (±band)",
+            )
+        })?;
+        if b.points.is_empty() || b.points.len() > 1000 {
+            return Err(ConfigError::invalid(
+                path,
+                format!("bands[{i}].points"),
+                b.points.len(),
+                "expected 1 to 1000 entries: \"*\", point names or coordinates",
+            ));
+        }
+        for (k, item) in b.points.iter().enumerate() {
+            let key = format!("bands[{i}].points[{k}]");
+            for c in coordinates_of(path, &key, item, gfile)? {
+                let band = Band {
+                    coordinate: c,
+                    band: b.band,
+                    distribution,
+                };
+                match bands.iter_mut().find(|x| x.coordinate == c) {
+                    Some(x) => *x = band,
+                    None => bands.push(band),
+                }
+            }
+        }
+    }
+    let curve_names = raw
+        .curves
+        .clone()
+        .unwrap_or_else(|| vec!["camber".into(), "toe".into(), "roll_centre_height".into()]);
+    if curve_names.len() > 50 {
+        return Err(ConfigError::invalid(
+            path,
+            "curves",
+            curve_names.len(),
+            "at most 50 curves",
+        ));
+    }
+    let mut curves = Vec::new();
+    for (i, c) in curve_names.iter().enumerate() {
+        let m = Metric::parse(c)
+            .map_err(|e| ConfigError::invalid(path, format!("curves[{i}]"), c, e))?;
+        if !m.available(geo) {
+            return Err(ConfigError::invalid(
+                path,
+                format!("curves[{i}]"),
+                c,
+                format!("this geometry does not give it: {}", m.unavailable_reason()),
+            ));
+        }
+        if !curves.contains(&m) {
+            curves.push(m);
+        }
+    }
+    let mut analysis = ToleranceAnalysis {
+        geometry: geo.clone(),
+        sweep: sw.sweep,
+        bands,
+        specs: Vec::new(),
+        curves,
+        seed,
+    };
+    if raw.specs.len() > 100 {
+        return Err(ConfigError::invalid(
+            path,
+            "specs",
+            raw.specs.len(),
+            "at most 100 specs",
+        ));
+    }
+    let mut relative = Vec::new();
+    for (i, s) in raw.specs.iter().enumerate() {
+        let metric = StudyMetric::parse(&s.metric)
+            .map_err(|e| ConfigError::invalid(path, format!("specs[{i}].metric"), &s.metric, e))?;
+        if !matches!(metric, StudyMetric::Curve { .. }) {
+            return Err(ConfigError::invalid(
+                path,
+                format!("specs[{i}].metric"),
+                &s.metric,
+                "a spec is a catalogue metric at design or its _rms, _range or _abs (ride_height_change is not sampled)",
+            ));
+        }
+        if let Some(why) = crate::optimise::study::unavailable(geo, &metric) {
+            return Err(ConfigError::invalid(
+                path,
+                format!("specs[{i}].metric"),
+                &s.metric,
+                why,
+            ));
+        }
+        let finite = |v: Option<f64>| v.is_none_or(|x| x.is_finite() && x.abs() <= 1e9);
+        if !finite(s.min) || !finite(s.max) {
+            return Err(ConfigError::invalid(
+                path,
+                format!("specs[{i}]"),
+                (s.min, s.max),
+                "limits are finite numbers within ±1e9",
+            ));
+        }
+        match (&s.change, s.min, s.max) {
+            (Some(ch), None, None) => {
+                if ch.len() != 2 || !ch.iter().all(|x| x.is_finite()) || ch[0] > 0.0 || ch[1] < 0.0
+                {
+                    return Err(ConfigError::invalid(
+                        path,
+                        format!("specs[{i}].change"),
+                        ch,
+                        "expected [lower, upper] change from the nominal value, finite, lower ≤ 0 ≤ upper",
+                    ));
+                }
+                relative.push((i, ch[0], ch[1]));
+            }
+            (Some(ch), _, _) => {
+                return Err(ConfigError::invalid(
+                    path,
+                    format!("specs[{i}].change"),
+                    ch,
+                    "give either `change` (relative to nominal) or `min`/`max`, not both",
+                ))
+            }
+            (None, None, None) => {
+                return Err(ConfigError::invalid(
+                    path,
+                    format!("specs[{i}]"),
+                    &s.metric,
+                    "a spec needs `min`, `max` or `change = [lower, upper]`",
+                ))
+            }
+            (None, min, max) => {
+                if let (Some(a), Some(b)) = (min, max) {
+                    if a > b {
+                        return Err(ConfigError::invalid(
+                            path,
+                            format!("specs[{i}]"),
+                            (a, b),
+                            "expected min ≤ max",
+                        ));
+                    }
+                }
+            }
+        }
+        analysis.specs.push(Spec {
+            metric,
+            min: s.min,
+            max: s.max,
+        });
+    }
+    if !relative.is_empty() {
+        let rows = crate::metrics::sweep_metrics(geo, &analysis.sweep, &Default::default())
+            .map_err(|e| {
+                ConfigError::invalid(
+                    path,
+                    "specs",
+                    "change = [...]",
+                    format!("the nominal geometry must sweep to resolve `change` limits: {e}"),
+                )
+            })?;
+        let ds = crate::kinematics::KinematicState::design(geo, &Default::default())
+            .map_err(|e| ConfigError::invalid(path, "specs", "change = [...]", e.to_string()))?;
+        let design = crate::metrics::evaluate_state(geo, &ds);
+        for (i, lo, hi) in relative {
+            if let StudyMetric::Curve { metric, measure } = analysis.specs[i].metric {
+                let v = measure_value(metric, measure, &rows, &design);
+                analysis.specs[i].min = Some(v + lo);
+                analysis.specs[i].max = Some(v + hi);
+            }
+        }
+    }
+    analysis
+        .check()
+        .map_err(|e| ConfigError::invalid(path, "specs", "", e.to_string()))?;
+    Ok(ToleranceFile {
+        path: path.to_path_buf(),
+        name: raw.name.clone(),
+        samples,
+        spec_names: raw.specs.iter().map(|s| s.metric.clone()).collect(),
+        analysis,
+        raw,
+    })
+}
