@@ -29,63 +29,66 @@ fn sweep(g: &Geometry, spec: &SweepSpec) -> (SweepWorkspace, Vec<MetricRow>) {
     (ws, rows)
 }
 
+/// Every constraint, the commanded height and the knuckle's rigidity at
+/// every state of a sweep.
+fn check_constraints(name: &str, g: &Geometry, ws: &SweepWorkspace) {
+    let d = g.design();
+    for st in &ws.states {
+        let pl = Placement {
+            geo: g,
+            design: d,
+            pose: &st.pose,
+            rack: st.rack,
+        };
+        for row in g.rows() {
+            let err = match *row {
+                ConstraintRow::Rod(i) => {
+                    let r = &g.rods()[i];
+                    (pl.point(r.knuckle) - pl.point(r.chassis)).norm() - g.rod_length(i)
+                }
+                ConstraintRow::Strut(_) => {
+                    // The top mount stays on the knuckle-fixed strut axis.
+                    let s = g.strut().expect("strut");
+                    let axis = st.pose.rot * d.strut.as_ref().expect("axis").axis;
+                    let rel = pl.point(s.top) - pl.point(s.bottom);
+                    (rel - axis * rel.dot(&axis)).norm()
+                }
+            };
+            assert!(
+                err.abs() <= CONSTRAINT_TOL_MM,
+                "{name}: {row:?} off by {err:e} mm at {:+} mm",
+                st.travel
+            );
+        }
+        let w = pl.wheel_centre();
+        assert!(((w - g.wheel_centre()).z - st.travel).abs() <= CONSTRAINT_TOL_MM);
+        // The knuckle is rigid: distances between knuckle points are kept.
+        let ks: Vec<_> = g
+            .points()
+            .iter()
+            .filter(|p| p.role == Role::Knuckle)
+            .map(|p| g.point_id(&p.name).expect("a listed point has an id"))
+            .collect();
+        for a in &ks {
+            for b in &ks {
+                let moved = (pl.point(*a) - pl.point(*b)).norm();
+                assert!((moved - (g.point(*a) - g.point(*b)).norm()).abs() <= CONSTRAINT_TOL_MM);
+            }
+        }
+    }
+}
+
 #[test]
 fn every_constraint_holds_at_every_step_of_every_family() {
     for name in common::FAMILIES {
         let f = common::load(name);
-        let g = &f.geometry;
         let spec = SweepSpec {
             min: -100.0,
             max: 100.0,
             steps: 201,
         };
-        let (ws, _) = sweep(g, &spec);
-        let d = g.design();
-        for st in &ws.states {
-            let pl = Placement {
-                geo: g,
-                design: d,
-                pose: &st.pose,
-                rack: st.rack,
-            };
-            for row in g.rows() {
-                let err = match *row {
-                    ConstraintRow::Rod(i) => {
-                        let r = &g.rods()[i];
-                        (pl.point(r.knuckle) - pl.point(r.chassis)).norm() - g.rod_length(i)
-                    }
-                    ConstraintRow::Strut(_) => {
-                        // The top mount stays on the knuckle-fixed strut axis.
-                        let s = g.strut().expect("strut");
-                        let axis = st.pose.rot * d.strut.as_ref().expect("axis").axis;
-                        let rel = pl.point(s.top) - pl.point(s.bottom);
-                        (rel - axis * rel.dot(&axis)).norm()
-                    }
-                };
-                assert!(
-                    err.abs() <= CONSTRAINT_TOL_MM,
-                    "{name}: {row:?} off by {err:e} mm at {:+} mm",
-                    st.travel
-                );
-            }
-            let w = pl.wheel_centre();
-            assert!(((w - g.wheel_centre()).z - st.travel).abs() <= CONSTRAINT_TOL_MM);
-            // The knuckle is rigid: distances between knuckle points are kept.
-            let ks: Vec<_> = g
-                .points()
-                .iter()
-                .filter(|p| p.role == Role::Knuckle)
-                .map(|p| g.point_id(&p.name).expect("a listed point has an id"))
-                .collect();
-            for a in &ks {
-                for b in &ks {
-                    let moved = (pl.point(*a) - pl.point(*b)).norm();
-                    assert!(
-                        (moved - (g.point(*a) - g.point(*b)).norm()).abs() <= CONSTRAINT_TOL_MM
-                    );
-                }
-            }
-        }
+        let (ws, _) = sweep(&f.geometry, &spec);
+        check_constraints(name, &f.geometry, &ws);
     }
 }
 
@@ -160,25 +163,54 @@ fn mirror_flip(m: Metric) -> f64 {
     }
 }
 
+/// The corner in the other frame and its mirror give the same metrics.
+fn frame_and_mirror_invariant(name: &str, g: &Geometry, spec: &SweepSpec) {
+    let (_, base) = sweep(g, spec);
+    let other = if g.frame() == Frame::Adams {
+        Frame::Iso8855
+    } else {
+        Frame::Adams
+    };
+    let gf = g.in_frame(other).expect("converts");
+    assert_eq!(gf.side(), g.side(), "the side is physical");
+    let (_, rf) = sweep(&gf, spec);
+    same(name, "other frame", &base, &rf, &frame_flip, g);
+    let gm = g.mirrored().expect("mirrors");
+    assert_ne!(gm.side(), g.side());
+    assert!(matches!(gm.side(), Side::Left | Side::Right));
+    let (_, rm) = sweep(&gm, spec);
+    same(name, "mirror", &base, &rm, &mirror_flip, g);
+}
+
 #[test]
 fn the_other_frame_and_the_mirror_give_the_same_metrics_for_every_family() {
     for name in common::FAMILIES {
         let f = common::load(name);
-        let g = &f.geometry;
-        let (_, base) = sweep(g, &f.sweep);
-        let other = if g.frame() == Frame::Adams {
-            Frame::Iso8855
-        } else {
-            Frame::Adams
-        };
-        let gf = g.in_frame(other).expect("converts");
-        assert_eq!(gf.side(), g.side(), "the side is physical");
-        let (_, rf) = sweep(&gf, &f.sweep);
-        same(name, "other frame", &base, &rf, &frame_flip, g);
-        let gm = g.mirrored().expect("mirrors");
-        assert_ne!(gm.side(), g.side());
-        assert!(matches!(gm.side(), Side::Left | Side::Right));
-        let (_, rm) = sweep(&gm, &f.sweep);
-        same(name, "mirror", &base, &rm, &mirror_flip, g);
+        frame_and_mirror_invariant(name, &f.geometry, &f.sweep);
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig {
+        cases: 24,
+        failure_persistence: None,
+        ..proptest::prelude::ProptestConfig::default()
+    })]
+    /// Random geometries within ±mm of each shipped family: every
+    /// constraint held to 1e-9 mm, frame and mirror invariance.
+    #[test]
+    fn random_geometries_around_each_family_keep_every_invariant(
+        family in 0usize..3,
+        seed in proptest::prelude::any::<u64>(),
+        mm in 0.5f64..5.0,
+    ) {
+        let name = common::FAMILIES[family];
+        let g = common::perturbed_of(&common::load(name).geometry, seed, mm);
+        let spec = SweepSpec { min: -60.0, max: 60.0, steps: 13 };
+        let mut ws = SweepWorkspace::new();
+        // A perturbation may make the travel unreachable: that is refused, not a case.
+        proptest::prop_assume!(ws.solve(&g, &spec, &NewtonSettings::default()).is_ok());
+        check_constraints(name, &g, &ws);
+        frame_and_mirror_invariant(name, &g, &spec);
     }
 }

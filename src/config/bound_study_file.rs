@@ -95,7 +95,8 @@ pub fn load_bound_study(path: &Path) -> Result<BoundStudyFile, ConfigError> {
     let text = read_text(path)?;
     let raw: RawBoundStudy = parse_toml(&text, path)?;
     check_name(path, &raw.name)?;
-    let mut sf = load_study(&geometry_path(path, &raw.study))?;
+    let mut sf = load_study(&geometry_path(path, &raw.study))
+        .map_err(|e| super::study_file::named_by(path, "study", &raw.study, e))?;
     if let Some(m) = &raw.solver {
         sf.study.solver.method = SolverMethod::parse(m).ok_or_else(|| {
             ConfigError::invalid(

@@ -265,10 +265,26 @@ pub fn read_raw_study(path: &Path) -> Result<RawStudy, ConfigError> {
     parse_toml(&read_text(path)?, path)
 }
 
+/// An unreadable file named by `key` of `path` is reported as that key's
+/// error (the file that names it is the culprit); other errors are the
+/// named file's own and keep its name.
+pub(crate) fn named_by(path: &Path, key: &str, value: &str, e: ConfigError) -> ConfigError {
+    match e {
+        ConfigError::Read { .. } | ConfigError::TooLarge { .. } => ConfigError::invalid(
+            path,
+            key,
+            value,
+            format!("{e}; the path is relative to this file"),
+        ),
+        other => other,
+    }
+}
+
 /// Validates a raw study.
 pub(crate) fn from_raw(raw: RawStudy, path: &Path) -> Result<StudyFile, ConfigError> {
     check_name(path, &raw.name)?;
-    let gfile = load_geometry(&geometry_path(path, &raw.geometry))?;
+    let gfile = load_geometry(&geometry_path(path, &raw.geometry))
+        .map_err(|e| named_by(path, "geometry", &raw.geometry, e))?;
     study_from_parts(raw, path, gfile)
 }
 

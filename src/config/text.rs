@@ -84,7 +84,7 @@ pub(crate) fn vec3(path: &Path, key: &str, v: &[f64]) -> Result<Vector3<f64>, Co
             path,
             key,
             v,
-            format!("every coordinate must be a finite number within ±{max:e} mm; {bad} is not"),
+            format!("every coordinate must be a finite number within ±{max:e} mm; {bad:?} is not"),
         ));
     }
     Ok(Vector3::new(v[0], v[1], v[2]))

@@ -64,18 +64,18 @@ pub enum GeometryError {
     #[error("`wheel.centre` lies on the vehicle centreline (lateral coordinate 0); the side follows from its sign, so it must be non-zero")]
     WheelOnCentreline,
     #[error(
-        "`wheel.radius` = {0}: the wheel radius must be a finite number in (0, {MAX_RADIUS_MM}] mm"
+        "`wheel.radius` = {0:?}: the wheel radius must be a finite number in (0, {MAX_RADIUS_MM}] mm"
     )]
     BadRadius(f64),
     #[error("`wheel.axis_point` coincides with `wheel.centre`; it must be a second, distinct point on the spin axis")]
     DegenerateAxis,
-    #[error("`wheel`: camber_deg = {camber_deg}, toe_deg = {toe_deg}: static angles must be finite and within ±{MAX_STATIC_ANGLE_DEG} deg")]
+    #[error("`wheel`: camber_deg = {camber_deg:?}, toe_deg = {toe_deg:?}: static angles must be finite and within ±{MAX_STATIC_ANGLE_DEG} deg")]
     StaticAngles { camber_deg: f64, toe_deg: f64 },
     #[error("the wheel spin axis is vertical; camber and toe are undefined")]
     VerticalAxis,
     #[error("`spring.link` = {0}: must be a link number 1..{1}")]
     SpringLink(usize, usize),
-    #[error("`spring.at` = {0}: must be a fraction in [0, 1] from the chassis point to the knuckle point")]
+    #[error("`spring.at` = {0:?}: must be a fraction in [0, 1] from the chassis point to the knuckle point")]
     SpringAt(f64),
     #[error("`spring.point` = \"{name}\": the spring's lower end must be a point of an arm (`[[arms]] points`) or of the knuckle, not a {role} point")]
     SpringPoint { name: String, role: String },
@@ -85,11 +85,11 @@ pub enum GeometryError {
     SpringLength,
     #[error("`spring.body` is required (the fixed body seat), except for a spring on the strut")]
     SpringBody,
-    #[error("`spring.rate` = {0}: must be a finite number in (0, {MAX_RATE_N_PER_MM:e}] N/mm")]
+    #[error("`spring.rate` = {0:?}: must be a finite number in (0, {MAX_RATE_N_PER_MM:e}] N/mm")]
     SpringRate(f64),
-    #[error("`spring.corner_load` = {0}: must be a finite number in (0, {MAX_LOAD_N:e}] N")]
+    #[error("`spring.corner_load` = {0:?}: must be a finite number in (0, {MAX_LOAD_N:e}] N")]
     CornerLoad(f64),
-    #[error("`spring.length_offset` = {0}: must be a finite number within ±10000 mm")]
+    #[error("`spring.length_offset` = {0:?}: must be a finite number within ±10000 mm")]
     LengthOffset(f64),
     #[error("`vehicle.{key}` = {value}: {expected}")]
     Vehicle {

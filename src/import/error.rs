@@ -30,8 +30,13 @@ pub enum ImportError {
     },
     #[error("{option}: {message}")]
     Option { option: String, message: String },
-    #[error("the imported geometry does not load: {0}")]
-    Geometry(#[source] Box<ConfigError>),
+    #[error("{}: the geometry imported from it is not valid: {source}", path.display())]
+    Geometry {
+        /// The source file.
+        path: PathBuf,
+        #[source]
+        source: Box<ConfigError>,
+    },
     #[error(transparent)]
     Config(#[from] Box<ConfigError>),
     #[error("{}: {message}", path.display())]

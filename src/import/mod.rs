@@ -214,6 +214,25 @@ pub fn parse(path: &Path, opts: &ImportOptions) -> Result<(Source, String), Impo
         Format::Chrono => chrono::parse(path, &text)?,
         Format::Csv => csv_format::parse(path, &text, opts.units.unwrap_or(Unit::Mm))?,
     };
+    // A coordinate our geometry files would refuse is refused here, at its
+    // line in the source, not later in the written file.
+    let max = crate::geometry::MAX_COORDINATE_MM;
+    for p in &source.points {
+        if let Some(v) = p
+            .position
+            .iter()
+            .find(|v| !(v.is_finite() && v.abs() <= max))
+        {
+            return Err(ImportError::line(
+                path,
+                p.line,
+                format!(
+                    "point `{}`: coordinate {v} mm (after unit conversion) is outside ±{max:e} mm; expected a hard point of a road vehicle",
+                    crate::conventions::clip(&p.name)
+                ),
+            ));
+        }
+    }
     Ok((source, how.to_string()))
 }
 
@@ -283,7 +302,10 @@ pub fn import_file(path: &Path, opts: &ImportOptions, out: &Path) -> Result<Impo
         toe_deg: opts.toe_deg.or(source.toe_deg).unwrap_or(0.0),
         map_note,
     })?;
-    let file = parse_geometry(&text, out).map_err(|e| ImportError::Geometry(Box::new(e)))?;
+    let file = parse_geometry(&text, out).map_err(|e| ImportError::Geometry {
+        path: path.to_path_buf(),
+        source: Box::new(e),
+    })?;
     let notes = vec![
         format!("format {} ({format_how})", source.format.name()),
         format!("family {} ({family_how})", family.name()),

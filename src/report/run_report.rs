@@ -142,10 +142,11 @@ impl RunData<'_> {
             let note = variable_note(o, v);
             let _ = writeln!(
                 s,
-                "  {:<14} {:>10.3} -> {:>10.3} ({:+.3} mm){}",
+                "  {:<14} {:>10.3} -> {:>10.3} ({}{:+.3} mm){}",
                 v.coordinate,
                 v.baseline,
                 v.candidate,
+                if o.result.is_none() { "moved by " } else { "" },
                 v.candidate - v.baseline,
                 if note.is_empty() || o.result.is_none() {
                     String::new()
