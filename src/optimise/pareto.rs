@@ -10,8 +10,11 @@
 //! (a second single-objective solve). Point 0 is x₁* (its ε does not bind);
 //! the points are solved from the f₂ end: point N−1 starts from the f₂
 //! optimum and point k from point k+1 (warm start), a start that is
-//! feasible for the looser ε_k, so no solve begins infeasible. Every point is a constrained optimum
-//! with its own status; a point that does not converge is kept and marked.
+//! feasible for the looser ε_k, so no solve begins infeasible. A first
+//! attempt that has not converged within 60 iterations is restarted from
+//! its own last point (a fresh trust region and Hessian), then from the f₂
+//! optimum. Every point is a constrained optimum with its own status; a
+//! point that does not converge is kept and marked.
 //!
 //! The **knee** is the point farthest from the straight line joining the
 //! two ends in coordinates normalised by the ends' spans (the point of
@@ -19,9 +22,13 @@
 
 use super::measures::StudyMetric;
 use super::result::Status;
+use super::settings::SolverSettings;
 use super::study::{Constraint, Objective, Study};
 use super::{evaluate_baseline, optimise_from, OptimiseError, Run};
 use serde::Serialize;
+
+/// Iterations of a front point's first (warm-started) attempt.
+const FIRST_ATTEMPT_ITERATIONS: usize = 60;
 
 /// What a front asks for.
 #[derive(Debug, Clone, PartialEq)]
@@ -184,7 +191,18 @@ pub fn front(study: &Study, first: &Run, spec: &ParetoSpec) -> Result<Front, Opt
                 .last()
                 .map(|p| p.x.clone())
                 .unwrap_or_else(|| run2.result.x.clone());
-            let mut run = optimise_from(&sk, &pk, bk.clone(), &x0, None)?;
+            // The first attempt is capped: a warm start that has not
+            // converged in FIRST_ATTEMPT_ITERATIONS iterations is usually
+            // crawling along a kink of the range, and a restart with a
+            // fresh trust region and Hessian is cheaper than the full limit.
+            let first = Study {
+                solver: SolverSettings {
+                    max_iterations: sk.solver.max_iterations.min(FIRST_ATTEMPT_ITERATIONS),
+                    ..sk.solver
+                },
+                ..sk.clone()
+            };
+            let mut run = optimise_from(&first, &pk, bk.clone(), &x0, None)?;
             // Restarts when a solve ends short of convergence: from its own
             // reported point (a fresh trust region and Hessian), then from
             // the f₂ optimum, which is feasible for every ε.

@@ -152,26 +152,6 @@ pub struct QpSolution {
     /// every row but the box and trust-region limits (for a range or an
     /// absolute value, the epigraph rows give its subgradient).
     pub lagrangian_gradient: Vec<f64>,
-    /// Clarabel's dual of every row of A.
-    pub row_duals: Vec<f64>,
-}
-
-/// q + Σ z_r a_r over the step's columns and every row but the box and
-/// trust-region limits: ∇L at the QP's point for the row multipliers `z`
-/// (a range or absolute value through its epigraph rows). With the
-/// multipliers of one QP and the rows of the next, the gradient change a
-/// quasi-Newton update of the Lagrangian's Hessian needs.
-pub fn lagrangian_gradient(data: &QpData, z: &[f64], n_step: usize) -> Vec<f64> {
-    let mut g = data.q[..n_step].to_vec();
-    for (i, gi) in g.iter_mut().enumerate() {
-        for nz in data.a.colptr[i]..data.a.colptr[i + 1] {
-            let r = data.a.rowval[nz];
-            if !data.box_rows.contains(&r) {
-                *gi += z.get(r).copied().unwrap_or(0.0) * data.a.nzval[nz];
-            }
-        }
-    }
-    g
 }
 
 impl QpSolution {
@@ -377,9 +357,17 @@ pub fn solve(data: &QpData, n_step: usize, n_ineq: usize) -> Result<QpSolution, 
     let mut solver = solver(data)?;
     solver.solve();
     let sol = &solver.solution;
+    let mut lagrangian_gradient = data.q[..n_step].to_vec();
+    for (i, g) in lagrangian_gradient.iter_mut().enumerate() {
+        for nz in data.a.colptr[i]..data.a.colptr[i + 1] {
+            let r = data.a.rowval[nz];
+            if !data.box_rows.contains(&r) {
+                *g += sol.z[r] * data.a.nzval[nz];
+            }
+        }
+    }
     Ok(QpSolution {
-        lagrangian_gradient: lagrangian_gradient(data, &sol.z, n_step),
-        row_duals: sol.z.clone(),
+        lagrangian_gradient,
         status: sol.status,
         step: sol.x[..n_step].to_vec(),
         slacks: sol.x[n_step..n_step + n_ineq]

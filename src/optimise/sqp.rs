@@ -456,30 +456,12 @@ impl<P: Problem> Sqp<'_, P> {
         match self.try_step(&sol, &obj, &lin, viol1) {
             Some(a) => {
                 let step: Vec<f64> = (0..n).map(|i| a.x[i] - self.x[i]).collect();
-                // ∇L with this QP's row multipliers at both points: a range
-                // (objective or constraint) contributes through each of its
-                // epigraph rows, so the update sees every active residual's
-                // curvature, not one subgradient's.
-                let g_old = sol.lagrangian_gradient.clone();
-                let lin_new = linearise(&self.ineqs, &a.e, None);
-                let data_new = build(
-                    &model(&a.e),
-                    &self.hessian,
-                    &lin_new,
-                    &lo,
-                    &hi,
-                    self.nu,
-                    self.radius,
+                let g_old = lagrangian_gradient(&self.e.objective.gradient, &values, &self.duals);
+                let g_new = lagrangian_gradient(
+                    &a.e.objective.gradient,
+                    &inequality_values(&self.ineqs, &a.e),
+                    &self.duals,
                 );
-                let g_new = if data_new.b.len() == sol.row_duals.len() {
-                    super::qp::lagrangian_gradient(&data_new, &sol.row_duals, n)
-                } else {
-                    lagrangian_gradient(
-                        &a.e.objective.gradient,
-                        &inequality_values(&self.ineqs, &a.e),
-                        &self.duals,
-                    )
-                };
                 let y: Vec<f64> = (0..n).map(|i| g_new[i] - g_old[i]).collect();
                 if step.iter().fold(0.0_f64, |m, v| m.max(v.abs())) >= BFGS_MIN_STEP_MM {
                     damped_bfgs(&mut self.hessian, &step, &y);
