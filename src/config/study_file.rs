@@ -145,6 +145,18 @@ pub struct RawConstraint {
     /// Limits relative to the baseline's value: `[lower, upper]` change.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub change: Option<Vec<f64>>,
+    /// `metric = "link_length"`: the link's name.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub link: Option<String>,
+    /// `metric = "point"`: a coordinate ("B5.z"); `metric = "plane"`: a point ("B5").
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub point: Option<String>,
+    /// `metric = "plane"`: the plane's normal (normalised) and a point on it,
+    /// in the geometry's frame, mm.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub normal: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub through: Option<Vec<f64>>,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize, Default)]
@@ -359,9 +371,7 @@ pub fn study_from_parts(
     let mut constraints = Vec::with_capacity(raw.constraints.len());
     let mut relative = Vec::new();
     for (i, c) in raw.constraints.iter().enumerate() {
-        let metric = StudyMetric::parse(&c.metric).map_err(|e| {
-            ConfigError::invalid(path, format!("constraints[{i}].metric"), &c.metric, e)
-        })?;
+        let metric = packaging_metric(path, i, c, geo)?;
         if let Some(ch) = &c.change {
             let key = format!("constraints[{i}].change");
             if c.min.is_some() || c.max.is_some() {
@@ -423,6 +433,115 @@ pub fn study_from_parts(
         pareto,
         raw,
     })
+}
+
+/// A constraint's metric: a packaging metric (`link_length`, `point`,
+/// `plane`, with their keys) or a named study metric.
+fn packaging_metric(
+    path: &Path,
+    i: usize,
+    c: &RawConstraint,
+    geo: &crate::geometry::Geometry,
+) -> Result<StudyMetric, ConfigError> {
+    let key = |k: &str| format!("constraints[{i}].{k}");
+    let extra = |k: &str, present: bool| {
+        if present {
+            Err(ConfigError::invalid(
+                path,
+                key(k),
+                "given",
+                format!(
+                    "`{k}` belongs to metric = \"link_length\", \"point\" or \"plane\", not {:?}",
+                    c.metric
+                ),
+            ))
+        } else {
+            Ok(())
+        }
+    };
+    match c.metric.as_str() {
+        "link_length" => {
+            extra("point", c.point.is_some())?;
+            extra("normal", c.normal.is_some() || c.through.is_some())?;
+            let name = c.link.as_deref().unwrap_or("");
+            let names: Vec<&str> = geo.rods().iter().map(|r| r.name.as_str()).collect();
+            let rod = names.iter().position(|n| *n == name).ok_or_else(|| {
+                ConfigError::invalid(
+                    path,
+                    key("link"),
+                    name,
+                    format!("expected the name of a link: {}", names.join(", ")),
+                )
+            })?;
+            Ok(StudyMetric::LinkLength {
+                rod,
+                name: name.to_string(),
+            })
+        }
+        "point" => {
+            extra("link", c.link.is_some())?;
+            extra("normal", c.normal.is_some() || c.through.is_some())?;
+            let name = c.point.as_deref().unwrap_or("");
+            let coordinate = geo
+                .parse_coordinate(name)
+                .map_err(|e| ConfigError::invalid(path, key("point"), name, e))?;
+            Ok(StudyMetric::Point {
+                coordinate,
+                name: name.to_string(),
+            })
+        }
+        "plane" => {
+            extra("link", c.link.is_some())?;
+            let name = c.point.as_deref().unwrap_or("");
+            let point = geo.point_id(name).ok_or_else(|| {
+                ConfigError::invalid(
+                    path,
+                    key("point"),
+                    name,
+                    "expected the name of a hard point (A5, lca_outer, ...)",
+                )
+            })?;
+            let vec3 = |k: &str, v: &Option<Vec<f64>>| -> Result<[f64; 3], ConfigError> {
+                match v {
+                    Some(v)
+                        if v.len() == 3 && v.iter().all(|x| x.is_finite() && x.abs() <= 1e5) =>
+                    {
+                        Ok([v[0], v[1], v[2]])
+                    }
+                    other => Err(ConfigError::invalid(
+                        path,
+                        key(k),
+                        other,
+                        "expected [x, y, z], finite, within ±1e5, in the geometry's frame",
+                    )),
+                }
+            };
+            let n = vec3("normal", &c.normal)?;
+            let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+            if len < 1e-9 {
+                return Err(ConfigError::invalid(
+                    path,
+                    key("normal"),
+                    n,
+                    "the normal must not be zero",
+                ));
+            }
+            Ok(StudyMetric::Plane {
+                point,
+                normal: [n[0] / len, n[1] / len, n[2] / len],
+                through: vec3("through", &c.through)?,
+                name: name.to_string(),
+            })
+        }
+        _ => {
+            extra("link", c.link.is_some())?;
+            extra("point", c.point.is_some())?;
+            extra("normal", c.normal.is_some() || c.through.is_some())?;
+            StudyMetric::parse(&c.metric).map_err(|e| {
+                ConfigError::invalid(path, key("metric"), &c.metric, format!("{e}; packaging: link_length (with link), point (with point = \"B5.z\"), plane (with point, normal, through)"))
+            })
+        }
+    }
 }
 
 /// The `[pareto]` table, checked against the study.

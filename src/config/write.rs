@@ -181,12 +181,7 @@ pub fn study_to_raw(study: &Study, geometry: &str) -> RawStudy {
         constraints: study
             .constraints
             .iter()
-            .map(|c| RawConstraint {
-                metric: c.metric.name(),
-                min: c.min,
-                max: c.max,
-                change: None,
-            })
+            .map(|c| constraint_to_raw(c, geo))
             .collect(),
         solver: Some(RawSolver {
             method: Some(sv.method.name().to_string()),
@@ -238,6 +233,44 @@ fn objective_to_raw(o: &crate::optimise::Objective) -> RawObjective {
                     weight: t.weight,
                 })
                 .collect();
+        }
+        _ => {}
+    }
+    r
+}
+
+/// A constraint's table (a packaging metric with its keys).
+fn constraint_to_raw(c: &crate::optimise::Constraint, geo: &Geometry) -> RawConstraint {
+    use crate::optimise::measures::StudyMetric;
+    let mut r = RawConstraint {
+        metric: c.metric.name(),
+        min: c.min,
+        max: c.max,
+        change: None,
+        link: None,
+        point: None,
+        normal: None,
+        through: None,
+    };
+    match &c.metric {
+        StudyMetric::LinkLength { name, .. } => {
+            r.metric = "link_length".into();
+            r.link = Some(name.clone());
+        }
+        StudyMetric::Point { coordinate, .. } => {
+            r.metric = "point".into();
+            r.point = Some(geo.coordinate_name(*coordinate));
+        }
+        StudyMetric::Plane {
+            name,
+            normal,
+            through,
+            ..
+        } => {
+            r.metric = "plane".into();
+            r.point = Some(name.clone());
+            r.normal = Some(normal.to_vec());
+            r.through = Some(through.to_vec());
         }
         _ => {}
     }

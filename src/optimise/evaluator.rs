@@ -27,6 +27,8 @@ pub enum Rejection {
 #[derive(Debug, Clone)]
 pub struct Solved {
     pub x: Vec<f64>,
+    /// The coordinate each variable moves.
+    pub coordinates: Vec<Coordinate>,
     pub geometry: Geometry,
     /// Every metric at every sweep step.
     pub rows: Vec<MetricRow>,
@@ -45,6 +47,56 @@ impl Solved {
         let n = self.x.len();
         match m {
             StudyMetric::Target(t) => self.target_value(t),
+            StudyMetric::LinkLength { rod, .. } => {
+                let g = &self.geometry;
+                let r = &g.rods()[*rod];
+                let d = g.point(r.knuckle) - g.point(r.chassis);
+                let len = d.norm();
+                let gradient = self
+                    .coordinates
+                    .iter()
+                    .map(|c| {
+                        let u = d[c.axis.index()] / len;
+                        if c.point == r.knuckle {
+                            u
+                        } else if c.point == r.chassis {
+                            -u
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect();
+                Value::smooth(len, gradient)
+            }
+            StudyMetric::Point { coordinate, .. } => {
+                let gradient = self
+                    .coordinates
+                    .iter()
+                    .map(|c| if c == coordinate { 1.0 } else { 0.0 })
+                    .collect();
+                Value::smooth(self.geometry.coordinate(*coordinate), gradient)
+            }
+            StudyMetric::Plane {
+                point,
+                normal,
+                through,
+                ..
+            } => {
+                let p = self.geometry.point(*point);
+                let v: f64 = (0..3).map(|i| normal[i] * (p[i] - through[i])).sum();
+                let gradient = self
+                    .coordinates
+                    .iter()
+                    .map(|c| {
+                        if c.point == *point {
+                            normal[c.axis.index()]
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect();
+                Value::smooth(v, gradient)
+            }
             StudyMetric::Weighted(w) => {
                 let mut value = 0.0;
                 let mut gradient = vec![0.0; n];
@@ -273,6 +325,7 @@ impl<'a> StudyProblem<'a> {
         drop(ws);
         Ok(Solved {
             x: x.to_vec(),
+            coordinates: self.coords.clone(),
             geometry: geo,
             rows,
             design,

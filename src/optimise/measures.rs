@@ -19,6 +19,7 @@
 //! stand for the roll-centre height's and the wheel centre's lateral range.
 
 use super::target::{TargetCurve, WeightedSum};
+use crate::geometry::{Coordinate, PointId};
 use crate::metrics::Metric;
 use std::sync::Arc;
 
@@ -44,6 +45,24 @@ pub enum StudyMetric {
     Target(Arc<TargetCurve>),
     /// Weighted sum of normalised metrics ([`super::target`]).
     Weighted(Arc<WeightedSum>),
+    /// Packaging: a rod's length at design, mm (the rod `rod`, named `name`).
+    LinkLength {
+        rod: usize,
+        name: String,
+    },
+    /// Packaging: a hard-point coordinate at design, mm (a box is one per axis).
+    Point {
+        coordinate: Coordinate,
+        name: String,
+    },
+    /// Packaging: the signed distance n·(p − q) of a hard point p from the
+    /// plane through q with unit normal n, mm (+ on the normal's side).
+    Plane {
+        point: PointId,
+        normal: [f64; 3],
+        through: [f64; 3],
+        name: String,
+    },
 }
 
 /// The constraint and summary metric names, for error messages.
@@ -121,6 +140,9 @@ impl StudyMetric {
             StudyMetric::RideHeightChange => "ride_height_change".into(),
             StudyMetric::Target(t) => format!("{}_target", t.metric.key()),
             StudyMetric::Weighted(_) => "weighted_sum".into(),
+            StudyMetric::LinkLength { name, .. } => format!("link_length[{name}]"),
+            StudyMetric::Point { name, .. } => format!("point[{name}]"),
+            StudyMetric::Plane { name, .. } => format!("plane[{name}]"),
             StudyMetric::Curve { metric, measure } => {
                 let base = metric.key();
                 match measure {
@@ -149,6 +171,9 @@ impl StudyMetric {
                 _ => "-",
             },
             StudyMetric::Weighted(_) => "-",
+            StudyMetric::LinkLength { .. }
+            | StudyMetric::Point { .. }
+            | StudyMetric::Plane { .. } => "mm",
         }
     }
 
@@ -157,7 +182,7 @@ impl StudyMetric {
         match self {
             StudyMetric::Curve { metric, .. } => Some(*metric),
             StudyMetric::Target(t) => Some(t.metric),
-            StudyMetric::RideHeightChange | StudyMetric::Weighted(_) => None,
+            _ => None,
         }
     }
 

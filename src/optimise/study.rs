@@ -94,6 +94,15 @@ pub fn unavailable(geo: &Geometry, m: &StudyMetric) -> Option<String> {
             },
         ),
         StudyMetric::Weighted(w) => w.terms.iter().find_map(|t| unavailable(geo, &t.metric)),
+        StudyMetric::LinkLength { rod, .. } => {
+            (*rod >= geo.rods().len()).then(|| format!("no link number {rod}"))
+        }
+        StudyMetric::Point { coordinate: c, .. } => {
+            (c.point.index() >= geo.points().len()).then(|| "no such point".to_string())
+        }
+        StudyMetric::Plane { point, .. } => {
+            (point.index() >= geo.points().len()).then(|| "no such point".to_string())
+        }
     }
 }
 

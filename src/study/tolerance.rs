@@ -269,6 +269,7 @@ impl ToleranceAnalysis {
         // The specs' values and gradients by the optimiser's own formulas.
         let solved = Solved {
             x: coords.iter().map(|c| geo.coordinate(*c)).collect(),
+            coordinates: coords.clone(),
             geometry: geo.clone(),
             rows: rows.clone(),
             design: crate::metrics::evaluate_state(geo, &dstate),
