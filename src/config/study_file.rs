@@ -47,6 +47,19 @@ pub struct RawStudy {
     /// `[pareto]`: a front of the objective against a second measure.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pareto: Option<RawPareto>,
+    /// `robust = { k = 3.0, tolerances = "tolerances.toml" }`: optimise the
+    /// objective plus k linear σ under the tolerance file's bands.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robust: Option<RawRobust>,
+}
+
+/// The `robust` table of a study.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawRobust {
+    pub k: f64,
+    /// A tolerance file, relative to the study file.
+    pub tolerances: String,
 }
 
 /// `[pareto]` of a study: `against = "toe_range"`, `points = 20`.
@@ -326,7 +339,43 @@ pub fn study_from_parts(
             "a study uses the exact solve; remove `method` (here or in the geometry file)",
         ));
     }
-    let (metric, pending) = objective(path, &raw.objective, &sw.sweep)?;
+    let (mut metric, pending) = objective(path, &raw.objective, &sw.sweep)?;
+    if let Some(rr) = &raw.robust {
+        if !(rr.k.is_finite() && rr.k > 0.0 && rr.k <= 10.0) {
+            return Err(ConfigError::invalid(
+                path,
+                "robust.k",
+                rr.k,
+                "expected k in (0, 10]: the objective plus k standard deviations",
+            ));
+        }
+        if !matches!(metric, StudyMetric::Curve { .. }) || !metric.is_smooth() {
+            return Err(ConfigError::invalid(
+                path,
+                "robust",
+                &raw.objective.measure,
+                "a robust objective takes a smooth curve measure (\"rms\" or \"value\")",
+            ));
+        }
+        let tpath = geometry_path(path, &rr.tolerances);
+        let tf = super::load_tolerances(&tpath, &gfile)
+            .map_err(|e| named_by(path, "robust.tolerances", &rr.tolerances, e))?;
+        let source = std::fs::canonicalize(&tpath)
+            .unwrap_or(tpath)
+            .display()
+            .to_string();
+        metric = StudyMetric::Robust(Arc::new(crate::optimise::robust::Robust {
+            base: metric,
+            k: rr.k,
+            tolerances: tf
+                .analysis
+                .bands
+                .iter()
+                .map(|b| (b.coordinate, b.sigma()))
+                .collect(),
+            source,
+        }));
+    }
     if raw.variables.is_empty() {
         return Err(ConfigError::invalid(path, "variables", "[]", "a study needs at least one [[variables]] table (point = \"A5.z\", bounds = [-5.0, 5.0])"));
     }

@@ -192,6 +192,15 @@ pub fn study_to_raw(study: &Study, geometry: &str) -> RawStudy {
         }),
         import: None,
         pareto: None,
+        robust: match &study.objective.metric {
+            crate::optimise::measures::StudyMetric::Robust(r) => {
+                Some(super::study_file::RawRobust {
+                    k: r.k,
+                    tolerances: r.source.clone(),
+                })
+            }
+            _ => None,
+        },
     }
 }
 

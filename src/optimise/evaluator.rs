@@ -39,6 +39,8 @@ pub struct Solved {
     /// d(metrics at step j)/d(variable k) (the needed metrics only).
     pub sens: CurveSensitivities,
     pub ride_height: Option<(f64, Vec<f64>)>,
+    /// A robust objective's σ and its (central-difference) gradient.
+    pub robust: Option<(f64, Vec<f64>)>,
 }
 
 impl Solved {
@@ -47,6 +49,17 @@ impl Solved {
         let n = self.x.len();
         match m {
             StudyMetric::Target(t) => self.target_value(t),
+            StudyMetric::Robust(r) => {
+                let v = self.value(&r.base);
+                let (sigma, gs) = self.robust.clone().unwrap_or((f64::NAN, vec![f64::NAN; n]));
+                let gradient = v
+                    .gradient
+                    .iter()
+                    .zip(&gs)
+                    .map(|(g, s)| g + r.k * s)
+                    .collect();
+                Value::smooth(v.value + r.k * sigma, gradient)
+            }
             StudyMetric::LinkLength { rod, .. } => {
                 let g = &self.geometry;
                 let r = &g.rods()[*rod];
@@ -323,7 +336,25 @@ impl<'a> StudyProblem<'a> {
             _ => None,
         };
         drop(ws);
+        let robust = match &study.objective.metric {
+            StudyMetric::Robust(r) => {
+                let sigma = self.robust_sigma(r, x)?;
+                let mut grad = Vec::with_capacity(x.len());
+                for i in 0..x.len() {
+                    let h = super::robust::SIGMA_STEP_MM;
+                    let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
+                    xp[i] += h;
+                    xm[i] -= h;
+                    grad.push(
+                        (self.robust_sigma(r, &xp)? - self.robust_sigma(r, &xm)?) / (2.0 * h),
+                    );
+                }
+                Some((sigma, grad))
+            }
+            _ => None,
+        };
         Ok(Solved {
+            robust,
             x: x.to_vec(),
             coordinates: self.coords.clone(),
             geometry: geo,
@@ -333,6 +364,42 @@ impl<'a> StudyProblem<'a> {
             sens,
             ride_height,
         })
+    }
+
+    /// σ of a robust objective's measure at `x`: the linear σ over the
+    /// tolerances of the mechanism as built ([`super::robust`]).
+    pub fn robust_sigma(&self, r: &super::robust::Robust, x: &[f64]) -> Result<f64, Rejection> {
+        let geo = self.study.geometry_at(x)?;
+        let mut ws = SweepWorkspace::new();
+        ws.solve(&geo, &self.study.sweep, &self.settings)?;
+        let coords: Vec<Coordinate> = r.tolerances.iter().map(|t| t.0).collect();
+        let tangents = TangentWorkspace::as_built(&geo, &coords);
+        let groups = Groups::of(&r.base.metrics());
+        let mut sens = CurveSensitivities::default();
+        sens.compute_with(&geo, &ws.states, &coords, &tangents, groups);
+        let mut rows = Vec::new();
+        evaluate_all(&geo, &ws.states, &mut rows);
+        let dstate = KinematicState::design(&geo, &self.settings)?;
+        let design = evaluate_state(&geo, &dstate);
+        let mut design_tangents = vec![MetricRow::nan(); coords.len()];
+        tangents.step(&geo, &dstate, groups, &mut design_tangents);
+        let s = Solved {
+            x: coords.iter().map(|c| geo.coordinate(*c)).collect(),
+            coordinates: coords,
+            geometry: geo,
+            rows,
+            design,
+            design_tangents,
+            sens,
+            ride_height: None,
+            robust: None,
+        };
+        let g = s.value(&r.base).gradient;
+        Ok(g.iter()
+            .zip(&r.tolerances)
+            .map(|(g, t)| (g * t.1).powi(2))
+            .sum::<f64>()
+            .sqrt())
     }
 
     /// Every study metric of a solved candidate.

@@ -45,6 +45,8 @@ pub enum StudyMetric {
     Target(Arc<TargetCurve>),
     /// Weighted sum of normalised metrics ([`super::target`]).
     Weighted(Arc<WeightedSum>),
+    /// f + k·σ_f under tolerances ([`super::robust`]).
+    Robust(Arc<super::robust::Robust>),
     /// Packaging: a rod's length at design, mm (the rod `rod`, named `name`).
     LinkLength {
         rod: usize,
@@ -140,6 +142,7 @@ impl StudyMetric {
             StudyMetric::RideHeightChange => "ride_height_change".into(),
             StudyMetric::Target(t) => format!("{}_target", t.metric.key()),
             StudyMetric::Weighted(_) => "weighted_sum".into(),
+            StudyMetric::Robust(r) => format!("{}_plus_{}_sigma", r.base.name(), r.k),
             StudyMetric::LinkLength { name, .. } => format!("link_length[{name}]"),
             StudyMetric::Point { name, .. } => format!("point[{name}]"),
             StudyMetric::Plane { name, .. } => format!("plane[{name}]"),
@@ -171,6 +174,7 @@ impl StudyMetric {
                 _ => "-",
             },
             StudyMetric::Weighted(_) => "-",
+            StudyMetric::Robust(r) => r.base.unit(),
             StudyMetric::LinkLength { .. }
             | StudyMetric::Point { .. }
             | StudyMetric::Plane { .. } => "mm",
@@ -190,6 +194,7 @@ impl StudyMetric {
     pub fn metrics(&self) -> Vec<Metric> {
         match self {
             StudyMetric::Weighted(w) => w.terms.iter().flat_map(|t| t.metric.metrics()).collect(),
+            StudyMetric::Robust(r) => r.base.metrics(),
             other => other.metric().into_iter().collect(),
         }
     }
@@ -199,6 +204,7 @@ impl StudyMetric {
         match self {
             StudyMetric::RideHeightChange => true,
             StudyMetric::Weighted(w) => w.terms.iter().any(|t| t.metric.needs_ride_height()),
+            StudyMetric::Robust(r) => r.base.needs_ride_height(),
             _ => false,
         }
     }
@@ -210,6 +216,7 @@ impl StudyMetric {
                 !matches!(measure, Measure::Range | Measure::AbsAtDesign)
             }
             StudyMetric::Weighted(w) => w.terms.iter().all(|t| t.metric.is_smooth()),
+            StudyMetric::Robust(r) => r.base.is_smooth(),
             _ => true,
         }
     }

@@ -26,6 +26,7 @@ pub mod problem;
 pub mod qp;
 pub mod result;
 pub mod ride_height;
+pub mod robust;
 pub mod settings;
 pub mod sqp;
 pub mod study;

@@ -94,6 +94,7 @@ pub fn unavailable(geo: &Geometry, m: &StudyMetric) -> Option<String> {
             },
         ),
         StudyMetric::Weighted(w) => w.terms.iter().find_map(|t| unavailable(geo, &t.metric)),
+        StudyMetric::Robust(r) => unavailable(geo, &r.base),
         StudyMetric::LinkLength { rod, .. } => {
             (*rod >= geo.rods().len()).then(|| format!("no link number {rod}"))
         }

@@ -276,6 +276,7 @@ impl ToleranceAnalysis {
             design_tangents: design_tangents.clone(),
             sens,
             ride_height: None,
+            robust: None,
         };
         let (mut spec_nominal, mut spec_sigma, mut spec_contributions) =
             (Vec::new(), Vec::new(), Vec::new());
