@@ -197,6 +197,10 @@ pub enum Command {
         /// Worker threads [default: one per core; at most 256]; results do not depend on it.
         #[arg(long, default_value_t = 0, value_name = "N")]
         threads: usize,
+        /// Run shard K of N (0 ≤ K < N): the cases i with i mod N = K, into a
+        /// shard folder for `hpopt merge`.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
     },
     /// How manufacturing tolerances on the hard points move the curves and specs.
     ///
@@ -226,7 +230,7 @@ pub enum Command {
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
     },
-    /// Merge the shard folders of `hpopt tolerance --shard` into the whole run's results.
+    /// Merge the shard folders of `hpopt tolerance --shard` or `hpopt study --shard` into the whole run's results.
     Merge {
         /// The shard folders (every shard of one run, once each).
         #[arg(required = true)]

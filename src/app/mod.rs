@@ -86,7 +86,12 @@ pub fn run(cli: Cli) -> Result<u8, Error> {
             dump_qp,
         } => run::run(&study, out.as_deref(), dump_qp.as_deref()),
         Command::Relocate { config, moves, out } => relocate::run(&config, &moves, out.as_deref()),
-        Command::Study { file, out, threads } => study::run(&file, out.as_deref(), threads),
+        Command::Study {
+            file,
+            out,
+            threads,
+            shard,
+        } => study::run(&file, out.as_deref(), threads, shard.as_deref()),
         Command::Tolerance {
             geometry,
             tolerances,
@@ -102,7 +107,13 @@ pub fn run(cli: Cli) -> Result<u8, Error> {
             shard.as_deref(),
             out.as_deref(),
         ),
-        Command::Merge { shards, out } => tolerance::merge(&shards, out.as_deref()),
+        Command::Merge { shards, out } => {
+            if study::is_study_shard(&shards) {
+                study::merge(&shards, out.as_deref())
+            } else {
+                tolerance::merge(&shards, out.as_deref())
+            }
+        }
     }
 }
 
