@@ -704,35 +704,21 @@ pub fn tolerance_pages(d: &ToleranceData, files: &mut Files) -> Result<(), Repor
     let travel: Vec<f64> = d.linear.nominal.iter().map(|r| r[Metric::Travel]).collect();
     let mut svgs = Vec::new();
     for (ci, &m) in a.curves.iter().enumerate() {
+        // Drawn about the nominal curve: the bands are a few hundredths of
+        // the curve's own range and would vanish on its scale.
         let st = d.curve_stats(ci);
         let nominal: Vec<f64> = d.linear.nominal.iter().map(|r| r[m]).collect();
-        let lo: Vec<f64> = d
-            .linear
-            .nominal
-            .iter()
-            .zip(&d.linear.sigma)
-            .map(|(r, s)| r[m] - 3.0 * s[m])
-            .collect();
-        let hi: Vec<f64> = d
-            .linear
-            .nominal
-            .iter()
-            .zip(&d.linear.sigma)
-            .map(|(r, s)| r[m] + 3.0 * s[m])
-            .collect();
-        let qlo: Vec<f64> = st.iter().map(|s| s.q_low).collect();
-        let qhi: Vec<f64> = st.iter().map(|s| s.q_high).collect();
+        let lo: Vec<f64> = d.linear.sigma.iter().map(|s| -3.0 * s[m]).collect();
+        let hi: Vec<f64> = d.linear.sigma.iter().map(|s| 3.0 * s[m]).collect();
+        let qlo: Vec<f64> = st.iter().zip(&nominal).map(|(s, n)| s.q_low - n).collect();
+        let qhi: Vec<f64> = st.iter().zip(&nominal).map(|(s, n)| s.q_high - n).collect();
+        let mean: Vec<f64> = st.iter().zip(&nominal).map(|(s, n)| s.mean - n).collect();
         let file = format!("envelope_{}.svg", m.key());
         let chart = Chart {
-            title: format!("{}: tolerance envelope", m.key()),
+            title: format!("{}: tolerance band about the nominal curve", m.key()),
             x_label: "wheel travel (mm, + bump)".into(),
-            y_label: m.label().to_string(),
+            y_label: format!("{} − nominal ({})", m.key(), m.unit()),
             series: vec![
-                Series {
-                    label: "nominal".into(),
-                    x: &travel,
-                    y: &nominal,
-                },
                 Series {
                     label: "linear −3σ".into(),
                     x: &travel,
@@ -752,6 +738,11 @@ pub fn tolerance_pages(d: &ToleranceData, files: &mut Files) -> Result<(), Repor
                     label: "MC 99.865 %".into(),
                     x: &travel,
                     y: &qhi,
+                },
+                Series {
+                    label: "MC mean".into(),
+                    x: &travel,
+                    y: &mean,
                 },
             ],
             markers: Vec::new(),

@@ -7,7 +7,7 @@
 
 use super::error::{json, ReportError};
 use super::format::{check_numbers, csv, fixed};
-use super::html::{esc, para, table};
+use super::html::{esc, table};
 #[cfg(feature = "cli")]
 use super::plots::{line_chart, Chart, Marker, Series};
 use crate::optimise::pareto::Front;
@@ -235,7 +235,7 @@ impl ParetoData<'_> {
         let he = format!("ε ({u2})");
         format!(
             "{}{}",
-            para(&esc(&self.lines().join(" "))),
+            format!("<pre>{}</pre>", esc(&self.lines().join("\n"))),
             table(&["point", &h1, &h2, &he, "status"], &rows)
         )
     }
