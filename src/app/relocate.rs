@@ -72,6 +72,7 @@ fn study_for(config: &Path) -> Result<(Study, Vec<PathBuf>), Error> {
             variables: Vec::new(),
             constraints: Vec::new(),
             solver: SolverSettings::default(),
+            ties: Vec::new(),
         },
         vec![config.to_path_buf()],
     ))

@@ -145,6 +145,19 @@ fn default_measure() -> String {
 pub struct RawVariable {
     pub point: String,
     pub bounds: Vec<f64>,
+    /// Coordinates that follow this one: `tied = [{ point = "B5.z", factor = -1.0 }]`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub tied: Vec<RawTie>,
+}
+
+/// A coordinate tied to a variable: it moves by `factor` times the
+/// variable's move (default 1: alike; -1: mirrored).
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawTie {
+    pub point: String,
+    #[serde(default = "default_weight")]
+    pub factor: f64,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -389,6 +402,7 @@ pub fn study_from_parts(
     }
     let geo = &gfile.geometry;
     let mut variables = Vec::with_capacity(raw.variables.len());
+    let mut ties: Vec<(usize, crate::geometry::Coordinate, f64, String)> = Vec::new();
     for (i, v) in raw.variables.iter().enumerate() {
         let key = format!("variables[{i}].point");
         let c = geo
@@ -416,6 +430,13 @@ pub fn study_from_parts(
             ));
         }
         variables.push(Variable::relative(geo, c, b[0], b[1]));
+        for (t, tie) in v.tied.iter().enumerate() {
+            let tkey = format!("variables[{i}].tied[{t}].point");
+            let tc = geo
+                .parse_coordinate(&tie.point)
+                .map_err(|e| ConfigError::invalid(path, &tkey, &tie.point, e))?;
+            ties.push((i, tc, tie.factor, tkey));
+        }
     }
     let mut constraints = Vec::with_capacity(raw.constraints.len());
     let mut relative = Vec::new();
@@ -468,6 +489,22 @@ pub fn study_from_parts(
         solver,
     )
     .map_err(|e| study_error(path, &raw, e))?;
+    if !ties.is_empty() {
+        for (k, &(_, c, f, ref key)) in ties.iter().enumerate() {
+            let one = [(ties[k].0, c, f)];
+            study.clone().with_ties(&one).map_err(|e| {
+                let why = match e {
+                    StudyError::Variable { why, .. } => why,
+                    other => other.to_string(),
+                };
+                ConfigError::invalid(path, key, study.geometry.coordinate_name(c), why)
+            })?;
+        }
+        let all: Vec<_> = ties.iter().map(|&(i, c, f, _)| (i, c, f)).collect();
+        study = study
+            .with_ties(&all)
+            .map_err(|e| study_error(path, &raw, e))?;
+    }
     if !relative.is_empty() || pending != Pending::None {
         resolve_baseline(path, &raw, &mut study, &relative, pending)?;
     }
@@ -903,6 +940,10 @@ fn resolve_baseline(
         constraints,
         study.solver,
     )
+    .map(|s| Study {
+        ties: study.ties.clone(),
+        ..s
+    })
     .map_err(|e| study_error(path, raw, e))?;
     Ok(())
 }

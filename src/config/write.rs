@@ -173,9 +173,19 @@ pub fn study_to_raw(study: &Study, geometry: &str) -> RawStudy {
         variables: study
             .variables
             .iter()
-            .map(|v| RawVariable {
+            .enumerate()
+            .map(|(i, v)| RawVariable {
                 point: geo.coordinate_name(v.coordinate),
                 bounds: vec![v.lower - v.baseline, v.upper - v.baseline],
+                tied: study
+                    .ties
+                    .iter()
+                    .filter(|t| t.variable == i)
+                    .map(|t| super::study_file::RawTie {
+                        point: geo.coordinate_name(t.coordinate),
+                        factor: t.factor,
+                    })
+                    .collect(),
             })
             .collect(),
         constraints: study

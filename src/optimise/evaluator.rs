@@ -29,6 +29,8 @@ pub struct Solved {
     pub x: Vec<f64>,
     /// The coordinate each variable moves.
     pub coordinates: Vec<Coordinate>,
+    /// Coordinates tied to variables: (variable, coordinate, factor).
+    pub ties: Vec<(usize, Coordinate, f64)>,
     pub geometry: Geometry,
     /// Every metric at every sweep step.
     pub rows: Vec<MetricRow>,
@@ -65,28 +67,21 @@ impl Solved {
                 let r = &g.rods()[*rod];
                 let d = g.point(r.knuckle) - g.point(r.chassis);
                 let len = d.norm();
-                let gradient = self
-                    .coordinates
-                    .iter()
-                    .map(|c| {
-                        let u = d[c.axis.index()] / len;
-                        if c.point == r.knuckle {
-                            u
-                        } else if c.point == r.chassis {
-                            -u
-                        } else {
-                            0.0
-                        }
-                    })
-                    .collect();
+                let gradient = self.coordinate_gradient(|c| {
+                    let u = d[c.axis.index()] / len;
+                    if c.point == r.knuckle {
+                        u
+                    } else if c.point == r.chassis {
+                        -u
+                    } else {
+                        0.0
+                    }
+                });
                 Value::smooth(len, gradient)
             }
             StudyMetric::Point { coordinate, .. } => {
-                let gradient = self
-                    .coordinates
-                    .iter()
-                    .map(|c| if c == coordinate { 1.0 } else { 0.0 })
-                    .collect();
+                let gradient =
+                    self.coordinate_gradient(|c| if c == *coordinate { 1.0 } else { 0.0 });
                 Value::smooth(self.geometry.coordinate(*coordinate), gradient)
             }
             StudyMetric::Plane {
@@ -97,17 +92,13 @@ impl Solved {
             } => {
                 let p = self.geometry.point(*point);
                 let v: f64 = (0..3).map(|i| normal[i] * (p[i] - through[i])).sum();
-                let gradient = self
-                    .coordinates
-                    .iter()
-                    .map(|c| {
-                        if c.point == *point {
-                            normal[c.axis.index()]
-                        } else {
-                            0.0
-                        }
-                    })
-                    .collect();
+                let gradient = self.coordinate_gradient(|c| {
+                    if c.point == *point {
+                        normal[c.axis.index()]
+                    } else {
+                        0.0
+                    }
+                });
                 Value::smooth(v, gradient)
             }
             StudyMetric::Weighted(w) => {
@@ -206,6 +197,17 @@ impl Solved {
         }
     }
 
+    /// d/d(variable k) of a function of the points whose partial in
+    /// coordinate c is `partial(c)`: the variable's own coordinate plus
+    /// every coordinate tied to it, times its factor.
+    fn coordinate_gradient(&self, partial: impl Fn(Coordinate) -> f64) -> Vec<f64> {
+        let mut g: Vec<f64> = self.coordinates.iter().map(|c| partial(*c)).collect();
+        for &(k, c, f) in &self.ties {
+            g[k] += f * partial(c);
+        }
+        g
+    }
+
     /// The target-curve objective of [`super::target`]: weighted mean
     /// square of r_j = m_j − τ(t_j), with its least-squares structure.
     fn target_value(&self, t: &super::target::TargetCurve) -> Value {
@@ -290,7 +292,14 @@ impl<'a> StudyProblem<'a> {
                     max: c.max,
                 })
                 .collect(),
-            coords: study.variables.iter().map(|v| v.coordinate).collect(),
+            // The variables' coordinates, then the tied ones (folded into
+            // their variables' derivatives after each solve).
+            coords: study
+                .variables
+                .iter()
+                .map(|v| v.coordinate)
+                .chain(study.ties.iter().map(|t| t.coordinate))
+                .collect(),
             groups: Groups::of(&study.needed()),
             ride_height: study.needs_ride_height(),
             ws: RefCell::new(SweepWorkspace::new()),
@@ -336,6 +345,11 @@ impl<'a> StudyProblem<'a> {
             _ => None,
         };
         drop(ws);
+        let (sens, design_tangents, ride_height) = if study.ties.is_empty() {
+            (sens, design_tangents, ride_height)
+        } else {
+            self.fold_ties(sens, design_tangents, ride_height)
+        };
         let robust = match &study.objective.metric {
             StudyMetric::Robust(r) => {
                 let sigma = self.robust_sigma(r, x)?;
@@ -356,7 +370,12 @@ impl<'a> StudyProblem<'a> {
         Ok(Solved {
             robust,
             x: x.to_vec(),
-            coordinates: self.coords.clone(),
+            coordinates: self.coords[..study.variables.len()].to_vec(),
+            ties: study
+                .ties
+                .iter()
+                .map(|t| (t.variable, t.coordinate, t.factor))
+                .collect(),
             geometry: geo,
             rows,
             design,
@@ -364,6 +383,48 @@ impl<'a> StudyProblem<'a> {
             sens,
             ride_height,
         })
+    }
+
+    /// The derivatives in the variables from those in the variables' and
+    /// the tied coordinates: d/dx_k = ∂/∂c_k + Σ_t f_t·∂/∂c_t over the ties
+    /// t of variable k.
+    #[allow(clippy::type_complexity)]
+    fn fold_ties(
+        &self,
+        sens: CurveSensitivities,
+        design: Vec<MetricRow>,
+        ride_height: Option<(f64, Vec<f64>)>,
+    ) -> (CurveSensitivities, Vec<MetricRow>, Option<(f64, Vec<f64>)>) {
+        let study = self.study;
+        let n = study.variables.len();
+        let ext = self.coords.len();
+        let fold = |rows: &[MetricRow]| -> Vec<MetricRow> {
+            let mut out: Vec<MetricRow> = rows[..n].to_vec();
+            for (t, tie) in study.ties.iter().enumerate() {
+                let (k, f) = (tie.variable, tie.factor);
+                for (o, r) in out[k].0.iter_mut().zip(rows[n + t].0.iter()) {
+                    *o += f * r;
+                }
+            }
+            out
+        };
+        let mut values = Vec::with_capacity(sens.steps * n);
+        for j in 0..sens.steps {
+            values.extend(fold(&sens.values[j * ext..(j + 1) * ext]));
+        }
+        let folded = CurveSensitivities {
+            coordinates: self.coords[..n].to_vec(),
+            steps: sens.steps,
+            values,
+        };
+        let ride_height = ride_height.map(|(v, g)| {
+            let mut out = g[..n].to_vec();
+            for (t, tie) in study.ties.iter().enumerate() {
+                out[tie.variable] += tie.factor * g[n + t];
+            }
+            (v, out)
+        });
+        (folded, fold(&design), ride_height)
     }
 
     /// σ of a robust objective's measure at `x`: the linear σ over the
@@ -393,6 +454,7 @@ impl<'a> StudyProblem<'a> {
             sens,
             ride_height: None,
             robust: None,
+            ties: Vec::new(),
         };
         let g = s.value(&r.base).gradient;
         Ok(g.iter()

@@ -109,6 +109,10 @@ fn against_study(study: &Study, against: &StudyMetric) -> Result<Study, Optimise
         study.constraints.clone(),
         study.solver,
     )
+    .map(|s| Study {
+        ties: study.ties.clone(),
+        ..s
+    })
     .map_err(OptimiseError::Setup)
 }
 
@@ -129,6 +133,10 @@ fn bounded_study(study: &Study, against: &StudyMetric, eps: f64) -> Result<Study
         constraints,
         study.solver,
     )
+    .map(|s| Study {
+        ties: study.ties.clone(),
+        ..s
+    })
     .map_err(OptimiseError::Setup)
 }
 

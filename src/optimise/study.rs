@@ -33,6 +33,19 @@ impl Variable {
     }
 }
 
+/// A coordinate tied to a variable: it moves by `factor` times the
+/// variable's move from the baseline (symmetric moves: `factor = 1` moves
+/// both alike, `-1` mirrors).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tie {
+    /// Index of the variable it follows.
+    pub variable: usize,
+    pub coordinate: Coordinate,
+    pub factor: f64,
+    /// Its baseline value, mm.
+    pub baseline: f64,
+}
+
 /// A two-sided or one-sided constraint min ≤ metric ≤ max.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Constraint {
@@ -117,9 +130,52 @@ pub struct Study {
     pub variables: Vec<Variable>,
     pub constraints: Vec<Constraint>,
     pub solver: SolverSettings,
+    /// Coordinates tied to variables (none unless [`Study::with_ties`]).
+    pub ties: Vec<Tie>,
 }
 
 impl Study {
+    /// The study with coordinates tied to its variables: each `(variable
+    /// index, coordinate, factor)`; a tied coordinate must be movable, not a
+    /// variable and tied once.
+    pub fn with_ties(mut self, ties: &[(usize, Coordinate, f64)]) -> Result<Study, StudyError> {
+        let mut out: Vec<Tie> = Vec::with_capacity(ties.len());
+        for &(variable, c, factor) in ties {
+            let name = self.geometry.coordinate_name(c);
+            let bad = |why: String| StudyError::Variable {
+                index: variable,
+                name: name.clone(),
+                why,
+            };
+            if variable >= self.variables.len() {
+                return Err(bad("no such variable".into()));
+            }
+            if let Some(why) = self.geometry.immovable_reason(c) {
+                return Err(bad(why));
+            }
+            if self.variables.iter().any(|v| v.coordinate == c)
+                || out.iter().any(|t| t.coordinate == c)
+            {
+                return Err(bad(format!(
+                    "`{name}` is already a variable or tied; a coordinate follows one variable"
+                )));
+            }
+            if !(factor.is_finite() && factor != 0.0 && factor.abs() <= 10.0) {
+                return Err(bad(format!(
+                    "tie factor {factor}: expected a non-zero number within ±10"
+                )));
+            }
+            out.push(Tie {
+                variable,
+                coordinate: c,
+                factor,
+                baseline: self.geometry.coordinate(c),
+            });
+        }
+        self.ties = out;
+        Ok(self)
+    }
+
     /// Checks a study: variables movable, unique, bounds ordered around the
     /// baseline; metrics available on the geometry; limits ordered; settings.
     pub fn new(
@@ -209,6 +265,7 @@ impl Study {
             variables,
             constraints,
             solver,
+            ties: Vec::new(),
         })
     }
 
@@ -219,6 +276,13 @@ impl Study {
             .iter()
             .zip(x)
             .map(|(v, &x)| (v.coordinate, x))
+            .chain(self.ties.iter().map(|t| {
+                let v = &self.variables[t.variable];
+                (
+                    t.coordinate,
+                    t.baseline + t.factor * (x[t.variable] - v.baseline),
+                )
+            }))
             .collect();
         self.geometry.with_coordinates(&moves)
     }

@@ -61,6 +61,11 @@ pub fn case_study(base: &Study, kind: &CaseKind) -> Study {
             .map(|&c| Variable::relative(&base.geometry, c, *lower, *upper))
             .collect(),
     };
+    if matches!(kind, CaseKind::Subset { .. }) {
+        // A subset has its own variables: the base study's ties, which
+        // follow the base variables, do not apply.
+        s.ties.clear();
+    }
     s.name = format!("{}:{}", base.name, kind.label(base));
     s
 }

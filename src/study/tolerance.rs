@@ -270,6 +270,7 @@ impl ToleranceAnalysis {
         let solved = Solved {
             x: coords.iter().map(|c| geo.coordinate(*c)).collect(),
             coordinates: coords.clone(),
+            ties: Vec::new(),
             geometry: geo.clone(),
             rows: rows.clone(),
             design: crate::metrics::evaluate_state(geo, &dstate),
