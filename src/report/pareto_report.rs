@@ -234,8 +234,8 @@ impl ParetoData<'_> {
         let h2 = format!("{} ({u2})", f.against_name);
         let he = format!("ε ({u2})");
         format!(
-            "{}{}",
-            format!("<pre>{}</pre>", esc(&self.lines().join("\n"))),
+            "<pre>{}</pre>{}",
+            esc(&self.lines().join("\n")),
             table(&["point", &h1, &h2, &he, "status"], &rows)
         )
     }
