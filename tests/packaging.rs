@@ -79,8 +79,16 @@ fn the_shipped_packaging_study_holds_every_limit_at_its_optimum_over_the_whole_s
     let j = common::read_json(&dir.path().join("pk/summary.json"));
     let cons = j["constraints"].as_array().expect("constraints");
     assert!(cons.iter().all(|c| c["satisfied"] == true));
-    let active = cons.iter().filter(|c| c["active"] == true).count();
-    assert!(active >= 3, "the packaging limits bind: {active} active");
+    let active: Vec<&str> = cons
+        .iter()
+        .filter(|c| c["active"] == true)
+        .map(|c| c["metric"].as_str().expect("name"))
+        .collect();
+    assert!(active.contains(&"link_length[upper front]"), "{active:?}");
+    assert!(
+        active.contains(&"articulation[upper front, knuckle end]"),
+        "{active:?}"
+    );
     // Independently, from the written optimum geometry.
     let g = load_geometry(&dir.path().join("pk/optimum_geometry.toml"))
         .expect("loads")
@@ -96,6 +104,40 @@ fn the_shipped_packaging_study_holds_every_limit_at_its_optimum_over_the_whole_s
     );
     assert!(b5.z >= 1061.326 - LIMIT_TOL_MM, "B5.z {}", b5.z);
     assert!(a5.z <= 1058.0 + LIMIT_TOL_MM, "A5.z {}", a5.z);
+    // The ball joint at B5 within its 17° cone at every step, computed
+    // here from the solved poses: the link towards A5 against the stud
+    // axis carried by the knuckle.
+    let axis = {
+        let a = nalgebra::Vector3::new(-0.178, 0.9834, -0.037);
+        a / a.norm()
+    };
+    let f0 = load_geometry(&dir.path().join("pk/optimum_geometry.toml")).expect("loads");
+    let mut ws0 = hpopt::kinematics::SweepWorkspace::new();
+    let spec = hpopt::kinematics::SweepSpec {
+        min: -100.0,
+        max: 100.0,
+        steps: 41,
+    };
+    ws0.solve(&f0.geometry, &spec, &Default::default())
+        .expect("sweeps");
+    let mut worst = 0.0_f64;
+    for st in &ws0.states {
+        let pl = hpopt::kinematics::Placement {
+            geo: &g,
+            design: g.design(),
+            pose: &st.pose,
+            rack: st.rack,
+        };
+        let u = (pl.point(id("A5")) - pl.point(id("B5"))).normalize();
+        worst = worst.max(
+            u.dot(&(st.pose.rot * axis))
+                .clamp(-1.0, 1.0)
+                .acos()
+                .to_degrees(),
+        );
+    }
+    assert!(worst <= 17.0 + 1e-6, "articulation {worst} deg");
+    assert!(worst >= 17.0 - 1e-4, "the cone limit binds: {worst} deg");
     // Over the whole sweep the optimum keeps its (new) link length.
     let f = load_geometry(&dir.path().join("pk/optimum_geometry.toml")).expect("loads");
     let mut ws = hpopt::kinematics::SweepWorkspace::new();
@@ -119,7 +161,7 @@ fn the_shipped_packaging_study_holds_every_limit_at_its_optimum_over_the_whole_s
     }
     // The resolved study reads back with the same limits.
     let again = hpopt::config::load_study(&dir.path().join("pk/study.toml")).expect("reads back");
-    assert_eq!(again.study.constraints.len(), 4);
+    assert_eq!(again.study.constraints.len(), 5);
     assert!(matches!(
         again.study.constraints[3].metric,
         StudyMetric::Plane { .. }

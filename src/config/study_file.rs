@@ -183,6 +183,12 @@ pub struct RawConstraint {
     pub normal: Option<Vec<f64>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub through: Option<Vec<f64>>,
+    /// `metric = "articulation"`: which end's ball joint ("chassis" or
+    /// "knuckle") and its stud axis at design (the geometry's frame).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axis: Option<Vec<f64>>,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize, Default)]
@@ -545,7 +551,56 @@ fn packaging_metric(
             Ok(())
         }
     };
+    if c.metric != "articulation" {
+        extra("end", c.end.is_some())?;
+        extra("axis", c.axis.is_some())?;
+    }
     match c.metric.as_str() {
+        "articulation" => {
+            extra("point", c.point.is_some())?;
+            extra("normal", c.normal.is_some() || c.through.is_some())?;
+            let name = c.link.as_deref().unwrap_or("");
+            let names: Vec<&str> = geo.rods().iter().map(|r| r.name.as_str()).collect();
+            let rod = names.iter().position(|n| *n == name).ok_or_else(|| {
+                ConfigError::invalid(
+                    path,
+                    key("link"),
+                    name,
+                    format!("expected the name of a link: {}", names.join(", ")),
+                )
+            })?;
+            let knuckle_end = match c.end.as_deref() {
+                Some("knuckle") => true,
+                Some("chassis") => false,
+                other => {
+                    return Err(ConfigError::invalid(path, key("end"), other, "expected \"chassis\" or \"knuckle\": the ball joint whose articulation is limited"))
+                }
+            };
+            let a = match &c.axis {
+                Some(v) if v.len() == 3 && v.iter().all(|x| x.is_finite()) => [v[0], v[1], v[2]],
+                other => return Err(ConfigError::invalid(
+                    path,
+                    key("axis"),
+                    other,
+                    "expected the joint's stud axis [x, y, z] at design, in the geometry's frame",
+                )),
+            };
+            let len = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+            if len < 1e-9 {
+                return Err(ConfigError::invalid(
+                    path,
+                    key("axis"),
+                    a,
+                    "the axis must not be zero",
+                ));
+            }
+            Ok(StudyMetric::Articulation {
+                rod,
+                knuckle_end,
+                axis: [a[0] / len, a[1] / len, a[2] / len],
+                name: name.to_string(),
+            })
+        }
         "link_length" => {
             extra("point", c.point.is_some())?;
             extra("normal", c.normal.is_some() || c.through.is_some())?;
@@ -624,7 +679,7 @@ fn packaging_metric(
             extra("point", c.point.is_some())?;
             extra("normal", c.normal.is_some() || c.through.is_some())?;
             StudyMetric::parse(&c.metric).map_err(|e| {
-                ConfigError::invalid(path, key("metric"), &c.metric, format!("{e}; packaging: link_length (with link), point (with point = \"B5.z\"), plane (with point, normal, through)"))
+                ConfigError::invalid(path, key("metric"), &c.metric, format!("{e}; packaging: link_length (with link), point (with point = \"B5.z\"), plane (with point, normal, through), articulation (with link, end, axis)"))
             })
         }
     }

@@ -270,8 +270,21 @@ fn constraint_to_raw(c: &crate::optimise::Constraint, geo: &Geometry) -> RawCons
         point: None,
         normal: None,
         through: None,
+        end: None,
+        axis: None,
     };
     match &c.metric {
+        StudyMetric::Articulation {
+            name,
+            knuckle_end,
+            axis,
+            ..
+        } => {
+            r.metric = "articulation".into();
+            r.link = Some(name.clone());
+            r.end = Some(if *knuckle_end { "knuckle" } else { "chassis" }.into());
+            r.axis = Some(axis.to_vec());
+        }
         StudyMetric::LinkLength { name, .. } => {
             r.metric = "link_length".into();
             r.link = Some(name.clone());

@@ -43,6 +43,9 @@ pub struct Solved {
     pub ride_height: Option<(f64, Vec<f64>)>,
     /// A robust objective's σ and its (central-difference) gradient.
     pub robust: Option<(f64, Vec<f64>)>,
+    /// Each articulation metric of the study with its value and
+    /// (central-difference) gradient.
+    pub articulation: Vec<(StudyMetric, f64, Vec<f64>)>,
 }
 
 impl Solved {
@@ -51,6 +54,12 @@ impl Solved {
         let n = self.x.len();
         match m {
             StudyMetric::Target(t) => self.target_value(t),
+            StudyMetric::Articulation { .. } => {
+                match self.articulation.iter().find(|a| &a.0 == m) {
+                    Some((_, v, g)) => Value::smooth(*v, g.clone()),
+                    None => Value::smooth(f64::NAN, vec![f64::NAN; n]),
+                }
+            }
             StudyMetric::Robust(r) => {
                 let v = self.value(&r.base);
                 let (sigma, gs) = self.robust.clone().unwrap_or((f64::NAN, vec![f64::NAN; n]));
@@ -259,6 +268,46 @@ impl Solved {
     }
 }
 
+/// Central-difference step of the articulation gradients, mm.
+pub const ARTICULATION_STEP_MM: f64 = 1e-3;
+
+/// The largest angle over the states between a rod and its joint's stud
+/// axis (the [`StudyMetric::Articulation`] it names), deg. At the chassis
+/// end the rod points to the knuckle end and the axis is fixed in the body;
+/// at the knuckle end the rod points to the chassis end and the axis turns
+/// with the knuckle (R·a).
+pub fn articulation_angle(geo: &Geometry, states: &[KinematicState], m: &StudyMetric) -> f64 {
+    let StudyMetric::Articulation {
+        rod,
+        knuckle_end,
+        axis,
+        ..
+    } = m
+    else {
+        return f64::NAN;
+    };
+    let r = &geo.rods()[*rod];
+    let a = nalgebra::Vector3::new(axis[0], axis[1], axis[2]);
+    states
+        .iter()
+        .map(|st| {
+            let pl = crate::kinematics::Placement {
+                geo,
+                design: geo.design(),
+                pose: &st.pose,
+                rack: st.rack,
+            };
+            let (pa, pb) = (pl.point(r.chassis), pl.point(r.knuckle));
+            let (u, ax) = if *knuckle_end {
+                ((pa - pb).normalize(), st.pose.rot * a)
+            } else {
+                ((pb - pa).normalize(), a)
+            };
+            u.dot(&ax).clamp(-1.0, 1.0).acos().to_degrees()
+        })
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
 /// Evaluates candidates of one study; the workspace is reused.
 pub struct StudyProblem<'a> {
     pub study: &'a Study,
@@ -344,12 +393,18 @@ impl<'a> StudyProblem<'a> {
             )?),
             _ => None,
         };
+        let states_angles: Vec<f64> = self
+            .articulations()
+            .iter()
+            .map(|m| articulation_angle(&geo, &ws.states, m))
+            .collect();
         drop(ws);
         let (sens, design_tangents, ride_height) = if study.ties.is_empty() {
             (sens, design_tangents, ride_height)
         } else {
             self.fold_ties(sens, design_tangents, ride_height)
         };
+        let articulation = self.articulation(x, &states_angles)?;
         let robust = match &study.objective.metric {
             StudyMetric::Robust(r) => {
                 let sigma = self.robust_sigma(r, x)?;
@@ -369,6 +424,7 @@ impl<'a> StudyProblem<'a> {
         };
         Ok(Solved {
             robust,
+            articulation,
             x: x.to_vec(),
             coordinates: self.coords[..study.variables.len()].to_vec(),
             ties: study
@@ -427,6 +483,58 @@ impl<'a> StudyProblem<'a> {
         (folded, fold(&design), ride_height)
     }
 
+    /// The study's articulation metrics, each once.
+    fn articulations(&self) -> Vec<StudyMetric> {
+        let mut v: Vec<StudyMetric> = Vec::new();
+        for m in self.study.metrics() {
+            if matches!(m, StudyMetric::Articulation { .. }) && !v.contains(&m) {
+                v.push(m);
+            }
+        }
+        v
+    }
+
+    /// The articulation metrics at `x` (their values `at_x` from the
+    /// candidate's own sweep) with gradients by central differences of
+    /// whole sweeps (h = [`ARTICULATION_STEP_MM`]): the largest angle over
+    /// the travel is a maximum of smooth functions, differentiated at its
+    /// current argmax.
+    fn articulation(
+        &self,
+        x: &[f64],
+        at_x: &[f64],
+    ) -> Result<Vec<(StudyMetric, f64, Vec<f64>)>, Rejection> {
+        let ms = self.articulations();
+        if ms.is_empty() {
+            return Ok(Vec::new());
+        }
+        let mut grads = vec![vec![0.0; x.len()]; ms.len()];
+        let mut ws = SweepWorkspace::new();
+        let h = ARTICULATION_STEP_MM;
+        for i in 0..x.len() {
+            let mut side = |d: f64| -> Result<Vec<f64>, Rejection> {
+                let mut xs = x.to_vec();
+                xs[i] += d;
+                let geo = self.study.geometry_at(&xs)?;
+                ws.solve(&geo, &self.study.sweep, &self.settings)?;
+                Ok(ms
+                    .iter()
+                    .map(|m| articulation_angle(&geo, &ws.states, m))
+                    .collect())
+            };
+            let (p, q) = (side(h)?, side(-h)?);
+            for (g, (a, b)) in grads.iter_mut().zip(p.iter().zip(&q)) {
+                g[i] = (a - b) / (2.0 * h);
+            }
+        }
+        Ok(ms
+            .into_iter()
+            .zip(at_x)
+            .zip(grads)
+            .map(|((m, v), g)| (m, *v, g))
+            .collect())
+    }
+
     /// σ of a robust objective's measure at `x`: the linear σ over the
     /// tolerances of the mechanism as built ([`super::robust`]).
     pub fn robust_sigma(&self, r: &super::robust::Robust, x: &[f64]) -> Result<f64, Rejection> {
@@ -455,6 +563,7 @@ impl<'a> StudyProblem<'a> {
             ride_height: None,
             robust: None,
             ties: Vec::new(),
+            articulation: Vec::new(),
         };
         let g = s.value(&r.base).gradient;
         Ok(g.iter()

@@ -47,6 +47,15 @@ pub enum StudyMetric {
     Weighted(Arc<WeightedSum>),
     /// f + k·σ_f under tolerances ([`super::robust`]).
     Robust(Arc<super::robust::Robust>),
+    /// Packaging: the largest angle over the sweep between a rod and the
+    /// stud axis of its ball joint at one end (`knuckle_end`: the axis turns
+    /// with the knuckle; else fixed in the body), deg.
+    Articulation {
+        rod: usize,
+        knuckle_end: bool,
+        axis: [f64; 3],
+        name: String,
+    },
     /// Packaging: a rod's length at design, mm (the rod `rod`, named `name`).
     LinkLength {
         rod: usize,
@@ -144,6 +153,12 @@ impl StudyMetric {
             StudyMetric::Weighted(_) => "weighted_sum".into(),
             StudyMetric::Robust(r) => format!("{}_plus_{}_sigma", r.base.name(), r.k),
             StudyMetric::LinkLength { name, .. } => format!("link_length[{name}]"),
+            StudyMetric::Articulation {
+                name, knuckle_end, ..
+            } => format!(
+                "articulation[{name}, {} end]",
+                if *knuckle_end { "knuckle" } else { "chassis" }
+            ),
             StudyMetric::Point { name, .. } => format!("point[{name}]"),
             StudyMetric::Plane { name, .. } => format!("plane[{name}]"),
             StudyMetric::Curve { metric, measure } => {
@@ -175,6 +190,7 @@ impl StudyMetric {
             },
             StudyMetric::Weighted(_) => "-",
             StudyMetric::Robust(r) => r.base.unit(),
+            StudyMetric::Articulation { .. } => "deg",
             StudyMetric::LinkLength { .. }
             | StudyMetric::Point { .. }
             | StudyMetric::Plane { .. } => "mm",

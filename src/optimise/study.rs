@@ -108,6 +108,9 @@ pub fn unavailable(geo: &Geometry, m: &StudyMetric) -> Option<String> {
         ),
         StudyMetric::Weighted(w) => w.terms.iter().find_map(|t| unavailable(geo, &t.metric)),
         StudyMetric::Robust(r) => unavailable(geo, &r.base),
+        StudyMetric::Articulation { rod, .. } => {
+            (*rod >= geo.rods().len()).then(|| format!("no link number {rod}"))
+        }
         StudyMetric::LinkLength { rod, .. } => {
             (*rod >= geo.rods().len()).then(|| format!("no link number {rod}"))
         }

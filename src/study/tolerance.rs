@@ -278,6 +278,7 @@ impl ToleranceAnalysis {
             sens,
             ride_height: None,
             robust: None,
+            articulation: Vec::new(),
         };
         let (mut spec_nominal, mut spec_sigma, mut spec_contributions) =
             (Vec::new(), Vec::new(), Vec::new());
