@@ -29,7 +29,9 @@ const NUMBERS: [&str; 12] = [
 
 /// The shipped text files of each parser.
 const GEOMETRIES: [&str; 3] = ["five_link.toml", "double_wishbone.toml", "macpherson.toml"];
-const STUDIES: [&str; 6] = [
+const STUDIES: [&str; 8] = [
+    "packaging.toml",
+    "robust_camber.toml",
     "min_camber.toml",
     "a5_b5_relocation.toml",
     "dw_min_camber.toml",
@@ -149,7 +151,7 @@ proptest! {
 
     #[test]
     fn mutated_geometries_and_studies_never_panic(
-        file in 0usize..9, kind in any::<u8>(), at in any::<usize>(), pick in any::<usize>()
+        file in 0usize..11, kind in any::<u8>(), at in any::<usize>(), pick in any::<usize>()
     ) {
         if file < GEOMETRIES.len() {
             let text = mutate(&common::text(GEOMETRIES[file]), kind, at, pick);
