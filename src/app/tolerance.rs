@@ -135,7 +135,9 @@ pub fn run(
     let indices: Vec<u64> = (0..tf.samples as u64)
         .filter(|i| (*i as usize) % n == k)
         .collect();
-    let records = a.run(&indices, threads).map_err(Error::Usage)?;
+    let records = a
+        .run(&indices, threads)
+        .map_err(|e| Error::Usage(e.to_string()))?;
     if shard.is_none() {
         return write_report(&tf, &records, out, &[geometry, tolerances]);
     }

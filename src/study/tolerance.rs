@@ -129,6 +129,8 @@ pub enum ToleranceError {
     Nominal(String),
     #[error("spec {name}: {why}")]
     Spec { name: String, why: String },
+    #[error("cannot start {threads} threads: {why}")]
+    Threads { threads: usize, why: String },
 }
 
 /// The first-order result.
@@ -382,7 +384,7 @@ impl ToleranceAnalysis {
 
     /// The records of samples `indices`, in that order, on `threads`
     /// threads (0: one per core); identical for any thread count.
-    pub fn run(&self, indices: &[u64], threads: usize) -> Result<Vec<Vec<f64>>, String> {
+    pub fn run(&self, indices: &[u64], threads: usize) -> Result<Vec<Vec<f64>>, ToleranceError> {
         let work = || {
             indices
                 .par_iter()
@@ -395,7 +397,10 @@ impl ToleranceAnalysis {
             rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
                 .build()
-                .map_err(|e| format!("cannot start {threads} threads: {e}"))
+                .map_err(|e| ToleranceError::Threads {
+                    threads,
+                    why: e.to_string(),
+                })
                 .map(|p| p.install(work))
         }
     }
