@@ -5,7 +5,7 @@
 
 mod common;
 
-use hpopt::config::{load_tolerances, parse_geometry};
+use hpopt::config::load_tolerances;
 use hpopt::geometry::ConstraintRow;
 use hpopt::geometry::Coordinate;
 use hpopt::kinematics::{KinematicState, NewtonSettings, Placement, SweepSpec, SweepWorkspace};
@@ -257,5 +257,4 @@ fn bad_tolerance_files_are_refused_with_the_key() {
         let e = load_tolerances(&p, &g).expect_err("refused").to_string();
         assert!(e.contains(key) && e.contains("t.toml"), "{key}: {e}");
     }
-    let _ = parse_geometry;
 }

@@ -249,23 +249,11 @@ pub fn merge(dirs: &[PathBuf], out: Option<&Path>) -> Result<u8, Error> {
             )));
         }
     }
-    let mut seen = vec![false; first.shards];
-    for (d, i) in dirs.iter().zip(&infos) {
-        if std::mem::replace(&mut seen[i.shard], true) {
-            return Err(Error::Usage(format!(
-                "{}: shard {}/{} is given twice",
-                d.display(),
-                i.shard,
-                i.shards
-            )));
-        }
-    }
-    if let Some(k) = seen.iter().position(|s| !s) {
-        return Err(Error::Usage(format!(
-            "merge: shard {k}/{} is missing",
-            first.shards
-        )));
-    }
+    super::tolerance::check_cover(
+        dirs,
+        &infos.iter().map(|i| i.shard).collect::<Vec<_>>(),
+        first.shards,
+    )?;
     let geo = &bs.base.geometry;
     let mut outcomes: Vec<Option<CaseOutcome>> = vec![None; bs.cases.len()];
     for d in dirs {

@@ -41,6 +41,33 @@ pub(crate) fn fingerprint(parts: &[&str]) -> String {
     format!("{h:016x}")
 }
 
+/// Checks that the shards `shard[i]` (of folder `dirs[i]`) are each of
+/// `0..n` exactly once.
+pub(crate) fn check_cover(dirs: &[PathBuf], shard: &[usize], n: usize) -> Result<(), Error> {
+    let mut seen = vec![false; n];
+    for (d, &k) in dirs.iter().zip(shard) {
+        match seen.get_mut(k) {
+            None => {
+                return Err(Error::Usage(format!(
+                    "{}: shard {k} is not one of 0..{n}",
+                    d.display()
+                )))
+            }
+            Some(s) if *s => {
+                return Err(Error::Usage(format!(
+                    "{}: shard {k}/{n} is given twice",
+                    d.display()
+                )))
+            }
+            Some(s) => *s = true,
+        }
+    }
+    match seen.iter().position(|s| !s) {
+        Some(k) => Err(Error::Usage(format!("merge: shard {k}/{n} is missing"))),
+        None => Ok(()),
+    }
+}
+
 /// Parses `K/N`.
 pub fn parse_shard(s: &str) -> Result<(usize, usize), Error> {
     let bad = || {
@@ -204,23 +231,11 @@ pub fn merge(dirs: &[PathBuf], out: Option<&Path>) -> Result<u8, Error> {
             )));
         }
     }
-    let mut seen = vec![false; first.shards];
-    for (d, i) in dirs.iter().zip(&infos) {
-        if std::mem::replace(&mut seen[i.shard], true) {
-            return Err(Error::Usage(format!(
-                "{}: shard {}/{} is given twice",
-                d.display(),
-                i.shard,
-                i.shards
-            )));
-        }
-    }
-    if let Some(k) = seen.iter().position(|s| !s) {
-        return Err(Error::Usage(format!(
-            "merge: shard {k}/{} is missing",
-            first.shards
-        )));
-    }
+    check_cover(
+        dirs,
+        &infos.iter().map(|i| i.shard).collect::<Vec<_>>(),
+        first.shards,
+    )?;
     let width = tf.analysis.record_len();
     let mut records: Vec<Option<Vec<f64>>> = vec![None; tf.samples];
     for d in dirs {

@@ -340,24 +340,7 @@ pub fn study_from_parts(
     gfile: GeometryFile,
 ) -> Result<StudyFile, ConfigError> {
     check_name(path, &raw.name)?;
-    let sw = sweep_spec(
-        path,
-        &raw.sweep.clone().unwrap_or_default(),
-        Sweeps {
-            sweep: gfile.sweep,
-            rack: None,
-            method: gfile.method,
-        },
-        false,
-    )?;
-    if sw.method != SweepMethod::Exact {
-        return Err(ConfigError::invalid(
-            path,
-            "sweep.method",
-            "velocity",
-            "a study uses the exact solve; remove `method` (here or in the geometry file)",
-        ));
-    }
+    let sw = exact_sweep(path, raw.sweep.as_ref(), &gfile, "a study")?;
     let (mut metric, pending) = objective(path, &raw.objective, &sw.sweep)?;
     if let Some(rr) = &raw.robust {
         if !(rr.k.is_finite() && rr.k > 0.0 && rr.k <= 10.0) {
@@ -527,6 +510,29 @@ pub fn study_from_parts(
     })
 }
 
+/// The rod a constraint's `link` names, with its name.
+fn rod_named<'g>(
+    path: &Path,
+    key: &str,
+    link: Option<&str>,
+    geo: &'g crate::geometry::Geometry,
+) -> Result<(usize, &'g str), ConfigError> {
+    let name = link.unwrap_or("");
+    let names: Vec<&str> = geo.rods().iter().map(|r| r.name.as_str()).collect();
+    names
+        .iter()
+        .position(|n| *n == name)
+        .map(|i| (i, names[i]))
+        .ok_or_else(|| {
+            ConfigError::invalid(
+                path,
+                key,
+                name,
+                format!("expected the name of a link: {}", names.join(", ")),
+            )
+        })
+}
+
 /// A constraint's metric: a packaging metric (`link_length`, `point`,
 /// `plane`, with their keys) or a named study metric.
 fn packaging_metric(
@@ -559,16 +565,7 @@ fn packaging_metric(
         "articulation" => {
             extra("point", c.point.is_some())?;
             extra("normal", c.normal.is_some() || c.through.is_some())?;
-            let name = c.link.as_deref().unwrap_or("");
-            let names: Vec<&str> = geo.rods().iter().map(|r| r.name.as_str()).collect();
-            let rod = names.iter().position(|n| *n == name).ok_or_else(|| {
-                ConfigError::invalid(
-                    path,
-                    key("link"),
-                    name,
-                    format!("expected the name of a link: {}", names.join(", ")),
-                )
-            })?;
+            let (rod, name) = rod_named(path, &key("link"), c.link.as_deref(), geo)?;
             let knuckle_end = match c.end.as_deref() {
                 Some("knuckle") => true,
                 Some("chassis") => false,
@@ -604,16 +601,7 @@ fn packaging_metric(
         "link_length" => {
             extra("point", c.point.is_some())?;
             extra("normal", c.normal.is_some() || c.through.is_some())?;
-            let name = c.link.as_deref().unwrap_or("");
-            let names: Vec<&str> = geo.rods().iter().map(|r| r.name.as_str()).collect();
-            let rod = names.iter().position(|n| *n == name).ok_or_else(|| {
-                ConfigError::invalid(
-                    path,
-                    key("link"),
-                    name,
-                    format!("expected the name of a link: {}", names.join(", ")),
-                )
-            })?;
+            let (rod, name) = rod_named(path, &key("link"), c.link.as_deref(), geo)?;
             Ok(StudyMetric::LinkLength {
                 rod,
                 name: name.to_string(),
@@ -683,6 +671,35 @@ fn packaging_metric(
             })
         }
     }
+}
+
+/// The `[sweep]` of a study or tolerance file over its geometry's: the
+/// exact solve only (`what` names the file kind in the refusal).
+pub(crate) fn exact_sweep(
+    path: &Path,
+    sweep: Option<&RawSweep>,
+    gfile: &GeometryFile,
+    what: &str,
+) -> Result<Sweeps, ConfigError> {
+    let sw = sweep_spec(
+        path,
+        &sweep.cloned().unwrap_or_default(),
+        Sweeps {
+            sweep: gfile.sweep,
+            rack: None,
+            method: gfile.method,
+        },
+        false,
+    )?;
+    if sw.method != SweepMethod::Exact {
+        return Err(ConfigError::invalid(
+            path,
+            "sweep.method",
+            "velocity",
+            format!("{what} uses the exact solve; remove `method` (here or in the geometry file)"),
+        ));
+    }
+    Ok(sw)
 }
 
 /// The `[pareto]` table, checked against the study.
@@ -986,20 +1003,9 @@ fn resolve_baseline(
         constraints[i].min = Some(v + lo);
         constraints[i].max = Some(v + hi);
     }
-    *study = Study::new(
-        study.name.clone(),
-        study.geometry.clone(),
-        study.sweep,
-        objective,
-        study.variables.clone(),
-        constraints,
-        study.solver,
-    )
-    .map(|s| Study {
-        ties: study.ties.clone(),
-        ..s
-    })
-    .map_err(|e| study_error(path, raw, e))?;
+    *study = study
+        .rebuilt(study.name.clone(), objective, constraints)
+        .map_err(|e| study_error(path, raw, e))?;
     Ok(())
 }
 

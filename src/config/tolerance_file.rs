@@ -20,10 +20,10 @@
 //!
 //! The sweep is the geometry file's `[sweep]`, or the file's own `[sweep]`.
 
-use super::geometry_file::{sweep_spec, GeometryFile, Sweeps};
+use super::geometry_file::GeometryFile;
 use super::raw::RawSweep;
 use super::text::{check_name, parse_toml, read_text};
-use super::{ConfigError, SweepMethod};
+use super::ConfigError;
 use crate::geometry::Coordinate;
 use crate::metrics::Metric;
 use crate::optimise::measures::StudyMetric;
@@ -152,24 +152,8 @@ pub fn tolerances_from_raw(
     gfile: &GeometryFile,
 ) -> Result<ToleranceFile, ConfigError> {
     check_name(path, &raw.name)?;
-    let sw = sweep_spec(
-        path,
-        &raw.sweep.clone().unwrap_or_default(),
-        Sweeps {
-            sweep: gfile.sweep,
-            rack: None,
-            method: gfile.method,
-        },
-        false,
-    )?;
-    if sw.method != SweepMethod::Exact {
-        return Err(ConfigError::invalid(
-            path,
-            "sweep.method",
-            "velocity",
-            "tolerance analysis uses the exact solve; remove `method`",
-        ));
-    }
+    let sw =
+        super::study_file::exact_sweep(path, raw.sweep.as_ref(), gfile, "a tolerance analysis")?;
     let samples = match raw.samples {
         None => DEFAULT_SAMPLES,
         Some(n) if n >= 2 && n as u64 <= MAX_SAMPLES as u64 => n as usize,

@@ -49,6 +49,44 @@ pub struct Solved {
 }
 
 impl Solved {
+    /// The sweep of `geo` with its derivatives in `coordinates` of the
+    /// mechanism as built ([`Geometry::as_built`], [`TangentWorkspace::as_built`]):
+    /// every study metric of [`Solved::value`] then gives its as-built
+    /// gradient, the linear tolerance analysis' input.
+    pub fn as_built(
+        geometry: Geometry,
+        sweep: &crate::kinematics::SweepSpec,
+        settings: &NewtonSettings,
+        coordinates: &[Coordinate],
+        groups: Groups,
+    ) -> Result<Solved, Rejection> {
+        let geo = &geometry;
+        let mut ws = SweepWorkspace::new();
+        ws.solve(geo, sweep, settings)?;
+        let tangents = TangentWorkspace::as_built(geo, coordinates);
+        let mut sens = CurveSensitivities::default();
+        sens.compute_with(geo, &ws.states, coordinates, &tangents, groups);
+        let mut rows = Vec::new();
+        evaluate_all(geo, &ws.states, &mut rows);
+        let dstate = KinematicState::design(geo, settings)?;
+        let design = evaluate_state(geo, &dstate);
+        let mut design_tangents = vec![MetricRow::nan(); coordinates.len()];
+        tangents.step(geo, &dstate, groups, &mut design_tangents);
+        Ok(Solved {
+            x: coordinates.iter().map(|c| geo.coordinate(*c)).collect(),
+            coordinates: coordinates.to_vec(),
+            ties: Vec::new(),
+            geometry,
+            rows,
+            design,
+            design_tangents,
+            sens,
+            ride_height: None,
+            robust: None,
+            articulation: Vec::new(),
+        })
+    }
+
     /// A study metric with its gradient and structure.
     pub fn value(&self, m: &StudyMetric) -> Value {
         let n = self.x.len();
@@ -539,32 +577,9 @@ impl<'a> StudyProblem<'a> {
     /// tolerances of the mechanism as built ([`super::robust`]).
     pub fn robust_sigma(&self, r: &super::robust::Robust, x: &[f64]) -> Result<f64, Rejection> {
         let geo = self.study.geometry_at(x)?;
-        let mut ws = SweepWorkspace::new();
-        ws.solve(&geo, &self.study.sweep, &self.settings)?;
         let coords: Vec<Coordinate> = r.tolerances.iter().map(|t| t.0).collect();
-        let tangents = TangentWorkspace::as_built(&geo, &coords);
         let groups = Groups::of(&r.base.metrics());
-        let mut sens = CurveSensitivities::default();
-        sens.compute_with(&geo, &ws.states, &coords, &tangents, groups);
-        let mut rows = Vec::new();
-        evaluate_all(&geo, &ws.states, &mut rows);
-        let dstate = KinematicState::design(&geo, &self.settings)?;
-        let design = evaluate_state(&geo, &dstate);
-        let mut design_tangents = vec![MetricRow::nan(); coords.len()];
-        tangents.step(&geo, &dstate, groups, &mut design_tangents);
-        let s = Solved {
-            x: coords.iter().map(|c| geo.coordinate(*c)).collect(),
-            coordinates: coords,
-            geometry: geo,
-            rows,
-            design,
-            design_tangents,
-            sens,
-            ride_height: None,
-            robust: None,
-            ties: Vec::new(),
-            articulation: Vec::new(),
-        };
+        let s = Solved::as_built(geo, &self.study.sweep, &self.settings, &coords, groups)?;
         let g = s.value(&r.base).gradient;
         Ok(g.iter()
             .zip(&r.tolerances)

@@ -97,23 +97,17 @@ fn point(run: &Run, against: &StudyMetric, epsilon: Option<f64>) -> FrontPoint {
 
 /// The study with f₂ as its objective.
 fn against_study(study: &Study, against: &StudyMetric) -> Result<Study, OptimiseError> {
-    Study::new(
-        format!("{}_{}", study.name, against.name()),
-        study.geometry.clone(),
-        study.sweep,
-        Objective {
-            metric: against.clone(),
-            written: (against.name(), "value".into()),
-        },
-        study.variables.clone(),
-        study.constraints.clone(),
-        study.solver,
-    )
-    .map(|s| Study {
-        ties: study.ties.clone(),
-        ..s
-    })
-    .map_err(OptimiseError::Setup)
+    let objective = Objective {
+        metric: against.clone(),
+        written: (against.name(), "value".into()),
+    };
+    study
+        .rebuilt(
+            format!("{}_{}", study.name, against.name()),
+            objective,
+            study.constraints.clone(),
+        )
+        .map_err(OptimiseError::Setup)
 }
 
 /// The study with f₂ ≤ ε added.
@@ -124,20 +118,9 @@ fn bounded_study(study: &Study, against: &StudyMetric, eps: f64) -> Result<Study
         min: None,
         max: Some(eps),
     });
-    Study::new(
-        study.name.clone(),
-        study.geometry.clone(),
-        study.sweep,
-        study.objective.clone(),
-        study.variables.clone(),
-        constraints,
-        study.solver,
-    )
-    .map(|s| Study {
-        ties: study.ties.clone(),
-        ..s
-    })
-    .map_err(OptimiseError::Setup)
+    study
+        .rebuilt(study.name.clone(), study.objective.clone(), constraints)
+        .map_err(OptimiseError::Setup)
 }
 
 /// The knee: largest distance from the chord between the ends, in

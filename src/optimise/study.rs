@@ -138,6 +138,29 @@ pub struct Study {
 }
 
 impl Study {
+    /// The same study with another objective and constraints, validated
+    /// again; its variables, ties and settings are kept.
+    pub fn rebuilt(
+        &self,
+        name: String,
+        objective: Objective,
+        constraints: Vec<Constraint>,
+    ) -> Result<Study, StudyError> {
+        let s = Study::new(
+            name,
+            self.geometry.clone(),
+            self.sweep,
+            objective,
+            self.variables.clone(),
+            constraints,
+            self.solver,
+        )?;
+        Ok(Study {
+            ties: self.ties.clone(),
+            ..s
+        })
+    }
+
     /// The study with coordinates tied to its variables: each `(variable
     /// index, coordinate, factor)`; a tied coordinate must be movable, not a
     /// variable and tied once.

@@ -133,10 +133,7 @@ pub fn run_cases(
     threads: usize,
     done: &(dyn Fn() + Sync),
 ) -> Result<Vec<CaseOutcome>, RunError> {
-    if threads > MAX_THREADS {
-        return Err(RunError::Threads(threads));
-    }
-    let work = || {
+    in_pool(threads, || {
         indices
             .par_iter()
             .map(|&i| {
@@ -145,7 +142,15 @@ pub fn run_cases(
                 o
             })
             .collect::<Vec<_>>()
-    };
+    })
+}
+
+/// Runs `work` on `threads` rayon threads (0: the global pool, one per
+/// core; at most [`MAX_THREADS`]).
+pub fn in_pool<T: Send>(threads: usize, work: impl FnOnce() -> T + Send) -> Result<T, RunError> {
+    if threads > MAX_THREADS {
+        return Err(RunError::Threads(threads));
+    }
     if threads == 0 {
         Ok(work())
     } else {

@@ -36,7 +36,6 @@ use crate::kinematics::{KinematicState, NewtonSettings, SweepSpec, SweepWorkspac
 use crate::metrics::{evaluate, Groups, Metric, MetricRow, StepInput};
 use crate::optimise::measures::{Measure, StudyMetric};
 use crate::optimise::Solved;
-use crate::sensitivity::{CurveSensitivities, TangentWorkspace};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -129,8 +128,8 @@ pub enum ToleranceError {
     Nominal(String),
     #[error("spec {name}: {why}")]
     Spec { name: String, why: String },
-    #[error("cannot start {threads} threads: {why}")]
-    Threads { threads: usize, why: String },
+    #[error(transparent)]
+    Threads(super::runner::RunError),
 }
 
 /// The first-order result.
@@ -234,27 +233,23 @@ impl ToleranceAnalysis {
     /// the contributions, from the as-built sensitivities.
     pub fn linear(&self) -> Result<Linear, ToleranceError> {
         let geo = &self.geometry;
-        let s = NewtonSettings::default();
-        let nominal = |e: &dyn std::fmt::Display| ToleranceError::Nominal(e.to_string());
-        let mut ws = SweepWorkspace::new();
-        ws.solve(geo, &self.sweep, &s).map_err(|e| nominal(&e))?;
-        let dstate = KinematicState::design(geo, &s).map_err(|e| nominal(&e))?;
         let coords = self.coordinates();
-        let mut rows = Vec::new();
-        crate::metrics::evaluate_all(geo, &ws.states, &mut rows);
         let available = Metric::available_for(geo);
-        let groups = Groups::of(&available);
-        let tangents = TangentWorkspace::as_built(geo, &coords);
-        let mut sens = CurveSensitivities::default();
-        sens.compute_with(geo, &ws.states, &coords, &tangents, groups);
-        let mut design_tangents = vec![MetricRow::nan(); coords.len()];
-        tangents.step(geo, &dstate, groups, &mut design_tangents);
+        // The specs' values and gradients by the optimiser's own formulas.
+        let solved = Solved::as_built(
+            geo.clone(),
+            &self.sweep,
+            &NewtonSettings::default(),
+            &coords,
+            Groups::of(&available),
+        )
+        .map_err(|e| ToleranceError::Nominal(e.to_string()))?;
         let sig: Vec<f64> = self.bands.iter().map(Band::sigma).collect();
-        let mut sigma = vec![MetricRow::nan(); rows.len()];
+        let mut sigma = vec![MetricRow::nan(); solved.rows.len()];
         for (j, out) in sigma.iter_mut().enumerate() {
             for &m in &available {
                 let v: f64 = (0..coords.len())
-                    .map(|k| (sens.at(j, k)[m] * sig[k]).powi(2))
+                    .map(|k| (solved.sens.at(j, k)[m] * sig[k]).powi(2))
                     .sum();
                 out.0[m.index()] = v.sqrt();
             }
@@ -268,20 +263,6 @@ impl ToleranceAnalysis {
                 .collect();
             (total.sqrt(), pct)
         };
-        // The specs' values and gradients by the optimiser's own formulas.
-        let solved = Solved {
-            x: coords.iter().map(|c| geo.coordinate(*c)).collect(),
-            coordinates: coords.clone(),
-            ties: Vec::new(),
-            geometry: geo.clone(),
-            rows: rows.clone(),
-            design: crate::metrics::evaluate_state(geo, &dstate),
-            design_tangents: design_tangents.clone(),
-            sens,
-            ride_height: None,
-            robust: None,
-            articulation: Vec::new(),
-        };
         let (mut spec_nominal, mut spec_sigma, mut spec_contributions) =
             (Vec::new(), Vec::new(), Vec::new());
         for spec in &self.specs {
@@ -293,13 +274,13 @@ impl ToleranceAnalysis {
         }
         let (mut design_sigma, mut design_contributions) = (Vec::new(), Vec::new());
         for &m in &self.curves {
-            let g: Vec<f64> = design_tangents.iter().map(|t| t[m]).collect();
+            let g: Vec<f64> = solved.design_tangents.iter().map(|t| t[m]).collect();
             let (sd, pct) = contributions(&g);
             design_sigma.push(sd);
             design_contributions.push(pct);
         }
         Ok(Linear {
-            nominal: rows,
+            nominal: solved.rows,
             sigma,
             spec_nominal,
             spec_sigma,
@@ -385,24 +366,13 @@ impl ToleranceAnalysis {
     /// The records of samples `indices`, in that order, on `threads`
     /// threads (0: one per core); identical for any thread count.
     pub fn run(&self, indices: &[u64], threads: usize) -> Result<Vec<Vec<f64>>, ToleranceError> {
-        let work = || {
+        super::runner::in_pool(threads, || {
             indices
                 .par_iter()
                 .map_init(|| self.workspace(), |ws, &i| self.sample(i, ws))
                 .collect::<Vec<_>>()
-        };
-        if threads == 0 {
-            Ok(work())
-        } else {
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .map_err(|e| ToleranceError::Threads {
-                    threads,
-                    why: e.to_string(),
-                })
-                .map(|p| p.install(work))
-        }
+        })
+        .map_err(ToleranceError::Threads)
     }
 }
 
