@@ -72,7 +72,7 @@ pub(crate) fn check_cover(dirs: &[PathBuf], shard: &[usize], n: usize) -> Result
 pub fn parse_shard(s: &str) -> Result<(usize, usize), Error> {
     let bad = || {
         Error::Usage(format!(
-            "--shard {}: expected K/N with 0 ≤ K < N ≤ 100000, e.g. 0/4 (shard K runs the samples i with i mod N = K; with a Slurm array use --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT)",
+            "--shard {}: expected K/N with 0 ≤ K < N ≤ 100000, e.g. 0/4 (shard K runs the cases or samples i with i mod N = K; with a Slurm array use --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT)",
             hpopt::conventions::clip(s)
         ))
     };
@@ -203,6 +203,12 @@ pub fn merge(dirs: &[PathBuf], out: Option<&Path>) -> Result<u8, Error> {
     let mut infos = Vec::new();
     for d in dirs {
         let p = d.join("shard.json");
+        if !p.is_file() {
+            return Err(Error::Usage(format!(
+                "{}: not a shard folder (no shard.json); give the --out folders of `hpopt tolerance --shard K/N` or `hpopt study --shard K/N`",
+                d.display()
+            )));
+        }
         let text = read_text(&p)?;
         let info: ShardInfo = serde_json::from_str(&text).map_err(|e| {
             Error::Usage(format!(
