@@ -128,6 +128,7 @@
 //!     rods: vec![rod("lower front", "lf", "lo"), rod("lower rear", "lr", "lo"), rod("upper front", "uf", "uo"), rod("upper rear", "ur", "uo"), rod("tie rod", "ti", "to")],
 //!     arms: vec![],
 //!     strut: None,
+//!     hinges: vec![],
 //!     rack: None,
 //!     toe_link: None,
 //!     wheel: WheelSpec { centre: "wc".into(), axis: AxisSpec::Angles { camber_deg: -0.5, toe_deg: 0.1 }, radius: 310.0 },
@@ -153,6 +154,7 @@ pub mod geometry;
 pub mod import;
 pub mod kinematics;
 pub mod math;
+pub mod mechanism;
 pub mod metrics;
 pub mod optimise;
 pub mod report;

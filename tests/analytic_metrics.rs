@@ -17,7 +17,7 @@
 mod common;
 
 use hpopt::config::GeometryFile;
-use hpopt::kinematics::{NewtonSettings, Placement, SweepWorkspace};
+use hpopt::kinematics::{NewtonSettings, SweepWorkspace};
 use hpopt::metrics::instant_centre::instant_centre;
 use hpopt::metrics::{evaluate_all, Metric, MetricRow};
 use nalgebra::{Vector2, Vector3};
@@ -169,12 +169,7 @@ fn a_planar_double_wishbones_instant_centre_is_where_its_arm_lines_cross() {
     let id = |n: &str| g.point_id(n).expect("point");
     let yz = |p: Vector3<f64>| Vector2::new(p.y, p.z);
     for (st, r) in ws.states.iter().zip(&rows) {
-        let pl = Placement {
-            geo: g,
-            design: g.design(),
-            pose: &st.pose,
-            rack: 0.0,
-        };
+        let pl = st.placement(g);
         // The arms turn about axes along x: their outer joints stay in x = 0
         // and the inner axes project to the points (350, 150), (460, 440).
         let lo = yz(pl.point(id("lca_outer")));
@@ -184,8 +179,8 @@ fn a_planar_double_wishbones_instant_centre_is_where_its_arm_lines_cross() {
         let ic = cross_point(li, lo - li, ui, up - ui);
         // The centre of the knuckle's velocity field in the plane x = 0.
         let n0 = Vector3::new(0.0, r[Metric::ContactPointY], r[Metric::ContactPointZ]);
-        let v = st.bump.velocity_of(&n0, &st.pose.centre);
-        let c = instant_centre(&Vector3::x(), &n0, &v, &st.bump.angular).expect("finite");
+        let v = st.bump().velocity_of(&n0, &st.pose().centre);
+        let c = instant_centre(&Vector3::x(), &n0, &v, &st.bump().angular).expect("finite");
         assert!(
             (yz(c) - ic).norm() <= IC_MM,
             "travel {}: twist centre {:?}, arm lines cross at {:?}",

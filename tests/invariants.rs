@@ -7,8 +7,9 @@
 mod common;
 
 use hpopt::conventions::{Frame, Side};
-use hpopt::geometry::{ConstraintRow, Geometry, Role};
-use hpopt::kinematics::{NewtonSettings, Placement, SweepSpec, SweepWorkspace};
+use hpopt::geometry::{Geometry, Role};
+use hpopt::kinematics::{NewtonSettings, SweepSpec, SweepWorkspace};
+use hpopt::mechanism::JointDesign;
 use hpopt::metrics::{evaluate_all, Group, Metric, MetricRow};
 
 /// The contract for a converged position solve.
@@ -34,32 +35,44 @@ fn sweep(g: &Geometry, spec: &SweepSpec) -> (SweepWorkspace, Vec<MetricRow>) {
 fn check_constraints(name: &str, g: &Geometry, ws: &SweepWorkspace) {
     let d = g.design();
     for st in &ws.states {
-        let pl = Placement {
-            geo: g,
-            design: d,
-            pose: &st.pose,
-            rack: st.rack,
-        };
-        for row in g.rows() {
-            let err = match *row {
-                ConstraintRow::Rod(i) => {
-                    let r = &g.rods()[i];
-                    (pl.point(r.knuckle) - pl.point(r.chassis)).norm() - g.rod_length(i)
-                }
-                ConstraintRow::Strut(_) => {
-                    // The top mount stays on the knuckle-fixed strut axis.
-                    let s = g.strut().expect("strut");
-                    let axis = st.pose.rot * d.strut.as_ref().expect("axis").axis;
-                    let rel = pl.point(s.top) - pl.point(s.bottom);
-                    (rel - axis * rel.dot(&axis)).norm()
-                }
+        let pl = st.placement(g);
+        let mut errors: Vec<(String, f64)> = g
+            .rods()
+            .iter()
+            .enumerate()
+            .map(|(i, r)| {
+                let e = (pl.point(r.knuckle) - pl.point(r.chassis)).norm() - g.rod_length(i);
+                (r.name.clone(), e)
+            })
+            .collect();
+        if let Some(s) = g.strut() {
+            // The top mount stays on the knuckle-fixed strut axis.
+            let JointDesign::PointOnLine(line) = &d.joints[s.joint] else {
+                panic!("{name}: the strut's joint is a point-on-line joint");
             };
+            let axis = st.pose().rot * line.axis;
+            let rel = pl.point(s.top) - pl.point(s.bottom);
+            errors.push(("strut".into(), (rel - axis * rel.dot(&axis)).norm()));
+        }
+        for h in g.hinges() {
+            // The knuckle's copy of the pivot stays on the chassis pivot and
+            // its copy of the axis on the chassis axis.
+            let [p, q] = h.points;
+            let moved = |id| st.pose().point(&g.reference(), &g.point(id));
+            let axis = (g.point(q) - g.point(p)).normalize();
+            errors.push((h.name.clone(), (moved(p) - g.point(p)).norm()));
+            let turned = st.pose().rot * axis;
+            errors.push((h.name.clone(), turned.cross(&axis).norm() * 1000.0));
+        }
+        for (element, err) in errors {
             assert!(
                 err.abs() <= CONSTRAINT_TOL_MM,
-                "{name}: {row:?} off by {err:e} mm at {:+} mm",
+                "{name}: {element} off by {err:e} mm at {:+} mm",
                 st.travel
             );
         }
+        // The solver's own check agrees.
+        assert!(st.constraint_error(g) <= CONSTRAINT_TOL_MM, "{name}");
         let w = pl.wheel_centre();
         assert!(((w - g.wheel_centre()).z - st.travel).abs() <= CONSTRAINT_TOL_MM);
         // The knuckle is rigid: distances between knuckle points are kept.

@@ -122,15 +122,10 @@ fn the_shipped_packaging_study_holds_every_limit_at_its_optimum_over_the_whole_s
         .expect("sweeps");
     let mut worst = 0.0_f64;
     for st in &ws0.states {
-        let pl = hpopt::kinematics::Placement {
-            geo: &g,
-            design: g.design(),
-            pose: &st.pose,
-            rack: st.rack,
-        };
+        let pl = st.placement(&g);
         let u = (pl.point(id("A5")) - pl.point(id("B5"))).normalize();
         worst = worst.max(
-            u.dot(&(st.pose.rot * axis))
+            u.dot(&(st.pose().rot * axis))
                 .clamp(-1.0, 1.0)
                 .acos()
                 .to_degrees(),
@@ -149,12 +144,7 @@ fn the_shipped_packaging_study_holds_every_limit_at_its_optimum_over_the_whole_s
         .position(|r| r.name == "upper front")
         .expect("rod");
     for st in &ws.states {
-        let pl = hpopt::kinematics::Placement {
-            geo: &g,
-            design: g.design(),
-            pose: &st.pose,
-            rack: st.rack,
-        };
+        let pl = st.placement(&g);
         let r = &g.rods()[rod];
         let err = ((pl.point(r.knuckle) - pl.point(r.chassis)).norm() - l).abs();
         assert!(err < 1e-6, "at {} mm the link is off by {err}", st.travel);

@@ -6,9 +6,8 @@
 mod common;
 
 use hpopt::config::load_tolerances;
-use hpopt::geometry::ConstraintRow;
 use hpopt::geometry::Coordinate;
-use hpopt::kinematics::{KinematicState, NewtonSettings, Placement, SweepSpec, SweepWorkspace};
+use hpopt::kinematics::{KinematicState, NewtonSettings, SweepSpec, SweepWorkspace};
 use hpopt::metrics::{evaluate_state, Metric};
 use hpopt::sensitivity::{CurveSensitivities, TangentWorkspace};
 use std::path::Path;
@@ -48,22 +47,14 @@ fn the_as_built_mechanism_keeps_its_link_lengths_and_moves_its_design_pose() {
         };
         ws.solve(&built, &spec, &s).expect("sweeps");
         for st in &ws.states {
-            let pl = Placement {
-                geo: &built,
-                design: built.design(),
-                pose: &st.pose,
-                rack: st.rack,
-            };
-            for row in g.rows() {
-                if let ConstraintRow::Rod(i) = *row {
-                    let r = &g.rods()[i];
-                    let err = (pl.point(r.knuckle) - pl.point(r.chassis)).norm() - g.rod_length(i);
-                    assert!(
-                        err.abs() < LENGTH_TOL_MM,
-                        "{name}: rod {i} at {} mm: {err:e}",
-                        st.travel
-                    );
-                }
+            let pl = st.placement(&built);
+            for (i, r) in built.rods().iter().enumerate() {
+                let err = (pl.point(r.knuckle) - pl.point(r.chassis)).norm() - g.rod_length(i);
+                assert!(
+                    err.abs() < LENGTH_TOL_MM,
+                    "{name}: rod {i} at {} mm: {err:e}",
+                    st.travel
+                );
             }
         }
         // Unlike a redesign (design pose kept), static camber and toe move.

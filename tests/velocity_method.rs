@@ -122,7 +122,7 @@ fn table1_equals_the_exact_twist_sensitivity_and_has_the_papers_pattern() {
                     .expect("valid"),
             )
             .expect("solves");
-            ws.states[0].bump.linear.dot(&g.axes().outward)
+            ws.states[0].bump().linear.dot(&g.axes().outward)
         };
         let fd = (rate(h) - rate(-h)) / (2.0 * h);
         let tab = t.get(c.point, c.axis).expect("every joint has a row");

@@ -16,8 +16,8 @@ use super::text::{number, parse_toml, read_text, vec3, vec3_value};
 use super::ConfigError;
 use crate::conventions::Frame;
 use crate::geometry::{
-    ArmSpec, AxisSpec, Axle, Geometry, GeometrySpec, MountSpec, Mounting, RackSpec, RodSpec,
-    SpringSpec, StrutSpec, Vehicle, WheelSpec,
+    ArmSpec, AxisSpec, Axle, Geometry, GeometrySpec, HingeSpec, MountSpec, Mounting, RackSpec,
+    RodSpec, SpringSpec, StrutSpec, Vehicle, WheelSpec,
 };
 use crate::kinematics::SweepSpec;
 use nalgebra::Vector3;
@@ -359,7 +359,11 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
     let w = &raw.wheel;
     let centre = pts.resolve("wheel.centre", &w.centre, "B0")?;
     let axis = match (&w.axis_point, w.camber_deg, w.toe_deg) {
-        (Some(p), None, None) => match &p.0 {
+        (None, None, None) if w.axis.is_some() => {
+            let d = vec3(path, "wheel.axis", w.axis.as_deref().unwrap_or_default())?;
+            AxisSpec::Direction { direction: d }
+        }
+        (Some(p), None, None) if w.axis.is_none() => match &p.0 {
             toml::Value::String(name) => AxisSpec::Point {
                 name: Some(name.clone()),
                 position: pts.position(name).ok_or_else(|| {
@@ -371,7 +375,7 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
                 position: vec3_value(path, "wheel.axis_point", v)?,
             },
         },
-        (None, Some(c), Some(t)) => AxisSpec::Angles {
+        (None, Some(c), Some(t)) if w.axis.is_none() => AxisSpec::Angles {
             camber_deg: c,
             toe_deg: t,
         },
@@ -380,7 +384,7 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
                 path,
                 "wheel",
                 "axis_point / camber_deg / toe_deg",
-                "give either `axis_point` (a second point on the spin axis) or both `camber_deg` and `toe_deg`",
+                "give one of: `axis_point` (a second point on the spin axis), `axis` (its direction [x, y, z]), or both `camber_deg` and `toe_deg`",
             ))
         }
     };
@@ -391,6 +395,39 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
             bottom: pts.resolve("strut.bottom", &s.bottom, "strut_bottom")?,
         }),
     };
+    if raw.hinges.len() > 4 {
+        return Err(ConfigError::invalid(
+            path,
+            "hinges",
+            raw.hinges.len(),
+            "at most 4 [[hinges]]",
+        ));
+    }
+    let mut hinges = Vec::new();
+    for (k, h) in raw.hinges.iter().enumerate() {
+        if h.points.len() != 2 {
+            return Err(ConfigError::invalid(
+                path,
+                format!("hinges[{k}].points"),
+                h.points.len(),
+                "a hinge axis is given by two chassis points [a, b]",
+            ));
+        }
+        let a = pts.resolve(
+            &format!("hinges[{k}].points[0]"),
+            &h.points[0],
+            &format!("hinges[{k}].points[0]"),
+        )?;
+        let b = pts.resolve(
+            &format!("hinges[{k}].points[1]"),
+            &h.points[1],
+            &format!("hinges[{k}].points[1]"),
+        )?;
+        hinges.push(HingeSpec {
+            name: h.name.clone(),
+            points: [a, b],
+        });
+    }
     let mut arms = Vec::new();
     for (k, a) in raw.arms.iter().enumerate() {
         if a.pivots.len() != 2 {
@@ -542,6 +579,7 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
         rods,
         arms,
         strut,
+        hinges,
         rack,
         toe_link: raw.steering.as_ref().map(|s| s.toe_link.clone()),
         wheel: WheelSpec {
@@ -560,7 +598,11 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
                 path,
                 "suspension.family",
                 f,
-                format!("the elements make a {} (five_link: five rods with distinct knuckle joints; double_wishbone: two arms and a tie rod; macpherson: a strut)", geometry.family().name()),
+                format!(
+                    "the elements make a {} ({})",
+                    geometry.family().name(),
+                    crate::geometry::Family::HELP
+                ),
             ));
         }
     }

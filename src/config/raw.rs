@@ -22,6 +22,8 @@ pub struct RawGeometryFile {
     pub arms: Vec<RawArm>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub strut: Option<RawStrut>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub hinges: Vec<RawHinge>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rack: Option<RawRack>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -54,6 +56,9 @@ pub struct RawWheel {
     pub centre: RawPoint,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub axis_point: Option<RawPoint>,
+    /// The spin axis' direction [x, y, z] (either sense).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axis: Option<Vec<f64>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub camber_deg: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -88,6 +93,14 @@ pub struct RawArm {
 pub struct RawStrut {
     pub top: RawPoint,
     pub bottom: RawPoint,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawHinge {
+    pub name: String,
+    /// Two chassis points on the hinge axis (the arm's pivots).
+    pub points: Vec<RawPoint>,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]

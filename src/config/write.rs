@@ -3,7 +3,7 @@
 //! point by name in `[points]`, full precision) and the same study.
 
 use super::raw::{
-    RawArm, RawGeometryFile, RawLink, RawPoint, RawRack, RawRoll, RawSpring, RawSteering,
+    RawArm, RawGeometryFile, RawHinge, RawLink, RawPoint, RawRack, RawRoll, RawSpring, RawSteering,
     RawSteeringAxis, RawStrut, RawSuspension, RawSweep, RawVehicle, RawWheel,
 };
 use super::study_file::{RawConstraint, RawObjective, RawSolver, RawStudy, RawTerm, RawVariable};
@@ -38,16 +38,22 @@ pub fn geometry_to_raw(
     for (n, p) in &spec.points {
         points.insert(n.clone(), arr(p));
     }
-    let (axis_point, camber_deg, toe_deg) = match &spec.wheel.axis {
-        AxisSpec::Point { name: Some(n), .. } => (Some(name(n)), None, None),
+    let (axis_point, axis, camber_deg, toe_deg) = match &spec.wheel.axis {
+        AxisSpec::Point { name: Some(n), .. } => (Some(name(n)), None, None, None),
         AxisSpec::Point {
             name: None,
             position,
-        } => (Some(RawPoint(arr(position))), None, None),
+        } => (Some(RawPoint(arr(position))), None, None, None),
+        AxisSpec::Direction { direction } => (
+            None,
+            Some(vec![direction.x, direction.y, direction.z]),
+            None,
+            None,
+        ),
         AxisSpec::Angles {
             camber_deg,
             toe_deg,
-        } => (None, Some(*camber_deg), Some(*toe_deg)),
+        } => (None, None, Some(*camber_deg), Some(*toe_deg)),
     };
     RawGeometryFile {
         suspension: RawSuspension {
@@ -59,6 +65,7 @@ pub fn geometry_to_raw(
         wheel: RawWheel {
             centre: name(&spec.wheel.centre),
             axis_point,
+            axis,
             camber_deg,
             toe_deg,
             radius: spec.wheel.radius,
@@ -86,6 +93,14 @@ pub fn geometry_to_raw(
             top: name(&s.top),
             bottom: name(&s.bottom),
         }),
+        hinges: spec
+            .hinges
+            .iter()
+            .map(|h| RawHinge {
+                name: h.name.clone(),
+                points: h.points.iter().map(|p| name(p)).collect(),
+            })
+            .collect(),
         rack: spec.rack.as_ref().map(|r| RawRack {
             direction: vec![r.direction.x, r.direction.y, r.direction.z],
             points: r.points.clone(),

@@ -25,18 +25,22 @@ pub enum GeometryError {
     },
     #[error("`{key}` = {value:?}: every coordinate must be a finite number within ±{MAX_COORDINATE_MM:e} mm")]
     CoordinateRange { key: String, value: [f64; 3] },
-    #[error("point `{name}` is used as {first} and as {second}; a point belongs to one body (chassis, rack, knuckle or one arm)")]
+    #[error("point `{name}` is used as {first} and as {second}; a point belongs to one body (chassis, rack, knuckle, one arm or one moving part)")]
     RoleConflict {
         name: String,
         first: String,
         second: String,
     },
-    #[error("the knuckle needs exactly 5 constraint equations (each rod counts 1, a strut 2); found {found}: {detail}")]
+    #[error("the knuckle needs exactly 5 constraint equations (each rod counts 1, a strut 2, a hinge 5); found {found}: {detail}")]
     ConstraintCount { found: usize, detail: String },
-    #[error("the constraints are redundant at design: their Jacobian has rank {rank} of 5, so the knuckle is not located; the elements involved: {elements}")]
-    Redundant { rank: usize, elements: String },
-    #[error("the wheel centre cannot move vertically at design: the constraints lock bump travel (a dead point of the linkage)")]
-    LockedInBump,
+    #[error(transparent)]
+    Mechanism(#[from] crate::mechanism::MechanismError),
+    #[error("`{key}` ({hinge}): the two axis points coincide at {point:?}; a hinge axis needs two distinct points")]
+    HingeDegenerate {
+        key: String,
+        hinge: String,
+        point: [f64; 3],
+    },
     #[error(
         "`{key}` ({element}): its two ends coincide at {point:?}; a rod needs two distinct joints"
     )]
@@ -69,6 +73,10 @@ pub enum GeometryError {
     BadRadius(f64),
     #[error("`wheel.axis_point` coincides with `wheel.centre`; it must be a second, distinct point on the spin axis")]
     DegenerateAxis,
+    #[error(
+        "`wheel.axis` = {0:?}: expected a finite, non-zero direction [x, y, z] of the spin axis"
+    )]
+    AxisDirection([f64; 3]),
     #[error("`wheel`: camber_deg = {camber_deg:?}, toe_deg = {toe_deg:?}: static angles must be finite and within ±{MAX_STATIC_ANGLE_DEG} deg")]
     StaticAngles { camber_deg: f64, toe_deg: f64 },
     #[error("the wheel spin axis is vertical; camber and toe are undefined")]

@@ -30,6 +30,15 @@ pub struct StrutSpec {
     pub bottom: String,
 }
 
+/// A hinge on which the knuckle turns (a trailing or semi-trailing arm, the
+/// knuckle rigid with the arm): the axis through two chassis points.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HingeSpec {
+    pub name: String,
+    /// Two chassis points on the hinge axis (the arm's pivots).
+    pub points: [String; 2],
+}
+
 /// A steering rack.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RackSpec {
@@ -48,6 +57,8 @@ pub enum AxisSpec {
     },
     /// Static camber and toe, degrees.
     Angles { camber_deg: f64, toe_deg: f64 },
+    /// The spin axis' direction (either sense; it is turned outward).
+    Direction { direction: Vector3<f64> },
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -87,6 +98,8 @@ pub struct GeometrySpec {
     pub rods: Vec<RodSpec>,
     pub arms: Vec<ArmSpec>,
     pub strut: Option<StrutSpec>,
+    /// Hinges of the knuckle on the chassis (`[[hinges]]`).
+    pub hinges: Vec<HingeSpec>,
     pub rack: Option<RackSpec>,
     /// Without a rack: the link whose chassis point moves laterally for the
     /// virtual steering axis (default: the link named like a toe or tie rod).

@@ -1,7 +1,7 @@
 //! The spring: where its lower end sits, its body seat, rate and load.
 //!
 //! * on a rod at a fraction: C = A + at·(B − A), moving with the rod;
-//! * on a point of an arm or of the knuckle: C is that point;
+//! * on a point of an arm, the knuckle or a moving part: C is that point;
 //! * on the strut: spring length = strut length + `length_offset`.
 //!
 //! Spring length L = |S − C| with S the fixed body seat; motion ratio
@@ -9,14 +9,14 @@
 
 use super::PointId;
 
-/// Where the spring's lower end is.
+/// Where the spring's lower end is, with its seat.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SpringMount {
-    /// On rod `rod` at the fraction `at` from its chassis end.
-    Link { rod: usize, at: f64 },
-    /// At a point fixed to an arm or to the knuckle.
-    Point(PointId),
+    /// On rod `rod` at the fraction `at` from its chassis end; `seat` on the body.
+    Link { rod: usize, at: f64, seat: PointId },
+    /// At a point fixed to an arm, the knuckle or a moving part; `seat` on the body.
+    Point { point: PointId, seat: PointId },
     /// Along the strut: length = strut length + `length_offset` (mm).
     Strut { length_offset: f64 },
 }
@@ -25,10 +25,18 @@ pub enum SpringMount {
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Spring {
     pub mount: SpringMount,
-    /// The body seat (none for a strut spring).
-    pub body: Option<PointId>,
     /// N/mm.
     pub rate: f64,
     /// Wheel load at design, N.
     pub corner_load: f64,
+}
+
+impl Spring {
+    /// The body seat (none for a strut spring).
+    pub fn seat(&self) -> Option<PointId> {
+        match self.mount {
+            SpringMount::Link { seat, .. } | SpringMount::Point { seat, .. } => Some(seat),
+            SpringMount::Strut { .. } => None,
+        }
+    }
 }

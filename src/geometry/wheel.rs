@@ -1,7 +1,7 @@
 //! The wheel: its centre (a knuckle point), spin axis and loaded radius.
 //!
 //! The outward unit spin axis a0 at design comes from a second point on the
-//! axis or from static camber and toe; it is a property of the design pose
+//! axis, a direction, or static camber and toe; it is a property of the design pose
 //! and stays fixed when hard points move (static camber and toe are kept,
 //! link lengths follow). The design contact point is N0 = B0 + r·d with
 //! d = normalise(−z + (a0·z)·a0), the lowest point of the wheel disc.
@@ -20,6 +20,8 @@ pub enum WheelAxis {
     },
     /// Static camber and toe in degrees (+ top outboard, + toe-in).
     Angles { camber_deg: f64, toe_deg: f64 },
+    /// The spin axis' direction as given.
+    Direction { direction: Vector3<f64> },
 }
 
 /// The validated wheel.

@@ -46,7 +46,9 @@ fn family_of(g: &Geometry) -> ImportFamily {
         Family::DoubleWishbone => ImportFamily::DoubleWishbone,
         Family::MacPherson => ImportFamily::MacPherson,
         Family::FiveLink => ImportFamily::FiveLink,
-        Family::Multilink => ImportFamily::MultiLink,
+        Family::Multilink | Family::TrailingArm | Family::SemiTrailingArm => {
+            ImportFamily::MultiLink
+        }
     }
 }
 

@@ -1,33 +1,24 @@
-//! The exact position solve: Newton's method on Φ(x) = 0 (see
-//! [`super::constraints`]) over the knuckle pose, with spatial increments
-//! (δc, δθ): J·δ = −Φ, c ← c + δc, R ← cay(δθ)·R.
+//! The exact position solve: Newton's method on each stage's six rows
+//! Φ(x) = 0 ([`crate::mechanism::stage`]) over its body's pose, with
+//! spatial increments (δc, δθ): J·δ = −Φ, c ← c + δc, R ← cay(δθ)·R, the
+//! stages in body order (each given the earlier bodies' poses).
 //!
 //! Converged means every constraint error |Φ_i| ≤ `tolerance_mm` and the
-//! height error likewise. The Jacobian is factorised once more at the
-//! converged pose; that factorisation gives the twists and the sensitivities.
+//! height error likewise. Each stage's Jacobian is factorised once more at
+//! the converged pose; those factors give the twists and the next step's
+//! chord corrections.
 
-use super::constraints::{row_state, steering_rhs, worst_row, RowState};
-use super::lu6::Lu6;
-use super::{KnucklePose, NewtonSettings};
-use crate::geometry::{ConstraintRow, Geometry};
+use super::NewtonSettings;
+use crate::geometry::Geometry;
+use crate::mechanism::stage::{twist_rhs, StageRows, STAGE_ROWS};
+use crate::mechanism::{Lu6, Motion, Pose, Twist, MAX_BODIES};
 use nalgebra::{Vector3, Vector6};
 
-/// A converged Newton solve.
-#[derive(Debug, Clone, Copy)]
-pub struct Converged {
-    pub iterations: usize,
-    /// Jacobian factors at the solution.
-    pub lu: Lu6,
-    /// −∂Φ/∂s at the solution (the steering twist's right-hand side), when
-    /// the geometry has a steering input.
-    pub steer_rhs: Option<Vector6<f64>>,
-    /// Largest constraint error at the solution, mm.
-    pub error: f64,
-}
-
-/// Why one Newton attempt failed: the worst row and its error where it stopped.
+/// Why one Newton attempt failed: the stage, its worst row and its error
+/// where it stopped.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NewtonFailure {
+    pub stage: usize,
     pub row: usize,
     pub error: f64,
     pub singular: bool,
@@ -58,13 +49,9 @@ pub enum SolveError {
 /// Chord iterations with a nearby factorisation before full Newton takes over.
 const CHORD_ITERATIONS: usize = 4;
 
-/// The element behind a residual row, for messages.
-pub fn row_name(geo: &Geometry, row: usize) -> String {
-    match geo.rows().get(row) {
-        Some(ConstraintRow::Rod(i)) => format!("link \"{}\"", geo.rods()[*i].name),
-        Some(ConstraintRow::Strut(_)) => "the strut axis".to_string(),
-        None => "the wheel-centre height".to_string(),
-    }
+/// The element behind a failure, for messages.
+pub fn failure_element(geo: &Geometry, f: &NewtonFailure) -> String {
+    geo.mechanism().row_name(f.stage, f.row)
 }
 
 /// A constraint error for a message: `1.234e-3 mm`, or why it is no number.
@@ -76,42 +63,77 @@ pub fn error_text(e: f64) -> String {
     }
 }
 
-/// Newton iterations from `pose` (updated in place) to the target `travel`
-/// at rack travel `rack`.
+/// Every stage converged at one input.
+#[derive(Debug, Clone, Copy)]
+pub struct Converged {
+    /// Newton iterations of the stage that took most.
+    pub iterations: usize,
+    /// Each stage's Jacobian factors at the solution.
+    pub lus: [Lu6; MAX_BODIES],
+    /// ∂Φ/∂s of the knuckle's stage at the solution.
+    pub ds: [f64; STAGE_ROWS],
+    /// Largest constraint error at the solution, mm.
+    pub error: f64,
+}
+
+/// The largest constraint error of a stage's residual (the driving row
+/// apart), and its row.
+#[inline]
+fn worst(value: &[f64; STAGE_ROWS], rows: usize) -> (usize, f64) {
+    let mut w = (0, value[0].abs());
+    for (i, v) in value.iter().enumerate().take(rows).skip(1) {
+        if v.abs() > w.1 || v.is_nan() {
+            w = (i, v.abs());
+        }
+    }
+    w
+}
+
+/// Newton iterations of stage `k` from `poses[k]` (updated in place) to
+/// the target `travel` at rack travel `rack`, the earlier bodies held.
 ///
 /// With `near`, the factors of a Jacobian at a nearby pose (the previous
 /// sweep step), the first corrections reuse them (chord method: linear
 /// convergence at the rate of the Jacobians' difference, ~1e-3 for a 1 mm
 /// step); while a correction fails to shrink by 10×, full Newton takes over.
 /// The Jacobian is always factorised afresh at the converged pose.
-pub fn newton(
+#[allow(clippy::too_many_arguments)]
+fn newton_stage(
     geo: &Geometry,
-    pose: &mut KnucklePose,
+    k: usize,
+    poses: &mut [Pose<f64>; MAX_BODIES],
     travel: f64,
     rack: f64,
     s: &NewtonSettings,
     near: Option<&Lu6>,
-) -> Result<Converged, NewtonFailure> {
+    rows: &mut StageRows,
+) -> Result<(Lu6, f64, usize), NewtonFailure> {
+    let mech = geo.mechanism();
+    let design = geo.design();
+    let stage = &mech.stages[k];
+    let body = stage.body;
+    let constraints = stage.constraint_rows();
     let mut it = 0;
     let mut chord = near;
     let mut last_step = f64::INFINITY;
-    let mut rs = RowState {
-        value: [0.0; 5],
-        rows: [[0.0; 6]; 5],
-    };
     loop {
         // A first chord correction needs only the residual (unless the
         // prediction is already accepted: then the rows are computed below).
         let chord_step = it == 0 && chord.is_some();
-        row_state(geo, pose, rack, &mut rs, !chord_step);
-        let r = rs.residual(geo, pose, travel);
-        let (row, error) = worst_row(&r);
+        mech.linearise_stage_with(k, design, poses, rack, travel, rows, !chord_step);
+        let (row, error) = worst(&rows.value, constraints);
+        let driven = if stage.driven {
+            rows.value[STAGE_ROWS - 1].abs()
+        } else {
+            0.0
+        };
         let fail = |singular| NewtonFailure {
+            stage: k,
             row,
             error,
             singular,
         };
-        if !error.is_finite() {
+        if !error.is_finite() || !driven.is_finite() {
             return Err(fail(false));
         }
         // A predicted pose is accepted without a correction only when it is
@@ -122,19 +144,12 @@ pub fn newton(
         } else {
             s.tolerance_mm()
         };
-        let converged = error <= tol && r[5].abs() <= s.tolerance_mm();
-        if converged {
+        if error <= tol && driven <= s.tolerance_mm() {
             if chord_step {
-                row_state(geo, pose, rack, &mut rs, true);
+                mech.linearise_stage(k, design, poses, rack, travel, rows);
             }
-            let rows = rs.jacobian();
-            let lu = Lu6::factor(&rows).map_err(|_| fail(true))?;
-            return Ok(Converged {
-                iterations: it,
-                lu,
-                steer_rhs: geo.steering().map(|_| steering_rhs(geo, &rows)),
-                error,
-            });
+            let lu = Lu6::factor(&rows.jac).map_err(|_| fail(true))?;
+            return Ok((lu, error, it));
         }
         if it == s.max_iterations() {
             return Err(fail(false));
@@ -143,11 +158,11 @@ pub fn newton(
         let lu = match chord {
             Some(lu) if it < CHORD_ITERATIONS => lu,
             _ => {
-                fresh = Lu6::factor(&rs.jacobian()).map_err(|_| fail(true))?;
+                fresh = Lu6::factor(&rows.jac).map_err(|_| fail(true))?;
                 &fresh
             }
         };
-        let delta: Vector6<f64> = lu.solve(&(-r));
+        let delta: Vector6<f64> = lu.solve(&(-Vector6::from(rows.value)));
         let step = delta.norm();
         if chord.is_some() && step > 0.1 * last_step {
             chord = None;
@@ -157,7 +172,105 @@ pub fn newton(
         if !(dc.is_finite() && dc <= s.max_increment_mm()) {
             return Err(fail(false));
         }
-        pose.displace(&delta);
+        poses[body].displace(&delta);
         it += 1;
+    }
+}
+
+/// Solves every stage from `poses` (updated in place) at `travel` and
+/// `rack`; `near` holds the factors of a nearby solution per stage.
+pub fn solve(
+    geo: &Geometry,
+    poses: &mut [Pose<f64>; MAX_BODIES],
+    travel: f64,
+    rack: f64,
+    s: &NewtonSettings,
+    near: Option<&[Lu6; MAX_BODIES]>,
+) -> Result<Converged, NewtonFailure> {
+    let n = geo.mechanism().body_count();
+    let mut out = Converged {
+        iterations: 0,
+        lus: [Lu6::identity(); MAX_BODIES],
+        ds: [0.0; STAGE_ROWS],
+        error: 0.0,
+    };
+    let mut rows = StageRows::default();
+    for k in 0..n {
+        let (lu, error, it) = newton_stage(
+            geo,
+            k,
+            poses,
+            travel,
+            rack,
+            s,
+            near.map(|l| &l[k]),
+            &mut rows,
+        )?;
+        if k == 0 {
+            out.ds = rows.ds;
+        }
+        out.lus[k] = lu;
+        out.error = out.error.max(error);
+        out.iterations = out.iterations.max(it);
+    }
+    Ok(out)
+}
+
+/// The bump twists (per mm of travel) and, with a steering input, the
+/// steering twists (per mm of rack travel, height held) of every body at a
+/// converged solution.
+pub fn twists(
+    geo: &Geometry,
+    poses: &[Pose<f64>; MAX_BODIES],
+    rack: f64,
+    c: &Converged,
+    bump: &mut [Twist<f64>; MAX_BODIES],
+    steer: &mut [Twist<f64>; MAX_BODIES],
+) {
+    let mech = geo.mechanism();
+    let steering = mech.steering.is_some();
+    // The knuckle's stage: no earlier body, so the bump right-hand side is
+    // the height row's −∂Φ/∂t = e₆ and the steering one −∂Φ/∂s.
+    let e6 = Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 1.0);
+    if steering {
+        let (b, st) = c.lus[0].solve2(&e6, &(-Vector6::from(c.ds)));
+        bump[0] = Twist::from_vector(&b);
+        steer[0] = Twist::from_vector(&st);
+    } else {
+        bump[0] = Twist::from_vector(&c.lus[0].solve(&e6));
+        steer[0] = Twist::zero();
+    }
+    for k in 1..mech.body_count() {
+        let design = geo.design();
+        bump[k] = Twist::zero();
+        let rhs = twist_rhs(
+            mech,
+            k,
+            design,
+            poses,
+            rack,
+            &Motion {
+                twists: bump,
+                rack_rate: 0.0,
+                travel_rate: 1.0,
+            },
+        );
+        bump[k] = Twist::from_vector(&c.lus[k].solve(&rhs));
+        steer[k] = Twist::zero();
+        if steering {
+            let rhs = twist_rhs(
+                mech,
+                k,
+                design,
+                poses,
+                rack,
+                &Motion {
+                    twists: steer,
+                    rack_rate: 1.0,
+                    travel_rate: 0.0,
+                },
+            );
+            steer[k] = Twist::from_vector(&c.lus[k].solve(&rhs));
+        }
     }
 }

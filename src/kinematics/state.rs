@@ -1,38 +1,42 @@
-//! [`KinematicState`]: the solved knuckle at one (travel, rack travel), and
-//! the continuation that carries it to another.
+//! [`KinematicState`]: the solved mechanism at one (travel, rack travel),
+//! and the continuation that carries it to another.
 //!
 //! The continuation marches the input (travel, or rack travel at fixed
-//! height) toward its target, each sub-step warm-started by the predictor
-//! x + h·τ + h²/2·τ' + h³/6·τ'' (τ the twist of that input, its derivatives
-//! from divided differences over the last three states). A Newton attempt
-//! that fails halves the sub-step; below `min_step_mm` the target is
-//! reported unreachable.
+//! height) toward its target, each sub-step warm-started, body by body, by
+//! the predictor x + h·τ + h²/2·τ' + h³/6·τ'' (τ the body's twist along
+//! that input, its derivatives from divided differences over the last
+//! three states). A Newton attempt that fails halves the sub-step; below
+//! `min_step_mm` the target is reported unreachable.
 
-use super::lu6::Lu6;
-use super::position::{error_text, newton, row_name, Converged, NewtonFailure, SolveError};
-use super::{KnucklePose, NewtonSettings, Twist};
+use super::position::{
+    error_text, failure_element, solve, twists, Converged, NewtonFailure, SolveError,
+};
+use super::NewtonSettings;
 use crate::geometry::Geometry;
+use crate::mechanism::{Lu6, Placement, Pose, Twist, MAX_BODIES};
 use nalgebra::{Vector3, Vector6};
 
-/// The solved knuckle at one input.
+/// The solved mechanism at one input: every free body's pose and twists
+/// (the knuckle is body 0).
 #[derive(Debug, Clone, Copy)]
 pub struct KinematicState {
     /// mm, bump positive.
     pub travel: f64,
     /// Rack travel, mm (0 without a rack).
     pub rack: f64,
-    pub pose: KnucklePose,
-    /// Twist per mm of travel.
-    pub bump: Twist<f64>,
-    /// Twist per mm of steering input with the wheel-centre height held
-    /// (when the geometry has a steering input).
-    pub steer: Option<Twist<f64>>,
-    /// Jacobian factors at this pose.
-    pub lu: Lu6,
     /// Largest constraint error, mm.
     pub error: f64,
-    /// Newton iterations of the last attempt.
+    /// Newton iterations of the last attempt (the stage that took most).
     pub iterations: usize,
+    bodies: usize,
+    steering: bool,
+    /// Each body's pose.
+    pub poses: [Pose<f64>; MAX_BODIES],
+    /// Each body's twist per mm of travel.
+    pub bumps: [Twist<f64>; MAX_BODIES],
+    /// Each body's twist per mm of steering input with the wheel-centre
+    /// height held (zero without a steering input).
+    pub steers: [Twist<f64>; MAX_BODIES],
 }
 
 /// Which input a continuation varies.
@@ -43,38 +47,88 @@ pub enum Input {
 }
 
 impl KinematicState {
-    /// Takes the solution `c` at `pose` (in place: no copy of the state).
-    fn set_converged(&mut self, travel: f64, rack: f64, pose: &KnucklePose, c: &Converged) {
-        let e6 = Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 1.0);
-        match c.steer_rhs {
-            Some(rhs) => {
-                let (b, s) = c.lu.solve2(&e6, &rhs);
-                self.bump = Twist::from_vector(&b);
-                self.steer = Some(Twist::from_vector(&s));
-            }
-            None => {
-                self.bump = Twist::bump(&c.lu);
-                self.steer = None;
+    /// The knuckle's pose.
+    #[inline(always)]
+    pub fn pose(&self) -> &Pose<f64> {
+        &self.poses[0]
+    }
+
+    /// The knuckle's twist per mm of travel.
+    #[inline(always)]
+    pub fn bump(&self) -> Twist<f64> {
+        self.bumps[0]
+    }
+
+    /// The knuckle's twist per mm of steering input (height held), when the
+    /// geometry has a steering input.
+    #[inline(always)]
+    pub fn steer(&self) -> Option<Twist<f64>> {
+        self.steering.then_some(self.steers[0])
+    }
+
+    /// The number of free bodies.
+    pub fn body_count(&self) -> usize {
+        self.bodies
+    }
+
+    /// Where the points are at this state.
+    pub fn placement<'a>(&'a self, geo: &'a Geometry) -> Placement<'a, f64> {
+        Placement {
+            mech: geo.mechanism(),
+            design: geo.design(),
+            poses: &self.poses[..self.bodies],
+            rack: self.rack,
+        }
+    }
+
+    /// The largest constraint error recomputed from the poses (every
+    /// joint's residual), mm: an independent check of the solve.
+    pub fn constraint_error(&self, geo: &Geometry) -> f64 {
+        let mech = geo.mechanism();
+        let mut worst = 0.0_f64;
+        for k in 0..self.bodies {
+            let mut v = [0.0; crate::mechanism::STAGE_ROWS];
+            mech.stage_residual(k, geo.design(), &self.poses, self.rack, self.travel, &mut v);
+            for x in v.iter().take(mech.stages[k].constraint_rows()) {
+                worst = worst.max(x.abs());
+                if x.is_nan() {
+                    return f64::NAN;
+                }
             }
         }
+        worst
+    }
+
+    /// Writes a converged solution at `poses` into `self`.
+    fn set(
+        &mut self,
+        geo: &Geometry,
+        travel: f64,
+        rack: f64,
+        poses: &[Pose<f64>; MAX_BODIES],
+        c: &Converged,
+    ) {
+        let n = geo.mechanism().body_count();
+        self.bodies = n;
+        self.steering = geo.steering().is_some();
         self.travel = travel;
         self.rack = rack;
-        self.pose = *pose;
-        self.lu = c.lu;
+        self.poses[..n].copy_from_slice(&poses[..n]);
+        twists(geo, poses, rack, c, &mut self.bumps, &mut self.steers);
         self.error = c.error;
         self.iterations = c.iterations;
     }
 
     /// The design state: travel 0, rack 0, design pose.
     pub fn design(geo: &Geometry, s: &NewtonSettings) -> Result<KinematicState, SolveError> {
-        let mut pose = KnucklePose::design(geo.reference());
-        let c = newton(geo, &mut pose, 0.0, 0.0, s, None).map_err(|f| SolveError::Design {
-            element: row_name(geo, f.row),
+        let mut poses = design_poses(geo);
+        let c = solve(geo, &mut poses, 0.0, 0.0, s, None).map_err(|f| SolveError::Design {
+            element: failure_element(geo, &f),
             error: error_text(f.error),
             singular: f.singular,
         })?;
         let mut st = KinematicState::placeholder(geo);
-        st.set_converged(0.0, 0.0, &pose, &c);
+        st.set(geo, 0.0, 0.0, &poses, &c);
         Ok(st)
     }
 
@@ -83,12 +137,13 @@ impl KinematicState {
         KinematicState {
             travel: 0.0,
             rack: 0.0,
-            pose: KnucklePose::design(geo.reference()),
-            bump: Twist::zero(),
-            steer: None,
-            lu: Lu6::placeholder(),
             error: 0.0,
             iterations: 0,
+            bodies: geo.mechanism().body_count(),
+            steering: geo.steering().is_some(),
+            poses: design_poses(geo),
+            bumps: [Twist::zero(); MAX_BODIES],
+            steers: [Twist::zero(); MAX_BODIES],
         }
     }
 
@@ -100,11 +155,12 @@ impl KinematicState {
         }
     }
 
-    /// The twist along an input.
-    pub fn tangent(&self, which: Input) -> Twist<f64> {
+    /// Body `b`'s twist along an input.
+    #[inline(always)]
+    pub fn tangent(&self, which: Input, b: usize) -> Twist<f64> {
         match which {
-            Input::Travel => self.bump,
-            Input::Rack => self.steer.unwrap_or(Twist::zero()),
+            Input::Travel => self.bumps[b],
+            Input::Rack => self.steers[b],
         }
     }
 
@@ -115,10 +171,8 @@ impl KinematicState {
         target: f64,
         s: &NewtonSettings,
     ) -> Result<(), SolveError> {
-        let mut m = Marcher::new(*self, Input::Travel);
-        m.advance(geo, target, s)?;
-        *self = m.state;
-        Ok(())
+        let from = *self;
+        Marcher::new(geo, &from, Input::Travel).advance(geo, &from, self, target, s)
     }
 
     /// Continues to rack travel `target` at this travel.
@@ -128,95 +182,137 @@ impl KinematicState {
         target: f64,
         s: &NewtonSettings,
     ) -> Result<(), SolveError> {
-        let mut m = Marcher::new(*self, Input::Rack);
-        m.advance(geo, target, s)?;
-        *self = m.state;
-        Ok(())
+        let from = *self;
+        Marcher::new(geo, &from, Input::Rack).advance(geo, &from, self, target, s)
     }
 }
 
-/// A state marching along one input, with the history its predictor needs.
+/// Every body at its design pose.
+fn design_poses(geo: &Geometry) -> [Pose<f64>; MAX_BODIES] {
+    std::array::from_fn(|b| Pose::design(geo.design().origins[b]))
+}
+
+/// A march along one input, with the history its predictor needs.
 #[derive(Debug, Clone, Copy)]
 pub struct Marcher {
-    pub state: KinematicState,
     input: Input,
-    /// Divided difference of the twist over the last two states.
-    twist_rate: Vector6<f64>,
-    /// The predictor's estimates of dτ/dq and d²τ/dq² at the state.
-    twist_slope: Vector6<f64>,
-    twist_curvature: Vector6<f64>,
-    /// Input value of the state before this one (NaN: none).
+    /// Each stage's factors at the last state reached.
+    lus: [Lu6; MAX_BODIES],
+    /// Per body: the divided difference of the twist over the last two
+    /// states, and the predictor's estimates of dτ/dq and d²τ/dq².
+    twist_rate: [Vector6<f64>; MAX_BODIES],
+    twist_slope: [Vector6<f64>; MAX_BODIES],
+    twist_curvature: [Vector6<f64>; MAX_BODIES],
+    /// Input value of the state before the last one (NaN: none).
     prev: f64,
 }
 
 impl Marcher {
-    pub fn new(state: KinematicState, input: Input) -> Marcher {
+    /// A march starting at `start` (its factors computed afresh).
+    pub fn new(geo: &Geometry, start: &KinematicState, input: Input) -> Marcher {
+        let mut lus = [Lu6::identity(); MAX_BODIES];
+        let mech = geo.mechanism();
+        let mut rows = crate::mechanism::StageRows::default();
+        for (k, lu) in lus.iter_mut().enumerate().take(mech.body_count()) {
+            mech.linearise_stage(
+                k,
+                geo.design(),
+                &start.poses,
+                start.rack,
+                start.travel,
+                &mut rows,
+            );
+            if let Ok(f) = Lu6::factor(&rows.jac) {
+                *lu = f;
+            }
+        }
         Marcher {
-            state,
             input,
-            twist_rate: Vector6::zeros(),
-            twist_slope: Vector6::zeros(),
-            twist_curvature: Vector6::zeros(),
+            lus,
+            twist_rate: [Vector6::zeros(); MAX_BODIES],
+            twist_slope: [Vector6::zeros(); MAX_BODIES],
+            twist_curvature: [Vector6::zeros(); MAX_BODIES],
             prev: f64::NAN,
         }
     }
 
-    /// Continues to `target` (continuation with step halving).
+    /// Continues from `from` (the last state this march reached) to
+    /// `target`, writing the state reached into `to` (continuation with
+    /// step halving).
     pub fn advance(
         &mut self,
         geo: &Geometry,
+        from: &KinematicState,
+        to: &mut KinematicState,
         target: f64,
         s: &NewtonSettings,
     ) -> Result<(), SolveError> {
         let which = self.input;
-        let full = target - self.state.input(which);
+        if from.input(which) == target {
+            *to = *from;
+            return Ok(());
+        }
+        let n = geo.mechanism().body_count();
+        // The state the next sub-step starts from: `from`, then `to` once
+        // a sub-step has succeeded.
+        let mut on_to = false;
+        let full = target - from.input(which);
         let mut h = full;
-        while self.state.input(which) != target {
-            let st = &mut self.state;
-            let q = st.input(which);
+        loop {
+            let cur = if on_to { &*to } else { from };
+            let q = cur.input(which);
+            if q == target {
+                return Ok(());
+            }
             if (target - q).abs() <= h.abs() {
                 h = target - q;
             }
             // Third-order predictor: x + h·τ + h²/2·τ' + h³/6·τ'', the
             // rotation with its Magnus term −h³/12·ω × ω' (the rotation
             // vector of a turning axis is not the integral of ω), applied as
-            // the exponential map ([`super::Pose::exp_displace`]).
-            let tau = st.tangent(which).to_vector();
-            let mut delta =
-                (tau + self.twist_slope * (0.5 * h) + self.twist_curvature * (h * h / 6.0)) * h;
-            let m = Vector3::new(tau[3], tau[4], tau[5]).cross(&Vector3::new(
-                self.twist_slope[3],
-                self.twist_slope[4],
-                self.twist_slope[5],
-            )) * (-h * h * h / 12.0);
-            delta[3] += m.x;
-            delta[4] += m.y;
-            delta[5] += m.z;
-            let mut pose = st.pose;
-            pose.exp_displace(&delta);
+            // the exponential map ([`Pose::exp_displace`]).
+            let mut poses = cur.poses;
+            for (b, pose) in poses.iter_mut().enumerate().take(n) {
+                let tau = cur.tangent(which, b).to_vector();
+                let slope = self.twist_slope[b];
+                let mut delta =
+                    (tau + slope * (0.5 * h) + self.twist_curvature[b] * (h * h / 6.0)) * h;
+                let m = Vector3::new(tau[3], tau[4], tau[5])
+                    .cross(&Vector3::new(slope[3], slope[4], slope[5]))
+                    * (-h * h * h / 12.0);
+                delta[3] += m.x;
+                delta[4] += m.y;
+                delta[5] += m.z;
+                pose.exp_displace(&delta);
+            }
             let z = if h == target - q { target } else { q + h };
             let (travel, rack) = match which {
-                Input::Travel => (z, st.rack),
-                Input::Rack => (st.travel, z),
+                Input::Travel => (z, cur.rack),
+                Input::Rack => (cur.travel, z),
             };
-            match newton(geo, &mut pose, travel, rack, s, Some(&st.lu)) {
+            match solve(geo, &mut poses, travel, rack, s, Some(&self.lus)) {
                 Ok(c) => {
-                    let before = st.tangent(which).to_vector();
-                    st.set_converged(travel, rack, &pose, &c);
-                    let tangent = st.tangent(which).to_vector();
-                    // Divided differences of the twist over the last three states.
-                    let rate = (tangent - before) / (z - q);
-                    if self.prev.is_finite() {
-                        let second = (rate - self.twist_rate) / (z - self.prev);
-                        self.twist_slope = rate + second * (z - q);
-                        self.twist_curvature = second * 2.0;
-                    } else {
-                        self.twist_slope = rate;
-                        self.twist_curvature = Vector6::zeros();
+                    let mut before = [Vector6::zeros(); MAX_BODIES];
+                    for (b, v) in before.iter_mut().enumerate().take(n) {
+                        *v = cur.tangent(which, b).to_vector();
                     }
-                    self.twist_rate = rate;
+                    to.set(geo, travel, rack, &poses, &c);
+                    on_to = true;
+                    self.lus = c.lus;
+                    // Divided differences of the twist over the last three states.
+                    for (b, before) in before.iter().enumerate().take(n) {
+                        let rate = (to.tangent(which, b).to_vector() - before) / (z - q);
+                        if self.prev.is_finite() {
+                            let second = (rate - self.twist_rate[b]) / (z - self.prev);
+                            self.twist_slope[b] = rate + second * (z - q);
+                            self.twist_curvature[b] = second * 2.0;
+                        } else {
+                            self.twist_slope[b] = rate;
+                            self.twist_curvature[b] = Vector6::zeros();
+                        }
+                        self.twist_rate[b] = rate;
+                    }
                     self.prev = q;
-
                     if c.iterations <= 3 && h.abs() < full.abs() {
                         h *= 2.0;
                     }
@@ -229,7 +325,6 @@ impl Marcher {
                 }
             }
         }
-        Ok(())
     }
 }
 
@@ -247,7 +342,7 @@ fn unreachable(
         },
         target,
         reached,
-        element: row_name(geo, f.row),
+        element: failure_element(geo, &f),
         error: error_text(f.error),
         singular: f.singular,
     }

@@ -40,27 +40,40 @@ impl SweepSpec {
 }
 
 /// Marches from `start` over the grid of `spec` along `input`, writing
-/// step j into `out[j]`.
+/// step j into `out[j]` (each state written once, in place).
 fn march(
     geo: &Geometry,
-    start: KinematicState,
+    start: &KinematicState,
     spec: &SweepSpec,
     input: Input,
     s: &NewtonSettings,
     out: &mut [KinematicState],
 ) -> Result<(), SolveError> {
     let split = spec.split();
-    let mut m = Marcher::new(start, input);
-    for (j, slot) in out.iter_mut().enumerate().take(spec.steps).skip(split) {
-        m.advance(geo, spec.value(j), s)?;
-        *slot = m.state;
+    let mut m = Marcher::new(geo, start, input);
+    for j in split..spec.steps {
+        let (done, rest) = out.split_at_mut(j);
+        let from = if j == split { start } else { &done[j - 1] };
+        m.advance(geo, from, &mut rest[0], spec.value(j), s)?;
     }
-    let mut m = Marcher::new(start, input);
+    let mut m = Marcher::new(geo, start, input);
     for j in (0..split).rev() {
-        m.advance(geo, spec.value(j), s)?;
-        out[j] = m.state;
+        let (head, tail) = out.split_at_mut(j + 1);
+        let from = if j + 1 == split { start } else { &tail[0] };
+        m.advance(geo, from, &mut head[j], spec.value(j), s)?;
     }
     Ok(())
+}
+
+/// Sizes `v` to `n` states without rewriting the ones it keeps.
+fn size(v: &mut Vec<KinematicState>, n: usize, geo: &Geometry) {
+    if v.len() != n
+        || v.first()
+            .is_some_and(|st| st.body_count() != geo.mechanism().body_count())
+    {
+        v.clear();
+        v.resize(n, KinematicState::placeholder(geo));
+    }
 }
 
 /// Buffers of a sweep, reused between sweeps so the hot path allocates nothing.
@@ -95,10 +108,8 @@ impl SweepWorkspace {
         spec: &SweepSpec,
         s: &NewtonSettings,
     ) -> Result<(), SolveError> {
-        self.states.clear();
-        self.states
-            .resize(spec.steps, KinematicState::placeholder(geo));
-        march(geo, start, spec, Input::Travel, s, &mut self.states)
+        size(&mut self.states, spec.steps, geo);
+        march(geo, &start, spec, Input::Travel, s, &mut self.states)
     }
 
     /// Solves every rack step of `rack` at travel 0 (the geometry must have
@@ -110,10 +121,8 @@ impl SweepWorkspace {
         s: &NewtonSettings,
     ) -> Result<(), SolveError> {
         let design = KinematicState::design(geo, s)?;
-        self.states.clear();
-        self.states
-            .resize(rack.steps, KinematicState::placeholder(geo));
-        march(geo, design, rack, Input::Rack, s, &mut self.states)
+        size(&mut self.states, rack.steps, geo);
+        march(geo, &design, rack, Input::Rack, s, &mut self.states)
     }
 }
 
@@ -139,17 +148,13 @@ impl GridWorkspace {
         s: &NewtonSettings,
     ) -> Result<(), SolveError> {
         let design = KinematicState::design(geo, s)?;
-        self.rack_states.clear();
-        self.rack_states
-            .resize(rack.steps, KinematicState::placeholder(geo));
-        march(geo, design, rack, Input::Rack, s, &mut self.rack_states)?;
+        size(&mut self.rack_states, rack.steps, geo);
+        march(geo, &design, rack, Input::Rack, s, &mut self.rack_states)?;
         self.travel_steps = travel.steps;
-        self.states.clear();
-        self.states
-            .resize(rack.steps * travel.steps, KinematicState::placeholder(geo));
+        size(&mut self.states, rack.steps * travel.steps, geo);
         for (i, start) in self.rack_states.iter().enumerate() {
             let row = &mut self.states[i * travel.steps..(i + 1) * travel.steps];
-            march(geo, *start, travel, Input::Travel, s, row)?;
+            march(geo, start, travel, Input::Travel, s, row)?;
         }
         Ok(())
     }

@@ -26,7 +26,10 @@
 //! describe the mechanism. The number of Euler steps is bounded by
 //! [`MAX_EULER_STEPS`].
 
-use crate::geometry::{Axis, Family, Geometry, PointId, Role, SpringMount, CONSTRAINTS};
+use crate::geometry::{Axis, Family, Geometry, PointId, Role, SpringMount};
+
+/// The five links of a five-link corner.
+pub const LINKS: usize = 5;
 use nalgebra::{SMatrix, SVector, Vector3};
 
 /// Number of unknowns (and equations) of the paper's Eq. (9).
@@ -69,7 +72,7 @@ pub enum VelocityError {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VelocityPoints {
     pub travel: f64,
-    pub knuckle: [Vector3<f64>; CONSTRAINTS],
+    pub knuckle: [Vector3<f64>; LINKS],
     pub centre: Vector3<f64>,
     /// A point on the spin axis, inboard of the centre.
     pub axis_point: Vector3<f64>,
@@ -88,7 +91,7 @@ fn ends(geo: &Geometry, i: usize) -> (PointId, PointId) {
 impl VelocityPoints {
     pub fn design(geo: &Geometry) -> VelocityPoints {
         let spring_point = match geo.spring().map(|s| s.mount) {
-            Some(SpringMount::Point(id)) => geo.point(id),
+            Some(SpringMount::Point { point, .. }) => geo.point(point),
             _ => geo.wheel_centre(),
         };
         VelocityPoints {
@@ -102,7 +105,7 @@ impl VelocityPoints {
     }
 
     /// Signed length change of each link from design, mm.
-    pub fn drift(&self, geo: &Geometry) -> [f64; CONSTRAINTS] {
+    pub fn drift(&self, geo: &Geometry) -> [f64; LINKS] {
         std::array::from_fn(|i| {
             (self.knuckle[i] - geo.point(ends(geo, i).0)).norm() - geo.rod_length(i)
         })
@@ -135,12 +138,12 @@ fn fill_geometric(a: &mut Matrix20, i: usize, e: &Vector3<f64>, r: &Vector3<f64>
 /// v_B0,z = 1.
 pub fn assemble(
     geo: &Geometry,
-    knuckle: &[Vector3<f64>; CONSTRAINTS],
+    knuckle: &[Vector3<f64>; LINKS],
     centre: &Vector3<f64>,
 ) -> (Matrix20, Vector20) {
     let mut a = Matrix20::zeros();
     let mut f = Vector20::zeros();
-    for i in 0..CONSTRAINTS {
+    for i in 0..LINKS {
         let row = 4 * i;
         fill_geometric(
             &mut a,
@@ -165,7 +168,7 @@ pub fn assemble_derivative(geo: &Geometry, point: PointId, axis: Axis) -> Matrix
     let mut d = Matrix20::zeros();
     let mut unit = Vector3::zeros();
     unit[axis.index()] = 1.0;
-    for i in 0..CONSTRAINTS {
+    for i in 0..LINKS {
         let (a, b) = ends(geo, i);
         if a == point {
             fill_geometric(&mut d, i, &(-unit), &Vector3::zeros());
@@ -194,7 +197,7 @@ pub fn centre_twist(q: &Vector20) -> (Vector3<f64>, Vector3<f64>) {
 pub fn euler_step(geo: &Geometry, p: &mut VelocityPoints, h: f64) -> Result<(), VelocityError> {
     let q = velocities(geo, p).ok_or(VelocityError::Singular { travel: p.travel })?;
     let (v0, w) = centre_twist(&q);
-    for i in 0..CONSTRAINTS {
+    for i in 0..LINKS {
         p.knuckle[i] += Vector3::new(q[3 * i], q[3 * i + 1], q[3 * i + 2]) * h;
     }
     let c = p.centre;
@@ -213,7 +216,7 @@ pub struct VelocityStep {
     pub points: VelocityPoints,
     pub q: Vector20,
     /// Signed length change of each link from design, mm.
-    pub drift: [f64; CONSTRAINTS],
+    pub drift: [f64; LINKS],
 }
 
 /// Sweeps the travels of `spec` by Euler steps of `step_mm`, outward from
@@ -272,6 +275,5 @@ pub fn sweep(
 
 /// Whether point `id` is a knuckle point of link i (its B_i).
 pub fn knuckle_link(geo: &Geometry, id: PointId) -> Option<usize> {
-    (0..CONSTRAINTS)
-        .find(|&i| ends(geo, i).1 == id && geo.points()[id.index()].role == Role::Knuckle)
+    (0..LINKS).find(|&i| ends(geo, i).1 == id && geo.points()[id.index()].role == Role::Knuckle)
 }

@@ -5,8 +5,9 @@ use super::catalogue::{Group, Groups, Metric, COUNT};
 use super::{anti, instant_centre, roll, roll_centre, spring, steering_axis, wheel};
 use crate::conventions::DEG_PER_RAD;
 use crate::geometry::{Axle, Design, Geometry, Mounting, SpringMount};
-use crate::kinematics::{KinematicState, Placement, Pose, Twist};
+use crate::kinematics::KinematicState;
 use crate::math::{cross, dot, norm, Real};
+use crate::mechanism::{JointDesign, Motion, Placement, Pose, Twist};
 use nalgebra::Vector3;
 use std::ops::Index;
 
@@ -37,27 +38,52 @@ pub struct StepInput<'a, S: Real> {
     pub design: &'a Design<S>,
     pub travel: S,
     pub rack: S,
-    pub pose: Pose<S>,
-    /// Twist per mm of travel.
-    pub bump: Twist<S>,
-    /// Twist per mm of steering input (height held).
-    pub steer: Option<Twist<S>>,
+    /// Every free body's pose (the knuckle first).
+    pub poses: &'a [Pose<S>],
+    /// Every body's twist per mm of travel.
+    pub bumps: &'a [Twist<S>],
+    /// Every body's twist per mm of steering input (height held).
+    pub steers: Option<&'a [Twist<S>]>,
     /// The solve's largest constraint error, mm.
     pub error: f64,
 }
 
 impl<'a> StepInput<'a, f64> {
     /// The values of a solved state.
-    pub fn of_state(geo: &'a Geometry, st: &KinematicState) -> StepInput<'a, f64> {
+    pub fn of_state(geo: &'a Geometry, st: &'a KinematicState) -> StepInput<'a, f64> {
+        let n = st.body_count();
         StepInput {
             geo,
             design: geo.design(),
             travel: st.travel,
             rack: st.rack,
-            pose: st.pose,
-            bump: st.bump,
-            steer: st.steer,
+            poses: &st.poses[..n],
+            bumps: &st.bumps[..n],
+            steers: st.steer().map(|_| &st.steers[..n]),
             error: st.error,
+        }
+    }
+}
+
+impl<S: Real> StepInput<'_, S> {
+    /// The knuckle's pose.
+    pub fn pose(&self) -> &Pose<S> {
+        &self.poses[0]
+    }
+    /// The knuckle's bump twist.
+    pub fn bump(&self) -> &Twist<S> {
+        &self.bumps[0]
+    }
+    /// The knuckle's steering twist.
+    pub fn steer(&self) -> Option<&Twist<S>> {
+        self.steers.map(|s| &s[0])
+    }
+    /// The bump motion (every body's twist per mm of travel).
+    pub fn bump_motion(&self) -> Motion<'_, S> {
+        Motion {
+            twists: self.bumps,
+            rack_rate: 0.0,
+            travel_rate: 1.0,
         }
     }
 }
@@ -67,15 +93,17 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
     let geo = inp.geo;
     let ax = geo.axes();
     let pl = Placement {
-        geo,
+        mech: geo.mechanism(),
         design: inp.design,
-        pose: &inp.pose,
+        poses: inp.poses,
         rack: inp.rack,
     };
+    let bump = inp.bump();
+    let motion = inp.bump_motion();
     let deg = |x: S| x * DEG_PER_RAD;
-    let c = inp.pose.centre;
+    let c = inp.pose().centre;
     let w = pl.wheel_centre();
-    let a = inp.pose.direction(&inp.design.spin_axis);
+    let a = inp.pose().direction(&inp.design.spin_axis);
     let r = geo.wheel().radius;
     let n = wheel::lowest_point(&w, &a, &ax.up, r);
     let (f, o, up) = (
@@ -84,7 +112,7 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
         ax.up.map(S::cst),
     );
     // Camber and toe rates (camber gain, bump steer, roll coefficients).
-    let a_dot = cross(&inp.bump.angular, &a);
+    let a_dot = cross(&bump.angular, &a);
     let (dc, dt) = wheel::angle_changes(ax, &a, &a_dot);
     let mut set = |m: Metric, v: S| out[m.index()] = v;
     if groups.has(Group::Input) {
@@ -118,32 +146,29 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
         set(Metric::BumpSteer, deg(dt));
     }
     if groups.has(Group::Roll) {
-        let n_dot = wheel::lowest_point_rate(&inp.bump.velocity_of(&w, &c), &a, &a_dot, &ax.up, r);
+        let n_dot = wheel::lowest_point_rate(&bump.velocity_of(&w, &c), &a, &a_dot, &ax.up, r);
         let (camber, steer) = roll::coefficients(ax, &a, (dc, dt), &n, &n_dot);
         set(Metric::RollCamber, camber);
         set(Metric::RollSteer, steer);
     }
     if groups.has(Group::RollCentre) {
-        let nk = pl.knuckle(&inp.design.contact);
-        let v_n = inp.bump.velocity_of(&nk, &c);
+        let nk = pl.on_body(0, &inp.design.contact);
+        let v_n = bump.velocity_of(&nk, &c);
         set(
             Metric::RollCentreHeight,
             roll_centre::height(&geo.frame().left(), &ax.up, &nk, &v_n),
         );
     }
-    let strut = geo.strut().map(|s| {
-        let sa = inp
-            .design
-            .strut
-            .as_ref()
-            .expect("a strut has a design axis");
-        let d = inp.pose.direction(&sa.axis);
-        let b = pl.knuckle(&inp.design.points[s.bottom.index()]);
+    let strut = geo.strut().and_then(|s| {
+        let JointDesign::PointOnLine(sa) = &inp.design.joints[s.joint] else {
+            return None;
+        };
+        let d = inp.pose().direction(&sa.axis);
+        let b = pl.on_body(0, &inp.design.points[s.bottom.index()]);
         let t = inp.design.points[s.top.index()];
         let length = dot(&d, &(t - b));
-        let rate =
-            dot(&cross(&inp.bump.angular, &d), &(t - b)) - dot(&d, &inp.bump.velocity_of(&b, &c));
-        (b, length, rate)
+        let rate = dot(&cross(&bump.angular, &d), &(t - b)) - dot(&d, &bump.velocity_of(&b, &c));
+        Some((b, length, rate))
     });
     if groups.has(Group::Strut) {
         if let Some((_, length, _)) = strut {
@@ -153,30 +178,29 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
     if groups.has(Group::Spring) {
         if let Some(sp) = geo.spring() {
             let (point, length, ratio) = match sp.mount {
-                SpringMount::Link { rod, at } => {
+                SpringMount::Link { rod, at, seat } => {
                     let rd = &geo.rods()[rod];
-                    let a0 = pl.chassis(rd.chassis);
-                    let b = pl.knuckle(&inp.design.points[rd.knuckle.index()]);
+                    let (a0, v_a) = pl.point_and_velocity(rd.chassis, &motion);
+                    let (b, v_b) = pl.point_and_velocity(rd.knuckle, &motion);
                     let cpt = a0 + (b - a0) * S::cst(at);
-                    let v_b = inp.bump.velocity_of(&b, &c);
-                    let v_a = pl.velocity(rd.chassis, &inp.bump, 0.0);
                     let v_c = v_a + (v_b - v_a) * S::cst(at);
-                    let seat =
-                        inp.design.points[sp.body.expect("a link spring has a seat").index()];
+                    let seat = inp.design.points[seat.index()];
                     let (l, mr) = spring::length_and_ratio(&cpt, &v_c, &seat);
                     (cpt, l, mr)
                 }
-                SpringMount::Point(id) => {
-                    let (cpt, v_c) = pl.point_and_velocity(id, &inp.bump, 0.0);
-                    let seat =
-                        inp.design.points[sp.body.expect("a point spring has a seat").index()];
+                SpringMount::Point { point, seat } => {
+                    let (cpt, v_c) = pl.point_and_velocity(point, &motion);
+                    let seat = inp.design.points[seat.index()];
                     let (l, mr) = spring::length_and_ratio(&cpt, &v_c, &seat);
                     (cpt, l, mr)
                 }
-                SpringMount::Strut { length_offset } => {
-                    let (b, length, rate) = strut.expect("a strut spring has a strut");
-                    (b, length + length_offset, -rate)
-                }
+                SpringMount::Strut { length_offset } => match strut {
+                    Some((b, length, rate)) => (b, length + length_offset, -rate),
+                    None => {
+                        let nan = S::cst(f64::NAN);
+                        (Vector3::new(nan, nan, nan), nan, nan)
+                    }
+                },
             };
             set(Metric::SpringPointX, point.x);
             set(Metric::SpringPointY, point.y);
@@ -206,7 +230,7 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
     }
     if groups.has(Group::VirtualAxis) {
         let screw = inp
-            .steer
+            .steer()
             .and_then(|t| steering_axis::screw_axis(&c, &t.linear, &t.angular));
         let nan = S::cst(f64::NAN);
         let (m, pitch) = match screw {
@@ -244,10 +268,10 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
         );
         set(Metric::VirtualScrewPitch, pitch);
     }
-    let v_n = inp.bump.velocity_of(&n, &c);
+    let v_n = bump.velocity_of(&n, &c);
     if groups.has(Group::InstantCentre) {
         let nan = S::cst(f64::NAN);
-        let w_ = inp.bump.angular;
+        let w_ = bump.angular;
         match instant_centre::instant_centre(&ax.forward, &n, &v_n, &w_) {
             Some(ic) => {
                 set(Metric::FvicY, ic.y);
@@ -281,7 +305,7 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
         if let Some(v) = geo.vehicle() {
             let at = |m: Mounting| match m {
                 Mounting::Outboard => v_n,
-                Mounting::Inboard => inp.bump.velocity_of(&w, &c),
+                Mounting::Inboard => bump.velocity_of(&w, &c),
             };
             let pct =
                 |share: f64, m: Mounting| anti::percent(v, share, &ax.forward, &ax.up, &at(m));

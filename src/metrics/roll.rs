@@ -54,7 +54,7 @@ use super::instant_centre::INFINITE_MM;
 use super::wheel;
 use crate::conventions::DEG_PER_RAD;
 use crate::geometry::Geometry;
-use crate::kinematics::{KinematicState, NewtonSettings, Placement, SolveError, SweepSpec};
+use crate::kinematics::{KinematicState, NewtonSettings, SolveError, SweepSpec};
 use crate::math::{dot, Real};
 use nalgebra::{Vector2, Vector3};
 
@@ -150,11 +150,11 @@ fn axle_wheel(geo: &Geometry, st: &KinematicState, mirrored: bool) -> AxleWheel 
     let ax = geo.axes();
     let l = geo.frame().left();
     let d = geo.design();
-    let c = st.pose.centre;
+    let c = st.pose().centre;
     let w = wheel_centre(geo, st);
-    let a = st.pose.direction(&d.spin_axis);
+    let a = st.pose().direction(&d.spin_axis);
     let n = wheel::lowest_point(&w, &a, &ax.up, geo.wheel().radius);
-    let v = st.bump.velocity_of(&n, &c);
+    let v = st.bump().velocity_of(&n, &c);
     let v_in = v - ax.forward * v.dot(&ax.forward);
     let line = ax.forward.cross(&v_in);
     let m = |p: Vector3<f64>| if mirrored { mirror(&p, &l) } else { p };
@@ -167,13 +167,7 @@ fn axle_wheel(geo: &Geometry, st: &KinematicState, mirrored: bool) -> AxleWheel 
 }
 
 fn wheel_centre(geo: &Geometry, st: &KinematicState) -> Vector3<f64> {
-    Placement {
-        geo,
-        design: geo.design(),
-        pose: &st.pose,
-        rack: st.rack,
-    }
-    .wheel_centre()
+    st.placement(geo).wheel_centre()
 }
 
 /// The road normal and the roll angle (rad) of a left and a right wheel.
@@ -260,13 +254,13 @@ pub fn sweep(
     let own_left = geo.axes().outward.dot(&geo.frame().left()) > 0.0;
     let ax = geo.axes();
     let d = geo.design();
-    let a = design.pose.direction(&d.spin_axis);
+    let a = design.pose().direction(&d.spin_axis);
     let w = wheel_centre(geo, &design);
     let n = wheel::lowest_point(&w, &a, &ax.up, geo.wheel().radius);
     let n_dot = wheel::lowest_point_rate(
-        &design.bump.velocity_of(&w, &design.pose.centre),
+        &design.bump().velocity_of(&w, &design.pose().centre),
         &a,
-        &design.bump.angular.cross(&a),
+        &design.bump().angular.cross(&a),
         &ax.up,
         geo.wheel().radius,
     );

@@ -43,9 +43,9 @@ pub fn evaluate(geo: &Geometry, s: &VelocityStep) -> MetricRow {
         roll_centre::height(&geo.frame().left(), &ax.up, &p.contact_fixed, &v_n),
     );
     if let Some(sp) = geo.spring() {
-        let seat = sp.body.map(|b| geo.point(b));
+        let seat = sp.seat().map(|b| geo.point(b));
         let lower = match sp.mount {
-            SpringMount::Link { rod, at } => {
+            SpringMount::Link { rod, at, .. } => {
                 let r = &geo.rods()[rod];
                 knuckle_link(geo, r.knuckle).map(|i| {
                     let a0 = geo.point(r.chassis);
@@ -53,7 +53,7 @@ pub fn evaluate(geo: &Geometry, s: &VelocityStep) -> MetricRow {
                     (a0 + (p.knuckle[i] - a0) * at, v_b * at)
                 })
             }
-            SpringMount::Point(_) => {
+            SpringMount::Point { .. } => {
                 Some((p.spring_point, v0 + w.cross(&(p.spring_point - p.centre))))
             }
             SpringMount::Strut { .. } => None,

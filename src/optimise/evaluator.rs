@@ -329,15 +329,10 @@ pub fn articulation_angle(geo: &Geometry, states: &[KinematicState], m: &StudyMe
     states
         .iter()
         .map(|st| {
-            let pl = crate::kinematics::Placement {
-                geo,
-                design: geo.design(),
-                pose: &st.pose,
-                rack: st.rack,
-            };
+            let pl = st.placement(geo);
             let (pa, pb) = (pl.point(r.chassis), pl.point(r.knuckle));
             let (u, ax) = if *knuckle_end {
-                ((pa - pb).normalize(), st.pose.rot * a)
+                ((pa - pb).normalize(), st.pose().rot * a)
             } else {
                 ((pb - pa).normalize(), a)
             };

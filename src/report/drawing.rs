@@ -20,8 +20,8 @@
 
 use super::error::ReportError;
 use super::plots::{PlotError, COLOURS};
-use crate::geometry::{Geometry, Mounting, Role, SpringMount};
-use crate::kinematics::{KinematicState, NewtonSettings, Placement};
+use crate::geometry::{Geometry, Mounting, Role};
+use crate::kinematics::{KinematicState, NewtonSettings};
 use crate::metrics::{evaluate_state, Metric};
 use nalgebra::{Vector2, Vector3};
 use plotters::prelude::*;
@@ -109,12 +109,7 @@ fn ray(p: Vector3<f64>, q: Option<Vector3<f64>>, dir: Vector3<f64>) -> Seg {
 
 fn picture(geo: &Geometry) -> Result<Picture, String> {
     let st = KinematicState::design(geo, &NewtonSettings::default()).map_err(|e| e.to_string())?;
-    let pl = Placement {
-        geo,
-        design: geo.design(),
-        pose: &st.pose,
-        rack: 0.0,
-    };
+    let pl = st.placement(geo);
     let row = evaluate_state(geo, &st);
     let ax = geo.axes();
     let mut segs = Vec::new();
@@ -154,12 +149,11 @@ fn picture(geo: &Geometry) -> Result<Picture, String> {
             row[Metric::SpringPointY],
             row[Metric::SpringPointZ],
         );
-        match (sp.mount, sp.body) {
-            (SpringMount::Strut { .. }, _) | (_, None) => {}
-            (_, Some(seat)) => segs.push(seg(lower, pl.point(seat), Style::Spring)),
+        if let Some(seat) = sp.seat() {
+            segs.push(seg(lower, pl.point(seat), Style::Spring));
         }
     }
-    let a = st.pose.direction(&geo.design().spin_axis);
+    let a = st.pose().direction(&geo.design().spin_axis);
     let r = geo.wheel().radius;
     let (e1, e2) = {
         let t = if a.dot(&ax.up).abs() < 0.9 {

@@ -5,8 +5,9 @@
 
 use super::error::{json, ReportError};
 use super::format::{cell, check_rows, csv, fixed, metric_table};
-use crate::geometry::{Geometry, CONSTRAINTS};
+use crate::geometry::Geometry;
 use crate::kinematics::velocity_method::VelocityStep;
+use crate::kinematics::velocity_method::LINKS;
 use crate::kinematics::SweepSpec;
 use crate::metrics::{velocity, Metric, MetricRow};
 use serde::Serialize;
@@ -242,7 +243,7 @@ impl SweepData<'_> {
             None => metric_table(&cols, self.rows),
             Some(steps) => {
                 let mut header: Vec<String> = cols.iter().map(|m| m.header().to_string()).collect();
-                header.extend((1..=CONSTRAINTS).map(|i| format!("link_{i}_drift_mm")));
+                header.extend((1..=LINKS).map(|i| format!("link_{i}_drift_mm")));
                 csv(
                     &header,
                     self.rows.iter().zip(steps).map(|(r, s)| {

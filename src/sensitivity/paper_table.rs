@@ -12,7 +12,8 @@
 //! path outward in jounce (and inward in rebound), as the paper reads it.
 //! Five-link layouts only (the paper's rows B1..B5, A1..A5).
 
-use crate::geometry::{Axis, Geometry, PointId, CONSTRAINTS};
+use crate::geometry::{Axis, Geometry, PointId};
+use crate::kinematics::velocity_method::LINKS;
 use crate::kinematics::velocity_method::{
     assemble, assemble_derivative, check_layout, Matrix20, VelocityError, V_B0Y,
 };
@@ -53,9 +54,9 @@ pub fn table1(geo: &Geometry) -> Result<PaperTable, VelocityError> {
         .try_inverse()
         .ok_or(VelocityError::Singular { travel: 0.0 })?;
     let outward_y = geo.axes().outward.y;
-    let mut rows = Vec::with_capacity(2 * CONSTRAINTS);
+    let mut rows = Vec::with_capacity(2 * LINKS);
     for knuckle_side in [true, false] {
-        for i in 0..CONSTRAINTS {
+        for i in 0..LINKS {
             let r = &geo.rods()[i];
             let p = if knuckle_side { r.knuckle } else { r.chassis };
             let v =

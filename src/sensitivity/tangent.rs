@@ -16,9 +16,9 @@
 //! [`LANES`] directions are carried at once; nothing allocates per step.
 
 use crate::geometry::{Coordinate, Design, Geometry};
-use crate::kinematics::constraints::{motion_rates, residual};
-use crate::kinematics::{KinematicState, Twist};
-use crate::math::Dual;
+use crate::kinematics::KinematicState;
+use crate::math::{Dual, Real};
+use crate::mechanism::{Lu6, Motion, Pose, StageRows, Twist, MAX_BODIES, STAGE_ROWS};
 use crate::metrics::{evaluate, Groups, MetricRow, StepInput, COUNT};
 use nalgebra::Vector6;
 
@@ -62,19 +62,19 @@ impl TangentWorkspace {
                         Direction::Coordinate(c) => *c,
                         // A placeholder coordinate whose lane is cleared below.
                         _ => Coordinate {
-                            point: geo.layout().wheel_centre,
+                            point: geo.wheel().centre,
                             axis: crate::geometry::Axis::X,
                         },
                     })
                     .collect();
-                let mut design = Design::<D>::seeded(geo, &coords);
+                let mut design = Design::<D>::seeded(geo.mechanism(), geo.design(), &coords);
                 let mut travel = [0.0; LANES];
                 let mut rack = [0.0; LANES];
                 for (k, d) in dirs.iter().enumerate() {
                     match d {
                         Direction::Coordinate(_) => {}
                         Direction::Travel | Direction::Rack => {
-                            clear_lane(&mut design, k);
+                            design.clear_lane(k);
                             if *d == Direction::Travel {
                                 travel[k] = 1.0;
                             } else {
@@ -98,8 +98,9 @@ impl TangentWorkspace {
     }
 
     /// As [`TangentWorkspace::new`] for coordinates of the mechanism as
-    /// built ([`Geometry::as_built`]): the rods' lengths and the strut's
-    /// axis direction do not follow the moved points.
+    /// built ([`Geometry::as_built`]): the parts' dimensions (rod lengths,
+    /// the strut's axis on the knuckle, a hinge's bearing) do not follow
+    /// the moved points.
     pub fn as_built(geo: &Geometry, coordinates: &[Coordinate]) -> TangentWorkspace {
         let dirs: Vec<Direction> = coordinates
             .iter()
@@ -107,17 +108,8 @@ impl TangentWorkspace {
             .collect();
         let mut ws = TangentWorkspace::new(geo, &dirs);
         for chunk in &mut ws.chunks {
-            let d = &mut chunk.design;
             for k in 0..LANES {
-                let mut clear = |x: &mut D| x.eps[k] = 0.0;
-                d.rod_lengths.iter_mut().for_each(&mut clear);
-                if let Some(s) = &mut d.strut {
-                    s.axis.iter_mut().for_each(&mut clear);
-                    for n in &mut s.normals {
-                        n.iter_mut().for_each(&mut clear);
-                    }
-                    clear(&mut s.length);
-                }
+                chunk.design.freeze_parts(k);
             }
         }
         ws
@@ -136,26 +128,49 @@ impl TangentWorkspace {
     /// direction: `out[k]` for direction k (metrics outside `groups` are
     /// left as they are). `out.len()` must be the number of directions.
     pub fn step(&self, geo: &Geometry, st: &KinematicState, groups: Groups, out: &mut [MetricRow]) {
+        let mech = geo.mechanism();
+        let n = st.body_count();
+        // Each stage's factors at the state: the same matrices the solve
+        // factorised at its converged pose.
+        let mut lus = [Lu6::identity(); MAX_BODIES];
+        let mut rows = StageRows::default();
+        let mut regular = true;
+        for (k, lu) in lus.iter_mut().enumerate().take(n) {
+            mech.linearise_stage(k, geo.design(), &st.poses, st.rack, st.travel, &mut rows);
+            match Lu6::factor(&rows.jac) {
+                Ok(f) => *lu = f,
+                Err(_) => regular = false,
+            }
+        }
+        let zero = [Vector6::zeros(); LANES];
         let mut base = 0;
         for ch in &self.chunks {
             let travel = D::new(st.travel, ch.travel);
             let rack = D::new(st.rack, ch.rack);
-            let still = st.pose.lift(&[Vector6::zeros(); LANES]);
-            let r = residual(geo, &ch.design, &still, travel, rack);
-            let dx = solve_lanes(st, &r, ch.len);
-            let pose = st.pose.lift(&dx);
-            let bump = lift_twist(geo, st, &ch.design, &pose, rack, &st.bump, 0.0, 1.0, ch.len);
-            let steer = st
-                .steer
-                .map(|t| lift_twist(geo, st, &ch.design, &pose, rack, &t, 1.0, 0.0, ch.len));
+            // Poses, stage by stage: δx_k = −J_kk⁻¹·ε(Φ_k), the earlier
+            // bodies already lifted.
+            let mut poses: [Pose<D>; MAX_BODIES] = std::array::from_fn(|b| st.poses[b].lift(&zero));
+            for k in 0..n {
+                let mut r = [D::cst(0.0); STAGE_ROWS];
+                mech.stage_residual(k, &ch.design, &poses, rack, travel, &mut r);
+                poses[k] = st.poses[k].lift(&solve_lanes(&lus[k], &r, ch.len));
+            }
+            let bumps = lift_twists(
+                geo, &lus, n, &ch.design, &poses, rack, &st.bumps, 0.0, 1.0, ch.len,
+            );
+            let steers = st.steer().map(|_| {
+                lift_twists(
+                    geo, &lus, n, &ch.design, &poses, rack, &st.steers, 1.0, 0.0, ch.len,
+                )
+            });
             let inp = StepInput {
                 geo,
                 design: &ch.design,
                 travel,
                 rack,
-                pose,
-                bump,
-                steer,
+                poses: &poses[..n],
+                bumps: &bumps[..n],
+                steers: steers.as_ref().map(|s| &s[..n]),
                 error: 0.0,
             };
             let mut vals = [D::new(f64::NAN, [f64::NAN; LANES]); COUNT];
@@ -169,7 +184,11 @@ impl TangentWorkspace {
                     if v.re.is_nan() && v.eps[k].is_nan() {
                         continue;
                     }
-                    row.0[m] = if v.re.is_nan() { f64::NAN } else { v.eps[k] };
+                    row.0[m] = if v.re.is_nan() || !regular {
+                        f64::NAN
+                    } else {
+                        v.eps[k]
+                    };
                 }
             }
             base += ch.len;
@@ -177,50 +196,48 @@ impl TangentWorkspace {
     }
 }
 
-fn clear_lane(design: &mut Design<D>, k: usize) {
-    let mut clear = |d: &mut D| d.eps[k] = 0.0;
-    for p in &mut design.points {
-        p.iter_mut().for_each(&mut clear);
-    }
-    design.rod_lengths.iter_mut().for_each(&mut clear);
-    if let Some(s) = &mut design.strut {
-        s.axis.iter_mut().for_each(&mut clear);
-        for n in &mut s.normals {
-            n.iter_mut().for_each(&mut clear);
-        }
-        clear(&mut s.length);
-    }
-    for a in &mut design.arms {
-        a.pivot.iter_mut().for_each(&mut clear);
-        a.axis.iter_mut().for_each(&mut clear);
-    }
-    design.contact.iter_mut().for_each(&mut clear);
-}
-
 /// δ = −J⁻¹·ε(r) for every lane.
-fn solve_lanes(st: &KinematicState, r: &[D; 6], len: usize) -> [Vector6<f64>; LANES] {
+fn solve_lanes(lu: &Lu6, r: &[D; STAGE_ROWS], len: usize) -> [Vector6<f64>; LANES] {
     let mut out = [Vector6::zeros(); LANES];
     for (k, o) in out.iter_mut().enumerate().take(len) {
         let rhs = Vector6::from_fn(|i, _| -r[i].eps[k]);
-        *o = st.lu.solve(&rhs);
+        *o = lu.solve(&rhs);
     }
     out
 }
 
-/// The twist `t` lifted by its derivative along every lane.
+/// Every body's twist lifted by its derivative along every lane, stage by
+/// stage: δτ_k = −J_kk⁻¹·ε(Φ̇_k), τ_k itself at its value.
 #[allow(clippy::too_many_arguments)]
-fn lift_twist(
+fn lift_twists(
     geo: &Geometry,
-    st: &KinematicState,
+    lus: &[Lu6; MAX_BODIES],
+    n: usize,
     design: &Design<D>,
-    pose: &crate::kinematics::Pose<D>,
+    poses: &[Pose<D>; MAX_BODIES],
     rack: D,
-    t: &Twist<f64>,
+    t: &[Twist<f64>; MAX_BODIES],
     rack_rate: f64,
     travel_rate: f64,
     len: usize,
-) -> Twist<D> {
-    let still = t.lift(&[Vector6::zeros(); LANES]);
-    let m = motion_rates(geo, design, pose, rack, &still, rack_rate, travel_rate);
-    t.lift(&solve_lanes(st, &m, len))
+) -> [Twist<D>; MAX_BODIES] {
+    let zero = [Vector6::zeros(); LANES];
+    let mut out: [Twist<D>; MAX_BODIES] = std::array::from_fn(|b| t[b].lift(&zero));
+    for k in 0..n {
+        let mut m = [D::cst(0.0); STAGE_ROWS];
+        geo.mechanism().stage_rates(
+            k,
+            design,
+            poses,
+            rack,
+            &Motion {
+                twists: &out,
+                rack_rate,
+                travel_rate,
+            },
+            &mut m,
+        );
+        out[k] = t[k].lift(&solve_lanes(&lus[k], &m, len));
+    }
+    out
 }

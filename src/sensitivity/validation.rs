@@ -140,7 +140,7 @@ pub fn validate(
             delta,
             table_entry,
             slope_predicted: table_entry * delta,
-            slope_actual: (moved_design.bump.linear - design.bump.linear).dot(&out_y),
+            slope_actual: (moved_design.bump().linear - design.bump().linear).dot(&out_y),
             rows,
         });
     }

@@ -1,15 +1,18 @@
-//! Instantaneous twists of the knuckle.
+//! Instantaneous twists of a free body: the velocity of its reference point
+//! and its angular velocity, per unit of an input.
 //!
 //! The paper's Eqs. (3)–(8) give, for each link, v_Bi = v_B0 + ω × r_B0Bi and
 //! e_AiBi·v_Bi = 0; with the input v_B0·z = 1 (unit vertical wheel-centre
 //! velocity) the 20 unknowns of its Eq. (9) reduce to the six of the rigid
-//! knuckle, (v, ω), and the system to J·(v, ω) = e6 with J the position
-//! Jacobian (see [`super::constraints`]): the *bump twist*, per mm of
-//! travel. The *steering twist* is the knuckle's motion per mm of rack
-//! travel with the wheel-centre height held: J·(v, ω) = −∂Φ/∂s, s the rack
-//! travel (for a rod whose inner joint rides on the rack, ∂Φ_i/∂s = −ê_i·d).
+//! knuckle, (v, ω), and the system to J·(v, ω) = e6 with J the stage's
+//! Jacobian (see [`super::stage`]): the *bump twist*, per mm of travel. The
+//! *steering twist* is the motion per mm of rack travel with the
+//! wheel-centre height held: J·(v, ω) = −∂Φ/∂s, s the rack travel (for a
+//! rod whose inner joint rides on the rack, ∂Φ_i/∂s = −ê_i·d). A later
+//! body's twist solves its own stage with the earlier bodies' twists on the
+//! right-hand side.
 
-use super::lu6::Lu6;
+use super::lu::Lu6;
 use crate::math::{cross, Real};
 use nalgebra::{Vector3, Vector6};
 
@@ -38,7 +41,8 @@ impl Twist<f64> {
         }
     }
 
-    /// Solves J·(v, ω) = e6 (the bump twist) with the factorised Jacobian.
+    /// Solves J·(v, ω) = e6 (the knuckle's bump twist, the height row
+    /// last) with the factorised Jacobian.
     pub fn bump(lu: &Lu6) -> Twist<f64> {
         Twist::from_vector(&lu.solve(&Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 1.0)))
     }

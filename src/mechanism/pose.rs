@@ -1,8 +1,10 @@
-//! The knuckle pose: the position of its reference point and its rotation
-//! from design.
+//! The pose of a free body: the position of its reference point and its
+//! rotation from design.
 //!
-//! A knuckle-fixed point with design position p0 sits at c + R·(p0 − r0),
-//! r0 the design wheel centre ([`crate::geometry::Geometry::reference`]).
+//! A point fixed to the body with design position p0 sits at
+//! c + R·(p0 − r0), r0 the design position of the body's reference point
+//! (for the knuckle the design wheel centre,
+//! [`crate::geometry::Geometry::reference`]).
 //! Increments are spatial: (δc, δθ) moves c by δc and turns the body by
 //! the rotation vector δθ. The rotation is applied by the Cayley transform
 //! R(w) = I + 4/(4 + |w|²)·(W + W²/2), W = \[w\]×: an exact rotation (the
@@ -14,10 +16,10 @@
 use crate::math::{Dual, Real};
 use nalgebra::{Matrix3, Vector3, Vector6};
 
-/// Pose of the knuckle relative to its design pose.
+/// Pose of a free body relative to its design pose.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pose<S: Real> {
-    /// Position of the reference point (the wheel centre's knuckle point).
+    /// Position of the reference point (for the knuckle, the wheel centre).
     pub centre: Vector3<S>,
     /// Rotation from design.
     pub rot: Matrix3<S>,

@@ -1,7 +1,7 @@
 //! Hard-point identity: a point of a model's point table ([`PointId`]) and
 //! one coordinate of it ([`Coordinate`], written `lca_outer.z` or `A5.z`).
-//! Names belong to the model ([`super::Geometry::point_name`],
-//! [`super::Geometry::parse_coordinate`]); these types are indices.
+//! Names belong to the model ([`crate::geometry::Geometry::point_name`],
+//! [`crate::geometry::Geometry::parse_coordinate`]); these types are indices.
 
 use std::fmt;
 

@@ -1,0 +1,738 @@
+//! [`Geometry::new`]: a [`GeometrySpec`] of named points and elements
+//! validated into bodies and joints, step by step: the point table, the
+//! elements (rack, links, arms, strut, hinges) and the knuckle's equation
+//! count, the wheel, the spring, the steering axis, the family, the
+//! steering input, the vehicle; then the mechanism and its mobility at
+//! design.
+
+use super::error::{
+    MAX_COORDINATE_MM, MAX_LOAD_N, MAX_RADIUS_MM, MAX_RATE_N_PER_MM, MAX_STATIC_ANGLE_DEG,
+};
+use super::family::shared_joints;
+use super::model::Structure;
+use super::spec::{AxisSpec, GeometrySpec, MountSpec, RodSpec};
+use super::{
+    Family, Geometry, GeometryError, HardPoint, Hinge, PointId, Rod, Spring, SpringMount, Strut,
+    Vehicle, Wheel, WheelAxis,
+};
+use crate::conventions::{CornerAxes, Side as CornerSide, DEG_PER_RAD};
+use crate::mechanism::joint::least_aligned_axis;
+use crate::mechanism::{
+    Arm, Body, Distance, Joint, Mechanism, PointOnLine, Revolute, Role, Side, Steering,
+    SteeringKind, WheelFrame,
+};
+use nalgebra::Vector3;
+use std::sync::Arc;
+
+/// Smallest distance between two points that must differ, mm.
+pub(crate) const MIN_DISTANCE_MM: f64 = 1e-6;
+
+pub(crate) fn in_range(p: &Vector3<f64>) -> bool {
+    p.iter()
+        .all(|v| v.is_finite() && v.abs() <= MAX_COORDINATE_MM)
+}
+
+pub(crate) fn arr(p: &Vector3<f64>) -> [f64; 3] {
+    [p.x, p.y, p.z]
+}
+
+/// Point-name resolution and role bookkeeping during construction.
+struct Builder<'a> {
+    spec: &'a GeometrySpec,
+    roles: Vec<Option<(Role, String)>>,
+    joint: Vec<bool>,
+    movable: Vec<bool>,
+}
+
+impl Builder<'_> {
+    fn id(&self, key: &str, name: &str) -> Result<PointId, GeometryError> {
+        self.spec
+            .points
+            .iter()
+            .position(|(n, _)| n == name)
+            .map(PointId)
+            .ok_or_else(|| {
+                let mut valid: Vec<&str> =
+                    self.spec.points.iter().map(|(n, _)| n.as_str()).collect();
+                let more = valid.len().saturating_sub(40);
+                valid.truncate(40);
+                GeometryError::UnknownPoint {
+                    key: key.to_string(),
+                    name: crate::conventions::clip(name),
+                    valid: if more > 0 {
+                        format!("{} (and {more} more)", valid.join(", "))
+                    } else {
+                        valid.join(", ")
+                    },
+                }
+            })
+    }
+
+    /// Gives point `id` its role, refusing a second, different role.
+    fn assign(&mut self, id: PointId, role: Role, usage: String) -> Result<(), GeometryError> {
+        match &self.roles[id.0] {
+            None => {
+                self.roles[id.0] = Some((role, usage));
+                Ok(())
+            }
+            Some((r, _)) if *r == role => Ok(()),
+            Some((_, first)) => Err(GeometryError::RoleConflict {
+                name: self.spec.points[id.0].0.clone(),
+                first: first.clone(),
+                second: usage,
+            }),
+        }
+    }
+
+    fn role(&self, id: PointId) -> Option<Role> {
+        self.roles[id.0].as_ref().map(|r| r.0)
+    }
+
+    fn pos(&self, id: PointId) -> Vector3<f64> {
+        self.spec.points[id.0].1
+    }
+
+    /// A rod from a spec, with its ends' roles assigned.
+    fn rod(&mut self, key: &str, r: &RodSpec, rack: &[PointId]) -> Result<Rod, GeometryError> {
+        let a = self.id(&format!("{key}.chassis"), &r.chassis)?;
+        let k = self.id(&format!("{key}.knuckle"), &r.knuckle)?;
+        let role = if rack.contains(&a) {
+            Role::Rack
+        } else {
+            Role::Body
+        };
+        self.assign(a, role, format!("the chassis end of link \"{}\"", r.name))?;
+        self.assign(
+            k,
+            Role::Knuckle,
+            format!("the knuckle end of link \"{}\"", r.name),
+        )?;
+        self.joint[a.0] = true;
+        self.joint[k.0] = true;
+        if (self.pos(a) - self.pos(k)).norm() < MIN_DISTANCE_MM {
+            return Err(GeometryError::CoincidentJoints {
+                key: key.to_string(),
+                element: r.name.clone(),
+                point: arr(&self.pos(a)),
+            });
+        }
+        Ok(Rod {
+            name: r.name.clone(),
+            chassis: a,
+            knuckle: k,
+        })
+    }
+}
+
+/// The elements resolved to points.
+struct Elements {
+    rack: Vec<PointId>,
+    rods: Vec<Rod>,
+    links: usize,
+    arms: Vec<Arm>,
+    strut: Option<(PointId, PointId)>,
+    hinges: Vec<Hinge>,
+}
+
+/// The point table is finite, in range and has unique names.
+fn check_points(spec: &GeometrySpec) -> Result<(), GeometryError> {
+    for (i, (name, p)) in spec.points.iter().enumerate() {
+        if spec.points[..i].iter().any(|(n, _)| n == name) {
+            return Err(GeometryError::DuplicatePoint { name: name.clone() });
+        }
+        if !in_range(p) {
+            return Err(GeometryError::CoordinateRange {
+                key: format!("points.{name}"),
+                value: arr(p),
+            });
+        }
+    }
+    Ok(())
+}
+
+fn elements(b: &mut Builder, spec: &GeometrySpec) -> Result<Elements, GeometryError> {
+    // The rack first, so the links' inner joints on it become rack points.
+    let mut rack = Vec::new();
+    if let Some(r) = &spec.rack {
+        if r.points.is_empty() {
+            return Err(GeometryError::RackEmpty);
+        }
+        for (k, name) in r.points.iter().enumerate() {
+            let id = b.id(&format!("rack.points[{k}]"), name)?;
+            b.assign(id, Role::Rack, "a rack point".into())?;
+            b.joint[id.0] = true;
+            rack.push(id);
+        }
+    }
+    let mut rods = Vec::new();
+    for (i, r) in spec.rods.iter().enumerate() {
+        rods.push(b.rod(&format!("links[{i}]"), r, &rack)?);
+    }
+    let links = rods.len();
+    let mut arms = Vec::new();
+    for (k, a) in spec.arms.iter().enumerate() {
+        let key = format!("arms[{k}]");
+        let pivots = [
+            b.id(&format!("{key}.pivots[0]"), &a.pivots[0])?,
+            b.id(&format!("{key}.pivots[1]"), &a.pivots[1])?,
+        ];
+        let outer = b.id(&format!("{key}.outer"), &a.outer)?;
+        let (p0, p1, o) = (b.pos(pivots[0]), b.pos(pivots[1]), b.pos(outer));
+        if (p1 - p0).norm() < MIN_DISTANCE_MM {
+            return Err(GeometryError::ArmPivotsCoincide {
+                key,
+                arm: a.name.clone(),
+                point: arr(&p0),
+            });
+        }
+        let u = (p1 - p0).normalize();
+        let radial = (o - p0) - u * u.dot(&(o - p0));
+        if radial.norm() < MIN_DISTANCE_MM {
+            return Err(GeometryError::ArmOuterOnAxis {
+                key,
+                arm: a.name.clone(),
+            });
+        }
+        let first = rods.len();
+        for (j, p) in a.pivots.iter().enumerate() {
+            let rs = RodSpec {
+                name: format!("{}: {p}", a.name),
+                chassis: p.clone(),
+                knuckle: a.outer.clone(),
+            };
+            rods.push(b.rod(&format!("{key}.pivots[{j}]"), &rs, &rack)?);
+        }
+        let mut pts = Vec::new();
+        for (j, p) in a.points.iter().enumerate() {
+            let id = b.id(&format!("{key}.points[{j}]"), p)?;
+            b.assign(id, Role::Arm(k), format!("a point of arm \"{}\"", a.name))?;
+            pts.push(id);
+        }
+        arms.push(Arm {
+            name: a.name.clone(),
+            pivots,
+            outer,
+            points: pts,
+            rods: [first, first + 1],
+        });
+    }
+    let strut = match &spec.strut {
+        None => None,
+        Some(s) => {
+            let top = b.id("strut.top", &s.top)?;
+            let bottom = b.id("strut.bottom", &s.bottom)?;
+            b.assign(top, Role::Body, "the strut's top mount".into())?;
+            b.assign(
+                bottom,
+                Role::Knuckle,
+                "the strut's bottom (a knuckle point)".into(),
+            )?;
+            b.joint[top.0] = true;
+            b.joint[bottom.0] = true;
+            if (b.pos(top) - b.pos(bottom)).norm() < MIN_DISTANCE_MM {
+                return Err(GeometryError::StrutDegenerate {
+                    top: s.top.clone(),
+                    bottom: s.bottom.clone(),
+                });
+            }
+            Some((top, bottom))
+        }
+    };
+    let first_hinge = rods.len() + usize::from(strut.is_some());
+    let mut hinges = Vec::new();
+    for (k, h) in spec.hinges.iter().enumerate() {
+        let key = format!("hinges[{k}]");
+        let mut ids = [PointId(0); 2];
+        for (j, name) in h.points.iter().enumerate() {
+            let id = b.id(&format!("{key}.points[{j}]"), name)?;
+            b.assign(id, Role::Body, format!("a pivot of hinge \"{}\"", h.name))?;
+            b.joint[id.0] = true;
+            ids[j] = id;
+        }
+        if (b.pos(ids[1]) - b.pos(ids[0])).norm() < MIN_DISTANCE_MM {
+            return Err(GeometryError::HingeDegenerate {
+                key,
+                hinge: h.name.clone(),
+                point: arr(&b.pos(ids[0])),
+            });
+        }
+        hinges.push(Hinge {
+            name: h.name.clone(),
+            points: ids,
+            joint: first_hinge + k,
+        });
+    }
+    let el = Elements {
+        rack,
+        rods,
+        links,
+        arms,
+        strut,
+        hinges,
+    };
+    knuckle_equations(&el)?;
+    for id in &el.rack {
+        if !el.rods.iter().any(|r| r.chassis == *id) {
+            return Err(GeometryError::RackPointUnused {
+                name: spec.points[id.0].0.clone(),
+            });
+        }
+    }
+    Ok(el)
+}
+
+/// The knuckle's five equations, counted with the elements named.
+fn knuckle_equations(el: &Elements) -> Result<(), GeometryError> {
+    let equations = el.rods.len() + 2 * usize::from(el.strut.is_some()) + 5 * el.hinges.len();
+    if equations == 5 {
+        return Ok(());
+    }
+    let mut detail = format!("{} rod(s)", el.rods.len());
+    if !el.arms.is_empty() {
+        detail.push_str(&format!(
+            " ({} from [[links]], {} from {} arm(s))",
+            el.links,
+            el.rods.len() - el.links,
+            el.arms.len()
+        ));
+    }
+    if el.strut.is_some() {
+        detail.push_str(" and a strut (2)");
+    }
+    if !el.hinges.is_empty() {
+        detail.push_str(&format!(" and {} hinge(s) (5 each)", el.hinges.len()));
+    }
+    Err(GeometryError::ConstraintCount {
+        found: equations,
+        detail,
+    })
+}
+
+/// The validated wheel, its corner's side and axes, and the spin axis.
+struct WheelParts {
+    wheel: Wheel,
+    side: CornerSide,
+    axes: CornerAxes,
+    axis_offset: Option<Vector3<f64>>,
+    spin_axis: Vector3<f64>,
+}
+
+fn wheel(b: &mut Builder, spec: &GeometrySpec) -> Result<WheelParts, GeometryError> {
+    let centre = b.id("wheel.centre", &spec.wheel.centre)?;
+    b.assign(centre, Role::Knuckle, "the wheel centre".into())?;
+    let c0 = b.pos(centre);
+    let side = CornerSide::of_point(spec.frame, &c0).ok_or(GeometryError::WheelOnCentreline)?;
+    let axes = CornerAxes::new(spec.frame, side);
+    let radius = spec.wheel.radius;
+    if !(radius.is_finite() && radius > 0.0 && radius <= MAX_RADIUS_MM) {
+        return Err(GeometryError::BadRadius(radius));
+    }
+    let outward = |a: Vector3<f64>| if a.dot(&axes.outward) < 0.0 { -a } else { a };
+    let (axis, axis_offset, spin_axis) = match &spec.wheel.axis {
+        AxisSpec::Point { name, position } => {
+            if let Some(nm) = name {
+                let id = b.id("wheel.axis_point", nm)?;
+                b.assign(id, Role::Knuckle, "the wheel's axis point".into())?;
+                b.movable[id.0] = false;
+            }
+            if !in_range(position) {
+                return Err(GeometryError::CoordinateRange {
+                    key: "wheel.axis_point".into(),
+                    value: arr(position),
+                });
+            }
+            let d = c0 - position;
+            let len = d.norm();
+            if len < MIN_DISTANCE_MM {
+                return Err(GeometryError::DegenerateAxis);
+            }
+            (
+                WheelAxis::Point {
+                    name: name.clone(),
+                    position: *position,
+                },
+                Some(position - c0),
+                outward(d / len),
+            )
+        }
+        AxisSpec::Direction { direction } => {
+            let len = direction.norm();
+            if !(direction.iter().all(|v| v.is_finite()) && len > 1e-12 && len < 1e100) {
+                return Err(GeometryError::AxisDirection(arr(direction)));
+            }
+            (
+                WheelAxis::Direction {
+                    direction: *direction,
+                },
+                None,
+                outward(direction / len),
+            )
+        }
+        AxisSpec::Angles {
+            camber_deg,
+            toe_deg,
+        } => {
+            let ok = |v: f64| v.is_finite() && v.abs() <= MAX_STATIC_ANGLE_DEG;
+            if !(ok(*camber_deg) && ok(*toe_deg)) {
+                return Err(GeometryError::StaticAngles {
+                    camber_deg: *camber_deg,
+                    toe_deg: *toe_deg,
+                });
+            }
+            (
+                WheelAxis::Angles {
+                    camber_deg: *camber_deg,
+                    toe_deg: *toe_deg,
+                },
+                None,
+                axes.spin_axis(camber_deg / DEG_PER_RAD, toe_deg / DEG_PER_RAD),
+            )
+        }
+    };
+    if crate::mechanism::disc_down(&spin_axis, &axes.up).norm() < 1e-9 {
+        return Err(GeometryError::VerticalAxis);
+    }
+    Ok(WheelParts {
+        wheel: Wheel {
+            centre,
+            axis,
+            radius,
+        },
+        side,
+        axes,
+        axis_offset,
+        spin_axis,
+    })
+}
+
+fn spring(
+    b: &mut Builder,
+    spec: &GeometrySpec,
+    links: usize,
+    has_strut: bool,
+) -> Result<Option<Spring>, GeometryError> {
+    let Some(sp) = &spec.spring else {
+        return Ok(None);
+    };
+    if !(sp.rate.is_finite() && sp.rate > 0.0 && sp.rate <= MAX_RATE_N_PER_MM) {
+        return Err(GeometryError::SpringRate(sp.rate));
+    }
+    if !(sp.corner_load.is_finite() && sp.corner_load > 0.0 && sp.corner_load <= MAX_LOAD_N) {
+        return Err(GeometryError::CornerLoad(sp.corner_load));
+    }
+    // The lower end first, then the seat (the order of the file's checks).
+    enum Lower {
+        Link(usize, f64),
+        Point(PointId),
+    }
+    let lower = match &sp.mount {
+        MountSpec::Link { link, at } => {
+            if *link >= links {
+                return Err(GeometryError::SpringLink(link + 1, links));
+            }
+            if !(at.is_finite() && (0.0..=1.0).contains(at)) {
+                return Err(GeometryError::SpringAt(*at));
+            }
+            Lower::Link(*link, *at)
+        }
+        MountSpec::Point(name) => {
+            let id = b.id("spring.point", name)?;
+            match b.role(id) {
+                None => b.assign(id, Role::Knuckle, "the spring's lower end".into())?,
+                Some(Role::Knuckle) | Some(Role::Arm(_)) | Some(Role::Part(_)) => {}
+                Some(r) => {
+                    return Err(GeometryError::SpringPoint {
+                        name: name.clone(),
+                        role: r.name().into(),
+                    })
+                }
+            }
+            Lower::Point(id)
+        }
+        MountSpec::Strut { length_offset } => {
+            if !has_strut {
+                return Err(GeometryError::SpringWithoutStrut);
+            }
+            if !(length_offset.is_finite() && length_offset.abs() <= 1e4) {
+                return Err(GeometryError::LengthOffset(*length_offset));
+            }
+            return Ok(Some(Spring {
+                mount: SpringMount::Strut {
+                    length_offset: *length_offset,
+                },
+                rate: sp.rate,
+                corner_load: sp.corner_load,
+            }));
+        }
+    };
+    let Some(name) = &sp.body else {
+        return Err(GeometryError::SpringBody);
+    };
+    let seat = b.id("spring.body", name)?;
+    b.assign(seat, Role::Body, "the spring's body seat".into())?;
+    let mount = match lower {
+        Lower::Link(rod, at) => SpringMount::Link { rod, at, seat },
+        Lower::Point(point) => SpringMount::Point { point, seat },
+    };
+    Ok(Some(Spring {
+        mount,
+        rate: sp.rate,
+        corner_load: sp.corner_load,
+    }))
+}
+
+/// The physical steering axis, when the file names one.
+fn given_steering_axis(
+    b: &mut Builder,
+    spec: &GeometrySpec,
+) -> Result<Option<[PointId; 2]>, GeometryError> {
+    let Some([lo, hi]) = &spec.steering_axis else {
+        return Ok(None);
+    };
+    let l = b.id("steering_axis.points[0]", lo)?;
+    let h = b.id("steering_axis.points[1]", hi)?;
+    for id in [l, h] {
+        if b.role(id).is_none() {
+            b.assign(id, Role::Knuckle, "a steering-axis point".into())?;
+        }
+    }
+    if (b.pos(l) - b.pos(h)).norm() < MIN_DISTANCE_MM {
+        return Err(GeometryError::SteeringAxisDegenerate(
+            lo.clone(),
+            hi.clone(),
+        ));
+    }
+    Ok(Some([l, h]))
+}
+
+/// The family's default physical steering axis: a double wishbone's lower
+/// to upper ball joint, a strut's lower ball joint to its top mount.
+fn default_steering_axis(
+    family: Family,
+    spec: &GeometrySpec,
+    shared: &[usize],
+    strut: Option<(PointId, PointId)>,
+) -> Option<[PointId; 2]> {
+    let z = |i: usize| spec.points[i].1.z;
+    match family {
+        Family::DoubleWishbone => {
+            let (mut l, mut h) = (shared[0], shared[1]);
+            if z(l) > z(h) {
+                std::mem::swap(&mut l, &mut h);
+            }
+            Some([PointId(l), PointId(h)])
+        }
+        Family::MacPherson if shared.len() == 1 => strut.map(|(top, _)| [PointId(shared[0]), top]),
+        _ => None,
+    }
+}
+
+/// The steering input: a rack, or a toe link's lateral motion.
+fn steering(spec: &GeometrySpec, el: &Elements) -> Result<Option<Steering>, GeometryError> {
+    if let Some(r) = &spec.rack {
+        let d = r.direction;
+        let len = d.norm();
+        if !(d.iter().all(|v| v.is_finite()) && len > 1e-12 && len < 1e100) {
+            return Err(GeometryError::RackDirection { value: arr(&d) });
+        }
+        return Ok(Some(Steering {
+            kind: SteeringKind::Rack,
+            points: el.rack.clone(),
+            direction: d / len,
+        }));
+    }
+    let pick = match &spec.toe_link {
+        Some(name) => Some(
+            el.rods
+                .iter()
+                .position(|r| &r.name == name)
+                .ok_or_else(|| {
+                    GeometryError::ToeLink(
+                        name.clone(),
+                        el.rods
+                            .iter()
+                            .map(|r| format!("\"{}\"", r.name))
+                            .collect::<Vec<_>>()
+                            .join(", "),
+                    )
+                })?,
+        ),
+        None => el.rods[..el.links].iter().position(|r| {
+            let l = r.name.to_lowercase();
+            l.contains("toe") || l.contains("tie")
+        }),
+    };
+    Ok(pick.map(|rod| Steering {
+        kind: SteeringKind::ToeLink { rod },
+        points: vec![el.rods[rod].chassis],
+        direction: spec.frame.left(),
+    }))
+}
+
+fn check_vehicle(v: &Vehicle) -> Result<(), GeometryError> {
+    let bad = |key, value, expected| {
+        Err(GeometryError::Vehicle {
+            key,
+            value,
+            expected,
+        })
+    };
+    if !(v.wheelbase.is_finite() && v.wheelbase > 0.0 && v.wheelbase <= 1e5) {
+        return bad(
+            "wheelbase",
+            v.wheelbase,
+            "expected a length in (0, 100000] mm",
+        );
+    }
+    if !(v.cg_height.is_finite() && v.cg_height > 0.0 && v.cg_height <= 1e4) {
+        return bad(
+            "cg_height",
+            v.cg_height,
+            "expected a height above the road in (0, 10000] mm",
+        );
+    }
+    if !(v.brake_front_share.is_finite() && (0.0..=1.0).contains(&v.brake_front_share)) {
+        return bad(
+            "brake_front_share",
+            v.brake_front_share,
+            "expected the front axle's share of the braking force, in [0, 1]",
+        );
+    }
+    Ok(())
+}
+
+/// The joints of the elements: rods, the strut, hinges (in that order).
+fn joints(spec: &GeometrySpec, el: &Elements) -> Vec<Joint> {
+    let mut v: Vec<Joint> = el
+        .rods
+        .iter()
+        .map(|r| {
+            Joint::Distance(Distance {
+                name: r.name.clone(),
+                a: r.chassis,
+                b: r.knuckle,
+            })
+        })
+        .collect();
+    if let Some((top, bottom)) = el.strut {
+        let d = (spec.points[top.0].1 - spec.points[bottom.0].1).normalize();
+        v.push(Joint::PointOnLine(PointOnLine {
+            name: "strut".into(),
+            point: top,
+            point_side: Side::Chassis,
+            base: bottom,
+            line_side: Side::Body(0),
+            hint: least_aligned_axis(&d),
+        }));
+    }
+    for h in &el.hinges {
+        let [p, q] = h.points;
+        let d = (spec.points[q.0].1 - spec.points[p.0].1).normalize();
+        v.push(Joint::Revolute(Revolute {
+            name: h.name.clone(),
+            point: p,
+            axis_point: q,
+            sides: [Side::Chassis, Side::Body(0)],
+            hint: least_aligned_axis(&d),
+        }));
+    }
+    v
+}
+
+impl Geometry {
+    /// Validates a spec into a corner: names resolved, roles assigned,
+    /// elements checked, mobility at design verified.
+    pub fn new(spec: GeometrySpec) -> Result<Geometry, GeometryError> {
+        check_points(&spec)?;
+        let n = spec.points.len();
+        let mut b = Builder {
+            spec: &spec,
+            roles: vec![None; n],
+            joint: vec![false; n],
+            movable: vec![true; n],
+        };
+        let el = elements(&mut b, &spec)?;
+        let w = wheel(&mut b, &spec)?;
+        let spring = spring(&mut b, &spec, el.links, el.strut.is_some())?;
+        let given_axis = given_steering_axis(&mut b, &spec)?;
+        // Roles are final: build the point table.
+        let points: Vec<HardPoint> = spec
+            .points
+            .iter()
+            .enumerate()
+            .map(|(i, (name, _))| HardPoint {
+                name: name.clone(),
+                role: b.role(PointId(i)).unwrap_or(Role::Unused),
+                joint: b.joint[i],
+                movable: b.movable[i] && b.roles[i].is_some(),
+            })
+            .collect();
+        let knuckles: Vec<usize> = el.rods.iter().map(|r| r.knuckle.0).collect();
+        let hinge_axes: Vec<Vector3<f64>> = el
+            .hinges
+            .iter()
+            .map(|h| spec.points[h.points[1].0].1 - spec.points[h.points[0].0].1)
+            .collect();
+        let family = Family::infer(
+            &knuckles,
+            el.strut.is_some(),
+            &hinge_axes,
+            &w.axes.forward,
+            &w.axes.up,
+        );
+        let shared = shared_joints(&knuckles);
+        let steering_axis =
+            given_axis.or_else(|| default_steering_axis(family, &spec, &shared, el.strut));
+        let steering = steering(&spec, &el)?;
+        if let Some(v) = &spec.vehicle {
+            check_vehicle(v)?;
+        }
+        let roles: Vec<Role> = points.iter().map(|p| p.role).collect();
+        let mech = Mechanism::new(
+            roles,
+            vec![Body {
+                name: "knuckle".into(),
+                reference: w.wheel.centre,
+            }],
+            el.arms.clone(),
+            joints(&spec, &el),
+            steering,
+            WheelFrame {
+                centre: w.wheel.centre,
+                spin_axis: w.spin_axis,
+                radius: w.wheel.radius,
+                up: w.axes.up,
+            },
+        )?;
+        let strut = el.strut.map(|(top, bottom)| Strut {
+            top,
+            bottom,
+            joint: el.rods.len(),
+        });
+        let s = Structure {
+            name: spec.name.clone(),
+            frame: spec.frame,
+            side: w.side,
+            axes: w.axes,
+            family,
+            points,
+            mech,
+            rods: el.rods,
+            links: el.links,
+            strut,
+            hinges: el.hinges,
+            wheel: w.wheel,
+            axis_offset: w.axis_offset,
+            spring,
+            steering_axis,
+            steering_axis_given: given_axis.is_some(),
+            vehicle: spec.vehicle,
+            arm_specs: spec.arms.clone(),
+            hinge_specs: spec.hinges.clone(),
+        };
+        let positions: Vec<Vector3<f64>> = spec.points.iter().map(|(_, p)| *p).collect();
+        let geo = Geometry::assemble(Arc::new(s), positions)?;
+        geo.mechanism().check_mobility(geo.design())?;
+        Ok(geo)
+    }
+}

@@ -1,0 +1,128 @@
+//! [`Design`]: the hard points and everything derived from them at the
+//! design pose, generic over the scalar so the same construction yields
+//! values (`f64`) or values with derivatives along chosen coordinates
+//! ([`crate::math::Dual`], see [`Design::seeded`]).
+//!
+//! Derived: each joint's own design data ([`super::JointDesign`]: a rod's
+//! length, a strut's axis and normals, a hinge's axis and normals); for an
+//! arm its pivot P_1 and unit pivot axis u = (P_2 − P_1)/|P_2 − P_1|; each
+//! free body's reference position r0 (a value: poses are measured from
+//! it); and the wheel's design contact point N0 = B0 + r·d with
+//! d = normalise(−z + (a0·z)·a0), the lowest point of the wheel disc.
+
+use super::{Coordinate, JointDesign, Mechanism, MAX_BODIES};
+use crate::math::{normalize, Dual, Real};
+use nalgebra::Vector3;
+
+/// An arm's pivot axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArmAxis<S> {
+    /// The first pivot P_1.
+    pub pivot: Vector3<S>,
+    /// Unit axis P_1 → P_2.
+    pub axis: Vector3<S>,
+}
+
+/// The design of a mechanism: hard points and derived design quantities.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Design<S: Real> {
+    /// Every point of the table at design, mm.
+    pub points: Vec<Vector3<S>>,
+    /// Each joint's design data, in joint order.
+    pub joints: Vec<JointDesign<S>>,
+    pub arms: Vec<ArmAxis<S>>,
+    /// Each free body's reference position r0 at design, mm.
+    pub origins: [Vector3<f64>; MAX_BODIES],
+    /// Outward unit spin axis at design (a constant of the model).
+    pub spin_axis: Vector3<S>,
+    /// Design contact point N0.
+    pub contact: Vector3<S>,
+}
+
+/// The downward direction in the wheel plane, d = −z + (a·z)·a (not unit).
+pub fn disc_down(a: &Vector3<f64>, up: &Vector3<f64>) -> Vector3<f64> {
+    -up + a * a.dot(up)
+}
+
+impl<S: Real> Design<S> {
+    /// Derives everything from the points.
+    pub fn build(mech: &Mechanism, points: Vec<Vector3<S>>) -> Design<S> {
+        let joints = mech.joints.iter().map(|j| j.design(&points)).collect();
+        let arms = mech
+            .arms
+            .iter()
+            .map(|a| ArmAxis {
+                pivot: points[a.pivots[0].index()],
+                axis: normalize(&(points[a.pivots[1].index()] - points[a.pivots[0].index()])),
+            })
+            .collect();
+        let mut origins = [Vector3::zeros(); MAX_BODIES];
+        for (o, b) in origins.iter_mut().zip(&mech.bodies) {
+            *o = points[b.reference.index()].map(|v| v.re());
+        }
+        let w = &mech.wheel;
+        let down = disc_down(&w.spin_axis, &w.up);
+        let offset = down * (w.radius / down.norm());
+        let contact = points[w.centre.index()] + offset.map(S::cst);
+        Design {
+            points,
+            joints,
+            arms,
+            origins,
+            spin_axis: w.spin_axis.map(S::cst),
+            contact,
+        }
+    }
+
+    /// Keeps the part dimensions of `nominal` (rod lengths, a strut's axis
+    /// on the knuckle, a hinge's bearing on its moving body): the mechanism
+    /// as built from parts made to drawing whose locating points are off.
+    pub fn keep_parts_of(&mut self, nominal: &Design<S>) {
+        for (j, n) in self.joints.iter_mut().zip(&nominal.joints) {
+            j.keep_parts_of(n);
+        }
+    }
+}
+
+impl<const L: usize> Design<Dual<L>> {
+    /// The design of `design`'s points with derivative lane k seeded along
+    /// `coordinates[k]` (at most `L` of them): every derived quantity then
+    /// carries its derivative with respect to those hard-point coordinates.
+    pub fn seeded(
+        mech: &Mechanism,
+        design: &Design<f64>,
+        coordinates: &[Coordinate],
+    ) -> Design<Dual<L>> {
+        let mut points: Vec<Vector3<Dual<L>>> =
+            design.points.iter().map(|p| p.map(Dual::cst)).collect();
+        for (lane, c) in coordinates.iter().enumerate().take(L) {
+            points[c.point.index()][c.axis.index()].eps[lane] = 1.0;
+        }
+        Design::build(mech, points)
+    }
+
+    /// Clears derivative lane `k` everywhere (a direction that is not a
+    /// hard-point coordinate: travel, rack travel).
+    pub fn clear_lane(&mut self, k: usize) {
+        let mut clear = |d: &mut Dual<L>| d.eps[k] = 0.0;
+        for p in &mut self.points {
+            p.iter_mut().for_each(&mut clear);
+        }
+        for j in &mut self.joints {
+            j.clear_lane(k, false);
+        }
+        for a in &mut self.arms {
+            a.pivot.iter_mut().for_each(&mut clear);
+            a.axis.iter_mut().for_each(&mut clear);
+        }
+        self.contact.iter_mut().for_each(&mut clear);
+    }
+
+    /// Clears lane `k` of the part dimensions only (as built: the parts do
+    /// not follow the moved points).
+    pub fn freeze_parts(&mut self, k: usize) {
+        for j in &mut self.joints {
+            j.clear_lane(k, true);
+        }
+    }
+}
