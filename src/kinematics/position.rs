@@ -63,13 +63,12 @@ pub fn error_text(e: f64) -> String {
     }
 }
 
-/// Every stage converged at one input.
+/// Every stage converged at one input (each stage's Jacobian factors at
+/// the solution are in the caller's buffer).
 #[derive(Debug, Clone, Copy)]
 pub struct Converged {
     /// Newton iterations of the stage that took most.
     pub iterations: usize,
-    /// Each stage's Jacobian factors at the solution.
-    pub lus: [Lu6; MAX_BODIES],
     /// ∂Φ/∂s of the knuckle's stage at the solution.
     pub ds: [f64; STAGE_ROWS],
     /// Largest constraint error at the solution, mm.
@@ -106,8 +105,9 @@ fn newton_stage(
     rack: f64,
     s: &NewtonSettings,
     near: Option<&Lu6>,
+    out: &mut Lu6,
     rows: &mut StageRows,
-) -> Result<(Lu6, f64, usize), NewtonFailure> {
+) -> Result<(f64, usize), NewtonFailure> {
     let mech = geo.mechanism();
     let design = geo.design();
     let stage = &mech.stages[k];
@@ -148,18 +148,17 @@ fn newton_stage(
             if chord_step {
                 mech.linearise_stage(k, design, poses, rack, travel, rows);
             }
-            let lu = Lu6::factor(&rows.jac).map_err(|_| fail(true))?;
-            return Ok((lu, error, it));
+            out.refactor(&rows.jac).map_err(|_| fail(true))?;
+            return Ok((error, it));
         }
         if it == s.max_iterations() {
             return Err(fail(false));
         }
-        let fresh;
-        let lu = match chord {
+        let lu: &Lu6 = match chord {
             Some(lu) if it < CHORD_ITERATIONS => lu,
             _ => {
-                fresh = Lu6::factor(&rows.jac).map_err(|_| fail(true))?;
-                &fresh
+                out.refactor(&rows.jac).map_err(|_| fail(true))?;
+                out
             }
         };
         let delta: Vector6<f64> = lu.solve(&(-Vector6::from(rows.value)));
@@ -178,7 +177,10 @@ fn newton_stage(
 }
 
 /// Solves every stage from `poses` (updated in place) at `travel` and
-/// `rack`; `near` holds the factors of a nearby solution per stage.
+/// `rack`. `near` holds the factors of a nearby solution per stage for the
+/// first corrections (chord steps); each stage's factors at the solution
+/// are written into `lus` (also its scratch: on failure its contents are
+/// meaningless).
 pub fn solve(
     geo: &Geometry,
     poses: &mut [Pose<f64>; MAX_BODIES],
@@ -186,30 +188,30 @@ pub fn solve(
     rack: f64,
     s: &NewtonSettings,
     near: Option<&[Lu6; MAX_BODIES]>,
+    lus: &mut [Lu6; MAX_BODIES],
 ) -> Result<Converged, NewtonFailure> {
     let n = geo.mechanism().body_count();
     let mut out = Converged {
         iterations: 0,
-        lus: [Lu6::identity(); MAX_BODIES],
         ds: [0.0; STAGE_ROWS],
         error: 0.0,
     };
     let mut rows = StageRows::default();
     for k in 0..n {
-        let (lu, error, it) = newton_stage(
+        let (error, it) = newton_stage(
             geo,
             k,
             poses,
             travel,
             rack,
             s,
-            near.map(|l| &l[k]),
+            near.map(|n| &n[k]),
+            &mut lus[k],
             &mut rows,
         )?;
         if k == 0 {
             out.ds = rows.ds;
         }
-        out.lus[k] = lu;
         out.error = out.error.max(error);
         out.iterations = out.iterations.max(it);
     }
@@ -224,6 +226,7 @@ pub fn twists(
     poses: &[Pose<f64>; MAX_BODIES],
     rack: f64,
     c: &Converged,
+    lus: &[Lu6; MAX_BODIES],
     bump: &mut [Twist<f64>; MAX_BODIES],
     steer: &mut [Twist<f64>; MAX_BODIES],
 ) {
@@ -233,11 +236,11 @@ pub fn twists(
     // the height row's −∂Φ/∂t = e₆ and the steering one −∂Φ/∂s.
     let e6 = Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 1.0);
     if steering {
-        let (b, st) = c.lus[0].solve2(&e6, &(-Vector6::from(c.ds)));
+        let (b, st) = lus[0].solve2(&e6, &(-Vector6::from(c.ds)));
         bump[0] = Twist::from_vector(&b);
         steer[0] = Twist::from_vector(&st);
     } else {
-        bump[0] = Twist::from_vector(&c.lus[0].solve(&e6));
+        bump[0] = Twist::from_vector(&lus[0].solve(&e6));
         steer[0] = Twist::zero();
     }
     for k in 1..mech.body_count() {
@@ -255,7 +258,7 @@ pub fn twists(
                 travel_rate: 1.0,
             },
         );
-        bump[k] = Twist::from_vector(&c.lus[k].solve(&rhs));
+        bump[k] = Twist::from_vector(&lus[k].solve(&rhs));
         steer[k] = Twist::zero();
         if steering {
             let rhs = twist_rhs(
@@ -270,7 +273,7 @@ pub fn twists(
                     travel_rate: 0.0,
                 },
             );
-            steer[k] = Twist::from_vector(&c.lus[k].solve(&rhs));
+            steer[k] = Twist::from_vector(&lus[k].solve(&rhs));
         }
     }
 }

@@ -107,6 +107,7 @@ impl KinematicState {
         rack: f64,
         poses: &[Pose<f64>; MAX_BODIES],
         c: &Converged,
+        lus: &[Lu6; MAX_BODIES],
     ) {
         let n = geo.mechanism().body_count();
         self.bodies = n;
@@ -114,7 +115,7 @@ impl KinematicState {
         self.travel = travel;
         self.rack = rack;
         self.poses[..n].copy_from_slice(&poses[..n]);
-        twists(geo, poses, rack, c, &mut self.bumps, &mut self.steers);
+        twists(geo, poses, rack, c, lus, &mut self.bumps, &mut self.steers);
         self.error = c.error;
         self.iterations = c.iterations;
     }
@@ -122,13 +123,16 @@ impl KinematicState {
     /// The design state: travel 0, rack 0, design pose.
     pub fn design(geo: &Geometry, s: &NewtonSettings) -> Result<KinematicState, SolveError> {
         let mut poses = design_poses(geo);
-        let c = solve(geo, &mut poses, 0.0, 0.0, s, None).map_err(|f| SolveError::Design {
-            element: failure_element(geo, &f),
-            error: error_text(f.error),
-            singular: f.singular,
+        let mut lus = [Lu6::identity(); MAX_BODIES];
+        let c = solve(geo, &mut poses, 0.0, 0.0, s, None, &mut lus).map_err(|f| {
+            SolveError::Design {
+                element: failure_element(geo, &f),
+                error: error_text(f.error),
+                singular: f.singular,
+            }
         })?;
         let mut st = KinematicState::placeholder(geo);
-        st.set(geo, 0.0, 0.0, &poses, &c);
+        st.set(geo, 0.0, 0.0, &poses, &c, &lus);
         Ok(st)
     }
 
@@ -196,8 +200,10 @@ fn design_poses(geo: &Geometry) -> [Pose<f64>; MAX_BODIES] {
 #[derive(Debug, Clone, Copy)]
 pub struct Marcher {
     input: Input,
-    /// Each stage's factors at the last state reached.
-    lus: [Lu6; MAX_BODIES],
+    /// Each stage's factors at the last state reached (`lus[cur]`), and a
+    /// buffer for the next solve's.
+    lus: [[Lu6; MAX_BODIES]; 2],
+    cur: usize,
     /// Per body: the divided difference of the twist over the last two
     /// states, and the predictor's estimates of dτ/dq and d²τ/dq².
     twist_rate: [Vector6<f64>; MAX_BODIES],
@@ -210,10 +216,10 @@ pub struct Marcher {
 impl Marcher {
     /// A march starting at `start` (its factors computed afresh).
     pub fn new(geo: &Geometry, start: &KinematicState, input: Input) -> Marcher {
-        let mut lus = [Lu6::identity(); MAX_BODIES];
+        let mut lus = [[Lu6::identity(); MAX_BODIES]; 2];
         let mech = geo.mechanism();
         let mut rows = crate::mechanism::StageRows::default();
-        for (k, lu) in lus.iter_mut().enumerate().take(mech.body_count()) {
+        for (k, lu) in lus[0].iter_mut().enumerate().take(mech.body_count()) {
             mech.linearise_stage(
                 k,
                 geo.design(),
@@ -222,13 +228,14 @@ impl Marcher {
                 start.travel,
                 &mut rows,
             );
-            if let Ok(f) = Lu6::factor(&rows.jac) {
-                *lu = f;
+            if lu.refactor(&rows.jac).is_err() {
+                *lu = Lu6::identity();
             }
         }
         Marcher {
             input,
             lus,
+            cur: 0,
             twist_rate: [Vector6::zeros(); MAX_BODIES],
             twist_slope: [Vector6::zeros(); MAX_BODIES],
             twist_curvature: [Vector6::zeros(); MAX_BODIES],
@@ -290,15 +297,22 @@ impl Marcher {
                 Input::Travel => (z, cur.rack),
                 Input::Rack => (cur.travel, z),
             };
-            match solve(geo, &mut poses, travel, rack, s, Some(&self.lus)) {
+            let (near, next) = if self.cur == 0 {
+                let (a, b) = self.lus.split_at_mut(1);
+                (&a[0], &mut b[0])
+            } else {
+                let (a, b) = self.lus.split_at_mut(1);
+                (&b[0], &mut a[0])
+            };
+            match solve(geo, &mut poses, travel, rack, s, Some(near), next) {
                 Ok(c) => {
                     let mut before = [Vector6::zeros(); MAX_BODIES];
                     for (b, v) in before.iter_mut().enumerate().take(n) {
                         *v = cur.tangent(which, b).to_vector();
                     }
-                    to.set(geo, travel, rack, &poses, &c);
+                    to.set(geo, travel, rack, &poses, &c, next);
                     on_to = true;
-                    self.lus = c.lus;
+                    self.cur = 1 - self.cur;
                     // Divided differences of the twist over the last three states.
                     for (b, before) in before.iter().enumerate().take(n) {
                         let rate = (to.tangent(which, b).to_vector() - before) / (z - q);

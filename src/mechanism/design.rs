@@ -10,7 +10,8 @@
 //! it); and the wheel's design contact point N0 = B0 + r·d with
 //! d = normalise(−z + (a0·z)·a0), the lowest point of the wheel disc.
 
-use super::{Coordinate, JointDesign, Mechanism, MAX_BODIES};
+use super::joint::DesignContext;
+use super::{Coordinate, DistanceDesign, JointDesign, Mechanism, MAX_BODIES};
 use crate::math::{normalize, Dual, Real};
 use nalgebra::Vector3;
 
@@ -30,6 +31,9 @@ pub struct Design<S: Real> {
     pub points: Vec<Vector3<S>>,
     /// Each joint's design data, in joint order.
     pub joints: Vec<JointDesign<S>>,
+    /// Each stage's rods (their design data and first row), laid out for
+    /// the position solve's hot path; its other joints are in `joints`.
+    pub stage_rods: Vec<Vec<StageRod<S>>>,
     pub arms: Vec<ArmAxis<S>>,
     /// Each free body's reference position r0 at design, mm.
     pub origins: [Vector3<f64>; MAX_BODIES],
@@ -47,7 +51,29 @@ pub fn disc_down(a: &Vector3<f64>, up: &Vector3<f64>) -> Vector3<f64> {
 impl<S: Real> Design<S> {
     /// Derives everything from the points.
     pub fn build(mech: &Mechanism, points: Vec<Vector3<S>>) -> Design<S> {
-        let joints = mech.joints.iter().map(|j| j.design(&points)).collect();
+        let mut origins = [Vector3::zeros(); MAX_BODIES];
+        for (o, b) in origins.iter_mut().zip(&mech.bodies) {
+            *o = points[b.reference.index()].map(|v| v.re());
+        }
+        let at = DesignContext {
+            mech,
+            points: &points,
+            origins: &origins,
+        };
+        let joints: Vec<JointDesign<S>> = mech.joints.iter().map(|j| j.design(&at)).collect();
+        let stage_rods = mech
+            .stages
+            .iter()
+            .map(|st| {
+                st.joints
+                    .iter()
+                    .filter_map(|&(j, row)| match &joints[j] {
+                        JointDesign::Distance(d) => Some(StageRod::of(*d, row, j, st.body)),
+                        _ => None,
+                    })
+                    .collect()
+            })
+            .collect();
         let arms = mech
             .arms
             .iter()
@@ -56,10 +82,6 @@ impl<S: Real> Design<S> {
                 axis: normalize(&(points[a.pivots[1].index()] - points[a.pivots[0].index()])),
             })
             .collect();
-        let mut origins = [Vector3::zeros(); MAX_BODIES];
-        for (o, b) in origins.iter_mut().zip(&mech.bodies) {
-            *o = points[b.reference.index()].map(|v| v.re());
-        }
         let w = &mech.wheel;
         let down = disc_down(&w.spin_axis, &w.up);
         let offset = down * (w.radius / down.norm());
@@ -67,6 +89,7 @@ impl<S: Real> Design<S> {
         Design {
             points,
             joints,
+            stage_rods,
             arms,
             origins,
             spin_axis: w.spin_axis.map(S::cst),
@@ -80,6 +103,77 @@ impl<S: Real> Design<S> {
     pub fn keep_parts_of(&mut self, nominal: &Design<S>) {
         for (j, n) in self.joints.iter_mut().zip(&nominal.joints) {
             j.keep_parts_of(n);
+        }
+        self.resync();
+    }
+
+    /// Copies the rods' design data into the stages' layout after a change.
+    fn resync(&mut self) {
+        for stage in &mut self.stage_rods {
+            for r in stage.iter_mut() {
+                if let JointDesign::Distance(d) = &self.joints[r.joint] {
+                    *r = StageRod::of(*d, r.row, r.joint, r.body);
+                }
+            }
+        }
+    }
+}
+
+/// A rod of a stage: its design data, the stage row it writes and its joint.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StageRod<S: Real> {
+    pub design: DistanceDesign<S>,
+    pub row: usize,
+    pub joint: usize,
+    /// The stage's body.
+    pub body: usize,
+    /// The common case prepared: a chassis or rack end A and an end B on
+    /// the stage's own body.
+    pub kernel: Option<RodKernel<S>>,
+}
+
+/// A rod from a chassis or rack point A to a point B of the stage's body,
+/// prepared for the position solve's inner loop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RodKernel<S> {
+    /// A at design (at rack travel 0).
+    pub a: Vector3<S>,
+    /// A rides on the rack (its position moves with the input).
+    pub on_rack: bool,
+    /// A moves with the steering input (in velocity: a rack point or a
+    /// toe link's chassis point).
+    pub input: bool,
+    /// B − r0 of the stage's body at design.
+    pub b_rel: Vector3<S>,
+    pub length: S,
+}
+
+impl<S: Real> StageRod<S> {
+    fn of(design: DistanceDesign<S>, row: usize, joint: usize, body: usize) -> StageRod<S> {
+        use super::placement::End;
+        let kernel = match design.ends {
+            [End::Chassis { p, input }, End::Body { b, rel }] if b == body => Some(RodKernel {
+                a: p,
+                on_rack: false,
+                input,
+                b_rel: rel,
+                length: design.length,
+            }),
+            [End::Rack { p }, End::Body { b, rel }] if b == body => Some(RodKernel {
+                a: p,
+                on_rack: true,
+                input: true,
+                b_rel: rel,
+                length: design.length,
+            }),
+            _ => None,
+        };
+        StageRod {
+            design,
+            row,
+            joint,
+            body,
+            kernel,
         }
     }
 }
@@ -111,6 +205,7 @@ impl<const L: usize> Design<Dual<L>> {
         for j in &mut self.joints {
             j.clear_lane(k, false);
         }
+        self.resync();
         for a in &mut self.arms {
             a.pivot.iter_mut().for_each(&mut clear);
             a.axis.iter_mut().for_each(&mut clear);
@@ -124,5 +219,6 @@ impl<const L: usize> Design<Dual<L>> {
         for j in &mut self.joints {
             j.clear_lane(k, true);
         }
+        self.resync();
     }
 }

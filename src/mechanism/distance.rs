@@ -12,10 +12,10 @@
 //! An end on an arm follows the arm (a pullrod or a drop link on a
 //! wishbone); only the stage of a later body may use it.
 
-use super::joint::{add_row, row_of, JointKind, Linear};
+use super::joint::{add_row, row_of, DesignContext, JointKind, Linear};
+use super::placement::End;
 use super::{Motion, Placement, PointId, Role};
 use crate::math::{dot, norm, Real};
-use nalgebra::Vector3;
 
 /// A rod between two points.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -27,51 +27,27 @@ pub struct Distance {
     pub b: PointId,
 }
 
-/// The rod's design length.
+/// The rod's design length and its two ends resolved.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DistanceDesign<S> {
     /// |B − A| at design, mm.
     pub length: S,
+    pub ends: [End<S>; 2],
 }
 
-impl JointKind for Distance {
-    const ROWS: usize = 1;
-    type Design<S: Real> = DistanceDesign<S>;
-
-    fn design<S: Real>(&self, points: &[Vector3<S>]) -> DistanceDesign<S> {
-        DistanceDesign {
-            length: norm(&(points[self.b.index()] - points[self.a.index()])),
-        }
-    }
-
-    #[inline]
-    fn residual<S: Real>(&self, d: &DistanceDesign<S>, pl: &Placement<S>, out: &mut [S]) {
-        out[0] = norm(&(pl.point(self.b) - pl.point(self.a))) - d.length;
-    }
-
-    #[inline]
-    fn rates<S: Real>(
-        &self,
-        _: &DistanceDesign<S>,
-        pl: &Placement<S>,
-        m: &Motion<S>,
-        out: &mut [S],
-    ) {
-        let (pa, va) = pl.point_and_velocity(self.a, m);
-        let (pb, vb) = pl.point_and_velocity(self.b, m);
-        let e = pb - pa;
-        out[0] = dot(&e, &(vb - va)) / norm(&e);
-    }
-
-    #[inline]
-    fn linearise(&self, d: &DistanceDesign<f64>, pl: &Placement<f64>, body: usize, out: Linear) {
-        let (pa, ra) = pl.point_rel(self.a, body);
-        let (pb, rb) = pl.point_rel(self.b, body);
+impl DistanceDesign<f64> {
+    /// Φ and, with `rows`, the Jacobian row for `body` and ∂Φ/∂s (the
+    /// rod's data alone: [`super::stage`] calls it for a stage's rods
+    /// without the dispatch).
+    #[inline(always)]
+    pub fn linearise(&self, pl: &Placement<f64>, body: usize, rows: bool) -> (f64, [f64; 6], f64) {
+        let (pa, ra) = pl.end(&self.ends[0], body);
+        let (pb, rb) = pl.end(&self.ends[1], body);
         let e = pb - pa;
         let len = e.norm();
-        out.value[0] = len - d.length;
-        if !out.rows {
-            return;
+        let value = len - self.length;
+        if !rows {
+            return (value, [0.0; 6], 0.0);
         }
         let u = e / len;
         let mut row = [0.0; 6];
@@ -81,12 +57,52 @@ impl JointKind for Distance {
         if let Some(rel) = ra {
             add_row(&mut row, &row_of(&(-u), &rel));
         }
-        out.jac[0] = row;
-        let (da, db) = (
-            pl.input_velocity(self.a, 1.0),
-            pl.input_velocity(self.b, 1.0),
-        );
-        out.ds[0] = u.dot(&(db - da));
+        let (da, db) = (pl.end_input(&self.ends[0]), pl.end_input(&self.ends[1]));
+        (value, row, u.dot(&(db - da)))
+    }
+}
+
+impl JointKind for Distance {
+    const ROWS: usize = 1;
+    type Design<S: Real> = DistanceDesign<S>;
+
+    fn design<S: Real>(&self, at: &DesignContext<S>) -> DistanceDesign<S> {
+        let points = at.points;
+        DistanceDesign {
+            length: norm(&(points[self.b.index()] - points[self.a.index()])),
+            ends: [at.end(self.a), at.end(self.b)],
+        }
+    }
+
+    #[inline]
+    fn residual<S: Real>(&self, d: &DistanceDesign<S>, pl: &Placement<S>, out: &mut [S]) {
+        let (pa, _) = pl.end(&d.ends[0], usize::MAX);
+        let (pb, _) = pl.end(&d.ends[1], usize::MAX);
+        out[0] = norm(&(pb - pa)) - d.length;
+    }
+
+    #[inline]
+    fn rates<S: Real>(
+        &self,
+        d: &DistanceDesign<S>,
+        pl: &Placement<S>,
+        m: &Motion<S>,
+        out: &mut [S],
+    ) {
+        let (pa, va) = pl.end_and_velocity(&d.ends[0], m);
+        let (pb, vb) = pl.end_and_velocity(&d.ends[1], m);
+        let e = pb - pa;
+        out[0] = dot(&e, &(vb - va)) / norm(&e);
+    }
+
+    #[inline(always)]
+    fn linearise(&self, d: &DistanceDesign<f64>, pl: &Placement<f64>, body: usize, out: Linear) {
+        let (value, row, ds) = d.linearise(pl, body, out.rows);
+        out.value[0] = value;
+        if out.rows {
+            out.jac[0] = row;
+            out.ds[0] = ds;
+        }
     }
 
     fn bodies(
@@ -130,9 +146,22 @@ mod tests {
             a: PointId(0),
             b: PointId(1),
         };
-        let design = d.design(&points);
+        let origins = [points[2]; 4];
+        let at = |points: &[nalgebra::Vector3<f64>]| {
+            d.design(&crate::mechanism::joint::DesignContext {
+                mech: &mech,
+                points,
+                origins: &origins,
+            })
+        };
+        let length = at(&points).length;
         let dir = (points[1] - points[0]).normalize();
         points[1] += dir;
+        // The moved ends with the design length.
+        let design = DistanceDesign {
+            length,
+            ..at(&points)
+        };
         let des = crate::mechanism::Design::<f64>::build(&mech, points);
         let poses = [crate::mechanism::Pose::design(des.origins[0]); 4];
         let pl = Placement {

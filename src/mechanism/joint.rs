@@ -22,9 +22,10 @@
 //! The solver knows only this trait: adding a kind is one file and one arm
 //! of each match below.
 
+use super::placement::End;
 use super::{
-    Distance, DistanceDesign, LineDesign, Motion, Placement, PointOnLine, Revolute, RevoluteDesign,
-    Role, Spherical,
+    Distance, DistanceDesign, LineDesign, Mechanism, Motion, Placement, PointOnLine, Revolute,
+    RevoluteDesign, Role, Spherical,
 };
 use crate::math::Real;
 use nalgebra::Vector3;
@@ -48,7 +49,7 @@ pub trait JointKind {
     /// Its design data (derived from the hard points).
     type Design<S: Real>: Copy + std::fmt::Debug + PartialEq;
 
-    fn design<S: Real>(&self, points: &[Vector3<S>]) -> Self::Design<S>;
+    fn design<S: Real>(&self, at: &DesignContext<S>) -> Self::Design<S>;
     /// Φ at the placement.
     fn residual<S: Real>(&self, d: &Self::Design<S>, pl: &Placement<S>, out: &mut [S]);
     /// Φ̇ for the motion `m`.
@@ -61,6 +62,21 @@ pub trait JointKind {
         roles: &[Role],
         arm_body: &dyn Fn(usize) -> Option<usize>,
     ) -> [Option<usize>; 2];
+}
+
+/// What a joint's design data is derived from: the hard points at design,
+/// the bodies' reference positions and the mechanism (what carries each point).
+pub struct DesignContext<'a, S> {
+    pub mech: &'a Mechanism,
+    pub points: &'a [Vector3<S>],
+    pub origins: &'a [Vector3<f64>],
+}
+
+impl<S: Real> DesignContext<'_, S> {
+    /// Point `id` resolved ([`End`]).
+    pub fn end(&self, id: super::PointId) -> End<S> {
+        End::of(self.mech, id, self.points, self.origins)
+    }
 }
 
 /// Every joint kind.
@@ -133,16 +149,16 @@ impl Joint {
         }
     }
 
-    pub fn design<S: Real>(&self, points: &[Vector3<S>]) -> JointDesign<S> {
+    pub fn design<S: Real>(&self, at: &DesignContext<S>) -> JointDesign<S> {
         match self {
-            Joint::Distance(j) => JointDesign::Distance(j.design(points)),
+            Joint::Distance(j) => JointDesign::Distance(j.design(at)),
             Joint::Spherical(_) => JointDesign::Spherical,
-            Joint::Revolute(j) => JointDesign::Revolute(j.design(points)),
-            Joint::PointOnLine(j) => JointDesign::PointOnLine(j.design(points)),
+            Joint::Revolute(j) => JointDesign::Revolute(j.design(at)),
+            Joint::PointOnLine(j) => JointDesign::PointOnLine(j.design(at)),
         }
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn residual<S: Real>(&self, d: &JointDesign<S>, pl: &Placement<S>, out: &mut [S]) {
         dispatch!(self, d, j, dd => j.residual(dd, pl, out))
     }
@@ -158,7 +174,7 @@ impl Joint {
         dispatch!(self, d, j, dd => j.rates(dd, pl, m, out))
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn linearise(&self, d: &JointDesign<f64>, pl: &Placement<f64>, body: usize, out: Linear) {
         dispatch!(self, d, j, dd => j.linearise(dd, pl, body, out))
     }
@@ -208,7 +224,19 @@ impl<const L: usize> JointDesign<crate::math::Dual<L>> {
     pub fn clear_lane(&mut self, k: usize, parts_only: bool) {
         let mut c = |d: &mut crate::math::Dual<L>| d.eps[k] = 0.0;
         match self {
-            JointDesign::Distance(d) => c(&mut d.length),
+            JointDesign::Distance(d) => {
+                c(&mut d.length);
+                if !parts_only {
+                    for e in &mut d.ends {
+                        match e {
+                            End::Chassis { p, .. } | End::Rack { p } | End::Arm { p, .. } => {
+                                p.iter_mut().for_each(&mut c)
+                            }
+                            End::Body { rel, .. } => rel.iter_mut().for_each(&mut c),
+                        }
+                    }
+                }
+            }
             JointDesign::Spherical => {}
             JointDesign::PointOnLine(d) => {
                 d.axis.iter_mut().for_each(&mut c);
@@ -441,8 +469,8 @@ pub(crate) mod testing {
                     let mut p = poses;
                     // Poses are measured from the design origins: keep the
                     // same absolute poses when an origin moves.
-                    for b in 0..mech.bodies.len() {
-                        p[b].centre += d2.origins[b] - design.origins[b];
+                    for (b, pose) in p.iter_mut().enumerate().take(mech.bodies.len()) {
+                        pose.centre += d2.origins[b] - design.origins[b];
                     }
                     let pl = Placement {
                         mech,

@@ -31,15 +31,15 @@ pub struct Singular;
 
 /// LU factors of a 6×6 matrix: L below the diagonal (unit diagonal
 /// implied), U on and above it, except that the diagonal holds 1/U_ii; row
-/// i of P·A is row `perm[i]` of A.
+/// i of P·A is row `perm[i]` of A. With the height-row structure
+/// (`reduced`), the leading 5×5 block holds K's factors and `ez` the ê_z
+/// column.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Lu6 {
     lu: Rows6,
-    perm: [usize; 6],
-    /// The height-row structure: `lu`'s leading 5×5 block holds K's factors
-    /// and `ez` the ê_z column.
-    reduced: bool,
     ez: [f64; 5],
+    perm: [u8; 6],
+    reduced: bool,
 }
 
 /// The wheel-centre height row of the knuckle's stage.
@@ -50,106 +50,31 @@ impl Lu6 {
     /// `SINGULAR_RELATIVE_PIVOT` (1e-12) times A's largest entry.
     #[inline]
     pub fn factor(a: &Rows6) -> Result<Lu6, Singular> {
-        if a[5] == HEIGHT_ROW {
-            return Lu6::factor_reduced(a);
-        }
-        let mut m = *a;
-        let mut scale = 0.0_f64;
-        for row in &m {
-            for v in row {
-                if !v.is_finite() {
-                    return Err(Singular);
-                }
-                scale = scale.max(v.abs());
-            }
-        }
-        if !(scale.is_finite() && scale > 0.0) {
-            return Err(Singular);
-        }
-        let tiny = SINGULAR_RELATIVE_PIVOT * scale;
-        let mut perm = [0, 1, 2, 3, 4, 5];
-        for k in 0..6 {
-            let mut p = k;
-            let mut best = m[k][k].abs();
-            for (i, row) in m.iter().enumerate().skip(k + 1) {
-                if row[k].abs() > best {
-                    best = row[k].abs();
-                    p = i;
-                }
-            }
-            if !(best > tiny) {
-                return Err(Singular);
-            }
-            if p != k {
-                m.swap(p, k);
-                perm.swap(p, k);
-            }
-            let inv = 1.0 / m[k][k];
-            let pivot_row = m[k];
-            for row in m.iter_mut().skip(k + 1) {
-                let f = row[k] * inv;
-                row[k] = f;
-                for c in k + 1..6 {
-                    row[c] -= f * pivot_row[c];
-                }
-            }
-            m[k][k] = inv;
-        }
-        Ok(Lu6 {
-            lu: m,
-            perm,
-            reduced: false,
-            ez: [0.0; 5],
-        })
+        let mut f = Lu6::identity();
+        f.refactor(a)?;
+        Ok(f)
     }
 
-    /// The factors of a matrix whose last row is the height row.
-    fn factor_reduced(rows: &Rows6) -> Result<Lu6, Singular> {
-        let mut k = nalgebra::Matrix5::<f64>::zeros();
-        let mut ez = [0.0; 5];
-        let mut scale = 0.0_f64;
-        for (i, row) in rows.iter().take(5).enumerate() {
-            for (c, v) in [row[0], row[1], row[3], row[4], row[5]].iter().enumerate() {
-                if !v.is_finite() {
-                    return Err(Singular);
-                }
-                k[(i, c)] = *v;
-                scale = scale.max(v.abs());
+    /// Factorises A into `self` (no copy of the factors); on `Err` the
+    /// contents are meaningless.
+    #[allow(clippy::needless_range_loop)]
+    #[inline]
+    pub fn refactor(&mut self, a: &Rows6) -> Result<(), Singular> {
+        self.perm = [0, 1, 2, 3, 4, 5];
+        if a[5] == HEIGHT_ROW {
+            // K is A without its last row and its z column (kept as ê_z).
+            for i in 0..5 {
+                let r = &a[i];
+                self.lu[i] = [r[0], r[1], r[3], r[4], r[5], 0.0];
+                self.ez[i] = r[2];
             }
-            ez[i] = row[2];
+            self.reduced = true;
+            decompose::<5>(&mut self.lu, &mut self.perm)
+        } else {
+            self.lu = *a;
+            self.reduced = false;
+            decompose::<6>(&mut self.lu, &mut self.perm)
         }
-        if !(scale > 0.0) {
-            return Err(Singular);
-        }
-        let f = k.lu();
-        let tiny = SINGULAR_RELATIVE_PIVOT * scale;
-        // nalgebra keeps L (unit diagonal implied) and U packed in one
-        // matrix, our layout.
-        let m = f.lu_internal();
-        let mut lu = [[0.0; 6]; 6];
-        for (r, row) in lu.iter_mut().take(5).enumerate() {
-            let pivot = m[(r, r)];
-            if !(pivot.abs() > tiny) {
-                return Err(Singular);
-            }
-            for (c, v) in row.iter_mut().take(5).enumerate() {
-                *v = m[(r, c)];
-            }
-            row[r] = 1.0 / pivot;
-        }
-        // The permutation as a row map: row i of P·K is row perm[i] of K.
-        let mut idx = nalgebra::Vector5::new(0.0, 1.0, 2.0, 3.0, 4.0);
-        f.p().permute_rows(&mut idx);
-        let mut perm = [0, 1, 2, 3, 4, 5];
-        for (i, p) in perm.iter_mut().take(5).enumerate() {
-            *p = idx[i] as usize;
-        }
-        Ok(Lu6 {
-            lu,
-            perm,
-            reduced: true,
-            ez,
-        })
     }
 
     /// Factors of the identity, for preallocated buffers.
@@ -160,123 +85,130 @@ impl Lu6 {
         }
         Lu6 {
             lu,
+            ez: [0.0; 5],
             perm: [0, 1, 2, 3, 4, 5],
             reduced: false,
-            ez: [0.0; 5],
         }
-    }
-
-    /// Solves K·u = b₁…₅ − ê_z·z for the reduced structure.
-    #[inline(always)]
-    fn solve5(&self, b: &Vector6<f64>) -> Vector6<f64> {
-        let a = &self.lu;
-        let z = b[5];
-        let mut y = [0.0; 5];
-        for i in 0..5 {
-            let p = self.perm[i];
-            let mut s = b[p] - self.ez[p] * z;
-            for j in 0..i {
-                s -= a[i][j] * y[j];
-            }
-            y[i] = s;
-        }
-        for i in (0..5).rev() {
-            let mut s = y[i];
-            for j in i + 1..5 {
-                s -= a[i][j] * y[j];
-            }
-            y[i] = s * a[i][i];
-        }
-        Vector6::new(y[0], y[1], z, y[2], y[3], y[4])
     }
 
     /// Solves A·x = b.
     #[inline]
     pub fn solve(&self, b: &Vector6<f64>) -> Vector6<f64> {
         if self.reduced {
-            return self.solve5(b);
-        }
-        let a = &self.lu;
-        let mut y = [0.0; 6];
-        for i in 0..6 {
-            let mut s = b[self.perm[i]];
-            for j in 0..i {
-                s -= a[i][j] * y[j];
+            let z = b[5];
+            let mut r = [0.0; 6];
+            for (i, v) in r.iter_mut().take(5).enumerate() {
+                *v = b[i] - self.ez[i] * z;
             }
-            y[i] = s;
+            let y = substitute::<5>(&self.lu, &self.perm, &r);
+            Vector6::new(y[0], y[1], z, y[2], y[3], y[4])
+        } else {
+            let y = substitute::<6>(&self.lu, &self.perm, &[b[0], b[1], b[2], b[3], b[4], b[5]]);
+            Vector6::new(y[0], y[1], y[2], y[3], y[4], y[5])
         }
-        for i in (0..6).rev() {
-            let mut s = y[i];
-            for j in i + 1..6 {
-                s -= a[i][j] * y[j];
-            }
-            y[i] = s * a[i][i];
-        }
-        Vector6::from(y)
     }
 
     /// Solves A·x = b for two right-hand sides at once (the same numbers as
     /// two [`Lu6::solve`]s).
     #[inline]
     pub fn solve2(&self, b: &Vector6<f64>, c: &Vector6<f64>) -> (Vector6<f64>, Vector6<f64>) {
-        if self.reduced {
-            return self.solve2_reduced(b, c);
-        }
-        let a = &self.lu;
-        let mut y = [0.0; 6];
-        let mut x = [0.0; 6];
-        for i in 0..6 {
-            let p = self.perm[i];
-            let (mut s, mut t) = (b[p], c[p]);
-            for j in 0..i {
-                s -= a[i][j] * y[j];
-                t -= a[i][j] * x[j];
-            }
-            y[i] = s;
-            x[i] = t;
-        }
-        for i in (0..6).rev() {
-            let (mut s, mut t) = (y[i], x[i]);
-            for j in i + 1..6 {
-                s -= a[i][j] * y[j];
-                t -= a[i][j] * x[j];
-            }
-            y[i] = s * a[i][i];
-            x[i] = t * a[i][i];
-        }
-        (Vector6::from(y), Vector6::from(x))
+        (self.solve(b), self.solve(c))
     }
+}
 
-    fn solve2_reduced(&self, b: &Vector6<f64>, c: &Vector6<f64>) -> (Vector6<f64>, Vector6<f64>) {
-        let a = &self.lu;
-        let (zb, zc) = (b[5], c[5]);
-        let mut y = [0.0; 5];
-        let mut x = [0.0; 5];
-        for i in 0..5 {
-            let p = self.perm[i];
-            let mut s = b[p] - self.ez[p] * zb;
-            let mut t = c[p] - self.ez[p] * zc;
-            for j in 0..i {
-                s -= a[i][j] * y[j];
-                t -= a[i][j] * x[j];
-            }
-            y[i] = s;
-            x[i] = t;
+/// Forward and back substitution in the leading N×N block with packed
+/// factors (reciprocal pivots on the diagonal).
+#[inline(always)]
+fn substitute<const N: usize>(a: &Rows6, perm: &[u8; 6], b: &[f64; 6]) -> [f64; 6] {
+    let mut y = [0.0; 6];
+    for i in 0..N {
+        let mut s = b[perm[i] as usize];
+        for j in 0..i {
+            s -= a[i][j] * y[j];
         }
-        for i in (0..5).rev() {
-            let (mut s, mut t) = (y[i], x[i]);
-            for j in i + 1..5 {
-                s -= a[i][j] * y[j];
-                t -= a[i][j] * x[j];
-            }
-            y[i] = s * a[i][i];
-            x[i] = t * a[i][i];
-        }
-        (
-            Vector6::new(y[0], y[1], zb, y[2], y[3], y[4]),
-            Vector6::new(x[0], x[1], zc, x[2], x[3], x[4]),
-        )
+        y[i] = s;
     }
+    for i in (0..N).rev() {
+        let mut s = y[i];
+        for j in i + 1..N {
+            s -= a[i][j] * y[j];
+        }
+        y[i] = s * a[i][i];
+    }
+    y
+}
+
+/// In-place LU with partial pivoting of the leading N×N block (the first
+/// largest |entry| of the column is the pivot; rows are swapped whole):
+/// the multipliers a_ik·(1/a_kk) below the diagonal, U above, 1/U_kk on
+/// the diagonal. The operations are nalgebra's `LU::new` (multipliers by
+/// the reciprocal pivot, rank-one updates a_ij − l_ik·u_kj), so the factors
+/// are the same to the bit.
+#[inline(always)]
+fn decompose<const N: usize>(m: &mut Rows6, perm: &mut [u8; 6]) -> Result<(), Singular> {
+    let mut scale = 0.0_f64;
+    let mut finite = true;
+    for row in m.iter().take(N) {
+        for &v in &row[..N] {
+            finite &= v.is_finite();
+            scale = scale.max(v.abs());
+        }
+    }
+    if !(finite && scale > 0.0) {
+        return Err(Singular);
+    }
+    let tiny = SINGULAR_RELATIVE_PIVOT * scale;
+    // One call per column with a constant k, so every loop below has
+    // constant bounds and unrolls.
+    let ok = eliminate::<N>(m, perm, 0, tiny)
+        && (N < 2 || eliminate::<N>(m, perm, 1, tiny))
+        && (N < 3 || eliminate::<N>(m, perm, 2, tiny))
+        && (N < 4 || eliminate::<N>(m, perm, 3, tiny))
+        && (N < 5 || eliminate::<N>(m, perm, 4, tiny))
+        && (N < 6 || eliminate::<N>(m, perm, 5, tiny));
+    if ok {
+        Ok(())
+    } else {
+        Err(Singular)
+    }
+}
+
+/// Column k of the elimination: the pivot, the row swap, the multipliers
+/// and the rank-one update; false when the pivot is below `tiny`. (Index
+/// loops with constant bounds: they unroll.)
+#[allow(clippy::needless_range_loop)]
+#[inline(always)]
+fn eliminate<const N: usize>(m: &mut Rows6, perm: &mut [u8; 6], k: usize, tiny: f64) -> bool {
+    let mut p = k;
+    let mut best = m[k][k].abs();
+    for i in k + 1..N {
+        let v = m[i][k].abs();
+        if v > best {
+            best = v;
+            p = i;
+        }
+    }
+    if !(best > tiny) {
+        return false;
+    }
+    if p != k {
+        for c in 0..N {
+            let t = m[p][c];
+            m[p][c] = m[k][c];
+            m[k][c] = t;
+        }
+        perm.swap(p, k);
+    }
+    let inv = 1.0 / m[k][k];
+    for i in k + 1..N {
+        let f = m[i][k] * inv;
+        m[i][k] = f;
+        for c in k + 1..N {
+            m[i][c] -= f * m[k][c];
+        }
+    }
+    m[k][k] = inv;
+    true
 }
 
 #[cfg(test)]

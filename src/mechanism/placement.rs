@@ -31,6 +31,59 @@ pub struct Placement<'a, S: Real> {
     pub rack: S,
 }
 
+/// A point resolved once per design for the hot path: what carries it and
+/// its design data (for a free body, its offset p0 − r0 from the body's
+/// reference point, so placing it is the arithmetic of [`Pose::point`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum End<S> {
+    /// A chassis point; `input`: it moves with the steering input in
+    /// velocity (a toe link's chassis point for the virtual axis).
+    Chassis { p: Vector3<S>, input: bool },
+    /// A rack point: p0 + s·d.
+    Rack { p: Vector3<S> },
+    /// Fixed to free body `b`, at p0 − r0_b.
+    Body { b: usize, rel: Vector3<S> },
+    /// A point of arm `k` (design position p0).
+    Arm { k: usize, p: Vector3<S> },
+}
+
+impl<S: Real> End<S> {
+    /// Resolves point `id` of `mech` with design positions `points`.
+    pub fn of(
+        mech: &Mechanism,
+        id: PointId,
+        points: &[Vector3<S>],
+        origins: &[Vector3<f64>],
+    ) -> End<S> {
+        let i = id.index();
+        let p = points[i];
+        match mech.roles[i] {
+            Role::Knuckle => End::Body {
+                b: 0,
+                rel: p - origins[0].map(S::cst),
+            },
+            Role::Part(b) => End::Body {
+                b,
+                rel: p - origins[b].map(S::cst),
+            },
+            Role::Arm(k) => End::Arm { k, p },
+            Role::Rack => End::Rack { p },
+            Role::Body | Role::Unused => End::Chassis {
+                p,
+                input: mech.on_input[i],
+            },
+        }
+    }
+
+    /// The free body that carries the point directly, if one does.
+    pub fn body(&self) -> Option<usize> {
+        match self {
+            End::Body { b, .. } => Some(*b),
+            _ => None,
+        }
+    }
+}
+
 /// The twists of the free bodies per unit of one input, with that input's
 /// rate for the steering input.
 #[derive(Clone, Copy)]
@@ -101,15 +154,72 @@ impl<S: Real> Placement<'_, S> {
         }
     }
 
+    /// A resolved point: its position and, when it is fixed to `body`, its
+    /// offset from the body's reference point.
+    #[inline(always)]
+    pub fn end(&self, e: &End<S>, body: usize) -> (Vector3<S>, Option<Vector3<S>>) {
+        match e {
+            End::Chassis { p, .. } => (*p, None),
+            End::Rack { p } => (self.rack_point(p), None),
+            End::Body { b, rel } => {
+                let pose = &self.poses[*b];
+                let r = pose.rot * rel;
+                (pose.centre + r, (*b == body).then_some(r))
+            }
+            End::Arm { k, p } => (self.arm_point_outlined(*k, p), None),
+        }
+    }
+
+    /// A resolved point's position and velocity for the motion `m`.
+    #[inline(always)]
+    pub fn end_and_velocity(&self, e: &End<S>, m: &Motion<S>) -> (Vector3<S>, Vector3<S>) {
+        match e {
+            End::Chassis { p, input } => (*p, self.input_rate(*input, m.rack_rate)),
+            End::Rack { p } => (self.rack_point(p), self.input_rate(true, m.rack_rate)),
+            End::Body { b, rel } => {
+                let pose = &self.poses[*b];
+                let q = pose.centre + pose.rot * rel;
+                (q, m.twists[*b].velocity_of(&q, &pose.centre))
+            }
+            End::Arm { k, p } => self.arm_point_and_velocity(*k, p, m),
+        }
+    }
+
+    /// ∂(position)/∂s of a resolved point: the input's direction for a
+    /// point it carries.
+    #[inline(always)]
+    pub fn end_input(&self, e: &End<S>) -> Vector3<S> {
+        match e {
+            End::Chassis { input: true, .. } | End::Rack { .. } => self.input_rate(true, 1.0),
+            _ => Vector3::zeros(),
+        }
+    }
+
+    #[inline(always)]
+    fn rack_point(&self, p: &Vector3<S>) -> Vector3<S> {
+        match &self.mech.steering {
+            Some(st) => p + st.direction.map(S::cst) * self.rack,
+            None => *p,
+        }
+    }
+
+    #[inline(always)]
+    fn input_rate(&self, carried: bool, rack_rate: f64) -> Vector3<S> {
+        match &self.mech.steering {
+            Some(st) if carried && rack_rate != 0.0 => st.direction.map(|d| S::cst(d * rack_rate)),
+            _ => Vector3::zeros(),
+        }
+    }
+
     /// The current position of any point.
-    #[inline]
+    #[inline(always)]
     pub fn point(&self, id: PointId) -> Vector3<S> {
         let i = id.index();
         let p0 = self.design.points[i];
         match self.mech.roles[i] {
             Role::Knuckle => self.on_body(0, &p0),
             Role::Part(b) => self.on_body(b, &p0),
-            Role::Arm(k) => self.arm_point(k, &p0),
+            Role::Arm(k) => self.arm_point_outlined(k, &p0),
             Role::Rack => match &self.mech.steering {
                 Some(st) => p0 + st.direction.map(S::cst) * self.rack,
                 None => p0,
@@ -184,6 +294,11 @@ impl<S: Real> Placement<'_, S> {
         let u = ax.axis;
         let one = S::cst(1.0);
         ax.pivot + v * c + cross(&u, &v) * s + u * (dot(&u, &v) * (one - c))
+    }
+
+    #[inline(never)]
+    fn arm_point_outlined(&self, k: usize, p0: &Vector3<S>) -> Vector3<S> {
+        self.arm_point(k, p0)
     }
 
     /// The current position of a point of arm `k` with design position `p0`.

@@ -16,7 +16,7 @@
 //! As built the axis direction on the knuckle and the design length are
 //! part dimensions (kept nominal).
 
-use super::joint::{add_row, normals_of, row_of, JointKind, Linear};
+use super::joint::{add_row, normals_of, row_of, DesignContext, JointKind, Linear};
 use super::{Motion, Placement, PointId, Role, Side};
 use crate::math::{cross, dot, norm, Real};
 use nalgebra::Vector3;
@@ -86,7 +86,8 @@ impl JointKind for PointOnLine {
     const ROWS: usize = 2;
     type Design<S: Real> = LineDesign<S>;
 
-    fn design<S: Real>(&self, points: &[Vector3<S>]) -> LineDesign<S> {
+    fn design<S: Real>(&self, at: &DesignContext<S>) -> LineDesign<S> {
+        let points = at.points;
         let d = points[self.point.index()] - points[self.base.index()];
         let length = norm(&d);
         let axis = Vector3::new(d.x / length, d.y / length, d.z / length);
@@ -119,7 +120,8 @@ impl JointKind for PointOnLine {
         }
     }
 
-    #[inline]
+    #[allow(clippy::needless_range_loop)]
+    #[inline(always)]
     fn linearise(&self, d: &LineDesign<f64>, pl: &Placement<f64>, body: usize, out: Linear) {
         let (t, b, n) = self.placed(d, pl);
         let c = pl.poses[body].centre;

@@ -17,7 +17,7 @@
 //! keeps its nominal place (the moving part is made to drawing) while the
 //! chassis side follows its measured points.
 
-use super::joint::{add_row, normals_of, row_of, JointKind, Linear};
+use super::joint::{add_row, normals_of, row_of, DesignContext, JointKind, Linear};
 use super::{Motion, Placement, PointId, Role, Side};
 use crate::math::{cross, dot, normalize, Real};
 use nalgebra::Vector3;
@@ -51,7 +51,8 @@ impl JointKind for Revolute {
     const ROWS: usize = 5;
     type Design<S: Real> = RevoluteDesign<S>;
 
-    fn design<S: Real>(&self, points: &[Vector3<S>]) -> RevoluteDesign<S> {
+    fn design<S: Real>(&self, at: &DesignContext<S>) -> RevoluteDesign<S> {
+        let points = at.points;
         let p = points[self.point.index()];
         let u = normalize(&(points[self.axis_point.index()] - p));
         RevoluteDesign {
@@ -95,7 +96,7 @@ impl JointKind for Revolute {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn linearise(&self, d: &RevoluteDesign<f64>, pl: &Placement<f64>, body: usize, out: Linear) {
         let [s0, s1] = self.sides;
         let q = [

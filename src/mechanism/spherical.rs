@@ -7,7 +7,7 @@
 //!   ±[e_rᵀ, ((P − c_k) × e_r)ᵀ] (+ for side 1, − for side 0);
 //! * ∂Φ/∂s = 0 (neither side is the steering input).
 
-use super::joint::{add_row, row_of, JointKind, Linear};
+use super::joint::{add_row, row_of, DesignContext, JointKind, Linear};
 use super::{Motion, Placement, PointId, Role, Side};
 use crate::math::Real;
 use nalgebra::Vector3;
@@ -25,7 +25,7 @@ impl JointKind for Spherical {
     const ROWS: usize = 3;
     type Design<S: Real> = ();
 
-    fn design<S: Real>(&self, _: &[Vector3<S>]) {}
+    fn design<S: Real>(&self, _: &DesignContext<S>) {}
 
     #[inline]
     fn residual<S: Real>(&self, _: &(), pl: &Placement<S>, out: &mut [S]) {
@@ -45,7 +45,7 @@ impl JointKind for Spherical {
         out[..3].copy_from_slice(&[v.x, v.y, v.z]);
     }
 
-    #[inline]
+    #[inline(always)]
     fn linearise(&self, _: &(), pl: &Placement<f64>, body: usize, out: Linear) {
         let p0 = pl.design.points[self.point.index()];
         let q = [

@@ -209,8 +209,44 @@ impl Mechanism {
             poses,
             rack,
         };
+        let pose = &poses[st.body];
+        let shift = self.steering.as_ref().map(|s| s.direction * rack);
+        for r in &design.stage_rods[k] {
+            let at = r.row;
+            let Some(kr) = &r.kernel else {
+                let (value, row, ds) = r.design.linearise(&pl, st.body, rows);
+                out.value[at] = value;
+                if rows {
+                    out.jac[at] = row;
+                    out.ds[at] = ds;
+                }
+                continue;
+            };
+            // The arithmetic of `DistanceDesign::linearise` for this case.
+            let rel = pose.rot * kr.b_rel;
+            let b = pose.centre + rel;
+            let a = match (kr.on_rack, shift) {
+                (true, Some(sh)) => kr.a + sh,
+                _ => kr.a,
+            };
+            let e = b - a;
+            let length = e.norm();
+            out.value[at] = length - kr.length;
+            if rows {
+                let u = e / length;
+                let m = rel.cross(&u);
+                out.jac[at] = [u.x, u.y, u.z, m.x, m.y, m.z];
+                out.ds[at] = match (&self.steering, kr.input) {
+                    (Some(st), true) => -u.dot(&st.direction),
+                    _ => 0.0,
+                };
+            }
+        }
         for &(j, at) in &st.joints {
             let joint = &self.joints[j];
+            if matches!(joint, super::Joint::Distance(_)) {
+                continue;
+            }
             let n = joint.rows();
             joint.linearise(
                 &design.joints[j],
