@@ -19,6 +19,8 @@ pub enum Group {
     Input,
     /// Wheel position and orientation.
     Wheel,
+    /// Rates of the wheel's angles along travel (camber gain, bump steer).
+    WheelRates,
     /// The paper's Eq. (18) roll centre.
     RollCentre,
     /// Roll camber and roll steer of the mirrored axle.
@@ -126,8 +128,8 @@ catalogue! {
     SpringPointZ => "spring_point_z_mm", "spring_point_z", "mm", Spring, "spring point C z (mm)", "The spring's lower end C, z.";
     SpringLength => "spring_length_mm", "spring_length", "mm", Spring, "spring length (mm)", "Spring length |S − C| (S the body seat), or strut length + offset for a strut spring.";
     MotionRatio => "motion_ratio", "motion_ratio", "-", Spring, "motion ratio (-)", "−d(spring length)/d(travel): spring compression per unit bump.";
-    CamberGain => "camber_gain_deg_per_mm", "camber_gain", "deg/mm", Wheel, "camber gain (deg/mm)", "d(camber)/d(travel) from the bump twist.";
-    BumpSteer => "bump_steer_deg_per_mm", "bump_steer", "deg/mm", Wheel, "bump steer (deg/mm, + toe-in)", "d(toe)/d(travel) from the bump twist, + toe-in.";
+    CamberGain => "camber_gain_deg_per_mm", "camber_gain", "deg/mm", WheelRates, "camber gain (deg/mm)", "d(camber)/d(travel) from the bump twist.";
+    BumpSteer => "bump_steer_deg_per_mm", "bump_steer", "deg/mm", WheelRates, "bump steer (deg/mm, + toe-in)", "d(toe)/d(travel) from the bump twist, + toe-in.";
     CamberFrontView => "camber_front_view_deg", "camber_front_view", "deg", Wheel, "camber, front view (deg, + top out)", "Camber angle (ISO 8855:2011 §7.1.17): the wheel plane against the vertical resolved in the lateral–vertical plane (differs from the inclination angle under toe or steer), + top outboard.";
     SteerAngle => "steer_angle_deg", "steer_angle", "deg", Wheel, "steer angle (deg, + left)", "Road-wheel steer angle (ISO 8855:2011 §7.1.1): the wheel's heading against the longitudinal axis, + toward the vehicle's left on either side.";
     WheelRate => "wheel_rate_n_per_mm", "wheel_rate", "N/mm", Spring, "wheel rate (N/mm)", "Spring rate × motion ratio².";
@@ -194,6 +196,7 @@ impl Metric {
         match self.info().group {
             Group::Input => self != Metric::Rack || geo.rack().is_some(),
             Group::Wheel
+            | Group::WheelRates
             | Group::RollCentre
             | Group::Roll
             | Group::InstantCentre

@@ -113,7 +113,11 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
     );
     // Camber and toe rates (camber gain, bump steer, roll coefficients).
     let a_dot = cross(&bump.angular, &a);
-    let (dc, dt) = wheel::angle_changes(ax, &a, &a_dot);
+    let (dc, dt) = if groups.has(Group::WheelRates) || groups.has(Group::Roll) {
+        wheel::angle_changes(ax, &a, &a_dot)
+    } else {
+        (S::cst(f64::NAN), S::cst(f64::NAN))
+    };
     let mut set = |m: Metric, v: S| out[m.index()] = v;
     if groups.has(Group::Input) {
         set(Metric::Travel, inp.travel);
@@ -142,6 +146,8 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
             Metric::SteerAngle,
             deg(toe * -ax.outward.dot(&geo.frame().left())),
         );
+    }
+    if groups.has(Group::WheelRates) {
         set(Metric::CamberGain, deg(dc));
         set(Metric::BumpSteer, deg(dt));
     }
@@ -159,7 +165,8 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
             roll_centre::height(&geo.frame().left(), &ax.up, &nk, &v_n),
         );
     }
-    let strut = geo.strut().and_then(|s| {
+    let wants_strut = groups.has(Group::Strut) || groups.has(Group::Spring);
+    let strut = geo.strut().filter(|_| wants_strut).and_then(|s| {
         let JointDesign::PointOnLine(sa) = &inp.design.joints[s.joint] else {
             return None;
         };
@@ -327,6 +334,31 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
     }
     if groups.has(Group::Solver) {
         set(Metric::LinkLengthError, S::cst(inp.error));
+    }
+}
+
+/// Evaluates the metrics of `groups` at every state into `out` (resized;
+/// no allocation once `out` has the capacity); the others are NaN.
+pub fn evaluate_groups(
+    geo: &Geometry,
+    states: &[KinematicState],
+    groups: Groups,
+    out: &mut Vec<MetricRow>,
+) {
+    let mut unavailable = [0usize; COUNT];
+    let mut n = 0;
+    for m in Metric::ALL {
+        if !(m.available(geo) && groups.has(m.info().group)) {
+            unavailable[n] = m.index();
+            n += 1;
+        }
+    }
+    out.resize(states.len(), MetricRow::nan());
+    for (st, row) in states.iter().zip(out.iter_mut()) {
+        evaluate(&StepInput::of_state(geo, st), groups, &mut row.0);
+        for &i in &unavailable[..n] {
+            row.0[i] = f64::NAN;
+        }
     }
 }
 

@@ -30,4 +30,6 @@ pub mod velocity;
 pub mod wheel;
 
 pub use catalogue::{Group, Groups, Metric, COUNT};
-pub use evaluate::{evaluate, evaluate_all, evaluate_state, sweep_metrics, MetricRow, StepInput};
+pub use evaluate::{
+    evaluate, evaluate_all, evaluate_groups, evaluate_state, sweep_metrics, MetricRow, StepInput,
+};

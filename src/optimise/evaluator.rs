@@ -8,7 +8,7 @@ use super::ride_height::{ride_height_change, RideHeightError, SpringPreload};
 use super::study::Study;
 use crate::geometry::{Coordinate, Geometry, GeometryError};
 use crate::kinematics::{KinematicState, NewtonSettings, SolveError, SweepWorkspace};
-use crate::metrics::{evaluate_all, evaluate_state, Groups, Metric, MetricRow};
+use crate::metrics::{evaluate_all, evaluate_groups, evaluate_state, Groups, Metric, MetricRow};
 use crate::sensitivity::{CurveSensitivities, Direction, TangentWorkspace};
 use std::cell::RefCell;
 
@@ -391,13 +391,20 @@ impl<'a> StudyProblem<'a> {
     /// Solves the candidate at `x`: the sweep, every metric, the
     /// sensitivities the study needs.
     pub fn solve(&self, x: &[f64]) -> Result<Solved, Rejection> {
-        self.solve_with(x, self.ride_height)
+        self.solve_inner(x, self.ride_height, false)
     }
 
-    /// As [`StudyProblem::solve`], with the ride-height change computed when
-    /// `ride_height` (and the geometry has a spring) even if the study does
-    /// not need it: for reports.
-    pub fn solve_with(&self, x: &[f64], ride_height: bool) -> Result<Solved, Rejection> {
+    /// As [`StudyProblem::solve`]; with `report`, every metric of the
+    /// catalogue at every step and the ride-height change (when the
+    /// geometry has a spring), even those the study does not need: for
+    /// reports.
+    pub fn solve_with(&self, x: &[f64], report: bool) -> Result<Solved, Rejection> {
+        self.solve_inner(x, report || self.ride_height, report)
+    }
+
+    /// The solve: the metrics the study needs (compute what is asked) or,
+    /// with `full`, all of them.
+    fn solve_inner(&self, x: &[f64], ride_height: bool, full: bool) -> Result<Solved, Rejection> {
         let study = self.study;
         let geo = study.geometry_at(x)?;
         let mut ws = self.ws.borrow_mut();
@@ -411,9 +418,18 @@ impl<'a> StudyProblem<'a> {
         let mut sens = CurveSensitivities::default();
         sens.compute_with(&geo, &ws.states, &self.coords, &tangents, self.groups);
         let mut rows = Vec::with_capacity(study.sweep.steps);
-        evaluate_all(&geo, &ws.states, &mut rows);
+        let values = if full {
+            Groups::ALL
+        } else {
+            Groups(self.groups.0 | crate::metrics::Group::Input.bit())
+        };
+        evaluate_groups(&geo, &ws.states, values, &mut rows);
         let dstate = KinematicState::design(&geo, &self.settings)?;
-        let design = evaluate_state(&geo, &dstate);
+        let design = {
+            let mut v = Vec::with_capacity(1);
+            evaluate_groups(&geo, std::slice::from_ref(&dstate), values, &mut v);
+            v[0]
+        };
         let mut design_tangents = vec![MetricRow::nan(); self.coords.len()];
         tangents.step(&geo, &dstate, self.groups, &mut design_tangents);
         let ride_height = match (&self.pre, ride_height) {
