@@ -8,6 +8,8 @@ hp=target/release/hpopt
 $hp sweep configs/five_link.toml --compare
 $hp sweep configs/double_wishbone.toml
 $hp sweep configs/macpherson.toml
+$hp sweep configs/trailing_arm.toml
+$hp sweep configs/semi_trailing.toml
 for g in five_link double_wishbone macpherson; do
   $hp roll configs/$g.toml
 done

@@ -55,7 +55,7 @@ fn motion_ratio_camber_gain_and_bump_steer_match_central_differences_for_every_f
             checked += 1;
         }
     }
-    assert_eq!(checked, 15);
+    assert_eq!(checked, 5 * common::FAMILIES.len());
 }
 
 /// The derivative of every metric along travel and along rack travel (the

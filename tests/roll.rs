@@ -46,6 +46,13 @@ fn the_roll_centre_at_design_is_the_papers_eq18_for_every_family() {
         let at0 = &steps[1];
         assert_eq!(at0.roll_deg, 0.0);
         assert_eq!(at0.left_travel, 0.0);
+        if design_row(&g)[Metric::FvicY].is_nan() {
+            // A front-view instant centre at infinity (a trailing arm: the
+            // contact point moves vertically in the front view): the two
+            // lines do not cross, and the roll centre is reported absent.
+            assert!(at0.roll_centre.is_none(), "{name}");
+            continue;
+        }
         let rc = at0.roll_centre.expect("a finite roll centre");
         let eq18 = design_row(&g)[Metric::RollCentreHeight];
         let h = at0.roll_centre_height.expect("a height");
@@ -181,7 +188,10 @@ fn assert_same(name: &str, what: &str, a: &[RollStep], b: &[RollStep], y_sign: f
             );
             close(x.toe[k], y.toe[k], SAME_DEG, "toe");
         }
-        let (p, q) = (x.roll_centre.expect("rc"), y.roll_centre.expect("rc"));
+        let (Some(p), Some(q)) = (x.roll_centre, y.roll_centre) else {
+            assert_eq!(x.roll_centre.is_none(), y.roll_centre.is_none());
+            continue;
+        };
         close(p.y, y_sign * q.y, SAME_MM, "roll centre y");
         close(p.z, q.z, SAME_MM, "roll centre z");
         close(

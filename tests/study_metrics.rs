@@ -197,15 +197,19 @@ fn ride_height_change_is_zero_at_baseline_and_balances_the_load() {
     let s = Default::default();
     let m0 = evaluate_state(g0, &KinematicState::design(g0, &s).expect("design"));
     let sp = g0.spring().expect("spring");
-    let f0 = sp.corner_load / m0[Metric::MotionRatio];
+    let (rate, corner_load) = (
+        sp.rate.expect("the five-link's spring has a rate"),
+        sp.corner_load.expect("and a corner load"),
+    );
+    let f0 = corner_load / m0[Metric::MotionRatio];
     let g1 = study.geometry_at(&x).expect("valid");
     let mut st = KinematicState::design(&g1, &s).expect("design");
     st.advance(&g1, -rh, &s).expect("reaches");
     let m = evaluate_state(&g1, &st);
-    let load = (f0 + sp.rate * (m0[Metric::SpringLength] - m[Metric::SpringLength]))
-        * m[Metric::MotionRatio];
+    let load =
+        (f0 + rate * (m0[Metric::SpringLength] - m[Metric::SpringLength])) * m[Metric::MotionRatio];
     assert!(
-        (load - sp.corner_load).abs() < LOAD_TOL_N,
+        (load - corner_load).abs() < LOAD_TOL_N,
         "wheel load {load} N at z* = {} mm",
         -rh
     );

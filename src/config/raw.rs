@@ -140,8 +140,10 @@ pub struct RawSpring {
     pub length_offset: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub body: Option<RawPoint>,
-    pub rate: f64,
-    pub corner_load: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rate: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub corner_load: Option<f64>,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]

@@ -414,11 +414,15 @@ fn spring(
     let Some(sp) = &spec.spring else {
         return Ok(None);
     };
-    if !(sp.rate.is_finite() && sp.rate > 0.0 && sp.rate <= MAX_RATE_N_PER_MM) {
-        return Err(GeometryError::SpringRate(sp.rate));
+    if let Some(rate) = sp.rate {
+        if !(rate.is_finite() && rate > 0.0 && rate <= MAX_RATE_N_PER_MM) {
+            return Err(GeometryError::SpringRate(rate));
+        }
     }
-    if !(sp.corner_load.is_finite() && sp.corner_load > 0.0 && sp.corner_load <= MAX_LOAD_N) {
-        return Err(GeometryError::CornerLoad(sp.corner_load));
+    if let Some(load) = sp.corner_load {
+        if !(load.is_finite() && load > 0.0 && load <= MAX_LOAD_N) {
+            return Err(GeometryError::CornerLoad(load));
+        }
     }
     // The lower end first, then the seat (the order of the file's checks).
     enum Lower {

@@ -83,8 +83,10 @@ pub enum MountSpec {
 pub struct SpringSpec {
     pub mount: MountSpec,
     pub body: Option<String>,
-    pub rate: f64,
-    pub corner_load: f64,
+    /// N/mm (optional: without it no wheel rate).
+    pub rate: Option<f64>,
+    /// N at design (optional: without it no ride-height change).
+    pub corner_load: Option<f64>,
 }
 
 /// A corner described by named points.

@@ -5,7 +5,9 @@
 //! * on the strut: spring length = strut length + `length_offset`.
 //!
 //! Spring length L = |S − C| with S the fixed body seat; motion ratio
-//! MR = −dL/d(travel); wheel rate = rate·MR².
+//! MR = −dL/d(travel); wheel rate = rate·MR² (with a rate). The rate and
+//! the corner load are optional: the geometry alone gives length and
+//! motion ratio.
 
 use super::PointId;
 
@@ -25,10 +27,10 @@ pub enum SpringMount {
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Spring {
     pub mount: SpringMount,
-    /// N/mm.
-    pub rate: f64,
-    /// Wheel load at design, N.
-    pub corner_load: f64,
+    /// N/mm, when given.
+    pub rate: Option<f64>,
+    /// Wheel load at design, N, when given.
+    pub corner_load: Option<f64>,
 }
 
 impl Spring {

@@ -201,7 +201,10 @@ impl Metric {
             | Group::Roll
             | Group::InstantCentre
             | Group::Solver => true,
-            Group::Spring => geo.spring().is_some(),
+            Group::Spring => {
+                geo.spring().is_some()
+                    && (self != Metric::WheelRate || geo.spring().is_some_and(|s| s.rate.is_some()))
+            }
             Group::Strut => geo.strut().is_some(),
             Group::SteeringAxis => geo.steering_axis().is_some(),
             Group::VirtualAxis => geo.steering().is_some(),
@@ -222,7 +225,7 @@ impl Metric {
     /// Why it is not available, for error messages.
     pub fn unavailable_reason(self) -> &'static str {
         match self.info().group {
-            Group::Spring => "the geometry has no [spring]",
+            Group::Spring => "the geometry has no [spring] (the wheel rate also needs its `rate`)",
             Group::Strut => "the geometry has no [strut]",
             Group::SteeringAxis => "the geometry has no physical steering axis (name its two points in [steering_axis] points = [lower, upper])",
             Group::VirtualAxis => "the geometry has no steering input (a [rack], or a link named like a toe link)",

@@ -214,7 +214,9 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
             set(Metric::SpringPointZ, point.z);
             set(Metric::SpringLength, length);
             set(Metric::MotionRatio, ratio);
-            set(Metric::WheelRate, ratio * ratio * sp.rate);
+            if let Some(rate) = sp.rate {
+                set(Metric::WheelRate, ratio * ratio * rate);
+            }
         }
     }
     let tyre = if groups.has(Group::SteeringAxis) || groups.has(Group::VirtualAxis) {

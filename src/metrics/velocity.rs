@@ -65,7 +65,9 @@ pub fn evaluate(geo: &Geometry, s: &VelocityStep) -> MetricRow {
             set(Metric::SpringPointZ, c.z);
             set(Metric::SpringLength, l);
             set(Metric::MotionRatio, mr);
-            set(Metric::WheelRate, mr * mr * sp.rate);
+            if let Some(rate) = sp.rate {
+                set(Metric::WheelRate, mr * mr * rate);
+            }
         }
     }
     let (dc, dt) = wheel::angle_changes(ax, &a, &w.cross(&a));

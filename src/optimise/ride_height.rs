@@ -34,12 +34,13 @@ impl SpringPreload {
     /// From the baseline geometry's design state; `None` without a spring.
     pub fn of_baseline(geo: &Geometry, design: &KinematicState) -> Option<SpringPreload> {
         let sp = geo.spring()?;
+        let (rate, load) = (sp.rate?, sp.corner_load?);
         let m = evaluate_state(geo, design);
         Some(SpringPreload {
-            force: sp.corner_load / m[Metric::MotionRatio],
+            force: load / m[Metric::MotionRatio],
             length: m[Metric::SpringLength],
-            rate: sp.rate,
-            load: sp.corner_load,
+            rate,
+            load,
         })
     }
 }

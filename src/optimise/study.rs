@@ -88,8 +88,12 @@ pub enum StudyError {
 /// Why a study metric cannot be evaluated on a geometry, if it cannot.
 pub fn unavailable(geo: &Geometry, m: &StudyMetric) -> Option<String> {
     match m {
-        StudyMetric::RideHeightChange if geo.spring().is_none() => {
-            Some("the ride-height change needs a [spring] (its rate and the corner load)".into())
+        StudyMetric::RideHeightChange
+            if geo
+                .spring()
+                .is_none_or(|s| s.rate.is_none() || s.corner_load.is_none()) =>
+        {
+            Some("the ride-height change needs a [spring] with its `rate` and `corner_load`".into())
         }
         StudyMetric::RideHeightChange => None,
         StudyMetric::Curve { metric, .. } => (!metric.available(geo)).then(|| {

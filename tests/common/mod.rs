@@ -27,7 +27,13 @@ pub fn reference() -> GeometryFile {
 }
 
 /// The shipped geometry of every family.
-pub const FAMILIES: [&str; 3] = ["five_link.toml", "double_wishbone.toml", "macpherson.toml"];
+pub const FAMILIES: [&str; 5] = [
+    "five_link.toml",
+    "double_wishbone.toml",
+    "macpherson.toml",
+    "trailing_arm.toml",
+    "semi_trailing.toml",
+];
 
 pub fn text(name: &str) -> String {
     std::fs::read_to_string(config_path(name)).expect("config readable")
