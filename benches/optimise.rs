@@ -3,9 +3,9 @@
 //! memory.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use hpopt::analysis;
 use hpopt::config::load_study;
-use hpopt::optimise::{optimise, SolverMethod};
-use hpopt::report::run_report::RunData;
+use hpopt::optimise::SolverMethod;
 use std::path::Path;
 use std::time::Duration;
 
@@ -19,17 +19,9 @@ fn end_to_end(name: &str, method: Option<SolverMethod>) -> usize {
     if let Some(m) = method {
         sf.study.solver.method = m;
     }
-    let study = &sf.study;
-    let run = optimise(study, None).expect("study runs");
-    let outcome = run.outcome(study);
-    let data = RunData {
-        pareto: None,
-        study,
-        outcome: &outcome,
-        baseline: &run.baseline,
-        candidate: &run.optimum,
-    };
-    data.data_files()
+    sf.pareto = None;
+    let r = analysis::run(&sf, &mut ()).expect("study runs");
+    r.data_files()
         .expect("report builds")
         .iter()
         .map(|(_, b)| b.len())

@@ -30,7 +30,7 @@ fn bench(c: &mut Criterion) {
     g2.sample_size(10).measurement_time(Duration::from_secs(20));
     g2.bench_function("pareto_front_20_points_camber_rms_vs_toe_range", |b| {
         b.iter(|| {
-            let run = optimise(&sf.study, None).expect("runs");
+            let run = optimise(&sf.study).expect("runs");
             black_box(
                 pareto::front(&sf.study, &run, &spec)
                     .expect("front")

@@ -179,6 +179,12 @@ pub fn clip(s: &str) -> String {
     }
 }
 
+/// A number as short as it reads back exactly (`1e308`, not 309 digits):
+/// the form of every number echoed in a message.
+pub fn short(v: f64) -> String {
+    format!("{v:?}")
+}
+
 /// A number with `decimals` decimals, never written as −0 (`-0.000` is
 /// `0.000`): the one number format of every file hpopt writes.
 pub fn fixed(v: f64, decimals: usize) -> String {

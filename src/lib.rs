@@ -100,7 +100,7 @@
 //!     Vec::new(),
 //!     SolverSettings::default(),
 //! )?;
-//! let run = optimise(&study, None)?;
+//! let run = optimise(&study)?;
 //! assert_eq!(run.result.status, Status::Converged);
 //! // The paper's finding: A5 up, B5 down, both to their 5 mm bounds.
 //! assert!((run.result.x[0] - (geo.coordinate(a5) + 5.0)).abs() < 1e-9);
@@ -148,11 +148,15 @@
 // `!(a > b)` is the NaN-safe comparison throughout: a NaN must fail a check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod analysis;
+pub mod clock;
 pub mod config;
 pub mod conventions;
+mod error;
 pub mod geometry;
 pub mod import;
 pub mod kinematics;
+pub mod load;
 pub mod math;
 pub mod mechanism;
 pub mod metrics;
@@ -160,3 +164,5 @@ pub mod optimise;
 pub mod report;
 pub mod sensitivity;
 pub mod study;
+
+pub use error::Error;

@@ -198,7 +198,7 @@ proptest! {
                 let p = dir.path().join(format!("model.{ext}"));
                 std::fs::write(&p, &text).expect("written");
                 let opts = ImportOptions { radius_mm: Some(300.0), ..ImportOptions::default() };
-                if let Err(e) = import::import_file(&p, &opts, &dir.path().join("out.toml")) {
+                if let Err(e) = import::import_file(&p, &opts) {
                     prop_assert!(e.to_string().contains("model."), "{e}");
                 }
             }

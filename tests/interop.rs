@@ -78,7 +78,6 @@ fn same_curves(what: &str, a: &Geometry, b: &Geometry, spec: &SweepSpec) {
 
 #[test]
 fn every_example_imports_to_the_hand_written_geometry() {
-    let dir = tempfile::tempdir().expect("temp dir");
     // A CSV holds points only: the wheel's static angles come as options.
     let csv_angles = ImportOptions {
         camber_deg: Some(-0.5),
@@ -91,10 +90,9 @@ fn every_example_imports_to_the_hand_written_geometry() {
         ("macpherson.json", "macpherson.toml", opts(300.0)),
         ("macpherson.sub", "macpherson.toml", opts(300.0)),
     ] {
-        let out = dir.path().join(format!("{file}.toml"));
-        let im = import_file(&example(file), &o, &out).expect("imports");
+        let im = import_file(&example(file), &o).expect("imports");
         let hand = common::load(toml);
-        let g = im.file.geometry;
+        let g = im.file.geometry.clone();
         // The same corner, in the source's frame.
         let h = hand
             .geometry
@@ -104,27 +102,17 @@ fn every_example_imports_to_the_hand_written_geometry() {
         assert_eq!(g.family(), h.family(), "{file}");
         same_curves(file, &g, &h, &hand.sweep);
         // The text says where it came from.
-        assert!(im.text.starts_with(hpopt::import::build::HEADER));
-        assert!(im.text.contains(file));
+        let text = im.text().expect("writes");
+        assert!(text.starts_with("# An hpopt geometry imported"));
+        assert!(text.contains("[provenance]") && text.contains(file));
     }
 }
 
 #[test]
 fn metres_and_inches_convert_to_millimetres_exactly_where_decimal() {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let mm = import_file(
-        &example("double_wishbone.sub"),
-        &opts(310.0),
-        &dir.path().join("a.toml"),
-    )
-    .expect("imports");
+    let mm = import_file(&example("double_wishbone.sub"), &opts(310.0)).expect("imports");
     // The Chrono file in metres gives the TOML's millimetres exactly.
-    let m = import_file(
-        &example("macpherson.json"),
-        &opts(300.0),
-        &dir.path().join("b.toml"),
-    )
-    .expect("imports");
+    let m = import_file(&example("macpherson.json"), &opts(300.0)).expect("imports");
     let hand = common::load("macpherson.toml").geometry;
     for p in hand.points() {
         let id = hand.point_id(&p.name).expect("id");
@@ -138,12 +126,7 @@ fn metres_and_inches_convert_to_millimetres_exactly_where_decimal() {
         }
     }
     // The inch table agrees with the millimetre file to its 12 decimals.
-    let inch = import_file(
-        &example("double_wishbone.csv"),
-        &opts(310.0),
-        &dir.path().join("c.toml"),
-    )
-    .expect("imports");
+    let inch = import_file(&example("double_wishbone.csv"), &opts(310.0)).expect("imports");
     let a = mm.file.geometry.in_frame(Frame::Iso8855).expect("converts");
     for p in a.points() {
         let (i, j) = (
@@ -157,20 +140,13 @@ fn metres_and_inches_convert_to_millimetres_exactly_where_decimal() {
 
 #[test]
 fn the_right_side_is_the_mirror_of_the_left() {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let left = import_file(
-        &example("double_wishbone.sub"),
-        &opts(310.0),
-        &dir.path().join("l.toml"),
-    )
-    .expect("imports");
+    let left = import_file(&example("double_wishbone.sub"), &opts(310.0)).expect("imports");
     let right = import_file(
         &example("double_wishbone.sub"),
         &ImportOptions {
             side: Some(Side::Right),
             ..opts(310.0)
         },
-        &dir.path().join("r.toml"),
     )
     .expect("imports");
     let (l, r) = (&left.file.geometry, &right.file.geometry);
@@ -209,9 +185,8 @@ fn an_export_without_moves_reproduces_the_original() {
         ("macpherson.json", 300.0),
     ] {
         let dir = tempfile::tempdir().expect("temp dir");
-        let im = import_file(&example(file), &opts(radius), &dir.path().join("g.toml"))
-            .expect("imports");
-        let res = unmoved_result(dir.path(), &im.text);
+        let im = import_file(&example(file), &opts(radius)).expect("imports");
+        let res = unmoved_result(dir.path(), &im.text().expect("writes"));
         let ex = hpopt::import::export::export(&res, &example(file), &ImportOptions::default())
             .expect("exports");
         assert!(ex.moves.is_empty());
@@ -581,9 +556,10 @@ fn a_chrono_multilink_maps_to_an_arm_and_three_rods() {
     let dir = tempfile::tempdir().expect("temp dir");
     let src = dir.path().join("ml.json");
     std::fs::write(&src, json).expect("write");
-    let im = import_file(&src, &opts(310.0), &dir.path().join("ml.toml")).expect("imports");
+    let im = import_file(&src, &opts(310.0)).expect("imports");
     assert_eq!(im.family, hpopt::import::ImportFamily::MultiLink);
-    assert!(im.text.contains("name = \"lateral link\"") && im.text.contains("name = \"toe link\""));
+    let text = im.text().expect("writes");
+    assert!(text.contains("name = \"lateral link\"") && text.contains("name = \"toe link\""));
     same_curves(
         "multilink",
         &im.file.geometry,

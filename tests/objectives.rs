@@ -94,7 +94,7 @@ fn a_target_equal_to_the_baseline_curve_gives_zero_and_exact_gradients() {
     // Away from the baseline the objective grows, with exact gradients.
     fd_check(&sf, &moved(&sf));
     // The optimum of a zero-residual target is the baseline itself.
-    let run = optimise(&sf.study, None).expect("runs");
+    let run = optimise(&sf.study).expect("runs");
     assert!(run.result.objective <= ZERO_TARGET_DEG2);
 }
 
@@ -115,7 +115,7 @@ fn a_shifted_camber_gain_target_is_matched() {
     // at least (0.004·t)² averaged over the steps, ~ 8.6e-3 deg².
     assert!(f0 > 5e-3, "baseline misfit {f0}");
     fd_check(&sf, &moved(&sf));
-    let run = optimise(&sf.study, None).expect("runs");
+    let run = optimise(&sf.study).expect("runs");
     assert_eq!(
         run.result.status.name(),
         "converged",
@@ -146,7 +146,7 @@ fn a_weighted_sum_is_normalised_by_the_baseline_and_differentiated_exactly() {
     let v = b.value(&sf.study.objective.metric).value;
     assert!((v - 2.5).abs() < 1e-12, "weighted sum at baseline {v}");
     fd_check(&sf, &moved(&sf));
-    let run = optimise(&sf.study, None).expect("runs");
+    let run = optimise(&sf.study).expect("runs");
     assert_eq!(run.result.status.name(), "converged");
     assert!(run.result.objective < 2.5);
     // Written back and read again, the same objective.

@@ -163,7 +163,7 @@ fn unbounded_requests_are_refused_before_they_run() {
     refused(
         d,
         &["sweep", "/dev/zero", "--out", "r"],
-        &["/dev/zero", "at most"],
+        &["/dev/zero", "not a regular file"],
     );
     assert!(!d.join("r").exists());
 }

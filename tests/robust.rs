@@ -82,7 +82,7 @@ fn the_robust_optimum_has_less_spread_than_the_nominal_optimum() {
     let StudyMetric::Robust(r) = &sf.study.objective.metric else {
         panic!("a robust objective");
     };
-    let robust = optimise(&sf.study, None).expect("runs");
+    let robust = optimise(&sf.study).expect("runs");
     assert_eq!(
         robust.result.status.name(),
         "converged",
@@ -92,7 +92,7 @@ fn the_robust_optimum_has_less_spread_than_the_nominal_optimum() {
     // The nominal optimum: the same study without `robust`.
     let mut nominal_study = sf.study.clone();
     nominal_study.objective.metric = r.base.clone();
-    let nominal = optimise(&nominal_study, None).expect("runs");
+    let nominal = optimise(&nominal_study).expect("runs");
     assert_eq!(nominal.result.status.name(), "converged");
     let (p, _) = evaluate_baseline(&sf.study).expect("baseline");
     let s_rob = p.robust_sigma(r, &robust.result.x).expect("σ");

@@ -288,7 +288,7 @@ fn both_solvers_reach_the_published_optima() {
     for p in problems() {
         let al = augmented_lagrangian::solve(&p, &p.x0, None, &settings()).expect("closed form");
         check(&p, &al, "augmented Lagrangian L-BFGS");
-        let qp = sqp::solve(&p, &p.x0, &settings(), None).expect("closed form");
+        let qp = sqp::solve(&p, &p.x0, &settings(), &mut ()).expect("closed form");
         check(&p, &qp, "SQP");
     }
 }
@@ -315,7 +315,7 @@ fn both_solvers_report_infeasible_with_the_least_violating_point() {
         ),
         (
             "SQP",
-            sqp::solve(&p, &p.x0, &settings(), None).expect("closed form"),
+            sqp::solve(&p, &p.x0, &settings(), &mut ()).expect("closed form"),
         ),
     ] {
         assert_eq!(r.status, Status::Infeasible, "{name}: {:?}", r.log);

@@ -52,7 +52,7 @@ fn a_tied_coordinate_moves_with_its_variable_in_value_and_gradient() {
 #[test]
 fn the_tied_optimum_is_the_papers_hand_move_and_writes_back() {
     let sf = parse_study(&tied_study(), Path::new("tied.toml")).expect("parses");
-    let run = optimise(&sf.study, None).expect("runs");
+    let run = optimise(&sf.study).expect("runs");
     assert_eq!(
         run.result.status.name(),
         "converged",

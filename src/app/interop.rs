@@ -1,9 +1,11 @@
 //! `hpopt import` and `hpopt export`.
 
-use super::{sayln, Error};
-use hpopt::import::build::HEADER;
+use super::sayln;
+use hpopt::config::RawProvenance;
+use hpopt::import::build::WRITTEN_BY;
 use hpopt::import::{export::export as write_back, import_file, ImportOptions, OptionText};
 use hpopt::report::{is_result_dir, write_file_atomic};
+use hpopt::Error;
 use std::path::{Path, PathBuf};
 
 /// The options as typed.
@@ -34,23 +36,30 @@ pub fn options(r: RawOptions) -> Result<ImportOptions, Error> {
         },
         &|k| format!("--{k}"),
     )
-    .map_err(|e| Error::Import(Box::new(e)))
+    .map_err(Error::from)
 }
 
-/// Whether a file starts with the import header (hpopt wrote it).
+/// Whether a file is a geometry `hpopt import` wrote (its `[provenance]` says so).
 fn imported_by_us(p: &Path) -> bool {
-    std::fs::read_to_string(p)
-        .map(|t| t.starts_with(HEADER))
-        .unwrap_or(false)
+    #[derive(serde::Deserialize)]
+    struct Marked {
+        provenance: Option<RawProvenance>,
+    }
+    hpopt::config::read_text(p)
+        .ok()
+        .and_then(|t| toml::from_str::<Marked>(&t).ok())
+        .and_then(|m| m.provenance)
+        .is_some_and(|p| p.written_by == WRITTEN_BY)
 }
 
 pub fn import(file: &Path, out: &Path, opts: &ImportOptions) -> Result<u8, Error> {
-    let im = import_file(file, opts, out).map_err(Box::new)?;
+    let im = import_file(file, opts)?;
+    let text = im.text()?;
     let mut inputs = vec![file];
     if let Some(m) = &opts.map {
         inputs.push(m.as_path());
     }
-    write_file_atomic(out, im.text.as_bytes(), &inputs, &imported_by_us)?;
+    write_file_atomic(out, text.as_bytes(), &inputs, &imported_by_us)?;
     sayln!("imported {} -> {}", file.display(), out.display());
     for n in &im.notes {
         sayln!("  {n}");
@@ -65,7 +74,7 @@ pub fn export(
     out: Option<&Path>,
     opts: &ImportOptions,
 ) -> Result<u8, Error> {
-    let ex = write_back(result, like, opts).map_err(Box::new)?;
+    let ex = write_back(result, like, opts)?;
     let target = match out {
         Some(o) => o.to_path_buf(),
         None => result.join(like.file_name().unwrap_or_else(|| "exported".as_ref())),

@@ -1,18 +1,13 @@
-//! The commands behind the CLI: load, compute, write, summarise.
+//! The commands behind the CLI: parse what was typed, load the inputs
+//! ([`hpopt::load`]), call one analysis ([`hpopt::analysis`]), render its
+//! files ([`hpopt::report`]) and write them as one result folder.
 
-mod error;
+mod analyses;
 mod interop;
-mod relocate;
-mod roll;
-mod run;
-mod sensitivity;
-mod study;
-mod sweep;
-mod tolerance;
-
-pub use error::Error;
+mod sharded;
 
 use crate::cli::{Cli, Command};
+use hpopt::Error;
 use std::path::{Path, PathBuf};
 
 /// Runs one command; `Ok` carries the exit code (0, or 1 for an optimisation
@@ -23,7 +18,7 @@ pub fn run(cli: Cli) -> Result<u8, Error> {
             config,
             out,
             compare,
-        } => sweep::run(&config, out.as_deref(), compare),
+        } => analyses::sweep(&config, out.as_deref(), compare),
         Command::Sensitivity {
             config,
             out,
@@ -31,15 +26,15 @@ pub fn run(cli: Cli) -> Result<u8, Error> {
             coordinates,
             top,
             validate_mm,
-        } => sensitivity::run(&sensitivity::Options {
-            config: &config,
-            out: out.as_deref(),
-            metric: metric.as_deref(),
-            coordinates: &coordinates,
+        } => analyses::sensitivity(
+            &config,
+            out.as_deref(),
+            metric.as_deref(),
+            &coordinates,
             top,
             validate_mm,
-        }),
-        Command::Roll { config, out } => roll::run(&config, out.as_deref()),
+        ),
+        Command::Roll { config, out } => analyses::roll(&config, out.as_deref()),
         Command::Import {
             file,
             out,
@@ -84,14 +79,16 @@ pub fn run(cli: Cli) -> Result<u8, Error> {
             study,
             out,
             dump_qp,
-        } => run::run(&study, out.as_deref(), dump_qp.as_deref()),
-        Command::Relocate { config, moves, out } => relocate::run(&config, &moves, out.as_deref()),
+        } => analyses::run(&study, out.as_deref(), dump_qp.as_deref()),
+        Command::Relocate { config, moves, out } => {
+            analyses::relocate(&config, &moves, out.as_deref())
+        }
         Command::Study {
             file,
             out,
             threads,
             shard,
-        } => study::run(&file, out.as_deref(), threads, shard.as_deref()),
+        } => sharded::study(&file, out.as_deref(), threads, shard.as_deref()),
         Command::Tolerance {
             geometry,
             tolerances,
@@ -99,7 +96,7 @@ pub fn run(cli: Cli) -> Result<u8, Error> {
             threads,
             shard,
             out,
-        } => tolerance::run(
+        } => sharded::tolerance(
             &geometry,
             &tolerances,
             samples,
@@ -107,13 +104,7 @@ pub fn run(cli: Cli) -> Result<u8, Error> {
             shard.as_deref(),
             out.as_deref(),
         ),
-        Command::Merge { shards, out } => {
-            if study::is_study_shard(&shards) {
-                study::merge(&shards, out.as_deref())
-            } else {
-                tolerance::merge(&shards, out.as_deref())
-            }
-        }
+        Command::Merge { shards, out } => sharded::merge(&shards, out.as_deref()),
     }
 }
 
@@ -132,7 +123,7 @@ macro_rules! say {
         let _ = write!(std::io::stdout().lock(), $($arg)*);
     }};
 }
-pub(crate) use {say, sayln};
+pub(crate) use sayln;
 
 /// `results/<stem of path><suffix>/` unless `out` is given.
 pub(crate) fn output_dir(path: &Path, out: Option<&Path>, suffix: &str) -> PathBuf {
@@ -148,7 +139,16 @@ pub(crate) fn output_dir(path: &Path, out: Option<&Path>, suffix: &str) -> PathB
     }
 }
 
-/// The context of an error: the file it came from.
-pub(crate) fn ctx(p: &Path) -> String {
-    p.display().to_string()
+/// Writes a result folder and says so, after the command's text.
+pub(crate) fn write(
+    dir: &Path,
+    files: &[(String, Vec<u8>)],
+    command: &str,
+    inputs: &[&Path],
+    text: &str,
+) -> Result<(), Error> {
+    hpopt::report::write_result_dir(dir, files, command, inputs)?;
+    say!("{text}");
+    sayln!("wrote {}/ ({} files)", dir.display(), files.len());
+    Ok(())
 }

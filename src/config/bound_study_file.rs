@@ -90,13 +90,29 @@ fn too_many(path: &Path, key: &str, n: u64) -> ConfigError {
     )
 }
 
-/// Reads and validates a bound-study file and the study it repeats.
+/// Reads and validates a bound-study file and the study it repeats (an
+/// hpopt geometry; [`crate::load::bound_study`] also takes a study whose
+/// geometry is a foreign file).
 pub fn load_bound_study(path: &Path) -> Result<BoundStudyFile, ConfigError> {
-    let text = read_text(path)?;
-    let raw: RawBoundStudy = parse_toml(&text, path)?;
-    check_name(path, &raw.name)?;
-    let mut sf = load_study(&geometry_path(path, &raw.study))
+    let raw = read_raw_bound_study(path)?;
+    let sf = load_study(&geometry_path(path, &raw.study))
         .map_err(|e| super::study_file::named_by(path, "study", &raw.study, e))?;
+    bound_study_from_parts(raw, path, sf)
+}
+
+/// Reads a bound-study file's raw form (its name checked).
+pub fn read_raw_bound_study(path: &Path) -> Result<RawBoundStudy, ConfigError> {
+    let raw: RawBoundStudy = parse_toml(&read_text(path)?, path)?;
+    check_name(path, &raw.name)?;
+    Ok(raw)
+}
+
+/// Validates a raw bound study over the study it repeats, loaded.
+pub fn bound_study_from_parts(
+    raw: RawBoundStudy,
+    path: &Path,
+    mut sf: StudyFile,
+) -> Result<BoundStudyFile, ConfigError> {
     if let Some(m) = &raw.solver {
         sf.study.solver.method = SolverMethod::parse(m).ok_or_else(|| {
             ConfigError::invalid(

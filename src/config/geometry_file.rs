@@ -84,6 +84,20 @@ pub fn parse_geometry(text: &str, path: &Path) -> Result<GeometryFile, ConfigErr
     from_raw(&raw, path)
 }
 
+/// A geometry given as a spec (built in code or imported), with the
+/// default sweeps; `path` names it in messages.
+pub fn from_spec(spec: GeometrySpec, path: &Path) -> Result<GeometryFile, ConfigError> {
+    let geometry = Geometry::new(spec).map_err(|e| ConfigError::geometry(path, e))?;
+    Ok(GeometryFile {
+        path: path.to_path_buf(),
+        geometry,
+        sweep: DEFAULT_SWEEP,
+        rack: None,
+        method: SweepMethod::Exact,
+        roll: DEFAULT_ROLL,
+    })
+}
+
 /// A TOML value shown as written.
 pub(crate) struct Raw<'a>(pub &'a toml::Value);
 

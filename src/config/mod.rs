@@ -13,15 +13,19 @@ mod tolerance_file;
 pub mod write;
 
 pub use bound_study_file::{
-    load_bound_study, BoundStudyFile, RawBoundStudy, RawBoxes, RawSubsets, MAX_CASES,
+    bound_study_from_parts, load_bound_study, read_raw_bound_study, BoundStudyFile, RawBoundStudy,
+    RawBoxes, RawSubsets, MAX_CASES,
 };
 pub use error::ConfigError;
 pub use geometry_file::{
-    load_geometry, parse_geometry, GeometryFile, SweepMethod, DEFAULT_ROLL, DEFAULT_SWEEP,
+    from_spec, load_geometry, parse_geometry, GeometryFile, SweepMethod, DEFAULT_ROLL,
+    DEFAULT_SWEEP,
 };
+pub use raw::RawProvenance;
 pub use study_file::{
-    geometry_path, load_study, parse_study, read_raw_study, study_from_parts, RawConstraint,
-    RawImport, RawObjective, RawPareto, RawSolver, RawStudy, RawTerm, RawVariable, StudyFile,
+    geometry_path, load_study, named_by, parse_study, read_raw_study, study_from_parts,
+    RawConstraint, RawImport, RawObjective, RawPareto, RawSolver, RawStudy, RawTerm, RawVariable,
+    StudyFile,
 };
 pub use text::read_text;
 pub use tolerance_file::{

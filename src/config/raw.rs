@@ -38,6 +38,29 @@ pub struct RawGeometryFile {
     pub sweep: Option<RawSweep>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub roll: Option<RawRoll>,
+    /// Where an imported geometry came from (informational).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub provenance: Option<RawProvenance>,
+}
+
+/// Where an imported geometry came from: written as the geometry file's
+/// `[provenance]` table by `hpopt import` (which may replace a file that
+/// carries it), ignored when the file is read.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawProvenance {
+    /// "hpopt import".
+    pub written_by: String,
+    /// The source file as given.
+    pub source: String,
+    pub format: String,
+    pub family: String,
+    /// How the format and the family were told, the unit, frame and side.
+    #[serde(default)]
+    pub notes: Vec<String>,
+    /// `hpopt point <- 'source point' (line n)`, one per mapped point.
+    #[serde(default)]
+    pub mapping: Vec<String>,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]

@@ -312,7 +312,7 @@ pub fn read_raw_study(path: &Path) -> Result<RawStudy, ConfigError> {
 /// An unreadable file named by `key` of `path` is reported as that key's
 /// error (the file that names it is the culprit); other errors are the
 /// named file's own and keep its name.
-pub(crate) fn named_by(path: &Path, key: &str, value: &str, e: ConfigError) -> ConfigError {
+pub fn named_by(path: &Path, key: &str, value: &str, e: ConfigError) -> ConfigError {
     match e {
         ConfigError::Read { .. } | ConfigError::TooLarge { .. } => ConfigError::invalid(
             path,

@@ -16,6 +16,13 @@ pub fn read_text(path: &Path) -> Result<String, ConfigError> {
         source,
     };
     let file = std::fs::File::open(path).map_err(io)?;
+    if !file.metadata().map_err(io)?.is_file() {
+        return Err(ConfigError::Parse {
+            path: path.to_path_buf(),
+            message: "not a regular file (a device, a pipe or a folder); give a configuration file"
+                .into(),
+        });
+    }
     let mut buf = Vec::new();
     file.take(MAX_FILE_BYTES + 1)
         .read_to_end(&mut buf)

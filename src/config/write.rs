@@ -155,6 +155,7 @@ pub fn geometry_to_raw(
             angle: Some(vec![r.min, r.max]),
             steps: Some(r.steps as i64),
         }),
+        provenance: None,
     }
 }
 

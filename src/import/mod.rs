@@ -31,7 +31,7 @@ pub use error::ImportError;
 pub use mapping::{ImportFamily, MapFile};
 pub use source::{Format, Source, Unit};
 
-use crate::config::{parse_geometry, GeometryFile};
+use crate::config::{from_spec, GeometryFile};
 use crate::conventions::Side;
 use std::path::{Path, PathBuf};
 
@@ -124,50 +124,36 @@ pub fn is_foreign(path: &Path) -> bool {
         .unwrap_or(false)
 }
 
-/// Loads a study file whose geometry may be a foreign file (imported on the
-/// fly with the built-in names, or as its `[import]` table says).
-pub fn load_study(path: &Path) -> Result<crate::config::StudyFile, ImportError> {
-    use crate::config::{geometry_path, load_geometry, read_raw_study, study_from_parts};
-    let raw = read_raw_study(path)?;
-    let gpath = geometry_path(path, &raw.geometry);
-    let gfile = if is_foreign(&gpath) {
-        let ri = raw.import.clone().unwrap_or_default();
-        let opts = ImportOptions::from_text(
-            OptionText {
-                format: ri.format.as_deref(),
-                family: ri.family.as_deref(),
-                side: ri.side.as_deref(),
-                units: ri.units.as_deref(),
-                map: ri.map.as_deref().map(|m| geometry_path(path, m)),
-                radius: ri.radius,
-                camber: ri.camber,
-                toe: ri.toe,
-            },
-            &|k| format!("{}: import.{k}", path.display()),
-        )?;
-        import_file(&gpath, &opts, &gpath)?.file
-    } else {
-        if raw.import.is_some() {
-            return Err(ImportError::file(
-                path,
-                format!(
-                    "[import] applies to a geometry that is not an hpopt file; `geometry = {:?}` is one: remove [import]",
-                    raw.geometry
-                ),
-            ));
-        }
-        load_geometry(&gpath)?
-    };
-    Ok(study_from_parts(raw, path, gfile)?)
+/// The comment that heads an imported geometry file (fixed text: the
+/// source's own strings, file names included, are in `[provenance]`,
+/// written by the TOML serialiser).
+pub const IMPORT_COMMENT: &str = "An hpopt geometry imported from another tool's hard points\n(`hpopt import`; where from and how: the [provenance] table at the end).";
+
+impl Imported {
+    /// The geometry file `hpopt import` writes: the spec through the
+    /// config types' `Serialize`, with its provenance.
+    pub fn text(&self) -> Result<String, ImportError> {
+        let f = &self.file;
+        let mut raw = crate::config::write::geometry_to_raw(
+            &f.geometry,
+            &f.sweep,
+            f.rack.as_ref(),
+            Some(&f.roll),
+        );
+        raw.provenance = Some(self.provenance.clone());
+        crate::config::write::toml_text(&raw, IMPORT_COMMENT).map_err(|e| {
+            ImportError::file(&self.source.path, format!("cannot be written as TOML: {e}"))
+        })
+    }
 }
 
 /// An imported geometry.
 #[derive(Debug, Clone)]
 pub struct Imported {
-    /// The geometry file's text.
-    pub text: String,
-    /// It, loaded.
+    /// The geometry, validated (its spec is `file.geometry.spec()`).
     pub file: GeometryFile,
+    /// Where it came from (a written geometry file's `[provenance]`).
+    pub provenance: crate::config::RawProvenance,
     pub source: Source,
     pub family: ImportFamily,
     /// One line per fact worth printing (format, family, unit, side, points).
@@ -180,17 +166,27 @@ pub fn read(path: &Path) -> Result<String, ImportError> {
         path: path.to_path_buf(),
         source,
     };
-    let meta = std::fs::metadata(path).map_err(err)?;
-    if meta.len() > MAX_FILE_BYTES {
+    let file = std::fs::File::open(path).map_err(err)?;
+    let meta = file.metadata().map_err(err)?;
+    if !meta.is_file() {
+        return Err(ImportError::file(
+            path,
+            "not a regular file (a device, a pipe or a folder); give a hard-point file",
+        ));
+    }
+    let mut bytes = Vec::new();
+    use std::io::Read as _;
+    file.take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(err)?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
         return Err(ImportError::file(
             path,
             format!(
-                "the file is {} bytes; hard-point files are at most {MAX_FILE_BYTES} bytes",
-                meta.len()
+                "the file is larger than {MAX_FILE_BYTES} bytes; hard-point files are at most that"
             ),
         ));
     }
-    let bytes = std::fs::read(path).map_err(err)?;
     String::from_utf8(bytes).map_err(|e| {
         let line = e.as_bytes()[..e.utf8_error().valid_up_to()]
             .iter()
@@ -236,9 +232,8 @@ pub fn parse(path: &Path, opts: &ImportOptions) -> Result<(Source, String), Impo
     Ok((source, how.to_string()))
 }
 
-/// Imports a foreign file as a geometry; `out` names the geometry file in
-/// messages (and anchors nothing: the file has no relative paths).
-pub fn import_file(path: &Path, opts: &ImportOptions, out: &Path) -> Result<Imported, ImportError> {
+/// Imports a foreign file as a geometry (its messages name `path`).
+pub fn import_file(path: &Path, opts: &ImportOptions) -> Result<Imported, ImportError> {
     let (source, format_how) = parse(path, opts)?;
     let map = match &opts.map {
         Some(m) => MapFile::load(m)?,
@@ -289,7 +284,7 @@ pub fn import_file(path: &Path, opts: &ImportOptions, out: &Path) -> Result<Impo
         Some(m) => format!("{} over the built-in names", m.display()),
         None => "built-in names".to_string(),
     };
-    let text = build::geometry_text(&build::BuildInput {
+    let input = build::BuildInput {
         source: &source,
         family,
         family_how: &family_how,
@@ -301,30 +296,32 @@ pub fn import_file(path: &Path, opts: &ImportOptions, out: &Path) -> Result<Impo
         camber_deg: opts.camber_deg.or(source.camber_deg).unwrap_or(0.0),
         toe_deg: opts.toe_deg.or(source.toe_deg).unwrap_or(0.0),
         map_note,
-    })?;
-    let file = parse_geometry(&text, out).map_err(|e| ImportError::Geometry {
+    };
+    let spec = build::geometry_spec(&input);
+    let provenance = build::provenance(&input);
+    let file = from_spec(spec, path).map_err(|e| ImportError::Geometry {
         path: path.to_path_buf(),
         source: Box::new(e),
     })?;
-    let notes = vec![
-        format!("format {} ({format_how})", source.format.name()),
-        format!("family {} ({family_how})", family.name()),
-        format!(
-            "lengths in {}, frame {}, {} side{}",
-            source.unit.name(),
-            source.frame.name(),
-            side.name(),
-            if mirror { " (mirrored)" } else { "" }
-        ),
-        format!(
-            "{} of {} source points mapped",
-            points.iter().filter(|p| p.1.is_some()).count(),
-            source.points.len()
-        ),
-    ];
+    if let Some(key) = family.family_key() {
+        let got = file.geometry.family().name();
+        if got != key {
+            return Err(ImportError::file(
+                path,
+                format!("the mapped points make a {got}, not the {key} the mapping is for; check the mapping (--map) or give --family"),
+            ));
+        }
+    }
+    let notes = provenance.notes[..3].to_vec();
+    let mut notes = notes;
+    notes.push(format!(
+        "{} of {} source points mapped",
+        points.iter().filter(|p| p.1.is_some()).count(),
+        source.points.len()
+    ));
     Ok(Imported {
-        text,
         file,
+        provenance,
         source,
         family,
         notes,

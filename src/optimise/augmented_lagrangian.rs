@@ -20,7 +20,6 @@ use super::settings::SolverSettings;
 use argmin::core::{Executor, State, TerminationReason};
 use nalgebra::DVector;
 use std::cell::Cell;
-use std::time::Instant;
 
 /// Initial penalty parameter and its growth factor.
 const MU_START: f64 = 10.0;
@@ -78,7 +77,7 @@ pub fn solve<P: Problem>(
     lambda0: Option<&[f64]>,
     settings: &SolverSettings,
 ) -> Result<OptimisationResult, P::Rejection> {
-    let t0 = Instant::now();
+    let t0 = crate::clock::Stopwatch::start();
     let ineqs = inequalities(problem.limits());
     let (lower, upper) = (problem.bounds().0.to_vec(), problem.bounds().1.to_vec());
     let evaluations = Cell::new(1);
@@ -191,7 +190,7 @@ pub fn solve<P: Problem>(
         iterations,
         outer_iterations: outer,
         evaluations: evaluations.get(),
-        wall_time_s: t0.elapsed().as_secs_f64(),
+        wall_time_s: t0.seconds(),
         log,
     })
 }

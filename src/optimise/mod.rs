@@ -20,6 +20,7 @@ pub mod evaluator;
 pub mod kkt;
 pub mod lbfgs;
 pub mod measures;
+pub mod observer;
 pub mod outcome;
 pub mod pareto;
 pub mod problem;
@@ -39,7 +40,7 @@ pub use result::{OptimisationResult, Reported, Status};
 pub use settings::{SolverMethod, SolverSettings};
 pub use study::{Constraint, Objective, Study, StudyError, Variable};
 
-use std::path::Path;
+pub use observer::{Observer, QpDump, QpRecorder};
 
 /// Why a study could not be optimised (bad input, not how it ended).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -84,11 +85,15 @@ pub fn evaluate_baseline(study: &Study) -> Result<(StudyProblem<'_>, Solved), Op
     Ok((p, b))
 }
 
-/// Runs a study's optimisation from its baseline. With `dump_qp`, the SQP
-/// method writes every QP into that folder.
-pub fn optimise(study: &Study, dump_qp: Option<&Path>) -> Result<Run, OptimiseError> {
+/// Runs a study's optimisation from its baseline.
+pub fn optimise(study: &Study) -> Result<Run, OptimiseError> {
+    optimise_observed(study, &mut ())
+}
+
+/// As [`optimise`], shown to `observer` as it runs (every QP, every iterate).
+pub fn optimise_observed(study: &Study, observer: &mut dyn Observer) -> Result<Run, OptimiseError> {
     let (p, baseline) = evaluate_baseline(study)?;
-    optimise_from(study, &p, baseline, &study.baseline(), dump_qp)
+    optimise_from(study, &p, baseline, &study.baseline(), observer)
 }
 
 /// Runs a study's optimisation from `x0`.
@@ -97,11 +102,11 @@ pub fn optimise_from(
     p: &StudyProblem,
     baseline: Solved,
     x0: &[f64],
-    dump_qp: Option<&Path>,
+    observer: &mut dyn Observer,
 ) -> Result<Run, OptimiseError> {
     let method = study.method();
     let result = match method {
-        SolverMethod::Qp => sqp::solve(p, x0, &study.solver, dump_qp),
+        SolverMethod::Qp => sqp::solve(p, x0, &study.solver, observer),
         _ => augmented_lagrangian::solve(p, x0, None, &study.solver),
     }
     .map_err(OptimiseError::Baseline)?;

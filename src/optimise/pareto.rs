@@ -152,12 +152,12 @@ pub fn knee(points: &[(f64, f64)]) -> usize {
 /// The study's optimum and its front against `spec.against`; `first` is
 /// the study's own optimisation (point 0), already run.
 pub fn front(study: &Study, first: &Run, spec: &ParetoSpec) -> Result<Front, OptimiseError> {
-    let start = std::time::Instant::now();
+    let start = crate::clock::Stopwatch::start();
     let against = &spec.against;
     let n = spec.points.max(2);
     let s2 = against_study(study, against)?;
     let (p2, b2) = evaluate_baseline(&s2)?;
-    let run2 = optimise_from(&s2, &p2, b2, &s2.baseline(), None)?;
+    let run2 = optimise_from(&s2, &p2, b2, &s2.baseline(), &mut ())?;
     let f2_star = run2.result.objective;
     let p0 = point(first, against, None);
     let f2_top = p0.against;
@@ -193,7 +193,7 @@ pub fn front(study: &Study, first: &Run, spec: &ParetoSpec) -> Result<Front, Opt
                 },
                 ..sk.clone()
             };
-            let mut run = optimise_from(&first, &pk, bk.clone(), &x0, None)?;
+            let mut run = optimise_from(&first, &pk, bk.clone(), &x0, &mut ())?;
             // Restarts when a solve ends short of convergence: from its own
             // reported point (a fresh trust region and Hessian), then from
             // the f₂ optimum, which is feasible for every ε.
@@ -201,7 +201,7 @@ pub fn front(study: &Study, first: &Run, spec: &ParetoSpec) -> Result<Front, Opt
                 if run.result.status == Status::Converged {
                     break;
                 }
-                let retry = optimise_from(&sk, &pk, bk.clone(), &x, None)?;
+                let retry = optimise_from(&sk, &pk, bk.clone(), &x, &mut ())?;
                 if retry.result.status == Status::Converged
                     || retry.result.objective < run.result.objective
                 {
@@ -224,7 +224,7 @@ pub fn front(study: &Study, first: &Run, spec: &ParetoSpec) -> Result<Front, Opt
         against_optimum_status: run2.result.status,
         knee: knee(&pairs),
         points,
-        wall_time_s: start.elapsed().as_secs_f64(),
+        wall_time_s: start.seconds(),
     })
 }
 

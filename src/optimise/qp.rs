@@ -19,9 +19,7 @@
 //! Clarabel reads only the upper triangle of P; only that is passed.
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettings, DefaultSolver, IPSolver, SolverJSONReadWrite, SolverStatus, SupportedConeT,
-};
+use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 
 /// Damping ε of the step, objective units per mm².
 pub const DAMPING: f64 = 1e-7;
@@ -346,10 +344,34 @@ fn solver(data: &QpData) -> Result<DefaultSolver<f64>, QpRefused> {
         .map_err(|e| QpRefused(e.to_string()))
 }
 
-/// Writes the QP with Clarabel's own format (P, q, A, b, cones, settings).
-pub fn save(data: &QpData, file: &mut std::fs::File) -> Result<(), std::io::Error> {
-    let s = solver(data).map_err(|e| std::io::Error::other(e.0))?;
-    s.save_to_file(file)
+/// The QP in Clarabel's own JSON format (P, q, A, b, cones, settings;
+/// what `DefaultSolver::save_to_file` writes, which `load_from_file`
+/// reads), into `out`. Settings Clarabel cannot write (infinite limits) are
+/// left out: the reader takes their defaults.
+pub fn save(data: &QpData, out: &mut Vec<u8>) -> Result<(), std::io::Error> {
+    #[allow(non_snake_case)]
+    #[derive(serde::Serialize)]
+    struct Json<'a> {
+        P: &'a clarabel::algebra::CscMatrix<f64>,
+        q: &'a [f64],
+        A: &'a clarabel::algebra::CscMatrix<f64>,
+        b: &'a [f64],
+        cones: Vec<SupportedConeT<f64>>,
+        settings: serde_json::Value,
+    }
+    let mut settings = serde_json::to_value(settings()).map_err(std::io::Error::other)?;
+    if let Some(m) = settings.as_object_mut() {
+        m.retain(|_, v| !v.is_null());
+    }
+    let json = Json {
+        P: &data.p,
+        q: &data.q,
+        A: &data.a,
+        b: &data.b,
+        cones: vec![SupportedConeT::NonnegativeConeT(data.b.len())],
+        settings,
+    };
+    serde_json::to_writer(out, &json).map_err(std::io::Error::other)
 }
 
 /// Solves a QP with Clarabel (quiet); `Err` only if Clarabel refuses the data.

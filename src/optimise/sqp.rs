@@ -29,14 +29,13 @@ use super::kkt::{
     constraint_multipliers, inequalities, inequality_values, l1_violation, lagrangian_gradient,
     max_violation, projected_gradient_norm, Inequality, Snapshot, Tracker,
 };
+use super::observer::{Observer, QpDump};
 use super::problem::{Evaluation, Problem, Structure};
 use super::qp::{
     build, save, solve as solve_qp, Form, LinearInequality, ObjectiveModel, QpSolution,
 };
 use super::result::{OptimisationResult, Status};
 use super::settings::SolverSettings;
-use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 const INITIAL_RADIUS_MM: f64 = 1.0;
 const MIN_RADIUS_MM: f64 = 1e-10;
@@ -255,7 +254,7 @@ struct Sqp<'p, P: Problem> {
     iterations: usize,
     evaluations: usize,
     qp_count: usize,
-    dump: Option<PathBuf>,
+    observer: &'p mut dyn Observer,
     tracker: Tracker,
     last: Option<Snapshot>,
     log: Vec<String>,
@@ -275,33 +274,29 @@ impl<P: Problem> Sqp<'_, P> {
     }
 
     fn dump(&mut self, data: &super::qp::QpData) {
-        let Some(dir) = self.dump.clone() else {
+        if !self.observer.wants_qps() {
             return;
-        };
-        let write = || -> std::io::Result<()> {
-            let mut f = std::fs::File::create(dir.join(format!("qp_{:04}.json", self.qp_count)))?;
-            save(data, &mut f)?;
-            let extra = serde_json::json!({
-                "iteration": self.iterations,
-                "x": self.x,
-                "trust_radius": data.trust_radius,
-                "penalty": data.penalty,
-                "step_variables": self.x.len(),
-                "inequality_rows": data.inequality_rows,
-                "box_rows": [data.box_rows.start, data.box_rows.end],
-            });
-            std::fs::write(
-                dir.join(format!("qp_{:04}_step.json", self.qp_count)),
-                extra.to_string(),
-            )
-        };
-        if let Err(e) = write() {
-            self.log.push(format!(
-                "--dump-qp {}: {e}; no further QPs are written",
-                dir.display()
-            ));
-            self.dump = None;
         }
+        let mut problem = Vec::new();
+        if let Err(e) = save(data, &mut problem) {
+            self.log
+                .push(format!("QP {}: cannot be written: {e}", self.qp_count));
+            return;
+        }
+        let step = serde_json::json!({
+            "iteration": self.iterations,
+            "x": self.x,
+            "trust_radius": data.trust_radius,
+            "penalty": data.penalty,
+            "step_variables": self.x.len(),
+            "inequality_rows": data.inequality_rows,
+            "box_rows": [data.box_rows.start, data.box_rows.end],
+        });
+        self.observer.qp(QpDump {
+            index: self.qp_count,
+            problem,
+            step,
+        });
     }
 
     fn step_bounds(&self) -> (Vec<f64>, Vec<f64>) {
@@ -485,17 +480,16 @@ impl<P: Problem> Sqp<'_, P> {
     }
 }
 
-/// Runs the SQP method from `x0` (clamped to the box). With `dump`, every
-/// QP is written to that folder in Clarabel's JSON format
-/// (`qp_NNNN.json`), with the step's context beside it
-/// (`qp_NNNN_step.json`). `Err` only when the starting point is rejected.
+/// Runs the SQP method from `x0` (clamped to the box); every QP goes to
+/// `observer` in Clarabel's JSON format with the step's context. `Err`
+/// only when the starting point is rejected.
 pub fn solve<P: Problem>(
     problem: &P,
     x0: &[f64],
     settings: &SolverSettings,
-    dump: Option<&Path>,
+    observer: &mut dyn Observer,
 ) -> Result<OptimisationResult, P::Rejection> {
-    let t0 = Instant::now();
+    let t0 = crate::clock::Stopwatch::start();
     let (lower, upper) = (problem.bounds().0.to_vec(), problem.bounds().1.to_vec());
     let n = lower.len();
     let x: Vec<f64> = x0
@@ -524,7 +518,7 @@ pub fn solve<P: Problem>(
         iterations: 0,
         evaluations: 1,
         qp_count: 0,
-        dump: dump.map(Path::to_path_buf),
+        observer,
         tracker: Tracker::default(),
         last: None,
         log: Vec::new(),
@@ -557,7 +551,7 @@ pub fn solve<P: Problem>(
             polished.log = m.log;
             polished.iterations += m.iterations;
             polished.evaluations += m.evaluations;
-            polished.wall_time_s = t0.elapsed().as_secs_f64();
+            polished.wall_time_s = t0.seconds();
             return Ok(polished);
         }
     }
@@ -596,7 +590,7 @@ pub fn solve<P: Problem>(
         iterations: m.iterations,
         outer_iterations: 0,
         evaluations: m.evaluations,
-        wall_time_s: t0.elapsed().as_secs_f64(),
+        wall_time_s: t0.seconds(),
         log: m.log,
     })
 }

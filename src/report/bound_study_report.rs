@@ -4,13 +4,9 @@
 
 use super::error::{json, ReportError};
 use super::format::{csv, fixed};
-use crate::study::{BoundStudy, CaseKind, CaseOutcome, CaseStatus};
-use serde::Serialize;
+use crate::analysis::bound_study::{improvement, BoundStudyResult};
+use crate::study::CaseKind;
 use std::fmt::Write;
-
-fn improvement(o: &CaseOutcome) -> f64 {
-    100.0 * (o.objective_baseline - o.objective_optimum) / o.objective_baseline
-}
 
 fn f9(v: f64) -> String {
     if v.is_finite() {
@@ -20,144 +16,7 @@ fn f9(v: f64) -> String {
     }
 }
 
-/// One point of the trade-off curve.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct TradeoffPoint {
-    pub half_width_mm: f64,
-    pub optimum: f64,
-    pub improvement_pct: f64,
-    pub status: &'static str,
-}
-
-/// One ranked subset.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RankedSubset {
-    pub rank: usize,
-    pub variables: String,
-    pub size: usize,
-    pub optimum: f64,
-    pub improvement_pct: f64,
-    pub status: &'static str,
-}
-
-/// A case that could not run.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct FailedCase {
-    pub case: String,
-    pub error: String,
-}
-
-/// The typed summary of a bound study (`summary.json`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct BoundStudySummary {
-    pub name: String,
-    pub base_study: String,
-    pub objective: String,
-    pub unit: &'static str,
-    pub baseline: f64,
-    pub cases: usize,
-    pub converged: usize,
-    pub tradeoff: Vec<TradeoffPoint>,
-    pub subsets_ranked: Vec<RankedSubset>,
-    pub failed: Vec<FailedCase>,
-    pub threads: usize,
-    pub wall_time_s: f64,
-}
-
-/// The bound study's results, ready to write.
-pub struct BoundStudyReport<'a> {
-    pub study: &'a BoundStudy,
-    pub outcomes: &'a [CaseOutcome],
-    pub wall_time_s: f64,
-    pub threads: usize,
-}
-
-impl BoundStudyReport<'_> {
-    fn boxes(&self) -> Vec<(f64, &CaseOutcome)> {
-        self.outcomes
-            .iter()
-            .filter_map(|o| match o.kind {
-                CaseKind::Box { half_width } => Some((half_width, o)),
-                _ => None,
-            })
-            .collect()
-    }
-
-    /// Subset cases, best first: converged before the rest, then by optimum.
-    pub fn ranked_subsets(&self) -> Vec<&CaseOutcome> {
-        let mut v: Vec<&CaseOutcome> = self
-            .outcomes
-            .iter()
-            .filter(|o| matches!(o.kind, CaseKind::Subset { .. }))
-            .collect();
-        v.sort_by(|a, b| {
-            b.status
-                .is_converged()
-                .cmp(&a.status.is_converged())
-                .then(a.objective_optimum.total_cmp(&b.objective_optimum))
-                .then(a.label.cmp(&b.label))
-        });
-        v
-    }
-
-    pub fn summary(&self) -> BoundStudySummary {
-        let base = &self.study.base;
-        BoundStudySummary {
-            name: self.study.name.clone(),
-            base_study: base.name.clone(),
-            objective: base.objective.metric.name(),
-            unit: base.objective.metric.unit(),
-            baseline: self
-                .outcomes
-                .iter()
-                .map(|o| o.objective_baseline)
-                .find(|v| v.is_finite())
-                .unwrap_or(f64::NAN),
-            cases: self.outcomes.len(),
-            converged: self
-                .outcomes
-                .iter()
-                .filter(|o| o.status.is_converged())
-                .count(),
-            tradeoff: self
-                .boxes()
-                .iter()
-                .map(|(h, o)| TradeoffPoint {
-                    half_width_mm: *h,
-                    optimum: o.objective_optimum,
-                    improvement_pct: improvement(o),
-                    status: o.status.name(),
-                })
-                .collect(),
-            subsets_ranked: self
-                .ranked_subsets()
-                .iter()
-                .enumerate()
-                .map(|(r, o)| RankedSubset {
-                    rank: r + 1,
-                    variables: o.label.clone(),
-                    size: o.variables.len(),
-                    optimum: o.objective_optimum,
-                    improvement_pct: improvement(o),
-                    status: o.status.name(),
-                })
-                .collect(),
-            failed: self
-                .outcomes
-                .iter()
-                .filter_map(|o| match &o.status {
-                    CaseStatus::Failed(e) => Some(FailedCase {
-                        case: o.label.clone(),
-                        error: e.to_string(),
-                    }),
-                    _ => None,
-                })
-                .collect(),
-            threads: self.threads,
-            wall_time_s: self.wall_time_s,
-        }
-    }
-
+impl BoundStudyResult {
     pub fn cases_csv(&self) -> Vec<u8> {
         let base = &self.study.base;
         let mut header: Vec<String> = [
@@ -276,7 +135,7 @@ impl BoundStudyReport<'_> {
 
     /// The answer in words.
     pub fn answer(&self) -> String {
-        let s = self.summary();
+        let s = &self.summary;
         let mut t = String::new();
         if let (Some(first), Some(last)) = (s.tradeoff.first(), s.tradeoff.last()) {
             let _ = writeln!(
@@ -300,7 +159,7 @@ impl BoundStudyReport<'_> {
     }
 
     pub fn markdown(&self) -> String {
-        let s = self.summary();
+        let s = &self.summary;
         let base = &self.study.base;
         let mut t = format!(
             "# hpopt bound study: {}\n\nBase study: {} (objective {}, {} constraints, solver {}; sweep {:+.1} to {:+.1} mm in {} steps). {} cases in {:.2} s (threads: {}).\n\n",
@@ -351,7 +210,7 @@ impl BoundStudyReport<'_> {
             ("summary.md".to_string(), self.markdown().into_bytes()),
             (
                 "summary.json".to_string(),
-                json("summary.json", &self.summary())?,
+                json("summary.json", &self.summary)?,
             ),
         ])
     }

@@ -20,9 +20,9 @@
 
 use super::error::ReportError;
 use super::plots::{PlotError, COLOURS};
+use crate::analysis::Posed;
 use crate::geometry::{Geometry, Mounting, Role};
-use crate::kinematics::{KinematicState, NewtonSettings};
-use crate::metrics::{evaluate_state, Metric};
+use crate::metrics::Metric;
 use nalgebra::{Vector2, Vector3};
 use plotters::prelude::*;
 
@@ -31,12 +31,6 @@ const SIZE: (u32, u32) = (1000, 640);
 const LEGEND_PX: u32 = 270;
 /// Reach of a construction line toward a centre at infinity, mm.
 const FAR_LINE_MM: f64 = 3000.0;
-
-/// One design to draw.
-pub struct Drawn<'a> {
-    pub label: String,
-    pub geo: &'a Geometry,
-}
 
 #[derive(Clone, Copy, PartialEq)]
 enum Style {
@@ -107,10 +101,9 @@ fn ray(p: Vector3<f64>, q: Option<Vector3<f64>>, dir: Vector3<f64>) -> Seg {
     seg(p, b, Style::Construction)
 }
 
-fn picture(geo: &Geometry) -> Result<Picture, String> {
-    let st = KinematicState::design(geo, &NewtonSettings::default()).map_err(|e| e.to_string())?;
+fn picture(posed: &Posed) -> Picture {
+    let (geo, st, row) = (&posed.geometry, &posed.state, &posed.row);
     let pl = st.placement(geo);
-    let row = evaluate_state(geo, &st);
     let ax = geo.axes();
     let mut segs = Vec::new();
     let arm_rods: Vec<usize> = geo.arms().iter().flat_map(|a| a.rods).collect();
@@ -259,7 +252,7 @@ fn picture(geo: &Geometry) -> Result<Picture, String> {
         let dir = ax.forward + ax.up * slope;
         side.push(ray(from, svic, dir));
     }
-    Ok(Picture {
+    Picture {
         segs,
         front,
         side,
@@ -267,7 +260,7 @@ fn picture(geo: &Geometry) -> Result<Picture, String> {
         side_marks,
         extent,
         notes,
-    })
+    }
 }
 
 /// `c` blended 40 % toward white.
@@ -613,20 +606,10 @@ fn draw_view(
 
 /// The three views of the designs (the first is the baseline; joints moved
 /// by the last are marked): (file, SVG).
-pub fn mechanism_views(sets: &[Drawn]) -> Result<Vec<(String, String)>, ReportError> {
-    let pics: Vec<(String, Picture)> = sets
-        .iter()
-        .map(|d| {
-            picture(d.geo)
-                .map(|p| (d.label.clone(), p))
-                .map_err(|m| PlotError {
-                    file: "front_view.svg".into(),
-                    message: format!("{}: {m}", d.label),
-                })
-        })
-        .collect::<Result<_, _>>()?;
+pub fn mechanism_views(sets: &[&Posed]) -> Result<Vec<(String, String)>, ReportError> {
+    let pics: Vec<(String, Picture)> = sets.iter().map(|d| (d.label.clone(), picture(d))).collect();
     let moves = match sets {
-        [first, .., last] => moved(first.geo, last.geo),
+        [first, .., last] => moved(&first.geometry, &last.geometry),
         _ => Vec::new(),
     };
     let mut out = Vec::new();

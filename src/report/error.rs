@@ -4,7 +4,7 @@
 pub enum ReportError {
     #[error(transparent)]
     NonFinite(#[from] super::format::NonFinite),
-    #[cfg(feature = "cli")]
+    #[cfg(feature = "plots")]
     #[error(transparent)]
     Plot(#[from] super::plots::PlotError),
     #[error("cannot write {file} as TOML: {message}")]

@@ -7,18 +7,19 @@
 //! `cli` feature ([`pages`], [`plots`]).
 
 pub mod bound_study_report;
-#[cfg(feature = "cli")]
+#[cfg(feature = "plots")]
 pub mod curves;
-#[cfg(feature = "cli")]
+#[cfg(feature = "plots")]
 pub mod drawing;
 pub mod error;
 pub mod format;
 pub mod html;
+#[cfg(feature = "fs")]
 pub mod output;
-#[cfg(feature = "cli")]
+#[cfg(feature = "plots")]
 pub mod pages;
 pub mod pareto_report;
-#[cfg(feature = "cli")]
+#[cfg(feature = "plots")]
 pub mod plots;
 pub mod roll_report;
 pub mod run_report;
@@ -27,4 +28,5 @@ pub mod sweep_report;
 pub mod tolerance_report;
 
 pub use error::ReportError;
+#[cfg(feature = "fs")]
 pub use output::{is_result_dir, write_file_atomic, write_result_dir, OutputError, MARKER};

@@ -3,9 +3,12 @@
 //! Every command writes its own folder whole: the files go into a hidden
 //! staging folder beside the target, then one atomic step puts them in
 //! place — `rename` when the target does not exist, `renameat2` with
-//! `RENAME_EXCHANGE` (through rustix) when it does, after which the old
-//! result (now at the staging path) is removed. A kill at any moment leaves
-//! the old complete result or the new complete one. Writers of one folder
+//! `RENAME_EXCHANGE` (through rustix, on Linux) when it does, after which
+//! the old result (now at the staging path) is removed. A kill at any
+//! moment leaves the old complete result or the new complete one. Where
+//! there is no atomic exchange (other platforms, some filesystems) the old
+//! folder is renamed aside first: a kill between the two renames leaves
+//! the new result complete and the old one at `<staging>.old`. Writers of one folder
 //! are serialised by a lock file beside it; stale staging folders of an
 //! earlier killed run are removed under the lock.
 //!
@@ -205,24 +208,14 @@ fn stage_and_swap(
     if !abs.exists() {
         return std::fs::rename(staging, abs).map_err(io(dir));
     }
-    match rustix::fs::renameat_with(
-        rustix::fs::CWD,
-        staging,
-        rustix::fs::CWD,
-        abs,
-        rustix::fs::RenameFlags::EXCHANGE,
-    ) {
+    match exchange(staging, abs) {
         Ok(()) => {
             // The old result now sits at the staging path.
             let _ = std::fs::remove_dir_all(staging);
             Ok(())
         }
-        Err(e)
-            if e == rustix::io::Errno::INVAL
-                || e == rustix::io::Errno::NOSYS
-                || e == rustix::io::Errno::NOTSUP =>
-        {
-            // No atomic exchange on this filesystem: two renames.
+        Err(Exchange::Unsupported) => {
+            // No atomic exchange here: two renames.
             let old = PathBuf::from(format!("{}.old", staging.display()));
             std::fs::rename(abs, &old).map_err(io(dir))?;
             if let Err(e) = std::fs::rename(staging, abs) {
@@ -232,8 +225,35 @@ fn stage_and_swap(
             let _ = std::fs::remove_dir_all(&old);
             Ok(())
         }
-        Err(e) => Err(io(dir)(std::io::Error::from(e))),
+        Err(Exchange::Failed(e)) => Err(io(dir)(e)),
     }
+}
+
+/// Why two folders could not be swapped in one step.
+enum Exchange {
+    /// The platform or filesystem has no atomic exchange.
+    Unsupported,
+    Failed(std::io::Error),
+}
+
+/// Swaps two existing paths atomically: `renameat2(RENAME_EXCHANGE)` on
+/// Linux; elsewhere unsupported (the caller falls back to two renames).
+#[cfg(target_os = "linux")]
+fn exchange(a: &Path, b: &Path) -> Result<(), Exchange> {
+    use rustix::fs::{renameat_with, RenameFlags, CWD};
+    use rustix::io::Errno;
+    match renameat_with(CWD, a, CWD, b, RenameFlags::EXCHANGE) {
+        Ok(()) => Ok(()),
+        Err(e) if e == Errno::INVAL || e == Errno::NOSYS || e == Errno::NOTSUP => {
+            Err(Exchange::Unsupported)
+        }
+        Err(e) => Err(Exchange::Failed(std::io::Error::from(e))),
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn exchange(_: &Path, _: &Path) -> Result<(), Exchange> {
+    Err(Exchange::Unsupported)
 }
 
 /// Writes one file atomically (a temporary file beside it, then `rename`).

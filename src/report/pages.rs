@@ -2,18 +2,19 @@
 //! of the typed results of [`super::sweep_report`], [`super::run_report`],
 //! [`super::sensitivity_report`] and [`super::bound_study_report`].
 
-use super::bound_study_report::BoundStudyReport;
 use super::curves::{curve_plots, CurveSet};
-use super::drawing::{mechanism_views, Drawn};
+use super::drawing::mechanism_views;
 use super::error::ReportError;
 use super::format::fixed;
 use super::html::{esc, links, page, para, table};
 use super::plots::{bar_chart, line_chart, Chart, Limit, Series};
-use super::roll_report::RollData;
-use super::run_report::{variable_note, verdict, RunData};
-use super::sensitivity_report::{SensitivityData, TABLE1_CAPTION};
-use super::sweep_report::SweepData;
-use super::tolerance_report::ToleranceData;
+use super::run_report::{variable_note, verdict};
+use super::sensitivity_report::TABLE1_CAPTION;
+use crate::analysis::run::RunResult;
+use crate::analysis::sensitivity::SensitivityResult;
+use crate::analysis::RollResult;
+use crate::analysis::{BoundStudyResult, ToleranceResult};
+use crate::analysis::{Posed, SweepResult};
 use crate::metrics::roll::RollStep;
 use crate::metrics::{Metric, MetricRow};
 use crate::optimise::measures::{Measure, StudyMetric};
@@ -21,7 +22,7 @@ use crate::optimise::measures::{Measure, StudyMetric};
 type Files = Vec<(String, Vec<u8>)>;
 
 /// The front, side and top views of these designs, pushed as files.
-fn views(files: &mut Files, sets: &[Drawn]) -> Result<Vec<String>, ReportError> {
+fn views(files: &mut Files, sets: &[&Posed]) -> Result<Vec<String>, ReportError> {
     Ok(push_svgs(files, mechanism_views(sets)?))
 }
 
@@ -66,7 +67,7 @@ fn steer_plots(rows: &[MetricRow]) -> Result<Vec<(String, String)>, ReportError>
 }
 
 /// The plots and report of a sweep (appended to its data files).
-pub fn sweep_pages(d: &SweepData, files: &mut Files) -> Result<(), ReportError> {
+pub fn sweep_pages(d: &SweepResult, files: &mut Files) -> Result<(), ReportError> {
     let label = if d.velocity.is_some() {
         "velocity method"
     } else {
@@ -75,10 +76,10 @@ pub fn sweep_pages(d: &SweepData, files: &mut Files) -> Result<(), ReportError> 
     let mut plots = push_svgs(
         files,
         curve_plots(
-            d.geo,
+            &d.geometry,
             &[CurveSet {
                 label: label.into(),
-                rows: d.rows,
+                rows: &d.rows,
             }],
             &|_| Vec::new(),
         )?,
@@ -120,16 +121,10 @@ pub fn sweep_pages(d: &SweepData, files: &mut Files) -> Result<(), ReportError> 
             )],
         ));
     }
-    if let Some(steer) = d.steer {
+    if let Some(steer) = &d.steer {
         plots.extend(push_svgs(files, steer_plots(steer)?));
     }
-    plots.extend(views(
-        files,
-        &[Drawn {
-            label: d.geo.name().to_string(),
-            geo: d.geo,
-        }],
-    )?);
+    plots.extend(views(files, &[&d.picture])?);
     let data: Vec<String> = files
         .iter()
         .map(|(n, _)| n.clone())
@@ -144,13 +139,17 @@ pub fn sweep_pages(d: &SweepData, files: &mut Files) -> Result<(), ReportError> 
     ];
     files.push((
         "report.html".into(),
-        page(&format!("hpopt sweep: {}", d.geo.name()), &sections, &plots),
+        page(
+            &format!("hpopt sweep: {}", d.geometry.name()),
+            &sections,
+            &plots,
+        ),
     ));
     Ok(())
 }
 
 /// The plots and report of a sensitivity analysis.
-pub fn sensitivity_pages(d: &SensitivityData, files: &mut Files) -> Result<(), ReportError> {
+pub fn sensitivity_pages(d: &SensitivityResult, files: &mut Files) -> Result<(), ReportError> {
     let shown: Vec<_> = d.ranking.iter().take(d.top.max(1)).collect();
     let bars = bar_chart(
         "sensitivity_ranking.svg",
@@ -168,26 +167,20 @@ pub fn sensitivity_pages(d: &SensitivityData, files: &mut Files) -> Result<(), R
         ),
         &shown
             .iter()
-            .map(|i| d.geo.coordinate_name(i.coordinate))
+            .map(|i| d.geometry.coordinate_name(i.coordinate))
             .collect::<Vec<_>>(),
         &shown.iter().map(|i| i.rms).collect::<Vec<_>>(),
     )?;
     let mut plots = push_svgs(files, vec![("sensitivity_ranking.svg".into(), bars)]);
-    plots.extend(views(
-        files,
-        &[Drawn {
-            label: d.geo.name().to_string(),
-            geo: d.geo,
-        }],
-    )?);
+    plots.extend(views(files, &[&d.picture])?);
     let mut sections = Vec::new();
-    if let Some(t) = d.table {
+    if let Some(t) = &d.table {
         let rows: Vec<Vec<String>> = t
             .rows
             .iter()
             .map(|(p, v)| {
                 vec![
-                    d.geo.point_name(*p).to_string(),
+                    d.geometry.point_name(*p).to_string(),
                     format!("{:.4e}", v[0]),
                     format!("{:.4e}", v[1]),
                     format!("{:.4e}", v[2]),
@@ -222,7 +215,7 @@ pub fn sensitivity_pages(d: &SensitivityData, files: &mut Files) -> Result<(), R
     files.push((
         "report.html".into(),
         page(
-            &format!("hpopt sensitivity: {}", d.geo.name()),
+            &format!("hpopt sensitivity: {}", d.geometry.name()),
             &sections,
             &plots,
         ),
@@ -231,8 +224,8 @@ pub fn sensitivity_pages(d: &SensitivityData, files: &mut Files) -> Result<(), R
 }
 
 /// The plots and report of a run or relocation.
-pub fn run_pages(d: &RunData, files: &mut Files) -> Result<(), ReportError> {
-    let o = d.outcome;
+pub fn run_pages(d: &RunResult, files: &mut Files) -> Result<(), ReportError> {
+    let o = &d.outcome;
     let limits = |m: Metric| -> Vec<Limit> {
         d.study
             .constraints
@@ -269,19 +262,7 @@ pub fn run_pages(d: &RunData, files: &mut Files) -> Result<(), ReportError> {
         },
     ];
     let mut plots = push_svgs(files, curve_plots(&d.study.geometry, &sets, &limits)?);
-    plots.extend(views(
-        files,
-        &[
-            Drawn {
-                label: "baseline".into(),
-                geo: &d.baseline.geometry,
-            },
-            Drawn {
-                label: o.label.into(),
-                geo: &d.candidate.geometry,
-            },
-        ],
-    )?);
+    plots.extend(views(files, &[&d.pictures[0], &d.pictures[1]])?);
     let num = |v: f64| fixed(v, 6);
     let mut sections = vec![(
         "Status".to_string(),
@@ -438,8 +419,8 @@ pub fn run_pages(d: &RunData, files: &mut Files) -> Result<(), ReportError> {
 const SUBSETS_SHOWN: usize = 30;
 
 /// The plots and report of a bound study.
-pub fn bound_study_pages(r: &BoundStudyReport, files: &mut Files) -> Result<(), ReportError> {
-    let s = r.summary();
+pub fn bound_study_pages(r: &BoundStudyResult, files: &mut Files) -> Result<(), ReportError> {
+    let s = &r.summary;
     let mut plots = Vec::new();
     if !s.tradeoff.is_empty() {
         let x: Vec<f64> = s.tradeoff.iter().map(|p| p.half_width_mm).collect();
@@ -480,35 +461,7 @@ pub fn bound_study_pages(r: &BoundStudyReport, files: &mut Files) -> Result<(), 
         )?;
         plots.extend(push_svgs(files, vec![("subsets.svg".into(), svg)]));
     }
-    // The best case of the widest box against the baseline.
-    let base = &r.study.base.geometry;
-    let best = r
-        .outcomes
-        .iter()
-        .filter(|o| matches!(o.kind, crate::study::CaseKind::Box { .. }) && !o.optimum.is_empty())
-        .filter(|o| o.objective_optimum.is_finite())
-        .max_by(|a, b| {
-            let hw = |o: &crate::study::CaseOutcome| match o.kind {
-                crate::study::CaseKind::Box { half_width } => half_width,
-                _ => 0.0,
-            };
-            hw(a).total_cmp(&hw(b))
-        })
-        .and_then(|o| {
-            base.with_coordinates(&o.optimum)
-                .ok()
-                .map(|g| (o.label.clone(), g))
-        });
-    let mut sets = vec![Drawn {
-        label: "baseline".into(),
-        geo: base,
-    }];
-    if let Some((label, g)) = &best {
-        sets.push(Drawn {
-            label: format!("optimum, {label}"),
-            geo: g,
-        });
-    }
+    let sets: Vec<&Posed> = r.pictures.iter().collect();
     plots.extend(views(files, &sets)?);
     let trade: Vec<Vec<String>> = s
         .tradeoff
@@ -571,7 +524,7 @@ pub fn bound_study_pages(r: &BoundStudyReport, files: &mut Files) -> Result<(), 
 }
 
 /// The plots and report of a roll sweep.
-pub fn roll_pages(d: &RollData, files: &mut Files) -> Result<(), ReportError> {
+pub fn roll_pages(d: &RollResult, files: &mut Files) -> Result<(), ReportError> {
     let roll: Vec<f64> = d.steps.iter().map(|s| s.roll_deg).collect();
     let col = |f: &dyn Fn(&RollStep) -> f64| -> Vec<f64> { d.steps.iter().map(f).collect() };
     let (cl, cr) = (
@@ -668,13 +621,7 @@ pub fn roll_pages(d: &RollData, files: &mut Files) -> Result<(), ReportError> {
         )?,
     ));
     let mut plots = push_svgs(files, svgs);
-    plots.extend(views(
-        files,
-        &[Drawn {
-            label: d.geo.name().to_string(),
-            geo: d.geo,
-        }],
-    )?);
+    plots.extend(views(files, &[&d.picture])?);
     let data: Vec<String> = files
         .iter()
         .map(|(n, _)| n.clone())
@@ -693,20 +640,24 @@ pub fn roll_pages(d: &RollData, files: &mut Files) -> Result<(), ReportError> {
     ];
     files.push((
         "report.html".into(),
-        page(&format!("hpopt roll: {}", d.geo.name()), &sections, &plots),
+        page(
+            &format!("hpopt roll: {}", d.geometry.name()),
+            &sections,
+            &plots,
+        ),
     ));
     Ok(())
 }
 
 /// The envelope plots and report of a tolerance analysis.
-pub fn tolerance_pages(d: &ToleranceData, files: &mut Files) -> Result<(), ReportError> {
-    let a = d.analysis;
+pub fn tolerance_pages(d: &ToleranceResult, files: &mut Files) -> Result<(), ReportError> {
+    let a = &d.analysis;
     let travel: Vec<f64> = d.linear.nominal.iter().map(|r| r[Metric::Travel]).collect();
     let mut svgs = Vec::new();
     for (ci, &m) in a.curves.iter().enumerate() {
         // Drawn about the nominal curve: the bands are a few hundredths of
         // the curve's own range and would vanish on its scale.
-        let st = d.curve_stats(ci);
+        let st = &d.curve_stats[ci];
         let nominal: Vec<f64> = d.linear.nominal.iter().map(|r| r[m]).collect();
         let lo: Vec<f64> = d.linear.sigma.iter().map(|s| -3.0 * s[m]).collect();
         let hi: Vec<f64> = d.linear.sigma.iter().map(|s| 3.0 * s[m]).collect();
@@ -752,7 +703,7 @@ pub fn tolerance_pages(d: &ToleranceData, files: &mut Files) -> Result<(), Repor
         svgs.push((file, svg));
     }
     let plots = push_svgs(files, svgs);
-    let s = d.summary();
+    let s = &d.summary;
     let mut sections = vec![(
         "Summary".to_string(),
         format!("<pre>{}</pre>", esc(&d.text())),

@@ -8,7 +8,7 @@
 use super::error::{json, ReportError};
 use super::format::{check_numbers, csv, fixed};
 use super::html::{esc, table};
-#[cfg(feature = "cli")]
+#[cfg(feature = "plots")]
 use super::plots::{line_chart, Chart, Marker, Series};
 use crate::optimise::pareto::Front;
 use crate::optimise::Study;
@@ -70,7 +70,7 @@ impl ParetoData<'_> {
     }
 
     /// `pareto.svg`.
-    #[cfg(feature = "cli")]
+    #[cfg(feature = "plots")]
     pub fn svg(&self) -> Result<String, ReportError> {
         let f = self.front;
         let (u1, u2) = self.units();

@@ -5,11 +5,7 @@
 
 use super::error::{json, ReportError};
 use super::format::{check_numbers, csv, fixed};
-use crate::geometry::Geometry;
-use crate::kinematics::SweepSpec;
-use crate::metrics::roll::RollStep;
-use crate::metrics::{Metric, MetricRow};
-use serde::Serialize;
+use crate::analysis::roll::RollResult;
 use std::fmt::Write;
 
 /// The columns of `roll.csv`.
@@ -27,86 +23,10 @@ pub const ROLL_COLUMNS: [&str; 11] = [
     "link_length_error_mm",
 ];
 
-/// What a roll sweep computed.
-pub struct RollData<'a> {
-    pub geo: &'a Geometry,
-    pub roll: SweepSpec,
-    pub steps: &'a [RollStep],
-    /// The catalogue at design (roll camber, roll steer, Eq. 18).
-    pub design: MetricRow,
-}
-
-/// The typed summary (`summary.json`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RollSummary {
-    pub geometry: String,
-    pub family: &'static str,
-    pub frame: &'static str,
-    /// The side of the corner in the file (its mirror is the other).
-    pub corner_side: &'static str,
-    pub roll_deg: [f64; 2],
-    pub steps: usize,
-    /// Camber to ground of the wheel going into bump per degree of roll.
-    pub roll_camber_deg_per_deg: f64,
-    /// Mean steer angle (+ left) per degree of roll (+ left side up).
-    pub roll_steer_deg_per_deg: f64,
-    /// The paper's Eq. (18) at design, mm above the road.
-    pub roll_centre_height_eq18_mm: f64,
-    /// The kinematic roll centre at zero roll (if the range has it).
-    pub roll_centre_height_design_mm: Option<f64>,
-    /// Travel of the right wheel at the largest roll angle, mm.
-    pub travel_at_max_roll_mm: f64,
-    /// Range of the roll centre's lateral coordinate and height over the sweep.
-    pub roll_centre_y_range_mm: Option<[f64; 2]>,
-    pub roll_centre_height_range_mm: Option<[f64; 2]>,
-    /// Steps without a roll centre (parallel lines; empty cells).
-    pub roll_centre_at_infinity: usize,
-}
-
-fn range(v: impl Iterator<Item = f64>) -> Option<[f64; 2]> {
-    v.fold(None, |acc, x| match acc {
-        None => Some([x, x]),
-        Some([a, b]) => Some([a.min(x), b.max(x)]),
-    })
-}
-
-impl RollData<'_> {
-    pub fn summary(&self) -> RollSummary {
-        let geo = self.geo;
-        let last = self.steps.last();
-        RollSummary {
-            geometry: geo.name().to_string(),
-            family: geo.family().name(),
-            frame: geo.frame().name(),
-            corner_side: geo.side().name(),
-            roll_deg: [self.roll.min, self.roll.max],
-            steps: self.roll.steps,
-            roll_camber_deg_per_deg: self.design[Metric::RollCamber],
-            roll_steer_deg_per_deg: self.design[Metric::RollSteer],
-            roll_centre_height_eq18_mm: self.design[Metric::RollCentreHeight],
-            roll_centre_height_design_mm: self
-                .steps
-                .iter()
-                .find(|s| s.roll_deg == 0.0)
-                .and_then(|s| s.roll_centre_height),
-            travel_at_max_roll_mm: last.map(|s| s.right_travel).unwrap_or(0.0),
-            roll_centre_y_range_mm: range(
-                self.steps.iter().filter_map(|s| s.roll_centre.map(|r| r.y)),
-            ),
-            roll_centre_height_range_mm: range(
-                self.steps.iter().filter_map(|s| s.roll_centre_height),
-            ),
-            roll_centre_at_infinity: self
-                .steps
-                .iter()
-                .filter(|s| s.roll_centre.is_none())
-                .count(),
-        }
-    }
-
+impl RollResult {
     /// The text `hpopt roll` prints.
     pub fn text(&self) -> String {
-        let s = self.summary();
+        let s = &self.summary;
         let mut t = String::new();
         let _ = writeln!(
             t,
@@ -154,7 +74,7 @@ impl RollData<'_> {
     }
 
     fn roll_csv(&self) -> Result<Vec<u8>, ReportError> {
-        for st in self.steps {
+        for st in &self.steps {
             check_numbers(
                 "roll.csv",
                 &[
@@ -191,7 +111,7 @@ impl RollData<'_> {
 
     /// Every data file (no plots).
     pub fn data_files(&self) -> Result<Vec<(String, Vec<u8>)>, ReportError> {
-        let s = self.summary();
+        let s = &self.summary;
         check_numbers(
             "summary.json",
             &[
@@ -202,7 +122,7 @@ impl RollData<'_> {
         )?;
         Ok(vec![
             ("roll.csv".to_string(), self.roll_csv()?),
-            ("summary.json".to_string(), json("summary.json", &s)?),
+            ("summary.json".to_string(), json("summary.json", s)?),
         ])
     }
 }

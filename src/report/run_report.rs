@@ -4,34 +4,26 @@
 
 use super::error::{json, ReportError};
 use super::format::{check_numbers, check_rows, csv, fixed};
+use crate::analysis::run::RunResult;
 use crate::config::write::{geometry_to_raw, study_to_raw, toml_text};
 use crate::metrics::Metric;
 use crate::optimise::outcome::RunOutcome;
-use crate::optimise::{Solved, Study};
 use std::fmt::Write;
 
-/// What a run or relocation report shows.
-pub struct RunData<'a> {
-    pub study: &'a Study,
-    pub outcome: &'a RunOutcome,
-    pub baseline: &'a Solved,
-    pub candidate: &'a Solved,
-    /// The study's Pareto front, when it asks for one.
-    pub pareto: Option<&'a crate::optimise::pareto::Front>,
-}
-
-impl<'a> RunData<'a> {
+impl RunResult {
     /// The front's report, if there is a front.
-    pub fn pareto(&self) -> Option<super::pareto_report::ParetoData<'a>> {
-        self.pareto.map(|front| super::pareto_report::ParetoData {
-            study: self.study,
-            front,
-        })
+    pub fn pareto(&self) -> Option<super::pareto_report::ParetoData<'_>> {
+        self.pareto
+            .as_ref()
+            .map(|front| super::pareto_report::ParetoData {
+                study: &self.study,
+                front,
+            })
     }
 }
 
 /// The metrics of `curves.csv`.
-pub fn curve_metrics(d: &RunData) -> Vec<Metric> {
+pub fn curve_metrics(d: &RunResult) -> Vec<Metric> {
     let mut v = vec![
         Metric::Camber,
         Metric::Toe,
@@ -84,10 +76,10 @@ pub fn variable_note(o: &RunOutcome, v: &crate::optimise::outcome::VariableOutco
     }
 }
 
-impl RunData<'_> {
+impl RunResult {
     /// The headline lines (terminal and reports).
     pub fn headline(&self) -> String {
-        let o = self.outcome;
+        let o = &self.outcome;
         let mut s = String::new();
         let kind = if o.result.is_some() {
             "optimisation"
@@ -136,7 +128,7 @@ impl RunData<'_> {
 
     /// The summary `hpopt run` prints.
     pub fn text(&self) -> String {
-        let o = self.outcome;
+        let o = &self.outcome;
         let mut s = self.headline();
         for v in &o.variables {
             let note = variable_note(o, v);
@@ -199,8 +191,8 @@ impl RunData<'_> {
 
     /// `summary.md`.
     pub fn markdown(&self) -> String {
-        let o = self.outcome;
-        let st = self.study;
+        let o = &self.outcome;
+        let st = &self.study;
         let mut s = String::new();
         let _ = writeln!(
             s,
@@ -378,8 +370,8 @@ impl RunData<'_> {
 
     /// Every data file (no plots): (name, contents).
     pub fn data_files(&self) -> Result<Vec<(String, Vec<u8>)>, ReportError> {
-        let st = self.study;
-        let o = self.outcome;
+        let st = &self.study;
+        let o = &self.outcome;
         check_numbers("summary.json", &o.numbers())?;
         let cols = curve_metrics(self);
         check_rows("curves.csv (baseline)", &cols, &self.baseline.rows)?;

@@ -5,51 +5,17 @@
 
 use super::error::{json, ReportError};
 use super::format::{check_numbers, csv};
+use crate::analysis::sensitivity::SensitivityResult;
 use crate::geometry::Geometry;
 use crate::metrics::Metric;
 use crate::sensitivity::paper_table::PaperTable;
-use crate::sensitivity::ranking::Influence;
-use crate::sensitivity::validation::ValidationCase;
-use crate::sensitivity::CurveSensitivities;
-use serde::Serialize;
 use std::fmt::Write;
 
 pub const TABLE1_CAPTION: &str = "Table 1 (the paper's Eq. 22 at design): sensitivity of the wheel centre's outward lateral motion per unit bump, d(outward y of B0)/dz, to each hard-point coordinate, in 1/mm (per mm of coordinate move). Positive: moving the coordinate +1 mm pushes the wheel-centre path outward in jounce.";
 
-/// What a sensitivity report shows.
-pub struct SensitivityData<'a> {
-    pub geo: &'a Geometry,
-    pub sens: &'a CurveSensitivities,
-    pub travels: Vec<f64>,
-    pub table: Option<&'a PaperTable>,
-    pub validation: &'a [ValidationCase],
-    pub metric: Metric,
-    pub ranking: &'a [Influence],
-    pub top: usize,
-}
-
-#[derive(Serialize)]
-struct RankedRow {
-    coordinate: String,
-    rms_per_mm: f64,
-    mean_per_mm: f64,
-    at_first_step_per_mm: f64,
-    at_last_step_per_mm: f64,
-}
-
-#[derive(Serialize)]
-struct Summary<'a> {
-    geometry: &'a str,
-    metric: &'static str,
-    coordinates: usize,
-    steps: usize,
-    table1: Option<Vec<(String, [f64; 3])>>,
-    ranking: Vec<RankedRow>,
-}
-
-impl SensitivityData<'_> {
+impl SensitivityResult {
     fn name(&self, c: crate::geometry::Coordinate) -> String {
-        self.geo.coordinate_name(c)
+        self.geometry.coordinate_name(c)
     }
 
     pub fn table1_csv(t: &PaperTable, geo: &Geometry) -> Vec<u8> {
@@ -95,7 +61,7 @@ impl SensitivityData<'_> {
             .iter()
             .map(|c| self.name(*c))
             .collect();
-        let metrics: Vec<Metric> = Metric::available_for(self.geo)
+        let metrics: Vec<Metric> = Metric::available_for(&self.geometry)
             .into_iter()
             .filter(|m| m.is_parameter())
             .collect();
@@ -184,7 +150,7 @@ impl SensitivityData<'_> {
 
     pub fn validation_csv(&self) -> Vec<u8> {
         let mut rows = Vec::new();
-        for c in self.validation {
+        for c in &self.validation {
             for r in &c.rows {
                 rows.push(vec![
                     self.name(c.coordinate),
@@ -215,7 +181,7 @@ impl SensitivityData<'_> {
     pub fn validation_text(&self) -> String {
         let mut s = String::new();
         let _ = writeln!(s, "Validation the paper's way (Fig. 15-16): joints moved, predicted (linear) against actual change:");
-        for c in self.validation {
+        for c in &self.validation {
             let _ = writeln!(
                 s,
                 "  {} {:+.1} mm (Table 1 {:+.4e}/mm): design slope d(outward y)/dz change predicted {:+.4e}, actual {:+.4e}",
@@ -245,8 +211,8 @@ impl SensitivityData<'_> {
     /// The text `hpopt sensitivity` prints.
     pub fn text(&self) -> String {
         let mut t = String::new();
-        if let Some(tab) = self.table {
-            t.push_str(&Self::table1_text(tab, self.geo));
+        if let Some(tab) = &self.table {
+            t.push_str(&Self::table1_text(tab, &self.geometry));
             t.push('\n');
         }
         t.push_str(&self.ranking_text());
@@ -271,10 +237,10 @@ impl SensitivityData<'_> {
             .collect();
         check_numbers("sensitivity_ranking.csv", &numbers)?;
         let mut files = Vec::new();
-        if let Some(t) = self.table {
+        if let Some(t) = &self.table {
             files.push((
                 "sensitivity_table1.csv".to_string(),
-                Self::table1_csv(t, self.geo),
+                Self::table1_csv(t, &self.geometry),
             ));
         }
         files.push(("sensitivity.csv".to_string(), self.long_csv()));
@@ -285,30 +251,10 @@ impl SensitivityData<'_> {
             ));
         }
         files.push(("sensitivity_ranking.csv".to_string(), self.ranking_csv()));
-        let summary = Summary {
-            geometry: self.geo.name(),
-            metric: self.metric.header(),
-            coordinates: self.sens.coordinates.len(),
-            steps: self.sens.steps,
-            table1: self.table.map(|t| {
-                t.rows
-                    .iter()
-                    .map(|(p, v)| (self.geo.point_name(*p).to_string(), *v))
-                    .collect()
-            }),
-            ranking: self
-                .ranking
-                .iter()
-                .map(|i| RankedRow {
-                    coordinate: self.name(i.coordinate),
-                    rms_per_mm: i.rms,
-                    mean_per_mm: i.mean,
-                    at_first_step_per_mm: i.first,
-                    at_last_step_per_mm: i.last,
-                })
-                .collect(),
-        };
-        files.push(("summary.json".to_string(), json("summary.json", &summary)?));
+        files.push((
+            "summary.json".to_string(),
+            json("summary.json", &self.summary)?,
+        ));
         Ok(files)
     }
 }

@@ -1,5 +1,6 @@
 //! Parameter bound studies: one optimisation study repeated over box sizes
-//! and over subsets of candidate coordinates, cases in parallel (rayon).
+//! and over subsets of candidate coordinates, cases in parallel (rayon,
+//! with the `parallel` feature; in order without it).
 //!
 //! It answers the designer's question: how much of the objective can be won
 //! for how much hard-point movement (the trade-off of box half-width against
@@ -8,6 +9,7 @@
 //! so the results do not depend on the number of threads.
 
 mod cases;
+pub mod parallel;
 mod runner;
 
 pub use cases::{binomial, case_study, combinations, BoundStudy, CaseKind};

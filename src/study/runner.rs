@@ -4,10 +4,8 @@
 use super::cases::{case_study, BoundStudy, CaseKind};
 use crate::geometry::Coordinate;
 use crate::optimise::{optimise, OptimiseError, Status};
-use rayon::prelude::*;
 
-/// Largest number of worker threads.
-pub const MAX_THREADS: usize = 256;
+pub use super::parallel::MAX_THREADS;
 
 /// How a case ended.
 #[derive(Debug, Clone, PartialEq)]
@@ -86,7 +84,7 @@ pub fn run_case(bs: &BoundStudy, index: usize) -> CaseOutcome {
         evaluations: 0,
         optimum: Vec::new(),
     };
-    match optimise(&study, None) {
+    match optimise(&study) {
         Err(e) => out.status = CaseStatus::Failed(e),
         Ok(run) => {
             let r = &run.result;
@@ -133,31 +131,14 @@ pub fn run_cases(
     threads: usize,
     done: &(dyn Fn() + Sync),
 ) -> Result<Vec<CaseOutcome>, RunError> {
-    in_pool(threads, || {
-        indices
-            .par_iter()
-            .map(|&i| {
-                let o = run_case(bs, i);
-                done();
-                o
-            })
-            .collect::<Vec<_>>()
-    })
-}
-
-/// Runs `work` on `threads` rayon threads (0: the global pool, one per
-/// core; at most [`MAX_THREADS`]).
-pub fn in_pool<T: Send>(threads: usize, work: impl FnOnce() -> T + Send) -> Result<T, RunError> {
-    if threads > MAX_THREADS {
-        return Err(RunError::Threads(threads));
-    }
-    if threads == 0 {
-        Ok(work())
-    } else {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .map_err(|e| RunError::Pool(threads, e.to_string()))
-            .map(|p| p.install(work))
-    }
+    super::parallel::map_items(
+        indices,
+        threads,
+        || (),
+        |_, &i| {
+            let o = run_case(bs, i);
+            done();
+            o
+        },
+    )
 }

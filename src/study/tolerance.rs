@@ -36,7 +36,6 @@ use crate::kinematics::{KinematicState, NewtonSettings, SweepSpec, SweepWorkspac
 use crate::metrics::{evaluate, Groups, Metric, MetricRow, StepInput};
 use crate::optimise::measures::{Measure, StudyMetric};
 use crate::optimise::Solved;
-use rayon::prelude::*;
 use serde::Serialize;
 
 /// How a band is distributed.
@@ -366,12 +365,12 @@ impl ToleranceAnalysis {
     /// The records of samples `indices`, in that order, on `threads`
     /// threads (0: one per core); identical for any thread count.
     pub fn run(&self, indices: &[u64], threads: usize) -> Result<Vec<Vec<f64>>, ToleranceError> {
-        super::runner::in_pool(threads, || {
-            indices
-                .par_iter()
-                .map_init(|| self.workspace(), |ws, &i| self.sample(i, ws))
-                .collect::<Vec<_>>()
-        })
+        super::parallel::map_items(
+            indices,
+            threads,
+            || self.workspace(),
+            |ws, &i| self.sample(i, ws),
+        )
         .map_err(ToleranceError::Threads)
     }
 }

@@ -1,0 +1,186 @@
+//! `run`: a study's optimisation from its baseline (and its Pareto front
+//! when it asks for one), and `relocate`: a hand relocation evaluated the
+//! way an optimum is reported (the paper's Fig. 15–18), no optimisation.
+
+use super::error::{ctx, optimise as optimise_error, solve, AnalysisError};
+use super::Posed;
+use crate::config::{GeometryFile, StudyFile, SweepMethod};
+use crate::geometry::{Coordinate, Geometry};
+use crate::optimise::measures::StudyMetric;
+use crate::optimise::outcome::RunOutcome;
+use crate::optimise::pareto::Front;
+use crate::optimise::{
+    evaluate_baseline, optimise_observed, Objective, Observer, Solved, SolverSettings, Study,
+    Variable,
+};
+use serde::Serialize;
+
+/// What a run or a relocation computed.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    pub study: Study,
+    pub outcome: RunOutcome,
+    pub baseline: Solved,
+    /// The optimum, or the relocated design.
+    pub candidate: Solved,
+    /// The study's Pareto front, when it asks for one.
+    pub pareto: Option<Front>,
+    /// The baseline and the candidate, solved for the drawings.
+    pub pictures: [Posed; 2],
+}
+
+impl Serialize for RunResult {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        self.outcome.serialize(s)
+    }
+}
+
+impl RunResult {
+    /// 0 when the run converged (and every point of its front), 1 otherwise.
+    pub fn exit_code(&self) -> u8 {
+        let front_ok = self.pareto.as_ref().is_none_or(|f| f.all_converged());
+        match &self.outcome.result {
+            Some(r) if front_ok => r.status.exit_code(),
+            Some(_) => 1,
+            None => 0,
+        }
+    }
+}
+
+fn pictures(
+    path: &std::path::Path,
+    label: &str,
+    baseline: &Geometry,
+    candidate: &Geometry,
+) -> Result<[Posed; 2], AnalysisError> {
+    Ok([
+        Posed::design("baseline", baseline).map_err(solve(path))?,
+        Posed::design(label, candidate).map_err(solve(path))?,
+    ])
+}
+
+/// Optimises a study file's study, shown to `observer` as it runs.
+pub fn run(sf: &StudyFile, observer: &mut dyn Observer) -> Result<RunResult, AnalysisError> {
+    let study = &sf.study;
+    let path = &sf.path;
+    let run = optimise_observed(study, observer).map_err(optimise_error(path))?;
+    let outcome = run.outcome(study);
+    let pareto = match &sf.pareto {
+        None => None,
+        Some(spec) => {
+            Some(crate::optimise::pareto::front(study, &run, spec).map_err(optimise_error(path))?)
+        }
+    };
+    Ok(RunResult {
+        pictures: pictures(
+            path,
+            outcome.label,
+            &run.baseline.geometry,
+            &run.optimum.geometry,
+        )?,
+        study: study.clone(),
+        outcome,
+        baseline: run.baseline,
+        candidate: run.optimum,
+        pareto,
+    })
+}
+
+/// The study a relocation evaluates: a study file's, or the camber-RMS
+/// study of a geometry file (its sweep, no constraints).
+pub fn relocation_study(g: &GeometryFile) -> Result<Study, AnalysisError> {
+    if g.method != SweepMethod::Exact {
+        return Err(AnalysisError::Input(format!(
+            "{}: a relocation uses the exact solve; remove `[sweep] method`",
+            ctx(&g.path)
+        )));
+    }
+    let stem = g
+        .path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "geometry".into());
+    Ok(Study {
+        name: stem,
+        geometry: g.geometry.clone(),
+        sweep: g.sweep,
+        objective: Objective {
+            metric: StudyMetric::objective("camber", "rms").map_err(AnalysisError::Input)?,
+            written: ("camber".into(), "rms".into()),
+        },
+        variables: Vec::new(),
+        constraints: Vec::new(),
+        solver: SolverSettings::default(),
+        ties: Vec::new(),
+    })
+}
+
+/// Parses `A5.z=+5` into a coordinate of `geo` and a move in mm; `flag`
+/// names the option in messages (`--move`).
+pub fn parse_move(geo: &Geometry, s: &str, flag: &str) -> Result<(Coordinate, f64), AnalysisError> {
+    let shown = crate::conventions::clip(s);
+    let bad = |why: String| {
+        AnalysisError::Input(format!(
+            "{flag} {shown}: {why}; expected COORDINATE=DELTA in mm, like A5.z=+5"
+        ))
+    };
+    let (c, d) = s.split_once('=').ok_or_else(|| bad("no `=`".into()))?;
+    let c = geo.parse_coordinate(c.trim()).map_err(bad)?;
+    if let Some(why) = geo.immovable_reason(c) {
+        return Err(bad(why));
+    }
+    let d: f64 = d
+        .trim()
+        .parse()
+        .map_err(|_| bad(format!("`{}` is not a number", crate::conventions::clip(d))))?;
+    if !(d.is_finite() && d.abs() <= 1000.0) {
+        return Err(bad(
+            "the move must be a finite number within ±1000 mm".into()
+        ));
+    }
+    Ok((c, d))
+}
+
+/// A hand relocation of `study`'s geometry: each coordinate moved by its
+/// delta (repeated coordinates add up), evaluated like an optimum;
+/// `path` names the input in messages.
+pub fn relocate(
+    mut study: Study,
+    moves: &[(Coordinate, f64)],
+    path: &std::path::Path,
+) -> Result<RunResult, AnalysisError> {
+    let mut parsed: Vec<(Coordinate, f64)> = Vec::new();
+    for &(c, d) in moves {
+        match parsed.iter_mut().find(|(p, _)| *p == c) {
+            Some(p) => p.1 += d,
+            None => parsed.push((c, d)),
+        }
+    }
+    study.variables = parsed
+        .iter()
+        .map(|&(c, d)| Variable::relative(&study.geometry, c, d.min(0.0), d.max(0.0)))
+        .collect();
+    let (problem, baseline) = evaluate_baseline(&study).map_err(optimise_error(path))?;
+    let x: Vec<f64> = study
+        .variables
+        .iter()
+        .zip(&parsed)
+        .map(|(v, (_, d))| v.baseline + d)
+        .collect();
+    let relocated = problem.solve_with(&x, true).map_err(|e| {
+        AnalysisError::Input(format!(
+            "{}: the relocated geometry cannot be evaluated: {e}",
+            ctx(path)
+        ))
+    })?;
+    let outcome = RunOutcome::new(&study, &baseline, &relocated, None);
+    drop(problem);
+    Ok(RunResult {
+        pictures: pictures(path, outcome.label, &baseline.geometry, &relocated.geometry)?,
+        study,
+        outcome,
+        baseline,
+        candidate: relocated,
+        pareto: None,
+    })
+}

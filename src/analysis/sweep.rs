@@ -1,0 +1,306 @@
+//! `sweep`: the exact bump sweep of a geometry with every metric it makes
+//! meaningful, the steering sweep and bump × rack grid when it has a rack,
+//! the paper's velocity method when asked for, and the summary (design
+//! values, extremes, instant centres at infinity, the velocity method's
+//! drift).
+
+use super::error::{ctx, solve, AnalysisError};
+use super::Posed;
+use crate::config::{GeometryFile, SweepMethod};
+use crate::geometry::Geometry;
+use crate::kinematics::velocity_method::{self, VelocityStep};
+use crate::kinematics::{GridWorkspace, KinematicState, NewtonSettings, SweepSpec, SweepWorkspace};
+use crate::metrics::{evaluate_all, evaluate_state, sweep_metrics, velocity, Metric, MetricRow};
+use serde::Serialize;
+
+/// Euler steps of the paper's Fig. 10, mm.
+pub const FIG10_STEPS_MM: [f64; 3] = [1.0, 0.1, 0.01];
+
+/// What to compute besides the exact sweep.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct SweepOptions {
+    /// Also run the paper's velocity method at the Fig. 10 steps.
+    pub compare: bool,
+}
+
+/// A metric's design value.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DesignValue {
+    pub metric: &'static str,
+    pub unit: &'static str,
+    pub value: f64,
+}
+
+/// A metric's extremes over the sweep.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Extreme {
+    pub metric: &'static str,
+    pub unit: &'static str,
+    pub min: f64,
+    pub at_min_mm: f64,
+    pub max: f64,
+    pub at_max_mm: f64,
+}
+
+/// The velocity method's drift at the end of the bump travel.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Drift {
+    pub step_mm: f64,
+    pub travel_mm: f64,
+    pub link_1_mm: f64,
+    pub worst_mm: f64,
+}
+
+/// The typed summary of a sweep (`summary.json`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SweepSummary {
+    pub geometry: String,
+    pub family: &'static str,
+    pub frame: &'static str,
+    pub side: &'static str,
+    pub method: String,
+    pub travel: [f64; 2],
+    pub steps: usize,
+    pub rack: Option<[f64; 2]>,
+    pub rack_steps: Option<usize>,
+    pub design: Vec<DesignValue>,
+    pub extremes: Vec<Extreme>,
+    /// Steps whose front- or side-view instant centre is at infinity (empty cells).
+    pub instant_centre_at_infinity: usize,
+    pub velocity_method_drift: Vec<Drift>,
+}
+
+/// The velocity-method runs of `compare`, with their metrics.
+#[derive(Debug, Clone)]
+pub struct Compare {
+    /// The exact sweep.
+    pub exact: Vec<MetricRow>,
+    /// (Euler step, its steps), one per step of [`FIG10_STEPS_MM`].
+    pub runs: Vec<(f64, Vec<VelocityStep>)>,
+    /// Each run's metrics at its steps.
+    pub metrics: Vec<Vec<MetricRow>>,
+}
+
+/// What a sweep computed.
+#[derive(Debug, Clone)]
+pub struct SweepResult {
+    pub geometry: Geometry,
+    pub sweep: SweepSpec,
+    pub rack: Option<SweepSpec>,
+    /// "exact" or "the paper's velocity method, Euler steps of h mm".
+    pub method: String,
+    /// The bump sweep (exact, or the velocity method's).
+    pub rows: Vec<MetricRow>,
+    /// The velocity method's steps when it is the sweep's method.
+    pub velocity: Option<Vec<VelocityStep>>,
+    pub design: MetricRow,
+    pub steer: Option<Vec<MetricRow>>,
+    pub grid: Option<Vec<MetricRow>>,
+    pub compare: Option<Compare>,
+    /// The design, solved for the drawings.
+    pub picture: Posed,
+    pub summary: SweepSummary,
+}
+
+impl Serialize for SweepResult {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        self.summary.serialize(s)
+    }
+}
+
+/// Min and max of a metric over rows, with their travels.
+pub fn extremes(rows: &[MetricRow], m: Metric) -> Extreme {
+    let mut lo = (f64::INFINITY, f64::NAN);
+    let mut hi = (f64::NEG_INFINITY, f64::NAN);
+    for r in rows {
+        let v = r[m];
+        if v < lo.0 {
+            lo = (v, r[Metric::Travel]);
+        }
+        if v > hi.0 {
+            hi = (v, r[Metric::Travel]);
+        }
+    }
+    Extreme {
+        metric: m.header(),
+        unit: m.unit(),
+        min: lo.0,
+        at_min_mm: lo.1,
+        max: hi.0,
+        at_max_mm: hi.1,
+    }
+}
+
+/// The metrics of `sweep.csv`: every available one but the rack travel.
+pub fn sweep_columns(geo: &Geometry) -> Vec<Metric> {
+    Metric::available_for(geo)
+        .into_iter()
+        .filter(|m| *m != Metric::Rack)
+        .collect()
+}
+
+/// The metrics a summary lists: camber, toe, roll centre, motion ratio when
+/// available, then the steering axis.
+pub const HEADLINE: [Metric; 8] = [
+    Metric::Camber,
+    Metric::Toe,
+    Metric::RollCentreHeight,
+    Metric::MotionRatio,
+    Metric::Caster,
+    Metric::KingpinInclination,
+    Metric::ScrubRadius,
+    Metric::FvsaLength,
+];
+
+impl SweepResult {
+    /// The columns of `sweep.csv`.
+    pub fn columns(&self) -> Vec<Metric> {
+        match self.velocity {
+            Some(_) => velocity::METRICS.to_vec(),
+            None => sweep_columns(&self.geometry),
+        }
+    }
+}
+
+fn summary(r: &SweepResult) -> SweepSummary {
+    let geo = &r.geometry;
+    let cols = r.columns();
+    let ic_inf = r
+        .rows
+        .iter()
+        .filter(|row| {
+            cols.contains(&Metric::FvicY)
+                && (row[Metric::FvicY].is_nan() || row[Metric::SvicX].is_nan())
+        })
+        .count();
+    SweepSummary {
+        geometry: geo.name().to_string(),
+        family: geo.family().name(),
+        frame: geo.frame().name(),
+        side: geo.side().name(),
+        method: r.method.clone(),
+        travel: [r.sweep.min, r.sweep.max],
+        steps: r.sweep.steps,
+        rack: r.rack.map(|s| [s.min, s.max]),
+        rack_steps: r.rack.map(|s| s.steps),
+        design: cols
+            .iter()
+            .filter(|m| m.is_parameter() && !r.design[**m].is_nan())
+            .map(|m| DesignValue {
+                metric: m.header(),
+                unit: m.unit(),
+                value: r.design[*m],
+            })
+            .collect(),
+        extremes: HEADLINE
+            .iter()
+            .filter(|m| cols.contains(m))
+            .map(|m| extremes(&r.rows, *m))
+            .collect(),
+        instant_centre_at_infinity: ic_inf,
+        velocity_method_drift: r
+            .compare
+            .iter()
+            .flat_map(|c| c.runs.iter())
+            .filter_map(|(h, v)| {
+                let last = v.last()?;
+                Some(Drift {
+                    step_mm: *h,
+                    travel_mm: last.points.travel,
+                    link_1_mm: last.drift[0],
+                    worst_mm: last.drift.iter().fold(0.0, |m: f64, d| m.max(d.abs())),
+                })
+            })
+            .collect(),
+    }
+}
+
+/// The sweep of a geometry file.
+pub fn sweep(file: &GeometryFile, o: &SweepOptions) -> Result<SweepResult, AnalysisError> {
+    let geo = &file.geometry;
+    let s = NewtonSettings::default();
+    let path = &file.path;
+    let vel = |source| AnalysisError::VelocityMethod {
+        context: ctx(path),
+        source: Box::new(source),
+    };
+    // The exact sweep always runs: it says whether the travel is reachable.
+    let exact = sweep_metrics(geo, &file.sweep, &s).map_err(solve(path))?;
+    let design = evaluate_state(geo, &KinematicState::design(geo, &s).map_err(solve(path))?);
+    let (rows, velocity, method) = match file.method {
+        SweepMethod::Exact => (exact.clone(), None, "exact".to_string()),
+        SweepMethod::Velocity { step_mm } => {
+            let v = velocity_method::sweep(geo, &file.sweep, step_mm).map_err(vel)?;
+            (
+                v.iter().map(|st| velocity::evaluate(geo, st)).collect(),
+                Some(v),
+                format!("the paper's velocity method, Euler steps of {step_mm} mm"),
+            )
+        }
+    };
+    let (mut steer, mut grid) = (None, None);
+    if let Some(rack) = &file.rack {
+        let mut ws = SweepWorkspace::new();
+        ws.solve_rack(geo, rack, &s).map_err(solve(path))?;
+        let mut r = Vec::new();
+        evaluate_all(geo, &ws.states, &mut r);
+        steer = Some(r);
+        let mut g = GridWorkspace::new();
+        g.solve(geo, &file.sweep, rack, &s).map_err(solve(path))?;
+        let mut r = Vec::new();
+        evaluate_all(geo, &g.states, &mut r);
+        grid = Some(r);
+    }
+    let compare = if o.compare {
+        let runs: Vec<(f64, Vec<VelocityStep>)> = FIG10_STEPS_MM
+            .iter()
+            .map(|&h| {
+                velocity_method::sweep(geo, &file.sweep, h)
+                    .map(|v| (h, v))
+                    .map_err(vel)
+            })
+            .collect::<Result<_, _>>()?;
+        let metrics = runs
+            .iter()
+            .map(|(_, v)| v.iter().map(|st| velocity::evaluate(geo, st)).collect())
+            .collect();
+        Some(Compare {
+            exact,
+            runs,
+            metrics,
+        })
+    } else {
+        None
+    };
+    let picture = Posed::design(geo.name(), geo).map_err(solve(path))?;
+    let mut r = SweepResult {
+        geometry: geo.clone(),
+        sweep: file.sweep,
+        rack: file.rack,
+        method,
+        rows,
+        velocity,
+        design,
+        steer,
+        grid,
+        compare,
+        picture,
+        summary: SweepSummary {
+            geometry: String::new(),
+            family: "",
+            frame: "",
+            side: "",
+            method: String::new(),
+            travel: [0.0; 2],
+            steps: 0,
+            rack: None,
+            rack_steps: None,
+            design: Vec::new(),
+            extremes: Vec::new(),
+            instant_centre_at_infinity: 0,
+            velocity_method_drift: Vec::new(),
+        },
+    };
+    r.summary = summary(&r);
+    Ok(r)
+}

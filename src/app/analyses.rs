@@ -1,0 +1,103 @@
+//! `hpopt sweep`, `sensitivity`, `roll`, `run` and `relocate`.
+
+use super::{output_dir, write};
+use hpopt::analysis::{self, SensitivityOptions, SweepOptions};
+use hpopt::load::{self, StudyOrGeometry};
+use hpopt::optimise::QpRecorder;
+use hpopt::report::pages;
+use hpopt::Error;
+use std::path::{Path, PathBuf};
+
+pub fn sweep(config: &Path, out: Option<&Path>, compare: bool) -> Result<u8, Error> {
+    let file = load::geometry(config)?;
+    let r = analysis::sweep(&file, &SweepOptions { compare })?;
+    let mut files = r.data_files()?;
+    pages::sweep_pages(&r, &mut files)?;
+    let dir = output_dir(config, out, "_sweep");
+    write(&dir, &files, "sweep", &[config], &r.text())?;
+    Ok(0)
+}
+
+pub fn sensitivity(
+    config: &Path,
+    out: Option<&Path>,
+    metric: Option<&str>,
+    coordinates: &[String],
+    top: usize,
+    validate_mm: f64,
+) -> Result<u8, Error> {
+    let file = load::geometry(config)?;
+    let flag = |k: &str| format!("--{k}");
+    let o =
+        SensitivityOptions::parse(&file.geometry, metric, coordinates, top, validate_mm, &flag)?;
+    let r = analysis::sensitivity(&file, &o)?;
+    let mut files = r.data_files()?;
+    pages::sensitivity_pages(&r, &mut files)?;
+    let dir = output_dir(config, out, "_sensitivity");
+    let mut text = r.text();
+    if r.table.is_none() {
+        text.push_str(&format!(
+            "(the paper's Table 1 and its validation are for five-link layouts; this is a {})\n",
+            r.geometry.family().name()
+        ));
+    }
+    write(&dir, &files, "sensitivity", &[config], &text)?;
+    Ok(0)
+}
+
+pub fn roll(config: &Path, out: Option<&Path>) -> Result<u8, Error> {
+    let file = load::geometry(config)?;
+    let r = analysis::roll(&file)?;
+    let mut files = r.data_files()?;
+    pages::roll_pages(&r, &mut files)?;
+    let dir = output_dir(config, out, "_roll");
+    write(&dir, &files, "roll", &[config], &r.text())?;
+    Ok(0)
+}
+
+pub fn run(path: &Path, out: Option<&Path>, dump_qp: Option<&Path>) -> Result<u8, Error> {
+    let sf = load::study(path)?;
+    let mut qps = QpRecorder::default();
+    let r = analysis::run(&sf, &mut qps)?;
+    let mut files = r.data_files()?;
+    pages::run_pages(&r, &mut files)?;
+    let dir = out
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("results").join(&sf.study.name));
+    let inputs = [path, sf.geometry_file.path.as_path()];
+    write(&dir, &files, "run", &inputs, &r.text())?;
+    if let Some(d) = dump_qp {
+        // The QPs are a result folder of their own, written whole.
+        let mut dumps = Vec::new();
+        for q in &qps.qps {
+            dumps.push((format!("qp_{:04}.json", q.index), q.problem.clone()));
+            dumps.push((
+                format!("qp_{:04}_step.json", q.index),
+                q.step.to_string().into_bytes(),
+            ));
+        }
+        hpopt::report::write_result_dir(d, &dumps, "run --dump-qp", &[path, &dir])?;
+        super::sayln!("wrote {} QP(s) to {}/", qps.qps.len(), d.display());
+    }
+    Ok(r.exit_code())
+}
+
+pub fn relocate(config: &Path, moves: &[String], out: Option<&Path>) -> Result<u8, Error> {
+    let (study, inputs) = match load::study_or_geometry(config)? {
+        StudyOrGeometry::Study(sf) => (sf.study, vec![config.to_path_buf(), sf.geometry_file.path]),
+        StudyOrGeometry::Geometry(g) => {
+            (analysis::relocation_study(&g)?, vec![config.to_path_buf()])
+        }
+    };
+    let parsed = moves
+        .iter()
+        .map(|m| analysis::run::parse_move(&study.geometry, m, "--move"))
+        .collect::<Result<Vec<_>, _>>()?;
+    let r = analysis::relocate(study, &parsed, config)?;
+    let mut files = r.data_files()?;
+    pages::run_pages(&r, &mut files)?;
+    let dir = output_dir(config, out, "_relocated");
+    let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+    write(&dir, &files, "relocate", &inputs, &r.text())?;
+    Ok(0)
+}

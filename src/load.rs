@@ -1,0 +1,306 @@
+//! One loader for every input a command reads: a geometry in hpopt's TOML
+//! or in a foreign format (Adams/Car, Chrono JSON, CSV: imported on the
+//! fly, [`crate::import`]), a study whose geometry is either, a bound study
+//! of such a study, a tolerance file for a geometry.
+//!
+//! A file of the wrong kind is refused with what it is and what to do
+//! instead (a study given where a geometry is wanted names the command for
+//! it and the geometry it names). The kind of a TOML file is told by its
+//! top-level keys: `[suspension]` a geometry, `geometry =` a study,
+//! `study =` a bound study, `[[bands]]` a tolerance file.
+
+use crate::config::{
+    self, bound_study_from_parts, geometry_path, named_by, read_raw_bound_study, read_raw_study,
+    read_text, study_from_parts, BoundStudyFile, ConfigError, GeometryFile, RawImport, StudyFile,
+    ToleranceFile,
+};
+use crate::import::{self, ImportError, ImportOptions, OptionText};
+use std::path::{Path, PathBuf};
+
+/// What a file is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// An hpopt geometry file (`[suspension]`).
+    Geometry,
+    /// A foreign hard-point file (Adams, Chrono, CSV), a geometry once imported.
+    Foreign,
+    /// A study file (`geometry = …`).
+    Study,
+    /// A bound-study file (`study = …`).
+    BoundStudy,
+    /// A tolerance file (`[[bands]]`).
+    Tolerances,
+    /// A TOML file of none of these kinds.
+    Unknown,
+}
+
+impl Kind {
+    fn name(self) -> &'static str {
+        match self {
+            Kind::Geometry | Kind::Foreign => "a geometry file",
+            Kind::Study => "a study file",
+            Kind::BoundStudy => "a bound-study file",
+            Kind::Tolerances => "a tolerance file",
+            Kind::Unknown => "not an hpopt file",
+        }
+    }
+}
+
+/// Why an input could not be loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum LoadError {
+    #[error(transparent)]
+    Config(#[from] Box<ConfigError>),
+    #[error(transparent)]
+    Import(#[from] Box<ImportError>),
+    #[error("{path}: this is {found}, not {wanted}: {advice}")]
+    WrongKind {
+        path: PathBuf,
+        found: &'static str,
+        wanted: &'static str,
+        advice: String,
+    },
+}
+
+impl From<ConfigError> for LoadError {
+    fn from(e: ConfigError) -> LoadError {
+        LoadError::Config(Box::new(e))
+    }
+}
+
+impl From<ImportError> for LoadError {
+    fn from(e: ImportError) -> LoadError {
+        LoadError::Import(Box::new(e))
+    }
+}
+
+/// The kind of the file at `path` (read once, bounded).
+pub fn kind(path: &Path) -> Result<Kind, LoadError> {
+    if import::is_foreign(path) {
+        return Ok(Kind::Foreign);
+    }
+    let text = read_text(path)?;
+    Ok(kind_of_text(&text))
+}
+
+fn kind_of_text(text: &str) -> Kind {
+    let Ok(table) = text.parse::<toml::Table>() else {
+        // Not TOML at all: let the geometry parser say where.
+        return Kind::Geometry;
+    };
+    if table.contains_key("suspension") {
+        Kind::Geometry
+    } else if table.contains_key("geometry") {
+        Kind::Study
+    } else if table.contains_key("study") {
+        Kind::BoundStudy
+    } else if table.contains_key("bands") {
+        Kind::Tolerances
+    } else {
+        Kind::Unknown
+    }
+}
+
+/// The `geometry = …` a study or bound-study file names, for advice.
+fn named(path: &Path, key: &str) -> Option<String> {
+    let t = read_text(path).ok()?.parse::<toml::Table>().ok()?;
+    let v = t.get(key)?.as_str()?;
+    Some(geometry_path(path, v).display().to_string())
+}
+
+fn wrong(path: &Path, found: Kind, wanted: &'static str, advice: String) -> LoadError {
+    LoadError::WrongKind {
+        path: path.to_path_buf(),
+        found: found.name(),
+        wanted,
+        advice,
+    }
+}
+
+/// A geometry: an hpopt geometry file or a foreign one (imported with the
+/// built-in names). A study, bound study or tolerance file is refused with
+/// advice.
+pub fn geometry(path: &Path) -> Result<GeometryFile, LoadError> {
+    geometry_for(path, "a geometry file")
+}
+
+fn geometry_for(path: &Path, wanted: &'static str) -> Result<GeometryFile, LoadError> {
+    match kind(path)? {
+        Kind::Geometry => Ok(config::load_geometry(path)?),
+        Kind::Foreign => Ok(import::import_file(path, &ImportOptions::default())?.file),
+        Kind::Study => Err(wrong(
+            path,
+            Kind::Study,
+            wanted,
+            format!(
+                "use `hpopt run` or `hpopt relocate` on it; its geometry is {}",
+                named(path, "geometry").unwrap_or_else(|| "the file its `geometry` names".into())
+            ),
+        )),
+        Kind::BoundStudy => Err(wrong(
+            path,
+            Kind::BoundStudy,
+            wanted,
+            format!(
+                "use `hpopt study` on it; the study it repeats is {}",
+                named(path, "study").unwrap_or_else(|| "the file its `study` names".into())
+            ),
+        )),
+        Kind::Tolerances => Err(wrong(
+            path,
+            Kind::Tolerances,
+            wanted,
+            "give it with `hpopt tolerance GEOMETRY --tolerances FILE`".into(),
+        )),
+        // Not a known kind: the geometry parser names what is wrong.
+        Kind::Unknown => Ok(config::load_geometry(path)?),
+    }
+}
+
+/// The import options of a study's `[import]` table (paths relative to the
+/// study file).
+fn import_options(path: &Path, ri: &RawImport) -> Result<ImportOptions, ImportError> {
+    ImportOptions::from_text(
+        OptionText {
+            format: ri.format.as_deref(),
+            family: ri.family.as_deref(),
+            side: ri.side.as_deref(),
+            units: ri.units.as_deref(),
+            map: ri.map.as_deref().map(|m| geometry_path(path, m)),
+            radius: ri.radius,
+            camber: ri.camber,
+            toe: ri.toe,
+        },
+        &|k| format!("{}: import.{k}", path.display()),
+    )
+}
+
+/// A study file, its geometry an hpopt file or a foreign one (imported as
+/// its `[import]` table says). A geometry or bound-study file is refused
+/// with advice.
+pub fn study(path: &Path) -> Result<StudyFile, LoadError> {
+    match kind(path)? {
+        Kind::Study | Kind::Unknown => {}
+        k @ (Kind::Geometry | Kind::Foreign) => {
+            return Err(wrong(
+                path,
+                k,
+                "a study file",
+                "use `hpopt sweep` or `hpopt relocate` on it, or write a study file whose `geometry` names it".into(),
+            ))
+        }
+        Kind::BoundStudy => {
+            return Err(wrong(
+                path,
+                Kind::BoundStudy,
+                "a study file",
+                format!(
+                    "use `hpopt study` on it; the study it repeats is {}",
+                    named(path, "study").unwrap_or_else(|| "the file its `study` names".into())
+                ),
+            ))
+        }
+        Kind::Tolerances => {
+            return Err(wrong(
+                path,
+                Kind::Tolerances,
+                "a study file",
+                "give it with `hpopt tolerance GEOMETRY --tolerances FILE`".into(),
+            ))
+        }
+    }
+    let raw = read_raw_study(path)?;
+    let gpath = geometry_path(path, &raw.geometry);
+    let gfile = if import::is_foreign(&gpath) {
+        let opts = import_options(path, &raw.import.clone().unwrap_or_default())?;
+        import::import_file(&gpath, &opts)?.file
+    } else {
+        if raw.import.is_some() {
+            return Err(ImportError::file(
+                path,
+                format!(
+                    "[import] applies to a geometry that is not an hpopt file; `geometry = {:?}` is one: remove [import]",
+                    raw.geometry
+                ),
+            )
+            .into());
+        }
+        match kind(&gpath) {
+            Ok(Kind::Study) | Ok(Kind::BoundStudy) | Ok(Kind::Tolerances) => {
+                return Err(ConfigError::invalid(
+                    path,
+                    "geometry",
+                    &raw.geometry,
+                    "this names a study, bound-study or tolerance file; `geometry` names a geometry file",
+                )
+                .into())
+            }
+            _ => {}
+        }
+        config::load_geometry(&gpath).map_err(|e| named_by(path, "geometry", &raw.geometry, e))?
+    };
+    Ok(study_from_parts(raw, path, gfile)?)
+}
+
+/// A study file or, for a relocation, a geometry file (of any format).
+pub enum StudyOrGeometry {
+    Study(Box<StudyFile>),
+    Geometry(Box<GeometryFile>),
+}
+
+/// A study or a geometry, as the file is.
+pub fn study_or_geometry(path: &Path) -> Result<StudyOrGeometry, LoadError> {
+    match kind(path)? {
+        Kind::Study => Ok(StudyOrGeometry::Study(Box::new(study(path)?))),
+        _ => Ok(StudyOrGeometry::Geometry(Box::new(geometry_for(
+            path,
+            "a geometry or study file",
+        )?))),
+    }
+}
+
+/// A bound-study file and the study it repeats (whose geometry may be foreign).
+pub fn bound_study(path: &Path) -> Result<BoundStudyFile, LoadError> {
+    match kind(path)? {
+        Kind::BoundStudy | Kind::Unknown => {}
+        Kind::Study => {
+            return Err(wrong(
+                path,
+                Kind::Study,
+                "a bound-study file",
+                "use `hpopt run` on it; a bound-study file names it in `study = …` and adds [boxes] or [subsets]".into(),
+            ))
+        }
+        k => {
+            return Err(wrong(
+                path,
+                k,
+                "a bound-study file",
+                "a bound study names a study file (`study = …`) and repeats it over [boxes] or [subsets]".into(),
+            ))
+        }
+    }
+    let raw = read_raw_bound_study(path)?;
+    let spath = geometry_path(path, &raw.study);
+    let sf = match study(&spath) {
+        Ok(sf) => sf,
+        Err(LoadError::Config(e)) => {
+            return Err(named_by(path, "study", &raw.study, *e).into());
+        }
+        Err(e) => return Err(e),
+    };
+    Ok(bound_study_from_parts(raw, path, sf)?)
+}
+
+/// A tolerance file for the geometry `gfile`.
+pub fn tolerances(path: &Path, gfile: &GeometryFile) -> Result<ToleranceFile, LoadError> {
+    match kind(path)? {
+        Kind::Tolerances | Kind::Unknown => Ok(config::load_tolerances(path, gfile)?),
+        k => Err(wrong(
+            path,
+            k,
+            "a tolerance file",
+            "a tolerance file holds [[bands]] (and optionally [[specs]]); see configs/tolerances.toml".into(),
+        )),
+    }
+}

@@ -1,0 +1,46 @@
+//! What an optimisation shows as it runs, to whoever watches: every QP of
+//! the SQP method (for `hpopt run --dump-qp`, which writes them into a
+//! result folder of their own), and every accepted iterate (for a live
+//! view that animates the path). The solvers know only this trait; the
+//! default watches nothing.
+
+/// One QP of the SQP method: Clarabel's own JSON and the step's context.
+#[derive(Debug, Clone, PartialEq)]
+pub struct QpDump {
+    /// 0, 1, … in the order solved.
+    pub index: usize,
+    /// The QP in Clarabel's JSON format.
+    pub problem: Vec<u8>,
+    /// The iteration, the point, the trust radius, the penalty, the rows.
+    pub step: serde_json::Value,
+}
+
+/// Watches an optimisation.
+pub trait Observer {
+    /// Whether QPs should be formatted for [`Observer::qp`] (formatting costs time).
+    fn wants_qps(&self) -> bool {
+        false
+    }
+    /// A QP of the SQP method.
+    fn qp(&mut self, _dump: QpDump) {}
+    /// An accepted iterate: the variables and the objective there.
+    fn iterate(&mut self, _x: &[f64], _objective: f64) {}
+}
+
+/// Watches nothing.
+impl Observer for () {}
+
+/// Keeps every QP (for writing them out afterwards).
+#[derive(Debug, Default)]
+pub struct QpRecorder {
+    pub qps: Vec<QpDump>,
+}
+
+impl Observer for QpRecorder {
+    fn wants_qps(&self) -> bool {
+        true
+    }
+    fn qp(&mut self, dump: QpDump) {
+        self.qps.push(dump);
+    }
+}
