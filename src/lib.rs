@@ -4,7 +4,8 @@
 //! paper's five-link (Balike, Rakheja & Stiharu, *Kinematic analysis and
 //! parameter sensitivity to hard points of five-link rear suspension
 //! mechanism of passenger car*, ASME IDETC 2008, DETC2008-49243), a double
-//! wishbone or a MacPherson strut, steered by a rack — from named hard
+//! wishbone, a MacPherson strut, a trailing or semi-trailing arm, steered
+//! by a rack — from named hard
 //! points, every kinematic parameter over wheel and rack travel with its
 //! exact derivative with respect to every hard-point coordinate, and
 //! optimises chosen hard points. The position solve is exact (Newton's
@@ -21,38 +22,47 @@
 //! Module map, lowest layer first:
 //! * [`math`]: the scalar trait and dual numbers behind exact derivatives.
 //! * [`conventions`]: frames, sides, sign rules.
-//! * [`geometry`]: the immutable model: named points, rods, arms, strut,
-//!   rack, wheel, spring, vehicle; validated by [`geometry::Geometry::new`].
-//! * [`kinematics`]: constraints, Newton position solve, twists, sweeps,
-//!   the paper's velocity method.
+//! * [`mechanism`]: the multi-body core: bodies and joints as data (one
+//!   file per joint kind: distance rod, ball joint, hinge, strut; the
+//!   wheel-centre height driver), solved stage by stage.
+//! * [`geometry`]: named hard points and elements turned into a mechanism;
+//!   validated by [`geometry::Geometry::new`].
+//! * [`kinematics`]: the Newton position solve, twists, sweeps, the
+//!   paper's velocity method.
 //! * [`metrics`]: the metric catalogue and its evaluation.
 //! * [`sensitivity`]: exact derivatives of every metric (implicit function
 //!   theorem + forward-mode dual numbers), the paper's Table 1 (Eq. 20–22).
 //! * [`optimise`]: a problem trait, the augmented-Lagrangian L-BFGS and
-//!   Clarabel SQP solvers, studies, typed outcomes.
-//! * [`study`]: parameter bound studies in parallel.
+//!   Clarabel SQP solvers, studies ([`optimise::Study::builder`]), typed outcomes.
+//! * [`study`]: parameter bound studies and tolerance analysis, on threads.
 //! * [`config`]: TOML files, raw → validated, and back.
 //! * [`import`]: Adams/Car, Chrono and CSV hard points in and out.
-//! * [`report`]: CSV, JSON, Markdown, SVG and HTML views of typed results;
+//! * [`load`]: one loader for every input a command reads.
+//! * [`analysis`]: one function per command, returning owned results.
+//! * [`report`]: CSV, JSON, Markdown, SVG and HTML views of the results;
 //!   atomic result folders.
+//! * [`Error`]: every layer's error composed.
 //!
-//! The command-line tool is the `cli` feature (default); without it
-//! (`default-features = false`) the library builds without clap, indicatif
-//! and plotters (no SVG plots or HTML pages).
+//! Features: `cli` (default: the binary, progress bars, and all below),
+//! `fs` (atomic result folders), `parallel` (rayon threads; otherwise in
+//! order), `plots` (SVG plots and HTML pages). Without them
+//! (`default-features = false`) the core builds for
+//! `wasm32-unknown-unknown`: it touches no filesystem, clock or thread.
 //!
 //! ## Load a geometry and sweep it
 //!
 //! ```
-//! use hpopt::config::load_geometry;
-//! use hpopt::kinematics::NewtonSettings;
-//! use hpopt::metrics::{sweep_metrics, Metric};
+//! use hpopt::analysis::{sweep, SweepOptions};
+//! use hpopt::metrics::Metric;
 //!
 //! let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/five_link.toml");
-//! let file = load_geometry(&path)?;
-//! let rows = sweep_metrics(&file.geometry, &file.sweep, &NewtonSettings::default())?;
-//! let design = rows.iter().find(|r| r[Metric::Travel] == 0.0).expect("the grid holds travel 0");
+//! let file = hpopt::load::geometry(&path)?; // TOML, Adams, Chrono, CSV, or a study's geometry
+//! let r = sweep(&file, &SweepOptions::default())?;
+//! let design = r.rows.iter().find(|r| r[Metric::Travel] == 0.0).expect("the grid holds travel 0");
 //! assert!((design[Metric::Camber] - (-1.4307)).abs() < 1e-4);
 //! assert!((design[Metric::RollCentreHeight] - 91.82).abs() < 0.05);
+//! // The summary is the same JSON `hpopt sweep` writes.
+//! assert!(serde_json::to_string(&r)?.contains("\"family\":\"five_link\""));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
@@ -83,26 +93,21 @@
 //!
 //! ```
 //! use hpopt::config::load_geometry;
-//! use hpopt::optimise::measures::StudyMetric;
-//! use hpopt::optimise::{optimise, Objective, SolverSettings, Status, Study, Variable};
+//! use hpopt::optimise::{optimise, Status, Study};
 //!
 //! let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/five_link.toml");
-//! let file = load_geometry(&path)?;
-//! let geo = file.geometry.clone();
-//! let a5 = geo.parse_coordinate("A5.z")?;
-//! let b5 = geo.parse_coordinate("B5.z")?;
-//! let study = Study::new(
-//!     "a5_b5".into(),
-//!     geo.clone(),
-//!     hpopt::kinematics::SweepSpec { min: -100.0, max: 100.0, steps: 41 },
-//!     Objective { metric: StudyMetric::objective("camber", "rms")?, written: ("camber".into(), "rms".into()) },
-//!     vec![Variable::relative(&geo, a5, -5.0, 5.0), Variable::relative(&geo, b5, -5.0, 5.0)],
-//!     Vec::new(),
-//!     SolverSettings::default(),
-//! )?;
+//! let geo = load_geometry(&path)?.geometry;
+//! let study = Study::builder(geo.clone())
+//!     .name("a5_b5")
+//!     .sweep(-100.0, 100.0, 41)
+//!     .objective("camber", "rms")
+//!     .variable("A5.z", -5.0, 5.0)
+//!     .variable("B5.z", -5.0, 5.0)
+//!     .build()?;
 //! let run = optimise(&study)?;
 //! assert_eq!(run.result.status, Status::Converged);
 //! // The paper's finding: A5 up, B5 down, both to their 5 mm bounds.
+//! let (a5, b5) = (geo.parse_coordinate("A5.z")?, geo.parse_coordinate("B5.z")?);
 //! assert!((run.result.x[0] - (geo.coordinate(a5) + 5.0)).abs() < 1e-9);
 //! assert!((run.result.x[1] - (geo.coordinate(b5) - 5.0)).abs() < 1e-9);
 //! # Ok::<(), Box<dyn std::error::Error>>(())

@@ -117,10 +117,17 @@ fn wrong(path: &Path, found: Kind, wanted: &'static str, advice: String) -> Load
     }
 }
 
-/// A geometry: an hpopt geometry file or a foreign one (imported with the
-/// built-in names). A study, bound study or tolerance file is refused with
-/// advice.
+/// A geometry: an hpopt geometry file, a foreign one (imported with the
+/// built-in names), or a study file's geometry (imported as its `[import]`
+/// says) over the study's sweep. A bound-study or tolerance file is
+/// refused with advice.
 pub fn geometry(path: &Path) -> Result<GeometryFile, LoadError> {
+    if kind(path)? == Kind::Study {
+        let sf = study(path)?;
+        let mut g = sf.geometry_file;
+        g.sweep = sf.study.sweep;
+        return Ok(g);
+    }
     geometry_for(path, "a geometry file")
 }
 

@@ -12,7 +12,7 @@
 //! then the rest.
 
 use super::raw::{RawGeometryFile, RawPoint, RawSweep};
-use super::text::{number, parse_toml, read_text, vec3, vec3_value};
+use super::text::{number, parse_toml, read_text, vec3, vec3_value, Raw};
 use super::ConfigError;
 use crate::conventions::Frame;
 use crate::geometry::{
@@ -96,15 +96,6 @@ pub fn from_spec(spec: GeometrySpec, path: &Path) -> Result<GeometryFile, Config
         method: SweepMethod::Exact,
         roll: DEFAULT_ROLL,
     })
-}
-
-/// A TOML value shown as written.
-pub(crate) struct Raw<'a>(pub &'a toml::Value);
-
-impl std::fmt::Debug for Raw<'_> {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}", self.0)
-    }
 }
 
 /// The point table under construction.

@@ -120,7 +120,7 @@ pub(crate) fn vec3_value(
                 None => Err(ConfigError::invalid(
                     path,
                     key,
-                    super::geometry_file::Raw(v),
+                    Raw(v),
                     "expected [x, y, z], three numbers in mm",
                 )),
             }
@@ -128,8 +128,17 @@ pub(crate) fn vec3_value(
         _ => Err(ConfigError::invalid(
             path,
             key,
-            super::geometry_file::Raw(v),
+            Raw(v),
             "expected [x, y, z], three numbers in mm",
         )),
+    }
+}
+
+/// A TOML value shown as written.
+pub(crate) struct Raw<'a>(pub &'a toml::Value);
+
+impl std::fmt::Debug for Raw<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.0)
     }
 }

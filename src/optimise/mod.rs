@@ -16,6 +16,7 @@
 //!   suspension study as a problem; [`outcome`]: its typed result.
 
 pub mod augmented_lagrangian;
+mod builder;
 pub mod evaluator;
 pub mod kkt;
 pub mod lbfgs;
@@ -24,7 +25,7 @@ pub mod observer;
 pub mod outcome;
 pub mod pareto;
 pub mod problem;
-pub mod qp;
+pub(crate) mod qp;
 pub mod result;
 pub mod ride_height;
 pub mod robust;
@@ -33,6 +34,7 @@ pub mod sqp;
 pub mod study;
 pub mod target;
 
+pub use builder::StudyBuilder;
 pub use evaluator::{Rejection, Solved, StudyProblem};
 pub use outcome::RunOutcome;
 pub use problem::{Evaluation, Limits, Problem, Structure, Value};

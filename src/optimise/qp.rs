@@ -121,8 +121,6 @@ impl LinearInequality {
 /// The data of one QP.
 #[derive(Debug, Clone)]
 pub struct QpData {
-    /// Unknowns of the QP.
-    pub n: usize,
     /// P, upper triangle.
     pub p: CscMatrix<f64>,
     pub q: Vec<f64>,
@@ -310,7 +308,6 @@ pub fn build(
         ObjectiveModel::Smooth { .. } => {}
     }
     QpData {
-        n: nz,
         p: CscMatrix::from(&pm).to_triu(),
         q,
         a: CscMatrix::from(&rows.a),

@@ -13,7 +13,7 @@ pub mod curves;
 pub mod drawing;
 pub mod error;
 pub mod format;
-pub mod html;
+pub(crate) mod html;
 #[cfg(feature = "fs")]
 pub mod output;
 #[cfg(feature = "plots")]
