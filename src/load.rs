@@ -60,6 +60,8 @@ pub enum LoadError {
         wanted: &'static str,
         advice: String,
     },
+    #[error("{}: holds no wheel radius: {advice}", path.display())]
+    NoRadius { path: PathBuf, advice: String },
 }
 
 impl From<ConfigError> for LoadError {
@@ -134,7 +136,17 @@ pub fn geometry(path: &Path) -> Result<GeometryFile, LoadError> {
 fn geometry_for(path: &Path, wanted: &'static str) -> Result<GeometryFile, LoadError> {
     match kind(path)? {
         Kind::Geometry => Ok(config::load_geometry(path)?),
-        Kind::Foreign => Ok(import::import_file(path, &ImportOptions::default())?.file),
+        Kind::Foreign => match import::import_file(path, &ImportOptions::default()) {
+            Ok(i) => Ok(i.file),
+            Err(ImportError::NoRadius { path }) => Err(LoadError::NoRadius {
+                advice: format!(
+                    "import it with `hpopt import {} --radius MM --out GEOMETRY.toml` and use that file, or name it in a study file's `geometry` with `radius = MM` under [import]",
+                    path.display()
+                ),
+                path,
+            }),
+            Err(e) => Err(e.into()),
+        },
         Kind::Study => Err(wrong(
             path,
             Kind::Study,
@@ -220,7 +232,19 @@ pub fn study(path: &Path) -> Result<StudyFile, LoadError> {
     let gpath = geometry_path(path, &raw.geometry);
     let gfile = if import::is_foreign(&gpath) {
         let opts = import_options(path, &raw.import.clone().unwrap_or_default())?;
-        import::import_file(&gpath, &opts)?.file
+        match import::import_file(&gpath, &opts) {
+            Ok(i) => i.file,
+            Err(ImportError::NoRadius { path: g }) => {
+                return Err(LoadError::NoRadius {
+                    path: g,
+                    advice: format!(
+                        "give the loaded radius in mm as `radius = MM` under [import] in {}",
+                        path.display()
+                    ),
+                })
+            }
+            Err(e) => return Err(e.into()),
+        }
     } else {
         if raw.import.is_some() {
             return Err(ImportError::file(

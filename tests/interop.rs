@@ -567,3 +567,161 @@ fn a_chrono_multilink_maps_to_an_arm_and_three_rods() {
         &common::load("double_wishbone.toml").sweep,
     );
 }
+
+/// Every CSV under `a` has its twin under `b` with the same header and the
+/// same numbers to `rel` (text fields equal).
+fn same_tables(what: &str, a: &Path, b: &Path, rel: f64) -> usize {
+    let mut n = 0;
+    for e in std::fs::read_dir(a).expect("result folder") {
+        let p = e.expect("entry").path();
+        if p.extension().and_then(|x| x.to_str()) != Some("csv") {
+            continue;
+        }
+        let name = p.file_name().expect("name");
+        let (ha, ra) = common::read_csv_loose(&p);
+        let (hb, rb) = common::read_csv_loose(&b.join(name));
+        assert_eq!(ha, hb, "{what}: {name:?} headers");
+        assert_eq!(ra.len(), rb.len(), "{what}: {name:?} rows");
+        for (i, (x, y)) in ra.iter().zip(&rb).enumerate() {
+            for (j, (u, v)) in x.iter().zip(y).enumerate() {
+                match (u.parse::<f64>(), v.parse::<f64>()) {
+                    (Ok(u), Ok(v)) if u.is_finite() || v.is_finite() => assert!(
+                        (u - v).abs() <= rel * u.abs().max(v.abs()).max(1.0),
+                        "{what}: {name:?} row {i} {}: {u} vs {v}",
+                        ha[j]
+                    ),
+                    _ => assert_eq!(u, v, "{what}: {name:?} row {i} {}", ha[j]),
+                }
+            }
+        }
+        n += 1;
+    }
+    n
+}
+
+/// Issue 18: every command takes a study that names a foreign (Adams) file
+/// and gives the numbers of the same study on the geometry `hpopt import`
+/// writes for that file.
+#[test]
+fn every_command_on_a_study_naming_an_adams_file_equals_the_imported_toml() {
+    const REL: f64 = 1e-9;
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let sub = example("double_wishbone.sub");
+    let sub = sub.to_str().expect("utf8");
+    let o = common::hpopt(
+        d,
+        &[
+            "import", sub, "--radius", "310", "--side", "left", "--out", "g.toml",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let foreign = std::fs::read_to_string(example("dw_toe_from_adams.toml")).expect("study");
+    let foreign = foreign.replace(
+        "geometry = \"double_wishbone.sub\"",
+        &format!("geometry = {sub:?}"),
+    );
+    assert!(foreign.contains(sub), "the study names the .sub");
+    std::fs::write(d.join("foreign.toml"), &foreign).expect("write");
+    let local = foreign.replace(&format!("geometry = {sub:?}"), "geometry = \"g.toml\"");
+    let local: Vec<&str> = local
+        .lines()
+        .filter(|l| {
+            !(l.starts_with("[import]") || l.starts_with("radius") || l.starts_with("side"))
+        })
+        .collect();
+    let local = local.join("\n");
+    assert!(
+        !local.contains("\nradius"),
+        "the local study has no [import]"
+    );
+    std::fs::write(d.join("local.toml"), &local).expect("write");
+    std::fs::write(
+        d.join("tol.toml"),
+        "name = \"t\"\nsamples = 64\nseed = 7\ncurves = [\"toe\"]\n\
+         [sweep]\ntravel = [-50.0, 50.0]\nsteps = 11\n\
+         [[bands]]\npoints = [\"*\"]\nband = 0.5\ndistribution = \"uniform\"\n\
+         [[specs]]\nmetric = \"toe_range\"\nmax = 1.0\n",
+    )
+    .expect("write");
+    for (kind, study) in [("foreign", "foreign.toml"), ("local", "local.toml")] {
+        std::fs::write(
+            d.join(format!("bound_{kind}.toml")),
+            format!("study = {study:?}\nname = \"b\"\n[boxes]\nrange = [1.0, 2.0]\nstep = 1.0\n"),
+        )
+        .expect("write");
+    }
+    let commands: [(&str, Vec<&str>); 7] = [
+        ("relocate", vec!["--move", "tierod_inner.z=+2"]),
+        ("sweep", vec![]),
+        ("sensitivity", vec![]),
+        ("roll", vec![]),
+        ("run", vec![]),
+        ("tolerance", vec!["--tolerances", "tol.toml"]),
+        ("study", vec![]),
+    ];
+    for (cmd, extra) in &commands {
+        let mut tables = [0, 0];
+        for (k, kind) in ["foreign", "local"].iter().enumerate() {
+            let input = if *cmd == "study" {
+                format!("bound_{kind}.toml")
+            } else {
+                format!("{kind}.toml")
+            };
+            let out = format!("{cmd}_{kind}");
+            let mut args = vec![*cmd, input.as_str()];
+            args.extend(extra.iter().copied());
+            args.extend(["--out", out.as_str()]);
+            let o = common::hpopt(d, &args);
+            assert_eq!(
+                o.status.code(),
+                Some(0),
+                "{cmd} {kind}: {}",
+                common::stderr(&o)
+            );
+            tables[k] = std::fs::read_dir(d.join(&out)).expect("out").count();
+        }
+        assert_eq!(tables[0], tables[1], "{cmd}: same files");
+        let n = same_tables(
+            cmd,
+            &d.join(format!("{cmd}_foreign")),
+            &d.join(format!("{cmd}_local")),
+            REL,
+        );
+        assert!(n > 0, "{cmd} wrote tables to compare");
+    }
+}
+
+/// A foreign file without a wheel radius: the refusal says how to give one
+/// where the file was named (a flag only `hpopt import` has is not offered
+/// to `hpopt sweep`).
+#[test]
+fn a_missing_radius_is_asked_for_where_the_file_was_named() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let sub = example("double_wishbone.sub");
+    let sub = sub.to_str().expect("utf8");
+    let o = common::hpopt(d, &["sweep", sub, "--out", "s"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = common::stderr(&o);
+    assert!(
+        e.contains("holds no wheel radius") && e.contains("hpopt import") && e.contains("[import]"),
+        "{e}"
+    );
+    assert!(!d.join("s").exists());
+    std::fs::write(
+        d.join("st.toml"),
+        format!("geometry = {sub:?}\nname = \"x\"\n[sweep]\ntravel = [-10.0, 10.0]\nsteps = 3\n[objective]\nmetric = \"toe\"\nmeasure = \"range\"\n[[variables]]\npoint = \"tierod_outer.y\"\nbounds = [-1.0, 1.0]\n"),
+    )
+    .expect("write");
+    let o = common::hpopt(d, &["run", "st.toml", "--out", "r"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = common::stderr(&o);
+    assert!(
+        e.contains("`radius = MM` under [import] in st.toml") && !e.contains("--radius"),
+        "{e}"
+    );
+    let o = common::hpopt(d, &["import", sub, "--out", "g.toml"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(common::stderr(&o).contains("--radius MM"));
+}

@@ -30,6 +30,11 @@ pub enum ImportError {
     },
     #[error("{option}: {message}")]
     Option { option: String, message: String },
+    /// The source holds no wheel radius and none was given. How to give
+    /// one depends on where the file was named (`--radius` of `hpopt
+    /// import`, `radius` of a study's `[import]`): the loader rewords it.
+    #[error("--radius: {} holds no wheel radius; give the loaded radius in mm with --radius MM", path.display())]
+    NoRadius { path: PathBuf },
     #[error("{}: the geometry imported from it is not valid: {source}", path.display())]
     Geometry {
         /// The source file.

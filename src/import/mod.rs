@@ -265,12 +265,8 @@ pub fn import_file(path: &Path, opts: &ImportOptions) -> Result<Imported, Import
     let radius_mm = match (opts.radius_mm, source.radius_mm) {
         (Some(r), _) | (None, Some(r)) => r,
         (None, None) => {
-            return Err(ImportError::Option {
-                option: "--radius".into(),
-                message: format!(
-                    "{} holds no wheel radius; give the loaded radius in mm with --radius MM",
-                    path.display()
-                ),
+            return Err(ImportError::NoRadius {
+                path: path.to_path_buf(),
             })
         }
     };
