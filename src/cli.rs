@@ -2,6 +2,7 @@
 //! [`crate::app`].
 
 use clap::{Parser, Subcommand};
+use hpopt::import::OptionText;
 use std::path::PathBuf;
 
 /// hpopt: suspension hard-point optimisation (five-link, double wishbone,
@@ -99,30 +100,8 @@ pub enum Command {
         /// The geometry file to write (an existing file is replaced only if hpopt imported it).
         #[arg(long, value_name = "GEOMETRY.toml")]
         out: PathBuf,
-        /// adams, chrono or csv [default: from the extension, else the content].
-        #[arg(long)]
-        format: Option<String>,
-        /// double_wishbone, macpherson, multilink or five_link [default: from the file].
-        #[arg(long)]
-        family: Option<String>,
-        /// A mapping file: `[points] hpopt_name = "source name"` (and optionally `family`).
-        #[arg(long, value_name = "MAP.toml")]
-        map: Option<PathBuf>,
-        /// left or right [default: the side the file gives].
-        #[arg(long)]
-        side: Option<String>,
-        /// Loaded wheel radius, mm (required when the file holds none).
-        #[arg(long, value_name = "MM")]
-        radius: Option<f64>,
-        /// Unit of CSV rows without a unit column: mm, cm, m or inch [default: mm].
-        #[arg(long)]
-        units: Option<String>,
-        /// Static camber, deg (+ top out) [default: from the file, else 0].
-        #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
-        camber: Option<f64>,
-        /// Static toe, deg (+ toe-in) [default: from the file, else 0].
-        #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
-        toe: Option<f64>,
+        #[command(flatten)]
+        flags: ImportFlags,
     },
     /// Write a run's optimum (or a relocation) back in the original file's format.
     ///
@@ -138,15 +117,8 @@ pub enum Command {
         /// The file to write [default: RESULT/<original file name>].
         #[arg(long, value_name = "FILE")]
         out: Option<PathBuf>,
-        /// The mapping file used on import, if any.
-        #[arg(long, value_name = "MAP.toml")]
-        map: Option<PathBuf>,
-        /// adams, chrono or csv [default: as on import].
-        #[arg(long)]
-        format: Option<String>,
-        /// Unit of CSV rows without a unit column [default: mm].
-        #[arg(long)]
-        units: Option<String>,
+        #[command(flatten)]
+        flags: ExportFlags,
     },
     /// Optimise hard points as a study file says (objective, variables, constraints).
     ///
@@ -239,4 +211,75 @@ pub enum Command {
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
     },
+}
+
+/// How `hpopt import` reads the foreign file.
+#[derive(Debug, Default, clap::Args)]
+pub struct ImportFlags {
+    /// adams, chrono or csv [default: from the extension, else the content].
+    #[arg(long)]
+    pub format: Option<String>,
+    /// double_wishbone, macpherson, multilink or five_link [default: from the file].
+    #[arg(long)]
+    pub family: Option<String>,
+    /// A mapping file: `[points] hpopt_name = "source name"` (and optionally `family`).
+    #[arg(long, value_name = "MAP.toml")]
+    pub map: Option<PathBuf>,
+    /// left or right [default: the side the file gives].
+    #[arg(long)]
+    pub side: Option<String>,
+    /// Loaded wheel radius, mm (required when the file holds none).
+    #[arg(long, value_name = "MM")]
+    pub radius: Option<f64>,
+    /// Unit of CSV rows without a unit column: mm, cm, m or inch [default: mm].
+    #[arg(long)]
+    pub units: Option<String>,
+    /// Static camber, deg (+ top out) [default: from the file, else 0].
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    pub camber: Option<f64>,
+    /// Static toe, deg (+ toe-in) [default: from the file, else 0].
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    pub toe: Option<f64>,
+}
+
+/// How `hpopt export` reads the original file.
+#[derive(Debug, Default, clap::Args)]
+pub struct ExportFlags {
+    /// The mapping file used on import, if any.
+    #[arg(long, value_name = "MAP.toml")]
+    pub map: Option<PathBuf>,
+    /// adams, chrono or csv [default: as on import].
+    #[arg(long)]
+    pub format: Option<String>,
+    /// Unit of CSV rows without a unit column [default: mm].
+    #[arg(long)]
+    pub units: Option<String>,
+}
+
+impl ImportFlags {
+    /// The flags as the library's option text.
+    pub fn text(&self) -> OptionText<'_> {
+        OptionText {
+            format: self.format.as_deref(),
+            family: self.family.as_deref(),
+            side: self.side.as_deref(),
+            units: self.units.as_deref(),
+            map: self.map.clone(),
+            radius: self.radius,
+            camber: self.camber,
+            toe: self.toe,
+        }
+    }
+}
+
+impl ExportFlags {
+    /// The flags as the library's option text.
+    pub fn text(&self) -> OptionText<'_> {
+        OptionText {
+            format: self.format.as_deref(),
+            units: self.units.as_deref(),
+            map: self.map.clone(),
+            ..OptionText::default()
+        }
+    }
 }

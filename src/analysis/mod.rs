@@ -12,10 +12,12 @@
 //!   hand relocation.
 //! * [`bound_study()`]: an optimisation over boxes and subsets, sharded.
 //! * [`tolerance()`]: linear and Monte Carlo tolerance analysis, sharded.
-//! * [`shard`]: shard planning and the merge of shards' contents.
+//! * [`shard`]: shard planning and the merge of shards' contents;
+//!   [`merge()`] reads shard folders and merges them.
 
 pub mod bound_study;
 mod error;
+pub mod merge;
 mod posed;
 pub mod roll;
 pub mod run;
@@ -26,6 +28,7 @@ pub mod tolerance;
 
 pub use bound_study::{bound_study, BoundStudyOptions, BoundStudyOutput, BoundStudyResult};
 pub use error::AnalysisError;
+pub use merge::{merge, Merged};
 pub use posed::Posed;
 pub use roll::{roll_sweep as roll, RollResult};
 pub use run::{relocate, relocation_study, run, RunResult};

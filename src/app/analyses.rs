@@ -3,7 +3,7 @@
 use super::{output_dir, write};
 use hpopt::analysis::{self, SensitivityOptions, SweepOptions};
 use hpopt::load::{self, StudyOrGeometry};
-use hpopt::optimise::QpRecorder;
+use hpopt::optimise::{Observer, QpRecorder};
 use hpopt::report::pages;
 use hpopt::Error;
 use std::path::{Path, PathBuf};
@@ -58,7 +58,8 @@ pub fn roll(config: &Path, out: Option<&Path>) -> Result<u8, Error> {
 pub fn run(path: &Path, out: Option<&Path>, dump_qp: Option<&Path>) -> Result<u8, Error> {
     let sf = load::study(path)?;
     let mut qps = QpRecorder::default();
-    let r = analysis::run(&sf, &mut qps)?;
+    let observer: &mut dyn Observer = if dump_qp.is_some() { &mut qps } else { &mut () };
+    let r = analysis::run(&sf, observer)?;
     let mut files = r.data_files()?;
     pages::run_pages(&r, &mut files)?;
     let dir = out
@@ -68,15 +69,7 @@ pub fn run(path: &Path, out: Option<&Path>, dump_qp: Option<&Path>) -> Result<u8
     write(&dir, &files, "run", &inputs, &r.text())?;
     if let Some(d) = dump_qp {
         // The QPs are a result folder of their own, written whole.
-        let mut dumps = Vec::new();
-        for q in &qps.qps {
-            dumps.push((format!("qp_{:04}.json", q.index), q.problem.clone()));
-            dumps.push((
-                format!("qp_{:04}_step.json", q.index),
-                q.step.to_string().into_bytes(),
-            ));
-        }
-        hpopt::report::write_result_dir(d, &dumps, "run --dump-qp", &[path, &dir])?;
+        hpopt::report::write_result_dir(d, &qps.files(), "run --dump-qp", &[path, &dir])?;
         super::sayln!("wrote {} QP(s) to {}/", qps.qps.len(), d.display());
     }
     Ok(r.exit_code())

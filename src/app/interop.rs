@@ -1,55 +1,16 @@
 //! `hpopt import` and `hpopt export`.
 
 use super::sayln;
-use hpopt::config::RawProvenance;
-use hpopt::import::build::WRITTEN_BY;
-use hpopt::import::{export::export as write_back, import_file, ImportOptions, OptionText};
+use hpopt::import::{
+    export::export as write_back, import_file, written_by_import, ImportOptions, OptionText,
+};
 use hpopt::report::{is_result_dir, write_file_atomic};
 use hpopt::Error;
-use std::path::{Path, PathBuf};
-
-/// The options as typed.
-#[derive(Debug, Default)]
-pub struct RawOptions {
-    pub format: Option<String>,
-    pub family: Option<String>,
-    pub map: Option<PathBuf>,
-    pub side: Option<String>,
-    pub radius: Option<f64>,
-    pub units: Option<String>,
-    pub camber: Option<f64>,
-    pub toe: Option<f64>,
-}
+use std::path::Path;
 
 /// Validates the typed options.
-pub fn options(r: RawOptions) -> Result<ImportOptions, Error> {
-    ImportOptions::from_text(
-        OptionText {
-            format: r.format.as_deref(),
-            family: r.family.as_deref(),
-            side: r.side.as_deref(),
-            units: r.units.as_deref(),
-            map: r.map,
-            radius: r.radius,
-            camber: r.camber,
-            toe: r.toe,
-        },
-        &|k| format!("--{k}"),
-    )
-    .map_err(Error::from)
-}
-
-/// Whether a file is a geometry `hpopt import` wrote (its `[provenance]` says so).
-fn imported_by_us(p: &Path) -> bool {
-    #[derive(serde::Deserialize)]
-    struct Marked {
-        provenance: Option<RawProvenance>,
-    }
-    hpopt::config::read_text(p)
-        .ok()
-        .and_then(|t| toml::from_str::<Marked>(&t).ok())
-        .and_then(|m| m.provenance)
-        .is_some_and(|p| p.written_by == WRITTEN_BY)
+pub fn options(t: OptionText) -> Result<ImportOptions, Error> {
+    Ok(ImportOptions::from_text(t, &|k| format!("--{k}"))?)
 }
 
 pub fn import(file: &Path, out: &Path, opts: &ImportOptions) -> Result<u8, Error> {
@@ -59,7 +20,7 @@ pub fn import(file: &Path, out: &Path, opts: &ImportOptions) -> Result<u8, Error
     if let Some(m) = &opts.map {
         inputs.push(m.as_path());
     }
-    write_file_atomic(out, text.as_bytes(), &inputs, &imported_by_us)?;
+    write_file_atomic(out, text.as_bytes(), &inputs, &written_by_import)?;
     sayln!("imported {} -> {}", file.display(), out.display());
     for n in &im.notes {
         sayln!("  {n}");

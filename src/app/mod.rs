@@ -35,46 +35,20 @@ pub fn run(cli: Cli) -> Result<u8, Error> {
             validate_mm,
         ),
         Command::Roll { config, out } => analyses::roll(&config, out.as_deref()),
-        Command::Import {
-            file,
-            out,
-            format,
-            family,
-            map,
-            side,
-            radius,
-            units,
-            camber,
-            toe,
-        } => {
-            let opts = interop::options(interop::RawOptions {
-                format,
-                family,
-                map,
-                side,
-                radius,
-                units,
-                camber,
-                toe,
-            })?;
-            interop::import(&file, &out, &opts)
+        Command::Import { file, out, flags } => {
+            interop::import(&file, &out, &interop::options(flags.text())?)
         }
         Command::Export {
             result,
             like,
             out,
-            map,
-            format,
-            units,
-        } => {
-            let opts = interop::options(interop::RawOptions {
-                format,
-                map,
-                units,
-                ..Default::default()
-            })?;
-            interop::export(&result, &like, out.as_deref(), &opts)
-        }
+            flags,
+        } => interop::export(
+            &result,
+            &like,
+            out.as_deref(),
+            &interop::options(flags.text())?,
+        ),
         Command::Run {
             study,
             out,

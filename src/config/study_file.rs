@@ -41,7 +41,7 @@ pub struct RawStudy {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub solver: Option<RawSolver>,
     /// How to import a geometry that is not an hpopt file (`geometry =
-    /// "model.sub"`); read by [`crate::import::load_study`].
+    /// "model.sub"`); read by [`crate::load::study`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub import: Option<RawImport>,
     /// `[pareto]`: a front of the objective against a second measure.

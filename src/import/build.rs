@@ -32,6 +32,20 @@ pub struct BuildInput<'a> {
 /// What `[provenance] written_by` says of a file hpopt imported.
 pub const WRITTEN_BY: &str = "hpopt import";
 
+/// Whether the file at `path` is a geometry `hpopt import` wrote (its
+/// `[provenance]` table says so): such a file is hpopt's to replace.
+pub fn written_by_import(path: &std::path::Path) -> bool {
+    #[derive(serde::Deserialize)]
+    struct Marked {
+        provenance: Option<crate::config::RawProvenance>,
+    }
+    crate::config::read_text(path)
+        .ok()
+        .and_then(|t| toml::from_str::<Marked>(&t).ok())
+        .and_then(|m| m.provenance)
+        .is_some_and(|p| p.written_by == WRITTEN_BY)
+}
+
 /// The position of a source point on the chosen side.
 pub fn placed(p: &SourcePoint, mirror: bool) -> Vector3<f64> {
     if mirror && p.symmetric {

@@ -27,6 +27,7 @@ pub mod export;
 pub mod mapping;
 pub mod source;
 
+pub use build::written_by_import;
 pub use error::ImportError;
 pub use mapping::{ImportFamily, MapFile};
 pub use source::{Format, Source, Unit};

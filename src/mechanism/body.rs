@@ -12,7 +12,7 @@
 //!   the arm adds no unknown; its pose is the rotation about its pivot axis
 //!   that carries the outer joint from design to where it is (see
 //!   [`super::placement`]).
-//! * The steering input ([`Input`]): a set of chassis points translating
+//! * The steering input ([`Steering`]): a set of chassis points translating
 //!   together along a direction by the input s (a rack: a prismatic joint
 //!   driven by the rack travel).
 

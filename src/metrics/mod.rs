@@ -16,7 +16,7 @@
 //! * [`velocity`]: the same from the paper's velocity method's points.
 //!
 //! Velocity-level values come from the twists of
-//! [`crate::kinematics::twist`], never from differencing steps.
+//! [`crate::kinematics::position::twists`], never from differencing steps.
 
 pub mod anti;
 pub mod catalogue;

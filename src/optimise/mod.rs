@@ -9,7 +9,7 @@
 //!   structure (RMS, range, absolute value, least squares).
 //! * [`augmented_lagrangian`] over [`lbfgs`]: projected L-BFGS (an argmin
 //!   `Solver`, bounds exact by projection) in a PHR augmented Lagrangian.
-//! * [`sqp`] over [`qp`]: a trust-region sequential-QP method on Clarabel.
+//! * [`sqp`] over its QP subproblem: a trust-region sequential-QP method on Clarabel.
 //! * [`kkt`]: the KKT measure ‖P(x − ∇L) − x‖∞ (P the projection onto the
 //!   box) both report, the inequalities, the multipliers.
 //! * [`study`], [`measures`], [`evaluator`], [`ride_height`]: a

@@ -36,6 +36,22 @@ pub struct QpRecorder {
     pub qps: Vec<QpDump>,
 }
 
+impl QpRecorder {
+    /// The recorded QPs as files: `qp_NNNN.json` (the problem in
+    /// Clarabel's JSON format) and `qp_NNNN_step.json` (the step taken).
+    pub fn files(&self) -> Vec<(String, Vec<u8>)> {
+        let mut files = Vec::with_capacity(2 * self.qps.len());
+        for q in &self.qps {
+            files.push((format!("qp_{:04}.json", q.index), q.problem.clone()));
+            files.push((
+                format!("qp_{:04}_step.json", q.index),
+                q.step.to_string().into_bytes(),
+            ));
+        }
+        files
+    }
+}
+
 impl Observer for QpRecorder {
     fn wants_qps(&self) -> bool {
         true

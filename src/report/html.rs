@@ -40,11 +40,13 @@ pub fn table(header: &[&str], rows: &[Vec<String>]) -> String {
 }
 
 /// A paragraph of escaped text.
+#[cfg(feature = "plots")]
 pub fn para(text: &str) -> String {
     format!("<p>{}</p>\n", esc(text))
 }
 
 /// A list of links to files beside the page.
+#[cfg(feature = "plots")]
 pub fn links(files: &[String]) -> String {
     let items: String = files
         .iter()
@@ -53,6 +55,7 @@ pub fn links(files: &[String]) -> String {
     format!("<ul>{items}</ul>\n")
 }
 
+#[cfg(feature = "plots")]
 /// A page: title, sections (heading, HTML body) and the plot files to show.
 pub fn page(title: &str, sections: &[(String, String)], plots: &[String]) -> Vec<u8> {
     let mut s = String::new();

@@ -4,7 +4,7 @@
 //! At a solved step Φ(x, p) = 0 (x the pose, p the hard points, travel and
 //! rack travel), so along a direction δp the pose changes by
 //! δx = −J⁻¹·(∂Φ/∂p·δp), J = ∂Φ/∂x the position Jacobian. The twists solve
-//! Φ̇(x, p, τ) = 0 (the motion rates of [`crate::kinematics::constraints`]),
+//! Φ̇(x, p, τ) = 0 (the motion rates of [`crate::kinematics::position::twists`]),
 //! so δτ = −J⁻¹·(∂Φ̇/∂(x, p)·(δx, δp)). Both right-hand sides are the
 //! derivative parts of the generic residual and motion rates evaluated with
 //! dual numbers ([`crate::math::Dual`]): the design seeded along δp
