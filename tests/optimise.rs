@@ -359,16 +359,21 @@ fn a_previous_result_is_replaced_and_the_resolved_study_reruns() {
         &["run", cfg.to_str().expect("utf8"), "--out", "res"],
     );
     assert_eq!(first.status.code(), Some(0));
+    // A file of the user's in it is named before anything is replaced.
     std::fs::write(dir.path().join("res/stale.txt"), "old").expect("written");
     let out = common::hpopt(
         dir.path(),
         &["run", cfg.to_str().expect("utf8"), "--out", "res"],
     );
-    assert_eq!(out.status.code(), Some(0), "{}", common::stderr(&out));
-    assert!(
-        !dir.path().join("res/stale.txt").exists(),
-        "hpopt's own folder is replaced whole"
+    assert_eq!(out.status.code(), Some(2), "{}", common::stderr(&out));
+    assert!(common::stderr(&out).contains("stale.txt"));
+    assert!(dir.path().join("res/stale.txt").exists());
+    std::fs::remove_file(dir.path().join("res/stale.txt")).expect("removed");
+    let out = common::hpopt(
+        dir.path(),
+        &["run", cfg.to_str().expect("utf8"), "--out", "res"],
     );
+    assert_eq!(out.status.code(), Some(0), "{}", common::stderr(&out));
     for f in [
         "summary.json",
         "summary.md",

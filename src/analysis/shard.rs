@@ -17,6 +17,9 @@ use std::path::PathBuf;
 
 /// The most shards a run may be split into.
 pub const MAX_SHARDS: usize = 100_000;
+/// The largest size of a value in a tolerance shard's record: a metric of a
+/// corner (mm, deg, their ratios) beyond it is not a computed one.
+pub const MAX_RECORD_VALUE: f64 = 1e9;
 
 /// Which slice of the items a job runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -79,6 +82,13 @@ pub fn fingerprint(parts: &[&str]) -> String {
 /// Checks that the shards `plans[i]` (named `labels[i]`) of one run are
 /// each of 0..n exactly once.
 pub fn check_cover(labels: &[String], plans: &[ShardPlan], n: usize) -> Result<(), AnalysisError> {
+    if !(1..=MAX_SHARDS).contains(&n) {
+        return Err(AnalysisError::Input(format!(
+            "{}: shard.json says {} shards: expected 1 to {MAX_SHARDS} (a shard edited by hand?); run the shard again",
+            labels.first().map(String::as_str).unwrap_or("merge"),
+            n
+        )));
+    }
     let mut seen = vec![false; n];
     for (label, p) in labels.iter().zip(plans) {
         if p.shards != n {
@@ -354,9 +364,9 @@ pub fn merge_tolerance(
                     expected.record_len
                 )));
             }
-            if let Some(v) = r.iter().find(|v| !v.is_finite()) {
+            if let Some(v) = r.iter().find(|v| !(v.abs() <= MAX_RECORD_VALUE)) {
                 return Err(bad(format!(
-                    "the value {} is not a finite number (a shard edited by hand?); run the shard again",
+                    "the value {} is not a value a sample can have (finite, at most {MAX_RECORD_VALUE:e} in size: mm, deg and their ratios; a shard edited by hand?); run the shard again",
                     crate::conventions::short(*v)
                 )));
             }

@@ -165,11 +165,6 @@ impl Inputs<'_> {
             })
             .count() as f64
             / n;
-        let design_step = self
-            .linear
-            .nominal
-            .iter()
-            .position(|r| r[Metric::Travel].abs() < 1e-9);
         let curves = a
             .curves
             .iter()
@@ -190,9 +185,7 @@ impl Inputs<'_> {
                 CurveSummary {
                     metric: m.key(),
                     unit: m.unit(),
-                    nominal_at_design: design_step
-                        .map(|j| self.linear.nominal[j][m])
-                        .unwrap_or(f64::NAN),
+                    nominal_at_design: self.linear.design_nominal[ci],
                     linear_sigma_at_design: self.linear.design_sigma[ci],
                     linear_sigma_max: smax,
                     at_travel_mm: self.linear.nominal[jmax][Metric::Travel],

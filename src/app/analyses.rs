@@ -57,19 +57,25 @@ pub fn roll(config: &Path, out: Option<&Path>) -> Result<u8, Error> {
 
 pub fn run(path: &Path, out: Option<&Path>, dump_qp: Option<&Path>) -> Result<u8, Error> {
     let sf = load::study(path)?;
+    let dir = out
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("results").join(&sf.study.name));
+    if let Some(d) = dump_qp {
+        apart(d, "--dump-qp", &dir, "--out")?;
+    }
     let mut qps = QpRecorder::default();
     let observer: &mut dyn Observer = if dump_qp.is_some() { &mut qps } else { &mut () };
     let r = analysis::run(&sf, observer)?;
     let mut files = r.data_files()?;
     pages::run_pages(&r, &mut files)?;
-    let dir = out
-        .map(Path::to_path_buf)
-        .unwrap_or_else(|| PathBuf::from("results").join(&sf.study.name));
-    let inputs = [path, sf.geometry_file.path.as_path()];
+    let read = sf.inputs();
+    let inputs: Vec<&Path> = read.iter().map(PathBuf::as_path).collect();
     write(&dir, &files, "run", &inputs, &r.text())?;
     if let Some(d) = dump_qp {
         // The QPs are a result folder of their own, written whole.
-        hpopt::report::write_result_dir(d, &qps.files(), "run --dump-qp", &[path, &dir])?;
+        let mut keep = inputs.clone();
+        keep.push(&dir);
+        hpopt::report::write_result_dir(d, &qps.files(), "run --dump-qp", &keep)?;
         super::sayln!("wrote {} QP(s) to {}/", qps.qps.len(), d.display());
     }
     Ok(r.exit_code())
@@ -77,7 +83,10 @@ pub fn run(path: &Path, out: Option<&Path>, dump_qp: Option<&Path>) -> Result<u8
 
 pub fn relocate(config: &Path, moves: &[String], out: Option<&Path>) -> Result<u8, Error> {
     let (study, inputs) = match load::study_or_geometry(config)? {
-        StudyOrGeometry::Study(sf) => (sf.study, vec![config.to_path_buf(), sf.geometry_file.path]),
+        StudyOrGeometry::Study(sf) => {
+            let read = sf.inputs();
+            (sf.study, read)
+        }
         StudyOrGeometry::Geometry(g) => {
             (analysis::relocation_study(&g)?, vec![config.to_path_buf()])
         }
@@ -93,4 +102,23 @@ pub fn relocate(config: &Path, moves: &[String], out: Option<&Path>) -> Result<u
     let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
     write(&dir, &files, "relocate", &inputs, &r.text())?;
     Ok(0)
+}
+
+/// Refuses two output folders of one command that are one folder or
+/// nest (the second write would replace the first).
+fn apart(a: &Path, a_flag: &str, b: &Path, b_flag: &str) -> Result<(), Error> {
+    let abs = |p: &Path| {
+        std::path::absolute(p)
+            .map(|p| p.components().collect::<PathBuf>())
+            .unwrap_or_else(|_| p.to_path_buf())
+    };
+    let (x, y) = (abs(a), abs(b));
+    if x.starts_with(&y) || y.starts_with(&x) {
+        return Err(Error::Usage(format!(
+            "{a_flag} {} and {b_flag} {} are the same folder or one holds the other: the second would replace the first; give {a_flag} a folder of its own",
+            a.display(),
+            b.display()
+        )));
+    }
+    Ok(())
 }

@@ -81,8 +81,9 @@ pub fn study(
     };
     let output = analysis::bound_study(&bf, &o)?;
     pb.finish_and_clear();
-    let sf = &bf.study_file;
-    let inputs = [file, sf.path.as_path(), sf.geometry_file.path.as_path()];
+    let mut read = bf.study_file.inputs();
+    read.push(file.to_path_buf());
+    let inputs: Vec<&Path> = read.iter().map(PathBuf::as_path).collect();
     match output {
         BoundStudyOutput::Whole(r) => {
             let mut files = r.data_files()?;
@@ -149,13 +150,21 @@ pub fn merge(dirs: &[PathBuf], out: Option<&Path>) -> Result<u8, Error> {
             let mut files = result.data_files()?;
             pages::bound_study_pages(&result, &mut files)?;
             let dir = dir_of(out, &file.bound_study.name, None);
-            write(&dir, &files, "merge", &[&file.path], &result.answer())?;
+            let mut read = file.study_file.inputs();
+            read.push(file.path.clone());
+            read.extend(dirs.iter().cloned());
+            let inputs: Vec<&Path> = read.iter().map(PathBuf::as_path).collect();
+            write(&dir, &files, "merge", &inputs, &result.answer())?;
             Ok(result.exit_code())
         }
         Merged::Tolerance {
             file,
             result,
             inputs,
-        } => write_tolerance(&file, &result, out, &[&inputs[0], &inputs[1]]),
+        } => {
+            let mut read = vec![inputs[0].as_path(), inputs[1].as_path()];
+            read.extend(dirs.iter().map(PathBuf::as_path));
+            write_tolerance(&file, &result, out, &read)
+        }
     }
 }

@@ -219,6 +219,23 @@ pub struct StudyFile {
     pub raw: RawStudy,
 }
 
+impl StudyFile {
+    /// Every file reading this study read: the study, its geometry (an
+    /// imported file's source too, when it is one) and a robust objective's
+    /// tolerances. No output may replace or delete one of them.
+    pub fn inputs(&self) -> Vec<PathBuf> {
+        let mut v = vec![self.path.clone(), self.geometry_file.path.clone()];
+        let named = geometry_path(&self.path, &self.raw.geometry);
+        if !v.contains(&named) {
+            v.push(named);
+        }
+        if let Some(rr) = &self.raw.robust {
+            v.push(geometry_path(&self.path, &rr.tolerances));
+        }
+        v
+    }
+}
+
 /// Reads and validates a study file (and the geometry it names).
 pub fn load_study(path: &Path) -> Result<StudyFile, ConfigError> {
     parse_study(&read_text(path)?, path)

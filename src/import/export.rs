@@ -82,7 +82,12 @@ pub fn export(
         .iter()
         .find(|(r, _)| *r == "wheel_centre")
         .and_then(|(_, p)| *p)
-        .expect("the wheel centre is a required role");
+        .ok_or_else(|| {
+            ImportError::file(
+                like,
+                "no point of the file is the wheel centre: give the file the result was imported from (or --map its names)",
+            )
+        })?;
     let data_side = Side::of_point(source.frame, &wc.position);
     let mirror = data_side != Some(base.side());
     let to_source = |g: &Geometry, name: &str, symmetric: bool| -> Option<Vector3<f64>> {
@@ -117,6 +122,28 @@ pub fn export(
         }
         if b != c {
             moves.push((role, sp, b, c));
+        }
+    }
+    // Every point the result moved must be written: one the file does not
+    // have would leave the export silently equal to the original there.
+    for hp in base.points() {
+        let (Some(b), Some(c)) = (base.point_id(&hp.name), cand.point_id(&hp.name)) else {
+            continue;
+        };
+        let d = cand.point(c) - base.point(b);
+        if d != Vector3::zeros() && !moves.iter().any(|(role, ..)| **role == hp.name) {
+            return Err(ImportError::file(
+                like,
+                format!(
+                    "the result moves `{}` by ({:+.6}, {:+.6}, {:+.6}) mm ({}), but no point of this file is `{}`: give the file the result was imported from, or name its point with --map",
+                    hp.name,
+                    d.x,
+                    d.y,
+                    d.z,
+                    cand_path.display(),
+                    hp.name
+                ),
+            ));
         }
     }
     let text = match source.format {

@@ -15,7 +15,7 @@ use super::kkt::{
 };
 use super::lbfgs::{project, BoxProblem, LbfgsState, ProjectedLbfgs};
 use super::problem::Problem;
-use super::result::{OptimisationResult, Reported, Status};
+use super::result::{Convergence, OptimisationResult, Reported, Status};
 use super::settings::SolverSettings;
 use argmin::core::{Executor, State, TerminationReason};
 use nalgebra::DVector;
@@ -180,6 +180,8 @@ pub fn solve<P: Problem>(
     let (reported, snap) = report(status, last, tracker);
     Ok(OptimisationResult {
         status,
+        converged_by: (status == Status::Converged).then_some(Convergence::Kkt),
+        ties: None,
         reported,
         multipliers: constraint_multipliers(problem.limits().len(), &ineqs, &snap.lambda),
         x: snap.x,

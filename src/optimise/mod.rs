@@ -38,7 +38,7 @@ pub use builder::StudyBuilder;
 pub use evaluator::{Rejection, Solved, StudyProblem};
 pub use outcome::RunOutcome;
 pub use problem::{Evaluation, Limits, Problem, Structure, Value};
-pub use result::{OptimisationResult, Reported, Status};
+pub use result::{Convergence, OptimisationResult, Reported, Status, Ties, TIE};
 pub use settings::{SolverMethod, SolverSettings};
 pub use study::{Constraint, Objective, Study, StudyError, Variable};
 

@@ -397,8 +397,9 @@ impl Serialize for RunOutcome {
         )?;
         st.serialize_field(
             "status_meaning",
-            self.status()
-                .map(|s| s.meaning())
+            self.result
+                .as_ref()
+                .map(|r| r.meaning())
                 .unwrap_or("the hand relocation was evaluated; no optimisation ran"),
         )?;
         st.serialize_field(

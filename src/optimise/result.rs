@@ -61,6 +61,73 @@ impl fmt::Display for Status {
     }
 }
 
+/// Which test ended a converged run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Convergence {
+    /// The strict test: feasible, and the KKT measure within its tolerance.
+    Kkt,
+    /// A range or absolute-value objective (non-smooth where steps tie):
+    /// feasible, and either the QP's step is below 1e-10 mm (its own
+    /// first-order conditions hold at δ = 0: the point is stationary for
+    /// the epigraph problem), or for [`STATIONARY_ITERATIONS`] accepted
+    /// steps running the point moved by at most [`STATIONARY_STEP_MM`] and
+    /// the objective by at most [`STATIONARY_OBJECTIVE`] (relative to
+    /// max(1, |f|)).
+    Stationary,
+    /// A range objective at most [`RANGE_ZERO`] (zero to the six decimals
+    /// printed) at a feasible point: nothing is left to gain.
+    RangeZero,
+}
+
+/// Accepted steps running that must leave a non-smooth objective's point
+/// and value unchanged to the tolerances below.
+pub const STATIONARY_ITERATIONS: usize = 5;
+/// Largest coordinate change (mm) of a step counted as stationary.
+pub const STATIONARY_STEP_MM: f64 = 1e-6;
+/// Largest objective change (relative to max(1, |f|)) of a stationary step.
+pub const STATIONARY_OBJECTIVE: f64 = 1e-10;
+/// A range this small (objective units: deg or mm) is zero to the six
+/// decimals hpopt prints.
+pub const RANGE_ZERO: f64 = 5e-7;
+/// Steps within this of a range's maximum (or minimum) tie with it
+/// (objective units, the last printed digit).
+pub const TIE: f64 = 1e-6;
+
+impl Convergence {
+    /// What the test certifies, in one sentence.
+    pub fn meaning(self) -> &'static str {
+        match self {
+            Convergence::Kkt => Status::Converged.meaning(),
+            Convergence::Stationary => "feasible and stationary: the objective is a range or absolute value (not differentiable where steps tie), and either the QP's step is below 1e-10 mm (the epigraph problem's first-order conditions hold with the QP's multipliers) or for 5 accepted steps running the point moved by at most 1e-6 mm and the objective by at most 1e-10 of its size; the KKT measure is reported, not met",
+            Convergence::RangeZero => "feasible, with the range objective zero to the printed digits (at most 5e-7): nothing is left to gain",
+        }
+    }
+}
+
+/// How many sweep steps tie with a range objective's extremes (within
+/// [`TIE`]) at the reported point: with many ties the QP's multipliers
+/// spread over them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub struct Ties {
+    pub at_max: usize,
+    pub at_min: usize,
+    pub steps: usize,
+}
+
+impl Ties {
+    /// The ties of the per-step values `r`.
+    pub fn of(r: &[f64]) -> Ties {
+        let max = r.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let min = r.iter().copied().fold(f64::INFINITY, f64::min);
+        Ties {
+            at_max: r.iter().filter(|v| **v >= max - TIE).count(),
+            at_min: r.iter().filter(|v| **v <= min + TIE).count(),
+            steps: r.len(),
+        }
+    }
+}
+
 /// Which iterate the result reports.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -73,10 +140,26 @@ pub enum Reported {
     LeastViolating,
 }
 
+impl Reported {
+    /// The iterate, in words.
+    pub fn phrase(self) -> &'static str {
+        match self {
+            Reported::LastIterate => "the last iterate",
+            Reported::BestFeasible => "the best feasible iterate",
+            Reported::LeastViolating => "the least-violating iterate",
+        }
+    }
+}
+
 /// The result of an optimisation run.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct OptimisationResult {
     pub status: Status,
+    /// The test that ended a converged run (`None` otherwise).
+    pub converged_by: Option<Convergence>,
+    /// A range objective's ties at the reported point.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ties: Option<Ties>,
     pub reported: Reported,
     /// The reported point (absolute coordinates, mm).
     pub x: Vec<f64>,
@@ -103,5 +186,14 @@ pub struct OptimisationResult {
 impl OptimisationResult {
     pub fn is_success(&self) -> bool {
         self.status == Status::Converged
+    }
+
+    /// What the run's ending certifies, in one sentence (for a converged
+    /// run, the test that ended it).
+    pub fn meaning(&self) -> &'static str {
+        match self.converged_by {
+            Some(c) if self.status == Status::Converged => c.meaning(),
+            _ => self.status.meaning(),
+        }
     }
 }

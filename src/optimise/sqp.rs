@@ -34,7 +34,10 @@ use super::problem::{Evaluation, Problem, Structure};
 use super::qp::{
     build, save, solve as solve_qp, Form, LinearInequality, ObjectiveModel, QpSolution,
 };
-use super::result::{OptimisationResult, Status};
+use super::result::{
+    Convergence, OptimisationResult, Status, Ties, RANGE_ZERO, STATIONARY_ITERATIONS,
+    STATIONARY_OBJECTIVE, STATIONARY_STEP_MM,
+};
 use super::settings::SolverSettings;
 
 const INITIAL_RADIUS_MM: f64 = 1.0;
@@ -54,6 +57,11 @@ const SNAP_MM: f64 = 1e-9;
 const BFGS_MIN_STEP_MM: f64 = 1e-4;
 /// Curvature of the starting Hessian when no Gauss–Newton term exists.
 const IDENTITY_CURVATURE: f64 = 1e-3;
+/// A QP step shorter than this fraction of the trust radius with the KKT
+/// measure above tolerance, [`STIFF_ITERATIONS`] iterations running,
+/// restarts the quasi-Newton matrix.
+const STIFF_STEP_FRACTION: f64 = 1e-3;
+const STIFF_ITERATIONS: usize = 3;
 
 /// The objective model at an evaluated point.
 fn model(e: &Evaluation) -> ObjectiveModel {
@@ -251,6 +259,13 @@ struct Sqp<'p, P: Problem> {
     duals: Vec<f64>,
     kkt: f64,
     stuck: usize,
+    /// Iterations running with a step far inside the trust region and the
+    /// KKT measure above tolerance.
+    stiff: usize,
+    /// Accepted steps running that left a non-smooth objective stationary.
+    calm: usize,
+    /// The test that ended a converged run.
+    converged_by: Option<Convergence>,
     iterations: usize,
     evaluations: usize,
     qp_count: usize,
@@ -411,6 +426,14 @@ impl<P: Problem> Sqp<'_, P> {
         self.tracker.record(&snap_here, s.feasibility_tolerance);
         self.last = Some(snap_here);
         if viol <= s.feasibility_tolerance && self.kkt <= s.kkt_tolerance {
+            self.converged_by = Some(Convergence::Kkt);
+            return Some(Status::Converged);
+        }
+        if viol <= s.feasibility_tolerance
+            && matches!(obj, ObjectiveModel::Range { .. })
+            && obj.value() <= RANGE_ZERO
+        {
+            self.converged_by = Some(Convergence::RangeZero);
             return Some(Status::Converged);
         }
         let slack_sum: f64 = sol.slacks.iter().sum();
@@ -442,11 +465,37 @@ impl<P: Problem> Sqp<'_, P> {
                 "iteration {}: no step left (violation {viol:.3e}, KKT {:.3e})",
                 self.iterations, self.kkt
             ));
-            return Some(if viol > s.feasibility_tolerance {
-                Status::Infeasible
-            } else {
-                Status::Stalled
-            });
+            if viol > s.feasibility_tolerance {
+                return Some(Status::Infeasible);
+            }
+            // A non-smooth objective whose QP has no step left: the QP's
+            // own first-order conditions hold at δ = 0, so the point is
+            // stationary for the epigraph problem.
+            if !self.e.objective.structure.is_smooth() {
+                self.converged_by = Some(Convergence::Stationary);
+                return Some(Status::Converged);
+            }
+            return Some(Status::Stalled);
+        }
+        // A quasi-Newton matrix that has grown stiff in some direction (for
+        // a range, each update differences the gradients of whichever steps
+        // are extreme, and those change) asks for steps far inside the
+        // trust region while the KKT measure stays large; the run then
+        // creeps for hundreds of iterations. Start it again from the
+        // starting matrix at this point.
+        if step_len < STIFF_STEP_FRACTION * self.radius && self.kkt > s.kkt_tolerance {
+            self.stiff += 1;
+            if self.stiff >= STIFF_ITERATIONS {
+                self.hessian = initial_hessian(&self.e, n);
+                self.stiff = 0;
+                self.log.push(format!(
+                    "iteration {}: steps of {step_len:.2e} mm inside a trust region of {:.2e} mm with the KKT measure at {:.2e}: quasi-Newton matrix restarted",
+                    self.iterations, self.radius, self.kkt
+                ));
+                return None;
+            }
+        } else {
+            self.stiff = 0;
         }
         match self.try_step(&sol, &obj, &lin, viol1) {
             Some(a) => {
@@ -461,8 +510,25 @@ impl<P: Problem> Sqp<'_, P> {
                 if step.iter().fold(0.0_f64, |m, v| m.max(v.abs())) >= BFGS_MIN_STEP_MM {
                     damped_bfgs(&mut self.hessian, &step, &y);
                 }
+                let moved = step.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+                let change = (a.e.objective.value - obj.value()).abs();
+                let feasible =
+                    max_violation(&inequality_values(&self.ineqs, &a.e)) <= s.feasibility_tolerance;
+                if !self.e.objective.structure.is_smooth()
+                    && feasible
+                    && moved <= STATIONARY_STEP_MM
+                    && change <= STATIONARY_OBJECTIVE * obj.value().abs().max(1.0)
+                {
+                    self.calm += 1;
+                } else {
+                    self.calm = 0;
+                }
                 self.x = a.x;
                 self.e = a.e;
+                if self.calm >= STATIONARY_ITERATIONS {
+                    self.converged_by = Some(Convergence::Stationary);
+                    return Some(Status::Converged);
+                }
                 if a.rho > ETA_GROW && step_len >= 0.99 * self.radius {
                     self.radius = (2.0 * self.radius).min(self.radius_max);
                 }
@@ -515,6 +581,9 @@ pub fn solve<P: Problem>(
         nu: NU_START,
         kkt: f64::NAN,
         stuck: 0,
+        stiff: 0,
+        calm: 0,
+        converged_by: None,
         iterations: 0,
         evaluations: 1,
         qp_count: 0,
@@ -578,8 +647,28 @@ pub fn solve<P: Problem>(
         _ => current,
     };
     let (reported, snap) = report(status, last, m.tracker);
+    let ties = match &m.e.objective.structure {
+        Structure::Range { residuals, .. } if snap.x == m.x => Some(Ties::of(residuals)),
+        Structure::Range { .. } => {
+            m.evaluations += 1;
+            problem
+                .evaluate(&snap.x)
+                .ok()
+                .and_then(|e| match e.objective.structure {
+                    Structure::Range { residuals, .. } => Some(Ties::of(&residuals)),
+                    _ => None,
+                })
+        }
+        _ => None,
+    };
     Ok(OptimisationResult {
         status,
+        converged_by: if status == Status::Converged {
+            m.converged_by
+        } else {
+            None
+        },
+        ties,
         reported,
         multipliers: constraint_multipliers(problem.limits().len(), &m.ineqs, &snap.lambda),
         x: snap.x,

@@ -29,4 +29,4 @@ pub mod tolerance_report;
 
 pub use error::ReportError;
 #[cfg(feature = "fs")]
-pub use output::{is_result_dir, write_file_atomic, write_result_dir, OutputError, MARKER};
+pub use output::{is_result_dir, write_file_atomic, write_result_dir, Marker, OutputError, MARKER};

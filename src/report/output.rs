@@ -108,7 +108,22 @@ fn check_target(dir: &Path, abs: &Path, inputs: &[&Path]) -> Result<(), OutputEr
     if !abs.is_dir() {
         return Err(refused(dir, "it exists and is not a folder"));
     }
-    if abs.join(MARKER).is_file() {
+    if let Some(m) = Marker::read(abs) {
+        // Files a user added to a result folder would go with it.
+        if let Some(own) = &m.files {
+            let mut extra: Vec<String> = std::fs::read_dir(abs)
+                .map_err(io(dir))?
+                .flatten()
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .filter(|n| {
+                    n != MARKER && !own.iter().any(|f| top(f) == n) && !m.exports.contains(n)
+                })
+                .collect();
+            if !extra.is_empty() {
+                extra.sort();
+                return Err(refused(dir, format!("it is an hpopt result folder, but it also holds {}, which hpopt did not write there; replacing the folder would delete them: move them out, or choose another folder for --out", extra.join(", "))));
+            }
+        }
         return Ok(());
     }
     let mut entries = std::fs::read_dir(abs).map_err(io(dir))?;
@@ -203,7 +218,9 @@ fn stage_and_swap(
         f.write_all(bytes).map_err(io(dir))?;
         f.sync_all().map_err(io(dir))?;
     }
-    let marker = serde_json::json!({"written_by": "hpopt", "version": env!("CARGO_PKG_VERSION"), "command": command});
+    let mut names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
+    names.sort_unstable();
+    let marker = serde_json::json!({"written_by": "hpopt", "version": env!("CARGO_PKG_VERSION"), "command": command, "files": names});
     std::fs::write(staging.join(MARKER), marker.to_string()).map_err(io(dir))?;
     if !abs.exists() {
         return std::fs::rename(staging, abs).map_err(io(dir));
@@ -312,4 +329,70 @@ pub fn write_file_atomic(
 /// Whether `dir` is a folder hpopt wrote (holds the marker).
 pub fn is_result_dir(dir: &Path) -> bool {
     dir.join(MARKER).is_file()
+}
+
+/// The first component of a file name of a result (`qp_0001/x` → `qp_0001`).
+fn top(name: &str) -> &str {
+    name.split('/').next().unwrap_or(name)
+}
+
+/// A result folder's marker: the command that wrote it, the files it
+/// wrote (absent in folders of older versions) and the files `hpopt
+/// export` added to it since.
+#[derive(Debug, Clone, Default)]
+pub struct Marker {
+    pub command: String,
+    pub files: Option<Vec<String>>,
+    pub exports: Vec<String>,
+}
+
+impl Marker {
+    /// The marker of `dir`, if it is a result folder.
+    pub fn read(dir: &Path) -> Option<Marker> {
+        let text = std::fs::read_to_string(dir.join(MARKER)).ok()?;
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
+        let strings = |k: &str| {
+            v[k].as_array().map(|a| {
+                a.iter()
+                    .filter_map(|s| s.as_str().map(str::to_string))
+                    .collect::<Vec<_>>()
+            })
+        };
+        Some(Marker {
+            command: v["command"].as_str().unwrap_or("").to_string(),
+            files: strings("files"),
+            exports: strings("exports").unwrap_or_default(),
+        })
+    }
+
+    /// Whether the result wrote `name` itself (or, for an older folder
+    /// that lists nothing, may have).
+    pub fn owns(&self, name: &str) -> bool {
+        self.files
+            .as_ref()
+            .is_none_or(|f| f.iter().any(|n| n == name || top(n) == name))
+    }
+
+    /// Records `name` as written by `hpopt export` into the result `dir`.
+    pub fn add_export(dir: &Path, name: &str) -> Result<(), OutputError> {
+        let path = dir.join(MARKER);
+        let text = std::fs::read_to_string(&path).map_err(io(&path))?;
+        let mut v: serde_json::Value =
+            serde_json::from_str(&text).unwrap_or_else(|_| serde_json::json!({}));
+        let list = v
+            .as_object_mut()
+            .map(|o| o.entry("exports").or_insert_with(|| serde_json::json!([])));
+        if let Some(serde_json::Value::Array(a)) = list {
+            if !a.iter().any(|s| s == name) {
+                a.push(serde_json::json!(name));
+            }
+        }
+        let tmp = dir.join(format!(".{MARKER}.tmp-{}", std::process::id()));
+        std::fs::write(&tmp, v.to_string())
+            .and_then(|()| std::fs::rename(&tmp, &path))
+            .map_err(|e| {
+                let _ = std::fs::remove_file(&tmp);
+                io(&path)(e)
+            })
+    }
 }

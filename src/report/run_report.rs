@@ -91,7 +91,10 @@ impl RunResult {
             "{kind} {}: {}",
             o.study,
             match o.status() {
-                Some(st) => format!("status {st} — {}", st.meaning()),
+                Some(st) => format!(
+                    "status {st} — {}",
+                    o.result.as_ref().map_or(st.meaning(), |r| r.meaning())
+                ),
                 None => "evaluated (no optimisation)".to_string(),
             }
         );
@@ -176,12 +179,11 @@ impl RunResult {
                 r.wall_time_s,
                 r.kkt,
                 r.max_violation,
-                match r.reported {
-                    crate::optimise::Reported::LastIterate => "the last iterate",
-                    crate::optimise::Reported::BestFeasible => "the best feasible iterate",
-                    crate::optimise::Reported::LeastViolating => "the least-violating iterate",
-                }
+                r.reported.phrase()
             );
+            if let Some(t) = &r.ties {
+                let _ = writeln!(s, "{}", ties_text(t));
+            }
         }
         if let Some(p) = self.pareto() {
             s.push_str(&p.text());
@@ -213,9 +215,9 @@ impl RunResult {
             Some(r) => {
                 let _ = writeln!(
                     s,
-                    "Status: **{}** — {}. Solver {} ({}), {} iterations, {} outer, {} evaluations, {:.3} s; KKT measure {:.2e} and largest violation {:.2e} at the reported point ({:?}).\n",
+                    "Status: **{}** — {}. Solver {} ({}), {} iterations, {} outer, {} evaluations, {:.3} s; KKT measure {:.2e} and largest violation {:.2e} at the reported point: {}.\n",
                     r.status,
-                    r.status.meaning(),
+                    r.meaning(),
                     o.solver.as_ref().map(|(m, _)| m.name()).unwrap_or(""),
                     o.solver.as_ref().map(|(_, w)| w.as_str()).unwrap_or(""),
                     r.iterations,
@@ -224,8 +226,11 @@ impl RunResult {
                     r.wall_time_s,
                     r.kkt,
                     r.max_violation,
-                    r.reported
+                    r.reported.phrase()
                 );
+                if let Some(t) = &r.ties {
+                    let _ = writeln!(s, "{}\n", ties_text(t));
+                }
             }
             None => {
                 let _ = writeln!(s, "Hand relocation, evaluated (no optimisation).\n");
@@ -423,4 +428,15 @@ impl RunResult {
         files.extend(pareto_files);
         Ok(files)
     }
+}
+
+/// A range objective's ties, in words.
+fn ties_text(t: &crate::optimise::Ties) -> String {
+    format!(
+        "range objective at the reported point: {} of {} steps tie with its maximum and {} with its minimum (within {:e})",
+        t.at_max,
+        t.steps,
+        t.at_min,
+        crate::optimise::TIE
+    )
 }

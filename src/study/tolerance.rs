@@ -149,6 +149,9 @@ pub struct Linear {
     pub design_contributions: Vec<Vec<f64>>,
     /// Linear σ of each curve metric at design.
     pub design_sigma: Vec<f64>,
+    /// Each curve metric's nominal value at design (the design pose, whether
+    /// or not a sweep step falls on travel 0).
+    pub design_nominal: Vec<f64>,
 }
 
 /// SplitMix64 (Steele, Lea & Flood 2014): a tiny generator with good
@@ -272,6 +275,7 @@ impl ToleranceAnalysis {
             spec_contributions.push(pct);
         }
         let (mut design_sigma, mut design_contributions) = (Vec::new(), Vec::new());
+        let design_nominal = self.curves.iter().map(|&m| solved.design[m]).collect();
         for &m in &self.curves {
             let g: Vec<f64> = solved.design_tangents.iter().map(|t| t[m]).collect();
             let (sd, pct) = contributions(&g);
@@ -286,6 +290,7 @@ impl ToleranceAnalysis {
             spec_contributions,
             design_contributions,
             design_sigma,
+            design_nominal,
         })
     }
 

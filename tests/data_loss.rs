@@ -1,0 +1,239 @@
+//! Issue 19, "data loss": no command's output replaces or deletes a file
+//! the command reads, a result's own files, or files a user put in a
+//! result folder; `export` never exits 0 with a moved point left out.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+fn s(p: &Path) -> &str {
+    p.to_str().expect("utf8 path")
+}
+
+fn cfg(name: &str) -> PathBuf {
+    common::config_path(name)
+}
+
+/// Every file under `dir` with its bytes, sorted.
+fn snapshot(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut v = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).expect("readable").flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                v.push((p.clone(), std::fs::read(&p).expect("readable")));
+            }
+        }
+    }
+    v.sort();
+    v
+}
+
+fn refused(o: &std::process::Output, names: &[&str]) {
+    assert_eq!(o.status.code(), Some(2), "{}", common::stderr(o));
+    let err = common::stderr(o);
+    for n in names {
+        assert!(err.contains(n), "refusal should name {n}: {err}");
+    }
+}
+
+/// Three tolerance shards of 30 samples in `dir`.
+fn tolerance_shards(dir: &Path) -> Vec<String> {
+    (0..3)
+        .map(|k| {
+            let out = format!("s{k}");
+            let o = common::hpopt(
+                dir,
+                &[
+                    "tolerance",
+                    s(&cfg("five_link.toml")),
+                    "--tolerances",
+                    s(&cfg("tolerances.toml")),
+                    "--samples",
+                    "30",
+                    "--shard",
+                    &format!("{k}/3"),
+                    "--out",
+                    &out,
+                ],
+            );
+            assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+            out
+        })
+        .collect()
+}
+
+#[test]
+fn item_1_merge_out_at_one_of_its_shards_is_refused_and_the_shard_kept() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let shards = tolerance_shards(dir.path());
+    let before = snapshot(&dir.path().join("s0"));
+    for out in ["s0", "s1", "."] {
+        let o = common::hpopt(dir.path(), &["merge", "s0", "s1", "s2", "--out", out]);
+        refused(&o, &["refusing"]);
+    }
+    assert_eq!(snapshot(&dir.path().join("s0")), before);
+    // A folder of its own merges.
+    let mut args = vec!["merge"];
+    args.extend(shards.iter().map(String::as_str));
+    args.extend(["--out", "merged"]);
+    let o = common::hpopt(dir.path(), &args);
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    assert!(dir.path().join("merged/summary.json").is_file());
+}
+
+/// A run of the study on the Adams file, into `dir/res`.
+fn imported_run(dir: &Path) -> PathBuf {
+    let o = common::hpopt(
+        dir,
+        &[
+            "run",
+            s(&cfg("import/dw_toe_from_adams.toml")),
+            "--out",
+            "res",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    dir.join("res")
+}
+
+#[test]
+fn item_1_export_never_replaces_a_results_own_file_and_replaces_its_own_export() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let res = imported_run(dir.path());
+    let sub = cfg("import/double_wishbone.sub");
+    let before = snapshot(&res);
+    for own in [
+        "geometry.toml",
+        "summary.json",
+        "optimum_geometry.toml",
+        "joints.csv",
+    ] {
+        let target = res.join(own);
+        let o = common::hpopt(
+            dir.path(),
+            &["export", "res", "--like", s(&sub), "--out", s(&target)],
+        );
+        refused(&o, &[own]);
+    }
+    assert_eq!(snapshot(&res), before);
+    // The default target, twice: the second replaces the first export.
+    for _ in 0..2 {
+        let o = common::hpopt(dir.path(), &["export", "res", "--like", s(&sub)]);
+        assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    }
+    let exported = std::fs::read_to_string(res.join("double_wishbone.sub")).expect("exported");
+    assert_ne!(exported, std::fs::read_to_string(&sub).expect("original"));
+    // The export is hpopt's: a new run into the folder may replace it.
+    let o = common::hpopt(
+        dir.path(),
+        &[
+            "run",
+            s(&cfg("import/dw_toe_from_adams.toml")),
+            "--out",
+            "res",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+}
+
+#[test]
+fn item_2_files_a_user_added_to_a_result_folder_are_named_and_kept() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let o = common::hpopt(
+        dir.path(),
+        &["sweep", s(&cfg("five_link.toml")), "--out", "res"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    std::fs::write(dir.path().join("res/my_notes.txt"), "mine").expect("written");
+    let o = common::hpopt(
+        dir.path(),
+        &["sweep", s(&cfg("five_link.toml")), "--out", "res"],
+    );
+    refused(&o, &["my_notes.txt", "move them out"]);
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("res/my_notes.txt")).expect("kept"),
+        "mine"
+    );
+    assert!(dir.path().join("res/sweep.csv").is_file());
+}
+
+#[test]
+fn item_3_dump_qp_is_a_result_folder_of_its_own() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let study = cfg("import/dw_toe_from_adams.toml");
+    let o = common::hpopt(
+        dir.path(),
+        &["run", s(&study), "--out", "x", "--dump-qp", "x"],
+    );
+    refused(&o, &["--dump-qp", "--out"]);
+    assert!(!dir.path().join("x").exists(), "nothing written");
+    let o = common::hpopt(
+        dir.path(),
+        &["run", s(&study), "--out", "res", "--dump-qp", "res/qps"],
+    );
+    refused(&o, &["--dump-qp"]);
+    // Twice into one dump folder: the second run's QPs alone remain.
+    for _ in 0..2 {
+        let o = common::hpopt(
+            dir.path(),
+            &["run", s(&study), "--out", "res", "--dump-qp", "qps"],
+        );
+        assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    }
+    let summary = common::read_json(&dir.path().join("res/summary.json"));
+    let qps = std::fs::read_dir(dir.path().join("qps"))
+        .expect("dump")
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().starts_with("qp_"))
+        .count();
+    assert!(
+        qps >= summary["optimiser"]["iterations"]
+            .as_u64()
+            .expect("iterations") as usize
+    );
+    assert!(dir.path().join("qps/.hpopt-result").is_file());
+}
+
+#[test]
+fn item_1_a_robust_studys_tolerances_inside_out_are_an_input() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let res = dir.path().join("res");
+    std::fs::create_dir(&res).expect("created");
+    std::fs::copy(cfg("tolerances.toml"), res.join("tolerances.toml")).expect("copied");
+    let text = std::fs::read_to_string(cfg("robust_camber.toml"))
+        .expect("study")
+        .replace(
+            "\"five_link.toml\"",
+            &format!("{:?}", s(&cfg("five_link.toml"))),
+        )
+        .replace("\"tolerances.toml\"", "\"res/tolerances.toml\"");
+    std::fs::write(dir.path().join("robust.toml"), text).expect("written");
+    let o = common::hpopt(dir.path(), &["run", "robust.toml", "--out", "res"]);
+    refused(&o, &["tolerances.toml"]);
+    assert!(res.join("tolerances.toml").is_file());
+}
+
+#[test]
+fn item_4_export_to_a_file_without_a_moved_point_exits_2() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    imported_run(dir.path());
+    // The original without its tierod_outer line (the study moves it).
+    let text: String = std::fs::read_to_string(cfg("import/double_wishbone.sub"))
+        .expect("original")
+        .lines()
+        .filter(|l| !l.contains("'tierod_outer"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let like = dir.path().join("partial.sub");
+    std::fs::write(&like, text).expect("written");
+    let o = common::hpopt(
+        dir.path(),
+        &["export", "res", "--like", "partial.sub", "--out", "out.sub"],
+    );
+    refused(&o, &["tierod_outer", "partial.sub"]);
+    assert!(!dir.path().join("out.sub").exists());
+}

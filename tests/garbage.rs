@@ -1,0 +1,156 @@
+//! Issue 19, "garbage with exit 0" and "crashes": a tolerance run without
+//! a step at design, and shards edited by hand, give numbers or a refusal
+//! naming the culprit, never NaN, a 300-digit mean or an abort.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+fn s(p: &Path) -> &str {
+    p.to_str().expect("utf8 path")
+}
+
+fn cfg(name: &str) -> PathBuf {
+    common::config_path(name)
+}
+
+/// The design values of the reference five-link (tests/reference_values.rs
+/// holds their derivation): camber and toe at travel 0, deg.
+const CAMBER_AT_DESIGN_DEG: f64 = -1.43071;
+const TOE_AT_DESIGN_DEG: f64 = 0.18488;
+const PRINTED_DEG: f64 = 5e-6;
+
+#[test]
+fn item_5_a_tolerance_sweep_without_a_step_at_design_reports_the_design_values() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let text = std::fs::read_to_string(cfg("tolerances.toml"))
+        .expect("tolerances")
+        .replace("steps = 41", "steps = 40");
+    assert!(text.contains("steps = 40"));
+    let tol = dir.path().join("tol40.toml");
+    std::fs::write(&tol, text).expect("written");
+    let o = common::hpopt(
+        dir.path(),
+        &[
+            "tolerance",
+            s(&cfg("five_link.toml")),
+            "--tolerances",
+            s(&tol),
+            "--samples",
+            "50",
+            "--out",
+            "t",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    assert!(
+        !common::stdout(&o).contains("NaN"),
+        "{}",
+        common::stdout(&o)
+    );
+    let j = common::read_json(&dir.path().join("t/summary.json"));
+    let curves = j["curves"].as_array().expect("curves");
+    let at = |k: &str| {
+        curves
+            .iter()
+            .find(|c| c["metric"] == k)
+            .and_then(|c| c["nominal_at_design"].as_f64())
+            .unwrap_or_else(|| panic!("{k} at design: {j}"))
+    };
+    assert!((at("camber") - CAMBER_AT_DESIGN_DEG).abs() < PRINTED_DEG);
+    assert!((at("toe") - TOE_AT_DESIGN_DEG).abs() < PRINTED_DEG);
+}
+
+/// Two tolerance shards of 20 samples in `dir`.
+fn shards(dir: &Path) {
+    for k in 0..2 {
+        let o = common::hpopt(
+            dir,
+            &[
+                "tolerance",
+                s(&cfg("five_link.toml")),
+                "--tolerances",
+                s(&cfg("tolerances.toml")),
+                "--samples",
+                "20",
+                "--shard",
+                &format!("{k}/2"),
+                "--out",
+                &format!("s{k}"),
+            ],
+        );
+        assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    }
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir(to).expect("created");
+    for e in std::fs::read_dir(from).expect("readable").flatten() {
+        std::fs::copy(e.path(), to.join(e.file_name())).expect("copied");
+    }
+}
+
+/// `s1` copied to `name` with `edit` applied to its file `file`.
+fn edited(dir: &Path, name: &str, file: &str, edit: &dyn Fn(&str) -> String) {
+    copy_dir(&dir.join("s1"), &dir.join(name));
+    let p = dir.join(name).join(file);
+    let t = std::fs::read_to_string(&p).expect("readable");
+    std::fs::write(&p, edit(&t)).expect("written");
+}
+
+fn merge_refused(dir: &Path, first: &str, second: &str, names: &[&str]) {
+    let o = common::hpopt(dir, &["merge", first, second, "--out", "m"]);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{first} {second}: {}",
+        common::stderr(&o)
+    );
+    let err = common::stderr(&o);
+    for n in names {
+        assert!(err.contains(n), "should name {n}: {err}");
+    }
+    assert!(err.len() < 400, "a short message: {err}");
+    assert!(!dir.join("m").exists());
+}
+
+#[test]
+fn item_6_a_shard_edited_by_hand_is_refused_naming_the_sample() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    shards(d);
+    // 1e308 in a value (finite, but no metric of a corner).
+    edited(d, "huge", "samples.csv", &|t| {
+        let mut lines: Vec<String> = t.lines().map(str::to_string).collect();
+        let mut cells: Vec<&str> = lines[1].split(',').collect();
+        cells[3] = "1e308";
+        lines[1] = cells.join(",");
+        lines.join("\n") + "\n"
+    });
+    merge_refused(d, "s0", "huge", &["huge", "1e308"]);
+    // A row of shard 0's sample 0 appended to shard 1.
+    let row0 = std::fs::read_to_string(d.join("s0/samples.csv"))
+        .expect("s0")
+        .lines()
+        .nth(1)
+        .expect("a row")
+        .to_string();
+    edited(d, "stolen", "samples.csv", &|t| format!("{t}{row0}\n"));
+    merge_refused(d, "s0", "stolen", &["stolen", "sample 0", "shard 0"]);
+    // The untouched shards merge.
+    let o = common::hpopt(d, &["merge", "s0", "s1", "--out", "m"]);
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+}
+
+#[test]
+fn item_11_an_absurd_shard_count_is_refused_without_allocating_it() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    shards(d);
+    for (name, n) in [("e14", "100000000000000"), ("max", "18446744073709551615")] {
+        edited(d, name, "shard.json", &|t| {
+            t.replace("\"shards\": 2", &format!("\"shards\": {n}"))
+        });
+        merge_refused(d, name, "s0", &[name, n, "shard.json"]);
+    }
+}
