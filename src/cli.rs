@@ -5,8 +5,8 @@ use clap::{Parser, Subcommand};
 use hpopt::import::OptionText;
 use std::path::PathBuf;
 
-/// hpopt: suspension hard-point optimisation (five-link, double wishbone,
-/// MacPherson strut).
+/// hpopt: suspension hard-point optimisation (five-link and multilink,
+/// double wishbone, MacPherson strut, trailing and semi-trailing arm).
 ///
 /// Exact position-level kinematics, every kinematic parameter over wheel
 /// travel and rack travel, sensitivities to every hard point and

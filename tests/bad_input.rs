@@ -233,7 +233,7 @@ fn coincident_joints_are_named() {
 fn a_radius_of_zero_is_rejected() {
     rejects(
         &common::edited("radius = 352.0", "radius = 0.0"),
-        &["wheel.radius", "= 0", "(0, 2000] mm"],
+        &["wheel.radius", "= 0", "[50, 2000] mm"],
     );
 }
 

@@ -154,3 +154,89 @@ fn item_11_an_absurd_shard_count_is_refused_without_allocating_it() {
         merge_refused(d, name, "s0", &[name, n, "shard.json"]);
     }
 }
+
+fn refusal(dir: &Path, args: &[&str], names: &[&str]) {
+    let o = common::hpopt(dir, args);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {}", common::stderr(&o));
+    let err = common::stderr(&o);
+    for n in names {
+        assert!(err.contains(n), "should name {n}: {err}");
+    }
+    assert!(err.len() < 300, "a short message: {err}");
+}
+
+#[test]
+fn item_9_every_physical_input_has_a_physical_range() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let base = std::fs::read_to_string(cfg("double_wishbone.toml")).expect("geometry");
+    for (from, to, key) in [
+        (
+            "cg_height = 500.0",
+            "cg_height = 1e-300",
+            "vehicle.cg_height",
+        ),
+        (
+            "cg_height = 500.0",
+            "cg_height = 1e308",
+            "vehicle.cg_height",
+        ),
+    ] {
+        assert!(base.contains(from));
+        std::fs::write(d.join("g.toml"), base.replace(from, to)).expect("written");
+        refusal(
+            d,
+            &["sweep", "g.toml", "--out", "o"],
+            &["g.toml", key, "[50, 5000]"],
+        );
+    }
+    refusal(
+        d,
+        &[
+            "sensitivity",
+            s(&cfg("five_link.toml")),
+            "--validate-mm=1e-300",
+            "--out",
+            "o",
+        ],
+        &["--validate-mm", "1e-300", "0.01 to 50"],
+    );
+    assert!(!d.join("o").exists());
+}
+
+#[test]
+fn item_14_one_wheel_radius_range_stated_once_and_named_where_it_was_given() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let sub = cfg("import/double_wishbone.sub");
+    for r in ["3000", "-1", "1e308"] {
+        let flag = format!("--radius={r}");
+        refusal(
+            d,
+            &["import", s(&sub), "--out", "g.toml", &flag],
+            &["--radius", "[50, 2000] mm"],
+        );
+    }
+    let study = std::fs::read_to_string(cfg("import/dw_toe_from_adams.toml"))
+        .expect("study")
+        .replace("radius = 310.0", "radius = -1.0")
+        .replace("\"double_wishbone.sub\"", &format!("{:?}", s(&sub)));
+    std::fs::write(d.join("st.toml"), study).expect("written");
+    refusal(
+        d,
+        &["run", "st.toml", "--out", "o"],
+        &["st.toml", "import.radius", "[50, 2000] mm"],
+    );
+    let geo = std::fs::read_to_string(cfg("double_wishbone.toml")).expect("geometry");
+    let radius = geo
+        .lines()
+        .find(|l| l.trim_start().starts_with("radius"))
+        .expect("a radius line")
+        .to_string();
+    std::fs::write(d.join("g.toml"), geo.replace(&radius, "radius = 3000.0")).expect("written");
+    refusal(
+        d,
+        &["sweep", "g.toml", "--out", "o"],
+        &["wheel.radius", "[50, 2000] mm"],
+    );
+}

@@ -59,7 +59,11 @@ pub struct BoundStudySummary {
     pub tradeoff: Vec<TradeoffPoint>,
     pub subsets_ranked: Vec<RankedSubset>,
     pub failed: Vec<FailedCase>,
+    /// Threads and wall time of the run: on the terminal, not in the files
+    /// (they vary between machines and runs, and the files are compared).
+    #[serde(skip)]
     pub threads: usize,
+    #[serde(skip)]
     pub wall_time_s: f64,
 }
 

@@ -47,11 +47,11 @@ impl SensitivityOptions {
                 format!("{}: {}", metric.key(), metric.unavailable_reason()),
             ));
         }
-        if !(validate_mm.is_finite() && validate_mm != 0.0 && validate_mm.abs() <= 50.0) {
+        if !(validate_mm.is_finite() && (0.01..=50.0).contains(&validate_mm.abs())) {
             return Err(bad(
                 "validate-mm",
                 format!(
-                    "{}: expected a move of non-zero size up to 50 mm",
+                    "{}: expected a move of 0.01 to 50 mm (either sign)",
                     crate::conventions::short(validate_mm)
                 ),
             ));

@@ -6,7 +6,8 @@
 //! design.
 
 use super::error::{
-    MAX_COORDINATE_MM, MAX_LOAD_N, MAX_RADIUS_MM, MAX_RATE_N_PER_MM, MAX_STATIC_ANGLE_DEG,
+    CG_HEIGHT_RANGE_MM, MAX_COORDINATE_MM, MAX_LOAD_N, MAX_RADIUS_MM, MAX_RATE_N_PER_MM,
+    MAX_STATIC_ANGLE_DEG, MIN_RADIUS_MM, WHEELBASE_RANGE_MM,
 };
 use super::family::shared_joints;
 use super::model::Structure;
@@ -324,7 +325,7 @@ fn wheel(b: &mut Builder, spec: &GeometrySpec) -> Result<WheelParts, GeometryErr
     let side = CornerSide::of_point(spec.frame, &c0).ok_or(GeometryError::WheelOnCentreline)?;
     let axes = CornerAxes::new(spec.frame, side);
     let radius = spec.wheel.radius;
-    if !(radius.is_finite() && radius > 0.0 && radius <= MAX_RADIUS_MM) {
+    if !(radius.is_finite() && (MIN_RADIUS_MM..=MAX_RADIUS_MM).contains(&radius)) {
         return Err(GeometryError::BadRadius(radius));
     }
     let outward = |a: Vector3<f64>| if a.dot(&axes.outward) < 0.0 { -a } else { a };
@@ -581,18 +582,20 @@ fn check_vehicle(v: &Vehicle) -> Result<(), GeometryError> {
             expected,
         })
     };
-    if !(v.wheelbase.is_finite() && v.wheelbase > 0.0 && v.wheelbase <= 1e5) {
+    let (w0, w1) = WHEELBASE_RANGE_MM;
+    if !(w0..=w1).contains(&v.wheelbase) {
         return bad(
             "wheelbase",
             v.wheelbase,
-            "expected a length in (0, 100000] mm",
+            "expected a vehicle's wheelbase in [500, 20000] mm",
         );
     }
-    if !(v.cg_height.is_finite() && v.cg_height > 0.0 && v.cg_height <= 1e4) {
+    let (h0, h1) = CG_HEIGHT_RANGE_MM;
+    if !(h0..=h1).contains(&v.cg_height) {
         return bad(
             "cg_height",
             v.cg_height,
-            "expected a height above the road in (0, 10000] mm",
+            "expected a centre-of-gravity height above the road in [50, 5000] mm",
         );
     }
     if !(v.brake_front_share.is_finite() && (0.0..=1.0).contains(&v.brake_front_share)) {

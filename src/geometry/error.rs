@@ -4,8 +4,14 @@
 
 /// Largest |coordinate| accepted, mm: 100 m, far beyond any vehicle.
 pub const MAX_COORDINATE_MM: f64 = 1e5;
+/// Smallest wheel radius accepted, mm (a kart's wheel is ~130 mm).
+pub const MIN_RADIUS_MM: f64 = 50.0;
 /// Largest wheel radius accepted, mm.
 pub const MAX_RADIUS_MM: f64 = 2000.0;
+/// The wheelbase accepted, mm: a kart's to a long truck's.
+pub const WHEELBASE_RANGE_MM: (f64, f64) = (500.0, 20_000.0);
+/// The centre-of-gravity height accepted, mm.
+pub const CG_HEIGHT_RANGE_MM: (f64, f64) = (50.0, 5_000.0);
 /// Largest spring rate accepted, N/mm.
 pub const MAX_RATE_N_PER_MM: f64 = 1e6;
 /// Largest corner load accepted, N.
@@ -68,7 +74,7 @@ pub enum GeometryError {
     #[error("`wheel.centre` lies on the vehicle centreline (lateral coordinate 0); the side follows from its sign, so it must be non-zero")]
     WheelOnCentreline,
     #[error(
-        "`wheel.radius` = {0:?}: the wheel radius must be a finite number in (0, {MAX_RADIUS_MM}] mm"
+        "`wheel.radius` = {0:?}: the wheel radius must be a finite number in [{MIN_RADIUS_MM}, {MAX_RADIUS_MM}] mm"
     )]
     BadRadius(f64),
     #[error("`wheel.axis_point` coincides with `wheel.centre`; it must be a second, distinct point on the spin axis")]
@@ -99,7 +105,7 @@ pub enum GeometryError {
     CornerLoad(f64),
     #[error("`spring.length_offset` = {0:?}: must be a finite number within ±10000 mm")]
     LengthOffset(f64),
-    #[error("`vehicle.{key}` = {value}: {expected}")]
+    #[error("`vehicle.{key}` = {value:?}: {expected}")]
     Vehicle {
         key: &'static str,
         value: f64,

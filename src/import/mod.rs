@@ -47,6 +47,9 @@ pub struct ImportOptions {
     pub map: Option<PathBuf>,
     pub side: Option<Side>,
     pub radius_mm: Option<f64>,
+    /// How the radius option is named in messages (`--radius`, or
+    /// `import.radius` in a study).
+    pub radius_key: String,
     /// Unit of CSV rows without one.
     pub units: Option<Unit>,
     pub camber_deg: Option<f64>,
@@ -110,6 +113,7 @@ impl ImportOptions {
             map: t.map,
             side,
             radius_mm: t.radius,
+            radius_key: key("radius"),
             units,
             camber_deg: t.camber,
             toe_deg: t.toe,
@@ -271,10 +275,22 @@ pub fn import_file(path: &Path, opts: &ImportOptions) -> Result<Imported, Import
             })
         }
     };
-    if !(radius_mm.is_finite() && radius_mm > 0.0 && radius_mm < 5000.0) {
-        return Err(ImportError::Option {
-            option: "--radius".into(),
-            message: format!("{radius_mm}: expected a wheel radius in mm, 0 < r < 5000"),
+    use crate::geometry::{MAX_RADIUS_MM, MIN_RADIUS_MM};
+    if !(radius_mm.is_finite() && (MIN_RADIUS_MM..=MAX_RADIUS_MM).contains(&radius_mm)) {
+        let message = format!(
+            "{}: expected a wheel radius in [{MIN_RADIUS_MM}, {MAX_RADIUS_MM}] mm",
+            crate::conventions::short(radius_mm)
+        );
+        return Err(match opts.radius_mm {
+            Some(_) => ImportError::Option {
+                option: if opts.radius_key.is_empty() {
+                    "--radius".to_string()
+                } else {
+                    opts.radius_key.clone()
+                },
+                message,
+            },
+            None => ImportError::file(path, format!("its wheel radius {message}")),
         });
     }
     let map_note = match &opts.map {

@@ -239,8 +239,10 @@ impl StudyMetric {
 }
 
 /// Metrics every summary reports, constrained or not (those the geometry
-/// makes meaningful).
-pub const SUMMARY_METRICS: [&str; 10] = [
+/// makes meaningful): the curve measures, then every design parameter of
+/// the catalogue, so a change shows all its side effects (caster, scrub,
+/// anti-dive, …) and not only the objective.
+pub const SUMMARY_METRICS: [&str; 30] = [
     "camber_rms",
     "camber_range",
     "toe_range",
@@ -251,4 +253,39 @@ pub const SUMMARY_METRICS: [&str; 10] = [
     "camber_gain",
     "bump_steer",
     "wheel_centre_lateral_range",
+    "camber",
+    "toe",
+    "caster",
+    "kingpin_inclination",
+    "mechanical_trail",
+    "scrub_radius",
+    "kingpin_offset",
+    "virtual_caster",
+    "virtual_kingpin_inclination",
+    "virtual_mechanical_trail",
+    "virtual_scrub_radius",
+    "virtual_kingpin_offset",
+    "fvsa_length",
+    "svsa_length",
+    "anti_dive",
+    "anti_lift",
+    "anti_squat",
+    "wheel_rate",
+    "spring_length",
+    "strut_length",
 ];
+
+/// Whether a metric's change from `baseline` to `candidate` is large: more
+/// than a tenth of the larger of |baseline| and the unit's scale (1 deg,
+/// 10 mm, 10 %, 0.1 of a ratio, 0.01 deg/mm, 1 N/mm).
+pub fn notable_change(unit: &str, baseline: f64, candidate: f64) -> bool {
+    let scale = match unit {
+        "deg" => 1.0,
+        "mm" => 10.0,
+        "%" => 10.0,
+        "deg/mm" => 0.01,
+        "N/mm" => 1.0,
+        _ => 0.1,
+    };
+    (candidate - baseline).abs() > 0.1 * baseline.abs().max(scale)
+}

@@ -66,6 +66,8 @@ pub struct MetricOutcome {
     pub unit: &'static str,
     pub baseline: f64,
     pub candidate: f64,
+    /// The change is large ([`super::measures::notable_change`]).
+    pub notable: bool,
 }
 
 /// A moved joint: its position before and after.
@@ -174,12 +176,13 @@ impl RunOutcome {
                 if unavailable(geo, &m).is_some() {
                     return None;
                 }
-                let (b, c) = (summary_value(baseline, &m), summary_value(candidate, &m));
+                let (b, c) = (summary_value(baseline, &m)?, summary_value(candidate, &m)?);
                 Some(MetricOutcome {
                     name: name.to_string(),
                     unit: m.unit(),
-                    baseline: b?,
-                    candidate: c?,
+                    baseline: b,
+                    candidate: c,
+                    notable: super::measures::notable_change(m.unit(), b, c),
                 })
             })
             .collect();
@@ -330,11 +333,12 @@ labelled!(ConstraintOutcome, 10, |x, st, label| {
     st.serialize_field("multiplier", &x.multiplier)?;
 });
 
-labelled!(MetricOutcome, 4, |x, st, label| {
+labelled!(MetricOutcome, 5, |x, st, label| {
     st.serialize_field("name", &x.name)?;
     st.serialize_field("unit", x.unit)?;
     st.serialize_field("baseline", &x.baseline)?;
     st.serialize_field(label, &x.candidate)?;
+    st.serialize_field("notable_change", &x.notable)?;
 });
 
 labelled!(JointOutcome, 4, |x, st, label| {

@@ -71,6 +71,8 @@ pub struct Front {
     pub points: Vec<FrontPoint>,
     /// Index of the knee point.
     pub knee: usize,
+    /// On the terminal, not in the files (it varies between runs).
+    #[serde(skip)]
     pub wall_time_s: f64,
 }
 

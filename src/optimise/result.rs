@@ -179,6 +179,8 @@ pub struct OptimisationResult {
     pub outer_iterations: usize,
     /// Candidate evaluations.
     pub evaluations: usize,
+    /// On the terminal, not in the files (it varies between runs).
+    #[serde(skip)]
     pub wall_time_s: f64,
     pub log: Vec<String>,
 }

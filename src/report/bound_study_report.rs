@@ -162,7 +162,7 @@ impl BoundStudyResult {
         let s = &self.summary;
         let base = &self.study.base;
         let mut t = format!(
-            "# hpopt bound study: {}\n\nBase study: {} (objective {}, {} constraints, solver {}; sweep {:+.1} to {:+.1} mm in {} steps). {} cases in {:.2} s (threads: {}).\n\n",
+            "# hpopt bound study: {}\n\nBase study: {} (objective {}, {} constraints, solver {}; sweep {:+.1} to {:+.1} mm in {} steps). {} cases.\n\n",
             s.name,
             s.base_study,
             s.objective,
@@ -171,9 +171,7 @@ impl BoundStudyResult {
             base.sweep.min,
             base.sweep.max,
             base.sweep.steps,
-            s.cases,
-            s.wall_time_s,
-            s.threads
+            s.cases
         );
         t.push_str(&self.answer());
         t.push_str("\n## Trade-off (box half-width against optimum)\n\n| ± mm | optimum | improvement % | status |\n|---:|---:|---:|---|\n");

@@ -139,11 +139,10 @@ impl ParetoData<'_> {
             .count();
         vec![
             format!(
-                "Pareto front ({} against {}, ε-constraint, {} points, {converged} converged, {:.3} s):",
+                "Pareto front ({} against {}, ε-constraint, {} points, {converged} converged):",
                 f.objective_name,
                 f.against_name,
-                f.points.len(),
-                f.wall_time_s
+                f.points.len()
             ),
             format!(
                 "  baseline {} {u1}, {} {u2}",

@@ -38,6 +38,20 @@ pub fn curve_metrics(d: &RunResult) -> Vec<Metric> {
         Metric::CamberGain,
         Metric::BumpSteer,
         Metric::HalfTrackChange,
+        Metric::Caster,
+        Metric::KingpinInclination,
+        Metric::MechanicalTrail,
+        Metric::ScrubRadius,
+        Metric::KingpinOffset,
+        Metric::VirtualCaster,
+        Metric::VirtualKingpinInclination,
+        Metric::VirtualMechanicalTrail,
+        Metric::VirtualScrubRadius,
+        Metric::VirtualKingpinOffset,
+        Metric::AntiDive,
+        Metric::AntiLift,
+        Metric::AntiSquat,
+        Metric::WheelRate,
     ];
     for m in d.study.metrics() {
         if let Some(m) = m.metric() {
@@ -166,8 +180,12 @@ impl RunResult {
         for m in &o.metrics {
             let _ = writeln!(
                 s,
-                "  {:<28} {:>12.4} -> {:>12.4} {}",
-                m.name, m.baseline, m.candidate, m.unit
+                "  {:<28} {:>12.4} -> {:>12.4} {}{}",
+                m.name,
+                m.baseline,
+                m.candidate,
+                m.unit,
+                if m.notable { "   << large change" } else { "" }
             );
         }
         if let Some(r) = &o.result {
@@ -215,7 +233,7 @@ impl RunResult {
             Some(r) => {
                 let _ = writeln!(
                     s,
-                    "Status: **{}** — {}. Solver {} ({}), {} iterations, {} outer, {} evaluations, {:.3} s; KKT measure {:.2e} and largest violation {:.2e} at the reported point: {}.\n",
+                    "Status: **{}** — {}. Solver {} ({}), {} iterations, {} outer, {} evaluations; KKT measure {:.2e} and largest violation {:.2e} at the reported point: {}.\n",
                     r.status,
                     r.meaning(),
                     o.solver.as_ref().map(|(m, _)| m.name()).unwrap_or(""),
@@ -223,7 +241,6 @@ impl RunResult {
                     r.iterations,
                     r.outer_iterations,
                     r.evaluations,
-                    r.wall_time_s,
                     r.kkt,
                     r.max_violation,
                     r.reported.phrase()
@@ -278,16 +295,21 @@ impl RunResult {
                 );
             }
         }
-        let _ = writeln!(s, "\n## Kinematic metrics\n\n| metric | unit | baseline | {} | change |\n|---|---|---:|---:|---:|", o.label);
+        let _ = writeln!(s, "\n## Kinematic metrics\n\nEvery metric the layout gives, at design unless named a range, RMS or gain; **bold** marks a large change (more than a tenth of the larger of the baseline and the unit's scale: 1 deg, 10 mm, 10 %, 0.1, 0.01 deg/mm, 1 N/mm).\n\n| metric | unit | baseline | {} | change |\n|---|---|---:|---:|---:|", o.label);
         for m in &o.metrics {
+            let change = format!("{:+.4}", m.candidate - m.baseline);
             let _ = writeln!(
                 s,
-                "| {} | {} | {:.4} | {:.4} | {:+.4} |",
+                "| {} | {} | {:.4} | {:.4} | {} |",
                 m.name,
                 m.unit,
                 m.baseline,
                 m.candidate,
-                m.candidate - m.baseline
+                if m.notable {
+                    format!("**{change}**")
+                } else {
+                    change
+                }
             );
         }
         let _ = writeln!(
