@@ -237,3 +237,89 @@ fn item_4_export_to_a_file_without_a_moved_point_exits_2() {
     refused(&o, &["tierod_outer", "partial.sub"]);
     assert!(!dir.path().join("out.sub").exists());
 }
+
+#[test]
+fn item_13_and_18_an_out_that_is_a_device_a_pipe_or_a_dangling_link_is_refused() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let sub = cfg("import/double_wishbone.sub");
+    let fifo = d.join("pipe");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .is_ok_and(|s| s.success());
+    std::os::unix::fs::symlink(d.join("nothing"), d.join("dangling")).expect("symlink");
+    let mut outs = vec!["/dev/zero".to_string(), "dangling".to_string()];
+    if made {
+        outs.push("pipe".to_string());
+    }
+    for out in &outs {
+        // A hang would fail the suite by its time; a read of /dev/zero by memory.
+        let o = common::hpopt(d, &["import", s(&sub), "--radius", "310", "--out", out]);
+        refused(&o, &[out.as_str()]);
+    }
+    assert!(std::fs::symlink_metadata(d.join("dangling"))
+        .expect("the link is kept")
+        .file_type()
+        .is_symlink());
+}
+
+#[test]
+fn item_20_default_folders_shared_by_two_inputs_are_not_replaced_without_force() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let tol = cfg("tolerances.toml");
+    let run = |geo: &str, force: bool| {
+        let g = cfg(geo);
+        let mut args = vec![
+            "tolerance",
+            s(&g),
+            "--tolerances",
+            s(&tol),
+            "--samples",
+            "20",
+        ];
+        if force {
+            args.push("--force");
+        }
+        common::hpopt(d, &args)
+    };
+    let o = run("five_link.toml", false);
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let folder = d.join("results/five_link_tolerances");
+    let before = snapshot(&folder);
+    let o = run("double_wishbone.toml", false);
+    refused(
+        &o,
+        &["five_link_tolerances", "other input files", "--force"],
+    );
+    assert_eq!(snapshot(&folder), before);
+    let o = run("double_wishbone.toml", true);
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    assert_ne!(snapshot(&folder), before);
+}
+
+#[test]
+fn item_19_a_results_study_reruns_from_anywhere_and_names_no_absolute_path() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let o = common::hpopt(d, &["run", s(&cfg("robust_camber.toml")), "--out", "res"]);
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let study = std::fs::read_to_string(d.join("res/study.toml")).expect("study");
+    assert!(!study.contains(s(&common::repo())), "{study}");
+    assert!(d.join("res/tolerances.toml").is_file());
+    // Its own folder holds it: a rerun goes elsewhere, and gives the same optimum.
+    let o = common::hpopt(d, &["run", "res/study.toml", "--out", "res"]);
+    refused(&o, &["study.toml"]);
+    let o = common::hpopt(d, &["run", "res/study.toml", "--out", "again"]);
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let a = common::read_json(&d.join("res/summary.json"));
+    let b = common::read_json(&d.join("again/summary.json"));
+    let f = |j: &serde_json::Value| j["objective"]["optimum"].as_f64().expect("optimum");
+    assert!(
+        (f(&a) - f(&b)).abs() <= 1e-9 * f(&a).abs(),
+        "{} vs {}",
+        f(&a),
+        f(&b)
+    );
+}

@@ -240,3 +240,108 @@ fn item_14_one_wheel_radius_range_stated_once_and_named_where_it_was_given() {
         &["wheel.radius", "[50, 2000] mm"],
     );
 }
+
+#[test]
+fn item_7_a_file_name_cannot_inject_toml_into_the_imported_geometry() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let name = "evil\n[sweep]\nsteps = 3\n\u{301}.csv";
+    std::fs::copy(cfg("import/double_wishbone.csv"), d.join(name)).expect("copied");
+    let o = common::hpopt(d, &["import", name, "--radius", "310", "--out", "g.toml"]);
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let g = hpopt::config::load_geometry(&d.join("g.toml")).expect("its own output loads");
+    assert_eq!(g.sweep.steps, 201, "the default sweep, not an injected one");
+}
+
+#[test]
+fn item_8_a_duplicate_key_in_chrono_json_is_refused_with_its_line() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let text = std::fs::read_to_string(cfg("import/macpherson.json")).expect("json");
+    let dup = text.replacen(
+        "\"Toe Angle (deg)\": 0.1,",
+        "\"Toe Angle (deg)\": 0.1,\n  \"Toe Angle (deg)\": 5.0,",
+        1,
+    );
+    assert_ne!(dup, text);
+    std::fs::write(d.join("dup.json"), dup).expect("written");
+    refusal(
+        d,
+        &["import", "dup.json", "--radius", "310", "--out", "g.toml"],
+        &["dup.json", "line 8", "Toe Angle (deg)", "twice"],
+    );
+    assert!(!d.join("g.toml").exists());
+}
+
+#[test]
+fn item_15_a_byte_order_mark_is_accepted_and_utf16_named() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let csv = std::fs::read(cfg("import/double_wishbone.csv")).expect("csv");
+    let mut bom = vec![0xEF, 0xBB, 0xBF];
+    bom.extend(&csv);
+    std::fs::write(d.join("bom.csv"), bom).expect("written");
+    let o = common::hpopt(
+        d,
+        &["import", "bom.csv", "--radius", "310", "--out", "bom.toml"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let plain = common::hpopt(
+        d,
+        &[
+            "import",
+            s(&cfg("import/double_wishbone.csv")),
+            "--radius",
+            "310",
+            "--out",
+            "plain.toml",
+        ],
+    );
+    assert_eq!(plain.status.code(), Some(0));
+    let a = hpopt::config::load_geometry(&d.join("bom.toml")).expect("bom");
+    let b = hpopt::config::load_geometry(&d.join("plain.toml")).expect("plain");
+    assert_eq!(a.geometry.spec().points, b.geometry.spec().points);
+    let mut u16 = vec![0xFF, 0xFE];
+    for c in "frame,iso8855\n".encode_utf16() {
+        u16.extend(c.to_le_bytes());
+    }
+    std::fs::write(d.join("u16.csv"), u16).expect("written");
+    refusal(
+        d,
+        &["import", "u16.csv", "--radius", "310", "--out", "u.toml"],
+        &["u16.csv", "UTF-16", "save the file as UTF-8"],
+    );
+}
+
+#[test]
+fn item_16_overflow_is_caught_at_the_input_key_and_messages_stay_short() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let geo = std::fs::read_to_string(cfg("double_wishbone.toml")).expect("geometry");
+    let line = "direction = [0.0, 1.0, 0.0]";
+    assert!(geo.contains(line));
+    std::fs::write(
+        d.join("g.toml"),
+        geo.replacen(line, "direction = [0.0, 1e300, 1e300]", 1),
+    )
+    .expect("written");
+    refusal(
+        d,
+        &["sweep", "g.toml", "--out", "o"],
+        &["g.toml", "rack.direction", "1e300"],
+    );
+    let study = std::fs::read_to_string(cfg("min_camber.toml"))
+        .expect("study")
+        .replacen("max = 1.0", "max = -1e308", 1)
+        .replace(
+            "\"five_link.toml\"",
+            &format!("{:?}", s(&cfg("five_link.toml"))),
+        );
+    assert!(study.contains("-1e308"));
+    std::fs::write(d.join("st.toml"), study).expect("written");
+    refusal(
+        d,
+        &["run", "st.toml", "--out", "o"],
+        &["st.toml", "constraints[0]", "-1e308"],
+    );
+}

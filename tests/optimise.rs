@@ -435,14 +435,22 @@ fn same_optimum(a: &Value, b: &Value) {
 #[test]
 fn qp_and_lbfgs_reach_the_same_optimum_on_both_paper_studies() {
     let dir = tempfile::tempdir().expect("temp dir");
-    for study in ["a5_b5_relocation.toml", "min_camber.toml"] {
+    for (i, study) in ["a5_b5_relocation.toml", "min_camber.toml"]
+        .iter()
+        .enumerate()
+    {
         let (l, cl) = run(
             dir.path(),
             &variant(dir.path(), study, "lbfgs", &[]),
-            "l",
+            &format!("l{i}"),
             &[],
         );
-        let (q, cq) = run(dir.path(), &variant(dir.path(), study, "qp", &[]), "q", &[]);
+        let (q, cq) = run(
+            dir.path(),
+            &variant(dir.path(), study, "qp", &[]),
+            &format!("q{i}"),
+            &[],
+        );
         assert_eq!((cl, cq), (0, 0));
         assert_eq!(q["solver"]["method"], "qp");
         same_optimum(&l, &q);

@@ -98,7 +98,27 @@ fn an_empty_folder_and_hpopts_own_folder_are_replaced_whole() {
         Some(0)
     );
     assert!(dir.path().join("own/fig10_link_drift.csv").exists());
-    assert_eq!(sweep_to(dir.path(), "own").status.code(), Some(0));
+    // Another command's result (a plain sweep is not `sweep --compare`) is
+    // replaced only with --force.
+    let o = sweep_to(dir.path(), "own");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        common::stderr(&o).contains("--force"),
+        "{}",
+        common::stderr(&o)
+    );
+    assert!(dir.path().join("own/fig10_link_drift.csv").exists());
+    let o = common::hpopt(
+        dir.path(),
+        &[
+            "sweep",
+            cfg.to_str().expect("utf8"),
+            "--out",
+            "own",
+            "--force",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
     assert!(
         !dir.path().join("own/fig10_link_drift.csv").exists(),
         "no stale files of an earlier run"

@@ -164,7 +164,8 @@ fn files_of(dir: &Path) -> Vec<(String, Vec<u8>)> {
     let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
         .expect("folder")
         .map(|e| e.expect("entry"))
-        .filter(|e| e.file_name() != ".hpopt")
+        // The marker records the command and its inputs, not the result.
+        .filter(|e| e.file_name() != hpopt::report::MARKER)
         .map(|e| {
             (
                 e.file_name().to_string_lossy().into_owned(),

@@ -100,7 +100,11 @@ impl BoundStudyResult {
         let mut v: Vec<&CaseOutcome> = self
             .outcomes
             .iter()
-            .filter(|o| matches!(o.kind, CaseKind::Subset { .. }))
+            // A case that could not run has no optimum: it is listed under
+            // the failed cases, not ranked with a NaN.
+            .filter(|o| {
+                matches!(o.kind, CaseKind::Subset { .. }) && o.objective_optimum.is_finite()
+            })
             .collect();
         v.sort_by(|a, b| {
             b.status
@@ -134,6 +138,7 @@ impl BoundStudyResult {
             tradeoff: self
                 .boxes()
                 .iter()
+                .filter(|(_, o)| o.objective_optimum.is_finite())
                 .map(|(h, o)| TradeoffPoint {
                     half_width_mm: *h,
                     optimum: o.objective_optimum,

@@ -14,7 +14,8 @@ pub fn sweep(config: &Path, out: Option<&Path>, compare: bool) -> Result<u8, Err
     let mut files = r.data_files()?;
     pages::sweep_pages(&r, &mut files)?;
     let dir = output_dir(config, out, "_sweep");
-    write(&dir, &files, "sweep", &[config], &r.text())?;
+    let command = if compare { "sweep --compare" } else { "sweep" };
+    write(&dir, &files, command, &[config], &r.text())?;
     Ok(0)
 }
 
@@ -75,7 +76,7 @@ pub fn run(path: &Path, out: Option<&Path>, dump_qp: Option<&Path>) -> Result<u8
         // The QPs are a result folder of their own, written whole.
         let mut keep = inputs.clone();
         keep.push(&dir);
-        hpopt::report::write_result_dir(d, &qps.files(), "run --dump-qp", &keep)?;
+        hpopt::report::write_result_dir(d, &qps.files(), "run --dump-qp", &keep, super::force())?;
         super::sayln!("wrote {} QP(s) to {}/", qps.qps.len(), d.display());
     }
     Ok(r.exit_code())

@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 /// Runs one command; `Ok` carries the exit code (0, or 1 for an optimisation
 /// that did not converge).
 pub fn run(cli: Cli) -> Result<u8, Error> {
+    FORCE.store(cli.force, std::sync::atomic::Ordering::Relaxed);
     match cli.command {
         Command::Sweep {
             config,
@@ -114,6 +115,13 @@ pub(crate) fn output_dir(path: &Path, out: Option<&Path>, suffix: &str) -> PathB
 }
 
 /// Writes a result folder and says so, after the command's text.
+/// `--force`: replace a result another command or other inputs made.
+static FORCE: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+pub(crate) fn force() -> bool {
+    FORCE.load(std::sync::atomic::Ordering::Relaxed)
+}
+
 pub(crate) fn write(
     dir: &Path,
     files: &[(String, Vec<u8>)],
@@ -121,7 +129,7 @@ pub(crate) fn write(
     inputs: &[&Path],
     text: &str,
 ) -> Result<(), Error> {
-    hpopt::report::write_result_dir(dir, files, command, inputs)?;
+    hpopt::report::write_result_dir(dir, files, command, inputs, force())?;
     say!("{text}");
     sayln!("wrote {}/ ({} files)", dir.display(), files.len());
     Ok(())

@@ -41,7 +41,7 @@ fn write_shard(
     (k, n): (usize, usize),
     held: String,
 ) -> Result<(), Error> {
-    write_result_dir(dir, files, command, inputs)?;
+    write_result_dir(dir, files, command, inputs, super::force())?;
     sayln!(
         "shard {k}/{n}: {held}; wrote {}/ (merge the shards with: hpopt merge DIR...)",
         dir.display()

@@ -379,6 +379,8 @@ pub fn study_from_parts(
         let tpath = geometry_path(path, &rr.tolerances);
         let tf = super::load_tolerances(&tpath, &gfile)
             .map_err(|e| named_by(path, "robust.tolerances", &rr.tolerances, e))?;
+        let text = super::read_text(&tpath)
+            .map_err(|e| named_by(path, "robust.tolerances", &rr.tolerances, e))?;
         let source = std::fs::canonicalize(&tpath)
             .unwrap_or(tpath)
             .display()
@@ -393,6 +395,7 @@ pub fn study_from_parts(
                 .map(|b| (b.coordinate, b.sigma()))
                 .collect(),
             source,
+            text,
         }));
     }
     if raw.variables.is_empty() {
@@ -1044,10 +1047,14 @@ fn study_error(path: &Path, raw: &RawStudy, e: StudyError) -> ConfigError {
                 path,
                 format!("constraints[{index}]"),
                 c.map(|c| {
-                    format!(
-                        "metric = {:?}, min = {:?}, max = {:?}",
-                        c.metric, c.min, c.max
-                    )
+                    let lim = |v: Option<f64>| v.map(crate::conventions::short);
+                    let mut s = format!("metric = {:?}", c.metric);
+                    for (k, v) in [("min", lim(c.min)), ("max", lim(c.max))] {
+                        if let Some(v) = v {
+                            s += &format!(", {k} = {v}");
+                        }
+                    }
+                    s
                 })
                 .unwrap_or_default(),
                 why,

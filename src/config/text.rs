@@ -34,6 +34,15 @@ pub fn read_text(path: &Path) -> Result<String, ConfigError> {
             max: MAX_FILE_BYTES,
         });
     }
+    if buf.starts_with(&[0xFF, 0xFE]) || buf.starts_with(&[0xFE, 0xFF]) {
+        return Err(ConfigError::Parse {
+            path: path.to_path_buf(),
+            message: "UTF-16 text is not supported: save the file as UTF-8".into(),
+        });
+    }
+    if buf.starts_with(&[0xEF, 0xBB, 0xBF]) {
+        buf.drain(..3);
+    }
     String::from_utf8(buf).map_err(|e| ConfigError::Parse {
         path: path.to_path_buf(),
         message: format!(

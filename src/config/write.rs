@@ -174,6 +174,10 @@ pub fn toml_text<T: serde::Serialize>(raw: &T, comment: &str) -> Result<String, 
 
 /// The raw file of a study (every default filled in) whose geometry is
 /// `geometry` (a path relative to the written file).
+/// The name of the copy of a robust objective's tolerance file in a result
+/// folder, which the resolved study names.
+pub const ROBUST_TOLERANCES_FILE: &str = "tolerances.toml";
+
 pub fn study_to_raw(study: &Study, geometry: &str) -> RawStudy {
     let geo = &study.geometry;
     let sv = &study.solver;
@@ -222,7 +226,7 @@ pub fn study_to_raw(study: &Study, geometry: &str) -> RawStudy {
             crate::optimise::measures::StudyMetric::Robust(r) => {
                 Some(super::study_file::RawRobust {
                     k: r.k,
-                    tolerances: r.source.clone(),
+                    tolerances: ROBUST_TOLERANCES_FILE.to_string(),
                 })
             }
             _ => None,

@@ -192,6 +192,16 @@ pub fn read(path: &Path) -> Result<String, ImportError> {
             ),
         ));
     }
+    if bytes.starts_with(&[0xFF, 0xFE]) || bytes.starts_with(&[0xFE, 0xFF]) {
+        return Err(ImportError::file(
+            path,
+            "UTF-16 text is not supported: save the file as UTF-8",
+        ));
+    }
+    // A UTF-8 byte-order mark (spreadsheets write one) is not content.
+    if bytes.starts_with(&[0xEF, 0xBB, 0xBF]) {
+        bytes.drain(..3);
+    }
     String::from_utf8(bytes).map_err(|e| {
         let line = e.as_bytes()[..e.utf8_error().valid_up_to()]
             .iter()

@@ -41,14 +41,22 @@ impl Unit {
     }
 
     /// A number as written in this unit, in mm. Metric units shift the
-    /// decimal point of the text (so 0.745 m is exactly 745 mm); inches are
-    /// multiplied by 25.4 (one rounding).
+    /// decimal point of the text (so 0.745 m is exactly 745 mm, and
+    /// 7.45e-1 m too: the exponent is shifted); inches are multiplied by
+    /// 25.4 (one rounding).
     pub fn to_mm(self, text: &str) -> Option<f64> {
         let t = text.trim();
+        let shifted = |k: i32| -> Option<f64> {
+            let (m, e) = match t.find(['e', 'E']) {
+                Some(p) => (&t[..p], t[p + 1..].parse::<i32>().ok()?),
+                None => (t, 0),
+            };
+            format!("{m}e{}", e.checked_add(k)?).parse().ok()
+        };
         let v: f64 = match self {
             Unit::Mm => t.parse().ok()?,
-            Unit::Cm => format!("{t}e1").parse().ok()?,
-            Unit::M => format!("{t}e3").parse().ok()?,
+            Unit::Cm => shifted(1)?,
+            Unit::M => shifted(3)?,
             Unit::Inch => t.parse::<f64>().ok()? * 25.4,
         };
         v.is_finite().then_some(v)
@@ -231,5 +239,18 @@ mod tests {
         assert_eq!(decimals_of("-12.500"), 3);
         assert_eq!(decimals_of("12"), 0);
         assert_eq!(key_of("HPL_LCA_Front"), "lca_front");
+    }
+
+    /// Issue 19 item 15: scientific notation in every unit.
+    #[test]
+    fn item_15_scientific_notation_converts_in_every_unit() {
+        assert_eq!(Unit::M.to_mm("7.45e-1"), Some(745.0));
+        assert_eq!(Unit::M.to_mm("2.0E-01"), Some(200.0));
+        assert_eq!(Unit::Cm.to_mm("-7.45e0"), Some(-74.5));
+        assert_eq!(Unit::Mm.to_mm("6.9e2"), Some(690.0));
+        assert_eq!(Unit::M.to_mm("1e"), None);
+        assert_eq!(Unit::M.to_mm("e3"), None);
+        assert_eq!(Unit::M.to_mm("1e2147483647"), None);
+        assert_eq!(Unit::M.to_mm("1e400"), None);
     }
 }

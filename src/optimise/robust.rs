@@ -29,6 +29,9 @@ pub struct Robust {
     pub k: f64,
     /// Each toleranced coordinate and its σ, mm.
     pub tolerances: Vec<(Coordinate, f64)>,
-    /// The tolerance file it came from (an absolute path, for write-back).
+    /// The tolerance file it came from (an absolute path).
     pub source: String,
+    /// That file's text, as read: a result folder holds a copy
+    /// (`tolerances.toml`) so its resolved study reruns anywhere.
+    pub text: String,
 }

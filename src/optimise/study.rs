@@ -275,13 +275,20 @@ impl Study {
             }
             for v in [c.min, c.max].into_iter().flatten() {
                 if !v.is_finite() {
-                    return Err(bad(format!("the limit {v} must be finite")));
+                    return Err(bad(format!(
+                        "the limit {} must be finite",
+                        crate::conventions::short(v)
+                    )));
                 }
             }
             match (c.min, c.max) {
                 (None, None) => return Err(bad("a constraint needs a min, a max or both".into())),
                 (Some(a), Some(b)) if a > b => {
-                    return Err(bad(format!("the limits are inverted: min {a} > max {b}")))
+                    return Err(bad(format!(
+                        "the limits are inverted: min {} > max {}",
+                        crate::conventions::short(a),
+                        crate::conventions::short(b)
+                    )))
                 }
                 _ => {}
             }

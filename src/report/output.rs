@@ -85,8 +85,43 @@ fn absolute(p: &Path) -> std::io::Result<PathBuf> {
     Ok(resolved)
 }
 
+/// `to` relative to the folder `from` (both absolute): `../configs/x.toml`.
+fn relative_to(from: &Path, to: &Path) -> PathBuf {
+    let (f, t): (Vec<_>, Vec<_>) = (from.components().collect(), to.components().collect());
+    let common = f.iter().zip(&t).take_while(|(a, b)| a == b).count();
+    let mut r = PathBuf::new();
+    for _ in common..f.len() {
+        r.push("..");
+    }
+    for c in &t[common..] {
+        r.push(c);
+    }
+    r
+}
+
+/// The inputs as recorded in the marker of the folder `abs`: relative to
+/// it (so a clone elsewhere records the same), sorted.
+fn recorded(abs: &Path, inputs: &[&Path]) -> Vec<String> {
+    let mut v: Vec<String> = inputs
+        .iter()
+        .map(|p| {
+            let a = absolute(p).unwrap_or_else(|_| p.to_path_buf());
+            relative_to(abs, &a).display().to_string()
+        })
+        .collect();
+    v.sort();
+    v.dedup();
+    v
+}
+
 /// Checks that `dir` may be replaced by a result of this command.
-fn check_target(dir: &Path, abs: &Path, inputs: &[&Path]) -> Result<(), OutputError> {
+fn check_target(
+    dir: &Path,
+    abs: &Path,
+    inputs: &[&Path],
+    command: &str,
+    force: bool,
+) -> Result<(), OutputError> {
     let cwd = std::env::current_dir().map_err(io(dir))?;
     let cwd = cwd.canonicalize().unwrap_or(cwd);
     if cwd.starts_with(abs) {
@@ -109,6 +144,16 @@ fn check_target(dir: &Path, abs: &Path, inputs: &[&Path]) -> Result<(), OutputEr
         return Err(refused(dir, "it exists and is not a folder"));
     }
     if let Some(m) = Marker::read(abs) {
+        // Another command's result, or one of other inputs, is not
+        // replaced by accident (a default folder name shared by two runs).
+        if !force && !m.command.is_empty() && m.command != command {
+            return Err(refused(dir, format!("it holds the result of `hpopt {}`, not of `hpopt {command}`; choose another folder for --out, or add --force to replace it", m.command)));
+        }
+        if let Some(theirs) = &m.inputs {
+            if !force && *theirs != recorded(abs, inputs) {
+                return Err(refused(dir, format!("it holds a result of other input files ({}); choose another folder for --out, or add --force to replace it", theirs.join(", "))));
+            }
+        }
         // Files a user added to a result folder would go with it.
         if let Some(own) = &m.files {
             let mut extra: Vec<String> = std::fs::read_dir(abs)
@@ -141,6 +186,7 @@ pub fn write_result_dir(
     files: &[(String, Vec<u8>)],
     command: &str,
     inputs: &[&Path],
+    force: bool,
 ) -> Result<(), OutputError> {
     let abs = absolute(dir).map_err(io(dir))?;
     let (parent, base) = match (abs.parent(), abs.file_name()) {
@@ -170,7 +216,7 @@ pub fn write_result_dir(
         .open(&lock_path)
         .map_err(io(dir))?;
     lock.lock().map_err(io(dir))?;
-    check_target(dir, &abs, inputs)?;
+    check_target(dir, &abs, inputs, command, force)?;
     clean_stale(&parent, &base);
     let stamp = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
@@ -180,7 +226,7 @@ pub fn write_result_dir(
         ".{base}.hpopt-staging-{}-{stamp}",
         std::process::id()
     ));
-    let result = stage_and_swap(dir, &abs, &staging, files, command);
+    let result = stage_and_swap(dir, &abs, &staging, files, command, &recorded(&abs, inputs));
     if staging.exists() {
         let _ = std::fs::remove_dir_all(&staging);
     }
@@ -207,6 +253,7 @@ fn stage_and_swap(
     staging: &Path,
     files: &[(String, Vec<u8>)],
     command: &str,
+    inputs: &[String],
 ) -> Result<(), OutputError> {
     std::fs::create_dir(staging).map_err(io(dir))?;
     for (name, bytes) in files {
@@ -220,7 +267,7 @@ fn stage_and_swap(
     }
     let mut names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
     names.sort_unstable();
-    let marker = serde_json::json!({"written_by": "hpopt", "version": env!("CARGO_PKG_VERSION"), "command": command, "files": names});
+    let marker = serde_json::json!({"written_by": "hpopt", "version": env!("CARGO_PKG_VERSION"), "command": command, "inputs": inputs, "files": names});
     std::fs::write(staging.join(MARKER), marker.to_string()).map_err(io(dir))?;
     if !abs.exists() {
         return std::fs::rename(staging, abs).map_err(io(dir));
@@ -296,6 +343,21 @@ pub fn write_file_atomic(
     if abs.is_dir() {
         return Err(refused(path, "it is a folder; give a file name for --out"));
     }
+    if std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink()) && !abs.exists() {
+        return Err(refused(
+            path,
+            "it is a symbolic link to nothing; give a file name for --out (or remove the link)",
+        ));
+    }
+    // A device or a pipe is neither read (to see who wrote it) nor replaced.
+    if let Ok(meta) = std::fs::metadata(&abs) {
+        if !meta.is_file() {
+            return Err(refused(
+                path,
+                "it is not a regular file (a device or a pipe); give a file name for --out",
+            ));
+        }
+    }
     if abs.exists() && !replaceable(&abs) {
         return Err(refused(
             path,
@@ -342,6 +404,8 @@ fn top(name: &str) -> &str {
 #[derive(Debug, Clone, Default)]
 pub struct Marker {
     pub command: String,
+    /// The absolute paths of the files the command read (absent in older folders).
+    pub inputs: Option<Vec<String>>,
     pub files: Option<Vec<String>>,
     pub exports: Vec<String>,
 }
@@ -360,6 +424,7 @@ impl Marker {
         };
         Some(Marker {
             command: v["command"].as_str().unwrap_or("").to_string(),
+            inputs: strings("inputs"),
             files: strings("files"),
             exports: strings("exports").unwrap_or_default(),
         })

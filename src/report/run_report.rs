@@ -448,6 +448,12 @@ impl RunResult {
             (format!("{}_geometry.toml", o.label), cand_geo.into_bytes()),
         ];
         files.extend(pareto_files);
+        if let crate::optimise::measures::StudyMetric::Robust(r) = &st.objective.metric {
+            files.push((
+                crate::config::write::ROBUST_TOLERANCES_FILE.into(),
+                r.text.clone().into_bytes(),
+            ));
+        }
         Ok(files)
     }
 }
