@@ -62,7 +62,7 @@ pub fn run(path: &Path, out: Option<&Path>, dump_qp: Option<&Path>) -> Result<u8
         .map(Path::to_path_buf)
         .unwrap_or_else(|| PathBuf::from("results").join(&sf.study.name));
     if let Some(d) = dump_qp {
-        apart(d, "--dump-qp", &dir, "--out")?;
+        hpopt::report::check_apart(d, "--dump-qp", &dir, "--out")?;
     }
     let mut qps = QpRecorder::default();
     let observer: &mut dyn Observer = if dump_qp.is_some() { &mut qps } else { &mut () };
@@ -103,23 +103,4 @@ pub fn relocate(config: &Path, moves: &[String], out: Option<&Path>) -> Result<u
     let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
     write(&dir, &files, "relocate", &inputs, &r.text())?;
     Ok(0)
-}
-
-/// Refuses two output folders of one command that are one folder or
-/// nest (the second write would replace the first).
-fn apart(a: &Path, a_flag: &str, b: &Path, b_flag: &str) -> Result<(), Error> {
-    let abs = |p: &Path| {
-        std::path::absolute(p)
-            .map(|p| p.components().collect::<PathBuf>())
-            .unwrap_or_else(|_| p.to_path_buf())
-    };
-    let (x, y) = (abs(a), abs(b));
-    if x.starts_with(&y) || y.starts_with(&x) {
-        return Err(Error::Usage(format!(
-            "{a_flag} {} and {b_flag} {} are the same folder or one holds the other: the second would replace the first; give {a_flag} a folder of its own",
-            a.display(),
-            b.display()
-        )));
-    }
-    Ok(())
 }

@@ -4,7 +4,7 @@ use super::sayln;
 use hpopt::import::{
     export::export as write_back, import_file, written_by_import, ImportOptions, OptionText,
 };
-use hpopt::report::{write_file_atomic, Marker};
+use hpopt::report::{write_export, write_file_atomic};
 use hpopt::Error;
 use std::path::{Path, PathBuf};
 
@@ -40,27 +40,6 @@ pub fn export(
         Some(o) => o.to_path_buf(),
         None => result.join(like.file_name().unwrap_or_else(|| "exported".as_ref())),
     };
-    // In a result folder: never one of the result's own files; an earlier
-    // export's file may be replaced (the marker lists both).
-    let folder = std::path::absolute(&target)
-        .ok()
-        .and_then(|t| t.parent().map(Path::to_path_buf));
-    let marker = folder.as_deref().and_then(Marker::read);
-    let name = target
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    if let (Some(m), Some(f)) = (&marker, &folder) {
-        if m.owns(&name) && !m.exports.contains(&name) {
-            return Err(Error::Usage(format!(
-                "refusing to write {}: it is part of the result in {} (written by `hpopt {}`); give --out a new file name",
-                target.display(),
-                f.display(),
-                m.command
-            )));
-        }
-    }
-    let replaceable = |_: &Path| marker.as_ref().is_some_and(|m| m.exports.contains(&name));
     let read: Vec<PathBuf> = [
         "geometry.toml",
         "optimum_geometry.toml",
@@ -72,10 +51,7 @@ pub fn export(
     .chain([like.to_path_buf()])
     .collect();
     let inputs: Vec<&Path> = read.iter().map(PathBuf::as_path).collect();
-    write_file_atomic(&target, ex.text.as_bytes(), &inputs, &replaceable)?;
-    if let (Some(_), Some(f)) = (&marker, &folder) {
-        Marker::add_export(f, &name)?;
-    }
+    write_export(&target, ex.text.as_bytes(), &inputs)?;
     sayln!(
         "exported {} ({} format) -> {}: {} point(s) moved",
         result.display(),

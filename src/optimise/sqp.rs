@@ -2,7 +2,7 @@
 //!
 //! At the iterate x every function is linearised with its exact gradient
 //! (ranges and absolute values in exact epigraph form) and the step δ
-//! solves the QP of [`super::qp`] within the box and the trust region
+//! solves the QP subproblem (module `qp`) within the box and the trust region
 //! ‖δ‖∞ ≤ Δ. The merit φ(x) = F(x) + ν·Σ_k max(0, c_k(x)) (an exact ℓ1
 //! penalty, ν above every multiplier) judges the step: ρ = (φ(x) −
 //! φ(x + δ))/pred with pred the model's decrease of φ for the step taken.

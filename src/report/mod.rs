@@ -29,4 +29,7 @@ pub mod tolerance_report;
 
 pub use error::ReportError;
 #[cfg(feature = "fs")]
-pub use output::{is_result_dir, write_file_atomic, write_result_dir, Marker, OutputError, MARKER};
+pub use output::{
+    check_apart, is_result_dir, write_export, write_file_atomic, write_result_dir, Marker,
+    OutputError, MARKER,
+};

@@ -388,6 +388,52 @@ pub fn write_file_atomic(
     })
 }
 
+/// Writes the file `target` of `hpopt export`, atomically. Inside a result
+/// folder it is never one of the result's own files (the marker lists
+/// them); an earlier export's file there may be replaced, and the export
+/// is recorded in the marker. Elsewhere an existing file is refused.
+pub fn write_export(target: &Path, bytes: &[u8], inputs: &[&Path]) -> Result<(), OutputError> {
+    let folder = absolute(target)
+        .ok()
+        .and_then(|t| t.parent().map(Path::to_path_buf));
+    let marker = folder.as_deref().and_then(Marker::read);
+    let name = target
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    if let (Some(m), Some(f)) = (&marker, &folder) {
+        if m.owns(&name) && !m.exports.contains(&name) {
+            return Err(refused(
+                target,
+                format!(
+                    "it is part of the result in {} (written by `hpopt {}`); give --out a new file name",
+                    f.display(),
+                    m.command
+                ),
+            ));
+        }
+    }
+    let replaceable = |_: &Path| marker.as_ref().is_some_and(|m| m.exports.contains(&name));
+    write_file_atomic(target, bytes, inputs, &replaceable)?;
+    match (&marker, &folder) {
+        (Some(_), Some(f)) => Marker::add_export(f, &name),
+        _ => Ok(()),
+    }
+}
+
+/// Refuses two output folders of one command (`a_flag` and `b_flag`) that
+/// are one folder or nest: the second write would replace the first.
+pub fn check_apart(a: &Path, a_flag: &str, b: &Path, b_flag: &str) -> Result<(), OutputError> {
+    let (x, y) = (absolute(a).map_err(io(a))?, absolute(b).map_err(io(b))?);
+    if x.starts_with(&y) || y.starts_with(&x) {
+        return Err(refused(
+            a,
+            format!("{a_flag} and {b_flag} {} are the same folder or one holds the other, so the second would replace the first; give {a_flag} a folder of its own", b.display()),
+        ));
+    }
+    Ok(())
+}
+
 /// Whether `dir` is a folder hpopt wrote (holds the marker).
 pub fn is_result_dir(dir: &Path) -> bool {
     dir.join(MARKER).is_file()
