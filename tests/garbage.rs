@@ -345,3 +345,49 @@ fn item_16_overflow_is_caught_at_the_input_key_and_messages_stay_short() {
         &["st.toml", "constraints[0]", "-1e308"],
     );
 }
+
+#[test]
+fn item_18_an_ambiguous_adams_brake_ratio_is_refused_not_divided() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let sub = std::fs::read_to_string(cfg("import/double_wishbone.sub")).expect("sub");
+    let line = sub
+        .lines()
+        .find(|l| l.starts_with("'brake_ratio'"))
+        .expect("a brake_ratio line")
+        .to_string();
+    for (v, ok) in [
+        ("65.0", Some(0.65)),
+        ("0.65", Some(0.65)),
+        ("1.5", None),
+        ("150.0", None),
+    ] {
+        let text = sub.replace(&line, &line.replace("65.0", v));
+        std::fs::write(d.join("m.sub"), text).expect("written");
+        let _ = std::fs::remove_file(d.join("g.toml"));
+        let o = common::hpopt(
+            d,
+            &["import", "m.sub", "--radius", "310", "--out", "g.toml"],
+        );
+        match ok {
+            Some(share) => {
+                assert_eq!(o.status.code(), Some(0), "{v}: {}", common::stderr(&o));
+                let g = std::fs::read_to_string(d.join("g.toml")).expect("written");
+                assert!(
+                    g.contains(&format!("brake_front_share = {share}")),
+                    "{v}: {g}"
+                );
+            }
+            None => refusal(
+                d,
+                &["import", "m.sub", "--radius", "310", "--out", "g.toml"],
+                &[
+                    "m.sub",
+                    "brake_ratio",
+                    v,
+                    "fraction 0 to 1 or a percentage 10 to 100",
+                ],
+            ),
+        }
+    }
+}

@@ -16,7 +16,8 @@
 //!   `'camber_angle' 'left/right' 'real' -0.5`. Used: `camber_angle`,
 //!   `toe_angle` (deg, camber + top out, toe + toe-in), `wheelbase`,
 //!   `cg_height` (lengths), `brake_ratio` (front share of braking, a
-//!   fraction or a percentage), `drive_ratio` (front share of the drive),
+//!   fraction 0..1 or a percentage 10..100; between, it is ambiguous and
+//!   refused), `drive_ratio` (front share of the drive, the same),
 //!   and a wheel radius if one is named `wheel_radius`, `tire_radius`,
 //!   `loaded_radius` or `tire_loaded_radius`.
 //!
@@ -298,14 +299,27 @@ pub fn parse(path: &Path, text: &str) -> Result<Source, ImportError> {
             })
         };
         let angle = |x: f64| if radians { x.to_degrees() } else { x };
-        let share = |x: f64| if x > 1.0 { x / 100.0 } else { x };
+        // A front share as a fraction (0..1) or a percentage (10..100); in
+        // between it could be either (1.5: 150 % or 1.5 %?), so it is refused.
+        let share = |x: f64| -> Result<f64, ImportError> {
+            if (0.0..=1.0).contains(&x) {
+                Ok(x)
+            } else if (10.0..=100.0).contains(&x) {
+                Ok(x / 100.0)
+            } else {
+                Err(bad(format!(
+                    "parameter '{name}' = {}: expected the front axle's share as a fraction 0 to 1 or a percentage 10 to 100",
+                    crate::conventions::short(x)
+                )))
+            }
+        };
         match name.as_str() {
             "camber_angle" => camber = Some(angle(num()?)),
             "toe_angle" => toe = Some(angle(num()?)),
             "wheelbase" => v.wheelbase_mm = Some(length()?),
             "cg_height" => v.cg_height_mm = Some(length()?),
-            "brake_ratio" => v.brake_front_share = Some(share(num()?)),
-            "drive_ratio" => v.drive_front_share = Some(share(num()?)),
+            "brake_ratio" => v.brake_front_share = Some(share(num()?)?),
+            "drive_ratio" => v.drive_front_share = Some(share(num()?)?),
             "wheel_radius" | "tire_radius" | "loaded_radius" | "tire_loaded_radius" => {
                 radius = Some(length()?)
             }
