@@ -391,3 +391,25 @@ fn item_18_an_ambiguous_adams_brake_ratio_is_refused_not_divided() {
         }
     }
 }
+
+#[test]
+fn item_18_a_roll_of_a_trillionth_of_a_degree_runs_and_stays_at_design() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let geo = std::fs::read_to_string(cfg("five_link.toml")).expect("geometry");
+    assert!(!geo.contains("[roll]"));
+    std::fs::write(
+        d.join("g.toml"),
+        format!("{geo}\n[roll]\nangle = [-1e-12, 1e-12]\nsteps = 5\n"),
+    )
+    .expect("written");
+    let o = common::hpopt(d, &["roll", "g.toml", "--out", "r"]);
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let (h, rows) = common::read_csv(&d.join("r/roll.csv"));
+    assert_eq!(rows.len(), 5);
+    // The paper's Eq. 18 roll centre of the reference five-link, mm.
+    const ROLL_CENTRE_AT_DESIGN_MM: f64 = 91.8153;
+    for z in common::column(&h, &rows, "roll_centre_height_mm") {
+        assert!((z - ROLL_CENTRE_AT_DESIGN_MM).abs() < 5e-5, "{z}");
+    }
+}
