@@ -413,3 +413,30 @@ fn item_18_a_roll_of_a_trillionth_of_a_degree_runs_and_stays_at_design() {
         assert!((z - ROLL_CENTRE_AT_DESIGN_MM).abs() < 5e-5, "{z}");
     }
 }
+
+#[test]
+fn item_12_a_hundred_thousand_point_table_imports_and_still_names_a_duplicate() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let base = std::fs::read_to_string(cfg("import/double_wishbone.csv")).expect("csv");
+    let header_lines = base.lines().count();
+    let mut text = base.clone();
+    for i in 0..100_000 {
+        text += &format!("extra_{i},1.0,2.0,3.0,inch\n");
+    }
+    std::fs::write(d.join("big.csv"), &text).expect("written");
+    // (Quadratic duplicate checks made this take minutes; it is linear now.)
+    let o = common::hpopt(
+        d,
+        &["import", "big.csv", "--radius", "310", "--out", "big.toml"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    text += "extra_7,1.0,2.0,3.0,inch\n";
+    std::fs::write(d.join("dup.csv"), &text).expect("written");
+    let first = format!("first on line {}", header_lines + 8);
+    refusal(
+        d,
+        &["import", "dup.csv", "--radius", "310", "--out", "dup.toml"],
+        &["dup.csv", "extra_7", "twice", &first],
+    );
+}

@@ -218,6 +218,9 @@ pub fn parse(path: &Path, text: &str) -> Result<Source, ImportError> {
     }
     let _ = unit_line;
     let mut points: Vec<SourcePoint> = Vec::new();
+    // Each key's first line: a duplicate is found in O(1), so a large file
+    // imports in linear time.
+    let mut first_line: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
     for (line_no, cols, tk) in rows {
         let bad = |m: String| ImportError::line(path, line_no, m);
         let col = |c: &str| {
@@ -255,12 +258,13 @@ pub fn parse(path: &Path, text: &str) -> Result<Source, ImportError> {
             texts[k] = s.clone();
         }
         let key = key_of(&name);
-        if let Some(first) = points.iter().find(|p| p.key == key) {
+        if let Some(first) = first_line.get(&key) {
             return Err(bad(format!(
                 "hardpoint '{name}' is given twice (first on line {})",
-                first.line
+                first
             )));
         }
+        first_line.insert(key.clone(), line_no);
         points.push(SourcePoint {
             name,
             key,

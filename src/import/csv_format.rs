@@ -44,6 +44,9 @@ pub fn parse(path: &Path, text: &str, default_unit: Unit) -> Result<Source, Impo
     let mut frame = Frame::Iso8855;
     let mut cols: Option<Vec<String>> = None;
     let mut points: Vec<SourcePoint> = Vec::new();
+    // Each key's first line: a duplicate is found in O(1), so a large file
+    // imports in linear time.
+    let mut first_line: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
     let mut units_seen: Vec<Unit> = Vec::new();
     let mut offset = 0;
     for (n, raw) in text.split_inclusive('\n').enumerate() {
@@ -122,12 +125,13 @@ pub fn parse(path: &Path, text: &str, default_unit: Unit) -> Result<Source, Impo
             texts[k] = s.clone();
         }
         let key = key_of(&name);
-        if let Some(first) = points.iter().find(|p| p.key == key) {
+        if let Some(first) = first_line.get(&key) {
             return Err(bad(format!(
                 "point `{name}` is given twice (first on line {})",
-                first.line
+                first
             )));
         }
+        first_line.insert(key.clone(), line_no);
         points.push(SourcePoint {
             name,
             key,
