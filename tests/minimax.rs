@@ -15,6 +15,13 @@ const TOE_RANGE_TARGET_DEG: f64 = 0.01;
 /// The camber-RMS limit of the study and the feasibility tolerance it is held to.
 const CAMBER_RMS_MAX_DEG: f64 = 1.1;
 const FEASIBILITY_DEG: f64 = 1e-7;
+/// The closed-form optima: f to rounding of the QP's steps, x to what a
+/// range's flat valley bottom pins down.
+const F_TOL: f64 = 1e-9;
+const X_TOL: f64 = 1e-6;
+/// The range-zero point (1, 2): the test ends within 5e-7 of range, which
+/// leaves x free to about this.
+const ZERO_X_TOL: f64 = 1e-3;
 
 /// Toe range over 41 steps of ±100 mm, A1..A5 (x, y, z) within ±15 mm,
 /// camber RMS ≤ 1.1°, the SQP method (as a new user wrote it).
@@ -146,7 +153,7 @@ fn a_range_driven_to_zero_is_converged_with_every_step_tied() {
     let t = r.ties.expect("ties");
     assert_eq!((t.at_max, t.at_min, t.steps), (11, 11, 11));
     assert!(
-        (r.x[0] - 1.0).abs() < 1e-3 && (r.x[1] - 2.0).abs() < 1e-3,
+        (r.x[0] - 1.0).abs() < ZERO_X_TOL && (r.x[1] - 2.0).abs() < ZERO_X_TOL,
         "{:?}",
         r.x
     );
@@ -162,8 +169,8 @@ fn a_range_whose_ends_tie_at_its_optimum_is_converged_and_says_which_test() {
     let r = sqp::solve(&p, &[2.5], &SolverSettings::default(), &mut ()).expect("closed form");
     assert_eq!(r.status, Status::Converged, "{:?}", r.log);
     assert!(r.converged_by.is_some());
-    assert!((r.objective - 1.0).abs() <= 1e-9, "{}", r.objective);
-    assert!(r.x[0].abs() <= 1e-6, "{:?}", r.x);
+    assert!((r.objective - 1.0).abs() <= F_TOL, "{}", r.objective);
+    assert!(r.x[0].abs() <= X_TOL, "{:?}", r.x);
     let t = r.ties.expect("ties");
     // Both ends (t = ±1) tie at the maximum; t = 0 alone is the minimum.
     assert_eq!((t.at_max, t.at_min), (2, 1));
@@ -175,5 +182,5 @@ fn a_range_whose_ends_tie_at_its_optimum_is_converged_and_says_which_test() {
     let r = sqp::solve(&p, &[2.5], &loose, &mut ()).expect("closed form");
     assert_eq!(r.status, Status::Converged, "{:?}", r.log);
     assert_eq!(r.converged_by, Some(Convergence::Stationary), "{:?}", r.log);
-    assert!((r.objective - 1.0).abs() <= 1e-9, "{}", r.objective);
+    assert!((r.objective - 1.0).abs() <= F_TOL, "{}", r.objective);
 }

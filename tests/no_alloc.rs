@@ -11,9 +11,17 @@ struct Counting;
 
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    /// Counting is on for this thread only: the test harness's own threads
+    /// allocate whenever they like (their output, their timers).
+    static COUNTING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        if COUNTING.try_with(|c| c.get()).unwrap_or(false) {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -37,10 +45,12 @@ fn a_warm_sweep_allocates_nothing() {
         ws.solve(&f.geometry, &f.sweep, &s).expect("solves");
         evaluate_all(&f.geometry, &ws.states, &mut rows);
         let before = ALLOCATIONS.load(Ordering::SeqCst);
+        COUNTING.with(|c| c.set(true));
         for _ in 0..3 {
             ws.solve(&f.geometry, &f.sweep, &s).expect("solves");
             evaluate_all(&f.geometry, &ws.states, &mut rows);
         }
+        COUNTING.with(|c| c.set(false));
         let after = ALLOCATIONS.load(Ordering::SeqCst);
         assert_eq!(
             after - before,

@@ -7,6 +7,9 @@ mod common;
 /// printed them (two and one decimals).
 const CASTER_DEG: (f64, f64) = (3.04, 1.02);
 const SCRUB_MM: (f64, f64) = (17.6, 2.6);
+/// Half a unit of the last digit the issue printed.
+const CASTER_TOL_DEG: f64 = 0.005;
+const SCRUB_TOL_MM: f64 = 0.05;
 
 #[test]
 fn item_21_the_macpherson_optimum_reports_its_caster_and_scrub_changes() {
@@ -28,8 +31,8 @@ fn item_21_the_macpherson_optimum_reports_its_caster_and_scrub_changes() {
             .unwrap_or_else(|| panic!("{k} missing from summary.json metrics"))
     };
     for (k, (b, c), tol) in [
-        ("caster", CASTER_DEG, 0.005),
-        ("scrub_radius", SCRUB_MM, 0.05),
+        ("caster", CASTER_DEG, CASTER_TOL_DEG),
+        ("scrub_radius", SCRUB_MM, SCRUB_TOL_MM),
     ] {
         let m = metric(k);
         assert!((m["baseline"].as_f64().expect("b") - b).abs() <= tol, "{m}");

@@ -81,6 +81,12 @@ pub fn fingerprint(parts: &[&str]) -> String {
 
 /// Checks that the shards `plans[i]` (named `labels[i]`) of one run are
 /// each of 0..n exactly once.
+/// The plans the shards say they ran: (K, N) each.
+fn plans_of(kn: impl Iterator<Item = (usize, usize)>) -> Vec<ShardPlan> {
+    kn.map(|(shard, shards)| ShardPlan { shard, shards })
+        .collect()
+}
+
 pub fn check_cover(labels: &[String], plans: &[ShardPlan], n: usize) -> Result<(), AnalysisError> {
     if !(1..=MAX_SHARDS).contains(&n) {
         return Err(AnalysisError::Input(format!(
@@ -246,13 +252,7 @@ pub fn merge_study(
             )));
         }
     }
-    let plans: Vec<ShardPlan> = shards
-        .iter()
-        .map(|s| ShardPlan {
-            shard: s.info.shard,
-            shards: s.info.shards,
-        })
-        .collect();
+    let plans = plans_of(shards.iter().map(|s| (s.info.shard, s.info.shards)));
     check_cover(labels, &plans, n)?;
     let mut outcomes: Vec<Option<CaseOutcome>> = vec![None; bs.cases.len()];
     for ((label, s), plan) in labels.iter().zip(shards).zip(&plans) {
@@ -337,13 +337,7 @@ pub fn merge_tolerance(
             )));
         }
     }
-    let plans: Vec<ShardPlan> = shards
-        .iter()
-        .map(|s| ShardPlan {
-            shard: s.info.shard,
-            shards: s.info.shards,
-        })
-        .collect();
+    let plans = plans_of(shards.iter().map(|s| (s.info.shard, s.info.shards)));
     check_cover(labels, &plans, n)?;
     let mut records: Vec<Option<Vec<f64>>> = vec![None; expected.samples];
     for ((label, s), plan) in labels.iter().zip(shards).zip(&plans) {
