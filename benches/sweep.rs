@@ -5,7 +5,7 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use hpopt::config::load_geometry;
 use hpopt::kinematics::{GridWorkspace, NewtonSettings, SweepSpec, SweepWorkspace};
-use hpopt::metrics::{evaluate_all, evaluate_groups, Group, Groups, Metric, MetricRow};
+use hpopt::metrics::{evaluate_all, evaluate_groups, Groups, Metric, MetricRow};
 use std::path::Path;
 
 fn config(name: &str) -> hpopt::config::GeometryFile {
@@ -53,14 +53,15 @@ fn bench_sweep(c: &mut Criterion) {
             })
         });
     }
-    // Compute what is asked: camber and toe only (a study of camber and toe).
+    // Compute what is asked: camber and toe only (a study of camber and
+    // toe), which need the poses alone (`solve_for` takes the pose-only path).
     let f = config("five_link.toml");
     let mut ws = SweepWorkspace::new();
     let mut rows: Vec<MetricRow> = Vec::with_capacity(f.sweep.steps);
-    let groups = Groups(Group::Input.bit() | Group::Wheel.bit());
+    let groups = Groups::of(&[Metric::Camber, Metric::Toe]);
     c.bench_function("five_link_201_steps_camber_toe", |b| {
         b.iter(|| {
-            ws.solve(black_box(&f.geometry), &f.sweep, &s)
+            ws.solve_for(black_box(&f.geometry), &f.sweep, &s, groups)
                 .expect("sweep solves");
             evaluate_groups(&f.geometry, &ws.states, groups, &mut rows);
             black_box(rows.last().map(|m| m[Metric::Camber] + m[Metric::Toe]))

@@ -170,8 +170,8 @@ pub enum Command {
         /// Output folder [default: results/<name>/]; replaced whole.
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
-        /// Worker threads [default: one per core; at most 256]; results do not depend on it.
-        #[arg(long, default_value_t = 0, value_name = "N")]
+        /// Worker threads (0 or absent: one per core; at most 256); results do not depend on it.
+        #[arg(long, default_value_t = 0, hide_default_value = true, value_name = "N")]
         threads: usize,
         /// Run shard K of N (0 ≤ K < N): the cases i with i mod N = K, into a
         /// shard folder for `hpopt merge`.
@@ -196,8 +196,8 @@ pub enum Command {
         /// Monte Carlo samples [default: the file's `samples`, else 10000].
         #[arg(long, value_name = "N")]
         samples: Option<usize>,
-        /// Worker threads [default: one per core; at most 256]; results do not depend on it.
-        #[arg(long, default_value_t = 0, value_name = "N")]
+        /// Worker threads (0 or absent: one per core; at most 256); results do not depend on it.
+        #[arg(long, default_value_t = 0, hide_default_value = true, value_name = "N")]
         threads: usize,
         /// Run shard K of N (0 ≤ K < N): the samples i with i mod N = K.
         #[arg(long, value_name = "K/N")]

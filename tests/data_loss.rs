@@ -323,3 +323,48 @@ fn item_19_a_results_study_reruns_from_anywhere_and_names_no_absolute_path() {
         f(&b)
     );
 }
+
+#[test]
+fn item_18_no_lock_file_is_left_and_out_paths_resolve_as_the_kernel_does() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let geo = cfg("five_link.toml");
+    // A run, and a refused run into a user's folder: nothing is left
+    // beside either (no lock files, no staging folders).
+    std::fs::create_dir(d.join("mine")).expect("mkdir");
+    std::fs::write(d.join("mine/notes.txt"), "mine").expect("write");
+    let o = common::hpopt(d, &["sweep", s(&geo), "--out", "res"]);
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let o = common::hpopt(d, &["sweep", s(&geo), "--out", "mine"]);
+    refused(&o, &["mine", "not empty"]);
+    let mut names: Vec<String> = std::fs::read_dir(d)
+        .expect("readable")
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        ["mine", "res"],
+        "only the result and the user's folder"
+    );
+    assert_eq!(
+        std::fs::read(d.join("mine/notes.txt")).expect("kept"),
+        b"mine"
+    );
+    // `link/../x` is the link target's parent's x, as the kernel resolves
+    // it (lexically it would be ./x).
+    std::fs::create_dir_all(d.join("deep/inner")).expect("mkdir");
+    std::os::unix::fs::symlink(d.join("deep/inner"), d.join("link")).expect("symlink");
+    let o = common::hpopt(d, &["sweep", s(&geo), "--out", "link/../via_link"]);
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    assert!(d.join("deep/via_link/sweep.csv").is_file());
+    assert!(!d.join("via_link").exists());
+    // `..` after a folder that does not exist leads nowhere: refused.
+    let o = common::hpopt(d, &["sweep", s(&geo), "--out", "nothing/../x"]);
+    refused(&o, &["nothing", "does not exist", "without `..`"]);
+    assert!(!d.join("x").exists() && !d.join("nothing").exists());
+    // A parent that is a file: named as such.
+    let o = common::hpopt(d, &["sweep", s(&geo), "--out", "mine/notes.txt/out"]);
+    refused(&o, &["notes.txt", "is a file, not a folder"]);
+}

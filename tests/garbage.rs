@@ -440,3 +440,30 @@ fn item_12_a_hundred_thousand_point_table_imports_and_still_names_a_duplicate() 
         &["dup.csv", "extra_7", "twice", &first],
     );
 }
+
+#[test]
+fn item_10_a_spring_that_does_not_move_with_the_wheel_is_named_not_a_nan_load() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    // The spring point at the link's chassis end (at = 0): motion ratio 0.
+    let geo = std::fs::read_to_string(cfg("five_link.toml"))
+        .expect("geometry")
+        .replace("at = 0.6 ", "at = 0.0 ");
+    assert!(geo.contains("at = 0.0 "));
+    std::fs::write(d.join("five_link.toml"), geo).expect("written");
+    let study = std::fs::read_to_string(cfg("min_camber.toml")).expect("study");
+    assert!(study.contains("ride_height_change"));
+    std::fs::write(d.join("min_camber.toml"), &study).expect("written");
+    let o = common::hpopt(d, &["run", "min_camber.toml", "--out", "res"]);
+    assert_eq!(o.status.code(), Some(2), "{}", common::stderr(&o));
+    let err = common::stderr(&o);
+    assert!(
+        err.contains("does not move with the wheel") && err.contains("motion ratio 0.000e0"),
+        "{err}"
+    );
+    assert!(!err.contains("NaN"), "{err}");
+    assert!(!d.join("res").exists());
+    // A sweep of it has nothing to carry: it runs, and its motion ratio is 0.
+    let o = common::hpopt(d, &["sweep", "five_link.toml", "--out", "sw"]);
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+}

@@ -2,8 +2,8 @@
 //! with every metric of the catalogue (the benchmarked work) makes no heap
 //! allocation, for every family.
 
-use hpopt::kinematics::{NewtonSettings, SweepWorkspace};
-use hpopt::metrics::evaluate_all;
+use hpopt::kinematics::{GridWorkspace, NewtonSettings, SweepSpec, SweepWorkspace};
+use hpopt::metrics::{evaluate_all, evaluate_groups, Groups, Metric};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -44,11 +44,38 @@ fn a_warm_sweep_allocates_nothing() {
         let mut rows = Vec::with_capacity(f.sweep.steps);
         ws.solve(&f.geometry, &f.sweep, &s).expect("solves");
         evaluate_all(&f.geometry, &ws.states, &mut rows);
+        let mut grid = GridWorkspace::new();
+        let (travel, rack) = (
+            SweepSpec {
+                min: -60.0,
+                max: 60.0,
+                steps: 13,
+            },
+            SweepSpec {
+                min: -20.0,
+                max: 20.0,
+                steps: 9,
+            },
+        );
+        let steers = f.geometry.rack().is_some();
+        if steers {
+            grid.solve(&f.geometry, &travel, &rack, &s)
+                .expect("grid solves");
+        }
         let before = ALLOCATIONS.load(Ordering::SeqCst);
         COUNTING.with(|c| c.set(true));
+        let camber_toe = Groups::of(&[Metric::Camber, Metric::Toe]);
         for _ in 0..3 {
             ws.solve(&f.geometry, &f.sweep, &s).expect("solves");
             evaluate_all(&f.geometry, &ws.states, &mut rows);
+            // The pose-only path of a study of camber and toe.
+            ws.solve_for(&f.geometry, &f.sweep, &s, camber_toe)
+                .expect("solves");
+            evaluate_groups(&f.geometry, &ws.states, camber_toe, &mut rows);
+        }
+        if steers {
+            grid.solve(&f.geometry, &travel, &rack, &s)
+                .expect("grid solves");
         }
         COUNTING.with(|c| c.set(false));
         let after = ALLOCATIONS.load(Ordering::SeqCst);

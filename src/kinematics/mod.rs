@@ -14,6 +14,7 @@
 //! * [`velocity_method`]: the paper's velocity-vector method (Eqs. 9–11),
 //!   kept for comparison (five-link only).
 
+mod poses;
 pub mod position;
 mod settings;
 pub mod state;

@@ -30,6 +30,10 @@ pub struct KinematicState {
     pub iterations: usize,
     bodies: usize,
     steering: bool,
+    /// Whether `bumps` and `steers` hold the twists (false for a state of
+    /// a pose-only sweep, [`super::SweepWorkspace::solve_poses`]: its
+    /// twists are NaN, so every rate computed from them is NaN).
+    rates: bool,
     /// Each body's pose.
     pub poses: [Pose<f64>; MAX_BODIES],
     /// Each body's twist per mm of travel.
@@ -64,6 +68,82 @@ impl KinematicState {
     #[inline(always)]
     pub fn steer(&self) -> Option<Twist<f64>> {
         self.steering.then_some(self.steers[0])
+    }
+
+    /// Whether the twists were computed (see [`KinematicState::with_rates`]).
+    pub fn has_rates(&self) -> bool {
+        self.rates
+    }
+
+    /// This state with its twists: a copy when it has them, else the
+    /// twists computed at its poses (each stage's Jacobian factorised).
+    pub fn with_rates(&self, geo: &Geometry) -> Result<KinematicState, SolveError> {
+        if self.rates {
+            return Ok(*self);
+        }
+        let mech = geo.mechanism();
+        let mut lus = [Lu6::identity(); MAX_BODIES];
+        let mut rows = crate::mechanism::StageRows::default();
+        let mut ds = [0.0; crate::mechanism::STAGE_ROWS];
+        for (k, lu) in lus.iter_mut().enumerate().take(mech.body_count()) {
+            mech.linearise_stage(
+                k,
+                geo.design(),
+                &self.poses,
+                self.rack,
+                self.travel,
+                &mut rows,
+            );
+            if k == 0 {
+                ds = rows.ds;
+            }
+            if lu.refactor(&rows.jac).is_err() {
+                return Err(SolveError::Unreachable {
+                    what: "travel",
+                    target: self.travel,
+                    reached: self.travel,
+                    element: geo.mechanism().row_name(k, 0),
+                    error: error_text(0.0),
+                    singular: true,
+                });
+            }
+        }
+        let c = Converged {
+            iterations: self.iterations,
+            ds,
+            error: self.error,
+        };
+        let mut out = *self;
+        let poses = self.poses;
+        out.set(geo, self.travel, self.rack, &poses, &c, &lus);
+        Ok(out)
+    }
+
+    /// Writes a converged solution without its twists (NaN, `has_rates`
+    /// false).
+    pub(crate) fn set_poses(
+        &mut self,
+        geo: &Geometry,
+        travel: f64,
+        rack: f64,
+        poses: &[Pose<f64>; MAX_BODIES],
+        error: f64,
+        iterations: usize,
+    ) {
+        let n = geo.mechanism().body_count();
+        self.bodies = n;
+        self.steering = geo.steering().is_some();
+        self.travel = travel;
+        self.rack = rack;
+        self.poses[..n].copy_from_slice(&poses[..n]);
+        if self.rates {
+            let nan = Twist::from_vector(&Vector6::repeat(f64::NAN));
+            self.bumps = [nan; MAX_BODIES];
+            self.steers = [nan; MAX_BODIES];
+        }
+        self.rates = false;
+        self.error = error;
+        self.iterations = iterations;
     }
 
     /// The number of free bodies.
@@ -112,6 +192,7 @@ impl KinematicState {
         let n = geo.mechanism().body_count();
         self.bodies = n;
         self.steering = geo.steering().is_some();
+        self.rates = true;
         self.travel = travel;
         self.rack = rack;
         self.poses[..n].copy_from_slice(&poses[..n]);
@@ -145,6 +226,7 @@ impl KinematicState {
             iterations: 0,
             bodies: geo.mechanism().body_count(),
             steering: geo.steering().is_some(),
+            rates: true,
             poses: design_poses(geo),
             bumps: [Twist::zero(); MAX_BODIES],
             steers: [Twist::zero(); MAX_BODIES],
@@ -254,7 +336,33 @@ impl Marcher {
         target: f64,
         s: &NewtonSettings,
     ) -> Result<(), SolveError> {
+        self.advance_with(geo, from, to, target, s, None)
+    }
+
+    /// As [`Marcher::advance`]; with `transfer`, the predictor's error at
+    /// the same step of a neighbouring march (a grid's previous row) is
+    /// added to this step's prediction when the step is taken whole, and
+    /// this step's error is written back for the next row. The error
+    /// varies smoothly between rows, so the corrected prediction starts
+    /// Newton much closer; the solution is the same to the tolerance.
+    pub fn advance_with(
+        &mut self,
+        geo: &Geometry,
+        from: &KinematicState,
+        to: &mut KinematicState,
+        target: f64,
+        s: &NewtonSettings,
+        mut transfer: Option<&mut Transfer>,
+    ) -> Result<(), SolveError> {
         let which = self.input;
+        // A pose-only state has no twists for the predictor: compute them.
+        let rated;
+        let from = if from.rates {
+            from
+        } else {
+            rated = from.with_rates(geo)?;
+            &rated
+        };
         if from.input(which) == target {
             *to = *from;
             return Ok(());
@@ -292,6 +400,22 @@ impl Marcher {
                 delta[5] += m.z;
                 pose.exp_displace(&delta);
             }
+            let whole = h == full;
+            let plain = poses;
+            if let Some(t) = transfer.as_deref() {
+                if whole && t.rows > 0 {
+                    let known = t.error.iter().zip(&t.before);
+                    for (pose, (error, before)) in poses.iter_mut().zip(known).take(n) {
+                        // Linear in the row when two rows are known.
+                        let e = if t.rows > 1 {
+                            error * 2.0 - before
+                        } else {
+                            *error
+                        };
+                        pose.displace(&e);
+                    }
+                }
+            }
             let z = if h == target - q { target } else { q + h };
             let (travel, rack) = match which {
                 Input::Travel => (z, cur.rack),
@@ -311,6 +435,17 @@ impl Marcher {
                         *v = cur.tangent(which, b).to_vector();
                     }
                     to.set(geo, travel, rack, &poses, &c, next);
+                    if let Some(t) = transfer.as_deref_mut() {
+                        if whole {
+                            for b in 0..n {
+                                t.before[b] = t.error[b];
+                                t.error[b] = plain[b].difference(&poses[b]);
+                            }
+                            t.rows = (t.rows + 1).min(2);
+                        } else {
+                            t.rows = 0;
+                        }
+                    }
                     on_to = true;
                     self.cur = 1 - self.cur;
                     // Divided differences of the twist over the last three states.
@@ -338,6 +473,29 @@ impl Marcher {
                     }
                 }
             }
+        }
+    }
+}
+
+/// A predictor's error at one step of a march, carried to the same step of
+/// the next (see [`Marcher::advance_with`]).
+#[derive(Debug, Clone, Copy)]
+pub struct Transfer {
+    /// How many of the last marches' errors are held (0, 1 or 2): the
+    /// count resets when a step had to be shortened.
+    pub rows: u8,
+    /// Per body: the spatial increment from the prediction to the solution
+    /// in the last march, and in the one before.
+    pub error: [Vector6<f64>; MAX_BODIES],
+    pub before: [Vector6<f64>; MAX_BODIES],
+}
+
+impl Default for Transfer {
+    fn default() -> Self {
+        Transfer {
+            rows: 0,
+            error: [Vector6::zeros(); MAX_BODIES],
+            before: [Vector6::zeros(); MAX_BODIES],
         }
     }
 }

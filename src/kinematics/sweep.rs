@@ -8,7 +8,7 @@
 //! along rack travel at travel 0. The grid marches the rack sweep first,
 //! then the bump sweep from every rack position.
 
-use super::state::{Input, Marcher};
+use super::state::{Input, Marcher, Transfer};
 use super::{KinematicState, NewtonSettings, SolveError};
 use crate::geometry::Geometry;
 
@@ -32,7 +32,7 @@ impl SweepSpec {
     }
 
     /// First index with value ≥ 0 (the march splits there).
-    fn split(&self) -> usize {
+    pub(crate) fn split(&self) -> usize {
         (0..self.steps)
             .find(|&j| self.value(j) >= 0.0)
             .unwrap_or(self.steps)
@@ -49,18 +49,35 @@ fn march(
     s: &NewtonSettings,
     out: &mut [KinematicState],
 ) -> Result<(), SolveError> {
+    march_with(geo, start, spec, input, s, out, None)
+}
+
+/// As [`march`]; with `transfer` (one per step), each step's prediction
+/// is corrected by the error the previous march made at the same step
+/// (see [`Marcher::advance_with`]).
+fn march_with(
+    geo: &Geometry,
+    start: &KinematicState,
+    spec: &SweepSpec,
+    input: Input,
+    s: &NewtonSettings,
+    out: &mut [KinematicState],
+    mut transfer: Option<&mut [Transfer]>,
+) -> Result<(), SolveError> {
     let split = spec.split();
     let mut m = Marcher::new(geo, start, input);
     for j in split..spec.steps {
         let (done, rest) = out.split_at_mut(j);
         let from = if j == split { start } else { &done[j - 1] };
-        m.advance(geo, from, &mut rest[0], spec.value(j), s)?;
+        let t = transfer.as_deref_mut().map(|t| &mut t[j]);
+        m.advance_with(geo, from, &mut rest[0], spec.value(j), s, t)?;
     }
     let mut m = Marcher::new(geo, start, input);
     for j in (0..split).rev() {
         let (head, tail) = out.split_at_mut(j + 1);
         let from = if j + 1 == split { start } else { &tail[0] };
-        m.advance(geo, from, &mut head[j], spec.value(j), s)?;
+        let t = transfer.as_deref_mut().map(|t| &mut t[j]);
+        m.advance_with(geo, from, &mut head[j], spec.value(j), s, t)?;
     }
     Ok(())
 }
@@ -112,6 +129,39 @@ impl SweepWorkspace {
         march(geo, &start, spec, Input::Travel, s, &mut self.states)
     }
 
+    /// Solves every travel step of `spec` at rack travel 0 for poses only:
+    /// the states' twists are NaN ([`KinematicState::has_rates`] false)
+    /// beyond the first steps, so only metrics of the poses may be read
+    /// from them ([`crate::metrics::Groups::needs_rates`] false). About
+    /// twice as fast as [`SweepWorkspace::solve`]; the poses agree with its
+    /// to the solver tolerance ([`super::poses`]).
+    pub fn solve_poses(
+        &mut self,
+        geo: &Geometry,
+        spec: &SweepSpec,
+        s: &NewtonSettings,
+    ) -> Result<(), SolveError> {
+        let design = KinematicState::design(geo, s)?;
+        size(&mut self.states, spec.steps, geo);
+        super::poses::march_poses(geo, &design, spec, s, &mut self.states)
+    }
+
+    /// Solves the sweep as the metric groups asked for need: poses only
+    /// when none needs a rate, else in full. Compute what is asked.
+    pub fn solve_for(
+        &mut self,
+        geo: &Geometry,
+        spec: &SweepSpec,
+        s: &NewtonSettings,
+        groups: crate::metrics::Groups,
+    ) -> Result<(), SolveError> {
+        if groups.needs_rates() {
+            self.solve(geo, spec, s)
+        } else {
+            self.solve_poses(geo, spec, s)
+        }
+    }
+
     /// Solves every rack step of `rack` at travel 0 (the geometry must have
     /// a rack).
     pub fn solve_rack(
@@ -132,6 +182,7 @@ impl SweepWorkspace {
 pub struct GridWorkspace {
     pub states: Vec<KinematicState>,
     rack_states: Vec<KinematicState>,
+    transfer: Vec<Transfer>,
     pub travel_steps: usize,
 }
 
@@ -152,9 +203,38 @@ impl GridWorkspace {
         march(geo, &design, rack, Input::Rack, s, &mut self.rack_states)?;
         self.travel_steps = travel.steps;
         size(&mut self.states, rack.steps * travel.steps, geo);
-        for (i, start) in self.rack_states.iter().enumerate() {
-            let row = &mut self.states[i * travel.steps..(i + 1) * travel.steps];
-            march(geo, start, travel, Input::Travel, s, row)?;
+        // Rows from the design row outward in each direction, each row's
+        // predictions corrected by its neighbour's errors.
+        let split = rack.split();
+        let t = travel.steps;
+        self.transfer.clear();
+        self.transfer.resize(t, Transfer::default());
+        for i in split..rack.steps {
+            let row = &mut self.states[i * t..(i + 1) * t];
+            let start = &self.rack_states[i];
+            march_with(
+                geo,
+                start,
+                travel,
+                Input::Travel,
+                s,
+                row,
+                Some(&mut self.transfer),
+            )?;
+        }
+        self.transfer.fill(Transfer::default());
+        for i in (0..split).rev() {
+            let row = &mut self.states[i * t..(i + 1) * t];
+            let start = &self.rack_states[i];
+            march_with(
+                geo,
+                start,
+                travel,
+                Input::Travel,
+                s,
+                row,
+                Some(&mut self.transfer),
+            )?;
         }
         Ok(())
     }

@@ -34,6 +34,9 @@ pub struct Design<S: Real> {
     /// Each stage's rods (their design data and first row), laid out for
     /// the position solve's hot path; its other joints are in `joints`.
     pub stage_rods: Vec<Vec<StageRod<S>>>,
+    /// Per stage: every constraint row is a prepared rod ([`RodKernel`]),
+    /// so a residual needs nothing else (the chord iterations' fast path).
+    pub kernel_stage: Vec<bool>,
     pub arms: Vec<ArmAxis<S>>,
     /// Each free body's reference position r0 at design, mm.
     pub origins: [Vector3<f64>; MAX_BODIES],
@@ -61,7 +64,7 @@ impl<S: Real> Design<S> {
             origins: &origins,
         };
         let joints: Vec<JointDesign<S>> = mech.joints.iter().map(|j| j.design(&at)).collect();
-        let stage_rods = mech
+        let stage_rods: Vec<Vec<StageRod<S>>> = mech
             .stages
             .iter()
             .map(|st| {
@@ -74,6 +77,7 @@ impl<S: Real> Design<S> {
                     .collect()
             })
             .collect();
+        let kernel_stage = kernel_stages(mech, &stage_rods);
         let arms = mech
             .arms
             .iter()
@@ -90,6 +94,7 @@ impl<S: Real> Design<S> {
             points,
             joints,
             stage_rods,
+            kernel_stage,
             arms,
             origins,
             spin_axis: w.spin_axis.map(S::cst),
@@ -117,6 +122,15 @@ impl<S: Real> Design<S> {
             }
         }
     }
+}
+
+/// Which stages consist of prepared rods alone.
+fn kernel_stages<S: Real>(mech: &Mechanism, stage_rods: &[Vec<StageRod<S>>]) -> Vec<bool> {
+    mech.stages
+        .iter()
+        .zip(stage_rods)
+        .map(|(st, rods)| rods.len() == st.joints.len() && rods.iter().all(|r| r.kernel.is_some()))
+        .collect()
 }
 
 /// A rod of a stage: its design data, the stage row it writes and its joint.

@@ -32,7 +32,10 @@ pub type KnucklePose = Pose<f64>;
 #[inline]
 pub fn cayley(w: &Vector3<f64>) -> Matrix3<f64> {
     let wm = w.cross_matrix();
-    let k = 4.0 / (4.0 + w.norm_squared());
+    let w2 = w.norm_squared();
+    // 4/(4 + |w|²) rounds to 1 below |w|² = 2⁻⁵¹: skip the division (a
+    // Newton correction's rotation is usually that small), same bits.
+    let k = if w2 < 4.4e-16 { 1.0 } else { 4.0 / (4.0 + w2) };
     Matrix3::identity() + (wm + wm * wm * 0.5) * k
 }
 
@@ -64,6 +67,24 @@ impl Pose<f64> {
     pub fn displace(&mut self, delta: &Vector6<f64>) {
         self.centre += Vector3::new(delta[0], delta[1], delta[2]);
         self.rot = cayley(&Vector3::new(delta[3], delta[4], delta[5])) * self.rot;
+    }
+
+    /// The increment δ with `self.displace(δ)` = `to` (to rounding): the
+    /// centre's difference and the inverse Cayley map of to.R·selfᵀ,
+    /// w = 2·vee(M − Mᵀ)/(1 + tr M).
+    #[inline]
+    pub fn difference(&self, to: &Pose<f64>) -> Vector6<f64> {
+        let dc = to.centre - self.centre;
+        let m = to.rot * self.rot.transpose();
+        let k = 2.0 / (1.0 + m.trace());
+        Vector6::new(
+            dc.x,
+            dc.y,
+            dc.z,
+            (m[(2, 1)] - m[(1, 2)]) * k,
+            (m[(0, 2)] - m[(2, 0)]) * k,
+            (m[(1, 0)] - m[(0, 1)]) * k,
+        )
     }
 
     /// Moves the pose by the rotation exp(\[δθ\]×) to fourth order: the
@@ -105,6 +126,22 @@ mod tests {
 
     /// The Cayley map is an exact rotation and matches exp to second
     /// order: for |w| = 1e-2 the difference is ~|w|³/12 ≈ 1e-7.
+    #[test]
+    fn difference_is_the_increment_displace_applies() {
+        let mut a = Pose::design(Vector3::new(10.0, -20.0, 30.0));
+        a.displace(&Vector6::new(1.0, 2.0, 3.0, 0.02, -0.01, 0.03));
+        let mut b = a;
+        let d = Vector6::new(-0.4, 0.7, 0.1, -0.012, 0.025, 0.004);
+        b.displace(&d);
+        let back = a.difference(&b);
+        // Both maps are closed forms of the same Cayley parameter: they
+        // agree to rounding: the rotation to 1e-15, the centre to a few
+        // units in the last place of its ~30 mm coordinates (3.6e-15 each).
+        let rot = (back.fixed_rows::<3>(3) - d.fixed_rows::<3>(3)).amax();
+        let centre = (back.fixed_rows::<3>(0) - d.fixed_rows::<3>(0)).amax();
+        assert!(rot < 1e-15 && centre < 2e-14, "{back} vs {d}");
+    }
+
     #[test]
     fn cayley_is_a_rotation_close_to_exp() {
         let w = Vector3::new(0.004, -0.007, 0.0055);

@@ -211,6 +211,22 @@ impl Mechanism {
         };
         let pose = &poses[st.body];
         let shift = self.steering.as_ref().map(|s| s.direction * rack);
+        if !rows && design.kernel_stage[k] {
+            // The residual of prepared rods alone (the same arithmetic).
+            for r in &design.stage_rods[k] {
+                if let Some(kr) = &r.kernel {
+                    let a = match (kr.on_rack, shift) {
+                        (true, Some(sh)) => kr.a + sh,
+                        _ => kr.a,
+                    };
+                    out.value[r.row] = (pose.centre + pose.rot * kr.b_rel - a).norm() - kr.length;
+                }
+            }
+            if st.driven {
+                out.value[STAGE_ROWS - 1] = height::residual(&pl, travel);
+            }
+            return;
+        }
         for r in &design.stage_rods[k] {
             let at = r.row;
             let Some(kr) = &r.kernel else {

@@ -15,6 +15,16 @@
 //! * anti-lift (rear, braking) = 100·(1 − f_b)·(L/h)·tan θ;
 //! * anti-squat (rear, drive) = 100·(L/h)·tan θ;
 //! * anti-lift (front, drive) = 100·(L/h)·tan θ.
+//!
+//! The side-view instant centre is that of the knuckle's bump motion as
+//! hpopt solves it: the wheel-centre height driven, the rack held (the
+//! steering wheel held, as on a rig). The tie rod is one of the knuckle's
+//! constraints, so moving only the tie-rod points changes the knuckle's
+//! motion, its side-view pitch rate and so θ: a bump-steer change also
+//! changes anti-dive (configs/dw_bump_steer.toml: 25.1 → 26.8 %). A
+//! definition from the arms' side-view poles alone (ignoring the tie rod)
+//! would not see this; hpopt uses the knuckle's true motion because that is
+//! what the brake reaction acts through.
 
 use super::instant_centre::side_slope;
 use crate::geometry::{Axle, Vehicle};

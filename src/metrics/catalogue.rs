@@ -17,8 +17,11 @@ use std::fmt;
 pub enum Group {
     /// The inputs: travel and rack travel.
     Input,
-    /// Wheel position and orientation.
+    /// Wheel position (centre, contact point) and the angles derived from
+    /// them or resolved in a view.
     Wheel,
+    /// The wheel's camber, toe and steer angle: the spin axis alone.
+    WheelAngles,
     /// Rates of the wheel's angles along travel (camber gain, bump steer).
     WheelRates,
     /// The paper's Eq. (18) roll centre.
@@ -57,6 +60,20 @@ impl Groups {
     pub fn has(self, g: Group) -> bool {
         self.0 & g.bit() != 0
     }
+    /// Whether any of these groups reads a twist (a rate along travel or
+    /// rack travel): everything but the inputs, the wheel's position and
+    /// angles, the strut length, the steering axis and the solver error,
+    /// which are functions of the poses alone.
+    pub fn needs_rates(self) -> bool {
+        const POSE_ONLY: u16 = Group::Input.bit()
+            | Group::Wheel.bit()
+            | Group::WheelAngles.bit()
+            | Group::Strut.bit()
+            | Group::SteeringAxis.bit()
+            | Group::Solver.bit();
+        self.0 & !POSE_ONLY != 0
+    }
+
     /// The groups that compute these metrics.
     pub fn of(metrics: &[Metric]) -> Groups {
         Groups(metrics.iter().fold(0, |m, x| m | x.info().group.bit()))
@@ -119,9 +136,9 @@ catalogue! {
     ContactPointY => "contact_point_y_mm", "contact_point_y", "mm", Wheel, "contact point y (mm)", "Contact point (lowest point of the wheel disc), y.";
     ContactPointZ => "contact_point_z_mm", "contact_point_z", "mm", Wheel, "contact point z (mm)", "Contact point (lowest point of the wheel disc), z.";
     HalfTrackChange => "half_track_change_mm", "half_track_change", "mm", Wheel, "half-track change (mm, + outboard)", "Outward displacement of the contact point from design, + outboard.";
-    Camber => "camber_deg", "camber", "deg", Wheel, "camber (deg, + top out)", "Wheel inclination angle (ISO 8855:2011 §7.1.16): the true angle between the wheel plane and the vertical, + top outboard.";
+    Camber => "camber_deg", "camber", "deg", WheelAngles, "camber (deg, + top out)", "Wheel inclination angle (ISO 8855:2011 §7.1.16): the true angle between the wheel plane and the vertical, + top outboard.";
     CamberEq13 => "camber_eq13_deg", "camber_eq13", "deg", Wheel, "camber, paper Eq. 13 (deg)", "The paper's Eq. (13): asin((B0 − N)·o/r) from the lateral positions of wheel centre and contact point.";
-    Toe => "toe_deg", "toe", "deg", Wheel, "toe (deg, + toe-in)", "Toe angle (ISO 8855:2011 §7.1.6): wheel plane against the longitudinal axis about the vertical, + toe-in.";
+    Toe => "toe_deg", "toe", "deg", WheelAngles, "toe (deg, + toe-in)", "Toe angle (ISO 8855:2011 §7.1.6): wheel plane against the longitudinal axis about the vertical, + toe-in.";
     RollCentreHeight => "roll_centre_height_mm", "roll_centre_height", "mm", RollCentre, "roll-centre height above N (mm)", "The paper's Eq. (18): single-corner roll centre on the centreline, height above the knuckle-fixed contact point N.";
     SpringPointX => "spring_point_x_mm", "spring_point_x", "mm", Spring, "spring point C x (mm)", "The spring's lower end C, x.";
     SpringPointY => "spring_point_y_mm", "spring_point_y", "mm", Spring, "spring point C y (mm)", "The spring's lower end C, y.";
@@ -131,7 +148,7 @@ catalogue! {
     CamberGain => "camber_gain_deg_per_mm", "camber_gain", "deg/mm", WheelRates, "camber gain (deg/mm)", "d(camber)/d(travel) from the bump twist.";
     BumpSteer => "bump_steer_deg_per_mm", "bump_steer", "deg/mm", WheelRates, "bump steer (deg/mm, + toe-in)", "d(toe)/d(travel) from the bump twist, + toe-in.";
     CamberFrontView => "camber_front_view_deg", "camber_front_view", "deg", Wheel, "camber, front view (deg, + top out)", "Camber angle (ISO 8855:2011 §7.1.17): the wheel plane against the vertical resolved in the lateral–vertical plane (differs from the inclination angle under toe or steer), + top outboard.";
-    SteerAngle => "steer_angle_deg", "steer_angle", "deg", Wheel, "steer angle (deg, + left)", "Road-wheel steer angle (ISO 8855:2011 §7.1.1): the wheel's heading against the longitudinal axis, + toward the vehicle's left on either side.";
+    SteerAngle => "steer_angle_deg", "steer_angle", "deg", WheelAngles, "steer angle (deg, + left)", "Road-wheel steer angle (ISO 8855:2011 §7.1.1): the wheel's heading against the longitudinal axis, + toward the vehicle's left on either side.";
     WheelRate => "wheel_rate_n_per_mm", "wheel_rate", "N/mm", Spring, "wheel rate (N/mm)", "Spring rate × motion ratio².";
     StrutLength => "strut_length_mm", "strut_length", "mm", Strut, "strut length (mm)", "Distance from the strut bottom to the top mount along the strut axis.";
     Caster => "caster_deg", "caster", "deg", SteeringAxis, "caster (deg, + top rearward)", "Castor angle (ISO 8855:2011 §7.2.2): the steering axis in the side view against the vertical, + top rearward.";
@@ -154,7 +171,7 @@ catalogue! {
     SvicZ => "svic_z_mm", "svic_z", "mm", InstantCentre, "side-view instant centre z (mm)", "Side-view instant centre, z; empty at infinity.";
     SvsaLength => "svsa_length_mm", "svsa_length", "mm", InstantCentre, "side-view swing-arm length (mm, + IC ahead)", "Longitudinal distance from the contact point to the side-view instant centre, + ahead; empty at infinity.";
     SvsaAngle => "svsa_angle_deg", "svsa_angle", "deg", InstantCentre, "side-view swing-arm angle (deg, + rising forward)", "Angle of the line from the contact point to the side-view instant centre against the road, + rising forward (finite also with the centre at infinity).";
-    AntiDive => "anti_dive_pct", "anti_dive", "%", Anti, "anti-dive (%)", "Front axle, braking: 100·f_b·(L/h)·tan θ (Milliken & Milliken, Race Car Vehicle Dynamics, ch. 17).";
+    AntiDive => "anti_dive_pct", "anti_dive", "%", Anti, "anti-dive (%)", "Front axle, braking: 100·f_b·(L/h)·tan θ (Milliken & Milliken, Race Car Vehicle Dynamics, ch. 17), θ from the side-view instant centre of the knuckle's motion with the rack held (moving the tie rods changes it).";
     AntiLift => "anti_lift_pct", "anti_lift", "%", Anti, "anti-lift (%)", "Rear axle braking: 100·(1 − f_b)·(L/h)·tan θ; front axle driven: 100·(L/h)·tan θ.";
     AntiSquat => "anti_squat_pct", "anti_squat", "%", Anti, "anti-squat (%)", "Rear axle, driven: 100·(L/h)·tan θ.";
     RollCamber => "roll_camber_deg_per_deg", "roll_camber", "deg/deg", Roll, "roll camber (deg/deg)", "Camber to ground of the wheel going into bump per degree of body roll, the axle being the corner and its mirror at this heave position (1 = the wheel leans with the body).";
@@ -196,6 +213,7 @@ impl Metric {
         match self.info().group {
             Group::Input => self != Metric::Rack || geo.rack().is_some(),
             Group::Wheel
+            | Group::WheelAngles
             | Group::WheelRates
             | Group::RollCentre
             | Group::Roll

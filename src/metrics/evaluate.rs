@@ -105,6 +105,31 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
     let w = pl.wheel_centre();
     let a = inp.pose().direction(&inp.design.spin_axis);
     let r = geo.wheel().radius;
+    let mut set = |m: Metric, v: S| out[m.index()] = v;
+    if groups.has(Group::Input) {
+        set(Metric::Travel, inp.travel);
+        if geo.rack().is_some() {
+            set(Metric::Rack, inp.rack);
+        }
+    }
+    if groups.has(Group::WheelAngles) {
+        set(Metric::Camber, deg(wheel::camber(ax, &a)));
+        let toe = wheel::toe(ax, &a);
+        set(Metric::Toe, deg(toe));
+        set(
+            Metric::SteerAngle,
+            deg(toe * -ax.outward.dot(&geo.frame().left())),
+        );
+    }
+    // What only the spin axis and the inputs need is done: the rest needs
+    // the contact point (and most of it the twists).
+    const AXIS_ONLY: u16 = Group::Input.bit() | Group::WheelAngles.bit() | Group::Solver.bit();
+    if groups.0 & !AXIS_ONLY == 0 {
+        if groups.has(Group::Solver) {
+            set(Metric::LinkLengthError, S::cst(inp.error));
+        }
+        return;
+    }
     let n = wheel::lowest_point(&w, &a, &ax.up, r);
     let (f, o, up) = (
         ax.forward.map(S::cst),
@@ -118,13 +143,6 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
     } else {
         (S::cst(f64::NAN), S::cst(f64::NAN))
     };
-    let mut set = |m: Metric, v: S| out[m.index()] = v;
-    if groups.has(Group::Input) {
-        set(Metric::Travel, inp.travel);
-        if geo.rack().is_some() {
-            set(Metric::Rack, inp.rack);
-        }
-    }
     if groups.has(Group::Wheel) {
         set(Metric::WheelCentreX, w.x);
         set(Metric::WheelCentreY, w.y);
@@ -133,18 +151,11 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
         set(Metric::ContactPointY, n.y);
         set(Metric::ContactPointZ, n.z);
         set(Metric::HalfTrackChange, dot(&(n - inp.design.contact), &o));
-        set(Metric::Camber, deg(wheel::camber(ax, &a)));
         let s13 = (dot(&(w - n), &o) / r).clamp(-1.0, 1.0);
         set(Metric::CamberEq13, deg(s13.asin()));
-        let toe = wheel::toe(ax, &a);
-        set(Metric::Toe, deg(toe));
         set(
             Metric::CamberFrontView,
             deg(-(dot(&a, &up).atan2(dot(&a, &o)))),
-        );
-        set(
-            Metric::SteerAngle,
-            deg(toe * -ax.outward.dot(&geo.frame().left())),
         );
     }
     if groups.has(Group::WheelRates) {
@@ -347,16 +358,20 @@ pub fn evaluate_groups(
     groups: Groups,
     out: &mut Vec<MetricRow>,
 ) {
+    // Rows are filled with NaN, then `evaluate` writes the groups asked
+    // for; a metric of those groups the geometry does not make available
+    // is set back to NaN.
     let mut unavailable = [0usize; COUNT];
     let mut n = 0;
     for m in Metric::ALL {
-        if !(m.available(geo) && groups.has(m.info().group)) {
+        if groups.has(m.info().group) && !m.available(geo) {
             unavailable[n] = m.index();
             n += 1;
         }
     }
     out.resize(states.len(), MetricRow::nan());
     for (st, row) in states.iter().zip(out.iter_mut()) {
+        row.0 = [f64::NAN; COUNT];
         evaluate(&StepInput::of_state(geo, st), groups, &mut row.0);
         for &i in &unavailable[..n] {
             row.0[i] = f64::NAN;

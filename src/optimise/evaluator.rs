@@ -362,7 +362,13 @@ impl<'a> StudyProblem<'a> {
         let design = KinematicState::design(&study.geometry, &settings)?;
         Ok(StudyProblem {
             study,
-            pre: SpringPreload::of_baseline(&study.geometry, &design),
+            // A spring that cannot carry the load matters only to a study
+            // of the ride height; reports then leave the ride height out.
+            pre: match SpringPreload::of_baseline(&study.geometry, &design) {
+                Ok(pre) => pre,
+                Err(e) if study.needs_ride_height() => return Err(e.into()),
+                Err(_) => None,
+            },
             settings,
             lower: study.variables.iter().map(|v| v.lower).collect(),
             upper: study.variables.iter().map(|v| v.upper).collect(),

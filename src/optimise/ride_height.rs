@@ -18,6 +18,9 @@ use crate::sensitivity::{Direction, TangentWorkspace};
 /// Newton iterations for z*, and the relative load tolerance.
 const MAX_ITERATIONS: usize = 30;
 const LOAD_REL_TOL: f64 = 1e-12;
+/// The smallest motion ratio (spring travel per wheel travel) that carries
+/// a corner load: below it the spring force F0 = W/MR exceeds 1e6·W.
+pub const MIN_MOTION_RATIO: f64 = 1e-6;
 
 /// The baseline's spring force and length at design.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -31,17 +34,33 @@ pub struct SpringPreload {
 }
 
 impl SpringPreload {
-    /// From the baseline geometry's design state; `None` without a spring.
-    pub fn of_baseline(geo: &Geometry, design: &KinematicState) -> Option<SpringPreload> {
-        let sp = geo.spring()?;
-        let (rate, load) = (sp.rate?, sp.corner_load?);
+    /// From the baseline geometry's design state; `None` without a spring
+    /// rate and corner load. A spring that does not move with the wheel at
+    /// design (|motion ratio| below [`MIN_MOTION_RATIO`], e.g. its point on
+    /// an arm's pivot axis) cannot carry the load: an error naming it.
+    pub fn of_baseline(
+        geo: &Geometry,
+        design: &KinematicState,
+    ) -> Result<Option<SpringPreload>, RideHeightError> {
+        let Some(sp) = geo.spring() else {
+            return Ok(None);
+        };
+        let (Some(rate), Some(load)) = (sp.rate, sp.corner_load) else {
+            return Ok(None);
+        };
         let m = evaluate_state(geo, design);
-        Some(SpringPreload {
-            force: load / m[Metric::MotionRatio],
+        let ratio = m[Metric::MotionRatio];
+        if !(ratio.abs() >= MIN_MOTION_RATIO) {
+            // (−0 is written as 0.)
+            let ratio = if ratio == 0.0 { 0.0 } else { ratio };
+            return Err(RideHeightError::NoMotionRatio { ratio });
+        }
+        Ok(Some(SpringPreload {
+            force: load / ratio,
             length: m[Metric::SpringLength],
             rate,
             load,
-        })
+        }))
     }
 }
 
@@ -50,6 +69,8 @@ impl SpringPreload {
 pub enum RideHeightError {
     #[error("the static ride height does not converge: the wheel load is {load:.3} N at travel {travel:+.3} mm against the target {target:.3} N (the spring cannot carry the corner load in the travel the mechanism allows)")]
     NoConvergence { load: f64, travel: f64, target: f64 },
+    #[error("the spring does not move with the wheel at design (motion ratio {ratio:.3e}), so it cannot carry the corner load: move its point off the arm's pivot axis, or remove [spring] rate/corner_load (then the ride-height change is not computed)")]
+    NoMotionRatio { ratio: f64 },
     #[error("finding the static ride height: {0}")]
     Solve(#[from] SolveError),
 }

@@ -8,8 +8,9 @@
 //! moment leaves the old complete result or the new complete one. Where
 //! there is no atomic exchange (other platforms, some filesystems) the old
 //! folder is renamed aside first: a kill between the two renames leaves
-//! the new result complete and the old one at `<staging>.old`. Writers of one folder
-//! are serialised by a lock file beside it; stale staging folders of an
+//! the new result complete and the old one at `<staging>.old`. Writers of
+//! one folder are serialised by a lock on its parent folder (a lock file
+//! beside it where folders cannot be locked); stale staging folders of an
 //! earlier killed run are removed under the lock.
 //!
 //! hpopt replaces only an empty folder or one it wrote (marked by
@@ -49,40 +50,80 @@ fn refused(path: &Path, why: impl Into<String>) -> OutputError {
     }
 }
 
-/// An absolute, lexically normalised path (symlinks of existing ancestors resolved).
+/// The absolute path the kernel would reach: each existing prefix
+/// canonicalised in turn (so `link/..` is the link target's parent, as the
+/// kernel resolves it, not the lexical `.`), the missing tail appended.
+/// Refused: `..` after a component that does not exist, a component that
+/// is a file but has more after it, a dangling symbolic link.
 fn absolute(p: &Path) -> std::io::Result<PathBuf> {
+    use std::io::{Error, ErrorKind};
     let abs = if p.is_absolute() {
         p.to_path_buf()
     } else {
         std::env::current_dir()?.join(p)
     };
     let mut out = PathBuf::new();
-    for c in abs.components() {
+    // The first component of `out` that does not exist, once there is one.
+    let mut missing: Option<PathBuf> = None;
+    let count = abs.components().count();
+    for (i, c) in abs.components().enumerate() {
         match c {
+            std::path::Component::CurDir => {}
             std::path::Component::ParentDir => {
+                if let Some(m) = &missing {
+                    return Err(Error::new(
+                        ErrorKind::NotFound,
+                        format!("{} does not exist, so `..` after it leads nowhere; write the path without `..`", m.display()),
+                    ));
+                }
                 out.pop();
             }
-            std::path::Component::CurDir => {}
-            other => out.push(other),
+            other => {
+                out.push(other);
+                if missing.is_some() {
+                    continue;
+                }
+                match std::fs::symlink_metadata(&out) {
+                    Err(_) => missing = Some(out.clone()),
+                    Ok(meta) => {
+                        if meta.file_type().is_symlink() && !out.exists() {
+                            return Err(Error::new(
+                                ErrorKind::NotFound,
+                                format!("{} is a symbolic link to a missing target; remove the link or point --out elsewhere", out.display()),
+                            ));
+                        }
+                        out = out.canonicalize()?;
+                        if i + 1 < count && !out.is_dir() {
+                            return Err(Error::new(
+                                ErrorKind::NotADirectory,
+                                format!("{} is a file, not a folder, so nothing can be written inside it; choose --out in a folder", out.display()),
+                            ));
+                        }
+                    }
+                }
+            }
         }
     }
-    // Resolve symlinks in the longest existing prefix.
-    let mut existing = out.clone();
-    let mut rest = Vec::new();
-    while !existing.exists() {
-        match existing.file_name() {
-            Some(n) => rest.push(n.to_owned()),
-            None => break,
-        }
-        if !existing.pop() {
-            break;
-        }
-    }
-    let mut resolved = existing.canonicalize().unwrap_or(existing);
-    for n in rest.into_iter().rev() {
-        resolved.push(n);
-    }
-    Ok(resolved)
+    Ok(out)
+}
+
+/// Serialises the writers of result folders in `parent`: on Linux an
+/// advisory lock on the parent folder itself (nothing is left beside the
+/// result); elsewhere a lock file `.NAME.hpopt-lock` beside it.
+fn lock_parent(parent: &Path, base: &str) -> std::io::Result<File> {
+    #[cfg(target_os = "linux")]
+    let lock = {
+        let _ = base;
+        File::open(parent)?
+    };
+    #[cfg(not(target_os = "linux"))]
+    let lock = File::options()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(parent.join(format!(".{base}.hpopt-lock")))?;
+    lock.lock()?;
+    Ok(lock)
 }
 
 /// `to` relative to the folder `from` (both absolute): `../configs/x.toml`.
@@ -208,14 +249,7 @@ pub fn write_result_dir(
     }
     std::fs::create_dir_all(&parent).map_err(io(dir))?;
     // Serialise writers of this folder.
-    let lock_path = parent.join(format!(".{base}.hpopt-lock"));
-    let lock = File::options()
-        .create(true)
-        .truncate(false)
-        .write(true)
-        .open(&lock_path)
-        .map_err(io(dir))?;
-    lock.lock().map_err(io(dir))?;
+    let lock = lock_parent(&parent, &base).map_err(io(dir))?;
     check_target(dir, &abs, inputs, command, force)?;
     clean_stale(&parent, &base);
     let stamp = std::time::SystemTime::now()

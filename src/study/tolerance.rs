@@ -330,13 +330,14 @@ impl ToleranceAnalysis {
             return out;
         };
         let s = NewtonSettings::default();
-        if ws.sweep.solve(&geo, &self.sweep, &s).is_err() {
+        // Compute what is asked: poses only when no recorded metric is a rate.
+        let groups = Groups::of(&ws.metrics);
+        if ws.sweep.solve_for(&geo, &self.sweep, &s, groups).is_err() {
             return out;
         }
         let Ok(design) = KinematicState::design(&geo, &s) else {
             return out;
         };
-        let groups = Groups::of(&ws.metrics);
         ws.rows.resize(ws.sweep.states.len(), MetricRow::nan());
         for (st, row) in ws.sweep.states.iter().zip(ws.rows.iter_mut()) {
             evaluate(&StepInput::of_state(&geo, st), groups, &mut row.0);
