@@ -134,7 +134,8 @@ impl SweepWorkspace {
     /// beyond the first steps, so only metrics of the poses may be read
     /// from them ([`crate::metrics::Groups::needs_rates`] false). About
     /// twice as fast as [`SweepWorkspace::solve`]; the poses agree with its
-    /// to the solver tolerance ([`super::poses`]).
+    /// to the solver tolerance (quartic extrapolation of the last five
+    /// poses, corrected by chord Newton with a held inverse Jacobian).
     pub fn solve_poses(
         &mut self,
         geo: &Geometry,
