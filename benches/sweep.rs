@@ -61,7 +61,7 @@ fn bench_sweep(c: &mut Criterion) {
     let groups = Groups::of(&[Metric::Camber, Metric::Toe]);
     c.bench_function("five_link_201_steps_camber_toe", |b| {
         b.iter(|| {
-            ws.solve_for(black_box(&f.geometry), &f.sweep, &s, groups)
+            ws.solve_for(black_box(&f.geometry), &f.sweep, &s, groups.need())
                 .expect("sweep solves");
             evaluate_groups(&f.geometry, &ws.states, groups, &mut rows);
             black_box(rows.last().map(|m| m[Metric::Camber] + m[Metric::Toe]))

@@ -69,7 +69,7 @@ fn a_warm_sweep_allocates_nothing() {
             ws.solve(&f.geometry, &f.sweep, &s).expect("solves");
             evaluate_all(&f.geometry, &ws.states, &mut rows);
             // The pose-only path of a study of camber and toe.
-            ws.solve_for(&f.geometry, &f.sweep, &s, camber_toe)
+            ws.solve_for(&f.geometry, &f.sweep, &s, camber_toe.need())
                 .expect("solves");
             evaluate_groups(&f.geometry, &ws.states, camber_toe, &mut rows);
         }

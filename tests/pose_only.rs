@@ -59,7 +59,7 @@ fn pose_only_sweeps_agree_with_full_sweeps_on_every_family() {
             full.solve(g, &spec, &s).expect("full sweep solves");
             let mut poses = SweepWorkspace::new();
             poses
-                .solve_for(g, &spec, &s, pose_groups)
+                .solve_for(g, &spec, &s, pose_groups.need())
                 .expect("pose-only sweep solves");
             assert_eq!(full.states.len(), poses.states.len());
             let mut rates_absent = 0;

@@ -25,7 +25,7 @@ pub use crate::mechanism::{Motion, Placement, Pose, Twist};
 pub use position::SolveError;
 pub use settings::{NewtonSettings, SettingsError};
 pub use state::{Input, KinematicState, Marcher};
-pub use sweep::{GridWorkspace, SweepSpec, SweepWorkspace};
+pub use sweep::{GridWorkspace, Need, SweepSpec, SweepWorkspace};
 
 /// The f64 pose of the solver.
 pub type KnucklePose = Pose<f64>;

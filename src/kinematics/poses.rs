@@ -19,7 +19,7 @@
 //! state agrees with the full sweep's to the tolerance (tested below). A
 //! step that fails falls back to the full continuation with step halving.
 
-use super::position::{NewtonFailure, SolveError};
+use super::position::{worst, NewtonFailure, SolveError};
 use super::state::{Input, Marcher};
 use super::{KinematicState, NewtonSettings, SweepSpec};
 use crate::geometry::Geometry;
@@ -90,18 +90,6 @@ impl History {
             pose.displace(&d);
         }
     }
-}
-
-/// The largest constraint error of a stage's rows and its row.
-#[inline]
-fn worst(value: &[f64; STAGE_ROWS], rows: usize) -> (usize, f64) {
-    let mut w = (0, value[0].abs());
-    for (i, v) in value.iter().enumerate().take(rows).skip(1) {
-        if v.abs() > w.1 || v.is_nan() {
-            w = (i, v.abs());
-        }
-    }
-    w
 }
 
 /// The chord iteration's matrix of one stage: the inverse of a nearby

@@ -78,7 +78,7 @@ pub struct Converged {
 /// The largest constraint error of a stage's residual (the driving row
 /// apart), and its row.
 #[inline]
-fn worst(value: &[f64; STAGE_ROWS], rows: usize) -> (usize, f64) {
+pub(crate) fn worst(value: &[f64; STAGE_ROWS], rows: usize) -> (usize, f64) {
     let mut w = (0, value[0].abs());
     for (i, v) in value.iter().enumerate().take(rows).skip(1) {
         if v.abs() > w.1 || v.is_nan() {

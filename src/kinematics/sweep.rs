@@ -93,6 +93,15 @@ fn size(v: &mut Vec<KinematicState>, n: usize, geo: &Geometry) {
     }
 }
 
+/// What a sweep's caller reads from its states.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Need {
+    /// The poses alone ([`SweepWorkspace::solve_poses`]).
+    Poses,
+    /// The poses and every body's twists ([`SweepWorkspace::solve`]).
+    Rates,
+}
+
 /// Buffers of a sweep, reused between sweeps so the hot path allocates nothing.
 #[derive(Debug, Clone, Default)]
 pub struct SweepWorkspace {
@@ -147,19 +156,19 @@ impl SweepWorkspace {
         super::poses::march_poses(geo, &design, spec, s, &mut self.states)
     }
 
-    /// Solves the sweep as the metric groups asked for need: poses only
-    /// when none needs a rate, else in full. Compute what is asked.
+    /// Solves the sweep as its caller needs it: poses only, or with the
+    /// twists (`crate::metrics::Groups::need` says which a set of metrics
+    /// needs). Compute what is asked.
     pub fn solve_for(
         &mut self,
         geo: &Geometry,
         spec: &SweepSpec,
         s: &NewtonSettings,
-        groups: crate::metrics::Groups,
+        need: Need,
     ) -> Result<(), SolveError> {
-        if groups.needs_rates() {
-            self.solve(geo, spec, s)
-        } else {
-            self.solve_poses(geo, spec, s)
+        match need {
+            Need::Rates => self.solve(geo, spec, s),
+            Need::Poses => self.solve_poses(geo, spec, s),
         }
     }
 
@@ -208,34 +217,16 @@ impl GridWorkspace {
         // predictions corrected by its neighbour's errors.
         let split = rack.split();
         let t = travel.steps;
-        self.transfer.clear();
-        self.transfer.resize(t, Transfer::default());
-        for i in split..rack.steps {
-            let row = &mut self.states[i * t..(i + 1) * t];
-            let start = &self.rack_states[i];
-            march_with(
-                geo,
-                start,
-                travel,
-                Input::Travel,
-                s,
-                row,
-                Some(&mut self.transfer),
-            )?;
-        }
-        self.transfer.fill(Transfer::default());
-        for i in (0..split).rev() {
-            let row = &mut self.states[i * t..(i + 1) * t];
-            let start = &self.rack_states[i];
-            march_with(
-                geo,
-                start,
-                travel,
-                Input::Travel,
-                s,
-                row,
-                Some(&mut self.transfer),
-            )?;
+        let (mut up, mut down) = (split..rack.steps, (0..split).rev());
+        for order in [&mut up as &mut dyn Iterator<Item = usize>, &mut down] {
+            self.transfer.clear();
+            self.transfer.resize(t, Transfer::default());
+            for i in order {
+                let row = &mut self.states[i * t..(i + 1) * t];
+                let start = &self.rack_states[i];
+                let transfer = Some(&mut self.transfer[..]);
+                march_with(geo, start, travel, Input::Travel, s, row, transfer)?;
+            }
         }
         Ok(())
     }

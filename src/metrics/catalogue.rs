@@ -74,6 +74,15 @@ impl Groups {
         self.0 & !POSE_ONLY != 0
     }
 
+    /// What a sweep must solve for these groups.
+    pub fn need(self) -> crate::kinematics::Need {
+        if self.needs_rates() {
+            crate::kinematics::Need::Rates
+        } else {
+            crate::kinematics::Need::Poses
+        }
+    }
+
     /// The groups that compute these metrics.
     pub fn of(metrics: &[Metric]) -> Groups {
         Groups(metrics.iter().fold(0, |m, x| m | x.info().group.bit()))

@@ -332,7 +332,11 @@ impl ToleranceAnalysis {
         let s = NewtonSettings::default();
         // Compute what is asked: poses only when no recorded metric is a rate.
         let groups = Groups::of(&ws.metrics);
-        if ws.sweep.solve_for(&geo, &self.sweep, &s, groups).is_err() {
+        if ws
+            .sweep
+            .solve_for(&geo, &self.sweep, &s, groups.need())
+            .is_err()
+        {
             return out;
         }
         let Ok(design) = KinematicState::design(&geo, &s) else {
