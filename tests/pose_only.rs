@@ -143,3 +143,68 @@ fn rates_are_computed_again_on_request_and_never_read_from_a_pose_only_state() {
     assert!(next.has_rates());
     assert!(next.constraint_error(g) <= CONSTRAINT_TOLERANCE_MM);
 }
+
+/// The predictors are what makes these paths fast; a wrong one still
+/// converges (more slowly), so their quality is asserted on its own: the
+/// share of steps that converge with one Newton correction. Measured:
+/// 193 of 201 pose-only five-link steps, 1426 of 1681 grid states (none of
+/// the grid's converged in one before its rows were corrected).
+const ONE_CORRECTION_SHARE_POSES: f64 = 0.9;
+const ONE_CORRECTION_SHARE_GRID: f64 = 0.8;
+
+#[test]
+fn the_predictors_leave_one_newton_correction_per_step() {
+    let s = NewtonSettings::default();
+    let f = shipped("five_link.toml");
+    let mut ws = SweepWorkspace::new();
+    ws.solve_poses(&f.geometry, &f.sweep, &s).expect("solves");
+    let one = ws.states.iter().filter(|st| st.iterations == 1).count();
+    let share = one as f64 / ws.states.len() as f64;
+    assert!(
+        share >= ONE_CORRECTION_SHARE_POSES,
+        "pose-only: {one} of {}",
+        ws.states.len()
+    );
+
+    let f = shipped("double_wishbone.toml");
+    let g = &f.geometry;
+    let (travel, rack) = (
+        SweepSpec {
+            min: -80.0,
+            max: 80.0,
+            steps: 41,
+        },
+        SweepSpec {
+            min: -40.0,
+            max: 40.0,
+            steps: 41,
+        },
+    );
+    let mut grid = hpopt::kinematics::GridWorkspace::new();
+    grid.solve(g, &travel, &rack, &s).expect("grid solves");
+    let one = grid.states.iter().filter(|st| st.iterations == 1).count();
+    let share = one as f64 / grid.states.len() as f64;
+    assert!(
+        share >= ONE_CORRECTION_SHARE_GRID,
+        "grid: {one} of {}",
+        grid.states.len()
+    );
+    // The corrected predictions change the path, not the solution: a grid
+    // row equals the bump sweep from its rack position, to the solver's
+    // accuracy, with every constraint held.
+    for i in [0, 7, 20, 33, 40] {
+        let mut start = hpopt::kinematics::KinematicState::design(g, &s).expect("design");
+        start
+            .advance_rack(g, rack.value(i), &s)
+            .expect("rack position");
+        let mut row = SweepWorkspace::new();
+        row.solve_from(g, start, &travel, &s).expect("row solves");
+        for (j, b) in row.states.iter().enumerate() {
+            let a = &grid.states[i * travel.steps + j];
+            assert_eq!((a.travel, a.rack), (b.travel, b.rack));
+            let dc = (a.pose().centre - b.pose().centre).amax();
+            assert!(dc <= POSE_AGREEMENT_MM, "row {i} step {j}: {dc:e} mm");
+            assert!(a.constraint_error(g) <= CONSTRAINT_TOLERANCE_MM);
+        }
+    }
+}

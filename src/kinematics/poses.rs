@@ -19,7 +19,7 @@
 //! state agrees with the full sweep's to the tolerance (tested below). A
 //! step that fails falls back to the full continuation with step halving.
 
-use super::position::{worst, NewtonFailure, SolveError};
+use super::position::{assess, NewtonFailure, SolveError};
 use super::state::{Input, Marcher};
 use super::{KinematicState, NewtonSettings, SweepSpec};
 use crate::geometry::Geometry;
@@ -158,29 +158,13 @@ fn chord_stage(
     let design = geo.design();
     let stage = &mech.stages[k];
     let constraints = stage.constraint_rows();
-    let tol = s.tolerance_mm();
     let mut it = 0;
     let mut chords = 0;
     let mut last_step = f64::INFINITY;
     loop {
         mech.linearise_stage_with(k, design, poses, rack, travel, rows, false);
-        let (row, error) = worst(&rows.value, constraints);
-        let driven = if stage.driven {
-            rows.value[STAGE_ROWS - 1].abs()
-        } else {
-            0.0
-        };
-        let fail = |singular| NewtonFailure {
-            stage: k,
-            row,
-            error,
-            singular,
-        };
-        if !error.is_finite() || !driven.is_finite() {
-            return Err(fail(false));
-        }
-        let accept = if it == 0 { 0.01 * tol } else { tol };
-        if error <= accept && driven <= tol {
+        let (converged, error, fail) = assess(k, stage.driven, constraints, rows, it, s)?;
+        if converged {
             if it > 1 {
                 // A slow step: renew the chord matrix at the solution.
                 mech.linearise_stage(k, design, poses, rack, travel, rows);
@@ -273,10 +257,10 @@ fn direction(
             None => {
                 // The full continuation: the first steps, and (with step
                 // halving) any step the chord iteration cannot make.
-                let from = *from;
+                let mut from = *from;
                 if i >= RATED_STEPS {
-                    let rated = from.with_rates(geo)?;
-                    marcher = Marcher::new(geo, &rated, Input::Travel);
+                    from = from.with_rates(geo)?;
+                    marcher = Marcher::new(geo, &from, Input::Travel);
                     chords = [Chord::none(); MAX_BODIES];
                 }
                 marcher.advance(geo, &from, &mut out[j], target, s)?;

@@ -78,7 +78,7 @@ pub struct Converged {
 /// The largest constraint error of a stage's residual (the driving row
 /// apart), and its row.
 #[inline]
-pub(crate) fn worst(value: &[f64; STAGE_ROWS], rows: usize) -> (usize, f64) {
+fn worst(value: &[f64; STAGE_ROWS], rows: usize) -> (usize, f64) {
     let mut w = (0, value[0].abs());
     for (i, v) in value.iter().enumerate().take(rows).skip(1) {
         if v.abs() > w.1 || v.is_nan() {
@@ -86,6 +86,43 @@ pub(crate) fn worst(value: &[f64; STAGE_ROWS], rows: usize) -> (usize, f64) {
         }
     }
     w
+}
+
+/// Where one Newton iterate of stage `k` stands: whether it has converged,
+/// its largest constraint error, and the failure to report from it; `Err`
+/// when the residual is not finite. Converged means every constraint error
+/// and the height error ≤ the tolerance, except that a predicted pose
+/// (iteration 0) is accepted without a correction only when a hundred
+/// times inside it: the digits reported (1e-9 mm) must not depend on how
+/// good the predictor was. Shared by the full Newton and the pose-only
+/// chord iteration ([`super::SweepWorkspace::solve_poses`]).
+#[inline]
+pub(crate) fn assess(
+    k: usize,
+    driven: bool,
+    constraints: usize,
+    rows: &StageRows,
+    it: usize,
+    s: &NewtonSettings,
+) -> Result<(bool, f64, impl Fn(bool) -> NewtonFailure), NewtonFailure> {
+    let (row, error) = worst(&rows.value, constraints);
+    let height = if driven {
+        rows.value[STAGE_ROWS - 1].abs()
+    } else {
+        0.0
+    };
+    let fail = move |singular| NewtonFailure {
+        stage: k,
+        row,
+        error,
+        singular,
+    };
+    if !error.is_finite() || !height.is_finite() {
+        return Err(fail(false));
+    }
+    let tol = s.tolerance_mm();
+    let accept = if it == 0 { 0.01 * tol } else { tol };
+    Ok((error <= accept && height <= tol, error, fail))
 }
 
 /// Newton iterations of stage `k` from `poses[k]` (updated in place) to
@@ -121,30 +158,8 @@ fn newton_stage(
         // prediction is already accepted: then the rows are computed below).
         let chord_step = it == 0 && chord.is_some();
         mech.linearise_stage_with(k, design, poses, rack, travel, rows, !chord_step);
-        let (row, error) = worst(&rows.value, constraints);
-        let driven = if stage.driven {
-            rows.value[STAGE_ROWS - 1].abs()
-        } else {
-            0.0
-        };
-        let fail = |singular| NewtonFailure {
-            stage: k,
-            row,
-            error,
-            singular,
-        };
-        if !error.is_finite() || !driven.is_finite() {
-            return Err(fail(false));
-        }
-        // A predicted pose is accepted without a correction only when it is
-        // a hundred times inside the tolerance: the digits reported (1e-9
-        // mm) must not depend on how good the predictor was.
-        let tol = if it == 0 {
-            0.01 * s.tolerance_mm()
-        } else {
-            s.tolerance_mm()
-        };
-        if error <= tol && driven <= s.tolerance_mm() {
+        let (converged, error, fail) = assess(k, stage.driven, constraints, rows, it, s)?;
+        if converged {
             if chord_step {
                 mech.linearise_stage(k, design, poses, rack, travel, rows);
             }

@@ -98,12 +98,13 @@ impl KinematicState {
                 ds = rows.ds;
             }
             if lu.refactor(&rows.jac).is_err() {
+                // A dead point: the poses hold, but no motion is defined.
                 return Err(SolveError::Unreachable {
                     what: "travel",
                     target: self.travel,
                     reached: self.travel,
                     element: geo.mechanism().row_name(k, 0),
-                    error: error_text(0.0),
+                    error: error_text(self.error),
                     singular: true,
                 });
             }

@@ -162,6 +162,25 @@ pub struct RodKernel<S> {
     pub length: S,
 }
 
+impl RodKernel<f64> {
+    /// B's offset R·b_rel from the body's reference point and the rod's
+    /// span B − A at `pose` (A shifted by the rack when it rides on it).
+    #[inline(always)]
+    pub fn span(
+        &self,
+        pose: &super::Pose<f64>,
+        shift: Option<Vector3<f64>>,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let rel = pose.rot * self.b_rel;
+        let b = pose.centre + rel;
+        let a = match (self.on_rack, shift) {
+            (true, Some(sh)) => self.a + sh,
+            _ => self.a,
+        };
+        (rel, b - a)
+    }
+}
+
 impl<S: Real> StageRod<S> {
     fn of(design: DistanceDesign<S>, row: usize, joint: usize, body: usize) -> StageRod<S> {
         use super::placement::End;

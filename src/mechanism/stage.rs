@@ -215,11 +215,8 @@ impl Mechanism {
             // The residual of prepared rods alone (the same arithmetic).
             for r in &design.stage_rods[k] {
                 if let Some(kr) = &r.kernel {
-                    let a = match (kr.on_rack, shift) {
-                        (true, Some(sh)) => kr.a + sh,
-                        _ => kr.a,
-                    };
-                    out.value[r.row] = (pose.centre + pose.rot * kr.b_rel - a).norm() - kr.length;
+                    let (_, e) = kr.span(pose, shift);
+                    out.value[r.row] = e.norm() - kr.length;
                 }
             }
             if st.driven {
@@ -239,13 +236,7 @@ impl Mechanism {
                 continue;
             };
             // The arithmetic of `DistanceDesign::linearise` for this case.
-            let rel = pose.rot * kr.b_rel;
-            let b = pose.centre + rel;
-            let a = match (kr.on_rack, shift) {
-                (true, Some(sh)) => kr.a + sh,
-                _ => kr.a,
-            };
-            let e = b - a;
+            let (rel, e) = kr.span(pose, shift);
             let length = e.norm();
             out.value[at] = length - kr.length;
             if rows {
