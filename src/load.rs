@@ -124,13 +124,24 @@ fn wrong(path: &Path, found: Kind, wanted: &'static str, advice: String) -> Load
 /// says) over the study's sweep. A bound-study or tolerance file is
 /// refused with advice.
 pub fn geometry(path: &Path) -> Result<GeometryFile, LoadError> {
+    geometry_and_inputs(path).map(|(g, _)| g)
+}
+
+/// As [`geometry`], with every file it read: `path`, and for a study file
+/// also its geometry (and an imported geometry's source). No output may
+/// replace or delete one of them.
+pub fn geometry_and_inputs(path: &Path) -> Result<(GeometryFile, Vec<PathBuf>), LoadError> {
     if kind(path)? == Kind::Study {
         let sf = study(path)?;
+        let inputs = sf.inputs();
         let mut g = sf.geometry_file;
         g.sweep = sf.study.sweep;
-        return Ok(g);
+        return Ok((g, inputs));
     }
-    geometry_for(path, "a geometry file")
+    Ok((
+        geometry_for(path, "a geometry file")?,
+        vec![path.to_path_buf()],
+    ))
 }
 
 fn geometry_for(path: &Path, wanted: &'static str) -> Result<GeometryFile, LoadError> {

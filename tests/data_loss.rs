@@ -368,3 +368,71 @@ fn item_18_no_lock_file_is_left_and_out_paths_resolve_as_the_kernel_does() {
     let o = common::hpopt(d, &["sweep", s(&geo), "--out", "mine/notes.txt/out"]);
     refused(&o, &["notes.txt", "is a file, not a folder"]);
 }
+
+#[test]
+fn item_1_a_study_files_geometry_is_an_input_of_sweep_and_tolerance() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    // A result folder R holding a geometry, and a study outside it that
+    // names that geometry.
+    let o = common::hpopt(d, &["run", s(&cfg("a5_b5_relocation.toml")), "--out", "R"]);
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let study = std::fs::read_to_string(cfg("a5_b5_relocation.toml"))
+        .expect("study")
+        .replace(
+            "geometry = \"five_link.toml\"",
+            "geometry = \"R/geometry.toml\"",
+        );
+    assert!(study.contains("R/geometry.toml"));
+    std::fs::write(d.join("S.toml"), &study).expect("written");
+    let before = snapshot(&d.join("R"));
+    let tol = cfg("tolerances.toml");
+    for args in [
+        vec!["sweep", "S.toml", "--out", "R", "--force"],
+        vec!["roll", "S.toml", "--out", "R", "--force"],
+        vec![
+            "tolerance",
+            "S.toml",
+            "--tolerances",
+            s(&tol),
+            "--samples",
+            "20",
+            "--out",
+            "R",
+            "--force",
+        ],
+    ] {
+        let o = common::hpopt(d, &args);
+        refused(&o, &["R", "geometry.toml"]);
+        assert_eq!(snapshot(&d.join("R")), before, "{args:?} left R as it was");
+    }
+    // The shards of a tolerance run of the study fingerprint its geometry
+    // too: editing the geometry between shard and merge is refused.
+    std::fs::copy(d.join("R/geometry.toml"), d.join("g.toml")).expect("copied");
+    std::fs::write(d.join("S.toml"), study.replace("R/geometry.toml", "g.toml")).expect("written");
+    for k in 0..2 {
+        let shard = format!("{k}/2");
+        let out = format!("sh{k}");
+        let o = common::hpopt(
+            d,
+            &[
+                "tolerance",
+                "S.toml",
+                "--tolerances",
+                s(&tol),
+                "--samples",
+                "20",
+                "--shard",
+                &shard,
+                "--out",
+                &out,
+            ],
+        );
+        assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    }
+    let g = std::fs::read_to_string(d.join("g.toml")).expect("geometry");
+    std::fs::write(d.join("g.toml"), format!("{g}\n# edited\n")).expect("edited");
+    let o = common::hpopt(d, &["merge", "sh0", "sh1", "--out", "M"]);
+    refused(&o, &["sh0", "the input files changed"]);
+    assert!(!d.join("M").exists());
+}

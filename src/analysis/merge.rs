@@ -37,14 +37,15 @@ pub fn study_fingerprint(bf: &BoundStudyFile) -> Result<String, AnalysisError> {
 
 /// A tolerance analysis's inputs: the tolerance file of `geometry` (any
 /// kind [`load::geometry`] takes), its sample count replaced by `samples`
-/// (`--samples`, 2 to [`MAX_SAMPLES`]) when given, and the fingerprint of
-/// the two files' text and the sample count.
+/// (`--samples`, 2 to [`MAX_SAMPLES`]) when given, the fingerprint of the
+/// text of every file read (a study file's geometry too) and the sample
+/// count, and those files (no output may replace one).
 pub fn tolerance_inputs(
     geometry: &Path,
     tolerances: &Path,
     samples: Option<usize>,
-) -> Result<(ToleranceFile, String), AnalysisError> {
-    let gfile = load::geometry(geometry)?;
+) -> Result<(ToleranceFile, String, Vec<PathBuf>), AnalysisError> {
+    let (gfile, mut read) = load::geometry_and_inputs(geometry)?;
     let mut tf = load::tolerances(tolerances, &gfile)?;
     if let Some(n) = samples {
         if !(2..=MAX_SAMPLES).contains(&n) {
@@ -54,12 +55,15 @@ pub fn tolerance_inputs(
         }
         tf.samples = n;
     }
-    let fp = fingerprint(&[
-        &read_text(geometry)?,
-        &read_text(tolerances)?,
-        &tf.samples.to_string(),
-    ]);
-    Ok((tf, fp))
+    read.push(tolerances.to_path_buf());
+    let mut texts = Vec::with_capacity(read.len() + 1);
+    for p in &read {
+        texts.push(read_text(p)?);
+    }
+    texts.push(tf.samples.to_string());
+    let parts: Vec<&str> = texts.iter().map(String::as_str).collect();
+    let fp = fingerprint(&parts);
+    Ok((tf, fp, read))
 }
 
 impl StudyShard {
@@ -116,8 +120,9 @@ pub enum Merged {
     Tolerance {
         file: Box<ToleranceFile>,
         result: Box<ToleranceResult>,
-        /// The geometry and tolerance files the shards ran.
-        inputs: [PathBuf; 2],
+        /// Every file the shards read: the geometry (a study file and its
+        /// geometry), the tolerance file.
+        inputs: Vec<PathBuf>,
     },
 }
 
@@ -153,7 +158,7 @@ pub fn merge(dirs: &[PathBuf]) -> Result<Merged, AnalysisError> {
         shards.push(ToleranceShard { info, records });
     }
     let i0 = shards[0].info.clone();
-    let (tf, fp) = tolerance_inputs(&i0.geometry, &i0.tolerances, Some(i0.samples))?;
+    let (tf, fp, read) = tolerance_inputs(&i0.geometry, &i0.tolerances, Some(i0.samples))?;
     let expected = ToleranceShardInfo {
         fingerprint: fp,
         seed: tf.analysis.seed,
@@ -166,6 +171,6 @@ pub fn merge(dirs: &[PathBuf]) -> Result<Merged, AnalysisError> {
     Ok(Merged::Tolerance {
         file: Box::new(tf),
         result: Box::new(result),
-        inputs: [i0.geometry, i0.tolerances],
+        inputs: read,
     })
 }

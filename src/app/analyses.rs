@@ -8,14 +8,19 @@ use hpopt::report::pages;
 use hpopt::Error;
 use std::path::{Path, PathBuf};
 
+/// The files a command read, as the writer takes them.
+fn paths(read: &[std::path::PathBuf]) -> Vec<&Path> {
+    read.iter().map(|p| p.as_path()).collect()
+}
+
 pub fn sweep(config: &Path, out: Option<&Path>, compare: bool) -> Result<u8, Error> {
-    let file = load::geometry(config)?;
+    let (file, read) = load::geometry_and_inputs(config)?;
     let r = analysis::sweep(&file, &SweepOptions { compare })?;
     let mut files = r.data_files()?;
     pages::sweep_pages(&r, &mut files)?;
     let dir = output_dir(config, out, "_sweep");
     let command = if compare { "sweep --compare" } else { "sweep" };
-    write(&dir, &files, command, &[config], &r.text())?;
+    write(&dir, &files, command, &paths(&read), &r.text())?;
     Ok(0)
 }
 
@@ -27,7 +32,7 @@ pub fn sensitivity(
     top: usize,
     validate_mm: f64,
 ) -> Result<u8, Error> {
-    let file = load::geometry(config)?;
+    let (file, read) = load::geometry_and_inputs(config)?;
     let flag = |k: &str| format!("--{k}");
     let o =
         SensitivityOptions::parse(&file.geometry, metric, coordinates, top, validate_mm, &flag)?;
@@ -42,17 +47,17 @@ pub fn sensitivity(
             r.geometry.family().name()
         ));
     }
-    write(&dir, &files, "sensitivity", &[config], &text)?;
+    write(&dir, &files, "sensitivity", &paths(&read), &text)?;
     Ok(0)
 }
 
 pub fn roll(config: &Path, out: Option<&Path>) -> Result<u8, Error> {
-    let file = load::geometry(config)?;
+    let (file, read) = load::geometry_and_inputs(config)?;
     let r = analysis::roll(&file)?;
     let mut files = r.data_files()?;
     pages::roll_pages(&r, &mut files)?;
     let dir = output_dir(config, out, "_roll");
-    write(&dir, &files, "roll", &[config], &r.text())?;
+    write(&dir, &files, "roll", &paths(&read), &r.text())?;
     Ok(0)
 }
 

@@ -126,9 +126,9 @@ pub fn tolerance(
     out: Option<&Path>,
 ) -> Result<u8, Error> {
     let shard = shard_plan(shard)?;
-    let (tf, fp) = tolerance_inputs(geometry, tolerances, samples)?;
+    let (tf, fp, read) = tolerance_inputs(geometry, tolerances, samples)?;
     let output = analysis::tolerance(&tf, &ToleranceOptions { threads, shard })?;
-    let inputs = [geometry, tolerances];
+    let inputs: Vec<&Path> = read.iter().map(PathBuf::as_path).collect();
     match output {
         ToleranceOutput::Whole(r) => write_tolerance(&tf, &r, out, &inputs),
         ToleranceOutput::Shard(mut s) => {
@@ -162,7 +162,7 @@ pub fn merge(dirs: &[PathBuf], out: Option<&Path>) -> Result<u8, Error> {
             result,
             inputs,
         } => {
-            let mut read = vec![inputs[0].as_path(), inputs[1].as_path()];
+            let mut read: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
             read.extend(dirs.iter().map(PathBuf::as_path));
             write_tolerance(&file, &result, out, &read)
         }
