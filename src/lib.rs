@@ -134,6 +134,8 @@
 //!     arms: vec![],
 //!     strut: None,
 //!     hinges: vec![],
+//!     rockers: vec![],
+//!     pushrods: vec![],
 //!     rack: None,
 //!     toe_link: None,
 //!     wheel: WheelSpec { centre: "wc".into(), axis: AxisSpec::Angles { camber_deg: -0.5, toe_deg: 0.1 }, radius: 310.0 },

@@ -64,6 +64,23 @@ fn check_constraints(name: &str, g: &Geometry, ws: &SweepWorkspace) {
             let turned = st.pose().rot * axis;
             errors.push((h.name.clone(), turned.cross(&axis).norm() * 1000.0));
         }
+        for r in g.rockers() {
+            // A rocker's copy of its pivot stays on the chassis pivot, its
+            // axis on the chassis axis; its pushrod keeps its length.
+            let pose = &st.poses[r.body];
+            let [p, q] = r.axis;
+            let axis = (g.point(q) - g.point(p)).normalize();
+            errors.push((r.name.clone(), (pose.centre - g.point(p)).norm()));
+            errors.push((
+                r.name.clone(),
+                (pose.rot * axis).cross(&axis).norm() * 1000.0,
+            ));
+        }
+        for rod in g.pushrods() {
+            let now = (pl.point(rod.rocker) - pl.point(rod.outer)).norm();
+            let design = (g.point(rod.rocker) - g.point(rod.outer)).norm();
+            errors.push((rod.name.clone(), now - design));
+        }
         for (element, err) in errors {
             assert!(
                 err.abs() <= CONSTRAINT_TOL_MM,
@@ -95,9 +112,16 @@ fn check_constraints(name: &str, g: &Geometry, ws: &SweepWorkspace) {
 fn every_constraint_holds_at_every_step_of_every_family() {
     for name in common::FAMILIES {
         let f = common::load(name);
+        // ±100 mm; ±50 mm for a rocker layout (the Formula Student rocker
+        // meets its dead point at -94 mm of travel).
+        let reach = if f.geometry.rockers().is_empty() {
+            100.0
+        } else {
+            50.0
+        };
         let spec = SweepSpec {
-            min: -100.0,
-            max: 100.0,
+            min: -reach,
+            max: reach,
             steps: 201,
         };
         let (ws, _) = sweep(&f.geometry, &spec);

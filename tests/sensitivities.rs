@@ -121,14 +121,17 @@ fn check(label: &str, g: &Geometry, spec: &SweepSpec) -> usize {
 
 #[test]
 fn every_metric_matches_central_differences_on_every_family_and_20_perturbations() {
-    let spec = SweepSpec {
-        min: -60.0,
-        max: 60.0,
-        steps: 5,
-    };
     let mut total = 0;
     for name in common::FAMILIES {
         let g = common::load(name).geometry;
+        // ±60 mm; ±30 mm (its own range) for the Formula Student rocker,
+        // whose perturbed copies meet a dead point near -50 mm.
+        let reach = if g.rockers().is_empty() { 60.0 } else { 30.0 };
+        let spec = SweepSpec {
+            min: -reach,
+            max: reach,
+            steps: 5,
+        };
         total += check(name, &g, &spec);
         for seed in 1..=20 {
             let p = common::perturbed_of(&g, 1000 * seed + name.len() as u64, 10.0);

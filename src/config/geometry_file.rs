@@ -16,8 +16,8 @@ use super::text::{number, parse_toml, read_text, vec3, vec3_value, Raw};
 use super::ConfigError;
 use crate::conventions::Frame;
 use crate::geometry::{
-    ArmSpec, AxisSpec, Axle, Geometry, GeometrySpec, HingeSpec, MountSpec, Mounting, RackSpec,
-    RodSpec, SpringSpec, StrutSpec, Vehicle, WheelSpec,
+    ArmSpec, AxisSpec, Axle, Geometry, GeometrySpec, HingeSpec, MountSpec, Mounting, PushrodSpec,
+    RackSpec, RockerSpec, RodSpec, SpringSpec, StrutSpec, Vehicle, WheelSpec,
 };
 use crate::kinematics::SweepSpec;
 use nalgebra::Vector3;
@@ -433,6 +433,44 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
             points: [a, b],
         });
     }
+    if raw.rockers.len() > 3 || raw.pushrods.len() > 3 {
+        return Err(ConfigError::invalid(
+            path,
+            "rockers",
+            raw.rockers.len().max(raw.pushrods.len()),
+            "at most 3 [[rockers]] and 3 [[pushrods]]",
+        ));
+    }
+    let mut rockers = Vec::new();
+    for (k, r) in raw.rockers.iter().enumerate() {
+        if r.axis.len() != 2 {
+            return Err(ConfigError::invalid(
+                path,
+                format!("rockers[{k}].axis"),
+                r.axis.len(),
+                "a rocker's hinge axis is given by two chassis points [pivot, axis point]",
+            ));
+        }
+        let mut axis = [String::new(), String::new()];
+        for (j, p) in r.axis.iter().enumerate() {
+            let key = format!("rockers[{k}].axis[{j}]");
+            axis[j] = pts.resolve(&key, p, &key)?;
+        }
+        rockers.push(RockerSpec {
+            name: r.name.clone(),
+            axis,
+            points: r.points.clone(),
+        });
+    }
+    let mut pushrods = Vec::new();
+    for (k, p) in raw.pushrods.iter().enumerate() {
+        let key = format!("pushrods[{k}].outer");
+        pushrods.push(PushrodSpec {
+            name: p.name.clone(),
+            outer: pts.resolve(&key, &p.outer, &key)?,
+            rocker: p.rocker.clone(),
+        });
+    }
     let mut arms = Vec::new();
     for (k, a) in raw.arms.iter().enumerate() {
         if a.pivots.len() != 2 {
@@ -585,6 +623,8 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
         arms,
         strut,
         hinges,
+        rockers,
+        pushrods,
         rack,
         toe_link: raw.steering.as_ref().map(|s| s.toe_link.clone()),
         wheel: WheelSpec {

@@ -24,6 +24,10 @@ pub struct RawGeometryFile {
     pub strut: Option<RawStrut>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub hinges: Vec<RawHinge>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub rockers: Vec<RawRocker>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub pushrods: Vec<RawPushrod>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rack: Option<RawRack>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -124,6 +128,26 @@ pub struct RawHinge {
     pub name: String,
     /// Two chassis points on the hinge axis (the arm's pivots).
     pub points: Vec<RawPoint>,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawRocker {
+    pub name: String,
+    /// Two chassis points on its hinge axis, the pivot first.
+    pub axis: Vec<RawPoint>,
+    /// Points fixed to the rocker (names from `[points]`).
+    pub points: Vec<String>,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawPushrod {
+    pub name: String,
+    /// The wheel end: a knuckle point or a point of an arm.
+    pub outer: RawPoint,
+    /// The rocker end: a point of a rocker.
+    pub rocker: String,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]

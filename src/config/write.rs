@@ -3,8 +3,9 @@
 //! point by name in `[points]`, full precision) and the same study.
 
 use super::raw::{
-    RawArm, RawGeometryFile, RawHinge, RawLink, RawPoint, RawRack, RawRoll, RawSpring, RawSteering,
-    RawSteeringAxis, RawStrut, RawSuspension, RawSweep, RawVehicle, RawWheel,
+    RawArm, RawGeometryFile, RawHinge, RawLink, RawPoint, RawPushrod, RawRack, RawRocker, RawRoll,
+    RawSpring, RawSteering, RawSteeringAxis, RawStrut, RawSuspension, RawSweep, RawVehicle,
+    RawWheel,
 };
 use super::study_file::{RawConstraint, RawObjective, RawSolver, RawStudy, RawTerm, RawVariable};
 use crate::geometry::{AxisSpec, Axle, Geometry, MountSpec, Mounting};
@@ -99,6 +100,24 @@ pub fn geometry_to_raw(
             .map(|h| RawHinge {
                 name: h.name.clone(),
                 points: h.points.iter().map(|p| name(p)).collect(),
+            })
+            .collect(),
+        rockers: spec
+            .rockers
+            .iter()
+            .map(|r| RawRocker {
+                name: r.name.clone(),
+                axis: r.axis.iter().map(|p| name(p)).collect(),
+                points: r.points.clone(),
+            })
+            .collect(),
+        pushrods: spec
+            .pushrods
+            .iter()
+            .map(|p| RawPushrod {
+                name: p.name.clone(),
+                outer: name(&p.outer),
+                rocker: p.rocker.clone(),
             })
             .collect(),
         rack: spec.rack.as_ref().map(|r| RawRack {

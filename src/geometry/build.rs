@@ -13,14 +13,14 @@ use super::family::shared_joints;
 use super::model::Structure;
 use super::spec::{AxisSpec, GeometrySpec, MountSpec, RodSpec};
 use super::{
-    Family, Geometry, GeometryError, HardPoint, Hinge, PointId, Rod, Spring, SpringMount, Strut,
-    Vehicle, Wheel, WheelAxis,
+    Family, Geometry, GeometryError, HardPoint, Hinge, PointId, Pushrod, Rocker, Rod, Spring,
+    SpringMount, Strut, Vehicle, Wheel, WheelAxis,
 };
 use crate::conventions::{CornerAxes, Side as CornerSide, DEG_PER_RAD};
 use crate::mechanism::joint::least_aligned_axis;
 use crate::mechanism::{
     Arm, Body, Distance, Joint, Mechanism, PointOnLine, Revolute, Role, Side, Steering,
-    SteeringKind, WheelFrame,
+    SteeringKind, WheelFrame, MAX_BODIES,
 };
 use nalgebra::Vector3;
 use std::sync::Arc;
@@ -282,6 +282,132 @@ fn elements(b: &mut Builder, spec: &GeometrySpec) -> Result<Elements, GeometryEr
     Ok(el)
 }
 
+/// The rockers and their pushrods: each rocker a free body (1, 2, … after
+/// the knuckle) on a chassis hinge, its points fixed to it; each pushrod
+/// from a knuckle or arm point to a rocker point. Their joints follow the
+/// knuckle's (`first_joint` on): the rockers' hinges, then the pushrods.
+fn rockers(
+    b: &mut Builder,
+    spec: &GeometrySpec,
+    el: &Elements,
+    first_joint: usize,
+) -> Result<(Vec<Rocker>, Vec<Pushrod>), GeometryError> {
+    if spec.rockers.len() >= MAX_BODIES {
+        return Err(GeometryError::TooManyRockers {
+            found: spec.rockers.len(),
+            max: MAX_BODIES - 1,
+            bodies: MAX_BODIES,
+        });
+    }
+    let mut rockers = Vec::new();
+    for (k, r) in spec.rockers.iter().enumerate() {
+        let key = format!("rockers[{k}]");
+        let mut axis = [PointId(0); 2];
+        for (j, name) in r.axis.iter().enumerate() {
+            let id = b.id(&format!("{key}.axis[{j}]"), name)?;
+            b.assign(
+                id,
+                Role::Body,
+                format!("an axis point of rocker \"{}\"", r.name),
+            )?;
+            b.joint[id.0] = true;
+            axis[j] = id;
+        }
+        if (b.pos(axis[1]) - b.pos(axis[0])).norm() < MIN_DISTANCE_MM {
+            return Err(GeometryError::HingeDegenerate {
+                key: format!("{key}.axis"),
+                hinge: r.name.clone(),
+                point: arr(&b.pos(axis[0])),
+            });
+        }
+        let mut points = Vec::new();
+        for (j, name) in r.points.iter().enumerate() {
+            let id = b.id(&format!("{key}.points[{j}]"), name)?;
+            b.assign(
+                id,
+                Role::Part(k + 1),
+                format!("a point of rocker \"{}\"", r.name),
+            )?;
+            points.push(id);
+        }
+        rockers.push(Rocker {
+            name: r.name.clone(),
+            axis,
+            points,
+            body: k + 1,
+            joint: first_joint + k,
+            sense: 1.0,
+        });
+    }
+    let mut rods = Vec::new();
+    for (i, p) in spec.pushrods.iter().enumerate() {
+        let key = format!("pushrods[{i}]");
+        let outer = b.id(&format!("{key}.outer"), &p.outer)?;
+        let arm = match b.role(outer) {
+            None => {
+                b.assign(
+                    outer,
+                    Role::Knuckle,
+                    format!("the wheel end of pushrod \"{}\"", p.name),
+                )?;
+                None
+            }
+            Some(Role::Knuckle) => None,
+            Some(Role::Arm(a)) => Some(a),
+            Some(r) => {
+                return Err(GeometryError::PushrodOuter {
+                    key: format!("{key}.outer"),
+                    name: p.outer.clone(),
+                    rod: p.name.clone(),
+                    role: format!("a {} point", r.name()),
+                })
+            }
+        };
+        let rocker = b.id(&format!("{key}.rocker"), &p.rocker)?;
+        if !matches!(b.role(rocker), Some(Role::Part(_))) {
+            return Err(GeometryError::PushrodRocker {
+                key: format!("{key}.rocker"),
+                name: p.rocker.clone(),
+                rod: p.name.clone(),
+            });
+        }
+        b.joint[outer.0] = true;
+        b.joint[rocker.0] = true;
+        if (b.pos(outer) - b.pos(rocker)).norm() < MIN_DISTANCE_MM {
+            return Err(GeometryError::CoincidentJoints {
+                key,
+                element: p.name.clone(),
+                point: arr(&b.pos(outer)),
+            });
+        }
+        // A rod on the knuckle acts on the arm whose outer joint is nearest.
+        let arm = arm.or_else(|| {
+            let d = |a: &Arm| (b.pos(a.outer) - b.pos(outer)).norm();
+            (0..el.arms.len()).min_by(|x, y| d(&el.arms[*x]).total_cmp(&d(&el.arms[*y])))
+        });
+        rods.push(Pushrod {
+            name: p.name.clone(),
+            outer,
+            rocker,
+            arm,
+            joint: first_joint + spec.rockers.len() + i,
+        });
+    }
+    for r in &rockers {
+        let found = rods
+            .iter()
+            .filter(|p| b.role(p.rocker) == Some(Role::Part(r.body)))
+            .count();
+        if found != 1 {
+            return Err(GeometryError::RockerDrive {
+                rocker: r.name.clone(),
+                found,
+            });
+        }
+    }
+    Ok((rockers, rods))
+}
+
 /// The knuckle's five equations, counted with the elements named.
 fn knuckle_equations(el: &Elements) -> Result<(), GeometryError> {
     let equations = el.rods.len() + 2 * usize::from(el.strut.is_some()) + 5 * el.hinges.len();
@@ -325,7 +451,7 @@ fn wheel(b: &mut Builder, spec: &GeometrySpec) -> Result<WheelParts, GeometryErr
     let side = CornerSide::of_point(spec.frame, &c0).ok_or(GeometryError::WheelOnCentreline)?;
     let axes = CornerAxes::new(spec.frame, side);
     let radius = spec.wheel.radius;
-    if !(radius.is_finite() && (MIN_RADIUS_MM..=MAX_RADIUS_MM).contains(&radius)) {
+    if !(radius == 0.0 || radius.is_finite() && (MIN_RADIUS_MM..=MAX_RADIUS_MM).contains(&radius)) {
         return Err(GeometryError::BadRadius(radius));
     }
     let outward = |a: Vector3<f64>| if a.dot(&axes.outward) < 0.0 { -a } else { a };
@@ -608,8 +734,14 @@ fn check_vehicle(v: &Vehicle) -> Result<(), GeometryError> {
     Ok(())
 }
 
-/// The joints of the elements: rods, the strut, hinges (in that order).
-fn joints(spec: &GeometrySpec, el: &Elements) -> Vec<Joint> {
+/// The joints of the elements: rods, the strut, hinges, the rockers'
+/// hinges, the pushrods (in that order).
+fn joints(
+    spec: &GeometrySpec,
+    el: &Elements,
+    rockers: &[Rocker],
+    pushrods: &[Pushrod],
+) -> Vec<Joint> {
     let mut v: Vec<Joint> = el
         .rods
         .iter()
@@ -643,6 +775,24 @@ fn joints(spec: &GeometrySpec, el: &Elements) -> Vec<Joint> {
             hint: least_aligned_axis(&d),
         }));
     }
+    for r in rockers {
+        let [p, q] = r.axis;
+        let d = (spec.points[q.0].1 - spec.points[p.0].1).normalize();
+        v.push(Joint::Revolute(Revolute {
+            name: format!("rocker \"{}\"", r.name),
+            point: p,
+            axis_point: q,
+            sides: [Side::Chassis, Side::Body(r.body)],
+            hint: least_aligned_axis(&d),
+        }));
+    }
+    for p in pushrods {
+        v.push(Joint::Distance(Distance {
+            name: p.name.clone(),
+            a: p.outer,
+            b: p.rocker,
+        }));
+    }
     v
 }
 
@@ -659,6 +809,8 @@ impl Geometry {
             movable: vec![true; n],
         };
         let el = elements(&mut b, &spec)?;
+        let first_joint = el.rods.len() + usize::from(el.strut.is_some()) + el.hinges.len();
+        let (rockers, pushrods) = rockers(&mut b, &spec, &el, first_joint)?;
         let w = wheel(&mut b, &spec)?;
         let spring = spring(&mut b, &spec, el.links, el.strut.is_some())?;
         let given_axis = given_steering_axis(&mut b, &spec)?;
@@ -695,14 +847,19 @@ impl Geometry {
             check_vehicle(v)?;
         }
         let roles: Vec<Role> = points.iter().map(|p| p.role).collect();
+        let mut bodies = vec![Body {
+            name: "knuckle".into(),
+            reference: w.wheel.centre,
+        }];
+        bodies.extend(rockers.iter().map(|r| Body {
+            name: format!("rocker \"{}\"", r.name),
+            reference: r.axis[0],
+        }));
         let mech = Mechanism::new(
             roles,
-            vec![Body {
-                name: "knuckle".into(),
-                reference: w.wheel.centre,
-            }],
+            bodies,
             el.arms.clone(),
-            joints(&spec, &el),
+            joints(&spec, &el, &rockers, &pushrods),
             steering,
             WheelFrame {
                 centre: w.wheel.centre,
@@ -728,6 +885,8 @@ impl Geometry {
             links: el.links,
             strut,
             hinges: el.hinges,
+            rockers,
+            pushrods,
             wheel: w.wheel,
             axis_offset: w.axis_offset,
             spring,
@@ -736,10 +895,12 @@ impl Geometry {
             vehicle: spec.vehicle,
             arm_specs: spec.arms.clone(),
             hinge_specs: spec.hinges.clone(),
+            rocker_specs: spec.rockers.clone(),
+            pushrod_specs: spec.pushrods.clone(),
         };
         let positions: Vec<Vector3<f64>> = spec.points.iter().map(|(_, p)| *p).collect();
         let geo = Geometry::assemble(Arc::new(s), positions)?;
         geo.mechanism().check_mobility(geo.design())?;
-        Ok(geo)
+        geo.with_rocker_senses()
     }
 }

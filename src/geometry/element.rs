@@ -12,8 +12,14 @@
 //!   semi-trailing arm, the knuckle rigid with the arm): five equations
 //!   (a revolute joint).
 //!
+//! * [`Rocker`]: a rocker (bellcrank) on a chassis hinge axis, a free
+//!   body of its own (five equations, a revolute joint), turned by its
+//!   [`Pushrod`] (one equation, a distance joint from a knuckle or arm
+//!   point to a rocker point).
+//!
 //! Each element's index into [`crate::mechanism::Mechanism::joints`] is
-//! kept with it: rods first (rod i is joint i), then the strut, then hinges.
+//! kept with it: rods first (rod i is joint i), then the strut, then hinges,
+//! then each rocker's hinge, then the pushrods.
 
 use super::PointId;
 
@@ -42,5 +48,38 @@ pub struct Hinge {
     pub name: String,
     pub points: [PointId; 2],
     /// Its joint.
+    pub joint: usize,
+}
+
+/// A rocker: a free body on a chassis hinge axis.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Rocker {
+    pub name: String,
+    /// Two chassis points on its axis, the pivot first.
+    pub axis: [PointId; 2],
+    /// Points fixed to it.
+    pub points: Vec<PointId>,
+    /// Its free body (≥ 1).
+    pub body: usize,
+    /// Its hinge joint.
+    pub joint: usize,
+    /// +1 or −1: the sense (about the axis from `axis[0]` to `axis[1]`) in
+    /// which bump travel turns it at design, so that its angle reads + in
+    /// bump on either side of the car.
+    pub sense: f64,
+}
+
+/// A pushrod or pullrod from a knuckle or arm point to a rocker point.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Pushrod {
+    pub name: String,
+    /// The wheel end (a knuckle or arm point).
+    pub outer: PointId,
+    /// The rocker end.
+    pub rocker: PointId,
+    /// The arm the rod acts on: the arm carrying `outer`, else (a rod on
+    /// the knuckle) the arm whose outer ball joint is nearest `outer`.
+    pub arm: Option<usize>,
+    /// Its distance joint.
     pub joint: usize,
 }

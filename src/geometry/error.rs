@@ -4,7 +4,9 @@
 
 /// Largest |coordinate| accepted, mm: 100 m, far beyond any vehicle.
 pub const MAX_COORDINATE_MM: f64 = 1e5;
-/// Smallest wheel radius accepted, mm (a kart's wheel is ~130 mm).
+/// Smallest wheel radius accepted, mm (a kart's wheel is ~130 mm), besides
+/// exactly 0 (a tyre of zero diameter: the contact point is the wheel
+/// centre, as OptimumKinematics' case studies draw it).
 pub const MIN_RADIUS_MM: f64 = 50.0;
 /// Largest wheel radius accepted, mm.
 pub const MAX_RADIUS_MM: f64 = 2000.0;
@@ -47,6 +49,27 @@ pub enum GeometryError {
         hinge: String,
         point: [f64; 3],
     },
+    #[error("`{key}` = \"{name}\" ({rod}): the wheel end of a pushrod is {role}; it must be a knuckle point or a point of an arm (listed in its `points`)")]
+    PushrodOuter {
+        key: String,
+        name: String,
+        rod: String,
+        role: String,
+    },
+    #[error("`{key}` = \"{name}\" ({rod}): not a point of a rocker; list it in the `points` of one of [[rockers]]")]
+    PushrodRocker {
+        key: String,
+        name: String,
+        rod: String,
+    },
+    #[error("rocker \"{rocker}\" is turned by {found} pushrod(s); a rocker on its hinge needs exactly one pushrod or pullrod ([[pushrods]] with `rocker` = one of its points)")]
+    RockerDrive { rocker: String, found: usize },
+    #[error("at most {max} [[rockers]] (with the knuckle, {bodies} moving bodies); found {found}")]
+    TooManyRockers {
+        found: usize,
+        max: usize,
+        bodies: usize,
+    },
     #[error(
         "`{key}` ({element}): its two ends coincide at {point:?}; a rod needs two distinct joints"
     )]
@@ -74,7 +97,7 @@ pub enum GeometryError {
     #[error("`wheel.centre` lies on the vehicle centreline (lateral coordinate 0); the side follows from its sign, so it must be non-zero")]
     WheelOnCentreline,
     #[error(
-        "`wheel.radius` = {0:?}: the wheel radius must be a finite number in [{MIN_RADIUS_MM}, {MAX_RADIUS_MM}] mm"
+        "`wheel.radius` = {0:?}: the wheel radius must be a finite number in [{MIN_RADIUS_MM}, {MAX_RADIUS_MM}] mm, or 0 for a tyre of zero diameter (the contact point at the wheel centre)"
     )]
     BadRadius(f64),
     #[error("`wheel.axis_point` coincides with `wheel.centre`; it must be a second, distinct point on the spin axis")]

@@ -9,15 +9,15 @@
 use super::build::{arr, in_range, MIN_DISTANCE_MM};
 use super::spec::{AxisSpec, GeometrySpec, HingeSpec, MountSpec, RackSpec, RodSpec};
 use super::{
-    Arm, Coordinate, Design, Family, GeometryError, HardPoint, Hinge, PointId, Rod, Role, Spring,
-    SpringMount, Steering, SteeringKind, Strut, Vehicle, Wheel, WheelAxis,
+    Arm, Coordinate, Design, Family, GeometryError, HardPoint, Hinge, PointId, Pushrod, Rocker,
+    Rod, Role, Spring, SpringMount, Steering, SteeringKind, Strut, Vehicle, Wheel, WheelAxis,
 };
 use crate::conventions::{CornerAxes, Frame, Side};
 use crate::mechanism::{JointDesign, Mechanism};
 use nalgebra::Vector3;
 use std::sync::Arc;
 
-#[derive(Debug, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Structure {
     pub name: String,
     pub frame: Frame,
@@ -32,6 +32,8 @@ pub(crate) struct Structure {
     pub links: usize,
     pub strut: Option<Strut>,
     pub hinges: Vec<Hinge>,
+    pub rockers: Vec<Rocker>,
+    pub pushrods: Vec<Pushrod>,
     pub wheel: Wheel,
     /// Axis point − wheel centre at design (a point-given spin axis).
     pub axis_offset: Option<Vector3<f64>>,
@@ -41,6 +43,8 @@ pub(crate) struct Structure {
     pub vehicle: Option<Vehicle>,
     pub arm_specs: Vec<super::ArmSpec>,
     pub hinge_specs: Vec<HingeSpec>,
+    pub rocker_specs: Vec<super::RockerSpec>,
+    pub pushrod_specs: Vec<super::PushrodSpec>,
 }
 
 /// One corner. Immutable: a changed hard point is a new geometry.
@@ -116,8 +120,42 @@ impl Geometry {
         Ok(())
     }
 
+    /// Sets each rocker's sense (how bump turns it at design) on a geometry
+    /// just built (its structure is not yet shared: nothing is copied).
+    pub(crate) fn with_rocker_senses(mut self) -> Result<Geometry, GeometryError> {
+        if self.s.rockers.is_empty() {
+            return Ok(self);
+        }
+        let bumps = self.s.mech.design_bump_twists(&self.design)?;
+        let senses: Vec<f64> = self
+            .s
+            .rockers
+            .iter()
+            .map(|r| {
+                let u = self.design.points[r.axis[1].0] - self.design.points[r.axis[0].0];
+                if bumps[r.body].angular.dot(&u) < 0.0 {
+                    -1.0
+                } else {
+                    1.0
+                }
+            })
+            .collect();
+        for (r, k) in Arc::make_mut(&mut self.s).rockers.iter_mut().zip(senses) {
+            r.sense = k;
+        }
+        Ok(self)
+    }
+
     pub fn name(&self) -> &str {
         &self.s.name
+    }
+    /// The rockers (each a free body after the knuckle).
+    pub fn rockers(&self) -> &[Rocker] {
+        &self.s.rockers
+    }
+    /// The pushrods and pullrods, one per rocker.
+    pub fn pushrods(&self) -> &[Pushrod] {
+        &self.s.pushrods
     }
     /// The bodies and joints.
     pub fn mechanism(&self) -> &Mechanism {
@@ -405,6 +443,8 @@ impl Geometry {
                 bottom: name_of(st.bottom),
             }),
             hinges: s.hinge_specs.clone(),
+            rockers: s.rocker_specs.clone(),
+            pushrods: s.pushrod_specs.clone(),
             rack: self.rack().map(|r| RackSpec {
                 direction: r.direction,
                 points: r.points.iter().map(|p| name_of(*p)).collect(),

@@ -39,6 +39,29 @@ pub struct HingeSpec {
     pub points: [String; 2],
 }
 
+/// A rocker (bellcrank): a body turning on a chassis hinge axis, driven by
+/// a pushrod or pullrod ([`PushrodSpec`]); it may carry the spring's end.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RockerSpec {
+    pub name: String,
+    /// Two chassis points on its hinge axis (the pivot first).
+    pub axis: [String; 2],
+    /// Points fixed to the rocker (the pushrod's rocker end, a spring or
+    /// anti-roll-bar pickup).
+    pub points: Vec<String>,
+}
+
+/// A pushrod or pullrod: a rod with a ball joint at each end from a point
+/// of the knuckle or of an arm to a point of a rocker.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PushrodSpec {
+    pub name: String,
+    /// The wheel end: a knuckle point or a point of an arm.
+    pub outer: String,
+    /// The rocker end: a point of a rocker.
+    pub rocker: String,
+}
+
 /// A steering rack.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RackSpec {
@@ -102,6 +125,10 @@ pub struct GeometrySpec {
     pub strut: Option<StrutSpec>,
     /// Hinges of the knuckle on the chassis (`[[hinges]]`).
     pub hinges: Vec<HingeSpec>,
+    /// Rockers (`[[rockers]]`), each a free body after the knuckle.
+    pub rockers: Vec<RockerSpec>,
+    /// Pushrods and pullrods (`[[pushrods]]`), one per rocker.
+    pub pushrods: Vec<PushrodSpec>,
     pub rack: Option<RackSpec>,
     /// Without a rack: the link whose chassis point moves laterally for the
     /// virtual steering axis (default: the link named like a toe or tie rod).

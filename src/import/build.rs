@@ -172,6 +172,8 @@ pub fn geometry_spec(b: &BuildInput) -> GeometrySpec {
         arms,
         strut,
         hinges: Vec::new(),
+        rockers: Vec::new(),
+        pushrods: Vec::new(),
         rack,
         toe_link: None,
         wheel: WheelSpec {

@@ -19,7 +19,9 @@
 
 use super::joint::Linear;
 use super::lu::Rows6;
-use super::{height, Design, Mechanism, MechanismError, Motion, Placement, Pose};
+use super::{
+    height, Design, Lu6, Mechanism, MechanismError, Motion, Placement, Pose, Twist, MAX_BODIES,
+};
 use crate::math::Real;
 use nalgebra::{DMatrix, Vector6};
 
@@ -354,6 +356,43 @@ impl Mechanism {
             }
         }
         Ok(())
+    }
+
+    /// Every body's twist per mm of travel at design (rack held), stage by
+    /// stage as the sweep finds them; for facts a model derives once from
+    /// its design motion (a rocker's sense of turning in bump).
+    pub fn design_bump_twists(
+        &self,
+        design: &Design<f64>,
+    ) -> Result<[Twist<f64>; MAX_BODIES], MechanismError> {
+        let poses: Vec<Pose<f64>> = design.origins.iter().map(|o| Pose::design(*o)).collect();
+        let mut twists = [Twist::zero(); MAX_BODIES];
+        let mut rows = StageRows::default();
+        let e6 = Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 1.0);
+        for k in 0..self.stages.len() {
+            self.linearise_stage(k, design, &poses, 0.0, 0.0, &mut rows);
+            let lu = Lu6::factor(&rows.jac).map_err(|_| MechanismError::DeadPoint {
+                body: self.bodies[k].name.clone(),
+            })?;
+            let rhs = if k == 0 {
+                e6
+            } else {
+                twist_rhs(
+                    self,
+                    k,
+                    design,
+                    &poses,
+                    0.0,
+                    &Motion {
+                        twists: &twists,
+                        rack_rate: 0.0,
+                        travel_rate: 1.0,
+                    },
+                )
+            };
+            twists[k] = Twist::from_vector(&lu.solve(&rhs));
+        }
+        Ok(twists)
     }
 }
 

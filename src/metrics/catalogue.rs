@@ -32,6 +32,8 @@ pub enum Group {
     Spring,
     /// Needs a strut.
     Strut,
+    /// Needs a rocker (and, for the pushrod's angle, an arm).
+    Rocker,
     /// Needs a physical steering axis.
     SteeringAxis,
     /// Needs a steering input.
@@ -69,6 +71,7 @@ impl Groups {
             | Group::Wheel.bit()
             | Group::WheelAngles.bit()
             | Group::Strut.bit()
+            | Group::Rocker.bit()
             | Group::SteeringAxis.bit()
             | Group::Solver.bit();
         self.0 & !POSE_ONLY != 0
@@ -153,13 +156,18 @@ catalogue! {
     SpringPointY => "spring_point_y_mm", "spring_point_y", "mm", Spring, "spring point C y (mm)", "The spring's lower end C, y.";
     SpringPointZ => "spring_point_z_mm", "spring_point_z", "mm", Spring, "spring point C z (mm)", "The spring's lower end C, z.";
     SpringLength => "spring_length_mm", "spring_length", "mm", Spring, "spring length (mm)", "Spring length |S − C| (S the body seat), or strut length + offset for a strut spring.";
-    MotionRatio => "motion_ratio", "motion_ratio", "-", Spring, "motion ratio (-)", "−d(spring length)/d(travel): spring compression per unit bump.";
+    MotionRatio => "motion_ratio", "motion_ratio", "-", Spring, "motion ratio, paper Sec. 4.4 (spring per wheel travel, -)", "The paper's Sec. 4.4 motion ratio −d(spring length)/d(travel): spring compression per unit bump (the installation ratio; the wheel-per-spring ratio is `motion_ratio_instantaneous`).";
     CamberGain => "camber_gain_deg_per_mm", "camber_gain", "deg/mm", WheelRates, "camber gain (deg/mm)", "d(camber)/d(travel) from the bump twist.";
     BumpSteer => "bump_steer_deg_per_mm", "bump_steer", "deg/mm", WheelRates, "bump steer (deg/mm, + toe-in)", "d(toe)/d(travel) from the bump twist, + toe-in.";
     CamberFrontView => "camber_front_view_deg", "camber_front_view", "deg", Wheel, "camber, front view (deg, + top out)", "Camber angle (ISO 8855:2011 §7.1.17): the wheel plane against the vertical resolved in the lateral–vertical plane (differs from the inclination angle under toe or steer), + top outboard.";
     SteerAngle => "steer_angle_deg", "steer_angle", "deg", WheelAngles, "steer angle (deg, + left)", "Road-wheel steer angle (ISO 8855:2011 §7.1.1): the wheel's heading against the longitudinal axis, + toward the vehicle's left on either side.";
-    WheelRate => "wheel_rate_n_per_mm", "wheel_rate", "N/mm", Spring, "wheel rate (N/mm)", "Spring rate × motion ratio².";
+    WheelRate => "wheel_rate_n_per_mm", "wheel_rate", "N/mm", Spring, "wheel rate (N/mm)", "Spring rate × installation ratio² (= rate / motion ratio²): the vertical force per mm of wheel travel that the spring gives at the wheel centre (tyre not included).";
+    InstallationRatio => "installation_ratio", "installation_ratio", "-", Spring, "installation ratio (spring per wheel travel, -)", "−d(coil-over length)/d(travel): coil-over compression per mm of bump, the instantaneous derivative (Milliken & Milliken, Race Car Vehicle Dynamics, ch. 16: wheel rate = spring rate × ratio²); equals `motion_ratio`.";
+    MotionRatioInstantaneous => "motion_ratio_instantaneous", "motion_ratio_instantaneous", "-", Spring, "motion ratio, instantaneous (wheel per spring travel, -)", "Wheel travel per mm of coil-over compression as the instantaneous derivative d(travel)/d(−length) = 1 / installation ratio.";
+    MotionRatioSecant => "motion_ratio_secant", "motion_ratio_secant", "-", Spring, "motion ratio, secant from design (wheel per spring travel, -)", "Wheel travel from design per coil-over compression from design, travel / (L₀ − L) (L₀ the design length); at design its limit, the instantaneous ratio.";
     StrutLength => "strut_length_mm", "strut_length", "mm", Strut, "strut length (mm)", "Distance from the strut bottom to the top mount along the strut axis.";
+    RockerAngle => "rocker_angle_deg", "rocker_angle", "deg", Rocker, "rocker angle (deg, + as bump turns it)", "Rotation of the first rocker about its hinge axis from design, + in the sense bump travel turns it at design (so a mirror image reads alike).";
+    PushrodArmAngle => "pushrod_arm_angle_deg", "pushrod_arm_angle", "deg", Rocker, "pushrod angle to its arm (deg, + rocker end above)", "Angle between the first pushrod or pullrod and the plane of the arm it acts on (the arm carrying its wheel end, or for a rod on the knuckle the arm whose outer ball joint is nearest), + when its rocker end lies above that plane (a pushrod on a lower arm: +; a pullrod from an upper arm: −).";
     Caster => "caster_deg", "caster", "deg", SteeringAxis, "caster (deg, + top rearward)", "Castor angle (ISO 8855:2011 §7.2.2): the steering axis in the side view against the vertical, + top rearward.";
     KingpinInclination => "kingpin_inclination_deg", "kingpin_inclination", "deg", SteeringAxis, "kingpin inclination (deg, + top inboard)", "Kingpin inclination angle (ISO 8855:2011 §7.2.5): the steering axis in the front view against the vertical, + top inboard.";
     MechanicalTrail => "mechanical_trail_mm", "mechanical_trail", "mm", SteeringAxis, "mechanical trail (mm, + ahead)", "Castor offset at ground (ISO 8855:2011 §7.2.3): from the contact point to the axis' road-plane intersection along the tyre's longitudinal direction, + ahead.";
@@ -221,6 +229,11 @@ impl Metric {
     pub fn available(self, geo: &Geometry) -> bool {
         match self.info().group {
             Group::Input => self != Metric::Rack || geo.rack().is_some(),
+            Group::Wheel if self == Metric::CamberEq13 => geo.wheel().radius > 0.0,
+            Group::Rocker => match self {
+                Metric::PushrodArmAngle => geo.pushrods().first().is_some_and(|p| p.arm.is_some()),
+                _ => !geo.rockers().is_empty(),
+            },
             Group::Wheel
             | Group::WheelAngles
             | Group::WheelRates
@@ -258,6 +271,8 @@ impl Metric {
             Group::VirtualAxis => "the geometry has no steering input (a [rack], or a link named like a toe link)",
             Group::Anti => "the [vehicle] table does not make it meaningful (anti_dive: front axle; anti_lift: rear axle, or a driven front axle; anti_squat: a driven rear axle)",
             Group::Input => "the geometry has no [rack]",
+            Group::Rocker => "the geometry has no [[rockers]] with a pushrod (the pushrod's angle to its arm also needs [[arms]])",
+            Group::Wheel => "the wheel radius is 0 (Eq. 13 divides by it)",
             _ => "",
         }
     }

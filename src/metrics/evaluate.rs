@@ -2,7 +2,7 @@
 //! `f64` gives the values, [`crate::math::Dual`] their exact derivatives.
 
 use super::catalogue::{Group, Groups, Metric, COUNT};
-use super::{anti, instant_centre, roll, roll_centre, spring, steering_axis, wheel};
+use super::{anti, instant_centre, rocker, roll, roll_centre, spring, steering_axis, wheel};
 use crate::conventions::DEG_PER_RAD;
 use crate::geometry::{Axle, Design, Geometry, Mounting, SpringMount};
 use crate::kinematics::KinematicState;
@@ -195,28 +195,34 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
     }
     if groups.has(Group::Spring) {
         if let Some(sp) = geo.spring() {
-            let (point, length, ratio) = match sp.mount {
+            let dp = |id: crate::geometry::PointId| inp.design.points[id.index()];
+            // (C, L, installation ratio, design length L₀)
+            let (point, length, ratio, length0) = match sp.mount {
                 SpringMount::Link { rod, at, seat } => {
                     let rd = &geo.rods()[rod];
                     let (a0, v_a) = pl.point_and_velocity(rd.chassis, &motion);
                     let (b, v_b) = pl.point_and_velocity(rd.knuckle, &motion);
                     let cpt = a0 + (b - a0) * S::cst(at);
                     let v_c = v_a + (v_b - v_a) * S::cst(at);
-                    let seat = inp.design.points[seat.index()];
+                    let seat = dp(seat);
                     let (l, mr) = spring::length_and_ratio(&cpt, &v_c, &seat);
-                    (cpt, l, mr)
+                    let c0 = dp(rd.chassis) + (dp(rd.knuckle) - dp(rd.chassis)) * S::cst(at);
+                    (cpt, l, mr, norm(&(c0 - seat)))
                 }
                 SpringMount::Point { point, seat } => {
                     let (cpt, v_c) = pl.point_and_velocity(point, &motion);
-                    let seat = inp.design.points[seat.index()];
+                    let seat = dp(seat);
                     let (l, mr) = spring::length_and_ratio(&cpt, &v_c, &seat);
-                    (cpt, l, mr)
+                    (cpt, l, mr, norm(&(dp(point) - seat)))
                 }
-                SpringMount::Strut { length_offset } => match strut {
-                    Some((b, length, rate)) => (b, length + length_offset, -rate),
-                    None => {
+                SpringMount::Strut { length_offset } => match (strut, geo.strut()) {
+                    (Some((b, length, rate)), Some(s)) => {
+                        let l0 = norm(&(dp(s.top) - dp(s.bottom)));
+                        (b, length + length_offset, -rate, l0 + length_offset)
+                    }
+                    _ => {
                         let nan = S::cst(f64::NAN);
-                        (Vector3::new(nan, nan, nan), nan, nan)
+                        (Vector3::new(nan, nan, nan), nan, nan, nan)
                     }
                 },
             };
@@ -225,8 +231,32 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
             set(Metric::SpringPointZ, point.z);
             set(Metric::SpringLength, length);
             set(Metric::MotionRatio, ratio);
+            set(Metric::InstallationRatio, ratio);
+            set(Metric::MotionRatioInstantaneous, S::cst(1.0) / ratio);
+            set(
+                Metric::MotionRatioSecant,
+                spring::secant_motion_ratio(inp.travel, length0 - length, ratio),
+            );
             if let Some(rate) = sp.rate {
                 set(Metric::WheelRate, ratio * ratio * rate);
+            }
+        }
+    }
+    if groups.has(Group::Rocker) {
+        if let Some(r) = geo.rockers().first() {
+            set(Metric::RockerAngle, deg(rocker::angle(inp, r)));
+        }
+        if let Some(p) = geo.pushrods().first() {
+            if let Some(k) = p.arm {
+                set(
+                    Metric::PushrodArmAngle,
+                    deg(rocker::rod_arm_angle(
+                        &pl,
+                        p,
+                        &geo.mechanism().arms[k],
+                        &ax.up,
+                    )),
+                );
             }
         }
     }

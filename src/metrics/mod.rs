@@ -7,7 +7,9 @@
 //! * [`roll_centre`]: the paper's Eqs. (14)–(18).
 //! * [`roll`]: the axle in roll (opposite travel): roll centre, camber to
 //!   ground, roll camber, roll steer.
-//! * [`spring`]: spring length, motion ratio (Sec. 4.4, Eq. 19), wheel rate.
+//! * [`spring`]: spring length, motion ratio (Sec. 4.4, Eq. 19), wheel
+//!   rate; installation ratio, motion ratio as derivative and secant.
+//! * [`rocker`]: a rocker's angle, its pushrod's angle to its arm.
 //! * [`steering_axis`]: caster, kingpin inclination, trail, offsets, scrub
 //!   (ISO 8855:2011 §7.2), physical and virtual.
 //! * [`instant_centre`]: front- and side-view instant centres, swing arms.
@@ -22,6 +24,7 @@ pub mod anti;
 pub mod catalogue;
 pub mod evaluate;
 pub mod instant_centre;
+pub mod rocker;
 pub mod roll;
 pub mod roll_centre;
 pub mod spring;

@@ -31,7 +31,7 @@ impl Plotted {
 }
 
 /// (file, quantity, title) of every curve plot, in report order.
-pub const PLOTS: [(&str, Plotted, &str); 14] = [
+pub const PLOTS: [(&str, Plotted, &str); 16] = [
     (
         "camber.svg",
         Plotted::Metric(Metric::Camber),
@@ -91,6 +91,16 @@ pub const PLOTS: [(&str, Plotted, &str); 14] = [
         "strut_length.svg",
         Plotted::Metric(Metric::StrutLength),
         "Strut length against wheel travel",
+    ),
+    (
+        "rocker_angle.svg",
+        Plotted::Metric(Metric::RockerAngle),
+        "Rocker angle against wheel travel",
+    ),
+    (
+        "pushrod_arm_angle.svg",
+        Plotted::Metric(Metric::PushrodArmAngle),
+        "Pushrod angle to its arm against wheel travel",
     ),
     (
         "anti_dive.svg",

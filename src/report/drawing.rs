@@ -1,7 +1,9 @@
 //! Drawings of the mechanism: front, side and top views at design, as SVG
 //! (plotters), both axes of a view at the same scale (mm per pixel).
 //!
-//! Drawn: rods and the arms' rods (thicker), the strut, the steering rack,
+//! Drawn: rods and the arms' rods (thicker), rockers (thick, their pivot
+//! joined to their points; the hinge axis as a construction line) and
+//! pushrods, the strut, the steering rack,
 //! the knuckle (its joints joined to the wheel centre), the spring, the
 //! wheel's outline (the rim circle of radius r in the wheel plane,
 //! projected) and the road line through the contact point. Several designs
@@ -127,6 +129,22 @@ fn picture(posed: &Posed) -> Picture {
     }
     if let Some(s) = geo.strut() {
         segs.push(seg(pl.point(s.bottom), pl.point(s.top), Style::Strut));
+    }
+    for r in geo.rockers() {
+        // The rocker plate: its pivot to each of its points, and round them;
+        // its hinge axis between its two axis points.
+        let pivot = pl.point(r.axis[0]);
+        let pts: Vec<Vector3<f64>> = r.points.iter().map(|p| pl.point(*p)).collect();
+        for (k, p) in pts.iter().enumerate() {
+            segs.push(seg(pivot, *p, Style::Arm));
+            if k > 0 {
+                segs.push(seg(pts[k - 1], *p, Style::Arm));
+            }
+        }
+        segs.push(seg(pivot, pl.point(r.axis[1]), Style::Construction));
+    }
+    for p in geo.pushrods() {
+        segs.push(seg(pl.point(p.outer), pl.point(p.rocker), Style::Link));
     }
     if let Some(steer) = geo.rack() {
         for id in &steer.points {
@@ -558,7 +576,7 @@ fn draw_view(
             y += 22;
         }
         for s in [
-            "thick: arm, strut, rack",
+            "thick: arm, rocker, strut, rack",
             "thin: link, knuckle, wheel",
             "dashed: construction,",
             "  steering axis, spring",

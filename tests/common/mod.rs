@@ -26,13 +26,15 @@ pub fn reference() -> GeometryFile {
     load("five_link.toml")
 }
 
-/// The shipped geometry of every family.
-pub const FAMILIES: [&str; 5] = [
+/// The shipped geometry of every family and layout (the last: a double
+/// wishbone whose coil-over a pullrod and a rocker work).
+pub const FAMILIES: [&str; 6] = [
     "five_link.toml",
     "double_wishbone.toml",
     "macpherson.toml",
     "trailing_arm.toml",
     "semi_trailing.toml",
+    "fsae_front.toml",
 ];
 
 pub fn text(name: &str) -> String {
