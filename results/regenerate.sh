@@ -10,7 +10,8 @@ $hp sweep configs/double_wishbone.toml
 $hp sweep configs/macpherson.toml
 $hp sweep configs/trailing_arm.toml
 $hp sweep configs/semi_trailing.toml
-for g in five_link double_wishbone macpherson; do
+$hp sweep configs/fsae_front.toml
+for g in five_link double_wishbone macpherson fsae_front; do
   $hp roll configs/$g.toml
 done
 $hp sensitivity configs/five_link.toml
