@@ -28,7 +28,12 @@ const NUMBERS: [&str; 12] = [
 ];
 
 /// The shipped text files of each parser.
-const GEOMETRIES: [&str; 3] = ["five_link.toml", "double_wishbone.toml", "macpherson.toml"];
+const GEOMETRIES: [&str; 4] = [
+    "five_link.toml",
+    "double_wishbone.toml",
+    "macpherson.toml",
+    "fsae_front.toml",
+];
 const STUDIES: [&str; 8] = [
     "packaging.toml",
     "robust_camber.toml",
