@@ -230,11 +230,13 @@ fn coincident_joints_are_named() {
 }
 
 #[test]
-fn a_radius_of_zero_is_rejected() {
+fn a_radius_below_a_karts_is_rejected_but_zero_is_a_tyre_of_no_diameter() {
     rejects(
-        &common::edited("radius = 352.0", "radius = 0.0"),
-        &["wheel.radius", "= 0", "[50, 2000] mm"],
+        &common::edited("radius = 352.0", "radius = 10.0"),
+        &["wheel.radius", "= 10", "[50, 2000] mm", "or 0"],
     );
+    let f = common::parse(&common::edited("radius = 352.0", "radius = 0.0")).expect("radius 0");
+    assert_eq!(f.geometry.wheel().radius, 0.0);
 }
 
 #[test]

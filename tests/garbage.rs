@@ -463,7 +463,23 @@ fn item_10_a_spring_that_does_not_move_with_the_wheel_is_named_not_a_nan_load() 
     );
     assert!(!err.contains("NaN"), "{err}");
     assert!(!d.join("res").exists());
-    // A sweep of it has nothing to carry: it runs, and its motion ratio is 0.
+    // A sweep of it has nothing to carry: it runs, its installation ratio
+    // is 0 and the wheel-per-spring motion ratio is undefined (empty), not
+    // an infinity.
     let o = common::hpopt(d, &["sweep", "five_link.toml", "--out", "sw"]);
     assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let csv = std::fs::read_to_string(d.join("sw/sweep.csv")).expect("sweep.csv");
+    let header: Vec<&str> = csv.lines().next().expect("header").split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).expect(n);
+    for line in csv.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        assert_eq!(
+            f[col("installation_ratio")]
+                .parse::<f64>()
+                .expect("a number"),
+            0.0
+        );
+        assert_eq!(f[col("motion_ratio_instantaneous")], "", "{line}");
+        assert_eq!(f[col("motion_ratio_secant")], "", "{line}");
+    }
 }

@@ -100,7 +100,11 @@ fn comparison_plots_have_two_series_axis_labels_design_points_limits_and_the_csv
             "roll_centre_height_mm",
             "roll-centre height above N (mm)",
         ),
-        ("motion_ratio.svg", "motion_ratio", "motion ratio (-)"),
+        (
+            "motion_ratio.svg",
+            "motion_ratio",
+            "motion ratio, paper Sec. 4.4 (spring per wheel travel, -)",
+        ),
         (
             "half_track_change.svg",
             "half_track_change_mm",

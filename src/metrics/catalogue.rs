@@ -163,8 +163,8 @@ catalogue! {
     SteerAngle => "steer_angle_deg", "steer_angle", "deg", WheelAngles, "steer angle (deg, + left)", "Road-wheel steer angle (ISO 8855:2011 §7.1.1): the wheel's heading against the longitudinal axis, + toward the vehicle's left on either side.";
     WheelRate => "wheel_rate_n_per_mm", "wheel_rate", "N/mm", Spring, "wheel rate (N/mm)", "Spring rate × installation ratio² (= rate / motion ratio²): the vertical force per mm of wheel travel that the spring gives at the wheel centre (tyre not included).";
     InstallationRatio => "installation_ratio", "installation_ratio", "-", Spring, "installation ratio (spring per wheel travel, -)", "−d(coil-over length)/d(travel): coil-over compression per mm of bump, the instantaneous derivative (Milliken & Milliken, Race Car Vehicle Dynamics, ch. 16: wheel rate = spring rate × ratio²); equals `motion_ratio`.";
-    MotionRatioInstantaneous => "motion_ratio_instantaneous", "motion_ratio_instantaneous", "-", Spring, "motion ratio, instantaneous (wheel per spring travel, -)", "Wheel travel per mm of coil-over compression as the instantaneous derivative d(travel)/d(−length) = 1 / installation ratio.";
-    MotionRatioSecant => "motion_ratio_secant", "motion_ratio_secant", "-", Spring, "motion ratio, secant from design (wheel per spring travel, -)", "Wheel travel from design per coil-over compression from design, travel / (L₀ − L) (L₀ the design length); at design its limit, the instantaneous ratio.";
+    MotionRatioInstantaneous => "motion_ratio_instantaneous", "motion_ratio_instantaneous", "-", Spring, "motion ratio, instantaneous (wheel per spring travel, -)", "Wheel travel per mm of coil-over compression as the instantaneous derivative d(travel)/d(−length) = 1 / installation ratio; empty where the coil-over does not move (installation ratio 0).";
+    MotionRatioSecant => "motion_ratio_secant", "motion_ratio_secant", "-", Spring, "motion ratio, secant from design (wheel per spring travel, -)", "Wheel travel from design per coil-over compression from design, travel / (L₀ − L) (L₀ the design length); at design its limit, the instantaneous ratio; empty where the coil-over is back at its design length.";
     StrutLength => "strut_length_mm", "strut_length", "mm", Strut, "strut length (mm)", "Distance from the strut bottom to the top mount along the strut axis.";
     RockerAngle => "rocker_angle_deg", "rocker_angle", "deg", Rocker, "rocker angle (deg, + as bump turns it)", "Rotation of the first rocker about its hinge axis from design, + in the sense bump travel turns it at design (so a mirror image reads alike).";
     PushrodArmAngle => "pushrod_arm_angle_deg", "pushrod_arm_angle", "deg", Rocker, "pushrod angle to its arm (deg, + rocker end above)", "Angle between the first pushrod or pullrod and the plane of the arm it acts on (the arm carrying its wheel end, or for a rod on the knuckle the arm whose outer ball joint is nearest), + when its rocker end lies above that plane (a pushrod on a lower arm: +; a pullrod from an upper arm: −).";
@@ -223,6 +223,17 @@ impl Metric {
     /// not the solver's error.
     pub fn is_parameter(self) -> bool {
         !matches!(self.info().group, Group::Input | Group::Solver)
+    }
+
+    /// Whether a step may leave it undefined (NaN, an empty cell) by
+    /// definition: an instant centre at infinity (arms parallel), the
+    /// wheel-per-coil-over motion ratio where the coil-over does not move.
+    pub fn may_be_undefined(self) -> bool {
+        self.info().group == Group::InstantCentre
+            || matches!(
+                self,
+                Metric::MotionRatioInstantaneous | Metric::MotionRatioSecant
+            )
     }
 
     /// Whether the geometry makes this metric meaningful.

@@ -232,10 +232,24 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
             set(Metric::SpringLength, length);
             set(Metric::MotionRatio, ratio);
             set(Metric::InstallationRatio, ratio);
-            set(Metric::MotionRatioInstantaneous, S::cst(1.0) / ratio);
+            let defined = |v: S| {
+                if v.re().is_finite() {
+                    v
+                } else {
+                    S::cst(f64::NAN)
+                }
+            };
+            set(
+                Metric::MotionRatioInstantaneous,
+                defined(S::cst(1.0) / ratio),
+            );
             set(
                 Metric::MotionRatioSecant,
-                spring::secant_motion_ratio(inp.travel, length0 - length, ratio),
+                defined(spring::secant_motion_ratio(
+                    inp.travel,
+                    length0 - length,
+                    ratio,
+                )),
             );
             if let Some(rate) = sp.rate {
                 set(Metric::WheelRate, ratio * ratio * rate);

@@ -3,10 +3,11 @@
 //!
 //! CSV values carry 9 decimals (mm, deg) so no digit a user reads is lost;
 //! the solver's constraint error is in scientific notation. An empty cell
-//! means "not a number by definition" (an instant centre at infinity) and
+//! means "not a number by definition" (an instant centre at infinity, the
+//! motion ratio of a coil-over that does not move) and
 //! is the only place a non-finite value may go.
 
-use crate::metrics::{Group, Metric, MetricRow};
+use crate::metrics::{Metric, MetricRow};
 
 /// A value that must be finite was not.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -20,7 +21,7 @@ pub use crate::conventions::fixed;
 
 /// The CSV cell of a metric's value.
 pub fn cell(m: Metric, v: f64) -> String {
-    if v.is_nan() && m.info().group == Group::InstantCentre {
+    if v.is_nan() && m.may_be_undefined() {
         String::new()
     } else if m == Metric::LinkLengthError {
         format!("{v:.3e}")
@@ -30,12 +31,13 @@ pub fn cell(m: Metric, v: f64) -> String {
 }
 
 /// Checks that every metric of `metrics` in `rows` is finite (an instant
-/// centre may be at infinity); `context` names the file.
+/// centre may be at infinity, a motion ratio undefined:
+/// [`Metric::may_be_undefined`]); `context` names the file.
 pub fn check_rows(context: &str, metrics: &[Metric], rows: &[MetricRow]) -> Result<(), NonFinite> {
     for r in rows {
         for m in metrics {
             let v = r[*m];
-            if !v.is_finite() && m.info().group != Group::InstantCentre {
+            if !(v.is_finite() || v.is_nan() && m.may_be_undefined()) {
                 return Err(NonFinite {
                     what: format!(
                         "{context}: {} at travel {:+.3} mm",
