@@ -138,6 +138,7 @@
 //!     pushrods: vec![],
 //!     rack: None,
 //!     toe_link: None,
+//!     c_factor: None,
 //!     wheel: WheelSpec { centre: "wc".into(), axis: AxisSpec::Angles { camber_deg: -0.5, toe_deg: 0.1 }, radius: 310.0 },
 //!     spring: None,
 //!     steering_axis: None,

@@ -10,6 +10,7 @@ use crate::config::{GeometryFile, SweepMethod};
 use crate::geometry::Geometry;
 use crate::kinematics::velocity_method::{self, VelocityStep};
 use crate::kinematics::{GridWorkspace, KinematicState, NewtonSettings, SweepSpec, SweepWorkspace};
+use crate::metrics::axle_steer::{axle_steer, AxleData, AxleSteerRow};
 use crate::metrics::{evaluate_all, evaluate_state, sweep_metrics, velocity, Metric, MetricRow};
 use serde::Serialize;
 
@@ -51,6 +52,21 @@ pub struct Drift {
     pub worst_mm: f64,
 }
 
+/// Both wheels on the rack (`summary.json`'s `axle_steer`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AxleSteerSummary {
+    pub c_factor_mm: Option<f64>,
+    pub wheelbase_mm: Option<f64>,
+    /// Between the contact points at design.
+    pub track_mm: f64,
+    /// Overall steering ratio at the rack step nearest the centre.
+    pub steering_ratio_at_centre: Option<f64>,
+    /// Steering-wheel turns over the rack sweep's range.
+    pub steering_wheel_turns: Option<f64>,
+    /// The axle at the two ends of the rack sweep.
+    pub full_rack: Vec<AxleSteerRow>,
+}
+
 /// The typed summary of a sweep (`summary.json`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SweepSummary {
@@ -68,6 +84,9 @@ pub struct SweepSummary {
     /// Steps whose front- or side-view instant centre is at infinity (empty cells).
     pub instant_centre_at_infinity: usize,
     pub velocity_method_drift: Vec<Drift>,
+    /// With a rack: both wheels on it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub axle_steer: Option<AxleSteerSummary>,
 }
 
 /// The velocity-method runs of `compare`, with their metrics.
@@ -95,6 +114,8 @@ pub struct SweepResult {
     pub velocity: Option<Vec<VelocityStep>>,
     pub design: MetricRow,
     pub steer: Option<Vec<MetricRow>>,
+    /// Both wheels on the rack, at the steps of `steer`.
+    pub axle: Option<Vec<AxleSteerRow>>,
     pub grid: Option<Vec<MetricRow>>,
     pub compare: Option<Compare>,
     /// The design, solved for the drawings.
@@ -198,6 +219,30 @@ fn summary(r: &SweepResult) -> SweepSummary {
             .map(|m| extremes(&r.rows, *m))
             .collect(),
         instant_centre_at_infinity: ic_inf,
+        axle_steer: r.axle.as_ref().map(|rows| {
+            let data = AxleData::of(geo, &r.design);
+            let centre = rows
+                .iter()
+                .min_by(|a, b| a.rack_mm.abs().total_cmp(&b.rack_mm.abs()));
+            AxleSteerSummary {
+                c_factor_mm: data.c_factor,
+                wheelbase_mm: data.wheelbase,
+                track_mm: data.track,
+                steering_ratio_at_centre: centre
+                    .map(|c| c.steering_ratio)
+                    .filter(|v| v.is_finite()),
+                steering_wheel_turns: match (data.c_factor, r.rack) {
+                    (Some(c), Some(s)) => Some((s.max - s.min) / c),
+                    _ => None,
+                },
+                full_rack: rows
+                    .first()
+                    .into_iter()
+                    .chain(rows.last())
+                    .copied()
+                    .collect(),
+            }
+        }),
         velocity_method_drift: r
             .compare
             .iter()
@@ -238,12 +283,24 @@ pub fn sweep(file: &GeometryFile, o: &SweepOptions) -> Result<SweepResult, Analy
             )
         }
     };
-    let (mut steer, mut grid) = (None, None);
+    let (mut steer, mut axle, mut grid) = (None, None, None);
     if let Some(rack) = &file.rack {
         let mut ws = SweepWorkspace::new();
         ws.solve_rack(geo, rack, &s).map_err(solve(path))?;
         let mut r = Vec::new();
         evaluate_all(geo, &ws.states, &mut r);
+        // The other wheel at s is this corner at −s (mirrored): the rack
+        // sweep over the mirrored range, read backwards.
+        let opposite = SweepSpec {
+            min: -rack.max,
+            max: -rack.min,
+            steps: rack.steps,
+        };
+        ws.solve_rack(geo, &opposite, &s).map_err(solve(path))?;
+        let mut o = Vec::new();
+        evaluate_all(geo, &ws.states, &mut o);
+        o.reverse();
+        axle = Some(axle_steer(geo, &AxleData::of(geo, &design), &r, &o));
         steer = Some(r);
         let mut g = GridWorkspace::new();
         g.solve(geo, &file.sweep, rack, &s).map_err(solve(path))?;
@@ -282,6 +339,7 @@ pub fn sweep(file: &GeometryFile, o: &SweepOptions) -> Result<SweepResult, Analy
         velocity,
         design,
         steer,
+        axle,
         grid,
         compare,
         picture,
@@ -299,6 +357,7 @@ pub fn sweep(file: &GeometryFile, o: &SweepOptions) -> Result<SweepResult, Analy
             extremes: Vec::new(),
             instant_centre_at_infinity: 0,
             velocity_method_drift: Vec::new(),
+            axle_steer: None,
         },
     };
     r.summary = summary(&r);

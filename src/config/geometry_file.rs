@@ -626,7 +626,8 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
         rockers,
         pushrods,
         rack,
-        toe_link: raw.steering.as_ref().map(|s| s.toe_link.clone()),
+        toe_link: raw.steering.as_ref().and_then(|s| s.toe_link.clone()),
+        c_factor: raw.steering.as_ref().and_then(|s| s.c_factor),
         wheel: WheelSpec {
             centre,
             axis,

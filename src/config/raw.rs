@@ -162,7 +162,12 @@ pub struct RawRack {
 pub struct RawSteering {
     /// Without a rack: the link whose chassis point moves laterally for the
     /// virtual steering axis.
-    pub toe_link: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub toe_link: Option<String>,
+    /// With a rack: its travel per turn of the pinion (the steering wheel),
+    /// mm per revolution.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub c_factor: Option<f64>,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]

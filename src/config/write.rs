@@ -124,8 +124,9 @@ pub fn geometry_to_raw(
             direction: vec![r.direction.x, r.direction.y, r.direction.z],
             points: r.points.clone(),
         }),
-        steering: spec.toe_link.as_ref().map(|t| RawSteering {
-            toe_link: t.clone(),
+        steering: (spec.toe_link.is_some() || spec.c_factor.is_some()).then(|| RawSteering {
+            toe_link: spec.toe_link.clone(),
+            c_factor: spec.c_factor,
         }),
         steering_axis: spec.steering_axis.as_ref().map(|[l, h]| RawSteeringAxis {
             points: vec![l.clone(), h.clone()],

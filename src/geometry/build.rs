@@ -6,8 +6,8 @@
 //! design.
 
 use super::error::{
-    CG_HEIGHT_RANGE_MM, MAX_COORDINATE_MM, MAX_LOAD_N, MAX_RADIUS_MM, MAX_RATE_N_PER_MM,
-    MAX_STATIC_ANGLE_DEG, MIN_RADIUS_MM, WHEELBASE_RANGE_MM,
+    CG_HEIGHT_RANGE_MM, C_FACTOR_RANGE_MM, MAX_COORDINATE_MM, MAX_LOAD_N, MAX_RADIUS_MM,
+    MAX_RATE_N_PER_MM, MAX_STATIC_ANGLE_DEG, MIN_RADIUS_MM, WHEELBASE_RANGE_MM,
 };
 use super::family::shared_joints;
 use super::model::Structure;
@@ -846,6 +846,14 @@ impl Geometry {
         if let Some(v) = &spec.vehicle {
             check_vehicle(v)?;
         }
+        if let Some(c) = spec.c_factor {
+            if spec.rack.is_none() {
+                return Err(GeometryError::CFactorWithoutRack(c));
+            }
+            if !(c.is_finite() && (C_FACTOR_RANGE_MM.0..=C_FACTOR_RANGE_MM.1).contains(&c)) {
+                return Err(GeometryError::CFactor(c));
+            }
+        }
         let roles: Vec<Role> = points.iter().map(|p| p.role).collect();
         let mut bodies = vec![Body {
             name: "knuckle".into(),
@@ -896,6 +904,7 @@ impl Geometry {
             arm_specs: spec.arms.clone(),
             hinge_specs: spec.hinges.clone(),
             rocker_specs: spec.rockers.clone(),
+            c_factor: spec.c_factor,
             pushrod_specs: spec.pushrods.clone(),
         };
         let positions: Vec<Vector3<f64>> = spec.points.iter().map(|(_, p)| *p).collect();

@@ -14,6 +14,9 @@ pub const MAX_RADIUS_MM: f64 = 2000.0;
 pub const WHEELBASE_RANGE_MM: (f64, f64) = (500.0, 20_000.0);
 /// The centre-of-gravity height accepted, mm.
 pub const CG_HEIGHT_RANGE_MM: (f64, f64) = (50.0, 5_000.0);
+/// The rack travel per pinion turn accepted, mm (a quick kart's rack to a
+/// truck's slow box).
+pub const C_FACTOR_RANGE_MM: (f64, f64) = (5.0, 500.0);
 /// Largest spring rate accepted, N/mm.
 pub const MAX_RATE_N_PER_MM: f64 = 1e6;
 /// Largest corner load accepted, N.
@@ -136,6 +139,10 @@ pub enum GeometryError {
     },
     #[error("`steering_axis.points`: the two points `{0}` and `{1}` coincide; the axis needs two distinct points")]
     SteeringAxisDegenerate(String, String),
+    #[error("`steering.c_factor` = {0:?}: the rack's travel per steering-wheel turn must be a finite number in [{lo}, {hi}] mm", lo = C_FACTOR_RANGE_MM.0, hi = C_FACTOR_RANGE_MM.1)]
+    CFactor(f64),
+    #[error("`steering.c_factor` = {0:?}: a c-factor needs a [rack] (the steering-wheel angle is the rack's travel per turn)")]
+    CFactorWithoutRack(f64),
     #[error("`steering.toe_link` = \"{0}\": no link of that name; valid: {1}")]
     ToeLink(String, String),
     #[error("coordinate `{name}`: {why}")]

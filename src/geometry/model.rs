@@ -44,6 +44,8 @@ pub(crate) struct Structure {
     pub arm_specs: Vec<super::ArmSpec>,
     pub hinge_specs: Vec<HingeSpec>,
     pub rocker_specs: Vec<super::RockerSpec>,
+    /// Rack travel per pinion turn, mm.
+    pub c_factor: Option<f64>,
     pub pushrod_specs: Vec<super::PushrodSpec>,
 }
 
@@ -148,6 +150,10 @@ impl Geometry {
 
     pub fn name(&self) -> &str {
         &self.s.name
+    }
+    /// The rack's travel per pinion (steering-wheel) turn, mm, when given.
+    pub fn c_factor(&self) -> Option<f64> {
+        self.s.c_factor
     }
     /// The rockers (each a free body after the knuckle).
     pub fn rockers(&self) -> &[Rocker] {
@@ -449,6 +455,7 @@ impl Geometry {
                 direction: r.direction,
                 points: r.points.iter().map(|p| name_of(*p)).collect(),
             }),
+            c_factor: s.c_factor,
             toe_link: match self.steering().map(|st| st.kind) {
                 Some(SteeringKind::ToeLink { rod }) => Some(s.rods[rod].name.clone()),
                 _ => None,

@@ -133,6 +133,10 @@ pub struct GeometrySpec {
     /// Without a rack: the link whose chassis point moves laterally for the
     /// virtual steering axis (default: the link named like a toe or tie rod).
     pub toe_link: Option<String>,
+    /// With a rack: its travel per pinion (steering-wheel) turn, mm per
+    /// revolution (`[steering] c_factor`), for the steering-wheel angle and
+    /// the steering ratio.
+    pub c_factor: Option<f64>,
     pub wheel: WheelSpec,
     pub spring: Option<SpringSpec>,
     /// The physical steering axis (lower, upper), when not the family's default.

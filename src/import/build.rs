@@ -176,6 +176,7 @@ pub fn geometry_spec(b: &BuildInput) -> GeometrySpec {
         pushrods: Vec::new(),
         rack,
         toe_link: None,
+        c_factor: None,
         wheel: WheelSpec {
             centre: "wheel_centre".into(),
             axis: AxisSpec::Angles {

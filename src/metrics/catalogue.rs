@@ -180,6 +180,7 @@ catalogue! {
     VirtualSteeringAxisOffset => "virtual_steering_axis_offset_mm", "virtual_steering_axis_offset", "mm", VirtualAxis, "virtual steering-axis offset (mm, + inboard)", "Kingpin offset at ground of the virtual steering axis.";
     VirtualScrubRadius => "virtual_scrub_radius_mm", "virtual_scrub_radius", "mm", VirtualAxis, "virtual scrub radius (mm)", "Scrub radius of the virtual steering axis.";
     VirtualKingpinOffset => "virtual_kingpin_offset_mm", "virtual_kingpin_offset", "mm", VirtualAxis, "virtual kingpin offset (mm, + inboard)", "Kingpin offset at the wheel centre of the virtual steering axis.";
+    SteerRate => "steer_rate_deg_per_mm", "steer_rate", "deg/mm", VirtualAxis, "steer rate (deg per mm of rack, + left)", "d(steer angle)/d(rack travel) at held wheel-centre height, from the steering twist (the road wheel's steering-gear ratio, + toward the left).";
     VirtualScrewPitch => "virtual_screw_pitch_mm_per_rad", "virtual_screw_pitch", "mm/rad", VirtualAxis, "virtual screw pitch (mm/rad)", "Pitch ω·v/|ω|² of the steering screw: travel along the upward axis per radian of steer, + when the knuckle rises as the wheel steers toe-out.";
     FvicY => "fvic_y_mm", "fvic_y", "mm", InstantCentre, "front-view instant centre y (mm)", "Front-view instant centre of the bump motion (in the lateral–vertical plane through the contact point), y; empty at infinity.";
     FvicZ => "fvic_z_mm", "fvic_z", "mm", InstantCentre, "front-view instant centre z (mm)", "Front-view instant centre, z; empty at infinity.";
@@ -258,6 +259,7 @@ impl Metric {
             }
             Group::Strut => geo.strut().is_some(),
             Group::SteeringAxis => geo.steering_axis().is_some(),
+            Group::VirtualAxis if self == Metric::SteerRate => geo.rack().is_some(),
             Group::VirtualAxis => geo.steering().is_some(),
             Group::Anti => match geo.vehicle() {
                 None => false,

@@ -331,6 +331,16 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
             m.map(|m| m.kingpin_offset).unwrap_or(nan),
         );
         set(Metric::VirtualScrewPitch, pitch);
+        if geo.rack().is_some() {
+            let rate = match inp.steer() {
+                Some(t) => {
+                    let (_, dt) = wheel::angle_changes(ax, &a, &cross(&t.angular, &a));
+                    deg(dt * -ax.outward.dot(&geo.frame().left()))
+                }
+                None => nan,
+            };
+            set(Metric::SteerRate, rate);
+        }
     }
     let v_n = bump.velocity_of(&n, &c);
     if groups.has(Group::InstantCentre) {

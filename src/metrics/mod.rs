@@ -14,6 +14,8 @@
 //!   (ISO 8855:2011 §7.2), physical and virtual.
 //! * [`instant_centre`]: front- and side-view instant centres, swing arms.
 //! * [`anti`]: anti-dive, anti-lift, anti-squat.
+//! * [`axle_steer`]: both wheels on one rack: steer angles, Ackermann,
+//!   steering ratio, turning circle.
 //! * [`mod@evaluate`]: all of them at a step, generic over the scalar.
 //! * [`velocity`]: the same from the paper's velocity method's points.
 //!
@@ -21,6 +23,7 @@
 //! [`crate::kinematics::position::twists`], never from differencing steps.
 
 pub mod anti;
+pub mod axle_steer;
 pub mod catalogue;
 pub mod evaluate;
 pub mod instant_centre;

@@ -4,10 +4,11 @@
 //! summary (JSON, text) and the plots and report.
 
 use super::error::{json, ReportError};
-use super::format::{cell, check_rows, csv, fixed, metric_table};
+use super::format::{cell, check_numbers, check_rows, csv, fixed, metric_table};
 use crate::analysis::sweep::{sweep_columns, Compare, SweepResult, HEADLINE};
 use crate::kinematics::velocity_method::VelocityStep;
 use crate::kinematics::velocity_method::LINKS;
+use crate::metrics::axle_steer::AxleSteerRow;
 use crate::metrics::Metric;
 use std::fmt::Write;
 
@@ -50,6 +51,38 @@ impl SweepResult {
                 s.instant_centre_at_infinity
             );
         }
+        if let Some(a) = &s.axle_steer {
+            let mut line = format!("axle on the rack (track {} mm", fixed(a.track_mm, 1));
+            if let Some(r) = a.steering_ratio_at_centre {
+                let _ = write!(line, ", steering ratio {}:1 at centre", fixed(r, 2));
+            }
+            if let Some(t) = a.steering_wheel_turns {
+                let _ = write!(
+                    line,
+                    ", {} steering-wheel turns over the rack range",
+                    fixed(t, 2)
+                );
+            }
+            let _ = writeln!(t, "{line}):");
+            for r in &a.full_rack {
+                let mut l = format!(
+                    "  rack {:+.1} mm: steer left {} deg, right {} deg",
+                    r.rack_mm,
+                    fixed(r.left_steer_deg, 3),
+                    fixed(r.right_steer_deg, 3)
+                );
+                if r.ackermann_pct.is_finite() {
+                    let _ = write!(
+                        l,
+                        ", Ackermann {} % (error {} deg), turning circle {} m",
+                        fixed(r.ackermann_pct, 1),
+                        fixed(r.ackermann_error_deg, 3),
+                        fixed(r.turning_circle_mm / 1000.0, 2)
+                    );
+                }
+                let _ = writeln!(t, "{l}");
+            }
+        }
         for d in &s.velocity_method_drift {
             let _ = writeln!(
                 t,
@@ -58,6 +91,59 @@ impl SweepResult {
             );
         }
         t
+    }
+
+    /// `axle_steer.csv`: both wheels on the rack, the steering-wheel columns
+    /// with a c-factor, Ackermann and the turning circle with a wheelbase;
+    /// an empty cell where a value is undefined by definition (Ackermann at
+    /// the centre, where both wheels point straight ahead).
+    fn axle_csv(&self, rows: &[AxleSteerRow]) -> Result<Vec<u8>, ReportError> {
+        type Col = (&'static str, fn(&AxleSteerRow) -> f64, bool);
+        let c = self.geometry.c_factor().is_some();
+        let l = rows
+            .iter()
+            .any(|r| r.ackermann_pct.is_finite() || r.turning_circle_mm.is_finite());
+        let all: [Col; 11] = [
+            ("rack_mm", |r| r.rack_mm, true),
+            ("steering_wheel_angle_deg", |r| r.steering_wheel_deg, c),
+            ("left_steer_angle_deg", |r| r.left_steer_deg, true),
+            ("right_steer_angle_deg", |r| r.right_steer_deg, true),
+            ("mean_steer_angle_deg", |r| r.mean_steer_deg, true),
+            ("left_toe_deg", |r| r.left_toe_deg, true),
+            ("right_toe_deg", |r| r.right_toe_deg, true),
+            ("steering_ratio", |r| r.steering_ratio, c),
+            ("ackermann_pct", |r| r.ackermann_pct, l),
+            ("ackermann_error_deg", |r| r.ackermann_error_deg, l),
+            ("turning_circle_mm", |r| r.turning_circle_mm, l),
+        ];
+        let cols: Vec<&Col> = all.iter().filter(|c| c.2).collect();
+        let mut numbers = Vec::new();
+        for r in rows {
+            for (name, f, _) in &cols {
+                let v = f(r);
+                // Only Ackermann may be undefined (at the centre).
+                if !v.is_nan() || !name.starts_with("ackermann") && *name != "turning_circle_mm" {
+                    numbers.push((format!("{name} at rack {:+.3} mm", r.rack_mm), v));
+                }
+            }
+        }
+        check_numbers("axle_steer.csv", &numbers)?;
+        let header: Vec<String> = cols.iter().map(|c| c.0.to_string()).collect();
+        Ok(csv(
+            &header,
+            rows.iter().map(|r| {
+                cols.iter()
+                    .map(|(_, f, _)| {
+                        let v = f(r);
+                        if v.is_nan() {
+                            String::new()
+                        } else {
+                            fixed(v, 9)
+                        }
+                    })
+                    .collect()
+            }),
+        ))
     }
 
     fn sweep_csv(&self) -> Result<Vec<u8>, ReportError> {
@@ -89,6 +175,9 @@ impl SweepResult {
             cols.extend(all.iter().copied());
             check_rows("steer.csv", &cols, steer)?;
             files.push(("steer.csv".to_string(), metric_table(&cols, steer)));
+        }
+        if let Some(axle) = &self.axle {
+            files.push(("axle_steer.csv".to_string(), self.axle_csv(axle)?));
         }
         if let Some(grid) = &self.grid {
             let mut cols = vec![Metric::Travel, Metric::Rack];

@@ -1,0 +1,195 @@
+//! Both front wheels on one rack: steer angles, Ackermann, steering ratio
+//! and turning circle, from the steering sweep of one corner.
+//!
+//! The axle is the corner and its mirror image on one rack. A rack travel
+//! s moves both tie rods the same way; the mirror image sees it as −s in
+//! its own (mirrored) rack direction, so the other wheel at s is the mirror
+//! image of this corner at −s: its steer angle (ISO 8855:2011 §7.1.1, + to
+//! the left) is −δ(−s), its toe (+ in) toe(−s), its steer rate δ'(−s), its
+//! contact point the mirror of this corner's at −s.
+//!
+//! Definitions (inner is the wheel on the side the car turns to, the left
+//! one when the mean steer angle is +; Ackermann takes each wheel's steer
+//! angle from straight ahead — its value at design, so static toe is not
+//! counted as steer — and their magnitudes δ_i, δ_o):
+//!
+//! * steering-wheel angle H = σ·360°·s/c, c the rack's travel per pinion
+//!   turn (`[steering] c_factor`), σ = ±1 so that H is + when the mean
+//!   steer angle is + (a left turn: the wheel turned counter-clockwise);
+//!   overall steering ratio dH/dδ_mean (instantaneous, from the steering
+//!   twists);
+//! * Ackermann: the ideal inner angle for the outer δ_o is δ_i* with
+//!   cot δ_o − cot δ_i* = T/L (both wheels' normals meet on the rear axle
+//!   line; L the wheelbase, T the track between the contact points at
+//!   design); Ackermann error δ_i − δ_i*; Ackermann percentage
+//!   100·(δ_i − δ_o)/(δ_i* − δ_o) (0 % parallel steer, 100 % ideal, < 0
+//!   anti-Ackermann), undefined at the centre where both vanish;
+//! * turning circle (with the outer wheel's actual heading δ_o, static toe
+//!   included; undefined at the centre): the diameter through the outer
+//!   wheel's contact point
+//!   P_o of the circle about the turn centre on the rear axle line (the
+//!   line normal to the outer wheel's heading through P_o meets the rear
+//!   axle line, L behind the front axle's design wheel centre):
+//!   2·(f(P_o) − f_rear)/sin δ_o, f the forward coordinate (kerb to kerb,
+//!   SAE J695's turning diameter of the outer front wheel's track).
+
+use super::{Metric, MetricRow};
+use crate::conventions::DEG_PER_RAD;
+use crate::geometry::Geometry;
+
+/// One rack step of the axle.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct AxleSteerRow {
+    pub rack_mm: f64,
+    /// NaN without a c-factor.
+    pub steering_wheel_deg: f64,
+    pub left_steer_deg: f64,
+    pub right_steer_deg: f64,
+    pub left_toe_deg: f64,
+    pub right_toe_deg: f64,
+    pub mean_steer_deg: f64,
+    /// dH/dδ_mean; NaN without a c-factor.
+    pub steering_ratio: f64,
+    /// NaN without a wheelbase, at the centre, or past the ideal's range.
+    pub ackermann_pct: f64,
+    pub ackermann_error_deg: f64,
+    pub turning_circle_mm: f64,
+}
+
+/// What the axle needs besides the two sweeps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxleData {
+    /// Rack travel per pinion turn, mm.
+    pub c_factor: Option<f64>,
+    /// Wheelbase, mm (a front axle).
+    pub wheelbase: Option<f64>,
+    /// The track between the contact points at design, mm.
+    pub track: f64,
+    /// Forward coordinate of the rear axle line, mm.
+    pub rear_axle: f64,
+    /// This corner's steer angle at design (straight ahead), deg.
+    pub steer0: f64,
+}
+
+impl AxleData {
+    /// The axle of `geo` (its `[vehicle]` wheelbase when it is a front
+    /// axle; its c-factor) whose design contact point is `design`.
+    pub fn of(geo: &Geometry, design: &MetricRow) -> AxleData {
+        let ax = geo.axes();
+        let n = nalgebra::Vector3::new(
+            design[Metric::ContactPointX],
+            design[Metric::ContactPointY],
+            design[Metric::ContactPointZ],
+        );
+        let wc = geo.wheel_centre();
+        let wheelbase = geo
+            .vehicle()
+            .filter(|v| v.axle == crate::geometry::Axle::Front)
+            .map(|v| v.wheelbase);
+        AxleData {
+            c_factor: geo.c_factor(),
+            wheelbase,
+            track: 2.0 * n.dot(&ax.outward).abs(),
+            rear_axle: wc.dot(&ax.forward) - wheelbase.unwrap_or(f64::NAN),
+            steer0: design[Metric::SteerAngle],
+        }
+    }
+}
+
+/// The axle's rows: `rows[j]` this corner at rack s_j, `opposite[j]` this
+/// corner at −s_j (both from the steering sweep at design height).
+pub fn axle_steer(
+    geo: &Geometry,
+    data: &AxleData,
+    rows: &[MetricRow],
+    opposite: &[MetricRow],
+) -> Vec<AxleSteerRow> {
+    let ax = geo.axes();
+    let left_side = ax.outward.dot(&geo.frame().left()) > 0.0;
+    // σ: the sign that makes the steering-wheel angle + with the mean steer.
+    let centre = rows
+        .iter()
+        .zip(opposite)
+        .min_by(|a, b| a.0[Metric::Rack].abs().total_cmp(&b.0[Metric::Rack].abs()));
+    let sigma = match centre {
+        Some((r, o)) if r[Metric::SteerRate] + o[Metric::SteerRate] < 0.0 => -1.0,
+        _ => 1.0,
+    };
+    rows.iter()
+        .zip(opposite)
+        .map(|(r, o)| {
+            let s = r[Metric::Rack];
+            let (this, other) = (r[Metric::SteerAngle], -o[Metric::SteerAngle]);
+            let (left, right) = if left_side {
+                (this, other)
+            } else {
+                (other, this)
+            };
+            let (toe_this, toe_other) = (r[Metric::Toe], o[Metric::Toe]);
+            let (left_toe, right_toe) = if left_side {
+                (toe_this, toe_other)
+            } else {
+                (toe_other, toe_this)
+            };
+            let mean = 0.5 * (left + right);
+            let mean_rate = 0.5 * (r[Metric::SteerRate] + o[Metric::SteerRate]);
+            let (hwa, ratio) = match data.c_factor {
+                Some(c) => (sigma * 360.0 * s / c, sigma * 360.0 / c / mean_rate),
+                None => (f64::NAN, f64::NAN),
+            };
+            // Inner: the side the car turns to. The outer wheel's contact
+            // point is this corner's when this corner is outer, else the
+            // mirror of this corner's at −s (the same forward coordinate).
+            let (left0, right0) = if left_side {
+                (data.steer0, -data.steer0)
+            } else {
+                (-data.steer0, data.steer0)
+            };
+            let (dl, dr) = (left - left0, right - right0);
+            let turning_left = dl + dr > 0.0;
+            let (inner, outer, outer_heading) = if turning_left {
+                (dl.abs(), dr.abs(), right.abs())
+            } else {
+                (dr.abs(), dl.abs(), left.abs())
+            };
+            let this_is_outer = turning_left != left_side;
+            let outer_row = if this_is_outer { r } else { o };
+            let p_outer = nalgebra::Vector3::new(
+                outer_row[Metric::ContactPointX],
+                outer_row[Metric::ContactPointY],
+                outer_row[Metric::ContactPointZ],
+            );
+            let (pct, err, circle) = match data.wheelbase {
+                Some(l) if outer > 0.0 && dl + dr != 0.0 => {
+                    let (di, d_o) = (inner / DEG_PER_RAD, outer / DEG_PER_RAD);
+                    let cot_ideal = 1.0 / d_o.tan() - data.track / l;
+                    let ideal = if cot_ideal > 0.0 {
+                        (1.0 / cot_ideal).atan()
+                    } else {
+                        f64::NAN
+                    };
+                    let forward = p_outer.dot(&ax.forward) - data.rear_axle;
+                    (
+                        100.0 * (di - d_o) / (ideal - d_o),
+                        (di - ideal) * DEG_PER_RAD,
+                        2.0 * forward / (outer_heading / DEG_PER_RAD).sin(),
+                    )
+                }
+                _ => (f64::NAN, f64::NAN, f64::NAN),
+            };
+            AxleSteerRow {
+                rack_mm: s,
+                steering_wheel_deg: hwa,
+                left_steer_deg: left,
+                right_steer_deg: right,
+                left_toe_deg: left_toe,
+                right_toe_deg: right_toe,
+                mean_steer_deg: mean,
+                steering_ratio: ratio,
+                ackermann_pct: pct,
+                ackermann_error_deg: err,
+                turning_circle_mm: circle,
+            }
+        })
+        .collect()
+}
