@@ -136,6 +136,7 @@
 //!     hinges: vec![],
 //!     rockers: vec![],
 //!     pushrods: vec![],
+//!     anti_roll_bar: None,
 //!     rack: None,
 //!     toe_link: None,
 //!     c_factor: None,

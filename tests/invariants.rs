@@ -64,7 +64,7 @@ fn check_constraints(name: &str, g: &Geometry, ws: &SweepWorkspace) {
             let turned = st.pose().rot * axis;
             errors.push((h.name.clone(), turned.cross(&axis).norm() * 1000.0));
         }
-        for r in g.rockers() {
+        for r in g.rockers().iter().chain(g.anti_roll_bar().map(|b| b.0)) {
             // A rocker's copy of its pivot stays on the chassis pivot, its
             // axis on the chassis axis; its pushrod keeps its length.
             let pose = &st.poses[r.body];
@@ -76,7 +76,7 @@ fn check_constraints(name: &str, g: &Geometry, ws: &SweepWorkspace) {
                 (pose.rot * axis).cross(&axis).norm() * 1000.0,
             ));
         }
-        for rod in g.pushrods() {
+        for rod in g.pushrods().iter().chain(g.anti_roll_bar().map(|b| b.1)) {
             let now = (pl.point(rod.rocker) - pl.point(rod.outer)).norm();
             let design = (g.point(rod.rocker) - g.point(rod.outer)).norm();
             errors.push((rod.name.clone(), now - design));
@@ -114,7 +114,7 @@ fn every_constraint_holds_at_every_step_of_every_family() {
         let f = common::load(name);
         // ±100 mm; ±50 mm for a rocker layout (the Formula Student rocker
         // meets its dead point at -94 mm of travel).
-        let reach = if f.geometry.rockers().is_empty() {
+        let reach = if f.geometry.rockers().is_empty() && f.geometry.anti_roll_bar().is_none() {
             100.0
         } else {
             50.0
@@ -188,14 +188,16 @@ fn frame_flip(m: Metric) -> f64 {
     }
 }
 
-/// A mirror negates y; the steer angle (+ left on either side) changes sign.
+/// A mirror negates y; the steer angle (+ left on either side) changes
+/// sign, and with it its rate per mm of rack (the rack's direction mirrored).
 fn mirror_flip(m: Metric) -> f64 {
     match m {
         Metric::WheelCentreY
         | Metric::ContactPointY
         | Metric::SpringPointY
         | Metric::FvicY
-        | Metric::SteerAngle => -1.0,
+        | Metric::SteerAngle
+        | Metric::SteerRate => -1.0,
         _ => 1.0,
     }
 }

@@ -127,6 +127,11 @@ fn every_metric_matches_central_differences_on_every_family_and_20_perturbations
         // ±60 mm; ±30 mm (its own range) for the Formula Student rocker,
         // whose perturbed copies meet a dead point near -50 mm.
         let reach = if g.rockers().is_empty() { 60.0 } else { 30.0 };
+        let reach = if g.anti_roll_bar().is_some() {
+            20.0
+        } else {
+            reach
+        };
         let spec = SweepSpec {
             min: -reach,
             max: reach,

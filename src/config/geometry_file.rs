@@ -16,8 +16,9 @@ use super::text::{number, parse_toml, read_text, vec3, vec3_value, Raw};
 use super::ConfigError;
 use crate::conventions::Frame;
 use crate::geometry::{
-    ArmSpec, AxisSpec, Axle, Geometry, GeometrySpec, HingeSpec, MountSpec, Mounting, PushrodSpec,
-    RackSpec, RockerSpec, RodSpec, SpringSpec, StrutSpec, Vehicle, WheelSpec,
+    AntiRollBarSpec, ArmSpec, AxisSpec, Axle, Geometry, GeometrySpec, HingeSpec, MountSpec,
+    Mounting, PushrodSpec, RackSpec, RockerSpec, RodSpec, SpringSpec, StrutSpec, Vehicle,
+    WheelSpec,
 };
 use crate::kinematics::SweepSpec;
 use nalgebra::Vector3;
@@ -471,6 +472,30 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
             rocker: p.rocker.clone(),
         });
     }
+    let anti_roll_bar = match &raw.anti_roll_bar {
+        None => None,
+        Some(b) => {
+            if b.axis.len() != 2 {
+                return Err(ConfigError::invalid(
+                    path,
+                    "anti_roll_bar.axis",
+                    b.axis.len(),
+                    "the bar's axis is given by two chassis points [bearing, axis point]",
+                ));
+            }
+            let mut axis = [String::new(), String::new()];
+            for (j, p) in b.axis.iter().enumerate() {
+                let key = format!("anti_roll_bar.axis[{j}]");
+                axis[j] = pts.resolve(&key, p, &key)?;
+            }
+            Some(AntiRollBarSpec {
+                axis,
+                arm: pts.resolve("anti_roll_bar.arm", &b.arm, "anti_roll_bar.arm")?,
+                link: b.link.clone(),
+                rate: b.rate,
+            })
+        }
+    };
     let mut arms = Vec::new();
     for (k, a) in raw.arms.iter().enumerate() {
         if a.pivots.len() != 2 {
@@ -625,6 +650,7 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
         hinges,
         rockers,
         pushrods,
+        anti_roll_bar,
         rack,
         toe_link: raw.steering.as_ref().and_then(|s| s.toe_link.clone()),
         c_factor: raw.steering.as_ref().and_then(|s| s.c_factor),

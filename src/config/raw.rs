@@ -29,6 +29,8 @@ pub struct RawGeometryFile {
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub pushrods: Vec<RawPushrod>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub anti_roll_bar: Option<RawAntiRollBar>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rack: Option<RawRack>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub steering: Option<RawSteering>,
@@ -148,6 +150,20 @@ pub struct RawPushrod {
     pub outer: RawPoint,
     /// The rocker end: a point of a rocker.
     pub rocker: String,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawAntiRollBar {
+    /// Two chassis points on the bar's axis.
+    pub axis: Vec<RawPoint>,
+    /// This side's arm end.
+    pub arm: RawPoint,
+    /// The drop link's other end (a knuckle, arm or rocker point).
+    pub link: String,
+    /// N·m per degree of twist.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rate: Option<f64>,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]

@@ -3,9 +3,9 @@
 //! point by name in `[points]`, full precision) and the same study.
 
 use super::raw::{
-    RawArm, RawGeometryFile, RawHinge, RawLink, RawPoint, RawPushrod, RawRack, RawRocker, RawRoll,
-    RawSpring, RawSteering, RawSteeringAxis, RawStrut, RawSuspension, RawSweep, RawVehicle,
-    RawWheel,
+    RawAntiRollBar, RawArm, RawGeometryFile, RawHinge, RawLink, RawPoint, RawPushrod, RawRack,
+    RawRocker, RawRoll, RawSpring, RawSteering, RawSteeringAxis, RawStrut, RawSuspension, RawSweep,
+    RawVehicle, RawWheel,
 };
 use super::study_file::{RawConstraint, RawObjective, RawSolver, RawStudy, RawTerm, RawVariable};
 use crate::geometry::{AxisSpec, Axle, Geometry, MountSpec, Mounting};
@@ -120,6 +120,12 @@ pub fn geometry_to_raw(
                 rocker: p.rocker.clone(),
             })
             .collect(),
+        anti_roll_bar: spec.anti_roll_bar.as_ref().map(|b| RawAntiRollBar {
+            axis: b.axis.iter().map(|p| name(p)).collect(),
+            arm: name(&b.arm),
+            link: b.link.clone(),
+            rate: b.rate,
+        }),
         rack: spec.rack.as_ref().map(|r| RawRack {
             direction: vec![r.direction.x, r.direction.y, r.direction.z],
             points: r.points.clone(),

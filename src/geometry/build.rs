@@ -6,12 +6,12 @@
 //! design.
 
 use super::error::{
-    CG_HEIGHT_RANGE_MM, C_FACTOR_RANGE_MM, MAX_COORDINATE_MM, MAX_LOAD_N, MAX_RADIUS_MM,
-    MAX_RATE_N_PER_MM, MAX_STATIC_ANGLE_DEG, MIN_RADIUS_MM, WHEELBASE_RANGE_MM,
+    CG_HEIGHT_RANGE_MM, C_FACTOR_RANGE_MM, MAX_BAR_RATE_NM_PER_DEG, MAX_COORDINATE_MM, MAX_LOAD_N,
+    MAX_RADIUS_MM, MAX_RATE_N_PER_MM, MAX_STATIC_ANGLE_DEG, MIN_RADIUS_MM, WHEELBASE_RANGE_MM,
 };
 use super::family::shared_joints;
 use super::model::Structure;
-use super::spec::{AxisSpec, GeometrySpec, MountSpec, RodSpec};
+use super::spec::{AxisSpec, GeometrySpec, MountSpec, PushrodSpec, RockerSpec, RodSpec};
 use super::{
     Family, Geometry, GeometryError, HardPoint, Hinge, PointId, Pushrod, Rocker, Rod, Spring,
     SpringMount, Strut, Vehicle, Wheel, WheelAxis,
@@ -282,33 +282,106 @@ fn elements(b: &mut Builder, spec: &GeometrySpec) -> Result<Elements, GeometryEr
     Ok(el)
 }
 
+/// A rocker to build, with the keys its names came from.
+struct RockerEntry {
+    spec: RockerSpec,
+    key: String,
+    /// The key of every point (an anti-roll bar's one arm end), else
+    /// `key.points[j]`.
+    points_key: Option<String>,
+}
+
+/// A rod to a rocker to build, with its keys; `on_part`: its outer end may
+/// be on an earlier rocker (an anti-roll bar's drop link).
+struct RodEntry {
+    spec: PushrodSpec,
+    outer_key: String,
+    rocker_key: String,
+    on_part: bool,
+}
+
+/// The rockers (and an anti-roll bar's arm, last) with their rods.
+fn rocker_entries(spec: &GeometrySpec) -> (Vec<RockerEntry>, Vec<RodEntry>) {
+    let mut rockers: Vec<RockerEntry> = spec
+        .rockers
+        .iter()
+        .enumerate()
+        .map(|(k, r)| RockerEntry {
+            spec: r.clone(),
+            key: format!("rockers[{k}]"),
+            points_key: None,
+        })
+        .collect();
+    let mut rods: Vec<RodEntry> = spec
+        .pushrods
+        .iter()
+        .enumerate()
+        .map(|(i, p)| RodEntry {
+            spec: p.clone(),
+            outer_key: format!("pushrods[{i}].outer"),
+            rocker_key: format!("pushrods[{i}].rocker"),
+            on_part: false,
+        })
+        .collect();
+    if let Some(bar) = &spec.anti_roll_bar {
+        rockers.push(RockerEntry {
+            spec: RockerSpec {
+                name: ANTI_ROLL_BAR.into(),
+                axis: bar.axis.clone(),
+                points: vec![bar.arm.clone()],
+            },
+            key: "anti_roll_bar".into(),
+            points_key: Some("anti_roll_bar.arm".into()),
+        });
+        rods.push(RodEntry {
+            spec: PushrodSpec {
+                name: DROP_LINK.into(),
+                outer: bar.link.clone(),
+                rocker: bar.arm.clone(),
+            },
+            outer_key: "anti_roll_bar.link".into(),
+            rocker_key: "anti_roll_bar.arm".into(),
+            on_part: true,
+        });
+    }
+    (rockers, rods)
+}
+
+/// The anti-roll bar's arm, as a rocker's name.
+pub(crate) const ANTI_ROLL_BAR: &str = "anti-roll bar";
+/// Its drop link, as a pushrod's name.
+pub(crate) const DROP_LINK: &str = "drop link";
+
 /// The rockers and their pushrods: each rocker a free body (1, 2, … after
 /// the knuckle) on a chassis hinge, its points fixed to it; each pushrod
-/// from a knuckle or arm point to a rocker point. Their joints follow the
-/// knuckle's (`first_joint` on): the rockers' hinges, then the pushrods.
+/// from a knuckle or arm point to a rocker point. An anti-roll bar's arm is
+/// one more such body, last, on the bar's axis, driven by its drop link
+/// (which may start on a rocker). Their joints follow the knuckle's
+/// (`first_joint` on): the rockers' hinges, then the rods.
 fn rockers(
     b: &mut Builder,
     spec: &GeometrySpec,
     el: &Elements,
     first_joint: usize,
 ) -> Result<(Vec<Rocker>, Vec<Pushrod>), GeometryError> {
-    if spec.rockers.len() >= MAX_BODIES {
+    let (entries, rod_entries) = rocker_entries(spec);
+    if entries.len() >= MAX_BODIES {
         return Err(GeometryError::TooManyRockers {
-            found: spec.rockers.len(),
+            found: entries.len(),
             max: MAX_BODIES - 1,
             bodies: MAX_BODIES,
         });
     }
     let mut rockers = Vec::new();
-    for (k, r) in spec.rockers.iter().enumerate() {
-        let key = format!("rockers[{k}]");
+    for (k, e) in entries.iter().enumerate() {
+        let (r, key) = (&e.spec, &e.key);
         let mut axis = [PointId(0); 2];
         for (j, name) in r.axis.iter().enumerate() {
             let id = b.id(&format!("{key}.axis[{j}]"), name)?;
             b.assign(
                 id,
                 Role::Body,
-                format!("an axis point of rocker \"{}\"", r.name),
+                format!("an axis point of {}", describe("rocker", &r.name)),
             )?;
             b.joint[id.0] = true;
             axis[j] = id;
@@ -322,11 +395,15 @@ fn rockers(
         }
         let mut points = Vec::new();
         for (j, name) in r.points.iter().enumerate() {
-            let id = b.id(&format!("{key}.points[{j}]"), name)?;
+            let pk = e
+                .points_key
+                .clone()
+                .unwrap_or_else(|| format!("{key}.points[{j}]"));
+            let id = b.id(&pk, name)?;
             b.assign(
                 id,
                 Role::Part(k + 1),
-                format!("a point of rocker \"{}\"", r.name),
+                format!("a point of {}", describe("rocker", &r.name)),
             )?;
             points.push(id);
         }
@@ -340,33 +417,35 @@ fn rockers(
         });
     }
     let mut rods = Vec::new();
-    for (i, p) in spec.pushrods.iter().enumerate() {
-        let key = format!("pushrods[{i}]");
-        let outer = b.id(&format!("{key}.outer"), &p.outer)?;
+    for (i, e) in rod_entries.iter().enumerate() {
+        let p = &e.spec;
+        let outer = b.id(&e.outer_key, &p.outer)?;
+        let bar_body = entries.len();
         let arm = match b.role(outer) {
             None => {
                 b.assign(
                     outer,
                     Role::Knuckle,
-                    format!("the wheel end of pushrod \"{}\"", p.name),
+                    format!("the wheel end of {}", describe("pushrod", &p.name)),
                 )?;
                 None
             }
             Some(Role::Knuckle) => None,
             Some(Role::Arm(a)) => Some(a),
+            Some(Role::Part(k)) if e.on_part && k < bar_body => None,
             Some(r) => {
                 return Err(GeometryError::PushrodOuter {
-                    key: format!("{key}.outer"),
+                    key: e.outer_key.clone(),
                     name: p.outer.clone(),
                     rod: p.name.clone(),
                     role: format!("a {} point", r.name()),
                 })
             }
         };
-        let rocker = b.id(&format!("{key}.rocker"), &p.rocker)?;
+        let rocker = b.id(&e.rocker_key, &p.rocker)?;
         if !matches!(b.role(rocker), Some(Role::Part(_))) {
             return Err(GeometryError::PushrodRocker {
-                key: format!("{key}.rocker"),
+                key: e.rocker_key.clone(),
                 name: p.rocker.clone(),
                 rod: p.name.clone(),
             });
@@ -375,13 +454,16 @@ fn rockers(
         b.joint[rocker.0] = true;
         if (b.pos(outer) - b.pos(rocker)).norm() < MIN_DISTANCE_MM {
             return Err(GeometryError::CoincidentJoints {
-                key,
+                key: e.outer_key.clone(),
                 element: p.name.clone(),
                 point: arr(&b.pos(outer)),
             });
         }
         // A rod on the knuckle acts on the arm whose outer joint is nearest.
         let arm = arm.or_else(|| {
+            if matches!(b.role(outer), Some(Role::Part(_))) {
+                return None;
+            }
             let d = |a: &Arm| (b.pos(a.outer) - b.pos(outer)).norm();
             (0..el.arms.len()).min_by(|x, y| d(&el.arms[*x]).total_cmp(&d(&el.arms[*y])))
         });
@@ -390,7 +472,7 @@ fn rockers(
             outer,
             rocker,
             arm,
-            joint: first_joint + spec.rockers.len() + i,
+            joint: first_joint + entries.len() + i,
         });
     }
     for r in &rockers {
@@ -406,6 +488,15 @@ fn rockers(
         }
     }
     Ok((rockers, rods))
+}
+
+/// `kind "name"` (rocker "front"), or the anti-roll bar's arm or drop link.
+fn describe(kind: &str, name: &str) -> String {
+    if name == ANTI_ROLL_BAR || name == DROP_LINK {
+        format!("the {name}")
+    } else {
+        format!("{kind} \"{name}\"")
+    }
 }
 
 /// The knuckle's five equations, counted with the elements named.
@@ -846,6 +937,11 @@ impl Geometry {
         if let Some(v) = &spec.vehicle {
             check_vehicle(v)?;
         }
+        if let Some(rate) = spec.anti_roll_bar.as_ref().and_then(|b| b.rate) {
+            if !(rate.is_finite() && rate > 0.0 && rate <= MAX_BAR_RATE_NM_PER_DEG) {
+                return Err(GeometryError::BarRate(rate));
+            }
+        }
         if let Some(c) = spec.c_factor {
             if spec.rack.is_none() {
                 return Err(GeometryError::CFactorWithoutRack(c));
@@ -904,6 +1000,7 @@ impl Geometry {
             arm_specs: spec.arms.clone(),
             hinge_specs: spec.hinges.clone(),
             rocker_specs: spec.rockers.clone(),
+            bar_spec: spec.anti_roll_bar.clone(),
             c_factor: spec.c_factor,
             pushrod_specs: spec.pushrods.clone(),
         };

@@ -17,6 +17,9 @@ pub const CG_HEIGHT_RANGE_MM: (f64, f64) = (50.0, 5_000.0);
 /// The rack travel per pinion turn accepted, mm (a quick kart's rack to a
 /// truck's slow box).
 pub const C_FACTOR_RANGE_MM: (f64, f64) = (5.0, 500.0);
+/// Largest anti-roll-bar torsional rate accepted, N·m/deg (a truck's bar
+/// is ~100).
+pub const MAX_BAR_RATE_NM_PER_DEG: f64 = 1e5;
 /// Largest spring rate accepted, N/mm.
 pub const MAX_RATE_N_PER_MM: f64 = 1e6;
 /// Largest corner load accepted, N.
@@ -141,6 +144,8 @@ pub enum GeometryError {
     SteeringAxisDegenerate(String, String),
     #[error("`steering.c_factor` = {0:?}: the rack's travel per steering-wheel turn must be a finite number in [{lo}, {hi}] mm", lo = C_FACTOR_RANGE_MM.0, hi = C_FACTOR_RANGE_MM.1)]
     CFactor(f64),
+    #[error("`anti_roll_bar.rate` = {0:?}: the bar's torsional rate must be a finite number in (0, {MAX_BAR_RATE_NM_PER_DEG:e}] N·m/deg")]
+    BarRate(f64),
     #[error("`steering.c_factor` = {0:?}: a c-factor needs a [rack] (the steering-wheel angle is the rack's travel per turn)")]
     CFactorWithoutRack(f64),
     #[error("`steering.toe_link` = \"{0}\": no link of that name; valid: {1}")]

@@ -39,8 +39,8 @@ pub use family::{Family, TRAILING_AXIS_DEG};
 pub use model::Geometry;
 pub use point::HardPoint;
 pub use spec::{
-    ArmSpec, AxisSpec, GeometrySpec, HingeSpec, MountSpec, PushrodSpec, RackSpec, RockerSpec,
-    RodSpec, SpringSpec, StrutSpec, WheelSpec,
+    AntiRollBarSpec, ArmSpec, AxisSpec, GeometrySpec, HingeSpec, MountSpec, PushrodSpec, RackSpec,
+    RockerSpec, RodSpec, SpringSpec, StrutSpec, WheelSpec,
 };
 pub use spring::{Spring, SpringMount};
 pub use vehicle::{Axle, Mounting, Vehicle};

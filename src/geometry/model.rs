@@ -44,6 +44,7 @@ pub(crate) struct Structure {
     pub arm_specs: Vec<super::ArmSpec>,
     pub hinge_specs: Vec<HingeSpec>,
     pub rocker_specs: Vec<super::RockerSpec>,
+    pub bar_spec: Option<super::AntiRollBarSpec>,
     /// Rack travel per pinion turn, mm.
     pub c_factor: Option<f64>,
     pub pushrod_specs: Vec<super::PushrodSpec>,
@@ -155,13 +156,22 @@ impl Geometry {
     pub fn c_factor(&self) -> Option<f64> {
         self.s.c_factor
     }
-    /// The rockers (each a free body after the knuckle).
+    /// The rockers (each a free body after the knuckle; an anti-roll bar's
+    /// arm is not one of them).
     pub fn rockers(&self) -> &[Rocker] {
-        &self.s.rockers
+        let n = self.s.rockers.len() - usize::from(self.s.bar_spec.is_some());
+        &self.s.rockers[..n]
     }
     /// The pushrods and pullrods, one per rocker.
     pub fn pushrods(&self) -> &[Pushrod] {
-        &self.s.pushrods
+        let n = self.s.pushrods.len() - usize::from(self.s.bar_spec.is_some());
+        &self.s.pushrods[..n]
+    }
+    /// A U-bar: this side's arm (a body on the bar's axis, the last), its
+    /// drop link and its torsional rate (N·m/deg), when there is one.
+    pub fn anti_roll_bar(&self) -> Option<(&Rocker, &Pushrod, Option<f64>)> {
+        let spec = self.s.bar_spec.as_ref()?;
+        Some((self.s.rockers.last()?, self.s.pushrods.last()?, spec.rate))
     }
     /// The bodies and joints.
     pub fn mechanism(&self) -> &Mechanism {
@@ -451,6 +461,7 @@ impl Geometry {
             hinges: s.hinge_specs.clone(),
             rockers: s.rocker_specs.clone(),
             pushrods: s.pushrod_specs.clone(),
+            anti_roll_bar: s.bar_spec.clone(),
             rack: self.rack().map(|r| RackSpec {
                 direction: r.direction,
                 points: r.points.iter().map(|p| name_of(*p)).collect(),

@@ -62,6 +62,22 @@ pub struct PushrodSpec {
     pub rocker: String,
 }
 
+/// A U-shaped anti-roll bar: a torsion bar on a chassis axis running
+/// across the car, an arm at each end and a drop link from each arm to the
+/// suspension. Given for this corner (the other side is its mirror image):
+/// the bar's axis, this side's arm end and the drop link's other end.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AntiRollBarSpec {
+    /// Two chassis points on the bar's axis (its bearing on this side first).
+    pub axis: [String; 2],
+    /// The end of this side's arm (the drop link's bar end).
+    pub arm: String,
+    /// The drop link's other end: a knuckle, arm or rocker point.
+    pub link: String,
+    /// Torsional rate of the bar, N·m per degree of twist (optional).
+    pub rate: Option<f64>,
+}
+
 /// A steering rack.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RackSpec {
@@ -129,6 +145,8 @@ pub struct GeometrySpec {
     pub rockers: Vec<RockerSpec>,
     /// Pushrods and pullrods (`[[pushrods]]`), one per rocker.
     pub pushrods: Vec<PushrodSpec>,
+    /// A U-bar (`[anti_roll_bar]`): its arm is one more moving body, last.
+    pub anti_roll_bar: Option<AntiRollBarSpec>,
     pub rack: Option<RackSpec>,
     /// Without a rack: the link whose chassis point moves laterally for the
     /// virtual steering axis (default: the link named like a toe or tie rod).

@@ -174,6 +174,7 @@ pub fn geometry_spec(b: &BuildInput) -> GeometrySpec {
         hinges: Vec::new(),
         rockers: Vec::new(),
         pushrods: Vec::new(),
+        anti_roll_bar: None,
         rack,
         toe_link: None,
         c_factor: None,

@@ -34,6 +34,8 @@ pub enum Group {
     Strut,
     /// Needs a rocker (and, for the pushrod's angle, an arm).
     Rocker,
+    /// Needs an anti-roll bar (its stiffness its rate, its share a spring rate too).
+    AntiRollBar,
     /// Needs a physical steering axis.
     SteeringAxis,
     /// Needs a steering input.
@@ -167,6 +169,10 @@ catalogue! {
     MotionRatioSecant => "motion_ratio_secant", "motion_ratio_secant", "-", Spring, "motion ratio, secant from design (wheel per spring travel, -)", "Wheel travel from design per coil-over compression from design, travel / (L₀ − L) (L₀ the design length); at design its limit, the instantaneous ratio; empty where the coil-over is back at its design length.";
     StrutLength => "strut_length_mm", "strut_length", "mm", Strut, "strut length (mm)", "Distance from the strut bottom to the top mount along the strut axis.";
     RockerAngle => "rocker_angle_deg", "rocker_angle", "deg", Rocker, "rocker angle (deg, + as bump turns it)", "Rotation of the first rocker about its hinge axis from design, + in the sense bump travel turns it at design (so a mirror image reads alike).";
+    ArbArmAngle => "arb_arm_angle_deg", "arb_arm_angle", "deg", AntiRollBar, "anti-roll-bar arm angle (deg, + as bump turns it)", "Rotation of this side's anti-roll-bar arm about the bar's axis from design, + in the sense bump travel turns it at design.";
+    ArbRollTwist => "arb_roll_twist_deg_per_mm", "arb_roll_twist", "deg/mm", AntiRollBar, "anti-roll-bar twist in roll (deg per mm of wheel travel)", "Twist of the U-bar (this arm's angle less the other's) per mm of this wheel's travel in roll at this heave position (the other wheel moving the opposite way): twice the arm's rate d(angle)/d(travel); in heave a U-bar does not twist.";
+    ArbRollStiffness => "arb_roll_stiffness_nm_per_deg", "arb_roll_stiffness", "N·m/deg", AntiRollBar, "anti-roll-bar roll stiffness (N·m/deg)", "Roll stiffness the bar adds to the axle (the corner and its mirror rolled at this heave position as `hpopt roll` rolls them, tyres rigid): rate × (d twist / d roll)², d twist / d roll = arb_roll_twist × ds/dφ, ds/dφ = y/z' the travel per radian of roll (y the contact point's distance from the centre plane, z' its rise per mm of travel; ≈ half the track).";
+    ArbRollShare => "arb_roll_share_pct", "arb_roll_share", "%", AntiRollBar, "anti-roll bar's share of the axle's roll stiffness (%)", "100 × the bar's roll stiffness / (the bar's + the springs'), the springs' 2 × wheel rate × (ds/dφ)² (Milliken & Milliken, Race Car Vehicle Dynamics, ch. 16: the roll rate of an axle's springs, with the track's half exact for this suspension; tyres rigid).";
     PushrodArmAngle => "pushrod_arm_angle_deg", "pushrod_arm_angle", "deg", Rocker, "pushrod angle to its arm (deg, + rocker end above)", "Angle between the first pushrod or pullrod and the plane of the arm it acts on (the arm carrying its wheel end, or for a rod on the knuckle the arm whose outer ball joint is nearest), + when its rocker end lies above that plane (a pushrod on a lower arm: +; a pullrod from an upper arm: −).";
     Caster => "caster_deg", "caster", "deg", SteeringAxis, "caster (deg, + top rearward)", "Castor angle (ISO 8855:2011 §7.2.2): the steering axis in the side view against the vertical, + top rearward.";
     KingpinInclination => "kingpin_inclination_deg", "kingpin_inclination", "deg", SteeringAxis, "kingpin inclination (deg, + top inboard)", "Kingpin inclination angle (ISO 8855:2011 §7.2.5): the steering axis in the front view against the vertical, + top inboard.";
@@ -242,6 +248,14 @@ impl Metric {
         match self.info().group {
             Group::Input => self != Metric::Rack || geo.rack().is_some(),
             Group::Wheel if self == Metric::CamberEq13 => geo.wheel().radius > 0.0,
+            Group::AntiRollBar => match (self, geo.anti_roll_bar()) {
+                (_, None) => false,
+                (Metric::ArbRollStiffness, Some(b)) => b.2.is_some(),
+                (Metric::ArbRollShare, Some(b)) => {
+                    b.2.is_some() && geo.spring().is_some_and(|s| s.rate.is_some())
+                }
+                _ => true,
+            },
             Group::Rocker => match self {
                 Metric::PushrodArmAngle => geo.pushrods().first().is_some_and(|p| p.arm.is_some()),
                 _ => !geo.rockers().is_empty(),
@@ -284,6 +298,7 @@ impl Metric {
             Group::VirtualAxis => "the geometry has no steering input (a [rack], or a link named like a toe link)",
             Group::Anti => "the [vehicle] table does not make it meaningful (anti_dive: front axle; anti_lift: rear axle, or a driven front axle; anti_squat: a driven rear axle)",
             Group::Input => "the geometry has no [rack]",
+            Group::AntiRollBar => "the geometry has no [anti_roll_bar] (its stiffness needs its `rate`, its share also a [spring] `rate`)",
             Group::Rocker => "the geometry has no [[rockers]] with a pushrod (the pushrod's angle to its arm also needs [[arms]])",
             Group::Wheel => "the wheel radius is 0 (Eq. 13 divides by it)",
             _ => "",

@@ -193,7 +193,8 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
             set(Metric::StrutLength, length);
         }
     }
-    if groups.has(Group::Spring) {
+    let mut wheel_rate = None;
+    if groups.has(Group::Spring) || groups.has(Group::AntiRollBar) {
         if let Some(sp) = geo.spring() {
             let dp = |id: crate::geometry::PointId| inp.design.points[id.index()];
             // (C, L, installation ratio, design length L₀)
@@ -226,33 +227,63 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
                     }
                 },
             };
-            set(Metric::SpringPointX, point.x);
-            set(Metric::SpringPointY, point.y);
-            set(Metric::SpringPointZ, point.z);
-            set(Metric::SpringLength, length);
-            set(Metric::MotionRatio, ratio);
-            set(Metric::InstallationRatio, ratio);
-            let defined = |v: S| {
-                if v.re().is_finite() {
-                    v
-                } else {
-                    S::cst(f64::NAN)
+            wheel_rate = sp.rate.map(|k| ratio * ratio * k);
+            // Without the spring's group only the wheel rate was wanted (an
+            // anti-roll bar's share).
+            if groups.has(Group::Spring) {
+                set(Metric::SpringPointX, point.x);
+                set(Metric::SpringPointY, point.y);
+                set(Metric::SpringPointZ, point.z);
+                set(Metric::SpringLength, length);
+                set(Metric::MotionRatio, ratio);
+                set(Metric::InstallationRatio, ratio);
+                let defined = |v: S| {
+                    if v.re().is_finite() {
+                        v
+                    } else {
+                        S::cst(f64::NAN)
+                    }
+                };
+                set(
+                    Metric::MotionRatioInstantaneous,
+                    defined(S::cst(1.0) / ratio),
+                );
+                set(
+                    Metric::MotionRatioSecant,
+                    defined(spring::secant_motion_ratio(
+                        inp.travel,
+                        length0 - length,
+                        ratio,
+                    )),
+                );
+                if let Some(rate) = sp.rate {
+                    set(Metric::WheelRate, ratio * ratio * rate);
                 }
-            };
-            set(
-                Metric::MotionRatioInstantaneous,
-                defined(S::cst(1.0) / ratio),
-            );
-            set(
-                Metric::MotionRatioSecant,
-                defined(spring::secant_motion_ratio(
-                    inp.travel,
-                    length0 - length,
-                    ratio,
-                )),
-            );
-            if let Some(rate) = sp.rate {
-                set(Metric::WheelRate, ratio * ratio * rate);
+            }
+        }
+    }
+    if groups.has(Group::AntiRollBar) {
+        if let Some((arm, _, rate)) = geo.anti_roll_bar() {
+            let ang = rocker::angle(inp, arm);
+            set(Metric::ArbArmAngle, deg(ang));
+            let twist = deg(rocker::angle_rate(inp, arm)) * S::cst(2.0);
+            set(Metric::ArbRollTwist, twist);
+            if let Some(k) = rate {
+                // Travel per radian of roll at this heave position, ds/dφ =
+                // y/z' ([`roll`]'s opposite travel: y the contact point's
+                // distance from the centre plane, z' its rise per mm).
+                let n_dot =
+                    wheel::lowest_point_rate(&bump.velocity_of(&w, &c), &a, &a_dot, &ax.up, r);
+                let per_rad = dot(&n, &o) / dot(&n_dot, &up);
+                // d twist / d roll, deg/deg.
+                let per_roll = twist * per_rad / S::cst(DEG_PER_RAD);
+                let bar = per_roll * per_roll * S::cst(k);
+                set(Metric::ArbRollStiffness, bar);
+                if let Some(kw) = wheel_rate {
+                    // Both springs: 2·k_w·(ds/dφ)² N·mm/rad², as N·m/deg.
+                    let springs = kw * per_rad * per_rad * S::cst(2.0 / DEG_PER_RAD / 1000.0);
+                    set(Metric::ArbRollShare, bar / (bar + springs) * S::cst(100.0));
+                }
             }
         }
     }

@@ -32,6 +32,16 @@ pub fn angle<S: Real>(inp: &StepInput<S>, r: &Rocker) -> S {
     dot(&u, &cross(&n, &rn)).atan2(dot(&n, &rn)) * S::cst(r.sense)
 }
 
+/// The rocker's angle per mm of travel, rad/mm (its bump twist about its
+/// axis, signed like [`angle`]).
+pub fn angle_rate<S: Real>(inp: &StepInput<S>, r: &Rocker) -> S {
+    let p = |k: usize| inp.design.points[r.axis[k].index()];
+    let u0 = normalize(&(p(1) - p(0)));
+    // The axis now (the hinge keeps it; turned for rounding's sake).
+    let u = inp.poses[r.body].rot * u0;
+    dot(&inp.bumps[r.body].angular, &u) * S::cst(r.sense)
+}
+
 /// The rod's angle to the plane of `arm`, radians.
 pub fn rod_arm_angle<S: Real>(pl: &Placement<S>, rod: &Pushrod, arm: &Arm, up: &Vector3<f64>) -> S {
     let d = pl.point(rod.rocker) - pl.point(rod.outer);

@@ -26,15 +26,17 @@ pub fn reference() -> GeometryFile {
     load("five_link.toml")
 }
 
-/// The shipped geometry of every family and layout (the last: a double
-/// wishbone whose coil-over a pullrod and a rocker work).
-pub const FAMILIES: [&str; 6] = [
+/// The shipped geometry of every family and layout (the last two: a double
+/// wishbone whose coil-over a pullrod and a rocker work, and the same with
+/// a U-shaped anti-roll bar on the rockers).
+pub const FAMILIES: [&str; 7] = [
     "five_link.toml",
     "double_wishbone.toml",
     "macpherson.toml",
     "trailing_arm.toml",
     "semi_trailing.toml",
     "fsae_front.toml",
+    "fsae_front_arb.toml",
 ];
 
 pub fn text(name: &str) -> String {
