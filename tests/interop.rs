@@ -49,8 +49,14 @@ fn same_curves(what: &str, a: &Geometry, b: &Geometry, spec: &SweepSpec) {
         if !m.available(b) {
             continue;
         }
+        // The steer rate is per mm of rack along each file's own rack
+        // direction (the importer's points +y on either side, a mirror -y).
+        let sense = |g: &Geometry| match (m, g.rack()) {
+            (Metric::SteerRate, Some(r)) => r.direction.dot(&g.frame().left()).signum(),
+            _ => 1.0,
+        };
         for (x, y) in ra.iter().zip(&rb) {
-            let (u, v) = (x[m], y[m]);
+            let (u, v) = (x[m] * sense(a), y[m] * sense(b));
             if u.is_nan() || v.is_nan() {
                 assert!(
                     u.is_nan() && v.is_nan(),
