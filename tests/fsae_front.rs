@@ -315,3 +315,42 @@ fn a_rocker_the_file_gets_wrong_is_refused_by_name() {
         }
     }
 }
+
+#[test]
+fn a_coil_over_at_its_dead_point_is_reported_not_divided_by() {
+    // The coil-over's body end moved square to its rocker end's path: the
+    // coil-over stops at design and reverses through it.
+    let text = common::edited_of(
+        "fsae_front.toml",
+        "spring_chassis = [-222.0, 141.0, 65.52]",
+        "spring_chassis = [-55.5, 43.53, 198.84]",
+    );
+    let f = common::parse(&text).expect("a valid corner");
+    let r = hpopt::analysis::sweep::sweep(&f, &Default::default()).expect("sweeps");
+    let rev = &r.summary.coil_over_reversals;
+    assert_eq!(rev.len(), 1, "{rev:?}");
+    assert!(
+        rev[0][0] <= 0.0 && rev[0][1] >= 0.0 && rev[0][1] - rev[0][0] <= 1.0,
+        "{rev:?}"
+    );
+    assert!(
+        r.text().contains("the coil-over stops and reverses"),
+        "{}",
+        r.text()
+    );
+    // Either side of it the ratios have opposite signs and are finite.
+    let ir: Vec<f64> = r
+        .rows
+        .iter()
+        .map(|x| x[Metric::InstallationRatio])
+        .collect();
+    assert!(ir[0] * ir[60] < 0.0);
+    for x in &r.rows {
+        let mr = x[Metric::MotionRatioInstantaneous];
+        assert!(mr.is_finite() || x[Metric::InstallationRatio] == 0.0);
+    }
+    // The shipped corner has none.
+    let r = hpopt::analysis::sweep::sweep(&common::load("fsae_front.toml"), &Default::default())
+        .expect("sweeps");
+    assert!(r.summary.coil_over_reversals.is_empty());
+}

@@ -468,6 +468,11 @@ fn item_10_a_spring_that_does_not_move_with_the_wheel_is_named_not_a_nan_load() 
     // an infinity.
     let o = common::hpopt(d, &["sweep", "five_link.toml", "--out", "sw"]);
     assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let said = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        said.contains("the coil-over stops and reverses between -100.000 and +100.000 mm"),
+        "{said}"
+    );
     let csv = std::fs::read_to_string(d.join("sw/sweep.csv")).expect("sweep.csv");
     let header: Vec<&str> = csv.lines().next().expect("header").split(',').collect();
     let col = |n: &str| header.iter().position(|h| *h == n).expect(n);

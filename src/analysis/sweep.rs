@@ -84,6 +84,11 @@ pub struct SweepSummary {
     /// Steps whose front- or side-view instant centre is at infinity (empty cells).
     pub instant_centre_at_infinity: usize,
     pub velocity_method_drift: Vec<Drift>,
+    /// Where the coil-over stops and reverses (its installation ratio 0 or
+    /// changing sign between two steps: a rocker at a dead point), travel
+    /// mm: the wheel-per-spring motion ratio is unbounded there.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub coil_over_reversals: Vec<[f64; 2]>,
     /// With a rack: both wheels on it.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub axle_steer: Option<AxleSteerSummary>,
@@ -183,6 +188,34 @@ impl SweepResult {
     }
 }
 
+/// The travels between which the installation ratio is 0 or changes sign
+/// (a run of steps where it is exactly 0 is one range).
+pub fn reversals(rows: &[MetricRow]) -> Vec<[f64; 2]> {
+    let ir = |j: usize| rows[j][Metric::InstallationRatio];
+    let travel = |j: usize| rows[j][Metric::Travel];
+    // Step ranges [i, k] of a zero or a change of sign, merged when they touch.
+    let mut ranges: Vec<[usize; 2]> = Vec::new();
+    for j in 0..rows.len() {
+        let event = if ir(j) == 0.0 {
+            Some([j, j])
+        } else if j + 1 < rows.len() && ir(j) * ir(j + 1) < 0.0 {
+            Some([j, j + 1])
+        } else {
+            None
+        };
+        if let Some(e) = event {
+            match ranges.last_mut() {
+                Some(last) if e[0] <= last[1] + 1 => last[1] = last[1].max(e[1]),
+                _ => ranges.push(e),
+            }
+        }
+    }
+    ranges
+        .iter()
+        .map(|[i, k]| [travel(*i), travel(*k)])
+        .collect()
+}
+
 fn summary(r: &SweepResult) -> SweepSummary {
     let geo = &r.geometry;
     let cols = r.columns();
@@ -219,6 +252,11 @@ fn summary(r: &SweepResult) -> SweepSummary {
             .map(|m| extremes(&r.rows, *m))
             .collect(),
         instant_centre_at_infinity: ic_inf,
+        coil_over_reversals: if cols.contains(&Metric::InstallationRatio) {
+            reversals(&r.rows)
+        } else {
+            Vec::new()
+        },
         axle_steer: r.axle.as_ref().map(|rows| {
             let data = AxleData::of(geo, &r.design);
             let centre = rows
@@ -357,6 +395,7 @@ pub fn sweep(file: &GeometryFile, o: &SweepOptions) -> Result<SweepResult, Analy
             extremes: Vec::new(),
             instant_centre_at_infinity: 0,
             velocity_method_drift: Vec::new(),
+            coil_over_reversals: Vec::new(),
             axle_steer: None,
         },
     };

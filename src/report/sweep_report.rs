@@ -51,6 +51,17 @@ impl SweepResult {
                 s.instant_centre_at_infinity
             );
         }
+        for [a, b] in &s.coil_over_reversals {
+            let at = if a == b {
+                format!("at {a:+.3} mm")
+            } else {
+                format!("between {a:+.3} and {b:+.3} mm")
+            };
+            let _ = writeln!(
+                t,
+                "the coil-over stops and reverses {at} of travel (installation ratio 0: a rocker at its dead point); the motion ratio is unbounded there (empty where it is exactly 0)"
+            );
+        }
         if let Some(a) = &s.axle_steer {
             let mut line = format!("axle on the rack (track {} mm", fixed(a.track_mm, 1));
             if let Some(r) = a.steering_ratio_at_centre {
