@@ -137,6 +137,7 @@
 //!     rockers: vec![],
 //!     pushrods: vec![],
 //!     anti_roll_bar: None,
+//!     driveshaft: None,
 //!     rack: None,
 //!     toe_link: None,
 //!     c_factor: None,

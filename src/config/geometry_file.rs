@@ -16,9 +16,9 @@ use super::text::{number, parse_toml, read_text, vec3, vec3_value, Raw};
 use super::ConfigError;
 use crate::conventions::Frame;
 use crate::geometry::{
-    AntiRollBarSpec, ArmSpec, AxisSpec, Axle, Geometry, GeometrySpec, HingeSpec, MountSpec,
-    Mounting, PushrodSpec, RackSpec, RockerSpec, RodSpec, SpringSpec, StrutSpec, Vehicle,
-    WheelSpec,
+    AntiRollBarSpec, ArmSpec, AxisSpec, Axle, DriveshaftSpec, Geometry, GeometrySpec, HingeSpec,
+    MountSpec, Mounting, PushrodSpec, RackSpec, RockerSpec, RodSpec, SpringSpec, StrutSpec,
+    Vehicle, WheelSpec,
 };
 use crate::kinematics::SweepSpec;
 use nalgebra::Vector3;
@@ -472,6 +472,17 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
             rocker: p.rocker.clone(),
         });
     }
+    let driveshaft = match &raw.driveshaft {
+        None => None,
+        Some(d) => Some(DriveshaftSpec {
+            inboard: pts.resolve("driveshaft.inboard", &d.inboard, "driveshaft.inboard")?,
+            outboard: pts.resolve("driveshaft.outboard", &d.outboard, "driveshaft.outboard")?,
+            inboard_axis: match &d.inboard_axis {
+                None => None,
+                Some(a) => Some(vec3(path, "driveshaft.inboard_axis", a)?),
+            },
+        }),
+    };
     let anti_roll_bar = match &raw.anti_roll_bar {
         None => None,
         Some(b) => {
@@ -651,6 +662,7 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
         rockers,
         pushrods,
         anti_roll_bar,
+        driveshaft,
         rack,
         toe_link: raw.steering.as_ref().and_then(|s| s.toe_link.clone()),
         c_factor: raw.steering.as_ref().and_then(|s| s.c_factor),

@@ -31,6 +31,8 @@ pub struct RawGeometryFile {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub anti_roll_bar: Option<RawAntiRollBar>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub driveshaft: Option<RawDriveshaft>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rack: Option<RawRack>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub steering: Option<RawSteering>,
@@ -150,6 +152,18 @@ pub struct RawPushrod {
     pub outer: RawPoint,
     /// The rocker end: a point of a rocker.
     pub rocker: String,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawDriveshaft {
+    /// The inboard joint's centre (a body point).
+    pub inboard: RawPoint,
+    /// The outboard joint's centre (a knuckle point).
+    pub outboard: RawPoint,
+    /// The inboard joint's axis [x, y, z] (default: lateral).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inboard_axis: Option<Vec<f64>>,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]

@@ -3,9 +3,9 @@
 //! point by name in `[points]`, full precision) and the same study.
 
 use super::raw::{
-    RawAntiRollBar, RawArm, RawGeometryFile, RawHinge, RawLink, RawPoint, RawPushrod, RawRack,
-    RawRocker, RawRoll, RawSpring, RawSteering, RawSteeringAxis, RawStrut, RawSuspension, RawSweep,
-    RawVehicle, RawWheel,
+    RawAntiRollBar, RawArm, RawDriveshaft, RawGeometryFile, RawHinge, RawLink, RawPoint,
+    RawPushrod, RawRack, RawRocker, RawRoll, RawSpring, RawSteering, RawSteeringAxis, RawStrut,
+    RawSuspension, RawSweep, RawVehicle, RawWheel,
 };
 use super::study_file::{RawConstraint, RawObjective, RawSolver, RawStudy, RawTerm, RawVariable};
 use crate::geometry::{AxisSpec, Axle, Geometry, MountSpec, Mounting};
@@ -120,6 +120,11 @@ pub fn geometry_to_raw(
                 rocker: p.rocker.clone(),
             })
             .collect(),
+        driveshaft: spec.driveshaft.as_ref().map(|d| RawDriveshaft {
+            inboard: name(&d.inboard),
+            outboard: name(&d.outboard),
+            inboard_axis: d.inboard_axis.map(|a| vec![a.x, a.y, a.z]),
+        }),
         anti_roll_bar: spec.anti_roll_bar.as_ref().map(|b| RawAntiRollBar {
             axis: b.axis.iter().map(|p| name(p)).collect(),
             arm: name(&b.arm),

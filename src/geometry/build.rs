@@ -703,6 +703,53 @@ fn spring(
     }))
 }
 
+/// The half-shaft: its inboard joint on the body, its outboard one on the
+/// knuckle, the inboard joint's axis turned outward.
+fn driveshaft(
+    b: &mut Builder,
+    spec: &GeometrySpec,
+    axes: &CornerAxes,
+) -> Result<Option<super::Driveshaft>, GeometryError> {
+    let Some(d) = &spec.driveshaft else {
+        return Ok(None);
+    };
+    let inboard = b.id("driveshaft.inboard", &d.inboard)?;
+    b.assign(inboard, Role::Body, "the half-shaft's inboard joint".into())?;
+    let outboard = b.id("driveshaft.outboard", &d.outboard)?;
+    b.assign(
+        outboard,
+        Role::Knuckle,
+        "the half-shaft's outboard joint".into(),
+    )?;
+    if (b.pos(outboard) - b.pos(inboard)).norm() < MIN_DISTANCE_MM {
+        return Err(GeometryError::CoincidentJoints {
+            key: "driveshaft".into(),
+            element: "half-shaft".into(),
+            point: arr(&b.pos(inboard)),
+        });
+    }
+    let axis = match d.inboard_axis {
+        None => axes.outward,
+        Some(a) => {
+            let len = a.norm();
+            if !(a.iter().all(|v| v.is_finite()) && len > 1e-12 && len < 1e100) {
+                return Err(GeometryError::DriveshaftAxis(arr(&a)));
+            }
+            let a = a / len;
+            if a.dot(&axes.outward) < 0.0 {
+                -a
+            } else {
+                a
+            }
+        }
+    };
+    Ok(Some(super::Driveshaft {
+        inboard,
+        outboard,
+        inboard_axis: axis,
+    }))
+}
+
 /// The physical steering axis, when the file names one.
 fn given_steering_axis(
     b: &mut Builder,
@@ -905,6 +952,7 @@ impl Geometry {
         let w = wheel(&mut b, &spec)?;
         let spring = spring(&mut b, &spec, el.links, el.strut.is_some())?;
         let given_axis = given_steering_axis(&mut b, &spec)?;
+        let driveshaft = driveshaft(&mut b, &spec, &w.axes)?;
         // Roles are final: build the point table.
         let points: Vec<HardPoint> = spec
             .points
@@ -1001,6 +1049,8 @@ impl Geometry {
             hinge_specs: spec.hinges.clone(),
             rocker_specs: spec.rockers.clone(),
             bar_spec: spec.anti_roll_bar.clone(),
+            driveshaft,
+            driveshaft_spec: spec.driveshaft.clone(),
             c_factor: spec.c_factor,
             pushrod_specs: spec.pushrods.clone(),
         };

@@ -51,6 +51,15 @@ pub struct Hinge {
     pub joint: usize,
 }
 
+/// A half-shaft between a body and a knuckle point.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Driveshaft {
+    pub inboard: PointId,
+    pub outboard: PointId,
+    /// The inboard joint's unit axis, pointing outward.
+    pub inboard_axis: nalgebra::Vector3<f64>,
+}
+
 /// A rocker: a free body on a chassis hinge axis.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Rocker {

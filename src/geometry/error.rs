@@ -144,6 +144,10 @@ pub enum GeometryError {
     SteeringAxisDegenerate(String, String),
     #[error("`steering.c_factor` = {0:?}: the rack's travel per steering-wheel turn must be a finite number in [{lo}, {hi}] mm", lo = C_FACTOR_RANGE_MM.0, hi = C_FACTOR_RANGE_MM.1)]
     CFactor(f64),
+    #[error(
+        "`driveshaft.inboard_axis` = {0:?}: expected a direction [x, y, z] (finite, not zero)"
+    )]
+    DriveshaftAxis([f64; 3]),
     #[error("`anti_roll_bar.rate` = {0:?}: the bar's torsional rate must be a finite number in (0, {MAX_BAR_RATE_NM_PER_DEG:e}] N·m/deg")]
     BarRate(f64),
     #[error("`steering.c_factor` = {0:?}: a c-factor needs a [rack] (the steering-wheel angle is the rack's travel per turn)")]

@@ -45,6 +45,8 @@ pub(crate) struct Structure {
     pub hinge_specs: Vec<HingeSpec>,
     pub rocker_specs: Vec<super::RockerSpec>,
     pub bar_spec: Option<super::AntiRollBarSpec>,
+    pub driveshaft: Option<super::Driveshaft>,
+    pub driveshaft_spec: Option<super::DriveshaftSpec>,
     /// Rack travel per pinion turn, mm.
     pub c_factor: Option<f64>,
     pub pushrod_specs: Vec<super::PushrodSpec>,
@@ -151,6 +153,10 @@ impl Geometry {
 
     pub fn name(&self) -> &str {
         &self.s.name
+    }
+    /// The half-shaft, when the wheel is driven.
+    pub fn driveshaft(&self) -> Option<&super::Driveshaft> {
+        self.s.driveshaft.as_ref()
     }
     /// The rack's travel per pinion (steering-wheel) turn, mm, when given.
     pub fn c_factor(&self) -> Option<f64> {
@@ -462,6 +468,7 @@ impl Geometry {
             rockers: s.rocker_specs.clone(),
             pushrods: s.pushrod_specs.clone(),
             anti_roll_bar: s.bar_spec.clone(),
+            driveshaft: s.driveshaft_spec.clone(),
             rack: self.rack().map(|r| RackSpec {
                 direction: r.direction,
                 points: r.points.iter().map(|p| name_of(*p)).collect(),
@@ -523,6 +530,13 @@ impl Geometry {
         }
         if let Some(r) = &mut spec.rack {
             r.direction = dir(r.direction);
+        }
+        if let Some(a) = spec
+            .driveshaft
+            .as_mut()
+            .and_then(|d| d.inboard_axis.as_mut())
+        {
+            *a = dir(*a);
         }
         match &mut spec.wheel.axis {
             AxisSpec::Point { position, .. } => *position = f(*position),

@@ -78,6 +78,19 @@ pub struct AntiRollBarSpec {
     pub rate: Option<f64>,
 }
 
+/// A driven wheel's half-shaft: a constant-velocity joint on the body
+/// (the differential's output) and one on the knuckle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DriveshaftSpec {
+    /// The inboard joint's centre (a body point).
+    pub inboard: String,
+    /// The outboard joint's centre (a knuckle point).
+    pub outboard: String,
+    /// The inboard joint's axis (the output shaft's direction, either
+    /// sense; default the lateral axis), in the file's frame.
+    pub inboard_axis: Option<Vector3<f64>>,
+}
+
 /// A steering rack.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RackSpec {
@@ -145,6 +158,8 @@ pub struct GeometrySpec {
     pub rockers: Vec<RockerSpec>,
     /// Pushrods and pullrods (`[[pushrods]]`), one per rocker.
     pub pushrods: Vec<PushrodSpec>,
+    /// A half-shaft (`[driveshaft]`).
+    pub driveshaft: Option<DriveshaftSpec>,
     /// A U-bar (`[anti_roll_bar]`): its arm is one more moving body, last.
     pub anti_roll_bar: Option<AntiRollBarSpec>,
     pub rack: Option<RackSpec>,

@@ -175,6 +175,7 @@ pub fn geometry_spec(b: &BuildInput) -> GeometrySpec {
         rockers: Vec::new(),
         pushrods: Vec::new(),
         anti_roll_bar: None,
+        driveshaft: None,
         rack,
         toe_link: None,
         c_factor: None,

@@ -36,6 +36,8 @@ pub enum Group {
     Rocker,
     /// Needs an anti-roll bar (its stiffness its rate, its share a spring rate too).
     AntiRollBar,
+    /// Needs a half-shaft.
+    Driveline,
     /// Needs a physical steering axis.
     SteeringAxis,
     /// Needs a steering input.
@@ -74,6 +76,7 @@ impl Groups {
             | Group::WheelAngles.bit()
             | Group::Strut.bit()
             | Group::Rocker.bit()
+            | Group::Driveline.bit()
             | Group::SteeringAxis.bit()
             | Group::Solver.bit();
         self.0 & !POSE_ONLY != 0
@@ -153,6 +156,7 @@ catalogue! {
     Camber => "camber_deg", "camber", "deg", WheelAngles, "camber (deg, + top out)", "Wheel inclination angle (ISO 8855:2011 §7.1.16): the true angle between the wheel plane and the vertical, + top outboard.";
     CamberEq13 => "camber_eq13_deg", "camber_eq13", "deg", Wheel, "camber, paper Eq. 13 (deg)", "The paper's Eq. (13): asin((B0 − N)·o/r) from the lateral positions of wheel centre and contact point.";
     Toe => "toe_deg", "toe", "deg", WheelAngles, "toe (deg, + toe-in)", "Toe angle (ISO 8855:2011 §7.1.6): wheel plane against the longitudinal axis about the vertical, + toe-in.";
+    KnucklePitch => "knuckle_pitch_deg", "knuckle_pitch", "deg", Wheel, "knuckle pitch (deg, + top forward)", "The knuckle's rotation about the wheel's spin axis from design (what winds a half-shaft and a brake hose): the turn, about the spin axis, of the knuckle's copy of the wheel plane's upward direction from the wheel plane's upward direction now, + when the knuckle's top turns forward.";
     RollCentreHeight => "roll_centre_height_mm", "roll_centre_height", "mm", RollCentre, "roll-centre height above N (mm)", "The paper's Eq. (18): single-corner roll centre on the centreline, height above the knuckle-fixed contact point N.";
     SpringPointX => "spring_point_x_mm", "spring_point_x", "mm", Spring, "spring point C x (mm)", "The spring's lower end C, x.";
     SpringPointY => "spring_point_y_mm", "spring_point_y", "mm", Spring, "spring point C y (mm)", "The spring's lower end C, y.";
@@ -173,6 +177,10 @@ catalogue! {
     ArbRollTwist => "arb_roll_twist_deg_per_mm", "arb_roll_twist", "deg/mm", AntiRollBar, "anti-roll-bar twist in roll (deg per mm of wheel travel)", "Twist of the U-bar (this arm's angle less the other's) per mm of this wheel's travel in roll at this heave position (the other wheel moving the opposite way): twice the arm's rate d(angle)/d(travel); in heave a U-bar does not twist.";
     ArbRollStiffness => "arb_roll_stiffness_nm_per_deg", "arb_roll_stiffness", "N·m/deg", AntiRollBar, "anti-roll-bar roll stiffness (N·m/deg)", "Roll stiffness the bar adds to the axle (the corner and its mirror rolled at this heave position as `hpopt roll` rolls them, tyres rigid): rate × (d twist / d roll)², d twist / d roll = arb_roll_twist × ds/dφ, ds/dφ = y/z' the travel per radian of roll (y the contact point's distance from the centre plane, z' its rise per mm of travel; ≈ half the track).";
     ArbRollShare => "arb_roll_share_pct", "arb_roll_share", "%", AntiRollBar, "anti-roll bar's share of the axle's roll stiffness (%)", "100 × the bar's roll stiffness / (the bar's + the springs'), the springs' 2 × wheel rate × (ds/dφ)² (Milliken & Milliken, Race Car Vehicle Dynamics, ch. 16: the roll rate of an axle's springs, with the track's half exact for this suspension; tyres rigid).";
+    HalfShaftLength => "half_shaft_length_mm", "half_shaft_length", "mm", Driveline, "half-shaft length (mm)", "Distance between the half-shaft's inboard and outboard joint centres.";
+    HalfShaftPlunge => "half_shaft_plunge_mm", "half_shaft_plunge", "mm", Driveline, "half-shaft plunge (mm, + longer)", "Half-shaft length less its design length: the travel its plunging joint must take, + when the shaft lengthens.";
+    InboardJointAngle => "inboard_joint_angle_deg", "inboard_joint_angle", "deg", Driveline, "inboard joint angle (deg)", "Angle between the half-shaft and the inboard joint's axis (the output shaft, outward; default the lateral axis).";
+    OutboardJointAngle => "outboard_joint_angle_deg", "outboard_joint_angle", "deg", Driveline, "outboard joint angle (deg)", "Angle between the half-shaft and the wheel's spin axis (outward).";
     PushrodArmAngle => "pushrod_arm_angle_deg", "pushrod_arm_angle", "deg", Rocker, "pushrod angle to its arm (deg, + rocker end above)", "Angle between the first pushrod or pullrod and the plane of the arm it acts on (the arm carrying its wheel end, or for a rod on the knuckle the arm whose outer ball joint is nearest), + when its rocker end lies above that plane (a pushrod on a lower arm: +; a pullrod from an upper arm: −).";
     Caster => "caster_deg", "caster", "deg", SteeringAxis, "caster (deg, + top rearward)", "Castor angle (ISO 8855:2011 §7.2.2): the steering axis in the side view against the vertical, + top rearward.";
     KingpinInclination => "kingpin_inclination_deg", "kingpin_inclination", "deg", SteeringAxis, "kingpin inclination (deg, + top inboard)", "Kingpin inclination angle (ISO 8855:2011 §7.2.5): the steering axis in the front view against the vertical, + top inboard.";
@@ -248,6 +256,7 @@ impl Metric {
         match self.info().group {
             Group::Input => self != Metric::Rack || geo.rack().is_some(),
             Group::Wheel if self == Metric::CamberEq13 => geo.wheel().radius > 0.0,
+            Group::Driveline => geo.driveshaft().is_some(),
             Group::AntiRollBar => match (self, geo.anti_roll_bar()) {
                 (_, None) => false,
                 (Metric::ArbRollStiffness, Some(b)) => b.2.is_some(),
@@ -298,6 +307,7 @@ impl Metric {
             Group::VirtualAxis => "the geometry has no steering input (a [rack], or a link named like a toe link)",
             Group::Anti => "the [vehicle] table does not make it meaningful (anti_dive: front axle; anti_lift: rear axle, or a driven front axle; anti_squat: a driven rear axle)",
             Group::Input => "the geometry has no [rack]",
+            Group::Driveline => "the geometry has no [driveshaft]",
             Group::AntiRollBar => "the geometry has no [anti_roll_bar] (its stiffness needs its `rate`, its share also a [spring] `rate`)",
             Group::Rocker => "the geometry has no [[rockers]] with a pushrod (the pushrod's angle to its arm also needs [[arms]])",
             Group::Wheel => "the wheel radius is 0 (Eq. 13 divides by it)",

@@ -154,6 +154,10 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
         let s13 = (dot(&(w - n), &o) / r).clamp(-1.0, 1.0);
         set(Metric::CamberEq13, deg(s13.asin()));
         set(
+            Metric::KnucklePitch,
+            deg(wheel::knuckle_pitch(ax, inp.pose(), &inp.design.spin_axis)),
+        );
+        set(
             Metric::CamberFrontView,
             deg(-(dot(&a, &up).atan2(dot(&a, &o)))),
         );
@@ -260,6 +264,24 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
                     set(Metric::WheelRate, ratio * ratio * rate);
                 }
             }
+        }
+    }
+    if groups.has(Group::Driveline) {
+        if let Some(d) = geo.driveshaft() {
+            let (p, q) = (pl.point(d.inboard), pl.point(d.outboard));
+            let shaft = q - p;
+            let length = norm(&shaft);
+            let length0 = norm(
+                &(inp.design.points[d.outboard.index()] - inp.design.points[d.inboard.index()]),
+            );
+            set(Metric::HalfShaftLength, length);
+            set(Metric::HalfShaftPlunge, length - length0);
+            let angle = |u: &Vector3<S>| norm(&cross(&shaft, u)).atan2(dot(&shaft, u));
+            set(
+                Metric::InboardJointAngle,
+                deg(angle(&d.inboard_axis.map(S::cst))),
+            );
+            set(Metric::OutboardJointAngle, deg(angle(&a)));
         }
     }
     if groups.has(Group::AntiRollBar) {

@@ -20,7 +20,8 @@
 //! * the paper's Eq. (13), γ13 = asin((B0 − N)·o / r).
 
 use crate::conventions::CornerAxes;
-use crate::math::{dot, norm, Real};
+use crate::math::{cross, dot, norm, normalize, Real};
+use crate::mechanism::Pose;
 use nalgebra::Vector3;
 
 /// Camber (radians, + top outboard) of the outward unit spin axis `a`.
@@ -82,4 +83,27 @@ pub fn angle_changes<S: Real>(ax: &CornerAxes, a: &Vector3<S>, da: &Vector3<S>) 
     let (af, ao) = (dot(a, &f), dot(a, &o));
     let d_toe = (dot(da, &f) * ao - af * dot(da, &o)) / (af * af + ao * ao);
     (d_camber, d_toe)
+}
+
+/// The knuckle's rotation about the wheel's spin axis from design, rad, +
+/// when its top turns forward: with `a0` the design spin axis, u0 the
+/// wheel plane's upward direction at design (up less its part along a0,
+/// normalised), the knuckle's copy of it R·u0 is turned from the wheel
+/// plane's upward direction now (up less its part along a = R·a0) by
+/// atan2(a·(u × R·u0), u·R·u0) about a; signed so that + is top forward on
+/// either side.
+#[inline]
+pub fn knuckle_pitch<S: Real>(ax: &CornerAxes, pose: &Pose<S>, a0: &Vector3<S>) -> S {
+    let up = ax.up.map(S::cst);
+    let in_plane = |a: &Vector3<S>| normalize(&(up - a * dot(a, &up)));
+    let a = pose.rot * a0;
+    let turned = pose.rot * in_plane(a0);
+    let now = in_plane(&a);
+    let design = a0.map(|v| v.re());
+    let sense = if design.cross(&ax.up).dot(&ax.forward) < 0.0 {
+        -1.0
+    } else {
+        1.0
+    };
+    dot(&a, &cross(&now, &turned)).atan2(dot(&now, &turned)) * S::cst(sense)
 }

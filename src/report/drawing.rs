@@ -3,7 +3,9 @@
 //!
 //! Drawn: rods and the arms' rods (thicker), rockers (thick, their pivot
 //! joined to their points; the hinge axis as a construction line) and
-//! pushrods, the strut, the steering rack,
+//! pushrods, an anti-roll bar (its arm thick, the bar to the centre plane
+//! like the rack, its drop link like a rod), a half-shaft (like the strut),
+//! the strut, the steering rack,
 //! the knuckle (its joints joined to the wheel centre), the spring, the
 //! wheel's outline (the rim circle of radius r in the wheel plane,
 //! projected) and the road line through the contact point. Several designs
@@ -143,8 +145,24 @@ fn picture(posed: &Posed) -> Picture {
         }
         segs.push(seg(pivot, pl.point(r.axis[1]), Style::Construction));
     }
-    for p in geo.pushrods() {
+    for p in geo
+        .pushrods()
+        .iter()
+        .chain(geo.anti_roll_bar().map(|b| b.1))
+    {
         segs.push(seg(pl.point(p.outer), pl.point(p.rocker), Style::Link));
+    }
+    if let Some((arm, _, _)) = geo.anti_roll_bar() {
+        // The bar's arm, and the bar along its axis to the centre plane.
+        let bearing = pl.point(arm.axis[0]);
+        for p in &arm.points {
+            segs.push(seg(bearing, pl.point(*p), Style::Arm));
+        }
+        let l = geo.frame().left();
+        segs.push(seg(bearing, bearing - l * bearing.dot(&l), Style::Rack));
+    }
+    if let Some(d) = geo.driveshaft() {
+        segs.push(seg(pl.point(d.inboard), pl.point(d.outboard), Style::Strut));
     }
     if let Some(steer) = geo.rack() {
         for id in &steer.points {

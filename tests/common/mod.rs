@@ -28,8 +28,9 @@ pub fn reference() -> GeometryFile {
 
 /// The shipped geometry of every family and layout (the last two: a double
 /// wishbone whose coil-over a pullrod and a rocker work, and the same with
-/// a U-shaped anti-roll bar on the rockers).
-pub const FAMILIES: [&str; 7] = [
+/// a U-shaped anti-roll bar on the rockers; the measured semi-trailing arm
+/// with a half-shaft).
+pub const FAMILIES: [&str; 8] = [
     "five_link.toml",
     "double_wishbone.toml",
     "macpherson.toml",
@@ -37,6 +38,7 @@ pub const FAMILIES: [&str; 7] = [
     "semi_trailing.toml",
     "fsae_front.toml",
     "fsae_front_arb.toml",
+    "semi_trailing_driven.toml",
 ];
 
 pub fn text(name: &str) -> String {
