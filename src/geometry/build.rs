@@ -438,7 +438,7 @@ fn rockers(
                     key: e.outer_key.clone(),
                     name: p.outer.clone(),
                     rod: p.name.clone(),
-                    role: format!("a {} point", r.name()),
+                    role: r.name(),
                 })
             }
         };

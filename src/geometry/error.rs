@@ -55,12 +55,12 @@ pub enum GeometryError {
         hinge: String,
         point: [f64; 3],
     },
-    #[error("`{key}` = \"{name}\" ({rod}): the wheel end of a pushrod is {role}; it must be a knuckle point or a point of an arm (listed in its `points`)")]
+    #[error("`{key}` = \"{name}\" ({rod}): the wheel end of a pushrod is a {role} point; it must be a knuckle point or a point of an arm (listed in its `points`)")]
     PushrodOuter {
         key: String,
         name: String,
         rod: String,
-        role: String,
+        role: &'static str,
     },
     #[error("`{key}` = \"{name}\" ({rod}): not a point of a rocker; list it in the `points` of one of [[rockers]]")]
     PushrodRocker {
