@@ -27,7 +27,7 @@ pub fn length_and_ratio<S: Real>(c: &Vector3<S>, v_c: &Vector3<S>, s: &Vector3<S
 /// instantaneous ratio: L₀ − L would be all rounding (at 1e-6 mm of travel
 /// its relative error is ~1e-8, the secant's own departure from the
 /// derivative ~1e-9).
-const SECANT_MIN_TRAVEL_MM: f64 = 1e-6;
+pub const SECANT_MIN_TRAVEL_MM: f64 = 1e-6;
 
 /// Wheel travel per coil-over compression from design, `travel` /
 /// `compression`; at design (|travel| below [`SECANT_MIN_TRAVEL_MM`]) the
