@@ -30,9 +30,12 @@ pub enum Command {
     /// Sweep the wheel through its travel (and the rack, if the file says) and write every kinematic parameter.
     ///
     /// Writes DIR/sweep.csv, one row per travel step (headers carry units);
-    /// with `[sweep] rack` also steer.csv (rack travel at design height) and
-    /// grid.csv (bump × rack). Prints the design values and the range of
-    /// camber, toe, roll-centre height and motion ratio.
+    /// with `[sweep] rack` also steer.csv (rack travel at design height),
+    /// grid.csv (bump × rack) and axle_steer.csv (both wheels on the rack:
+    /// steer angles, steering ratio with `[steering] c_factor`, Ackermann and
+    /// turning circle with `[vehicle] wheelbase`). Prints the design values,
+    /// the range of camber, toe, roll-centre height and motion ratio, and
+    /// where a coil-over reverses (a rocker at its dead point).
     Sweep {
         /// Geometry file (TOML), e.g. configs/five_link.toml.
         config: PathBuf,

@@ -9,39 +9,28 @@
 mod common;
 
 use hpopt::geometry::Geometry;
-use hpopt::kinematics::{NewtonSettings, SweepSpec, SweepWorkspace};
+use hpopt::kinematics::{NewtonSettings, SweepSpec};
 use hpopt::metrics::roll;
-use hpopt::metrics::{evaluate_all, sweep_metrics, Metric, MetricRow};
+use hpopt::metrics::Metric;
 use nalgebra::{Rotation3, Unit};
 
 const ANGLE_TOL_DEG: f64 = 1e-7;
+/// The solve's contract, mm.
+const CONSTRAINT_TOL_MM: f64 = 1e-9;
+/// Fourth-order differences of the arm angle at 0.5 mm steps.
+const DIFF_REL_TOL: f64 = 1e-7;
+/// The springs' share from the rolled axle's travel per degree (itself a
+/// central difference over ±0.01°).
+const SHARE_REL_TOL: f64 = 1e-5;
+/// The mirror image's solve agrees to rounding.
+const MIRROR_REL_TOL: f64 = 1e-9;
+/// Committed figures, to their printed digits.
+const PRINTED: f64 = 1e-4;
 /// Central differences of roll over ±0.01°: truncation ~1e-8 relative.
 const ROLL_REL_TOL: f64 = 1e-6;
 
 fn geometry() -> Geometry {
     common::load("fsae_front_arb.toml").geometry
-}
-
-fn sweep(g: &Geometry, spec: &SweepSpec) -> (SweepWorkspace, Vec<MetricRow>) {
-    let mut ws = SweepWorkspace::new();
-    ws.solve(g, spec, &NewtonSettings::default())
-        .expect("the sweep solves");
-    let mut rows = Vec::new();
-    evaluate_all(g, &ws.states, &mut rows);
-    (ws, rows)
-}
-
-fn at(g: &Geometry, travel: f64) -> MetricRow {
-    sweep_metrics(
-        g,
-        &SweepSpec {
-            min: travel,
-            max: travel,
-            steps: 1,
-        },
-        &NewtonSettings::default(),
-    )
-    .expect("solves")[0]
 }
 
 #[test]
@@ -63,22 +52,12 @@ fn the_bar_arm_agrees_with_an_independent_solve_of_the_arm_alone() {
         max: 30.0,
         steps: 31,
     };
-    let (ws, rows) = sweep(&g, &spec);
+    let (ws, rows) = common::sweep(&g, &spec);
     for (st, row) in ws.states.iter().zip(&rows) {
-        assert!(st.constraint_error(&g) <= 1e-9);
+        assert!(st.constraint_error(&g) <= CONSTRAINT_TOL_MM);
         let end = st.placement(&g).point(link.outer); // the drop link's rocker end
         let f = |t: f64| (pivot + Rotation3::from_axis_angle(&axis, t) * q0 - end).norm() - length;
-        let (mut lo, mut hi) = (-0.5f64, 0.5f64);
-        assert!(f(lo) * f(hi) < 0.0);
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if f(lo) * f(mid) <= 0.0 {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-        let theta = 0.5 * (lo + hi);
+        let theta = common::bisect(f, -0.5, 0.5);
         // + as bump turns it: the sense about the axis as given.
         let want = arm.sense * theta.to_degrees();
         assert!(
@@ -100,13 +79,13 @@ fn the_twist_in_roll_is_twice_the_arm_rate_and_the_stiffness_that_of_the_rolled_
         max: 20.0,
         steps: 81,
     };
-    let (_, rows) = sweep(&g, &spec);
+    let (_, rows) = common::sweep(&g, &spec);
     for j in 2..rows.len() - 2 {
         let a = |k: usize| rows[k][Metric::ArbArmAngle];
         let rate = (-a(j + 2) + 8.0 * a(j + 1) - 8.0 * a(j - 1) + a(j - 2)) / (12.0 * h);
         let twist = rows[j][Metric::ArbRollTwist];
         assert!(
-            (twist - 2.0 * rate).abs() <= 1e-7 * twist.abs(),
+            (twist - 2.0 * rate).abs() <= DIFF_REL_TOL * twist.abs(),
             "{twist} {rate}"
         );
     }
@@ -125,7 +104,8 @@ fn the_twist_in_roll_is_twice_the_arm_rate_and_the_stiffness_that_of_the_rolled_
     )
     .expect("rolls");
     let twist = |s: &roll::RollStep| {
-        at(&g, s.left_travel)[Metric::ArbArmAngle] - at(&g, s.right_travel)[Metric::ArbArmAngle]
+        common::at(&g, s.left_travel)[Metric::ArbArmAngle]
+            - common::at(&g, s.right_travel)[Metric::ArbArmAngle]
     };
     let d_twist = (twist(&steps[2]) - twist(&steps[0])) / (steps[2].roll_deg - steps[0].roll_deg);
     let design = &rows[40];
@@ -144,11 +124,11 @@ fn the_twist_in_roll_is_twice_the_arm_rate_and_the_stiffness_that_of_the_rolled_
         / 1000.0;
     let share = 100.0 * got / (got + springs);
     assert!(
-        (design[Metric::ArbRollShare] - share).abs() <= 1e-5 * share,
+        (design[Metric::ArbRollShare] - share).abs() <= SHARE_REL_TOL * share,
         "{share}"
     );
     // Committed figures: 140.0 N·m/deg, 31.3 % of the axle's roll stiffness.
-    assert!((got - 139.99154).abs() < 1e-4 && (share - 31.33913).abs() < 1e-4);
+    assert!((got - 139.99154).abs() < PRINTED && (share - 31.33913).abs() < PRINTED);
 }
 
 #[test]
@@ -162,8 +142,8 @@ fn a_u_bar_does_not_twist_in_heave_and_reads_alike_on_the_mirror_image() {
         max: 25.0,
         steps: 11,
     };
-    let (_, a) = sweep(&g, &spec);
-    let (_, b) = sweep(&m, &spec);
+    let (_, a) = common::sweep(&g, &spec);
+    let (_, b) = common::sweep(&m, &spec);
     for (x, y) in a.iter().zip(&b) {
         for metric in [
             Metric::ArbArmAngle,
@@ -172,7 +152,7 @@ fn a_u_bar_does_not_twist_in_heave_and_reads_alike_on_the_mirror_image() {
             Metric::ArbRollShare,
         ] {
             assert!(
-                (x[metric] - y[metric]).abs() <= 1e-9 * x[metric].abs().max(1.0),
+                (x[metric] - y[metric]).abs() <= MIRROR_REL_TOL * x[metric].abs().max(1.0),
                 "{metric:?}"
             );
         }
@@ -212,12 +192,6 @@ fn a_bar_the_file_gets_wrong_is_refused_by_name() {
     }
     // Written and read back, the bar is the same.
     let f = common::load("fsae_front_arb.toml");
-    let text = hpopt::config::write::toml_text(
-        &hpopt::config::write::geometry_to_raw(&f.geometry, &f.sweep, None, None),
-        "",
-    )
-    .expect("serialises");
-    assert!(text.contains("[anti_roll_bar]"), "{text}");
-    let back = common::parse(&text).expect("reads back");
+    let back = common::round_trip(&f, &["[anti_roll_bar]"]);
     assert_eq!(back.geometry.anti_roll_bar().map(|b| b.2), Some(Some(20.0)));
 }

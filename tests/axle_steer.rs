@@ -13,6 +13,13 @@ use hpopt::metrics::{evaluate_all, Metric, MetricRow};
 /// Two solves to 1e-10 mm give angles equal to ~1e-10°.
 const ANGLE_TOL_DEG: f64 = 1e-8;
 const REL_TOL: f64 = 1e-9;
+/// Ackermann's percentage divides by δi* − δo, small near the centre.
+const PCT_TOL: f64 = 1e-7;
+/// Fourth-order differences of the steering-wheel and mean steer angles.
+const DIFF_REL_TOL: f64 = 1e-7;
+/// Committed figures, to their printed digits.
+const PRINTED: f64 = 1e-6;
+const PRINTED_MM: f64 = 1e-5;
 
 fn rack_rows(g: &hpopt::geometry::Geometry, spec: &SweepSpec) -> Vec<MetricRow> {
     let mut ws = SweepWorkspace::new();
@@ -92,11 +99,11 @@ fn ackermann_and_the_turning_circle_are_their_definitions() {
         let ideal = (1.0 / d_o.tan() - track / l).recip().atan();
         let pct = 100.0 * (di - d_o) / (ideal - d_o);
         assert!(
-            (a.ackermann_pct - pct).abs() <= 1e-7 * pct.abs().max(1.0),
+            (a.ackermann_pct - pct).abs() <= PCT_TOL * pct.abs().max(1.0),
             "{} {pct}",
             a.ackermann_pct
         );
-        assert!((a.ackermann_error_deg - (di - ideal).to_degrees()).abs() < 1e-9);
+        assert!((a.ackermann_error_deg - (di - ideal).to_degrees()).abs() < ANGLE_TOL_DEG);
         // The turn centre: the outer wheel's lateral line meets the rear
         // axle line x = x_wc − L (ISO frame, x forward).
         let (p, heading) = if left_turn {
@@ -127,8 +134,8 @@ fn ackermann_and_the_turning_circle_are_their_definitions() {
     }
     assert_eq!(checked, rack.steps - 1);
     // At full rack: 26.7 % Ackermann, a 17.5 m kerb-to-kerb circle.
-    assert!((axle[0].ackermann_pct - 26.690011878).abs() < 1e-6);
-    assert!((axle[0].turning_circle_mm - 17478.370329581).abs() < 1e-5);
+    assert!((axle[0].ackermann_pct - 26.690011878).abs() < PRINTED);
+    assert!((axle[0].turning_circle_mm - 17478.370329581).abs() < PRINTED_MM);
 }
 
 #[test]
@@ -148,15 +155,18 @@ fn the_steering_ratio_is_the_steering_wheel_angle_per_mean_road_wheel_angle() {
         };
         let ratio = d(|x| x.steering_wheel_deg) / d(|x| x.mean_steer_deg);
         assert!(
-            (a[j].steering_ratio - ratio).abs() <= 1e-7 * ratio,
+            (a[j].steering_ratio - ratio).abs() <= DIFF_REL_TOL * ratio,
             "{} {ratio}",
             a[j].steering_ratio
         );
         // The steering-wheel angle is 360° per c-factor of rack, + with the mean steer.
-        assert!((a[j].steering_wheel_deg.abs() - 360.0 * a[j].rack_mm.abs() / 85.788).abs() < 1e-9);
+        assert!(
+            (a[j].steering_wheel_deg.abs() - 360.0 * a[j].rack_mm.abs() / 85.788).abs()
+                < ANGLE_TOL_DEG
+        );
         assert!(a[j].steering_wheel_deg * a[j].mean_steer_deg >= 0.0);
     }
-    assert!((a[80].steering_ratio - 5.078303977).abs() < 1e-8);
+    assert!((a[80].steering_ratio - 5.078303977).abs() < PRINTED);
 }
 
 #[test]

@@ -6,21 +6,16 @@
 
 mod common;
 
-use hpopt::geometry::Geometry;
-use hpopt::kinematics::{NewtonSettings, SweepSpec, SweepWorkspace};
-use hpopt::metrics::{evaluate_all, Metric, MetricRow};
+use hpopt::metrics::Metric;
 
-const ANGLE_TOL_DEG: f64 = 1e-9;
 const LENGTH_TOL_MM: f64 = 1e-9;
-
-fn sweep(g: &Geometry, spec: &SweepSpec) -> (SweepWorkspace, Vec<MetricRow>) {
-    let mut ws = SweepWorkspace::new();
-    ws.solve(g, spec, &NewtonSettings::default())
-        .expect("the sweep solves");
-    let mut rows = Vec::new();
-    evaluate_all(g, &ws.states, &mut rows);
-    (ws, rows)
-}
+/// acos loses half the digits near small angles: √ε·(180/π) ≈ 1e-6°; the
+/// joints work at 3–15°, where it holds ~1e-7°.
+const ACOS_TOL_DEG: f64 = 1e-7;
+/// A bearing read by atan2 from the solved wheel centre.
+const BEARING_TOL_DEG: f64 = 1e-7;
+/// Committed figures, to their printed digits.
+const PRINTED: f64 = 1e-6;
 
 #[test]
 fn plunge_and_joint_angles_are_those_of_the_solved_joint_centres() {
@@ -29,7 +24,7 @@ fn plunge_and_joint_angles_are_those_of_the_solved_joint_centres() {
     let d = *g.driveshaft().expect("a half-shaft");
     let p = |n: &str| g.point(g.point_id(n).expect(n));
     let design_length = (p("cv_outer") - p("cv_inner")).norm();
-    let (ws, rows) = sweep(g, &f.sweep);
+    let (ws, rows) = common::sweep(g, &f.sweep);
     let lateral = nalgebra::Vector3::new(0.0, 1.0, 0.0); // ISO, a left corner: outward
     for (st, row) in ws.states.iter().zip(&rows) {
         let pl = st.placement(g);
@@ -43,15 +38,15 @@ fn plunge_and_joint_angles_are_those_of_the_solved_joint_centres() {
         );
         let spin = st.pose().rot * g.design().spin_axis;
         let acos = |c: f64| c.clamp(-1.0, 1.0).acos().to_degrees();
-        assert!((row[Metric::OutboardJointAngle] - acos(unit.dot(&spin))).abs() < 1e-7);
-        assert!((row[Metric::InboardJointAngle] - acos(unit.dot(&lateral))).abs() < 1e-7);
+        assert!((row[Metric::OutboardJointAngle] - acos(unit.dot(&spin))).abs() < ACOS_TOL_DEG);
+        assert!((row[Metric::InboardJointAngle] - acos(unit.dot(&lateral))).abs() < ACOS_TOL_DEG);
     }
     // Committed figures: the shaft lengthens 10.11 mm at +80 mm of bump and
     // 4.75 mm at -80 mm; its outboard joint works at 13.26° in full bump.
     let last = rows.last().expect("rows");
-    assert!((last[Metric::HalfShaftPlunge] - 10.107731460).abs() < 1e-6);
-    assert!((rows[0][Metric::HalfShaftPlunge] - 4.746430442).abs() < 1e-6);
-    assert!((last[Metric::OutboardJointAngle] - 13.257005371).abs() < 1e-6);
+    assert!((last[Metric::HalfShaftPlunge] - 10.107731460).abs() < PRINTED);
+    assert!((rows[0][Metric::HalfShaftPlunge] - 4.746430442).abs() < PRINTED);
+    assert!((last[Metric::OutboardJointAngle] - 13.257005371).abs() < PRINTED);
     assert_eq!(rows[80][Metric::HalfShaftPlunge], 0.0);
 }
 
@@ -65,7 +60,7 @@ fn a_trailing_arms_knuckle_pitches_as_its_arm_turns_in_side_view() {
     let pivot = g.point(g.point_id("pivot_outer").expect("pivot"));
     let bearing = |w: &nalgebra::Vector3<f64>| (w.z - pivot.z).atan2(w.x - pivot.x);
     let b0 = bearing(&g.wheel_centre());
-    let (ws, rows) = sweep(g, &f.sweep);
+    let (ws, rows) = common::sweep(g, &f.sweep);
     for (st, row) in ws.states.iter().zip(&rows) {
         let w = st.placement(g).wheel_centre();
         // A turn about +y (outward, left) carries +z toward +x: the bearing
@@ -73,7 +68,7 @@ fn a_trailing_arms_knuckle_pitches_as_its_arm_turns_in_side_view() {
         let turn = bearing(&w) - b0;
         let want = -turn.sin().atan2(turn.cos()).to_degrees(); // the behind-pivot bearing is near ±180°
         assert!(
-            (row[Metric::KnucklePitch] - want).abs() < ANGLE_TOL_DEG * 1e2,
+            (row[Metric::KnucklePitch] - want).abs() < BEARING_TOL_DEG,
             "at {:+}: {} against {want}",
             st.travel,
             row[Metric::KnucklePitch]
@@ -110,15 +105,6 @@ fn a_half_shaft_the_file_gets_wrong_is_refused_by_name() {
         }
     }
     let f = common::load("semi_trailing_driven.toml");
-    let text = hpopt::config::write::toml_text(
-        &hpopt::config::write::geometry_to_raw(&f.geometry, &f.sweep, None, None),
-        "",
-    )
-    .expect("serialises");
-    assert!(text.contains("[driveshaft]"), "{text}");
-    assert!(common::parse(&text)
-        .expect("reads back")
-        .geometry
-        .driveshaft()
-        .is_some());
+    let back = common::round_trip(&f, &["[driveshaft]"]);
+    assert!(back.geometry.driveshaft().is_some());
 }

@@ -7,10 +7,9 @@
 
 mod common;
 
-use hpopt::config::write::{geometry_to_raw, toml_text};
 use hpopt::geometry::Geometry;
-use hpopt::kinematics::{NewtonSettings, SweepSpec, SweepWorkspace};
-use hpopt::metrics::{evaluate_all, Metric, MetricRow};
+use hpopt::kinematics::SweepSpec;
+use hpopt::metrics::Metric;
 use nalgebra::{Rotation3, Unit, Vector3};
 use std::collections::BTreeMap;
 
@@ -21,6 +20,18 @@ const CONSTRAINT_TOL_MM: f64 = 1e-9;
 const ANGLE_TOL_DEG: f64 = 1e-7;
 /// Ratios from lengths held to 1e-10 mm.
 const RATIO_REL_TOL: f64 = 1e-8;
+/// The config's axis point is the data's pivot + 100 mm along its axis:
+/// exact to the rounding of 200 mm coordinates.
+const DATA_TOL_MM: f64 = 1e-12;
+/// A static angle from the data's spin axis, to the solve's rounding.
+const STATIC_TOL_DEG: f64 = 1e-9;
+/// The coil-over's length from the independently turned rocker.
+const LENGTH_TOL_MM: f64 = 1e-8;
+/// The wheel rate is the product rate × IR², to rounding.
+const PRODUCT_REL_TOL: f64 = 1e-12;
+/// Committed figures, to their printed digits.
+const PRINTED_ANGLE_DEG: f64 = 1e-4;
+const PRINTED_RATIO: f64 = 1e-6;
 /// Fourth-order central differences of the coil-over length at 0.5 mm steps
 /// (the length's fifth derivative is ~1e-9 /mm⁴ here).
 const DIFF_REL_TOL: f64 = 1e-7;
@@ -51,15 +62,6 @@ fn geometry() -> Geometry {
     common::load("fsae_front.toml").geometry
 }
 
-fn sweep(g: &Geometry, spec: &SweepSpec) -> (SweepWorkspace, Vec<MetricRow>) {
-    let mut ws = SweepWorkspace::new();
-    ws.solve(g, spec, &NewtonSettings::default())
-        .expect("the sweep solves");
-    let mut rows = Vec::new();
-    evaluate_all(g, &ws.states, &mut rows);
-    (ws, rows)
-}
-
 #[test]
 fn the_config_holds_the_public_data_unchanged() {
     let g = geometry();
@@ -78,22 +80,15 @@ fn the_config_holds_the_public_data_unchanged() {
     }
     let pivot = d["rocker_pivot"];
     let axis_point = g.point(g.point_id("rocker_axis").expect("rocker_axis"));
-    assert!((axis_point - (pivot + data_axis() * 100.0)).norm() < 1e-12);
+    assert!((axis_point - (pivot + data_axis() * 100.0)).norm() < DATA_TOL_MM);
     // Static camber −2° from the data's spin axis, toe 0 at design.
-    let (_, rows) = sweep(
-        &g,
-        &SweepSpec {
-            min: 0.0,
-            max: 0.0,
-            steps: 1,
-        },
-    );
+    let rows = [common::at(&g, 0.0)];
     assert!(
-        (rows[0][Metric::Camber] + 2.0).abs() < 1e-9,
+        (rows[0][Metric::Camber] + 2.0).abs() < STATIC_TOL_DEG,
         "{}",
         rows[0][Metric::Camber]
     );
-    assert!(rows[0][Metric::Toe].abs() < 1e-9);
+    assert!(rows[0][Metric::Toe].abs() < STATIC_TOL_DEG);
     // A zero-diameter tyre: the contact point is the wheel centre.
     assert_eq!(rows[0][Metric::ContactPointZ], 0.0);
     assert!(!Metric::CamberEq13.available(&g));
@@ -109,17 +104,7 @@ fn rocker_angle(d: &BTreeMap<String, Vector3<f64>>, wheel_end: &Vector3<f64>) ->
     let axis = Unit::new_normalize(data_axis());
     let f =
         |t: f64| (pivot + Rotation3::from_axis_angle(&axis, t) * q0 - wheel_end).norm() - length;
-    let (mut lo, mut hi) = (-0.6f64, 0.6f64);
-    assert!(f(lo) * f(hi) < 0.0, "bracketed");
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if f(lo) * f(mid) <= 0.0 {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    0.5 * (lo + hi)
+    common::bisect(f, -0.6, 0.6)
 }
 
 #[test]
@@ -131,7 +116,7 @@ fn the_rocker_and_the_coil_over_agree_with_an_independent_solve_of_the_rocker() 
         max: 30.0,
         steps: 61,
     };
-    let (ws, rows) = sweep(&g, &spec);
+    let (ws, rows) = common::sweep(&g, &spec);
     let rod = &g.pushrods()[0];
     let axis = Unit::new_normalize(data_axis());
     let mut last = f64::NEG_INFINITY;
@@ -156,13 +141,13 @@ fn the_rocker_and_the_coil_over_agree_with_an_independent_solve_of_the_rocker() 
         let s = pivot + Rotation3::from_axis_angle(&axis, theta) * (d["rocker_spring"] - pivot);
         let length = (s - d["spring_chassis"]).norm();
         assert!(
-            (row[Metric::SpringLength] - length).abs() < 1e-8,
+            (row[Metric::SpringLength] - length).abs() < LENGTH_TOL_MM,
             "{length}"
         );
     }
     // Design values (committed in results/fsae_front_sweep/): the rocker
     // turns 14.70° in 30 mm of bump.
-    assert!((rows[60][Metric::RockerAngle] - 14.7028).abs() < 1e-4);
+    assert!((rows[60][Metric::RockerAngle] - 14.7028).abs() < PRINTED_ANGLE_DEG);
 }
 
 #[test]
@@ -174,7 +159,7 @@ fn motion_and_installation_ratios_are_the_derivative_and_the_secant_of_the_coil_
         max: 30.0,
         steps: 121,
     };
-    let (_, rows) = sweep(&g, &spec);
+    let (_, rows) = common::sweep(&g, &spec);
     let l0 = rows[60][Metric::SpringLength];
     assert_eq!(rows[60][Metric::Travel], 0.0);
     for j in 2..rows.len() - 2 {
@@ -207,13 +192,15 @@ fn motion_and_installation_ratios_are_the_derivative_and_the_secant_of_the_coil_
             );
         }
         // Wheel rate = 52.5 N/mm × IR².
-        assert!((r[Metric::WheelRate] - 52.5 * ir * ir).abs() <= 1e-12 * r[Metric::WheelRate]);
+        assert!(
+            (r[Metric::WheelRate] - 52.5 * ir * ir).abs() <= PRODUCT_REL_TOL * r[Metric::WheelRate]
+        );
     }
     // The rocker gives a rising motion ratio (falling wheel rate) in bump.
     assert!(
         rows[120][Metric::MotionRatioInstantaneous] > rows[0][Metric::MotionRatioInstantaneous]
     );
-    assert!((rows[60][Metric::MotionRatioInstantaneous] - 1.283307).abs() < 1e-6);
+    assert!((rows[60][Metric::MotionRatioInstantaneous] - 1.283307).abs() < PRINTED_RATIO);
 }
 
 #[test]
@@ -228,16 +215,9 @@ fn the_pullrod_angle_at_design_is_that_of_the_data_to_the_upper_wishbone() {
     let n = if n.z < 0.0 { -n } else { n };
     let r = d["pushrod_rocker"] - d["pushrod_upright"];
     let want = (r.dot(&n) / (r.norm() * n.norm())).asin().to_degrees();
-    let (_, rows) = sweep(
-        &g,
-        &SweepSpec {
-            min: 0.0,
-            max: 0.0,
-            steps: 1,
-        },
-    );
+    let rows = [common::at(&g, 0.0)];
     assert!(
-        (rows[0][Metric::PushrodArmAngle] - want).abs() < 1e-9,
+        (rows[0][Metric::PushrodArmAngle] - want).abs() < STATIC_TOL_DEG,
         "{want}"
     );
     assert!(
@@ -249,19 +229,10 @@ fn the_pullrod_angle_at_design_is_that_of_the_data_to_the_upper_wishbone() {
 #[test]
 fn the_rocker_layout_survives_writing_and_reading_its_file() {
     let f = common::load("fsae_front.toml");
-    let text = toml_text(
-        &geometry_to_raw(&f.geometry, &f.sweep, f.rack.as_ref(), None),
-        "",
-    )
-    .expect("serialises");
-    assert!(
-        text.contains("[[rockers]]") && text.contains("[[pushrods]]"),
-        "{text}"
-    );
-    let back = common::parse(&text).expect("reads back");
+    let back = common::round_trip(&f, &["[[rockers]]", "[[pushrods]]"]);
     let spec = f.sweep;
-    let (_, a) = sweep(&f.geometry, &spec);
-    let (_, b) = sweep(&back.geometry, &spec);
+    let (_, a) = common::sweep(&f.geometry, &spec);
+    let (_, b) = common::sweep(&back.geometry, &spec);
     for (x, y) in a.iter().zip(&b) {
         for m in Metric::available_for(&f.geometry) {
             assert!(

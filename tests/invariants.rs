@@ -10,7 +10,7 @@ use hpopt::conventions::{Frame, Side};
 use hpopt::geometry::{Geometry, Role};
 use hpopt::kinematics::{NewtonSettings, SweepSpec, SweepWorkspace};
 use hpopt::mechanism::JointDesign;
-use hpopt::metrics::{evaluate_all, Group, Metric, MetricRow};
+use hpopt::metrics::{Group, Metric, MetricRow};
 
 /// The contract for a converged position solve.
 const CONSTRAINT_TOL_MM: f64 = 1e-9;
@@ -21,14 +21,7 @@ const LENGTH_TOL_MM: f64 = 1e-6;
 /// their coordinates agree to this relative precision.
 const FAR_REL_TOL: f64 = 1e-7;
 
-fn sweep(g: &Geometry, spec: &SweepSpec) -> (SweepWorkspace, Vec<MetricRow>) {
-    let mut ws = SweepWorkspace::new();
-    ws.solve(g, spec, &NewtonSettings::default())
-        .expect("the sweep solves");
-    let mut rows = Vec::new();
-    evaluate_all(g, &ws.states, &mut rows);
-    (ws, rows)
-}
+use common::sweep;
 
 /// Every constraint, the commanded height and the knuckle's rigidity at
 /// every state of a sweep.

@@ -208,3 +208,56 @@ pub fn listing(dir: &Path) -> Vec<String> {
     v.sort();
     v
 }
+
+/// The bump sweep of `g` over `spec` with its metrics (default solver).
+pub fn sweep(
+    g: &Geometry,
+    spec: &hpopt::kinematics::SweepSpec,
+) -> (
+    hpopt::kinematics::SweepWorkspace,
+    Vec<hpopt::metrics::MetricRow>,
+) {
+    let mut ws = hpopt::kinematics::SweepWorkspace::new();
+    ws.solve(g, spec, &hpopt::kinematics::NewtonSettings::default())
+        .expect("the sweep solves");
+    let mut rows = Vec::new();
+    hpopt::metrics::evaluate_all(g, &ws.states, &mut rows);
+    (ws, rows)
+}
+
+/// The metrics of `g` at one travel (mm).
+pub fn at(g: &Geometry, travel: f64) -> hpopt::metrics::MetricRow {
+    let spec = hpopt::kinematics::SweepSpec {
+        min: travel,
+        max: travel,
+        steps: 1,
+    };
+    sweep(g, &spec).1[0]
+}
+
+/// The root of `f` in [lo, hi] (which must bracket one) by 200 bisections:
+/// an independent solve of a one-variable mechanism (a rocker on its axis).
+pub fn bisect(f: impl Fn(f64) -> f64, lo: f64, hi: f64) -> f64 {
+    let (mut lo, mut hi) = (lo, hi);
+    assert!(f(lo) * f(hi) < 0.0, "bracketed");
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if f(lo) * f(mid) <= 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// `f` written as a geometry file by hpopt's writer and read back; the
+/// text must hold every one of `tables`.
+pub fn round_trip(f: &GeometryFile, tables: &[&str]) -> GeometryFile {
+    let raw = hpopt::config::write::geometry_to_raw(&f.geometry, &f.sweep, f.rack.as_ref(), None);
+    let text = hpopt::config::write::toml_text(&raw, "").expect("serialises");
+    for t in tables {
+        assert!(text.contains(t), "{t} not in {text}");
+    }
+    parse(&text).expect("reads back")
+}
