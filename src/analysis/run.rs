@@ -27,6 +27,9 @@ pub struct RunResult {
     pub pareto: Option<Front>,
     /// The baseline and the candidate, solved for the drawings.
     pub pictures: [Posed; 2],
+    /// The geometry file's steering sweep, kept in the geometries the run
+    /// writes (the study's own sweep is travel only).
+    pub rack: Option<crate::kinematics::SweepSpec>,
 }
 
 impl Serialize for RunResult {
@@ -83,6 +86,7 @@ pub fn run(sf: &StudyFile, observer: &mut dyn Observer) -> Result<RunResult, Ana
         baseline: run.baseline,
         candidate: run.optimum,
         pareto,
+        rack: sf.geometry_file.rack,
     })
 }
 
@@ -143,11 +147,13 @@ pub fn parse_move(geo: &Geometry, s: &str, flag: &str) -> Result<(Coordinate, f6
 
 /// A hand relocation of `study`'s geometry: each coordinate moved by its
 /// delta (repeated coordinates add up), evaluated like an optimum;
-/// `path` names the input in messages.
+/// `path` names the input in messages, `rack` is the geometry file's
+/// steering sweep (kept in the geometries written).
 pub fn relocate(
     mut study: Study,
     moves: &[(Coordinate, f64)],
     path: &std::path::Path,
+    rack: Option<crate::kinematics::SweepSpec>,
 ) -> Result<RunResult, AnalysisError> {
     let mut parsed: Vec<(Coordinate, f64)> = Vec::new();
     for &(c, d) in moves {
@@ -182,5 +188,6 @@ pub fn relocate(
         baseline,
         candidate: relocated,
         pareto: None,
+        rack,
     })
 }

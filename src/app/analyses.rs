@@ -88,20 +88,22 @@ pub fn run(path: &Path, out: Option<&Path>, dump_qp: Option<&Path>) -> Result<u8
 }
 
 pub fn relocate(config: &Path, moves: &[String], out: Option<&Path>) -> Result<u8, Error> {
-    let (study, inputs) = match load::study_or_geometry(config)? {
+    let (study, inputs, rack) = match load::study_or_geometry(config)? {
         StudyOrGeometry::Study(sf) => {
             let read = sf.inputs();
-            (sf.study, read)
+            (sf.study, read, sf.geometry_file.rack)
         }
-        StudyOrGeometry::Geometry(g) => {
-            (analysis::relocation_study(&g)?, vec![config.to_path_buf()])
-        }
+        StudyOrGeometry::Geometry(g) => (
+            analysis::relocation_study(&g)?,
+            vec![config.to_path_buf()],
+            g.rack,
+        ),
     };
     let parsed = moves
         .iter()
         .map(|m| analysis::run::parse_move(&study.geometry, m, "--move"))
         .collect::<Result<Vec<_>, _>>()?;
-    let r = analysis::relocate(study, &parsed, config)?;
+    let r = analysis::relocate(study, &parsed, config, rack)?;
     let mut files = r.data_files()?;
     pages::run_pages(&r, &mut files)?;
     let dir = output_dir(config, out, "_relocated");

@@ -189,6 +189,10 @@ pub struct RawConstraint {
     pub end: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub axis: Option<Vec<f64>>,
+    /// `metric = "ackermann"` or `"ackermann_error"`: the rack travel (mm)
+    /// at which both wheels are read.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rack: Option<f64>,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize, Default)]
@@ -581,7 +585,39 @@ fn packaging_metric(
         extra("end", c.end.is_some())?;
         extra("axis", c.axis.is_some())?;
     }
+    let ackermann = matches!(c.metric.as_str(), "ackermann" | "ackermann_error");
+    if !ackermann && c.rack.is_some() {
+        return Err(ConfigError::invalid(
+            path,
+            key("rack"),
+            "given",
+            format!(
+                "`rack` belongs to metric = \"ackermann\" or \"ackermann_error\", not {:?}",
+                c.metric
+            ),
+        ));
+    }
     match c.metric.as_str() {
+        "ackermann" | "ackermann_error" => {
+            extra("link", c.link.is_some())?;
+            extra("point", c.point.is_some())?;
+            extra("normal", c.normal.is_some() || c.through.is_some())?;
+            let rack = match c.rack {
+                Some(r) if r.is_finite() && r.abs() > 0.0 && r.abs() <= 1000.0 => r.abs(),
+                other => {
+                    return Err(ConfigError::invalid(
+                        path,
+                        key("rack"),
+                        other.map(crate::conventions::short).unwrap_or_else(|| "missing".into()),
+                        "expected the rack travel (mm, 0 < |rack| <= 1000) at which both wheels are read, e.g. rack = 30.0 (full lock)",
+                    ))
+                }
+            };
+            Ok(StudyMetric::Ackermann {
+                rack,
+                error: c.metric == "ackermann_error",
+            })
+        }
         "articulation" => {
             extra("point", c.point.is_some())?;
             extra("normal", c.normal.is_some() || c.through.is_some())?;
@@ -687,7 +723,7 @@ fn packaging_metric(
             extra("point", c.point.is_some())?;
             extra("normal", c.normal.is_some() || c.through.is_some())?;
             StudyMetric::parse(&c.metric).map_err(|e| {
-                ConfigError::invalid(path, key("metric"), &c.metric, format!("{e}; packaging: link_length (with link), point (with point = \"B5.z\"), plane (with point, normal, through), articulation (with link, end, axis)"))
+                ConfigError::invalid(path, key("metric"), &c.metric, format!("{e}; packaging: link_length (with link), point (with point = \"B5.z\"), plane (with point, normal, through), articulation (with link, end, axis); axle: ackermann or ackermann_error (with rack)"))
             })
         }
     }

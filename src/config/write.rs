@@ -323,6 +323,7 @@ fn constraint_to_raw(c: &crate::optimise::Constraint, geo: &Geometry) -> RawCons
         through: None,
         end: None,
         axis: None,
+        rack: None,
     };
     match &c.metric {
         StudyMetric::Articulation {
@@ -335,6 +336,15 @@ fn constraint_to_raw(c: &crate::optimise::Constraint, geo: &Geometry) -> RawCons
             r.link = Some(name.clone());
             r.end = Some(if *knuckle_end { "knuckle" } else { "chassis" }.into());
             r.axis = Some(axis.to_vec());
+        }
+        StudyMetric::Ackermann { rack, error } => {
+            r.metric = if *error {
+                "ackermann_error"
+            } else {
+                "ackermann"
+            }
+            .into();
+            r.rack = Some(*rack);
         }
         StudyMetric::LinkLength { name, .. } => {
             r.metric = "link_length".into();

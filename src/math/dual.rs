@@ -213,6 +213,11 @@ impl<const L: usize> Real for Dual<L> {
         self.chain(self.re.asin(), 1.0 / (1.0 - self.re * self.re).sqrt())
     }
     #[inline(always)]
+    fn tan(self) -> Self {
+        let t = self.re.tan();
+        self.chain(t, 1.0 + t * t)
+    }
+    #[inline(always)]
     fn atan(self) -> Self {
         self.chain(self.re.atan(), 1.0 / (1.0 + self.re * self.re))
     }
@@ -263,12 +268,14 @@ mod tests {
                 + (0.3 * x).asin()
                 + y.atan2(x)
                 - (x - 2.0 * y).abs()
+                + (x * y).tan()
         };
         let g = |x: Dual<2>, y: Dual<2>| {
             ((x * y).sin() + (x / (y * y + 1.0)).atan()).sqrt() * x.cos()
                 + (x * 0.3).asin()
                 + y.atan2(x)
                 - (x - y * 2.0).abs()
+                + (x * y).tan()
         };
         let (x0, y0) = (0.7, 0.4);
         let d = g(Dual::variable(x0, 0), Dual::variable(y0, 1));

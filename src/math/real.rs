@@ -38,6 +38,7 @@ pub trait Real:
     fn sin(self) -> Self;
     fn cos(self) -> Self;
     fn asin(self) -> Self;
+    fn tan(self) -> Self;
     fn atan(self) -> Self;
     fn atan2(self, x: Self) -> Self;
     /// |x|, with the derivative of the side the value lies on (+ at 0).
@@ -70,6 +71,10 @@ impl Real for f64 {
     #[inline(always)]
     fn asin(self) -> f64 {
         f64::asin(self)
+    }
+    #[inline(always)]
+    fn tan(self) -> f64 {
+        f64::tan(self)
     }
     #[inline(always)]
     fn atan(self) -> f64 {

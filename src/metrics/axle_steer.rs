@@ -36,6 +36,7 @@
 use super::{Metric, MetricRow};
 use crate::conventions::DEG_PER_RAD;
 use crate::geometry::Geometry;
+use crate::math::Real;
 
 /// One rack step of the axle.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -140,17 +141,12 @@ pub fn axle_steer(
             // Inner: the side the car turns to. The outer wheel's contact
             // point is this corner's when this corner is outer, else the
             // mirror of this corner's at −s (the same forward coordinate).
-            let (left0, right0) = if left_side {
-                (data.steer0, -data.steer0)
-            } else {
-                (-data.steer0, data.steer0)
-            };
-            let (dl, dr) = (left - left0, right - right0);
+            let (dl, dr) = deltas(this, other, data.steer0, left_side);
             let turning_left = dl + dr > 0.0;
-            let (inner, outer, outer_heading) = if turning_left {
-                (dl.abs(), dr.abs(), right.abs())
+            let outer_heading = if turning_left {
+                right.abs()
             } else {
-                (dr.abs(), dl.abs(), left.abs())
+                left.abs()
             };
             let this_is_outer = turning_left != left_side;
             let outer_row = if this_is_outer { r } else { o };
@@ -160,22 +156,17 @@ pub fn axle_steer(
                 outer_row[Metric::ContactPointZ],
             );
             let (pct, err, circle) = match data.wheelbase {
-                Some(l) if outer > 0.0 && dl + dr != 0.0 => {
-                    let (di, d_o) = (inner / DEG_PER_RAD, outer / DEG_PER_RAD);
-                    let cot_ideal = 1.0 / d_o.tan() - data.track / l;
-                    let ideal = if cot_ideal > 0.0 {
-                        (1.0 / cot_ideal).atan()
+                Some(l) => {
+                    let (pct, err) = ackermann(this, other, data.steer0, data.track, l, left_side);
+                    let forward = p_outer.dot(&ax.forward) - data.rear_axle;
+                    let circle = if ackermann_defined(this, other, data.steer0, left_side) {
+                        2.0 * forward / (outer_heading / DEG_PER_RAD).sin()
                     } else {
                         f64::NAN
                     };
-                    let forward = p_outer.dot(&ax.forward) - data.rear_axle;
-                    (
-                        100.0 * (di - d_o) / (ideal - d_o),
-                        (di - ideal) * DEG_PER_RAD,
-                        2.0 * forward / (outer_heading / DEG_PER_RAD).sin(),
-                    )
+                    (pct, err, circle)
                 }
-                _ => (f64::NAN, f64::NAN, f64::NAN),
+                None => (f64::NAN, f64::NAN, f64::NAN),
             };
             AxleSteerRow {
                 rack_mm: s,
@@ -192,4 +183,59 @@ pub fn axle_steer(
             }
         })
         .collect()
+}
+
+/// Whether Ackermann is defined at a rack position: the wheels have turned
+/// from straight ahead (see [`ackermann`]).
+fn ackermann_defined(this: f64, other: f64, steer0: f64, left_side: bool) -> bool {
+    let (dl, dr) = deltas(this, other, steer0, left_side);
+    let outer = if dl + dr > 0.0 { dr.abs() } else { dl.abs() };
+    outer > 0.0 && dl + dr != 0.0
+}
+
+/// Each wheel's steer angle from straight ahead, (left, right), deg.
+fn deltas<R: Real>(this: R, other: R, steer0: R, left_side: bool) -> (R, R) {
+    if left_side {
+        (this - steer0, other + steer0)
+    } else {
+        (other + steer0, this - steer0)
+    }
+}
+
+/// Ackermann percentage and error (deg) at one rack position, generic so a
+/// study differentiates it exactly: `this` this corner's steer angle at s,
+/// `other` the other wheel's (−δ(−s), the mirror image at −s), `steer0`
+/// this corner's at design (deg), `track` the track between the design
+/// contact points and `wheelbase` (mm); definitions in the module notes.
+/// NaN where undefined: at the centre, or an outer angle past the ideal's
+/// range (cot δo ≤ T/L).
+pub fn ackermann<R: Real>(
+    this: R,
+    other: R,
+    steer0: R,
+    track: R,
+    wheelbase: f64,
+    left_side: bool,
+) -> (R, R) {
+    let nan = (R::cst(f64::NAN), R::cst(f64::NAN));
+    let (dl, dr) = deltas(this, other, steer0, left_side);
+    let sum = (dl + dr).re();
+    let (inner, outer) = if sum > 0.0 {
+        (dl.abs(), dr.abs())
+    } else {
+        (dr.abs(), dl.abs())
+    };
+    if !(outer.re() > 0.0 && sum != 0.0) {
+        return nan;
+    }
+    let (di, d_o) = (inner / DEG_PER_RAD, outer / DEG_PER_RAD);
+    let cot_ideal = R::one() / d_o.tan() - track / wheelbase;
+    if !(cot_ideal.re() > 0.0) {
+        return nan;
+    }
+    let ideal = (R::one() / cot_ideal).atan();
+    (
+        (di - d_o) * 100.0 / (ideal - d_o),
+        (di - ideal) * DEG_PER_RAD,
+    )
 }

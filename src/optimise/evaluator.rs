@@ -46,6 +46,9 @@ pub struct Solved {
     /// Each articulation metric of the study with its value and
     /// (central-difference) gradient.
     pub articulation: Vec<(StudyMetric, f64, Vec<f64>)>,
+    /// Each axle metric of the study ([`super::axle`]) with its value and
+    /// exact gradient.
+    pub axle: Vec<(StudyMetric, f64, Vec<f64>)>,
 }
 
 impl Solved {
@@ -84,6 +87,7 @@ impl Solved {
             ride_height: None,
             robust: None,
             articulation: Vec::new(),
+            axle: Vec::new(),
         })
     }
 
@@ -92,6 +96,10 @@ impl Solved {
         let n = self.x.len();
         match m {
             StudyMetric::Target(t) => self.target_value(t),
+            StudyMetric::Ackermann { .. } => match self.axle.iter().find(|a| &a.0 == m) {
+                Some((_, v, g)) => Value::smooth(*v, g.clone()),
+                None => Value::smooth(f64::NAN, vec![f64::NAN; n]),
+            },
             StudyMetric::Articulation { .. } => {
                 match self.articulation.iter().find(|a| &a.0 == m) {
                     Some((_, v, g)) => Value::smooth(*v, g.clone()),
@@ -206,6 +214,28 @@ impl Solved {
                             structure: Structure::Range {
                                 residuals,
                                 jacobian,
+                            },
+                        }
+                    }
+                    Measure::Max | Measure::Min => {
+                        let largest = measure == Measure::Max;
+                        let mut jx = 0;
+                        for (j, r) in self.rows.iter().enumerate() {
+                            let (v, best) = (r[metric], self.rows[jx][metric]);
+                            if (largest && v > best) || (!largest && v < best) {
+                                jx = j;
+                            }
+                        }
+                        let jacobian = (0..self.rows.len())
+                            .map(|j| (0..n).map(|k| self.sens.at(j, k)[metric]).collect())
+                            .collect();
+                        Value {
+                            value: self.rows[jx][metric],
+                            gradient: (0..n).map(|k| self.sens.at(jx, k)[metric]).collect(),
+                            structure: Structure::Extreme {
+                                values: self.rows.iter().map(|r| r[metric]).collect(),
+                                jacobian,
+                                largest,
                             },
                         }
                     }
@@ -453,6 +483,28 @@ impl<'a> StudyProblem<'a> {
             .iter()
             .map(|m| articulation_angle(&geo, &ws.states, m))
             .collect();
+        let axle_metrics: Vec<StudyMetric> = study
+            .metrics()
+            .into_iter()
+            .filter(|m| matches!(m, StudyMetric::Ackermann { .. }))
+            .collect();
+        let axle = if axle_metrics.is_empty() {
+            Vec::new()
+        } else {
+            super::axle::axle_values(
+                &geo,
+                &mut ws,
+                &self.settings,
+                &tangents,
+                self.groups,
+                &design,
+                &design_tangents,
+                &axle_metrics,
+            )?
+            .into_iter()
+            .map(|(m, v, g)| (m, v, self.fold_gradient(&g)))
+            .collect()
+        };
         drop(ws);
         let (sens, design_tangents, ride_height) = if study.ties.is_empty() {
             (sens, design_tangents, ride_height)
@@ -480,6 +532,7 @@ impl<'a> StudyProblem<'a> {
         Ok(Solved {
             robust,
             articulation,
+            axle,
             x: x.to_vec(),
             coordinates: self.coords[..study.variables.len()].to_vec(),
             ties: study
@@ -528,14 +581,19 @@ impl<'a> StudyProblem<'a> {
             steps: sens.steps,
             values,
         };
-        let ride_height = ride_height.map(|(v, g)| {
-            let mut out = g[..n].to_vec();
-            for (t, tie) in study.ties.iter().enumerate() {
-                out[tie.variable] += tie.factor * g[n + t];
-            }
-            (v, out)
-        });
+        let ride_height = ride_height.map(|(v, g)| (v, self.fold_gradient(&g)));
         (folded, fold(&design), ride_height)
+    }
+
+    /// A gradient in the variables' and the tied coordinates folded into
+    /// the variables: d/dx_k = ∂/∂c_k + Σ_t f_t·∂/∂c_t over its ties t.
+    fn fold_gradient(&self, g: &[f64]) -> Vec<f64> {
+        let n = self.study.variables.len();
+        let mut out = g[..n].to_vec();
+        for (t, tie) in self.study.ties.iter().enumerate() {
+            out[tie.variable] += tie.factor * g[n + t];
+        }
+        out
     }
 
     /// The study's articulation metrics, each once.

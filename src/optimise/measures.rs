@@ -11,11 +11,17 @@
 //!   the SQP method uses the exact epigraph form instead);
 //! * `Rms`: √(Σ_j (m_j − m_0)²/N), gradient Σ_j (m_j − m_0)(∇m_j − ∇m_0)/(N·rms)
 //!   — it depends on the step count and range of the sweep it is taken over;
-//! * `AbsAtDesign`: |m_0| (e.g. |camber gain| at design).
+//! * `AbsAtDesign`: |m_0| (e.g. |camber gain| at design);
+//! * `Max`, `Min`: max_j m_j, min_j m_j — the curve's extremes, for a band
+//!   a curve must stay in ("motion ratio 1.2 ± 0.02 over the travel":
+//!   `_max ≤ 1.22`, `_min ≥ 1.18`). Gradient: that of the extreme step; the
+//!   SQP method takes an upper limit on a maximum (a lower limit on a
+//!   minimum) as one inequality per step, exact and convex, and the other
+//!   sides (a maximum held above a value) linearised at the extreme step.
 //!
 //! Names: `ride_height_change`; a parameter's key (`roll_centre_height`,
 //! `motion_ratio`: the value at design); `<key>_range`; `<key>_rms`;
-//! `<key>_abs`; `roll_centre_range` and `wheel_centre_lateral_range`
+//! `<key>_abs`; `<key>_max`; `<key>_min`; `roll_centre_range` and `wheel_centre_lateral_range`
 //! stand for the roll-centre height's and the wheel centre's lateral range.
 
 use super::target::{TargetCurve, WeightedSum};
@@ -31,6 +37,8 @@ pub enum Measure {
     Range,
     Rms,
     AbsAtDesign,
+    Max,
+    Min,
 }
 
 /// A scalar metric of a study: objective or constraint.
@@ -56,6 +64,13 @@ pub enum StudyMetric {
         axis: [f64; 3],
         name: String,
     },
+    /// The axle: the Ackermann percentage (`error`: the Ackermann error, deg)
+    /// of the corner and its mirror image at rack travel ±`rack` mm at
+    /// design height ([`super::axle`]).
+    Ackermann {
+        rack: f64,
+        error: bool,
+    },
     /// Packaging: a rod's length at design, mm (the rod `rod`, named `name`).
     LinkLength {
         rod: usize,
@@ -77,7 +92,7 @@ pub enum StudyMetric {
 }
 
 /// The constraint and summary metric names, for error messages.
-pub const METRIC_HELP: &str = "ride_height_change, a parameter at design (roll_centre_height, motion_ratio, camber, toe, camber_gain, caster, scrub_radius, anti_dive, ...), <parameter>_range (toe_range, camber_range, roll_centre_range, wheel_centre_lateral_range, ...), <parameter>_rms or <parameter>_abs";
+pub const METRIC_HELP: &str = "ride_height_change, a parameter at design (roll_centre_height, motion_ratio, camber, toe, camber_gain, caster, scrub_radius, anti_dive, ...), <parameter>_range (toe_range, camber_range, roll_centre_range, wheel_centre_lateral_range, ...), <parameter>_rms, <parameter>_abs, <parameter>_max or <parameter>_min (the curve's largest or smallest value over the sweep)";
 
 impl StudyMetric {
     /// Parses a constraint (or summary) metric name.
@@ -97,6 +112,10 @@ impl StudyMetric {
             (b, Measure::Rms)
         } else if let Some(b) = name.strip_suffix("_abs") {
             (b, Measure::AbsAtDesign)
+        } else if let Some(b) = name.strip_suffix("_max") {
+            (b, Measure::Max)
+        } else if let Some(b) = name.strip_suffix("_min") {
+            (b, Measure::Min)
         } else {
             (name, Measure::AtDesign)
         };
@@ -160,6 +179,15 @@ impl StudyMetric {
                 if *knuckle_end { "knuckle" } else { "chassis" }
             ),
             StudyMetric::Point { name, .. } => format!("point[{name}]"),
+            StudyMetric::Ackermann { rack, error } => format!(
+                "{}[rack={}]",
+                if *error {
+                    "ackermann_error"
+                } else {
+                    "ackermann"
+                },
+                crate::conventions::short(rack.abs())
+            ),
             StudyMetric::Plane { name, .. } => format!("plane[{name}]"),
             StudyMetric::Curve { metric, measure } => {
                 let base = metric.key();
@@ -168,6 +196,8 @@ impl StudyMetric {
                     Measure::Range => format!("{base}_range"),
                     Measure::Rms => format!("{base}_rms"),
                     Measure::AbsAtDesign => format!("{base}_abs"),
+                    Measure::Max => format!("{base}_max"),
+                    Measure::Min => format!("{base}_min"),
                 }
             }
         }
@@ -191,6 +221,8 @@ impl StudyMetric {
             StudyMetric::Weighted(_) => "-",
             StudyMetric::Robust(r) => r.base.unit(),
             StudyMetric::Articulation { .. } => "deg",
+            StudyMetric::Ackermann { error: true, .. } => "deg",
+            StudyMetric::Ackermann { error: false, .. } => "%",
             StudyMetric::LinkLength { .. }
             | StudyMetric::Point { .. }
             | StudyMetric::Plane { .. } => "mm",
@@ -211,6 +243,7 @@ impl StudyMetric {
         match self {
             StudyMetric::Weighted(w) => w.terms.iter().flat_map(|t| t.metric.metrics()).collect(),
             StudyMetric::Robust(r) => r.base.metrics(),
+            StudyMetric::Ackermann { .. } => super::axle::AXLE_METRICS.to_vec(),
             other => other.metric().into_iter().collect(),
         }
     }
@@ -228,9 +261,10 @@ impl StudyMetric {
     /// Whether it can be non-differentiable (a range or an absolute value).
     pub fn is_smooth(&self) -> bool {
         match self {
-            StudyMetric::Curve { measure, .. } => {
-                !matches!(measure, Measure::Range | Measure::AbsAtDesign)
-            }
+            StudyMetric::Curve { measure, .. } => !matches!(
+                measure,
+                Measure::Range | Measure::AbsAtDesign | Measure::Max | Measure::Min
+            ),
             StudyMetric::Weighted(w) => w.terms.iter().all(|t| t.metric.is_smooth()),
             StudyMetric::Robust(r) => r.base.is_smooth(),
             _ => true,
@@ -242,7 +276,7 @@ impl StudyMetric {
 /// makes meaningful): the curve measures, then every design parameter of
 /// the catalogue, so a change shows all its side effects (caster, scrub,
 /// anti-dive, …) and not only the objective.
-pub const SUMMARY_METRICS: [&str; 30] = [
+pub const SUMMARY_METRICS: [&str; 31] = [
     "camber_rms",
     "camber_range",
     "toe_range",
@@ -273,6 +307,7 @@ pub const SUMMARY_METRICS: [&str; 30] = [
     "wheel_rate",
     "spring_length",
     "strut_length",
+    "steer_rate",
 ];
 
 /// Whether a metric's change from `baseline` to `candidate` is large: more

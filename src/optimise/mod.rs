@@ -12,10 +12,11 @@
 //! * [`sqp`] over its QP subproblem: a trust-region sequential-QP method on Clarabel.
 //! * [`kkt`]: the KKT measure ‖P(x − ∇L) − x‖∞ (P the projection onto the
 //!   box) both report, the inequalities, the multipliers.
-//! * [`study`], [`measures`], [`evaluator`], [`ride_height`]: a
+//! * [`study`], [`measures`], [`evaluator`], [`ride_height`], [`axle`]: a
 //!   suspension study as a problem; [`outcome`]: its typed result.
 
 pub mod augmented_lagrangian;
+pub mod axle;
 mod builder;
 pub mod evaluator;
 pub mod kkt;

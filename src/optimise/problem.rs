@@ -1,9 +1,10 @@
 //! The problem both solvers solve: min f(x) subject to l ≤ x ≤ u and
 //! lo_i ≤ g_i(x) ≤ hi_i, with exact gradients. A problem describes the
 //! structure of its functions where a solver can use it: an RMS of
-//! residuals (its Gauss–Newton curvature), a range max_j r_j − min_j r_j or
-//! an absolute value |m| (non-smooth: the SQP method takes them in exact
-//! epigraph form), a weighted sum of squares.
+//! residuals (its Gauss–Newton curvature), a range max_j r_j − min_j r_j,
+//! a curve's largest or smallest value or an absolute value |m|
+//! (non-smooth: the SQP method takes them in exact epigraph form), a
+//! weighted sum of squares.
 
 /// How a function is built from its parts.
 #[derive(Debug, Clone, PartialEq)]
@@ -20,6 +21,13 @@ pub enum Structure {
         residuals: Vec<f64>,
         jacobian: Vec<Vec<f64>>,
     },
+    /// value = max_j v_j (`largest`) or min_j v_j: a curve's extreme, with
+    /// every step's value v_j and gradient (non-smooth where steps tie).
+    Extreme {
+        values: Vec<f64>,
+        jacobian: Vec<Vec<f64>>,
+        largest: bool,
+    },
     /// value = |m| with m and its gradient (non-smooth at 0).
     Abs { inner: f64, gradient: Vec<f64> },
     /// value = Σ_j w_j·r_j² (least squares).
@@ -33,7 +41,10 @@ pub enum Structure {
 impl Structure {
     /// Whether the function can be non-differentiable.
     pub fn is_smooth(&self) -> bool {
-        !matches!(self, Structure::Range { .. } | Structure::Abs { .. })
+        !matches!(
+            self,
+            Structure::Range { .. } | Structure::Abs { .. } | Structure::Extreme { .. }
+        )
     }
 }
 

@@ -93,6 +93,10 @@ pub enum Form {
         jac: Vec<Vec<f64>>,
         limit: f64,
     },
+    /// Every step of a curve below a limit (an upper limit on its maximum,
+    /// a lower limit on its minimum): with each step's inequality value c_j
+    /// and gradient g_j, c_j + g_jᵀδ ≤ t for every j and t ≤ 0.
+    Max { c: Vec<f64>, jac: Vec<Vec<f64>> },
     /// An upper limit on |m|: −limit ≤ m + gᵀδ ≤ limit.
     Abs { m: f64, grad: Vec<f64>, limit: f64 },
 }
@@ -113,6 +117,11 @@ impl LinearInequality {
                 (max_minus_min(r.iter().zip(jac).map(|(r, g)| r + dot(g, d))) - limit).max(0.0)
             }
             Form::Abs { m, grad, limit } => ((m + dot(grad, d)).abs() - limit).max(0.0),
+            Form::Max { c, jac } => c
+                .iter()
+                .zip(jac)
+                .map(|(c, g)| c + dot(g, d))
+                .fold(0.0, f64::max),
             Form::Linear => (self.value + dot(&self.grad, d)).max(0.0),
         }
     }
@@ -204,7 +213,8 @@ pub fn build(
 ) -> QpData {
     let n = step_lower.len();
     let p_ineq = ineqs.len();
-    // Layout: δ (n) | e (p) | objective epigraph (t, s) | one (t, s) pair per range inequality.
+    // Layout: δ (n) | e (p) | objective epigraph (t, s) | one (t, s) pair
+    // per range inequality, one t per curve-maximum inequality.
     let obj_epi = match obj {
         ObjectiveModel::Smooth { .. } => 0,
         ObjectiveModel::Abs { .. } => 1,
@@ -214,9 +224,14 @@ pub fn build(
     let epi_of: Vec<Option<usize>> = ineqs
         .iter()
         .map(|c| {
-            matches!(c.form, Form::Range { .. }).then(|| {
-                nz += 2;
-                nz - 2
+            let width = match c.form {
+                Form::Range { .. } => 2,
+                Form::Max { .. } => 1,
+                _ => 0,
+            };
+            (width > 0).then(|| {
+                nz += width;
+                nz - width
             })
         })
         .collect();
@@ -256,6 +271,21 @@ pub fn build(
                 row[n + k] = -1.0;
                 rows.push(row, 0.0);
                 rows.epigraph(n, r, jac, t, t + 1);
+            }
+            (Form::Max { c, jac }, Some(t)) => {
+                // t − e ≤ 0 (its dual the multiplier), e ≥ 0, and
+                // c_j + g_jᵀδ − t ≤ 0 for every step.
+                row[t] = 1.0;
+                inequality_rows.push((rows.push(row, 0.0), None));
+                let mut row = vec![0.0; nz];
+                row[n + k] = -1.0;
+                rows.push(row, 0.0);
+                for (cj, g) in c.iter().zip(jac) {
+                    let mut row = vec![0.0; nz];
+                    row[..n].copy_from_slice(g);
+                    row[t] = -1.0;
+                    rows.push(row, -cj);
+                }
             }
             (Form::Abs { m, grad, limit }, _) => {
                 // m + gᵀδ − e ≤ limit and −m − gᵀδ − e ≤ limit.

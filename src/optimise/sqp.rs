@@ -202,6 +202,34 @@ fn linearise(
                         limit: q.bound,
                     }
                 }
+                Structure::Extreme {
+                    values,
+                    jacobian,
+                    largest,
+                } if *largest == (q.sign > 0.0) => {
+                    // Every step: sign·(v_j − bound) ≤ 0, corrected with the
+                    // trial point's values as a range is.
+                    let trial =
+                        shifted.and_then(|(t, d)| match &t.constraints[q.index].structure {
+                            Structure::Extreme { values: vt, .. } => Some((vt, d)),
+                            _ => None,
+                        });
+                    let c = (0..values.len())
+                        .map(|j| match trial {
+                            Some((vt, d)) => {
+                                q.sign * (vt[j] - q.bound) - q.sign * dot(&jacobian[j], d)
+                            }
+                            None => q.sign * (values[j] - q.bound),
+                        })
+                        .collect();
+                    Form::Max {
+                        c,
+                        jac: jacobian
+                            .iter()
+                            .map(|g| g.iter().map(|v| q.sign * v).collect())
+                            .collect(),
+                    }
+                }
                 Structure::Abs { inner, gradient } if q.sign > 0.0 => {
                     let m = match shifted {
                         Some((t, d)) => match &t.constraints[q.index].structure {

@@ -420,12 +420,17 @@ impl RunResult {
         )
         .map_err(toml_err("study.toml"))?;
         let base_geo = toml_text(
-            &geometry_to_raw(&st.geometry, &st.sweep, None, None),
+            &geometry_to_raw(&st.geometry, &st.sweep, self.rack.as_ref(), None),
             "Baseline geometry of the study, as hpopt read it (every point by name).",
         )
         .map_err(toml_err("geometry.toml"))?;
         let cand_geo = toml_text(
-            &geometry_to_raw(&self.candidate.geometry, &st.sweep, None, None),
+            &geometry_to_raw(
+                &self.candidate.geometry,
+                &st.sweep,
+                self.rack.as_ref(),
+                None,
+            ),
             &format!(
                 "The {} geometry of study {} (written by hpopt).",
                 o.label, st.name

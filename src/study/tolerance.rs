@@ -205,6 +205,11 @@ pub fn measure_value(
                 });
             hi - lo
         }
+        Measure::Max => rows
+            .iter()
+            .map(|r| r[metric])
+            .fold(f64::NEG_INFINITY, f64::max),
+        Measure::Min => rows.iter().map(|r| r[metric]).fold(f64::INFINITY, f64::min),
         Measure::Rms => {
             let ss: f64 = rows.iter().map(|r| (r[metric] - m0).powi(2)).sum();
             (ss / rows.len() as f64).sqrt()
