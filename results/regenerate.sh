@@ -27,6 +27,7 @@ $hp run configs/pareto.toml
 $hp run configs/packaging.toml
 $hp run configs/robust_camber.toml
 $hp run configs/fsae_motion_ratio.toml
+$hp run configs/fsae_ackermann.toml
 $hp study configs/bound_study.toml
 $hp tolerance configs/five_link.toml --tolerances configs/tolerances.toml
 # sensitivity.csv is large and regenerated on demand, not committed.
