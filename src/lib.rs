@@ -138,6 +138,7 @@
 //!     pushrods: vec![],
 //!     anti_roll_bar: None,
 //!     driveshaft: None,
+//!     heave_spring: None,
 //!     rack: None,
 //!     toe_link: None,
 //!     c_factor: None,

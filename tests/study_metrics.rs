@@ -173,6 +173,31 @@ fn every_metric_gradient_matches_central_differences_on_every_family() {
     );
 }
 
+/// The race layout: the rocker, the U-bar, the third spring and the axle
+/// (steer rate) of the Formula Student front.
+#[test]
+fn race_layout_metric_gradients_match_central_differences() {
+    let body = "[sweep]\ntravel = [-25.0, 25.0]\nsteps = 9\n[objective]\nmetric = \"camber\"\nmeasure = \"rms\"\n".to_string()
+        + &["rocker_heave.x", "rocker_pivot.z", "pushrod_rocker.y", "lower_upright.z", "tie_rod_upright.x"]
+            .iter()
+            .map(|p| format!("[[variables]]\npoint = \"{p}\"\nbounds = [-10.0, 10.0]\n"))
+            .collect::<String>();
+    check(
+        "fsae_front_arb.toml",
+        &body,
+        &[
+            "heave_spring_length",
+            "heave_spring_heave_ratio",
+            "heave_spring_wheel_rate",
+            "heave_spring_heave_ratio_range",
+            "arb_roll_stiffness",
+            "rocker_angle_max",
+            "motion_ratio_instantaneous_min",
+        ],
+        &[2.0, -3.0, 1.5, 2.5, -4.0],
+    );
+}
+
 /// The ride-height change is zero for the baseline and, at z*, the wheel
 /// load of the candidate's spring equals the corner load.
 #[test]

@@ -16,9 +16,9 @@ use super::text::{number, parse_toml, read_text, vec3, vec3_value, Raw};
 use super::ConfigError;
 use crate::conventions::Frame;
 use crate::geometry::{
-    AntiRollBarSpec, ArmSpec, AxisSpec, Axle, DriveshaftSpec, Geometry, GeometrySpec, HingeSpec,
-    MountSpec, Mounting, PushrodSpec, RackSpec, RockerSpec, RodSpec, SpringSpec, StrutSpec,
-    Vehicle, WheelSpec,
+    AntiRollBarSpec, ArmSpec, AxisSpec, Axle, DriveshaftSpec, Geometry, GeometrySpec,
+    HeaveSpringSpec, HingeSpec, MountSpec, Mounting, PushrodSpec, RackSpec, RockerSpec, RodSpec,
+    SpringSpec, StrutSpec, Vehicle, WheelSpec,
 };
 use crate::kinematics::SweepSpec;
 use nalgebra::Vector3;
@@ -663,6 +663,11 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
         pushrods,
         anti_roll_bar,
         driveshaft,
+        heave_spring: raw.heave_spring.as_ref().map(|h| HeaveSpringSpec {
+            point: h.point.clone(),
+            other: h.other.clone().unwrap_or_else(|| h.point.clone()),
+            rate: h.rate,
+        }),
         rack,
         toe_link: raw.steering.as_ref().and_then(|s| s.toe_link.clone()),
         c_factor: raw.steering.as_ref().and_then(|s| s.c_factor),

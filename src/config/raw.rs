@@ -33,6 +33,8 @@ pub struct RawGeometryFile {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub driveshaft: Option<RawDriveshaft>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heave_spring: Option<RawHeaveSpring>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rack: Option<RawRack>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub steering: Option<RawSteering>,
@@ -176,6 +178,19 @@ pub struct RawAntiRollBar {
     /// The drop link's other end (a knuckle, arm or rocker point).
     pub link: String,
     /// N·m per degree of twist.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rate: Option<f64>,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawHeaveSpring {
+    /// Its end on this corner's rocker (a rocker point's name).
+    pub point: String,
+    /// The rocker point whose mirror image is its other end (default: `point`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub other: Option<String>,
+    /// N/mm.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rate: Option<f64>,
 }

@@ -3,9 +3,9 @@
 //! point by name in `[points]`, full precision) and the same study.
 
 use super::raw::{
-    RawAntiRollBar, RawArm, RawDriveshaft, RawGeometryFile, RawHinge, RawLink, RawPoint,
-    RawPushrod, RawRack, RawRocker, RawRoll, RawSpring, RawSteering, RawSteeringAxis, RawStrut,
-    RawSuspension, RawSweep, RawVehicle, RawWheel,
+    RawAntiRollBar, RawArm, RawDriveshaft, RawGeometryFile, RawHeaveSpring, RawHinge, RawLink,
+    RawPoint, RawPushrod, RawRack, RawRocker, RawRoll, RawSpring, RawSteering, RawSteeringAxis,
+    RawStrut, RawSuspension, RawSweep, RawVehicle, RawWheel,
 };
 use super::study_file::{RawConstraint, RawObjective, RawSolver, RawStudy, RawTerm, RawVariable};
 use crate::geometry::{AxisSpec, Axle, Geometry, MountSpec, Mounting};
@@ -130,6 +130,11 @@ pub fn geometry_to_raw(
             arm: name(&b.arm),
             link: b.link.clone(),
             rate: b.rate,
+        }),
+        heave_spring: spec.heave_spring.as_ref().map(|h| RawHeaveSpring {
+            point: h.point.clone(),
+            other: (h.other != h.point).then(|| h.other.clone()),
+            rate: h.rate,
         }),
         rack: spec.rack.as_ref().map(|r| RawRack {
             direction: vec![r.direction.x, r.direction.y, r.direction.z],

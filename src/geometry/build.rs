@@ -750,6 +750,49 @@ fn driveshaft(
     }))
 }
 
+/// The third spring: both ends rocker points (a `[[rockers]]` point, not
+/// the anti-roll bar's arm), apart across the car.
+fn heave_spring(
+    b: &Builder,
+    spec: &GeometrySpec,
+) -> Result<Option<super::HeaveSpring>, GeometryError> {
+    let Some(h) = &spec.heave_spring else {
+        return Ok(None);
+    };
+    let end = |key: &'static str, name: &str| -> Result<PointId, GeometryError> {
+        let id = b.id(&format!("heave_spring.{key}"), name)?;
+        let on_rocker = spec
+            .rockers
+            .iter()
+            .any(|r| r.points.iter().any(|p| p == name));
+        if !on_rocker {
+            return Err(GeometryError::HeaveSpringPoint {
+                key,
+                name: crate::conventions::clip(name),
+                role: b.role(id).unwrap_or(Role::Unused).name().into(),
+            });
+        }
+        Ok(id)
+    };
+    let point = end("point", &h.point)?;
+    let other = end("other", &h.other)?;
+    let (p, q) = (b.pos(point), b.pos(other));
+    let mirrored = Vector3::new(q.x, -q.y, q.z);
+    if (p - mirrored).norm() < MIN_DISTANCE_MM {
+        return Err(GeometryError::HeaveSpringLength(arr(&p)));
+    }
+    if let Some(k) = h.rate {
+        if !(k.is_finite() && k > 0.0 && k <= MAX_RATE_N_PER_MM) {
+            return Err(GeometryError::HeaveSpringRate(k));
+        }
+    }
+    Ok(Some(super::HeaveSpring {
+        point,
+        other,
+        rate: h.rate,
+    }))
+}
+
 /// The physical steering axis, when the file names one.
 fn given_steering_axis(
     b: &mut Builder,
@@ -953,6 +996,7 @@ impl Geometry {
         let spring = spring(&mut b, &spec, el.links, el.strut.is_some())?;
         let given_axis = given_steering_axis(&mut b, &spec)?;
         let driveshaft = driveshaft(&mut b, &spec, &w.axes)?;
+        let heave_spring = heave_spring(&b, &spec)?;
         // Roles are final: build the point table.
         let points: Vec<HardPoint> = spec
             .points
@@ -1051,6 +1095,8 @@ impl Geometry {
             bar_spec: spec.anti_roll_bar.clone(),
             driveshaft,
             driveshaft_spec: spec.driveshaft.clone(),
+            heave_spring,
+            heave_spring_spec: spec.heave_spring.clone(),
             c_factor: spec.c_factor,
             pushrod_specs: spec.pushrods.clone(),
         };

@@ -60,6 +60,16 @@ pub struct Driveshaft {
     pub inboard_axis: nalgebra::Vector3<f64>,
 }
 
+/// A third (heave) spring: from `point` on this corner's rocker to the
+/// mirror image of `other` (a point of the same rocker).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct HeaveSpring {
+    pub point: PointId,
+    pub other: PointId,
+    /// N/mm.
+    pub rate: Option<f64>,
+}
+
 /// A rocker: a free body on a chassis hinge axis.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Rocker {

@@ -148,6 +148,18 @@ pub enum GeometryError {
         "`driveshaft.inboard_axis` = {0:?}: expected a direction [x, y, z] (finite, not zero)"
     )]
     DriveshaftAxis([f64; 3]),
+    #[error("`heave_spring.{key}` = \"{name}\": the heave spring's ends are rocker points (`[[rockers]] points`), not a {role} point")]
+    HeaveSpringPoint {
+        key: &'static str,
+        name: String,
+        role: String,
+    },
+    #[error("`heave_spring`: its two ends meet at {0:?} (a point on the centre plane mirrored onto itself); the spring needs a non-zero length across the car")]
+    HeaveSpringLength([f64; 3]),
+    #[error(
+        "`heave_spring.rate` = {0:?}: must be a finite number in (0, {MAX_RATE_N_PER_MM:e}] N/mm"
+    )]
+    HeaveSpringRate(f64),
     #[error("`anti_roll_bar.rate` = {0:?}: the bar's torsional rate must be a finite number in (0, {MAX_BAR_RATE_NM_PER_DEG:e}] N·m/deg")]
     BarRate(f64),
     #[error("`steering.c_factor` = {0:?}: a c-factor needs a [rack] (the steering-wheel angle is the rack's travel per turn)")]

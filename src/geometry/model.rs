@@ -47,6 +47,8 @@ pub(crate) struct Structure {
     pub bar_spec: Option<super::AntiRollBarSpec>,
     pub driveshaft: Option<super::Driveshaft>,
     pub driveshaft_spec: Option<super::DriveshaftSpec>,
+    pub heave_spring: Option<super::HeaveSpring>,
+    pub heave_spring_spec: Option<super::HeaveSpringSpec>,
     /// Rack travel per pinion turn, mm.
     pub c_factor: Option<f64>,
     pub pushrod_specs: Vec<super::PushrodSpec>,
@@ -157,6 +159,10 @@ impl Geometry {
     /// The half-shaft, when the wheel is driven.
     pub fn driveshaft(&self) -> Option<&super::Driveshaft> {
         self.s.driveshaft.as_ref()
+    }
+    /// The third (heave) spring between the two rockers, when there is one.
+    pub fn heave_spring(&self) -> Option<&super::HeaveSpring> {
+        self.s.heave_spring.as_ref()
     }
     /// The rack's travel per pinion (steering-wheel) turn, mm, when given.
     pub fn c_factor(&self) -> Option<f64> {
@@ -469,6 +475,7 @@ impl Geometry {
             pushrods: s.pushrod_specs.clone(),
             anti_roll_bar: s.bar_spec.clone(),
             driveshaft: s.driveshaft_spec.clone(),
+            heave_spring: s.heave_spring_spec.clone(),
             rack: self.rack().map(|r| RackSpec {
                 direction: r.direction,
                 points: r.points.iter().map(|p| name_of(*p)).collect(),

@@ -78,6 +78,22 @@ pub struct AntiRollBarSpec {
     pub rate: Option<f64>,
 }
 
+/// A third (heave) spring across the axle, between the two rockers: from a
+/// point of this corner's rocker to the mirror image of a point of the
+/// same rocker (the other corner's rocker is this one's mirror image).
+/// Both wheels moving together (heave) work it; in roll a spring across
+/// the car between mirror-image points barely moves.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeaveSpringSpec {
+    /// Its end on this corner's rocker.
+    pub point: String,
+    /// The rocker point whose mirror image is its other end (on the other
+    /// rocker); the same point when not given.
+    pub other: String,
+    /// Its rate, N/mm (optional).
+    pub rate: Option<f64>,
+}
+
 /// A driven wheel's half-shaft: a constant-velocity joint on the body
 /// (the differential's output) and one on the knuckle.
 #[derive(Debug, Clone, PartialEq)]
@@ -162,6 +178,8 @@ pub struct GeometrySpec {
     pub driveshaft: Option<DriveshaftSpec>,
     /// A U-bar (`[anti_roll_bar]`): its arm is one more moving body, last.
     pub anti_roll_bar: Option<AntiRollBarSpec>,
+    /// A third (heave) spring between the two rockers (`[heave_spring]`).
+    pub heave_spring: Option<HeaveSpringSpec>,
     pub rack: Option<RackSpec>,
     /// Without a rack: the link whose chassis point moves laterally for the
     /// virtual steering axis (default: the link named like a toe or tie rod).

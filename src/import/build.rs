@@ -176,6 +176,7 @@ pub fn geometry_spec(b: &BuildInput) -> GeometrySpec {
         pushrods: Vec::new(),
         anti_roll_bar: None,
         driveshaft: None,
+        heave_spring: None,
         rack,
         toe_link: None,
         c_factor: None,

@@ -38,6 +38,8 @@ pub enum Group {
     AntiRollBar,
     /// Needs a half-shaft.
     Driveline,
+    /// Needs a third (heave) spring.
+    HeaveSpring,
     /// Needs a physical steering axis.
     SteeringAxis,
     /// Needs a steering input.
@@ -52,17 +54,17 @@ pub enum Group {
 
 impl Group {
     /// The group's bit in a [`Groups`] mask.
-    pub const fn bit(self) -> u16 {
-        1 << (self as u16)
+    pub const fn bit(self) -> u32 {
+        1 << (self as u32)
     }
 }
 
 /// A set of groups to evaluate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Groups(pub u16);
+pub struct Groups(pub u32);
 
 impl Groups {
-    pub const ALL: Groups = Groups(u16::MAX);
+    pub const ALL: Groups = Groups(u32::MAX);
     pub fn has(self, g: Group) -> bool {
         self.0 & g.bit() != 0
     }
@@ -71,7 +73,7 @@ impl Groups {
     /// angles, the strut length, the steering axis and the solver error,
     /// which are functions of the poses alone.
     pub fn needs_rates(self) -> bool {
-        const POSE_ONLY: u16 = Group::Input.bit()
+        const POSE_ONLY: u32 = Group::Input.bit()
             | Group::Wheel.bit()
             | Group::WheelAngles.bit()
             | Group::Strut.bit()
@@ -181,6 +183,10 @@ catalogue! {
     HalfShaftPlunge => "half_shaft_plunge_mm", "half_shaft_plunge", "mm", Driveline, "half-shaft plunge (mm, + longer)", "Half-shaft length less its design length: the travel its plunging joint must take, + when the shaft lengthens.";
     InboardJointAngle => "inboard_joint_angle_deg", "inboard_joint_angle", "deg", Driveline, "inboard joint angle (deg)", "Angle between the half-shaft and the inboard joint's axis (the output shaft, outward; default the lateral axis).";
     OutboardJointAngle => "outboard_joint_angle_deg", "outboard_joint_angle", "deg", Driveline, "outboard joint angle (deg)", "Angle between the half-shaft and the wheel's spin axis (outward).";
+    HeaveSpringLength => "heave_spring_length_mm", "heave_spring_length", "mm", HeaveSpring, "heave spring length (mm)", "Length L of the third spring across the axle: from its point on this corner's rocker to the mirror image of its other point (on the other corner's rocker), both wheels at this travel (heave).";
+    HeaveSpringHeaveRatio => "heave_spring_heave_ratio", "heave_spring_heave_ratio", "-", HeaveSpring, "heave spring ratio in heave (-)", "−dL/ds per mm of each wheel's travel with both wheels moving together (heave): the third spring's installation ratio in heave, + when bump compresses it.";
+    HeaveSpringRollRatio => "heave_spring_roll_ratio", "heave_spring_roll_ratio", "-", HeaveSpring, "heave spring ratio in roll (-)", "−dL/ds per mm of this wheel's travel in roll at this heave position (the other wheel moving the opposite way), + when this wheel's bump compresses it; identically 0 for a spring between mirror-image points (the same point on both rockers).";
+    HeaveSpringWheelRate => "heave_spring_wheel_rate_n_per_mm", "heave_spring_wheel_rate", "N/mm", HeaveSpring, "heave spring's wheel rate in heave (N/mm)", "The third spring's rate added to each wheel's in heave: k₃ × heave ratio² / 2 (its energy ½·k₃·(ratio·s)² shared by the two wheels); tyres not included.";
     PushrodArmAngle => "pushrod_arm_angle_deg", "pushrod_arm_angle", "deg", Rocker, "pushrod angle to its arm (deg, + rocker end above)", "Angle between the first pushrod or pullrod and the plane of the arm it acts on (the arm carrying its wheel end, or for a rod on the knuckle the arm whose outer ball joint is nearest), + when its rocker end lies above that plane (a pushrod on a lower arm: +; a pullrod from an upper arm: −).";
     Caster => "caster_deg", "caster", "deg", SteeringAxis, "caster (deg, + top rearward)", "Castor angle (ISO 8855:2011 §7.2.2): the steering axis in the side view against the vertical, + top rearward.";
     KingpinInclination => "kingpin_inclination_deg", "kingpin_inclination", "deg", SteeringAxis, "kingpin inclination (deg, + top inboard)", "Kingpin inclination angle (ISO 8855:2011 §7.2.5): the steering axis in the front view against the vertical, + top inboard.";
@@ -257,6 +263,10 @@ impl Metric {
             Group::Input => self != Metric::Rack || geo.rack().is_some(),
             Group::Wheel if self == Metric::CamberEq13 => geo.wheel().radius > 0.0,
             Group::Driveline => geo.driveshaft().is_some(),
+            Group::HeaveSpring => match geo.heave_spring() {
+                None => false,
+                Some(h) => self != Metric::HeaveSpringWheelRate || h.rate.is_some(),
+            },
             Group::AntiRollBar => match (self, geo.anti_roll_bar()) {
                 (_, None) => false,
                 (Metric::ArbRollStiffness, Some(b)) => b.2.is_some(),
@@ -308,6 +318,7 @@ impl Metric {
             Group::Anti => "the [vehicle] table does not make it meaningful (anti_dive: front axle; anti_lift: rear axle, or a driven front axle; anti_squat: a driven rear axle)",
             Group::Input => "the geometry has no [rack]",
             Group::Driveline => "the geometry has no [driveshaft]",
+            Group::HeaveSpring => "the geometry has no [heave_spring] (its wheel rate also needs its `rate`)",
             Group::AntiRollBar => "the geometry has no [anti_roll_bar] (its stiffness needs its `rate`, its share also a [spring] `rate`)",
             Group::Rocker => "the geometry has no [[rockers]] with a pushrod (the pushrod's angle to its arm also needs [[arms]])",
             Group::Wheel => "the wheel radius is 0 (Eq. 13 divides by it)",

@@ -123,7 +123,7 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
     }
     // What only the spin axis and the inputs need is done: the rest needs
     // the contact point (and most of it the twists).
-    const AXIS_ONLY: u16 = Group::Input.bit() | Group::WheelAngles.bit() | Group::Solver.bit();
+    const AXIS_ONLY: u32 = Group::Input.bit() | Group::WheelAngles.bit() | Group::Solver.bit();
     if groups.0 & !AXIS_ONLY == 0 {
         if groups.has(Group::Solver) {
             set(Metric::LinkLengthError, S::cst(inp.error));
@@ -282,6 +282,19 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
                 deg(angle(&d.inboard_axis.map(S::cst))),
             );
             set(Metric::OutboardJointAngle, deg(angle(&a)));
+        }
+    }
+    if groups.has(Group::HeaveSpring) {
+        if let Some(h) = geo.heave_spring() {
+            let (p, v_p) = pl.point_and_velocity(h.point, &motion);
+            let (q, v_q) = pl.point_and_velocity(h.other, &motion);
+            let v = super::heave_spring::values(&p, &v_p, &q, &v_q, h.rate);
+            set(Metric::HeaveSpringLength, v.length);
+            set(Metric::HeaveSpringHeaveRatio, v.heave_ratio);
+            set(Metric::HeaveSpringRollRatio, v.roll_ratio);
+            if let Some(k) = v.wheel_rate {
+                set(Metric::HeaveSpringWheelRate, k);
+            }
         }
     }
     if groups.has(Group::AntiRollBar) {

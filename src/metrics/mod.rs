@@ -10,6 +10,8 @@
 //! * [`spring`]: spring length, motion ratio (Sec. 4.4, Eq. 19), wheel
 //!   rate; installation ratio, motion ratio as derivative and secant.
 //! * [`rocker`]: a rocker's angle, its pushrod's angle to its arm.
+//! * [`heave_spring`]: the third spring across the axle: length, ratios in
+//!   heave and roll, wheel rate.
 //! * [`steering_axis`]: caster, kingpin inclination, trail, offsets, scrub
 //!   (ISO 8855:2011 §7.2), physical and virtual.
 //! * [`instant_centre`]: front- and side-view instant centres, swing arms.
@@ -26,6 +28,7 @@ pub mod anti;
 pub mod axle_steer;
 pub mod catalogue;
 pub mod evaluate;
+pub mod heave_spring;
 pub mod instant_centre;
 pub mod rocker;
 pub mod roll;

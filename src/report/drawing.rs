@@ -161,6 +161,13 @@ fn picture(posed: &Posed) -> Picture {
         let l = geo.frame().left();
         segs.push(seg(bearing, bearing - l * bearing.dot(&l), Style::Rack));
     }
+    if let Some(h) = geo.heave_spring() {
+        // This corner's half of the third spring: to its middle, between
+        // this rocker's point and the mirror image of the other.
+        let (p, q) = (pl.point(h.point), pl.point(h.other));
+        let mq = Vector3::new(q.x, -q.y, q.z);
+        segs.push(seg(p, (p + mq) * 0.5, Style::Spring));
+    }
     if let Some(d) = geo.driveshaft() {
         segs.push(seg(pl.point(d.inboard), pl.point(d.outboard), Style::Strut));
     }

@@ -1,0 +1,57 @@
+//! The third (heave) spring across the axle, between the two rockers.
+//!
+//! It runs from P, a point of this corner's rocker, to M(Q), the mirror
+//! image (y → −y in the file's frame, the axle's centre plane) of a point Q
+//! of the same rocker: the other corner's rocker is this one's mirror
+//! image. With d = P − M(Q), L = |d| and u = d/L:
+//!
+//! * heave (both wheels at travel s): Q's mirror moves as M(v_Q), so
+//!   dL/ds = u·(v_P − M v_Q);
+//! * roll (this wheel at s0 + δ, the other at s0 − δ): the mirror point
+//!   moves the opposite way, dL/dδ = u·(v_P + M v_Q) — identically 0 when
+//!   Q = P (d is then lateral and v_P + M v_P has no lateral part);
+//!
+//! v the rocker points' velocities per mm of travel. The ratios are −dL/ds
+//! (+ when bump compresses the spring), the convention of the corner
+//! spring's installation ratio. Its wheel rate in heave: the energy
+//! ½·k₃·(ratio·s)² is shared by the two wheels, k₃·ratio²/2 each.
+
+use crate::math::{dot, norm, Real};
+use nalgebra::Vector3;
+
+/// The heave spring's length, its ratios in heave and roll and its wheel
+/// rate in heave (when it has a rate).
+#[derive(Debug, Clone, Copy)]
+pub struct HeaveSpringValues<S> {
+    pub length: S,
+    pub heave_ratio: S,
+    pub roll_ratio: S,
+    pub wheel_rate: Option<S>,
+}
+
+fn mirror<S: Real>(v: &Vector3<S>) -> Vector3<S> {
+    Vector3::new(v.x, -v.y, v.z)
+}
+
+/// From P and Q (this corner's rocker points) and their velocities per mm
+/// of travel, `rate` the spring's (N/mm).
+#[inline]
+pub fn values<S: Real>(
+    p: &Vector3<S>,
+    v_p: &Vector3<S>,
+    q: &Vector3<S>,
+    v_q: &Vector3<S>,
+    rate: Option<f64>,
+) -> HeaveSpringValues<S> {
+    let d = p - mirror(q);
+    let length = norm(&d);
+    let mv = mirror(v_q);
+    let heave_ratio = -dot(&d, &(v_p - mv)) / length;
+    let roll_ratio = -dot(&d, &(v_p + mv)) / length;
+    HeaveSpringValues {
+        length,
+        heave_ratio,
+        roll_ratio,
+        wheel_rate: rate.map(|k| heave_ratio * heave_ratio * S::cst(0.5 * k)),
+    }
+}
