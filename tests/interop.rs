@@ -95,6 +95,7 @@ fn every_example_imports_to_the_hand_written_geometry() {
         ("double_wishbone.csv", "double_wishbone.toml", csv_angles),
         ("macpherson.json", "macpherson.toml", opts(300.0)),
         ("macpherson.sub", "macpherson.toml", opts(300.0)),
+        ("semi_trailing.json", "semi_trailing.toml", opts(265.0)),
     ] {
         let im = import_file(&example(file), &o).expect("imports");
         let hand = common::load(toml);
@@ -730,4 +731,102 @@ fn a_missing_radius_is_asked_for_where_the_file_was_named() {
     let o = common::hpopt(d, &["import", sub, "--out", "g.toml"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(common::stderr(&o).contains("--radius MM"));
+}
+
+/// Chrono's SemiTrailingArm: the arm's two chassis pivots are the hinge;
+/// a relocation exported back into the JSON moves exactly the arm's
+/// `Location Chassis Inner` (in metres) and names what it left out.
+#[test]
+fn a_chrono_semi_trailing_arm_imports_as_a_hinge_and_exports_its_moves() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let src = example("semi_trailing.json");
+    let o = common::hpopt(
+        d,
+        &[
+            "import",
+            src.to_str().expect("utf8"),
+            "--radius",
+            "265",
+            "--out",
+            "g.toml",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let out = common::stdout(&o);
+    assert!(
+        out.contains("family semi_trailing_arm (from its \"Template\": \"SemiTrailingArm\")"),
+        "{out}"
+    );
+    assert!(
+        out.contains("5 of 8 source points mapped; left out: \"Trailing Arm/Location Spindle\", \"Shock/Location Chassis\", \"Shock/Location Arm\""),
+        "{out}"
+    );
+    let g = common::parse(&std::fs::read_to_string(d.join("g.toml")).expect("written"))
+        .expect("reads back")
+        .geometry;
+    assert_eq!(g.hinges().len(), 1);
+    assert_eq!(g.family(), hpopt::geometry::Family::SemiTrailingArm);
+    let o = common::hpopt(
+        d,
+        &[
+            "relocate",
+            "g.toml",
+            "--move",
+            "arm_inner.z=+4",
+            "--out",
+            "res",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let o = common::hpopt(d, &["export", "res", "--like", src.to_str().expect("utf8")]);
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let a = common::read_json(&src);
+    let b = common::read_json(&d.join("res/semi_trailing.json"));
+    let z = |v: &serde_json::Value| {
+        v["Trailing Arm"]["Location Chassis Inner"][2]
+            .as_f64()
+            .expect("a number")
+    };
+    assert!(
+        (z(&b) - (z(&a) + 0.004)).abs() < WRITTEN_TOL_MM / 1000.0,
+        "{} -> {}",
+        z(&a),
+        z(&b)
+    );
+    // Nothing else moved.
+    let mut b2 = b.clone();
+    b2["Trailing Arm"]["Location Chassis Inner"][2] =
+        a["Trailing Arm"]["Location Chassis Inner"][2].clone();
+    assert_eq!(a, b2);
+}
+
+/// Without a Template the arm's two pivots tell the layout; a three-link
+/// IRS is refused with the reason.
+#[test]
+fn a_semi_trailing_arm_is_told_by_its_pivots_and_a_three_link_irs_is_refused() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let text = std::fs::read_to_string(example("semi_trailing.json")).expect("readable");
+    let untemplated = text.replace("\"Template\": \"SemiTrailingArm\",", "");
+    let p = dir.path().join("st.json");
+    std::fs::write(&p, &untemplated).expect("written");
+    let im = import_file(&p, &opts(265.0)).expect("imports");
+    assert_eq!(im.family, hpopt::import::ImportFamily::SemiTrailingArm);
+    assert!(
+        im.notes
+            .iter()
+            .any(|n| n.contains("from its arm's two chassis pivots")),
+        "{:?}",
+        im.notes
+    );
+    let irs = text.replace("\"SemiTrailingArm\"", "\"ThreeLinkIRS\"");
+    let q = dir.path().join("irs.json");
+    std::fs::write(&q, &irs).expect("written");
+    let e = import_file(&q, &opts(265.0))
+        .expect_err("refused")
+        .to_string();
+    assert!(
+        e.contains("\"ThreeLinkIRS\" is not a layout hpopt imports") && e.contains("ball joint"),
+        "{e}"
+    );
 }

@@ -57,7 +57,11 @@ pub fn placed(p: &SourcePoint, mirror: bool) -> Vector3<f64> {
 
 /// Whether the corner is a rear one (its tie rod is a toe link, no rack).
 fn is_rear(b: &BuildInput) -> bool {
-    b.source.vehicle.front == Some(false) || b.family == ImportFamily::MultiLink
+    b.source.vehicle.front == Some(false)
+        || matches!(
+            b.family,
+            ImportFamily::MultiLink | ImportFamily::SemiTrailingArm
+        )
 }
 
 fn arm(name: &str, p: &str, extra: &[&str], has: &dyn Fn(&str) -> bool) -> ArmSpec {
@@ -114,6 +118,13 @@ pub fn geometry_spec(b: &BuildInput) -> GeometrySpec {
     let has = |r: &str| b.points.iter().any(|(role, p)| *role == r && p.is_some());
     let rear = is_rear(b);
     let tie_rod = if rear { "toe link" } else { "tie rod" };
+    let hinges = match b.family {
+        ImportFamily::SemiTrailingArm => vec![crate::geometry::HingeSpec {
+            name: "semi-trailing arm".into(),
+            points: ["arm_inner".into(), "arm_outer".into()],
+        }],
+        _ => Vec::new(),
+    };
     let (rods, arms, strut) = match b.family {
         ImportFamily::DoubleWishbone => (
             vec![link(tie_rod, "tierod_inner", "tierod_outer")],
@@ -154,6 +165,7 @@ pub fn geometry_spec(b: &BuildInput) -> GeometrySpec {
             Vec::new(),
             None,
         ),
+        ImportFamily::SemiTrailingArm => (Vec::new(), Vec::new(), None),
     };
     // A front axle steers by a rack; a rear one's tie rod is a toe link.
     let rack = (!rear && b.family != ImportFamily::FiveLink).then(|| RackSpec {
@@ -171,7 +183,7 @@ pub fn geometry_spec(b: &BuildInput) -> GeometrySpec {
         rods,
         arms,
         strut,
-        hinges: Vec::new(),
+        hinges,
         rockers: Vec::new(),
         pushrods: Vec::new(),
         anti_roll_bar: None,
@@ -244,6 +256,7 @@ impl ImportFamily {
             ImportFamily::DoubleWishbone => Some("double_wishbone"),
             ImportFamily::MacPherson => Some("macpherson"),
             ImportFamily::FiveLink => Some("five_link"),
+            ImportFamily::SemiTrailingArm => Some("semi_trailing_arm"),
             ImportFamily::MultiLink => None,
         }
     }

@@ -46,9 +46,8 @@ fn family_of(g: &Geometry) -> ImportFamily {
         Family::DoubleWishbone => ImportFamily::DoubleWishbone,
         Family::MacPherson => ImportFamily::MacPherson,
         Family::FiveLink => ImportFamily::FiveLink,
-        Family::Multilink | Family::TrailingArm | Family::SemiTrailingArm => {
-            ImportFamily::MultiLink
-        }
+        Family::TrailingArm | Family::SemiTrailingArm => ImportFamily::SemiTrailingArm,
+        Family::Multilink => ImportFamily::MultiLink,
     }
 }
 

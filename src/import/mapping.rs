@@ -8,7 +8,9 @@
 //! rates and loads live in other files). Chrono's MultiLink maps to an upper
 //! A-arm (`uca_*`) plus three rods: `lateral_inner`–`lateral_outer`,
 //! `trailing_inner`–`trailing_outer` and the tie rod. A five-link uses the
-//! paper's `A1`…`A5`, `B1`…`B5`.
+//! paper's `A1`…`A5`, `B1`…`B5`; a semi-trailing arm `arm_inner`,
+//! `arm_outer` (its hinge's two chassis pivots; Chrono's `Trailing
+//! Arm/Location Chassis Inner|Outer`).
 //!
 //! Built-in source names, matched without case and without an
 //! `hpl_`/`hpr_`/`hps_` prefix: Adams/Car's template names (`lca_front`,
@@ -36,10 +38,13 @@ pub enum ImportFamily {
     MacPherson,
     MultiLink,
     FiveLink,
+    /// A semi-trailing (or trailing) arm: the knuckle on one chassis hinge.
+    SemiTrailingArm,
 }
 
 impl ImportFamily {
-    pub const NAMES: &'static str = "double_wishbone, macpherson, multilink or five_link";
+    pub const NAMES: &'static str =
+        "double_wishbone, macpherson, multilink, five_link or semi_trailing_arm";
 
     pub fn parse(s: &str) -> Option<ImportFamily> {
         match s {
@@ -47,6 +52,7 @@ impl ImportFamily {
             "macpherson" => Some(ImportFamily::MacPherson),
             "multilink" => Some(ImportFamily::MultiLink),
             "five_link" => Some(ImportFamily::FiveLink),
+            "semi_trailing_arm" => Some(ImportFamily::SemiTrailingArm),
             _ => None,
         }
     }
@@ -56,6 +62,7 @@ impl ImportFamily {
             ImportFamily::MacPherson => "macpherson",
             ImportFamily::MultiLink => "multilink",
             ImportFamily::FiveLink => "five_link",
+            ImportFamily::SemiTrailingArm => "semi_trailing_arm",
         }
     }
 
@@ -109,6 +116,12 @@ impl ImportFamily {
                 ("B4", true),
                 ("A5", true),
                 ("B5", true),
+            ],
+            ImportFamily::SemiTrailingArm => vec![
+                ("arm_inner", true),
+                ("arm_outer", true),
+                ("spring_lower", false),
+                ("spring_top", false),
             ],
         };
         v.push(("wheel_centre", true));
@@ -195,12 +208,21 @@ pub fn aliases(family: ImportFamily, role: &str) -> Vec<String> {
             "spring_lower".into(),
             "spring/location upright".into(),
             "spring/location link".into(),
+            "spring/location arm".into(),
         ],
         "spring_top" => vec![
             "spring_upr_seat".into(),
             "spring_upper_seat".into(),
             "spring_top".into(),
             "spring/location chassis".into(),
+        ],
+        "arm_inner" => vec![
+            "arm_inner".into(),
+            "trailing arm/location chassis inner".into(),
+        ],
+        "arm_outer" => vec![
+            "arm_outer".into(),
+            "trailing arm/location chassis outer".into(),
         ],
         "lateral_inner" => vec!["lateral_inner".into(), "lateral/location chassis".into()],
         "lateral_outer" => vec!["lateral_outer".into(), "lateral/location upright".into()],
@@ -333,11 +355,17 @@ pub fn infer_family(source: &Source) -> Result<(ImportFamily, String), ImportErr
             "DoubleWishbone" | "DoubleWishboneReduced" => ImportFamily::DoubleWishbone,
             "MacPhersonStrut" => ImportFamily::MacPherson,
             "MultiLink" => ImportFamily::MultiLink,
+            "SemiTrailingArm" => ImportFamily::SemiTrailingArm,
             other => {
                 return Err(ImportError::file(
                     &source.path,
                     format!(
-                        "\"Template\": {other:?} is not a layout hpopt imports; expected \"DoubleWishbone\", \"MacPhersonStrut\" or \"MultiLink\""
+                        "\"Template\": {other:?} is not a layout hpopt imports; expected \"DoubleWishbone\", \"DoubleWishboneReduced\", \"MacPhersonStrut\", \"MultiLink\" or \"SemiTrailingArm\"{}",
+                        if other == "ThreeLinkIRS" {
+                            " (a three-link IRS holds its arm on the chassis by a ball joint, a joint hpopt's knuckle does not take yet)"
+                        } else {
+                            ""
+                        }
                     ),
                 ))
             }
@@ -346,6 +374,16 @@ pub fn infer_family(source: &Source) -> Result<(ImportFamily, String), ImportErr
     }
     let has =
         |f: ImportFamily, role: &str| aliases(f, role).iter().any(|a| source.find(a).is_some());
+    // The arm's pivots first: a semi-trailing arm's shock has a chassis
+    // location too, which reads as a strut's top mount.
+    if has(ImportFamily::SemiTrailingArm, "arm_inner")
+        && has(ImportFamily::SemiTrailingArm, "arm_outer")
+    {
+        return Ok((
+            ImportFamily::SemiTrailingArm,
+            "from its arm's two chassis pivots".into(),
+        ));
+    }
     if has(ImportFamily::MacPherson, "strut_top") {
         return Ok((ImportFamily::MacPherson, "from its strut top mount".into()));
     }
@@ -361,7 +399,7 @@ pub fn infer_family(source: &Source) -> Result<(ImportFamily, String), ImportErr
     Err(ImportError::file(
         &source.path,
         format!(
-            "cannot tell the layout from the point names (no top mount, no upper arm, no A1…B5); give --family {}",
+            "cannot tell the layout from the point names (no top mount, no upper arm, no arm_inner/arm_outer, no A1…B5); give --family {}",
             ImportFamily::NAMES.replace(", ", " | ").replace(" or ", " | ")
         ),
     ))

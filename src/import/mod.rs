@@ -328,7 +328,9 @@ pub fn import_file(path: &Path, opts: &ImportOptions) -> Result<Imported, Import
     })?;
     if let Some(key) = family.family_key() {
         let got = file.geometry.family().name();
-        if got != key {
+        // One hinge: a trailing arm when its axis is lateral.
+        let hinged = key == "semi_trailing_arm" && got == "trailing_arm";
+        if got != key && !hinged {
             return Err(ImportError::file(
                 path,
                 format!("the mapped points make a {got}, not the {key} the mapping is for; check the mapping (--map) or give --family"),
@@ -337,8 +339,28 @@ pub fn import_file(path: &Path, opts: &ImportOptions) -> Result<Imported, Import
     }
     let notes = provenance.notes[..3].to_vec();
     let mut notes = notes;
+    let used: Vec<&str> = points
+        .iter()
+        .filter_map(|p| p.1.map(|s| s.name.as_str()))
+        .collect();
+    let left: Vec<String> = source
+        .points
+        .iter()
+        .filter(|p| !used.contains(&p.name.as_str()))
+        .map(|p| format!("{:?}", crate::conventions::clip(&p.name)))
+        .collect();
+    const LISTED: usize = 12;
+    let left_note = match left.len() {
+        0 => String::new(),
+        n if n <= LISTED => format!("; left out: {}", left.join(", ")),
+        n => format!(
+            "; left out: {} and {} more",
+            left[..LISTED].join(", "),
+            n - LISTED
+        ),
+    };
     notes.push(format!(
-        "{} of {} source points mapped",
+        "{} of {} source points mapped{left_note}",
         points.iter().filter(|p| p.1.is_some()).count(),
         source.points.len()
     ));
