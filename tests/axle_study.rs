@@ -1,5 +1,6 @@
-//! The axle and the curve's extremes as study metrics: `ackermann` and
-//! `ackermann_error` at a rack travel, `<metric>_max` and `<metric>_min`.
+//! The axle and the curve's extremes as study metrics: `ackermann`,
+//! `ackermann_error` and `turning_circle` at a rack travel, `<metric>_max`
+//! and `<metric>_min`.
 //! Their values equal the sweep's (the axle's rows, the curve's extremes);
 //! their gradients equal central differences of re-solved candidates (tied
 //! coordinates included); the README's worked example (configs/fsae_ackermann.toml)
@@ -48,6 +49,9 @@ bounds = [-8.0, 8.0]
 [[variables]]
 point = "lower_upright.x"
 bounds = [-5.0, 5.0]
+[[variables]]
+point = "wheel_centre.x"
+bounds = [-5.0, 5.0]
 [[constraints]]
 metric = "ackermann"
 rack = 30.0
@@ -65,6 +69,10 @@ max = 1e6
 [[constraints]]
 metric = "camber_min"
 max = 1e6
+[[constraints]]
+metric = "turning_circle"
+rack = 30.0
+max = 1e9
 "#;
 
 fn study(dir: &std::path::Path) -> hpopt::config::StudyFile {
@@ -85,7 +93,7 @@ fn ackermann_and_the_extremes_equal_the_sweep_and_their_gradients_central_differ
     let st = base.with_ties(&[(1, tie_c, 0.5)]).expect("a valid tie");
     let pr = StudyProblem::new(&st).expect("baseline assembles");
     let metrics: Vec<StudyMetric> = st.constraints.iter().map(|c| c.metric.clone()).collect();
-    for offs in [[0.0; 5], [-6.0, 4.0, -5.0, 3.0, 2.0]] {
+    for offs in [[0.0; 6], [-6.0, 4.0, -5.0, 3.0, 2.0, 1.5]] {
         let x: Vec<f64> = st.baseline().iter().zip(offs).map(|(b, o)| b + o).collect();
         let s = pr.solve_with(&x, true).expect("solves");
         // Values: the axle's rows and the curve's extremes of a sweep of
@@ -107,6 +115,12 @@ fn ackermann_and_the_extremes_equal_the_sweep_and_their_gradients_central_differ
             axle[0].ackermann_pct
         );
         assert!((full - axle[24].ackermann_pct).abs() <= SAME_SOLVE * full.abs());
+        let circle = s.value(&metrics[5]).value;
+        assert!(
+            (circle - axle[0].turning_circle_mm).abs() <= SAME_SOLVE * circle,
+            "turning circle at 30 mm: study {circle}, sweep {}",
+            axle[0].turning_circle_mm
+        );
         let mr: Vec<f64> = r
             .rows
             .iter()
@@ -331,4 +345,36 @@ fn the_sqp_method_holds_a_band_at_every_step() {
         .map(|r| r[Metric::MotionRatioInstantaneous])
         .collect();
     assert!(base.iter().any(|v| *v > 1.22) && base.iter().any(|v| *v < 1.18));
+}
+
+/// The catalogue's steering ratio: 360°/c per |steer rate|, equal at
+/// centre rack to the axle's ratio from both wheels (summary.json), its
+/// gradient exact; refused without a c-factor.
+#[test]
+fn the_steering_ratio_is_the_axle_ratio_at_centre_and_needs_a_c_factor() {
+    let f = common::load("fsae_front_arb.toml");
+    let r = sweep(&f, &SweepOptions::default()).expect("sweeps");
+    let c = f.geometry.c_factor().expect("a c-factor");
+    let ratio = r.design[Metric::SteeringRatio];
+    assert!((ratio - 360.0 / c / r.design[Metric::SteerRate].abs()).abs() <= 1e-12 * ratio);
+    let axle = r.axle.as_ref().expect("axle rows");
+    let centre = axle
+        .iter()
+        .find(|a| a.rack_mm == 0.0)
+        .expect("a centre step");
+    assert!(
+        (ratio - centre.steering_ratio).abs() <= SAME_SOLVE * ratio,
+        "{ratio} vs {}",
+        centre.steering_ratio
+    );
+    // Committed (results/fsae_front_sweep/summary.json): 5.08:1.
+    assert!((ratio - 5.0783039771295595).abs() < 1e-9);
+    let g = common::load("fsae_front.toml").geometry;
+    assert!(Metric::SteeringRatio.available(&g));
+    let text = common::text("fsae_front.toml").replace("[steering]\nc_factor = 85.788                                # mm of rack travel per steering-wheel turn\n", "");
+    let no_c = common::parse(&text).expect("valid").geometry;
+    assert!(!Metric::SteeringRatio.available(&no_c));
+    assert!(Metric::SteeringRatio
+        .unavailable_reason()
+        .contains("c_factor"));
 }

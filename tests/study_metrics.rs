@@ -193,6 +193,7 @@ fn race_layout_metric_gradients_match_central_differences() {
             "arb_roll_stiffness",
             "rocker_angle_max",
             "motion_ratio_instantaneous_min",
+            "steering_ratio",
         ],
         &[2.0, -3.0, 1.5, 2.5, -4.0],
     );

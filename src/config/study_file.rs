@@ -585,20 +585,21 @@ fn packaging_metric(
         extra("end", c.end.is_some())?;
         extra("axis", c.axis.is_some())?;
     }
-    let ackermann = matches!(c.metric.as_str(), "ackermann" | "ackermann_error");
-    if !ackermann && c.rack.is_some() {
+    let axle = crate::optimise::axle::AxleQuantity::parse(&c.metric);
+    if axle.is_none() && c.rack.is_some() {
         return Err(ConfigError::invalid(
             path,
             key("rack"),
             "given",
             format!(
-                "`rack` belongs to metric = \"ackermann\" or \"ackermann_error\", not {:?}",
+                "`rack` belongs to metric = {}, not {:?}",
+                crate::optimise::axle::AxleQuantity::NAMES,
                 c.metric
             ),
         ));
     }
-    match c.metric.as_str() {
-        "ackermann" | "ackermann_error" => {
+    if let Some(quantity) = axle {
+        {
             extra("link", c.link.is_some())?;
             extra("point", c.point.is_some())?;
             extra("normal", c.normal.is_some() || c.through.is_some())?;
@@ -613,11 +614,10 @@ fn packaging_metric(
                     ))
                 }
             };
-            Ok(StudyMetric::Ackermann {
-                rack,
-                error: c.metric == "ackermann_error",
-            })
+            return Ok(StudyMetric::Axle { rack, quantity });
         }
+    }
+    match c.metric.as_str() {
         "articulation" => {
             extra("point", c.point.is_some())?;
             extra("normal", c.normal.is_some() || c.through.is_some())?;
@@ -723,7 +723,7 @@ fn packaging_metric(
             extra("point", c.point.is_some())?;
             extra("normal", c.normal.is_some() || c.through.is_some())?;
             StudyMetric::parse(&c.metric).map_err(|e| {
-                ConfigError::invalid(path, key("metric"), &c.metric, format!("{e}; packaging: link_length (with link), point (with point = \"B5.z\"), plane (with point, normal, through), articulation (with link, end, axis); axle: ackermann or ackermann_error (with rack)"))
+                ConfigError::invalid(path, key("metric"), &c.metric, format!("{e}; packaging: link_length (with link), point (with point = \"B5.z\"), plane (with point, normal, through), articulation (with link, end, axis); axle: ackermann, ackermann_error or turning_circle (with rack)"))
             })
         }
     }

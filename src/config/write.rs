@@ -342,13 +342,8 @@ fn constraint_to_raw(c: &crate::optimise::Constraint, geo: &Geometry) -> RawCons
             r.end = Some(if *knuckle_end { "knuckle" } else { "chassis" }.into());
             r.axis = Some(axis.to_vec());
         }
-        StudyMetric::Ackermann { rack, error } => {
-            r.metric = if *error {
-                "ackermann_error"
-            } else {
-                "ackermann"
-            }
-            .into();
+        StudyMetric::Axle { rack, quantity } => {
+            r.metric = quantity.key().into();
             r.rack = Some(*rack);
         }
         StudyMetric::LinkLength { name, .. } => {

@@ -138,32 +138,29 @@ pub fn axle_steer(
                 Some(c) => (sigma * 360.0 * s / c, sigma * 360.0 / c / mean_rate),
                 None => (f64::NAN, f64::NAN),
             };
-            // Inner: the side the car turns to. The outer wheel's contact
-            // point is this corner's when this corner is outer, else the
-            // mirror of this corner's at −s (the same forward coordinate).
-            let (dl, dr) = deltas(this, other, data.steer0, left_side);
-            let turning_left = dl + dr > 0.0;
-            let outer_heading = if turning_left {
-                right.abs()
-            } else {
-                left.abs()
+            // The outer wheel's contact point is this corner's when this
+            // corner is outer, else the mirror of this corner's at −s (the
+            // same forward coordinate).
+            let forward = |row: &MetricRow| {
+                nalgebra::Vector3::new(
+                    row[Metric::ContactPointX],
+                    row[Metric::ContactPointY],
+                    row[Metric::ContactPointZ],
+                )
+                .dot(&ax.forward)
             };
-            let this_is_outer = turning_left != left_side;
-            let outer_row = if this_is_outer { r } else { o };
-            let p_outer = nalgebra::Vector3::new(
-                outer_row[Metric::ContactPointX],
-                outer_row[Metric::ContactPointY],
-                outer_row[Metric::ContactPointZ],
-            );
             let (pct, err, circle) = match data.wheelbase {
                 Some(l) => {
                     let (pct, err) = ackermann(this, other, data.steer0, data.track, l, left_side);
-                    let forward = p_outer.dot(&ax.forward) - data.rear_axle;
-                    let circle = if ackermann_defined(this, other, data.steer0, left_side) {
-                        2.0 * forward / (outer_heading / DEG_PER_RAD).sin()
-                    } else {
-                        f64::NAN
-                    };
+                    let circle = turning_circle(
+                        this,
+                        other,
+                        data.steer0,
+                        forward(r),
+                        forward(o),
+                        data.rear_axle,
+                        left_side,
+                    );
                     (pct, err, circle)
                 }
                 None => (f64::NAN, f64::NAN, f64::NAN),
@@ -183,14 +180,6 @@ pub fn axle_steer(
             }
         })
         .collect()
-}
-
-/// Whether Ackermann is defined at a rack position: the wheels have turned
-/// from straight ahead (see [`ackermann`]).
-fn ackermann_defined(this: f64, other: f64, steer0: f64, left_side: bool) -> bool {
-    let (dl, dr) = deltas(this, other, steer0, left_side);
-    let outer = if dl + dr > 0.0 { dr.abs() } else { dl.abs() };
-    outer > 0.0 && dl + dr != 0.0
 }
 
 /// Each wheel's steer angle from straight ahead, (left, right), deg.
@@ -238,4 +227,46 @@ pub fn ackermann<R: Real>(
         (di - d_o) * 100.0 / (ideal - d_o),
         (di - ideal) * DEG_PER_RAD,
     )
+}
+
+/// The turning circle (mm, kerb to kerb) at one rack position, generic:
+/// `this`, `other`, `steer0` as for [`ackermann`]; `forward_this` the
+/// forward coordinate of this corner's contact point at s, `forward_other`
+/// that of this corner at −s (the other wheel's: a mirror image keeps the
+/// forward coordinate), `rear_axle` the rear axle line's. NaN at the
+/// centre.
+pub fn turning_circle<R: Real>(
+    this: R,
+    other: R,
+    steer0: R,
+    forward_this: R,
+    forward_other: R,
+    rear_axle: R,
+    left_side: bool,
+) -> R {
+    let (dl, dr) = deltas(this, other, steer0, left_side);
+    let sum = (dl + dr).re();
+    let turning_left = sum > 0.0;
+    let outer = if turning_left { dr.abs() } else { dl.abs() };
+    if !(outer.re() > 0.0 && sum != 0.0) {
+        return R::cst(f64::NAN);
+    }
+    let (left, right) = if left_side {
+        (this, other)
+    } else {
+        (other, this)
+    };
+    // The outer wheel's heading, static toe included.
+    let outer_heading = if turning_left {
+        right.abs()
+    } else {
+        left.abs()
+    };
+    let this_is_outer = turning_left != left_side;
+    let forward = if this_is_outer {
+        forward_this
+    } else {
+        forward_other
+    } - rear_axle;
+    forward * 2.0 / (outer_heading / DEG_PER_RAD).sin()
 }

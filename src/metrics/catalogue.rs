@@ -200,6 +200,7 @@ catalogue! {
     VirtualSteeringAxisOffset => "virtual_steering_axis_offset_mm", "virtual_steering_axis_offset", "mm", VirtualAxis, "virtual steering-axis offset (mm, + inboard)", "Kingpin offset at ground of the virtual steering axis.";
     VirtualScrubRadius => "virtual_scrub_radius_mm", "virtual_scrub_radius", "mm", VirtualAxis, "virtual scrub radius (mm)", "Scrub radius of the virtual steering axis.";
     VirtualKingpinOffset => "virtual_kingpin_offset_mm", "virtual_kingpin_offset", "mm", VirtualAxis, "virtual kingpin offset (mm, + inboard)", "Kingpin offset at the wheel centre of the virtual steering axis.";
+    SteeringRatio => "steering_ratio", "steering_ratio", "-", VirtualAxis, "steering ratio (steering-wheel per road-wheel angle, -)", "360°/c per |steer rate| (c the rack travel per steering-wheel turn, `[steering] c_factor`): the steering-wheel angle per degree of this wheel's steer at held wheel-centre height; at centre rack the axle's overall ratio, both wheels steering alike by symmetry (axle_steer.csv gives it from both wheels' rates at every rack travel).";
     SteerRate => "steer_rate_deg_per_mm", "steer_rate", "deg/mm", VirtualAxis, "steer rate (deg per mm of rack, + left)", "d(steer angle)/d(rack travel) at held wheel-centre height, from the steering twist (the road wheel's steering-gear ratio, + toward the left).";
     VirtualScrewPitch => "virtual_screw_pitch_mm_per_rad", "virtual_screw_pitch", "mm/rad", VirtualAxis, "virtual screw pitch (mm/rad)", "Pitch ω·v/|ω|² of the steering screw: travel along the upward axis per radian of steer, + when the knuckle rises as the wheel steers toe-out.";
     FvicY => "fvic_y_mm", "fvic_y", "mm", InstantCentre, "front-view instant centre y (mm)", "Front-view instant centre of the bump motion (in the lateral–vertical plane through the contact point), y; empty at infinity.";
@@ -293,6 +294,9 @@ impl Metric {
             Group::Strut => geo.strut().is_some(),
             Group::SteeringAxis => geo.steering_axis().is_some(),
             Group::VirtualAxis if self == Metric::SteerRate => geo.rack().is_some(),
+            Group::VirtualAxis if self == Metric::SteeringRatio => {
+                geo.rack().is_some() && geo.c_factor().is_some()
+            }
             Group::VirtualAxis => geo.steering().is_some(),
             Group::Anti => match geo.vehicle() {
                 None => false,
@@ -310,6 +314,9 @@ impl Metric {
 
     /// Why it is not available, for error messages.
     pub fn unavailable_reason(self) -> &'static str {
+        if self == Metric::SteeringRatio {
+            return "the geometry has no [rack] with a [steering] c_factor (rack travel per steering-wheel turn)";
+        }
         match self.info().group {
             Group::Spring => "the geometry has no [spring] (the wheel rate also needs its `rate`)",
             Group::Strut => "the geometry has no [strut]",

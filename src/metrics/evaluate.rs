@@ -406,6 +406,9 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
                 None => nan,
             };
             set(Metric::SteerRate, rate);
+            if let Some(c) = geo.c_factor() {
+                set(Metric::SteeringRatio, S::cst(360.0 / c) / rate.abs());
+            }
         }
     }
     let v_n = bump.velocity_of(&n, &c);

@@ -1,44 +1,99 @@
-//! Study metrics of the axle: the Ackermann percentage and error of the
-//! corner and its mirror image on one rack ([`crate::metrics::axle_steer`]'s
-//! definitions) at a rack travel ±s at design height, with exact gradients.
+//! Study metrics of the axle: the Ackermann percentage and error and the
+//! turning circle of the corner and its mirror image on one rack
+//! ([`crate::metrics::axle_steer`]'s definitions) at a rack travel ±s at
+//! design height, with exact gradients.
 //!
 //! The value reads three solved poses: this corner at +s (its steer angle
-//! δ(s)), at −s (the other wheel's, −δ(−s)) and at design (δ0 and the
-//! contact point giving the track T). Its gradient is the chain rule
-//! through [`crate::metrics::axle_steer::ackermann`] evaluated in dual
-//! numbers of those four inputs, each input's derivative in the
-//! coordinates from the exact tangents of its pose. Ackermann at +s and at
-//! −s are the same number (the axle is symmetric), so s is taken as |s|.
+//! δ(s) and contact point), at −s (the other wheel's, −δ(−s), and its
+//! contact point's forward coordinate) and at design (δ0, the contact
+//! point giving the track T, the wheel centre giving the rear axle line).
+//! Its gradient is the chain rule through
+//! [`crate::metrics::axle_steer::ackermann`] and
+//! [`crate::metrics::axle_steer::turning_circle`] evaluated in dual numbers
+//! of those seven inputs, each input's derivative in the coordinates from
+//! the exact tangents of its pose. The values at +s and at −s are the same
+//! numbers (the axle is symmetric), so s is taken as |s|.
 
 use super::evaluator::Rejection;
 use super::measures::StudyMetric;
 use crate::geometry::Geometry;
 use crate::kinematics::{NewtonSettings, SweepSpec, SweepWorkspace};
 use crate::math::{Dual, Real};
-use crate::metrics::axle_steer::{ackermann, AxleData};
+use crate::metrics::axle_steer::{ackermann, turning_circle, AxleData};
 use crate::metrics::{evaluate_groups, Groups, Metric, MetricRow};
 use crate::sensitivity::TangentWorkspace;
 
 /// The largest rack step (mm) of the march from design to ±s.
 pub const RACK_STEP_MM: f64 = 2.5;
 
+/// What an axle metric gives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AxleQuantity {
+    /// Ackermann percentage, %.
+    AckermannPct,
+    /// Ackermann error δi − δi*, deg.
+    AckermannError,
+    /// Kerb-to-kerb turning circle, mm.
+    TurningCircle,
+}
+
+impl AxleQuantity {
+    /// The constraint metric names.
+    pub const NAMES: &'static str = "\"ackermann\", \"ackermann_error\" or \"turning_circle\"";
+
+    pub fn parse(name: &str) -> Option<AxleQuantity> {
+        match name {
+            "ackermann" => Some(AxleQuantity::AckermannPct),
+            "ackermann_error" => Some(AxleQuantity::AckermannError),
+            "turning_circle" => Some(AxleQuantity::TurningCircle),
+            _ => None,
+        }
+    }
+    pub fn key(self) -> &'static str {
+        match self {
+            AxleQuantity::AckermannPct => "ackermann",
+            AxleQuantity::AckermannError => "ackermann_error",
+            AxleQuantity::TurningCircle => "turning_circle",
+        }
+    }
+    pub fn unit(self) -> &'static str {
+        match self {
+            AxleQuantity::AckermannPct => "%",
+            AxleQuantity::AckermannError => "deg",
+            AxleQuantity::TurningCircle => "mm",
+        }
+    }
+}
+
 /// The catalogue metrics an axle metric reads (their derivatives too).
-pub const AXLE_METRICS: [Metric; 4] = [
+pub const AXLE_METRICS: [Metric; 7] = [
     Metric::SteerAngle,
     Metric::ContactPointX,
     Metric::ContactPointY,
     Metric::ContactPointZ,
+    Metric::WheelCentreX,
+    Metric::WheelCentreY,
+    Metric::WheelCentreZ,
 ];
 
 /// Why a geometry has no axle metric, if it has none.
 pub fn unavailable(geo: &Geometry) -> Option<String> {
     if geo.rack().is_none() {
-        return Some("Ackermann needs a [rack] (both wheels steered by one rack)".into());
+        return Some(
+            "Ackermann and the turning circle need a [rack] (both wheels steered by one rack)"
+                .into(),
+        );
     }
     match geo.vehicle() {
         Some(v) if v.axle == crate::geometry::Axle::Front => None,
-        Some(_) => Some("Ackermann needs a front axle: [vehicle] axle = \"front\"".into()),
-        None => Some("Ackermann needs the wheelbase: [vehicle] wheelbase (a front axle)".into()),
+        Some(_) => Some(
+            "Ackermann and the turning circle need a front axle: [vehicle] axle = \"front\""
+                .into(),
+        ),
+        None => Some(
+            "Ackermann and the turning circle need the wheelbase: [vehicle] wheelbase (a front axle)"
+                .into(),
+        ),
     }
 }
 
@@ -62,14 +117,33 @@ pub fn axle_values(
     let data = AxleData::of(geo, design);
     let ax = geo.axes();
     let left_side = ax.outward.dot(&geo.frame().left()) > 0.0;
-    let out_dir = [ax.outward.x, ax.outward.y, ax.outward.z];
+    let (out_dir, fwd) = (ax.outward, ax.forward);
+    let point =
+        |r: &MetricRow, x: Metric, y: Metric, z: Metric| nalgebra::Vector3::new(r[x], r[y], r[z]);
+    let contact = |r: &MetricRow| {
+        point(
+            r,
+            Metric::ContactPointX,
+            Metric::ContactPointY,
+            Metric::ContactPointZ,
+        )
+    };
+    let centre = |r: &MetricRow| {
+        point(
+            r,
+            Metric::WheelCentreX,
+            Metric::WheelCentreY,
+            Metric::WheelCentreZ,
+        )
+    };
     // d T = 2·sign(n·o)·(dn·o), n the design contact point, o outward.
-    let n_out = out_dir[0] * design[Metric::ContactPointX]
-        + out_dir[1] * design[Metric::ContactPointY]
-        + out_dir[2] * design[Metric::ContactPointZ];
-    let side = if n_out < 0.0 { -1.0 } else { 1.0 };
+    let side = if contact(design).dot(&out_dir) < 0.0 {
+        -1.0
+    } else {
+        1.0
+    };
     for m in metrics {
-        let StudyMetric::Ackermann { rack, error } = m else {
+        let StudyMetric::Axle { rack, quantity } = m else {
             continue;
         };
         let Some(wheelbase) = data.wheelbase else {
@@ -92,27 +166,49 @@ pub fn axle_values(
         let mut t_plus = vec![MetricRow::nan(); n];
         tangents.step(geo, ends[0], groups, &mut t_minus);
         tangents.step(geo, ends[1], groups, &mut t_plus);
-        let input = |i: usize, v: f64| Dual::<4>::variable(v, i);
-        let (pct, err) = ackermann(
+        // The inputs: δ(s), −δ(−s), δ0, T, f(s), f(−s), the rear axle line.
+        let input = |i: usize, v: f64| Dual::<7>::variable(v, i);
+        let (this, other, steer0) = (
             input(0, plus[0][Metric::SteerAngle]),
             input(1, -minus[0][Metric::SteerAngle]),
             input(2, data.steer0),
-            input(3, data.track),
-            wheelbase,
-            left_side,
         );
-        let v = if *error { err } else { pct };
+        let v = match quantity {
+            AxleQuantity::AckermannPct | AxleQuantity::AckermannError => {
+                let (pct, err) = ackermann(
+                    this,
+                    other,
+                    steer0,
+                    input(3, data.track),
+                    wheelbase,
+                    left_side,
+                );
+                if *quantity == AxleQuantity::AckermannPct {
+                    pct
+                } else {
+                    err
+                }
+            }
+            AxleQuantity::TurningCircle => turning_circle(
+                this,
+                other,
+                steer0,
+                input(4, contact(&plus[0]).dot(&fwd)),
+                input(5, contact(&minus[0]).dot(&fwd)),
+                input(6, data.rear_axle),
+                left_side,
+            ),
+        };
         let gradient = (0..n)
             .map(|k| {
                 let dt = &design_tangents[k];
-                let d_track = 2.0
-                    * side
-                    * (out_dir[0] * dt[Metric::ContactPointX]
-                        + out_dir[1] * dt[Metric::ContactPointY]
-                        + out_dir[2] * dt[Metric::ContactPointZ]);
+                let d_track = 2.0 * side * contact(dt).dot(&out_dir);
                 v.eps[0] * t_plus[k][Metric::SteerAngle] - v.eps[1] * t_minus[k][Metric::SteerAngle]
                     + v.eps[2] * dt[Metric::SteerAngle]
                     + v.eps[3] * d_track
+                    + v.eps[4] * contact(&t_plus[k]).dot(&fwd)
+                    + v.eps[5] * contact(&t_minus[k]).dot(&fwd)
+                    + v.eps[6] * centre(dt).dot(&fwd)
             })
             .collect();
         out.push((m.clone(), v.re(), gradient));

@@ -96,7 +96,7 @@ impl Solved {
         let n = self.x.len();
         match m {
             StudyMetric::Target(t) => self.target_value(t),
-            StudyMetric::Ackermann { .. } => match self.axle.iter().find(|a| &a.0 == m) {
+            StudyMetric::Axle { .. } => match self.axle.iter().find(|a| &a.0 == m) {
                 Some((_, v, g)) => Value::smooth(*v, g.clone()),
                 None => Value::smooth(f64::NAN, vec![f64::NAN; n]),
             },
@@ -486,7 +486,7 @@ impl<'a> StudyProblem<'a> {
         let axle_metrics: Vec<StudyMetric> = study
             .metrics()
             .into_iter()
-            .filter(|m| matches!(m, StudyMetric::Ackermann { .. }))
+            .filter(|m| matches!(m, StudyMetric::Axle { .. }))
             .collect();
         let axle = if axle_metrics.is_empty() {
             Vec::new()

@@ -64,12 +64,12 @@ pub enum StudyMetric {
         axis: [f64; 3],
         name: String,
     },
-    /// The axle: the Ackermann percentage (`error`: the Ackermann error, deg)
-    /// of the corner and its mirror image at rack travel ±`rack` mm at
-    /// design height ([`super::axle`]).
-    Ackermann {
+    /// The axle: the corner and its mirror image on one rack at rack travel
+    /// ±`rack` mm at design height ([`super::axle`]): Ackermann, its error
+    /// or the turning circle.
+    Axle {
         rack: f64,
-        error: bool,
+        quantity: super::axle::AxleQuantity,
     },
     /// Packaging: a rod's length at design, mm (the rod `rod`, named `name`).
     LinkLength {
@@ -179,13 +179,9 @@ impl StudyMetric {
                 if *knuckle_end { "knuckle" } else { "chassis" }
             ),
             StudyMetric::Point { name, .. } => format!("point[{name}]"),
-            StudyMetric::Ackermann { rack, error } => format!(
+            StudyMetric::Axle { rack, quantity } => format!(
                 "{}[rack={}]",
-                if *error {
-                    "ackermann_error"
-                } else {
-                    "ackermann"
-                },
+                quantity.key(),
                 crate::conventions::short(rack.abs())
             ),
             StudyMetric::Plane { name, .. } => format!("plane[{name}]"),
@@ -221,8 +217,7 @@ impl StudyMetric {
             StudyMetric::Weighted(_) => "-",
             StudyMetric::Robust(r) => r.base.unit(),
             StudyMetric::Articulation { .. } => "deg",
-            StudyMetric::Ackermann { error: true, .. } => "deg",
-            StudyMetric::Ackermann { error: false, .. } => "%",
+            StudyMetric::Axle { quantity, .. } => quantity.unit(),
             StudyMetric::LinkLength { .. }
             | StudyMetric::Point { .. }
             | StudyMetric::Plane { .. } => "mm",
@@ -243,7 +238,7 @@ impl StudyMetric {
         match self {
             StudyMetric::Weighted(w) => w.terms.iter().flat_map(|t| t.metric.metrics()).collect(),
             StudyMetric::Robust(r) => r.base.metrics(),
-            StudyMetric::Ackermann { .. } => super::axle::AXLE_METRICS.to_vec(),
+            StudyMetric::Axle { .. } => super::axle::AXLE_METRICS.to_vec(),
             other => other.metric().into_iter().collect(),
         }
     }
@@ -276,7 +271,7 @@ impl StudyMetric {
 /// makes meaningful): the curve measures, then every design parameter of
 /// the catalogue, so a change shows all its side effects (caster, scrub,
 /// anti-dive, …) and not only the objective.
-pub const SUMMARY_METRICS: [&str; 31] = [
+pub const SUMMARY_METRICS: [&str; 32] = [
     "camber_rms",
     "camber_range",
     "toe_range",
@@ -308,6 +303,7 @@ pub const SUMMARY_METRICS: [&str; 31] = [
     "spring_length",
     "strut_length",
     "steer_rate",
+    "steering_ratio",
 ];
 
 /// Whether a metric's change from `baseline` to `candidate` is large: more

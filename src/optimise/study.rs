@@ -118,7 +118,7 @@ pub fn unavailable(geo: &Geometry, m: &StudyMetric) -> Option<String> {
         StudyMetric::LinkLength { rod, .. } => {
             (*rod >= geo.rods().len()).then(|| format!("no link number {rod}"))
         }
-        StudyMetric::Ackermann { rack, .. } => super::axle::unavailable(geo).or_else(|| {
+        StudyMetric::Axle { rack, .. } => super::axle::unavailable(geo).or_else(|| {
             (!(rack.is_finite() && rack.abs() > 0.0 && rack.abs() <= 1000.0)).then(|| {
                 format!(
                     "rack = {}: expected a rack travel with 0 < |rack| <= 1000 mm",
