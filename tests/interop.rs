@@ -830,3 +830,59 @@ fn a_semi_trailing_arm_is_told_by_its_pivots_and_a_three_link_irs_is_refused() {
         "{e}"
     );
 }
+
+/// The column where each number ends is kept: a longer number takes the
+/// spaces before it, a shorter one is padded (Adams' right-aligned table).
+#[test]
+fn an_export_keeps_the_original_column_alignment() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let src = example("double_wishbone.sub");
+    let run = |args: &[&str]| {
+        let o = common::hpopt(d, args);
+        assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    };
+    run(&[
+        "import",
+        src.to_str().expect("utf8"),
+        "--radius",
+        "310",
+        "--out",
+        "g.toml",
+    ]);
+    run(&[
+        "relocate",
+        "g.toml",
+        "--move",
+        "tierod_inner.z=+2.123456",
+        "--move",
+        "lca_outer.y=-10.5",
+        "--move",
+        "uca_outer.x=+0.25",
+        "--out",
+        "res",
+    ]);
+    run(&["export", "res", "--like", src.to_str().expect("utf8")]);
+    let a = std::fs::read_to_string(&src).expect("readable");
+    let b = std::fs::read_to_string(d.join("res/double_wishbone.sub")).expect("written");
+    // Where each whitespace-separated token ends.
+    let ends = |line: &str| -> Vec<usize> {
+        let bytes = line.as_bytes();
+        (0..bytes.len())
+            .filter(|&i| bytes[i] != b' ' && (i + 1 == bytes.len() || bytes[i + 1] == b' '))
+            .collect()
+    };
+    let mut changed = 0;
+    for (x, y) in a.lines().zip(b.lines()) {
+        if x != y {
+            changed += 1;
+            assert_eq!(ends(x), ends(y), "\n{x}\n{y}");
+            assert_eq!(x.len(), y.len(), "\n{x}\n{y}");
+        }
+    }
+    assert_eq!(changed, 3, "three points moved");
+    assert!(
+        b.contains("202.123456"),
+        "more decimals where a move needs them"
+    );
+}

@@ -51,6 +51,29 @@ fn family_of(g: &Geometry) -> ImportFamily {
     }
 }
 
+/// A number's replacement that keeps the column where the original's
+/// ends, as a right-aligned table has it: a longer number takes the spaces
+/// before it (one is always left), a shorter one is padded with spaces on
+/// its left — both only where spaces precede the number (a CSV field right
+/// after its comma stays as it is).
+fn aligned(text: &str, r: std::ops::Range<usize>, s: String) -> (std::ops::Range<usize>, String) {
+    let old = r.end - r.start;
+    let spaces = text[..r.start]
+        .bytes()
+        .rev()
+        .take_while(|b| *b == b' ')
+        .count();
+    if spaces == 0 {
+        return (r, s);
+    }
+    if s.len() > old {
+        let take = (s.len() - old).min(spaces - 1);
+        (r.start - take..r.end, s)
+    } else {
+        (r, format!("{}{s}", " ".repeat(old - s.len())))
+    }
+}
+
 /// Writes the result in `result_dir` back into the format of `like`.
 pub fn export(
     result_dir: &Path,
@@ -157,6 +180,11 @@ pub fn export(
                     }
                 }
             }
+            let edits: Vec<_> = edits
+                .into_iter()
+                .map(|(r, s)| aligned(&source.text, r, s))
+                .collect();
+            let mut edits = edits;
             edits.sort_by_key(|e| std::cmp::Reverse(e.0.start));
             let mut t = source.text.clone();
             for (r, s) in edits {
