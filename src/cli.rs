@@ -6,7 +6,8 @@ use hpopt::import::OptionText;
 use std::path::PathBuf;
 
 /// hpopt: suspension hard-point optimisation (five-link and multilink,
-/// double wishbone, MacPherson strut, trailing and semi-trailing arm).
+/// double wishbone, MacPherson strut, trailing and semi-trailing arm;
+/// rockers and pushrods, anti-roll bars, heave springs).
 ///
 /// Exact position-level kinematics, every kinematic parameter over wheel
 /// travel and rack travel, sensitivities to every hard point and
