@@ -34,6 +34,13 @@ fn opts(radius: f64) -> ImportOptions {
     }
 }
 
+/// Runs the binary in `d` and asserts it succeeded.
+fn hpopt_ok(d: &Path, args: &[&str]) -> std::process::Output {
+    let o = common::hpopt(d, args);
+    assert_eq!(o.status.code(), Some(0), "{args:?}: {}", common::stderr(&o));
+    o
+}
+
 fn rows(g: &Geometry, spec: &SweepSpec) -> Vec<MetricRow> {
     let mut ws = SweepWorkspace::new();
     ws.solve(g, spec, &NewtonSettings::default())
@@ -741,18 +748,8 @@ fn a_chrono_semi_trailing_arm_imports_as_a_hinge_and_exports_its_moves() {
     let dir = tempfile::tempdir().expect("temp dir");
     let d = dir.path();
     let src = example("semi_trailing.json");
-    let o = common::hpopt(
-        d,
-        &[
-            "import",
-            src.to_str().expect("utf8"),
-            "--radius",
-            "265",
-            "--out",
-            "g.toml",
-        ],
-    );
-    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let src_s = src.to_str().expect("utf8");
+    let o = hpopt_ok(d, &["import", src_s, "--radius", "265", "--out", "g.toml"]);
     let out = common::stdout(&o);
     assert!(
         out.contains("family semi_trailing_arm (from its \"Template\": \"SemiTrailingArm\")"),
@@ -767,7 +764,7 @@ fn a_chrono_semi_trailing_arm_imports_as_a_hinge_and_exports_its_moves() {
         .geometry;
     assert_eq!(g.hinges().len(), 1);
     assert_eq!(g.family(), hpopt::geometry::Family::SemiTrailingArm);
-    let o = common::hpopt(
+    hpopt_ok(
         d,
         &[
             "relocate",
@@ -778,9 +775,7 @@ fn a_chrono_semi_trailing_arm_imports_as_a_hinge_and_exports_its_moves() {
             "res",
         ],
     );
-    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
-    let o = common::hpopt(d, &["export", "res", "--like", src.to_str().expect("utf8")]);
-    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    hpopt_ok(d, &["export", "res", "--like", src_s]);
     let a = common::read_json(&src);
     let b = common::read_json(&d.join("res/semi_trailing.json"));
     let z = |v: &serde_json::Value| {
@@ -838,31 +833,24 @@ fn an_export_keeps_the_original_column_alignment() {
     let dir = tempfile::tempdir().expect("temp dir");
     let d = dir.path();
     let src = example("double_wishbone.sub");
-    let run = |args: &[&str]| {
-        let o = common::hpopt(d, args);
-        assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
-    };
-    run(&[
-        "import",
-        src.to_str().expect("utf8"),
-        "--radius",
-        "310",
-        "--out",
-        "g.toml",
-    ]);
-    run(&[
-        "relocate",
-        "g.toml",
-        "--move",
-        "tierod_inner.z=+2.123456",
-        "--move",
-        "lca_outer.y=-10.5",
-        "--move",
-        "uca_outer.x=+0.25",
-        "--out",
-        "res",
-    ]);
-    run(&["export", "res", "--like", src.to_str().expect("utf8")]);
+    let src_s = src.to_str().expect("utf8");
+    hpopt_ok(d, &["import", src_s, "--radius", "310", "--out", "g.toml"]);
+    hpopt_ok(
+        d,
+        &[
+            "relocate",
+            "g.toml",
+            "--move",
+            "tierod_inner.z=+2.123456",
+            "--move",
+            "lca_outer.y=-10.5",
+            "--move",
+            "uca_outer.x=+0.25",
+            "--out",
+            "res",
+        ],
+    );
+    hpopt_ok(d, &["export", "res", "--like", src_s]);
     let a = std::fs::read_to_string(&src).expect("readable");
     let b = std::fs::read_to_string(d.join("res/double_wishbone.sub")).expect("written");
     // Where each whitespace-separated token ends.
