@@ -54,6 +54,11 @@ fn bench(c: &mut Criterion) {
     g.bench_function("study_min_camber_lbfgs_end_to_end", |b| {
         b.iter(|| black_box(end_to_end("min_camber.toml", Some(SolverMethod::Lbfgs))))
     });
+    // The README's worked example: a motion-ratio band and 60 % Ackermann
+    // (each evaluation also solves the rack to ±30 mm).
+    g.bench_function("study_fsae_ackermann_end_to_end", |b| {
+        b.iter(|| black_box(end_to_end("fsae_ackermann.toml", None)))
+    });
     g.finish();
 }
 
