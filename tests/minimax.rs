@@ -184,3 +184,46 @@ fn a_range_whose_ends_tie_at_its_optimum_is_converged_and_says_which_test() {
     assert_eq!(r.converged_by, Some(Convergence::Stationary), "{:?}", r.log);
     assert!((r.objective - 1.0).abs() <= F_TOL, "{}", r.objective);
 }
+
+/// `measure = "max"`: minimise a curve's largest value, in epigraph form on
+/// the SQP method. The toe at design is fixed by the wheel's static angles
+/// (moving the toe link does not change it), so the least largest toe over
+/// the travel is the design toe itself, reached when no step exceeds it:
+/// the optimum's curve peaks at travel 0.
+#[test]
+fn a_curves_largest_value_is_minimised_down_to_its_fixed_design_value() {
+    let text = format!(
+        "geometry = {:?}\nname = \"toe_max\"\n[sweep]\ntravel = [-80.0, 80.0]\nsteps = 33\n\
+         [objective]\nmetric = \"toe\"\nmeasure = \"max\"\n\
+         [[variables]]\npoint = \"A4.z\"\nbounds = [-10.0, 10.0]\n\
+         [[variables]]\npoint = \"B4.z\"\nbounds = [-10.0, 10.0]\n\
+         [[variables]]\npoint = \"A4.y\"\nbounds = [-10.0, 10.0]\n",
+        common::config_path("five_link.toml").display().to_string()
+    );
+    let p = Path::new("toe_max.toml");
+    let sf = parse_study(&text, p).expect("valid study");
+    assert_eq!(sf.study.method(), hpopt::optimise::SolverMethod::Qp);
+    let run = optimise(&sf.study).expect("runs");
+    assert_eq!(run.result.status, Status::Converged, "{:?}", run.result.log);
+    let toe0 = run.optimum.design[hpopt::metrics::Metric::Toe];
+    let base = run.baseline.value(&sf.study.objective.metric).value;
+    assert!(
+        base > toe0 + 0.1,
+        "the baseline peaks away from design: {base} vs {toe0}"
+    );
+    assert!(
+        (run.result.objective - toe0).abs() < X_TOL,
+        "{} vs {toe0}",
+        run.result.objective
+    );
+    let peak = run
+        .optimum
+        .rows
+        .iter()
+        .map(|r| r[hpopt::metrics::Metric::Toe])
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(
+        peak <= toe0 + X_TOL,
+        "every step at most the design toe: {peak} vs {toe0}"
+    );
+}

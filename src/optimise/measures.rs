@@ -137,6 +137,7 @@ impl StudyMetric {
             "range" => Measure::Range,
             "value" => Measure::AtDesign,
             "abs" => Measure::AbsAtDesign,
+            "max" => Measure::Max,
             "gain" => {
                 let gain = match m {
                     Metric::Camber => Metric::CamberGain,
@@ -155,7 +156,7 @@ impl StudyMetric {
             }
             other => {
                 return Err(format!(
-                    "objective.measure = \"{}\": expected \"rms\", \"range\", \"gain\", \"abs\" or \"value\"",
+                    "objective.measure = \"{}\": expected \"rms\", \"range\", \"gain\", \"abs\", \"max\" (the curve's largest value) or \"value\"",
                     crate::conventions::clip(other)
                 ))
             }

@@ -211,7 +211,7 @@ impl RunOutcome {
             solver: run.map(|(_, m)| {
                 let why = if study.solver.method == SolverMethod::Auto {
                     if m == SolverMethod::Qp {
-                        "auto: a range or absolute value is non-smooth, so the SQP method with exact epigraphs".to_string()
+                        "auto: a range, a curve's extreme or an absolute value is non-smooth, so the SQP method with exact epigraphs".to_string()
                     } else {
                         "auto: every function is smooth".to_string()
                     }

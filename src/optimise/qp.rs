@@ -54,6 +54,8 @@ pub enum ObjectiveModel {
     Range { r: Vec<f64>, jac: Vec<Vec<f64>> },
     /// |m| with m's gradient.
     Abs { m: f64, grad: Vec<f64> },
+    /// Per-step values and gradients; the value is their maximum.
+    Max { r: Vec<f64>, jac: Vec<Vec<f64>> },
 }
 
 impl ObjectiveModel {
@@ -63,6 +65,7 @@ impl ObjectiveModel {
             ObjectiveModel::Smooth { value, .. } => *value,
             ObjectiveModel::Range { r, .. } => max_minus_min(r.iter().copied()),
             ObjectiveModel::Abs { m, .. } => m.abs(),
+            ObjectiveModel::Max { r, .. } => r.iter().copied().fold(f64::NEG_INFINITY, f64::max),
         }
     }
 
@@ -75,6 +78,13 @@ impl ObjectiveModel {
                 max_minus_min(r.iter().zip(jac).map(|(r, g)| r + dot(g, d))) + curvature
             }
             ObjectiveModel::Abs { m, grad } => (m + dot(grad, d)).abs() + curvature,
+            ObjectiveModel::Max { r, jac } => {
+                r.iter()
+                    .zip(jac)
+                    .map(|(r, g)| r + dot(g, d))
+                    .fold(f64::NEG_INFINITY, f64::max)
+                    + curvature
+            }
         }
     }
 }
@@ -217,7 +227,7 @@ pub fn build(
     // per range inequality, one t per curve-maximum inequality.
     let obj_epi = match obj {
         ObjectiveModel::Smooth { .. } => 0,
-        ObjectiveModel::Abs { .. } => 1,
+        ObjectiveModel::Abs { .. } | ObjectiveModel::Max { .. } => 1,
         ObjectiveModel::Range { .. } => 2,
     };
     let mut nz = n + p_ineq + obj_epi;
@@ -248,7 +258,7 @@ pub fn build(
             q[t_obj] = 1.0;
             q[s_obj] = -1.0;
         }
-        ObjectiveModel::Abs { .. } => q[t_obj] = 1.0,
+        ObjectiveModel::Abs { .. } | ObjectiveModel::Max { .. } => q[t_obj] = 1.0,
     }
     for k in 0..p_ineq {
         q[n + k] = penalty;
@@ -334,6 +344,15 @@ pub fn build(
             }
             row[t_obj] = -1.0;
             rows.push(row, *m);
+        }
+        ObjectiveModel::Max { r, jac } => {
+            // r_j + g_jᵀδ ≤ t for every step.
+            for (rj, g) in r.iter().zip(jac) {
+                let mut row = vec![0.0; nz];
+                row[..n].copy_from_slice(g);
+                row[t_obj] = -1.0;
+                rows.push(row, -rj);
+            }
         }
         ObjectiveModel::Smooth { .. } => {}
     }

@@ -77,6 +77,15 @@ fn model(e: &Evaluation) -> ObjectiveModel {
             m: *inner,
             grad: gradient.clone(),
         },
+        // The largest value of a curve: minimised in epigraph form.
+        Structure::Extreme {
+            values,
+            jacobian,
+            largest: true,
+        } => ObjectiveModel::Max {
+            r: values.clone(),
+            jac: jacobian.clone(),
+        },
         _ => ObjectiveModel::Smooth {
             value: e.objective.value,
             grad: e.objective.gradient.clone(),
