@@ -211,6 +211,24 @@ fn the_worked_example_meets_its_band_and_its_ackermann() {
     let (h, rows) = common::read_csv(&swept.join("axle_steer.csv"));
     let rack = common::column(&h, &rows, "rack_mm");
     let pct = common::column(&h, &rows, "ackermann_pct");
+    let circle = common::column(&h, &rows, "turning_circle_mm");
+    // The summary shows the axle's other side effect, the turning circle at
+    // full rack, once (the Ackermann is a constraint, not repeated).
+    let metrics = s["metrics"].as_array().expect("metrics");
+    let named = |n: &str| {
+        metrics
+            .iter()
+            .filter(|m| m["name"] == n)
+            .collect::<Vec<_>>()
+    };
+    assert!(named("ackermann[rack=30.0]").is_empty());
+    let tc = named("turning_circle[rack=30.0]");
+    assert_eq!(tc.len(), 1);
+    let full = rack.iter().position(|r| *r == 30.0).expect("full rack");
+    assert!(
+        (tc[0]["optimum"].as_f64().expect("a number") - circle[full]).abs() < 1e-6 * circle[full]
+    );
+    assert!((tc[0]["baseline"].as_f64().expect("a number") - 7262.562790498246).abs() < 1e-6);
     for (s, p) in rack.iter().zip(&pct) {
         if s.abs() == 30.0 {
             // The optimum is written to 17 digits: the re-solve agrees to
@@ -377,4 +395,58 @@ fn the_steering_ratio_is_the_axle_ratio_at_centre_and_needs_a_c_factor() {
     assert!(Metric::SteeringRatio
         .unavailable_reason()
         .contains("c_factor"));
+}
+
+/// A relocation of a tie-rod joint on an axle with a wheelbase shows what
+/// it does to Ackermann and the turning circle at full rack: the numbers a
+/// sweep of the relocated geometry gives.
+#[test]
+fn a_relocation_shows_its_axle_side_effects() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let o = common::hpopt(
+        d,
+        &[
+            "relocate",
+            &common::config_path("double_wishbone.toml")
+                .display()
+                .to_string(),
+            "--move",
+            "tierod_outer.x=-8",
+            "--out",
+            "res",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let s = common::read_json(&d.join("res/summary.json"));
+    let o = common::hpopt(
+        d,
+        &["sweep", "res/relocated_geometry.toml", "--out", "swept"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let (h, rows) = common::read_csv(&d.join("swept/axle_steer.csv"));
+    let rack = common::column(&h, &rows, "rack_mm");
+    let full = rack.iter().position(|r| *r == 40.0).expect("full rack");
+    let metrics = s["metrics"].as_array().expect("metrics");
+    for (name, column, base) in [
+        ("ackermann[rack=40.0]", "ackermann_pct", 26.690011878),
+        (
+            "turning_circle[rack=40.0]",
+            "turning_circle_mm",
+            17478.370329581,
+        ),
+    ] {
+        let m = metrics.iter().find(|m| m["name"] == name).expect(name);
+        let want = common::column(&h, &rows, column)[full];
+        let got = m["relocated"].as_f64().expect("a number");
+        assert!(
+            (got - want).abs() <= 1e-8 * want.abs(),
+            "{name}: {got} vs {want}"
+        );
+        assert!(
+            (m["baseline"].as_f64().expect("a number") - base).abs() < 1e-6,
+            "{name}"
+        );
+        assert!((got - base).abs() > 0.1, "{name}: the move changes it");
+    }
 }

@@ -62,12 +62,73 @@ fn pictures(
     ])
 }
 
+/// The axle's side effects at full rack (the largest |travel| of the
+/// geometry file's steering sweep) that the study does not already show:
+/// Ackermann and the turning circle of baseline and candidate, added to
+/// the summary's metrics ([`crate::metrics::axle_steer`]'s definitions).
+fn add_axle_side_effects(
+    outcome: &mut RunOutcome,
+    study: &Study,
+    baseline: &Geometry,
+    candidate: &Geometry,
+    rack: Option<crate::kinematics::SweepSpec>,
+    path: &std::path::Path,
+) -> Result<(), AnalysisError> {
+    use crate::optimise::axle::AxleQuantity;
+    let Some(rack) = rack else { return Ok(()) };
+    let s = rack.min.abs().max(rack.max.abs());
+    if s == 0.0 || crate::optimise::axle::unavailable(baseline).is_some() {
+        return Ok(());
+    }
+    let shown: Vec<String> = outcome
+        .constraints
+        .iter()
+        .map(|c| c.metric.clone())
+        .chain(std::iter::once(study.objective.metric.name()))
+        .collect();
+    let (b, c) = (
+        crate::optimise::axle::axle_at_full_rack(baseline, s).map_err(solve(path))?,
+        crate::optimise::axle::axle_at_full_rack(candidate, s).map_err(solve(path))?,
+    );
+    for (quantity, vb, vc) in [
+        (AxleQuantity::AckermannPct, b.ackermann_pct, c.ackermann_pct),
+        (
+            AxleQuantity::TurningCircle,
+            b.turning_circle_mm,
+            c.turning_circle_mm,
+        ),
+    ] {
+        let m = StudyMetric::Axle { rack: s, quantity };
+        if shown.contains(&m.name()) || !(vb.is_finite() && vc.is_finite()) {
+            continue;
+        }
+        outcome
+            .metrics
+            .push(crate::optimise::outcome::MetricOutcome {
+                name: m.name(),
+                unit: m.unit(),
+                baseline: vb,
+                candidate: vc,
+                notable: crate::optimise::measures::notable_change(m.unit(), vb, vc),
+            });
+    }
+    Ok(())
+}
+
 /// Optimises a study file's study, shown to `observer` as it runs.
 pub fn run(sf: &StudyFile, observer: &mut dyn Observer) -> Result<RunResult, AnalysisError> {
     let study = &sf.study;
     let path = &sf.path;
     let run = optimise_observed(study, observer).map_err(optimise_error(path))?;
-    let outcome = run.outcome(study);
+    let mut outcome = run.outcome(study);
+    add_axle_side_effects(
+        &mut outcome,
+        study,
+        &run.baseline.geometry,
+        &run.optimum.geometry,
+        sf.geometry_file.rack,
+        path,
+    )?;
     let pareto = match &sf.pareto {
         None => None,
         Some(spec) => {
@@ -179,7 +240,15 @@ pub fn relocate(
             ctx(path)
         ))
     })?;
-    let outcome = RunOutcome::new(&study, &baseline, &relocated, None);
+    let mut outcome = RunOutcome::new(&study, &baseline, &relocated, None);
+    add_axle_side_effects(
+        &mut outcome,
+        &study,
+        &baseline.geometry,
+        &relocated.geometry,
+        rack,
+        path,
+    )?;
     drop(problem);
     Ok(RunResult {
         pictures: pictures(path, outcome.label, &baseline.geometry, &relocated.geometry)?,

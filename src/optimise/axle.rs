@@ -215,3 +215,31 @@ pub fn axle_values(
     }
     Ok(out)
 }
+
+/// The axle's row at rack travel +|s| at design height (both wheels,
+/// [`crate::metrics::axle_steer::axle_steer`]): for summaries.
+pub fn axle_at_full_rack(
+    geo: &Geometry,
+    s: f64,
+) -> Result<crate::metrics::axle_steer::AxleSteerRow, crate::kinematics::SolveError> {
+    let settings = NewtonSettings::default();
+    let s = s.abs();
+    let half = (s / RACK_STEP_MM).ceil().max(1.0) as usize;
+    let spec = SweepSpec {
+        min: -s,
+        max: s,
+        steps: 2 * half + 1,
+    };
+    let mut ws = SweepWorkspace::new();
+    ws.solve_rack(geo, &spec, &settings)?;
+    let mut rows = Vec::with_capacity(spec.steps);
+    crate::metrics::evaluate_all(geo, &ws.states, &mut rows);
+    let design = crate::metrics::evaluate_state(
+        geo,
+        &crate::kinematics::KinematicState::design(geo, &settings)?,
+    );
+    let data = AxleData::of(geo, &design);
+    let last = rows.len() - 1;
+    let out = crate::metrics::axle_steer::axle_steer(geo, &data, &rows[last..], &rows[..1]);
+    Ok(out[0])
+}
