@@ -272,7 +272,7 @@ impl StudyMetric {
 /// makes meaningful): the curve measures, then every design parameter of
 /// the catalogue, so a change shows all its side effects (caster, scrub,
 /// anti-dive, …) and not only the objective.
-pub const SUMMARY_METRICS: [&str; 32] = [
+pub const SUMMARY_METRICS: [&str; 39] = [
     "camber_rms",
     "camber_range",
     "toe_range",
@@ -305,6 +305,13 @@ pub const SUMMARY_METRICS: [&str; 32] = [
     "strut_length",
     "steer_rate",
     "steering_ratio",
+    "motion_ratio_instantaneous",
+    "rocker_angle_range",
+    "arb_roll_stiffness",
+    "arb_roll_share",
+    "heave_spring_wheel_rate",
+    "half_shaft_plunge_range",
+    "knuckle_pitch_range",
 ];
 
 /// Whether a metric's change from `baseline` to `candidate` is large: more
