@@ -65,6 +65,18 @@ impl AxleQuantity {
     }
 }
 
+/// The rack march from −|s| to +|s| through the centre, in steps of at
+/// most [`RACK_STEP_MM`] (its first and last states are the two locks).
+fn rack_both_ways(s: f64) -> SweepSpec {
+    let s = s.abs();
+    let half = (s / RACK_STEP_MM).ceil().max(1.0) as usize;
+    SweepSpec {
+        min: -s,
+        max: s,
+        steps: 2 * half + 1,
+    }
+}
+
 /// The catalogue metrics an axle metric reads (their derivatives too).
 pub const AXLE_METRICS: [Metric; 7] = [
     Metric::SteerAngle,
@@ -149,13 +161,7 @@ pub fn axle_values(
         let Some(wheelbase) = data.wheelbase else {
             continue;
         };
-        let s = rack.abs();
-        let half = (s / RACK_STEP_MM).ceil().max(1.0) as usize;
-        let spec = SweepSpec {
-            min: -s,
-            max: s,
-            steps: 2 * half + 1,
-        };
+        let spec = rack_both_ways(*rack);
         ws.solve_rack(geo, &spec, settings)?;
         let last = spec.steps - 1;
         let ends = [&ws.states[0], &ws.states[last]];
@@ -223,13 +229,7 @@ pub fn axle_at_full_rack(
     s: f64,
 ) -> Result<crate::metrics::axle_steer::AxleSteerRow, crate::kinematics::SolveError> {
     let settings = NewtonSettings::default();
-    let s = s.abs();
-    let half = (s / RACK_STEP_MM).ceil().max(1.0) as usize;
-    let spec = SweepSpec {
-        min: -s,
-        max: s,
-        steps: 2 * half + 1,
-    };
+    let spec = rack_both_ways(s);
     let mut ws = SweepWorkspace::new();
     ws.solve_rack(geo, &spec, &settings)?;
     let mut rows = Vec::with_capacity(spec.steps);
