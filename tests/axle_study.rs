@@ -26,6 +26,17 @@ const ABS_FLOOR: f64 = 1e-6;
 const SAME_SOLVE: f64 = 1e-9;
 /// An active constraint holds to the solver's feasibility tolerance.
 const FEASIBLE: f64 = 1e-7;
+/// An optimum on its band's edge: the constraint active to the solver's
+/// tolerance, read back through a 9-digit CSV and a fresh solve.
+const AT_EDGE: f64 = 1e-4;
+/// A figure read back from a written file (17-digit JSON, 9-digit CSV)
+/// after a fresh solve of a written geometry, relative or in its unit.
+const READ_BACK: f64 = 1e-6;
+/// Two marches of the rack in different steps (2.5 mm and 1 mm), each
+/// solved to 1e-10 mm.
+const OTHER_MARCH: f64 = 1e-8;
+/// The same arithmetic in another order.
+const ROUNDING: f64 = 1e-12;
 
 const BODY: &str = r#"
 [sweep]
@@ -205,7 +216,7 @@ fn the_worked_example_meets_its_band_and_its_ackermann() {
     let lo = mr.iter().cloned().fold(f64::INFINITY, f64::min);
     let hi = mr.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
     assert!(
-        (lo - 1.18).abs() < 1e-4 || (hi - 1.22).abs() < 1e-4,
+        (lo - 1.18).abs() < AT_EDGE || (hi - 1.22).abs() < AT_EDGE,
         "{lo}..{hi}"
     );
     let (h, rows) = common::read_csv(&swept.join("axle_steer.csv"));
@@ -226,14 +237,15 @@ fn the_worked_example_meets_its_band_and_its_ackermann() {
     assert_eq!(tc.len(), 1);
     let full = rack.iter().position(|r| *r == 30.0).expect("full rack");
     assert!(
-        (tc[0]["optimum"].as_f64().expect("a number") - circle[full]).abs() < 1e-6 * circle[full]
+        (tc[0]["optimum"].as_f64().expect("a number") - circle[full]).abs()
+            < READ_BACK * circle[full]
     );
-    assert!((tc[0]["baseline"].as_f64().expect("a number") - 7262.562790498246).abs() < 1e-6);
+    assert!((tc[0]["baseline"].as_f64().expect("a number") - 7262.562790498246).abs() < READ_BACK);
     for (s, p) in rack.iter().zip(&pct) {
         if s.abs() == 30.0 {
             // The optimum is written to 17 digits: the re-solve agrees to
             // the feasibility tolerance.
-            assert!((p - 60.0).abs() < 1e-6, "Ackermann {p} % at rack {s}");
+            assert!((p - 60.0).abs() < READ_BACK, "Ackermann {p} % at rack {s}");
         }
     }
     // Baseline: 8.4 % (the sweep of configs/fsae_front_arb.toml).
@@ -245,7 +257,7 @@ fn the_worked_example_meets_its_band_and_its_ackermann() {
         .expect("the Ackermann constraint");
     // (The study marches the rack in 2.5 mm steps, the sweep in 1 mm: each
     // solve to 1e-10 mm.)
-    assert!((base["baseline"].as_f64().expect("a number") - 8.415856572856091).abs() < 1e-8);
+    assert!((base["baseline"].as_f64().expect("a number") - 8.415856572856091).abs() < OTHER_MARCH);
 }
 
 /// Refusals name the constraint, the key and what is valid.
@@ -374,7 +386,7 @@ fn the_steering_ratio_is_the_axle_ratio_at_centre_and_needs_a_c_factor() {
     let r = sweep(&f, &SweepOptions::default()).expect("sweeps");
     let c = f.geometry.c_factor().expect("a c-factor");
     let ratio = r.design[Metric::SteeringRatio];
-    assert!((ratio - 360.0 / c / r.design[Metric::SteerRate].abs()).abs() <= 1e-12 * ratio);
+    assert!((ratio - 360.0 / c / r.design[Metric::SteerRate].abs()).abs() <= ROUNDING * ratio);
     let axle = r.axle.as_ref().expect("axle rows");
     let centre = axle
         .iter()
@@ -386,7 +398,7 @@ fn the_steering_ratio_is_the_axle_ratio_at_centre_and_needs_a_c_factor() {
         centre.steering_ratio
     );
     // Committed (results/fsae_front_sweep/summary.json): 5.08:1.
-    assert!((ratio - 5.0783039771295595).abs() < 1e-9);
+    assert!((ratio - 5.0783039771295595).abs() < SAME_SOLVE);
     let g = common::load("fsae_front.toml").geometry;
     assert!(Metric::SteeringRatio.available(&g));
     let text = common::text("fsae_front.toml").replace("[steering]\nc_factor = 85.788                                # mm of rack travel per steering-wheel turn\n", "");
@@ -440,11 +452,11 @@ fn a_relocation_shows_its_axle_side_effects() {
         let want = common::column(&h, &rows, column)[full];
         let got = m["relocated"].as_f64().expect("a number");
         assert!(
-            (got - want).abs() <= 1e-8 * want.abs(),
+            (got - want).abs() <= OTHER_MARCH * want.abs(),
             "{name}: {got} vs {want}"
         );
         assert!(
-            (m["baseline"].as_f64().expect("a number") - base).abs() < 1e-6,
+            (m["baseline"].as_f64().expect("a number") - base).abs() < READ_BACK,
             "{name}"
         );
         assert!((got - base).abs() > 0.1, "{name}: the move changes it");

@@ -21,6 +21,10 @@ const H_MM: f64 = 0.01;
 const RATIO_TOL: f64 = 1e-7;
 /// A ratio that vanishes identically, to the rounding of its dot product.
 const ZERO_TOL: f64 = 1e-12;
+/// The same arithmetic in another order.
+const ROUNDING: f64 = 1e-12;
+/// A mirror image solved afresh: the same equations mirrored, to 1e-10 mm.
+const MIRROR_TOL: f64 = 1e-9;
 /// Committed figures, to their printed digits.
 const PRINTED: f64 = 1e-6;
 
@@ -89,7 +93,7 @@ fn length_ratios_and_rate_agree_with_an_independent_solve_of_the_rocker() {
         assert!(row[Metric::HeaveSpringRollRatio].abs() < ZERO_TOL);
         let k = h.rate.expect("a rate");
         let rate = k * row[Metric::HeaveSpringHeaveRatio].powi(2) / 2.0;
-        assert!((row[Metric::HeaveSpringWheelRate] - rate).abs() <= 1e-12 * rate);
+        assert!((row[Metric::HeaveSpringWheelRate] - rate).abs() <= ROUNDING * rate);
     }
     // Committed (results/fsae_front_arb_sweep/): 380 mm long at design,
     // 0.415887 mm of compression per mm of heave, 2.594 N/mm per wheel.
@@ -152,7 +156,7 @@ fn the_mirror_image_corner_reads_alike_and_the_file_round_trips() {
             Metric::HeaveSpringRollRatio,
             Metric::HeaveSpringWheelRate,
         ] {
-            assert!((x[metric] - y[metric]).abs() < 1e-9, "{metric:?}");
+            assert!((x[metric] - y[metric]).abs() < MIRROR_TOL, "{metric:?}");
         }
     }
     let back = common::round_trip(&f, &["[heave_spring]", "rate = 30.0"]);

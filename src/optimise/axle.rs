@@ -232,14 +232,16 @@ pub fn axle_at_full_rack(
     let spec = rack_both_ways(s);
     let mut ws = SweepWorkspace::new();
     ws.solve_rack(geo, &spec, &settings)?;
-    let mut rows = Vec::with_capacity(spec.steps);
-    crate::metrics::evaluate_all(geo, &ws.states, &mut rows);
+    // Only the two locks are read.
+    let last = spec.steps - 1;
+    let (mut minus, mut plus) = (Vec::with_capacity(1), Vec::with_capacity(1));
+    crate::metrics::evaluate_all(geo, &ws.states[..1], &mut minus);
+    crate::metrics::evaluate_all(geo, &ws.states[last..], &mut plus);
     let design = crate::metrics::evaluate_state(
         geo,
         &crate::kinematics::KinematicState::design(geo, &settings)?,
     );
     let data = AxleData::of(geo, &design);
-    let last = rows.len() - 1;
-    let out = crate::metrics::axle_steer::axle_steer(geo, &data, &rows[last..], &rows[..1]);
+    let out = crate::metrics::axle_steer::axle_steer(geo, &data, &plus, &minus);
     Ok(out[0])
 }
