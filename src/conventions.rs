@@ -188,17 +188,135 @@ pub fn short(v: f64) -> String {
 /// A number with `decimals` decimals, never written as −0 (`-0.000` is
 /// `0.000`): the one number format of every file hpopt writes.
 pub fn fixed(v: f64, decimals: usize) -> String {
-    let s = format!("{v:.decimals$}");
-    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
-        s[1..].to_string()
-    } else {
-        s
+    let mut s = String::with_capacity(24);
+    push_fixed(&mut s, v, decimals);
+    s
+}
+
+/// [`fixed`], appended to `out`: the same characters, without an
+/// allocation of its own.
+///
+/// Fast path, exact by construction: for `decimals ≤ 15` and `|v|·10^d <
+/// 2^52`, `m = v·10^d` is computed with one rounding (relative 2⁻⁵³, so
+/// within half an ulp of the exact product). Whenever `m`'s fraction is
+/// more than one ulp away from ½ the exact product rounds to the same
+/// integer as `m`, and that integer's digits are the correctly rounded
+/// decimal Rust's formatter gives. Every other value (near a tie, huge,
+/// non-finite) goes through the formatter itself.
+pub fn push_fixed(out: &mut String, v: f64, decimals: usize) {
+    use std::fmt::Write;
+    const POW10: [f64; 16] = [
+        1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+    ];
+    const LIMIT: f64 = 4_503_599_627_370_496.0; // 2^52
+    if decimals < POW10.len() && v.is_finite() {
+        let m = v.abs() * POW10[decimals];
+        if m < LIMIT {
+            let floor = m.floor();
+            let frac = m - floor; // exact: m and floor share an exponent range
+            let ulp = f64::EPSILON * m.max(1.0);
+            if (frac - 0.5).abs() > 2.0 * ulp {
+                let q = if frac > 0.5 { floor + 1.0 } else { floor } as u64;
+                if q != 0 && v < 0.0 {
+                    out.push('-');
+                }
+                let scale = POW10[decimals] as u64;
+                let (int, mut rest) = (q / scale, q % scale);
+                push_u64(out, int);
+                if decimals > 0 {
+                    out.push('.');
+                    let mut digits = [b'0'; 15];
+                    for d in digits[..decimals].iter_mut().rev() {
+                        *d = b'0' + (rest % 10) as u8;
+                        rest /= 10;
+                    }
+                    // ASCII digits only.
+                    out.push_str(std::str::from_utf8(&digits[..decimals]).unwrap_or_default());
+                }
+                return;
+            }
+        }
     }
+    let start = out.len();
+    let _ = write!(out, "{v:.decimals$}");
+    let s = &out[start..];
+    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
+        out.remove(start);
+    }
+}
+
+fn push_u64(out: &mut String, mut n: u64) {
+    let mut buf = [0u8; 20];
+    let mut i = buf.len();
+    loop {
+        i -= 1;
+        buf[i] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            break;
+        }
+    }
+    out.push_str(std::str::from_utf8(&buf[i..]).unwrap_or_default());
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The fast path of `fixed` gives exactly the formatter's characters:
+    /// random values over 40 decades, every decimal count, exact ties
+    /// (k/2^n), values a hair from a tie, integers, signs and −0.
+    #[test]
+    fn fixed_equals_the_formatter() {
+        fn reference(v: f64, d: usize) -> String {
+            let s = format!("{v:.d$}");
+            if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
+                s[1..].to_string()
+            } else {
+                s
+            }
+        }
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let mut values = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.5,
+            2.5,
+            0.125,
+            -0.125,
+            1e15,
+            4.5e15,
+            1e300,
+            f64::MIN_POSITIVE,
+        ];
+        for _ in 0..200_000 {
+            let r = next();
+            let mantissa = (r >> 11) as f64 / (1u64 << 53) as f64;
+            let exponent = (r % 40) as i32 - 20;
+            let sign = if r & 1 == 0 { 1.0 } else { -1.0 };
+            values.push(sign * mantissa * 10f64.powi(exponent));
+            // A tie of binary fractions and its two neighbours.
+            let tie = (next() % 100_000) as f64 / 2f64.powi((next() % 12) as i32 + 1);
+            values.extend([
+                tie,
+                f64::from_bits(tie.to_bits() + 1),
+                f64::from_bits(tie.to_bits().saturating_sub(1)),
+            ]);
+        }
+        for v in values {
+            for d in 0..18 {
+                assert_eq!(fixed(v, d), reference(v, d), "value {v:e}, {d} decimals");
+            }
+        }
+    }
 
     /// Round trip of angles through a spin axis; 1e-12 rad is rounding.
     #[test]

@@ -131,7 +131,8 @@ pub fn geometry(path: &Path) -> Result<GeometryFile, LoadError> {
 /// also its geometry (and an imported geometry's source). No output may
 /// replace or delete one of them.
 pub fn geometry_and_inputs(path: &Path) -> Result<(GeometryFile, Vec<PathBuf>), LoadError> {
-    if kind(path)? == Kind::Study {
+    let found = kind(path)?;
+    if found == Kind::Study {
         let sf = study(path)?;
         let inputs = sf.inputs();
         let mut g = sf.geometry_file;
@@ -139,13 +140,22 @@ pub fn geometry_and_inputs(path: &Path) -> Result<(GeometryFile, Vec<PathBuf>), 
         return Ok((g, inputs));
     }
     Ok((
-        geometry_for(path, "a geometry file")?,
+        geometry_of_kind(path, found, "a geometry file")?,
         vec![path.to_path_buf()],
     ))
 }
 
 fn geometry_for(path: &Path, wanted: &'static str) -> Result<GeometryFile, LoadError> {
-    match kind(path)? {
+    geometry_of_kind(path, kind(path)?, wanted)
+}
+
+/// The geometry of the file at `path`, whose kind is `found`.
+fn geometry_of_kind(
+    path: &Path,
+    found: Kind,
+    wanted: &'static str,
+) -> Result<GeometryFile, LoadError> {
+    match found {
         Kind::Geometry => Ok(config::load_geometry(path)?),
         Kind::Foreign => match import::import_file(path, &ImportOptions::default()) {
             Ok(i) => Ok(i.file),

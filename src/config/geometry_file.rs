@@ -11,8 +11,8 @@
 //! every link's chassis end, every link's knuckle end, the wheel centre,
 //! then the rest.
 
-use super::raw::{RawGeometryFile, RawPoint, RawSweep};
-use super::text::{number, parse_toml, read_text, vec3, vec3_value, Raw};
+use super::raw::{RawGeometryFile, RawPoint, RawSweep, RawWheel};
+use super::text::{parse_toml, read_text, vec3, vec3_value, Raw};
 use super::ConfigError;
 use crate::conventions::Frame;
 use crate::geometry::{
@@ -303,16 +303,98 @@ fn mounting(
     }
 }
 
-/// Validates a raw geometry file.
+/// Validates a raw geometry file, step by step: the frame, the points,
+/// each kind of element (inline points are added in this order), the
+/// geometry built from them, then its sweep and roll ranges.
 pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFile, ConfigError> {
-    let frame = Frame::parse(&raw.suspension.frame).ok_or_else(|| {
+    let frame = frame_of(raw, path)?;
+    let mut pts = points_of(raw, path)?;
+    let rods = rods_of(raw, &mut pts)?;
+    let wheel = wheel_of(&raw.wheel, &mut pts)?;
+    let strut = strut_of(raw, &mut pts)?;
+    let hinges = hinges_of(raw, &mut pts)?;
+    let (rockers, pushrods) = rockers_of(raw, &mut pts)?;
+    let driveshaft = driveshaft_of(raw, &mut pts)?;
+    let anti_roll_bar = anti_roll_bar_of(raw, &mut pts)?;
+    let arms = arms_of(raw, &mut pts)?;
+    let spring = spring_of(raw, &mut pts)?;
+    let rack = rack_of(raw, path)?;
+    let steering_axis = steering_axis_of(raw, path)?;
+    let vehicle = vehicle_of(raw, path)?;
+    let spec = GeometrySpec {
+        name: raw.suspension.name.clone(),
+        frame,
+        points: pts.list,
+        rods,
+        arms,
+        strut,
+        hinges,
+        rockers,
+        pushrods,
+        anti_roll_bar,
+        driveshaft,
+        heave_spring: raw.heave_spring.as_ref().map(|h| HeaveSpringSpec {
+            point: h.point.clone(),
+            other: h.other.clone().unwrap_or_else(|| h.point.clone()),
+            rate: h.rate,
+        }),
+        rack,
+        toe_link: raw.steering.as_ref().and_then(|s| s.toe_link.clone()),
+        c_factor: raw.steering.as_ref().and_then(|s| s.c_factor),
+        wheel,
+        spring,
+        steering_axis,
+        vehicle,
+    };
+    let geometry = Geometry::new(spec).map_err(|e| ConfigError::geometry(path, e))?;
+    if let Some(f) = &raw.suspension.family {
+        if f != geometry.family().name() {
+            return Err(ConfigError::invalid(
+                path,
+                "suspension.family",
+                f,
+                format!(
+                    "the elements make a {} ({})",
+                    geometry.family().name(),
+                    crate::geometry::Family::HELP
+                ),
+            ));
+        }
+    }
+    let sw = sweep_spec(
+        path,
+        &raw.sweep.clone().unwrap_or_default(),
+        Sweeps {
+            sweep: DEFAULT_SWEEP,
+            rack: None,
+            method: SweepMethod::Exact,
+        },
+        geometry.rack().is_some(),
+    )?;
+    let roll = roll_of(raw, path)?;
+    Ok(GeometryFile {
+        path: path.to_path_buf(),
+        geometry,
+        sweep: sw.sweep,
+        rack: sw.rack,
+        method: sw.method,
+        roll,
+    })
+}
+
+fn frame_of(raw: &RawGeometryFile, path: &Path) -> Result<Frame, ConfigError> {
+    Frame::parse(&raw.suspension.frame).ok_or_else(|| {
         ConfigError::invalid(
             path,
             "suspension.frame",
             &raw.suspension.frame,
             format!("expected {}", Frame::NAMES),
         )
-    })?;
+    })
+}
+
+/// The named points of `[points]`.
+fn points_of<'a>(raw: &RawGeometryFile, path: &'a Path) -> Result<Points<'a>, ConfigError> {
     let mut pts = Points {
         path,
         list: Vec::new(),
@@ -333,6 +415,12 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
             ));
         }
     }
+    Ok(pts)
+}
+
+/// The links (`[[links]]`): a rod from a chassis point to a knuckle point each.
+fn rods_of(raw: &RawGeometryFile, pts: &mut Points) -> Result<Vec<RodSpec>, ConfigError> {
+    let path = pts.path;
     if raw.links.len() > 32 || raw.arms.len() > 8 {
         return Err(ConfigError::invalid(
             path,
@@ -362,7 +450,12 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
             knuckle,
         });
     }
-    let w = &raw.wheel;
+    Ok(rods)
+}
+
+/// The wheel: its centre, spin axis (one of three forms) and radius.
+fn wheel_of(w: &RawWheel, pts: &mut Points) -> Result<WheelSpec, ConfigError> {
+    let path = pts.path;
     let centre = pts.resolve("wheel.centre", &w.centre, "B0")?;
     let axis = match (&w.axis_point, w.camber_deg, w.toe_deg) {
         (None, None, None) if w.axis.is_some() => {
@@ -394,13 +487,26 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
             ))
         }
     };
-    let strut = match &raw.strut {
+    Ok(WheelSpec {
+        centre,
+        axis,
+        radius: w.radius,
+    })
+}
+
+fn strut_of(raw: &RawGeometryFile, pts: &mut Points) -> Result<Option<StrutSpec>, ConfigError> {
+    Ok(match &raw.strut {
         None => None,
         Some(s) => Some(StrutSpec {
             top: pts.resolve("strut.top", &s.top, "strut_top")?,
             bottom: pts.resolve("strut.bottom", &s.bottom, "strut_bottom")?,
         }),
-    };
+    })
+}
+
+/// Chassis hinge axes (`[[hinges]]`), two points each.
+fn hinges_of(raw: &RawGeometryFile, pts: &mut Points) -> Result<Vec<HingeSpec>, ConfigError> {
+    let path = pts.path;
     if raw.hinges.len() > 4 {
         return Err(ConfigError::invalid(
             path,
@@ -434,6 +540,15 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
             points: [a, b],
         });
     }
+    Ok(hinges)
+}
+
+/// Rockers on chassis hinge axes and the pushrods (or pullrods) to them.
+fn rockers_of(
+    raw: &RawGeometryFile,
+    pts: &mut Points,
+) -> Result<(Vec<RockerSpec>, Vec<PushrodSpec>), ConfigError> {
+    let path = pts.path;
     if raw.rockers.len() > 3 || raw.pushrods.len() > 3 {
         return Err(ConfigError::invalid(
             path,
@@ -472,7 +587,15 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
             rocker: p.rocker.clone(),
         });
     }
-    let driveshaft = match &raw.driveshaft {
+    Ok((rockers, pushrods))
+}
+
+fn driveshaft_of(
+    raw: &RawGeometryFile,
+    pts: &mut Points,
+) -> Result<Option<DriveshaftSpec>, ConfigError> {
+    let path = pts.path;
+    Ok(match &raw.driveshaft {
         None => None,
         Some(d) => Some(DriveshaftSpec {
             inboard: pts.resolve("driveshaft.inboard", &d.inboard, "driveshaft.inboard")?,
@@ -482,8 +605,15 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
                 Some(a) => Some(vec3(path, "driveshaft.inboard_axis", a)?),
             },
         }),
-    };
-    let anti_roll_bar = match &raw.anti_roll_bar {
+    })
+}
+
+fn anti_roll_bar_of(
+    raw: &RawGeometryFile,
+    pts: &mut Points,
+) -> Result<Option<AntiRollBarSpec>, ConfigError> {
+    let path = pts.path;
+    Ok(match &raw.anti_roll_bar {
         None => None,
         Some(b) => {
             if b.axis.len() != 2 {
@@ -506,7 +636,12 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
                 rate: b.rate,
             })
         }
-    };
+    })
+}
+
+/// Arms (`[[arms]]`): two chassis pivots, an outer joint, more points.
+fn arms_of(raw: &RawGeometryFile, pts: &mut Points) -> Result<Vec<ArmSpec>, ConfigError> {
+    let path = pts.path;
     let mut arms = Vec::new();
     for (k, a) in raw.arms.iter().enumerate() {
         if a.pivots.len() != 2 {
@@ -539,32 +674,38 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
             points: a.points.clone(),
         });
     }
-    let spring = match &raw.spring {
+    Ok(arms)
+}
+
+/// The spring's mount (on a link, at a point, or along the strut) and body point.
+fn spring_of(raw: &RawGeometryFile, pts: &mut Points) -> Result<Option<SpringSpec>, ConfigError> {
+    let path = pts.path;
+    Ok(match &raw.spring {
         None => None,
         Some(s) => {
             let mount = match (s.link, s.at, &s.point, s.strut) {
-                (Some(l), Some(at), None, None | Some(false)) => {
-                    if !(1..=raw.links.len() as i64).contains(&l) {
-                        return Err(ConfigError::invalid(path, "spring.link", l, format!("expected a link number 1..{}", raw.links.len())));
-                    }
-                    MountSpec::Link {
-                        link: (l - 1) as usize,
-                        at,
-                    }
+            (Some(l), Some(at), None, None | Some(false)) => {
+                if !(1..=raw.links.len() as i64).contains(&l) {
+                    return Err(ConfigError::invalid(path, "spring.link", l, format!("expected a link number 1..{}", raw.links.len())));
                 }
-                (None, None, Some(p), None | Some(false)) => MountSpec::Point(p.clone()),
-                (None, None, None, Some(true)) => MountSpec::Strut {
-                    length_offset: s.length_offset.unwrap_or(0.0),
-                },
-                _ => {
-                    return Err(ConfigError::invalid(
-                        path,
-                        "spring",
-                        "link / at / point / strut",
-                        "give one mount: `link` with `at` (on a link), `point` (an arm or knuckle point), or `strut = true`",
-                    ))
+                MountSpec::Link {
+                    link: (l - 1) as usize,
+                    at,
                 }
-            };
+            }
+            (None, None, Some(p), None | Some(false)) => MountSpec::Point(p.clone()),
+            (None, None, None, Some(true)) => MountSpec::Strut {
+                length_offset: s.length_offset.unwrap_or(0.0),
+            },
+            _ => {
+                return Err(ConfigError::invalid(
+                    path,
+                    "spring",
+                    "link / at / point / strut",
+                    "give one mount: `link` with `at` (on a link), `point` (an arm or knuckle point), or `strut = true`",
+                ))
+            }
+        };
             if s.length_offset.is_some() && !matches!(mount, MountSpec::Strut { .. }) {
                 return Err(ConfigError::invalid(
                     path,
@@ -584,8 +725,11 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
                 corner_load: s.corner_load,
             })
         }
-    };
-    let rack = match &raw.rack {
+    })
+}
+
+fn rack_of(raw: &RawGeometryFile, path: &Path) -> Result<Option<RackSpec>, ConfigError> {
+    Ok(match &raw.rack {
         None => None,
         Some(r) => {
             if r.direction.len() != 3 {
@@ -601,8 +745,14 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
                 points: r.points.clone(),
             })
         }
-    };
-    let steering_axis = match &raw.steering_axis {
+    })
+}
+
+fn steering_axis_of(
+    raw: &RawGeometryFile,
+    path: &Path,
+) -> Result<Option<[String; 2]>, ConfigError> {
+    Ok(match &raw.steering_axis {
         None => None,
         Some(s) => {
             if s.points.len() != 2 {
@@ -615,8 +765,12 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
             }
             Some([s.points[0].clone(), s.points[1].clone()])
         }
-    };
-    let vehicle = match &raw.vehicle {
+    })
+}
+
+/// The vehicle data of the anti-geometry and the axle's steering numbers.
+fn vehicle_of(raw: &RawGeometryFile, path: &Path) -> Result<Option<Vehicle>, ConfigError> {
+    Ok(match &raw.vehicle {
         None => None,
         Some(v) => {
             let axle = match v.axle.as_str() {
@@ -632,8 +786,8 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
                 }
             };
             let brake_front_share = v.brake_front_share.ok_or_else(|| {
-                ConfigError::invalid(path, "vehicle.brake_front_share", "missing", "the front axle's share of the braking force (0..1) is required for the anti-geometry")
-            })?;
+            ConfigError::invalid(path, "vehicle.brake_front_share", "missing", "the front axle's share of the braking force (0..1) is required for the anti-geometry")
+        })?;
             Some(Vehicle {
                 wheelbase: v.wheelbase,
                 cg_height: v.cg_height,
@@ -650,61 +804,11 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
                 drive: mounting(path, "vehicle.drive", v.drive.as_deref(), "none", true)?,
             })
         }
-    };
-    let spec = GeometrySpec {
-        name: raw.suspension.name.clone(),
-        frame,
-        points: pts.list,
-        rods,
-        arms,
-        strut,
-        hinges,
-        rockers,
-        pushrods,
-        anti_roll_bar,
-        driveshaft,
-        heave_spring: raw.heave_spring.as_ref().map(|h| HeaveSpringSpec {
-            point: h.point.clone(),
-            other: h.other.clone().unwrap_or_else(|| h.point.clone()),
-            rate: h.rate,
-        }),
-        rack,
-        toe_link: raw.steering.as_ref().and_then(|s| s.toe_link.clone()),
-        c_factor: raw.steering.as_ref().and_then(|s| s.c_factor),
-        wheel: WheelSpec {
-            centre,
-            axis,
-            radius: w.radius,
-        },
-        spring,
-        steering_axis,
-        vehicle,
-    };
-    let geometry = Geometry::new(spec).map_err(|e| ConfigError::geometry(path, e))?;
-    if let Some(f) = &raw.suspension.family {
-        if f != geometry.family().name() {
-            return Err(ConfigError::invalid(
-                path,
-                "suspension.family",
-                f,
-                format!(
-                    "the elements make a {} ({})",
-                    geometry.family().name(),
-                    crate::geometry::Family::HELP
-                ),
-            ));
-        }
-    }
-    let sw = sweep_spec(
-        path,
-        &raw.sweep.clone().unwrap_or_default(),
-        Sweeps {
-            sweep: DEFAULT_SWEEP,
-            rack: None,
-            method: SweepMethod::Exact,
-        },
-        geometry.rack().is_some(),
-    )?;
+    })
+}
+
+/// The roll range of `[roll]` (default ±3° in 61 steps).
+fn roll_of(raw: &RawGeometryFile, path: &Path) -> Result<SweepSpec, ConfigError> {
     let mut roll = DEFAULT_ROLL;
     if let Some(r) = &raw.roll {
         if let Some(a) = &r.angle {
@@ -716,13 +820,5 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
             roll.steps = steps(path, "roll.steps", n, 10_001)?;
         }
     }
-    let _ = (number, vec3);
-    Ok(GeometryFile {
-        path: path.to_path_buf(),
-        geometry,
-        sweep: sw.sweep,
-        rack: sw.rack,
-        method: sw.method,
-        roll,
-    })
+    Ok(roll)
 }

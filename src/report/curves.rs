@@ -6,6 +6,7 @@ use super::plots::{line_chart, Chart, Limit, Marker, PlotError, Series};
 use crate::geometry::Geometry;
 use crate::metrics::evaluate::outward_of;
 use crate::metrics::{Metric, MetricRow};
+use crate::study::parallel::map_ordered;
 
 /// A plotted quantity: a catalogue metric or the wheel centre's outward
 /// lateral change.
@@ -130,15 +131,17 @@ pub fn design_row(rows: &[MetricRow]) -> Option<&MetricRow> {
 pub fn curve_plots(
     geo: &Geometry,
     sets: &[CurveSet],
-    limits: &dyn Fn(Metric) -> Vec<Limit>,
+    limits: &(dyn Fn(Metric) -> Vec<Limit> + Sync),
 ) -> Result<Vec<(String, String)>, PlotError> {
-    let mut out = Vec::new();
-    for (file, q, title) in PLOTS {
-        if let Plotted::Metric(m) = q {
-            if !m.available(geo) {
-                continue;
-            }
-        }
+    let shown: Vec<_> = PLOTS
+        .iter()
+        .filter(|(_, q, _)| match q {
+            Plotted::Metric(m) => m.available(geo),
+            Plotted::WheelCentreOutward => true,
+        })
+        .collect();
+    // The plots are independent: rendered on threads, kept in report order.
+    map_ordered(&shown, |&&(file, q, title)| {
         let xs: Vec<Vec<f64>> = sets
             .iter()
             .map(|s| s.rows.iter().map(|r| r[Metric::Travel]).collect())
@@ -177,7 +180,8 @@ pub fn curve_plots(
                 _ => Vec::new(),
             },
         };
-        out.push((file.to_string(), line_chart(file, &chart)?));
-    }
-    Ok(out)
+        Ok((file.to_string(), line_chart(file, &chart)?))
+    })
+    .into_iter()
+    .collect()
 }

@@ -655,11 +655,12 @@ pub fn mechanism_views(sets: &[&Posed]) -> Result<Vec<(String, String)>, ReportE
         [first, .., last] => moved(&first.geometry, &last.geometry),
         _ => Vec::new(),
     };
-    let mut out = Vec::new();
-    for v in [View::Front, View::Side, View::Top] {
-        out.push((v.file().to_string(), draw_view(v, &pics, &moves)?));
-    }
-    Ok(out)
+    // The three views are independent: drawn on threads, kept in order.
+    crate::study::parallel::map_ordered(&[View::Front, View::Side, View::Top], |&v| {
+        Ok((v.file().to_string(), draw_view(v, &pics, &moves)?))
+    })
+    .into_iter()
+    .collect()
 }
 
 #[cfg(test)]

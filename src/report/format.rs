@@ -21,13 +21,9 @@ pub use crate::conventions::fixed;
 
 /// The CSV cell of a metric's value.
 pub fn cell(m: Metric, v: f64) -> String {
-    if v.is_nan() && m.may_be_undefined() {
-        String::new()
-    } else if m == Metric::LinkLengthError {
-        format!("{v:.3e}")
-    } else {
-        fixed(v, 9)
-    }
+    let mut s = String::new();
+    push_cell(&mut s, m, v);
+    s
 }
 
 /// Checks that every metric of `metrics` in `rows` is finite (an instant
@@ -75,13 +71,37 @@ pub fn csv(header: &[String], rows: impl IntoIterator<Item = Vec<String>>) -> Ve
 }
 
 /// The table of metric rows: `leading` inputs first, then every metric of `metrics`.
+///
+/// The cells are numbers (or empty), which CSV never quotes, so they are
+/// written straight into one buffer; the header goes through the CSV
+/// writer.
 pub fn metric_table(metrics: &[Metric], rows: &[MetricRow]) -> Vec<u8> {
     let header: Vec<String> = metrics.iter().map(|m| m.header().to_string()).collect();
-    csv(
-        &header,
-        rows.iter()
-            .map(|r| metrics.iter().map(|m| cell(*m, r[*m])).collect()),
-    )
+    let mut out = String::from_utf8(csv(&header, std::iter::empty())).unwrap_or_default();
+    out.reserve(rows.len() * metrics.len() * 14);
+    for r in rows {
+        for (i, m) in metrics.iter().enumerate() {
+            if i > 0 {
+                out.push(',');
+            }
+            push_cell(&mut out, *m, r[*m]);
+        }
+        out.push('\n');
+    }
+    out.into_bytes()
+}
+
+/// [`cell`], appended to `out`.
+fn push_cell(out: &mut String, m: Metric, v: f64) {
+    use std::fmt::Write;
+    if v.is_nan() && m.may_be_undefined() {
+        return; // empty: undefined by definition
+    }
+    if m == Metric::LinkLengthError {
+        let _ = write!(out, "{v:.3e}");
+    } else {
+        crate::conventions::push_fixed(out, v, 9);
+    }
 }
 
 #[cfg(test)]

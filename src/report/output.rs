@@ -290,26 +290,33 @@ fn stage_and_swap(
     inputs: &[String],
 ) -> Result<(), OutputError> {
     std::fs::create_dir(staging).map_err(io(dir))?;
-    for (name, bytes) in files {
-        let p = staging.join(name);
-        if let Some(sub) = p.parent() {
+    for (name, _) in files {
+        if let Some(sub) = staging.join(name).parent() {
             std::fs::create_dir_all(sub).map_err(io(dir))?;
         }
-        let mut f = File::create(&p).map_err(io(dir))?;
-        f.write_all(bytes).map_err(io(dir))?;
-        f.sync_all().map_err(io(dir))?;
     }
     let mut names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
     names.sort_unstable();
     let marker = serde_json::json!({"written_by": "hpopt", "version": env!("CARGO_PKG_VERSION"), "command": command, "inputs": inputs, "files": names});
-    std::fs::write(staging.join(MARKER), marker.to_string()).map_err(io(dir))?;
+    let marker = (MARKER.to_string(), marker.to_string().into_bytes());
+    let all: Vec<&(String, Vec<u8>)> = files.iter().chain(std::iter::once(&marker)).collect();
+    on_threads(&all, |(name, bytes)| {
+        let mut f = File::create(staging.join(name))?;
+        f.write_all(bytes)?;
+        f.sync_all()
+    })
+    .map_err(io(dir))?;
+    // The folder's entries too, before the swap makes them the result.
+    if let Ok(d) = File::open(staging) {
+        let _ = d.sync_all();
+    }
     if !abs.exists() {
         return std::fs::rename(staging, abs).map_err(io(dir));
     }
     match exchange(staging, abs) {
         Ok(()) => {
             // The old result now sits at the staging path.
-            let _ = std::fs::remove_dir_all(staging);
+            remove_folder(staging);
             Ok(())
         }
         Err(Exchange::Unsupported) => {
@@ -320,11 +327,54 @@ fn stage_and_swap(
                 let _ = std::fs::rename(&old, abs);
                 return Err(io(dir)(e));
             }
-            let _ = std::fs::remove_dir_all(&old);
+            remove_folder(&old);
             Ok(())
         }
         Err(Exchange::Failed(e)) => Err(io(dir)(e)),
     }
+}
+
+/// `f` for every item, from a few threads at once. Each file is written
+/// and flushed to the disk (`sync_all`) before the swap; from several
+/// threads the waits for the disk overlap, instead of one after another
+/// (on ext4 here, 15 files took 5 ms one by one). The first error wins.
+fn on_threads<T: Sync>(
+    items: &[T],
+    f: impl Fn(&T) -> std::io::Result<()> + Sync,
+) -> std::io::Result<()> {
+    const THREADS: usize = 4;
+    if items.len() <= 1 {
+        return items.iter().try_for_each(&f);
+    }
+    let chunk = items.len().div_ceil(THREADS);
+    let f = &f;
+    std::thread::scope(|s| {
+        let handles: Vec<_> = items
+            .chunks(chunk)
+            .map(|part| s.spawn(move || part.iter().try_for_each(f)))
+            .collect();
+        handles.into_iter().try_for_each(|h| {
+            h.join()
+                .unwrap_or_else(|_| Err(std::io::Error::other("a writer thread panicked")))
+        })
+    })
+}
+
+/// Removes a folder hpopt has just put aside (the old result), its files
+/// from a few threads at once (each unlink may wait for the disk).
+fn remove_folder(path: &Path) {
+    let entries: Vec<PathBuf> = match std::fs::read_dir(path) {
+        Ok(rd) => rd.flatten().map(|e| e.path()).collect(),
+        Err(_) => return,
+    };
+    let _ = on_threads(&entries, |p| {
+        if p.is_dir() && !p.is_symlink() {
+            std::fs::remove_dir_all(p)
+        } else {
+            std::fs::remove_file(p)
+        }
+    });
+    let _ = std::fs::remove_dir_all(path);
 }
 
 /// Why two folders could not be swapped in one step.

@@ -60,3 +60,22 @@ where
         Ok(items.iter().map(|i| f(&mut state, i)).collect())
     }
 }
+
+/// `f(item)` for every item, in the items' order: on rayon's threads with
+/// the `parallel` feature, in order on this thread without it. For work
+/// that cannot fail in a thread-count-dependent way (rendering, formatting).
+pub fn map_ordered<I, T>(items: &[I], f: impl Fn(&I) -> T + Sync + Send) -> Vec<T>
+where
+    I: Sync,
+    T: Send,
+{
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        items.par_iter().map(f).collect()
+    }
+    #[cfg(not(feature = "parallel"))]
+    {
+        items.iter().map(f).collect()
+    }
+}
