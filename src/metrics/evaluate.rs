@@ -3,7 +3,7 @@
 
 use super::catalogue::{Group, Groups, Metric, COUNT};
 use super::{anti, instant_centre, rocker, roll, roll_centre, spring, steering_axis, wheel};
-use crate::conventions::DEG_PER_RAD;
+use crate::conventions::{CornerAxes, DEG_PER_RAD};
 use crate::geometry::{Axle, Design, Geometry, Mounting, SpringMount};
 use crate::kinematics::KinematicState;
 use crate::math::{cross, dot, norm, Real};
@@ -88,35 +88,25 @@ impl<S: Real> StepInput<'_, S> {
     }
 }
 
-/// Evaluates the metrics of `groups` into `out` (others untouched).
+/// Evaluates the metrics of `groups` into `out` (others untouched): the
+/// inputs and wheel angles from the spin axis alone, then, if any other
+/// group is asked, each group from the shared [`Step`].
 pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT]) {
+    let out = &mut Out(out);
     let geo = inp.geo;
     let ax = geo.axes();
-    let pl = Placement {
-        mech: geo.mechanism(),
-        design: inp.design,
-        poses: inp.poses,
-        rack: inp.rack,
-    };
-    let bump = inp.bump();
-    let motion = inp.bump_motion();
-    let deg = |x: S| x * DEG_PER_RAD;
-    let c = inp.pose().centre;
-    let w = pl.wheel_centre();
     let a = inp.pose().direction(&inp.design.spin_axis);
-    let r = geo.wheel().radius;
-    let mut set = |m: Metric, v: S| out[m.index()] = v;
     if groups.has(Group::Input) {
-        set(Metric::Travel, inp.travel);
+        out.set(Metric::Travel, inp.travel);
         if geo.rack().is_some() {
-            set(Metric::Rack, inp.rack);
+            out.set(Metric::Rack, inp.rack);
         }
     }
     if groups.has(Group::WheelAngles) {
-        set(Metric::Camber, deg(wheel::camber(ax, &a)));
+        out.set(Metric::Camber, deg(wheel::camber(ax, &a)));
         let toe = wheel::toe(ax, &a);
-        set(Metric::Toe, deg(toe));
-        set(
+        out.set(Metric::Toe, deg(toe));
+        out.set(
             Metric::SteerAngle,
             deg(toe * -ax.outward.dot(&geo.frame().left())),
         );
@@ -124,149 +114,345 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
     // What only the spin axis and the inputs need is done: the rest needs
     // the contact point (and most of it the twists).
     const AXIS_ONLY: u32 = Group::Input.bit() | Group::WheelAngles.bit() | Group::Solver.bit();
-    if groups.0 & !AXIS_ONLY == 0 {
-        if groups.has(Group::Solver) {
-            set(Metric::LinkLengthError, S::cst(inp.error));
-        }
-        return;
+    if groups.0 & !AXIS_ONLY != 0 {
+        Step::new(inp, groups).evaluate(groups, out);
     }
-    let n = wheel::lowest_point(&w, &a, &ax.up, r);
-    let (f, o, up) = (
-        ax.forward.map(S::cst),
-        ax.outward.map(S::cst),
-        ax.up.map(S::cst),
-    );
-    // Camber and toe rates (camber gain, bump steer, roll coefficients).
-    let a_dot = cross(&bump.angular, &a);
-    let (dc, dt) = if groups.has(Group::WheelRates) || groups.has(Group::Roll) {
-        wheel::angle_changes(ax, &a, &a_dot)
-    } else {
-        (S::cst(f64::NAN), S::cst(f64::NAN))
-    };
-    if groups.has(Group::Wheel) {
-        set(Metric::WheelCentreX, w.x);
-        set(Metric::WheelCentreY, w.y);
-        set(Metric::WheelCentreZ, w.z);
-        set(Metric::ContactPointX, n.x);
-        set(Metric::ContactPointY, n.y);
-        set(Metric::ContactPointZ, n.z);
-        set(Metric::HalfTrackChange, dot(&(n - inp.design.contact), &o));
+    if groups.has(Group::Solver) {
+        out.set(Metric::LinkLengthError, S::cst(inp.error));
+    }
+}
+
+/// Degrees of an angle in radians.
+fn deg<S: Real>(x: S) -> S {
+    x * DEG_PER_RAD
+}
+
+/// The row being written.
+struct Out<'a, S>(&'a mut [S; COUNT]);
+
+impl<S> Out<'_, S> {
+    fn set(&mut self, m: Metric, v: S) {
+        self.0[m.index()] = v;
+    }
+}
+
+/// What the groups of one step share: the placed bodies, the wheel
+/// (centre, spin axis, contact point) and its rates per mm of travel.
+#[derive(Clone, Copy)]
+struct Step<'a, S: Real> {
+    inp: &'a StepInput<'a, S>,
+    geo: &'a Geometry,
+    ax: &'a CornerAxes,
+    pl: Placement<'a, S>,
+    bump: &'a Twist<S>,
+    motion: Motion<'a, S>,
+    /// The knuckle's reference point and the wheel centre, mm.
+    c: Vector3<S>,
+    w: Vector3<S>,
+    /// The spin axis (unit).
+    a: Vector3<S>,
+    /// The wheel's radius, mm.
+    r: f64,
+    /// The contact point (the wheel's lowest point), mm.
+    n: Vector3<S>,
+    /// The corner's forward, outward and up axes.
+    f: Vector3<S>,
+    o: Vector3<S>,
+    up: Vector3<S>,
+    /// The spin axis's rate per mm of travel.
+    a_dot: Vector3<S>,
+    /// Camber and toe per mm of travel, rad (NaN when no group needs them).
+    dc: S,
+    dt: S,
+}
+
+impl<'a, S: Real> Step<'a, S> {
+    fn new(inp: &'a StepInput<'a, S>, groups: Groups) -> Step<'a, S> {
+        let geo = inp.geo;
+        let ax = geo.axes();
+        let pl = Placement {
+            mech: geo.mechanism(),
+            design: inp.design,
+            poses: inp.poses,
+            rack: inp.rack,
+        };
+        let bump = inp.bump();
+        let a = inp.pose().direction(&inp.design.spin_axis);
+        let w = pl.wheel_centre();
+        let r = geo.wheel().radius;
+        let a_dot = cross(&bump.angular, &a);
+        let (dc, dt) = if groups.has(Group::WheelRates) || groups.has(Group::Roll) {
+            wheel::angle_changes(ax, &a, &a_dot)
+        } else {
+            (S::cst(f64::NAN), S::cst(f64::NAN))
+        };
+        Step {
+            inp,
+            geo,
+            ax,
+            pl,
+            bump,
+            motion: inp.bump_motion(),
+            c: inp.pose().centre,
+            w,
+            a,
+            r,
+            n: wheel::lowest_point(&w, &a, &ax.up, r),
+            f: ax.forward.map(S::cst),
+            o: ax.outward.map(S::cst),
+            up: ax.up.map(S::cst),
+            a_dot,
+            dc,
+            dt,
+        }
+    }
+
+    /// Every group of `groups` beyond the inputs and wheel angles.
+    fn evaluate(&self, groups: Groups, out: &mut Out<S>) {
+        if groups.has(Group::Wheel) {
+            self.wheel(out);
+        }
+        if groups.has(Group::WheelRates) {
+            out.set(Metric::CamberGain, deg(self.dc));
+            out.set(Metric::BumpSteer, deg(self.dt));
+        }
+        if groups.has(Group::Roll) {
+            self.roll(out);
+        }
+        if groups.has(Group::RollCentre) {
+            self.roll_centre(out);
+        }
+        let strut = if groups.has(Group::Strut) || groups.has(Group::Spring) {
+            self.strut()
+        } else {
+            None
+        };
+        if groups.has(Group::Strut) {
+            if let Some((_, length, _)) = strut {
+                out.set(Metric::StrutLength, length);
+            }
+        }
+        let wheel_rate = if groups.has(Group::Spring) || groups.has(Group::AntiRollBar) {
+            self.spring(groups, strut, out)
+        } else {
+            None
+        };
+        if groups.has(Group::Driveline) {
+            self.driveline(out);
+        }
+        if groups.has(Group::HeaveSpring) {
+            self.heave_spring(out);
+        }
+        if groups.has(Group::AntiRollBar) {
+            self.anti_roll_bar(wheel_rate, out);
+        }
+        if groups.has(Group::Rocker) {
+            self.rocker(out);
+        }
+        let tyre = if groups.has(Group::SteeringAxis) || groups.has(Group::VirtualAxis) {
+            steering_axis::tyre_axes(self.ax, &self.a)
+        } else {
+            (Vector3::zeros(), Vector3::zeros())
+        };
+        if groups.has(Group::SteeringAxis) {
+            self.steering_axis(&tyre, out);
+        }
+        if groups.has(Group::VirtualAxis) {
+            self.virtual_axis(&tyre, out);
+        }
+        let v_n = self.bump.velocity_of(&self.n, &self.c);
+        if groups.has(Group::InstantCentre) {
+            self.instant_centres(v_n, out);
+        }
+        if groups.has(Group::Anti) {
+            self.anti(v_n, out);
+        }
+    }
+
+    /// The wheel centre, contact point, half-track change, Eq. 13 camber, knuckle pitch, front-view camber.
+    fn wheel(&self, out: &mut Out<S>) {
+        let Step {
+            inp,
+            ax,
+            w,
+            a,
+            r,
+            n,
+            o,
+            up,
+            ..
+        } = *self;
+        out.set(Metric::WheelCentreX, w.x);
+        out.set(Metric::WheelCentreY, w.y);
+        out.set(Metric::WheelCentreZ, w.z);
+        out.set(Metric::ContactPointX, n.x);
+        out.set(Metric::ContactPointY, n.y);
+        out.set(Metric::ContactPointZ, n.z);
+        out.set(Metric::HalfTrackChange, dot(&(n - inp.design.contact), &o));
         let s13 = (dot(&(w - n), &o) / r).clamp(-1.0, 1.0);
-        set(Metric::CamberEq13, deg(s13.asin()));
-        set(
+        out.set(Metric::CamberEq13, deg(s13.asin()));
+        out.set(
             Metric::KnucklePitch,
             deg(wheel::knuckle_pitch(ax, inp.pose(), &inp.design.spin_axis)),
         );
-        set(
+        out.set(
             Metric::CamberFrontView,
             deg(-(dot(&a, &up).atan2(dot(&a, &o)))),
         );
     }
-    if groups.has(Group::WheelRates) {
-        set(Metric::CamberGain, deg(dc));
-        set(Metric::BumpSteer, deg(dt));
-    }
-    if groups.has(Group::Roll) {
+
+    /// Camber and steer per degree of body roll.
+    fn roll(&self, out: &mut Out<S>) {
+        let Step {
+            ax,
+            bump,
+            c,
+            w,
+            a,
+            r,
+            n,
+            a_dot,
+            dc,
+            dt,
+            ..
+        } = *self;
         let n_dot = wheel::lowest_point_rate(&bump.velocity_of(&w, &c), &a, &a_dot, &ax.up, r);
         let (camber, steer) = roll::coefficients(ax, &a, (dc, dt), &n, &n_dot);
-        set(Metric::RollCamber, camber);
-        set(Metric::RollSteer, steer);
+        out.set(Metric::RollCamber, camber);
+        out.set(Metric::RollSteer, steer);
     }
-    if groups.has(Group::RollCentre) {
+
+    /// The roll centre's height (Eq. 18).
+    fn roll_centre(&self, out: &mut Out<S>) {
+        let Step {
+            inp,
+            geo,
+            ax,
+            pl,
+            bump,
+            c,
+            ..
+        } = *self;
         let nk = pl.on_body(0, &inp.design.contact);
         let v_n = bump.velocity_of(&nk, &c);
-        set(
+        out.set(
             Metric::RollCentreHeight,
             roll_centre::height(&geo.frame().left(), &ax.up, &nk, &v_n),
         );
     }
-    let wants_strut = groups.has(Group::Strut) || groups.has(Group::Spring);
-    let strut = geo.strut().filter(|_| wants_strut).and_then(|s| {
-        let JointDesign::PointOnLine(sa) = &inp.design.joints[s.joint] else {
-            return None;
-        };
-        let d = inp.pose().direction(&sa.axis);
-        let b = pl.on_body(0, &inp.design.points[s.bottom.index()]);
-        let t = inp.design.points[s.top.index()];
-        let length = dot(&d, &(t - b));
-        let rate = dot(&cross(&bump.angular, &d), &(t - b)) - dot(&d, &bump.velocity_of(&b, &c));
-        Some((b, length, rate))
-    });
-    if groups.has(Group::Strut) {
-        if let Some((_, length, _)) = strut {
-            set(Metric::StrutLength, length);
-        }
-    }
-    let mut wheel_rate = None;
-    if groups.has(Group::Spring) || groups.has(Group::AntiRollBar) {
-        if let Some(sp) = geo.spring() {
-            let dp = |id: crate::geometry::PointId| inp.design.points[id.index()];
-            // (C, L, installation ratio, design length L₀)
-            let (point, length, ratio, length0) = match sp.mount {
-                SpringMount::Link { rod, at, seat } => {
-                    let rd = &geo.rods()[rod];
-                    let (a0, v_a) = pl.point_and_velocity(rd.chassis, &motion);
-                    let (b, v_b) = pl.point_and_velocity(rd.knuckle, &motion);
-                    let cpt = a0 + (b - a0) * S::cst(at);
-                    let v_c = v_a + (v_b - v_a) * S::cst(at);
-                    let seat = dp(seat);
-                    let (l, mr) = spring::length_and_ratio(&cpt, &v_c, &seat);
-                    let c0 = dp(rd.chassis) + (dp(rd.knuckle) - dp(rd.chassis)) * S::cst(at);
-                    (cpt, l, mr, norm(&(c0 - seat)))
-                }
-                SpringMount::Point { point, seat } => {
-                    let (cpt, v_c) = pl.point_and_velocity(point, &motion);
-                    let seat = dp(seat);
-                    let (l, mr) = spring::length_and_ratio(&cpt, &v_c, &seat);
-                    (cpt, l, mr, norm(&(dp(point) - seat)))
-                }
-                SpringMount::Strut { length_offset } => match (strut, geo.strut()) {
-                    (Some((b, length, rate)), Some(s)) => {
-                        let l0 = norm(&(dp(s.top) - dp(s.bottom)));
-                        (b, length + length_offset, -rate, l0 + length_offset)
-                    }
-                    _ => {
-                        let nan = S::cst(f64::NAN);
-                        (Vector3::new(nan, nan, nan), nan, nan, nan)
-                    }
-                },
+
+    /// The strut's bottom point, its length and the length's rate.
+    fn strut(&self) -> Option<(Vector3<S>, S, S)> {
+        let Step {
+            inp,
+            geo,
+            pl,
+            bump,
+            c,
+            ..
+        } = *self;
+        geo.strut().and_then(|s| {
+            let JointDesign::PointOnLine(sa) = &inp.design.joints[s.joint] else {
+                return None;
             };
-            wheel_rate = sp.rate.map(|k| ratio * ratio * k);
-            // Without the spring's group only the wheel rate was wanted (an
-            // anti-roll bar's share).
-            if groups.has(Group::Spring) {
-                set(Metric::SpringPointX, point.x);
-                set(Metric::SpringPointY, point.y);
-                set(Metric::SpringPointZ, point.z);
-                set(Metric::SpringLength, length);
-                set(Metric::MotionRatio, ratio);
-                set(Metric::InstallationRatio, ratio);
-                let defined = |v: S| {
-                    if v.re().is_finite() {
-                        v
-                    } else {
-                        S::cst(f64::NAN)
-                    }
-                };
-                set(
-                    Metric::MotionRatioInstantaneous,
-                    defined(S::cst(1.0) / ratio),
-                );
-                set(
-                    Metric::MotionRatioSecant,
-                    defined(spring::secant_motion_ratio(
-                        inp.travel,
-                        length0 - length,
-                        ratio,
-                    )),
-                );
-                if let Some(rate) = sp.rate {
-                    set(Metric::WheelRate, ratio * ratio * rate);
+            let d = inp.pose().direction(&sa.axis);
+            let b = pl.on_body(0, &inp.design.points[s.bottom.index()]);
+            let t = inp.design.points[s.top.index()];
+            let length = dot(&d, &(t - b));
+            let rate =
+                dot(&cross(&bump.angular, &d), &(t - b)) - dot(&d, &bump.velocity_of(&b, &c));
+            Some((b, length, rate))
+        })
+    }
+
+    /// The spring (coil-over): its point, length, ratios and wheel rate;
+    /// returns the wheel rate (an anti-roll bar's share needs it).
+    fn spring(
+        &self,
+        groups: Groups,
+        strut: Option<(Vector3<S>, S, S)>,
+        out: &mut Out<S>,
+    ) -> Option<S> {
+        let Step {
+            inp,
+            geo,
+            pl,
+            motion,
+            ..
+        } = *self;
+        let sp = geo.spring()?;
+        let dp = |id: crate::geometry::PointId| inp.design.points[id.index()];
+        // (C, L, installation ratio, design length L₀)
+        let (point, length, ratio, length0) = match sp.mount {
+            SpringMount::Link { rod, at, seat } => {
+                let rd = &geo.rods()[rod];
+                let (a0, v_a) = pl.point_and_velocity(rd.chassis, &motion);
+                let (b, v_b) = pl.point_and_velocity(rd.knuckle, &motion);
+                let cpt = a0 + (b - a0) * S::cst(at);
+                let v_c = v_a + (v_b - v_a) * S::cst(at);
+                let seat = dp(seat);
+                let (l, mr) = spring::length_and_ratio(&cpt, &v_c, &seat);
+                let c0 = dp(rd.chassis) + (dp(rd.knuckle) - dp(rd.chassis)) * S::cst(at);
+                (cpt, l, mr, norm(&(c0 - seat)))
+            }
+            SpringMount::Point { point, seat } => {
+                let (cpt, v_c) = pl.point_and_velocity(point, &motion);
+                let seat = dp(seat);
+                let (l, mr) = spring::length_and_ratio(&cpt, &v_c, &seat);
+                (cpt, l, mr, norm(&(dp(point) - seat)))
+            }
+            SpringMount::Strut { length_offset } => match (strut, geo.strut()) {
+                (Some((b, length, rate)), Some(s)) => {
+                    let l0 = norm(&(dp(s.top) - dp(s.bottom)));
+                    (b, length + length_offset, -rate, l0 + length_offset)
                 }
+                _ => {
+                    let nan = S::cst(f64::NAN);
+                    (Vector3::new(nan, nan, nan), nan, nan, nan)
+                }
+            },
+        };
+        let wheel_rate = sp.rate.map(|k| ratio * ratio * k);
+        // Without the spring's group only the wheel rate was wanted (an
+        // anti-roll bar's share).
+        if groups.has(Group::Spring) {
+            out.set(Metric::SpringPointX, point.x);
+            out.set(Metric::SpringPointY, point.y);
+            out.set(Metric::SpringPointZ, point.z);
+            out.set(Metric::SpringLength, length);
+            out.set(Metric::MotionRatio, ratio);
+            out.set(Metric::InstallationRatio, ratio);
+            let defined = |v: S| {
+                if v.re().is_finite() {
+                    v
+                } else {
+                    S::cst(f64::NAN)
+                }
+            };
+            out.set(
+                Metric::MotionRatioInstantaneous,
+                defined(S::cst(1.0) / ratio),
+            );
+            out.set(
+                Metric::MotionRatioSecant,
+                defined(spring::secant_motion_ratio(
+                    inp.travel,
+                    length0 - length,
+                    ratio,
+                )),
+            );
+            if let Some(rate) = sp.rate {
+                out.set(Metric::WheelRate, ratio * ratio * rate);
             }
         }
+        wheel_rate
     }
-    if groups.has(Group::Driveline) {
+
+    /// The half-shaft's length, plunge and joint angles.
+    fn driveline(&self, out: &mut Out<S>) {
+        let Step {
+            inp, geo, pl, a, ..
+        } = *self;
         if let Some(d) = geo.driveshaft() {
             let (p, q) = (pl.point(d.inboard), pl.point(d.outboard));
             let shaft = q - p;
@@ -274,35 +460,57 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
             let length0 = norm(
                 &(inp.design.points[d.outboard.index()] - inp.design.points[d.inboard.index()]),
             );
-            set(Metric::HalfShaftLength, length);
-            set(Metric::HalfShaftPlunge, length - length0);
+            out.set(Metric::HalfShaftLength, length);
+            out.set(Metric::HalfShaftPlunge, length - length0);
             let angle = |u: &Vector3<S>| norm(&cross(&shaft, u)).atan2(dot(&shaft, u));
-            set(
+            out.set(
                 Metric::InboardJointAngle,
                 deg(angle(&d.inboard_axis.map(S::cst))),
             );
-            set(Metric::OutboardJointAngle, deg(angle(&a)));
+            out.set(Metric::OutboardJointAngle, deg(angle(&a)));
         }
     }
-    if groups.has(Group::HeaveSpring) {
+
+    /// The heave (third) spring's length, ratios and wheel rate.
+    fn heave_spring(&self, out: &mut Out<S>) {
+        let Step {
+            geo, pl, motion, ..
+        } = *self;
         if let Some(h) = geo.heave_spring() {
             let (p, v_p) = pl.point_and_velocity(h.point, &motion);
             let (q, v_q) = pl.point_and_velocity(h.other, &motion);
             let v = super::heave_spring::values(&p, &v_p, &q, &v_q, h.rate);
-            set(Metric::HeaveSpringLength, v.length);
-            set(Metric::HeaveSpringHeaveRatio, v.heave_ratio);
-            set(Metric::HeaveSpringRollRatio, v.roll_ratio);
+            out.set(Metric::HeaveSpringLength, v.length);
+            out.set(Metric::HeaveSpringHeaveRatio, v.heave_ratio);
+            out.set(Metric::HeaveSpringRollRatio, v.roll_ratio);
             if let Some(k) = v.wheel_rate {
-                set(Metric::HeaveSpringWheelRate, k);
+                out.set(Metric::HeaveSpringWheelRate, k);
             }
         }
     }
-    if groups.has(Group::AntiRollBar) {
+
+    /// The anti-roll bar's arm angle, twist, roll stiffness and share.
+    fn anti_roll_bar(&self, wheel_rate: Option<S>, out: &mut Out<S>) {
+        let Step {
+            inp,
+            geo,
+            ax,
+            bump,
+            c,
+            w,
+            a,
+            r,
+            n,
+            o,
+            up,
+            a_dot,
+            ..
+        } = *self;
         if let Some((arm, _, rate)) = geo.anti_roll_bar() {
             let ang = rocker::angle(inp, arm);
-            set(Metric::ArbArmAngle, deg(ang));
+            out.set(Metric::ArbArmAngle, deg(ang));
             let twist = deg(rocker::angle_rate(inp, arm)) * S::cst(2.0);
-            set(Metric::ArbRollTwist, twist);
+            out.set(Metric::ArbRollTwist, twist);
             if let Some(k) = rate {
                 // Travel per radian of roll at this heave position, ds/dφ =
                 // y/z' ([`roll`]'s opposite travel: y the contact point's
@@ -313,22 +521,27 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
                 // d twist / d roll, deg/deg.
                 let per_roll = twist * per_rad / S::cst(DEG_PER_RAD);
                 let bar = per_roll * per_roll * S::cst(k);
-                set(Metric::ArbRollStiffness, bar);
+                out.set(Metric::ArbRollStiffness, bar);
                 if let Some(kw) = wheel_rate {
                     // Both springs: 2·k_w·(ds/dφ)² N·mm/rad², as N·m/deg.
                     let springs = kw * per_rad * per_rad * S::cst(2.0 / DEG_PER_RAD / 1000.0);
-                    set(Metric::ArbRollShare, bar / (bar + springs) * S::cst(100.0));
+                    out.set(Metric::ArbRollShare, bar / (bar + springs) * S::cst(100.0));
                 }
             }
         }
     }
-    if groups.has(Group::Rocker) {
+
+    /// The first rocker's angle and its pushrod's angle to its arm.
+    fn rocker(&self, out: &mut Out<S>) {
+        let Step {
+            inp, geo, ax, pl, ..
+        } = *self;
         if let Some(r) = geo.rockers().first() {
-            set(Metric::RockerAngle, deg(rocker::angle(inp, r)));
+            out.set(Metric::RockerAngle, deg(rocker::angle(inp, r)));
         }
         if let Some(p) = geo.pushrods().first() {
             if let Some(k) = p.arm {
-                set(
+                out.set(
                     Metric::PushrodArmAngle,
                     deg(rocker::rod_arm_angle(
                         &pl,
@@ -340,25 +553,37 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
             }
         }
     }
-    let tyre = if groups.has(Group::SteeringAxis) || groups.has(Group::VirtualAxis) {
-        steering_axis::tyre_axes(ax, &a)
-    } else {
-        (Vector3::zeros(), Vector3::zeros())
-    };
-    if groups.has(Group::SteeringAxis) {
+
+    /// Caster, kingpin inclination, trail, offsets and scrub of the steering axis.
+    fn steering_axis(&self, tyre: &(Vector3<S>, Vector3<S>), out: &mut Out<S>) {
+        let Step {
+            geo, ax, pl, w, n, ..
+        } = *self;
         if let Some([lo, hi]) = geo.steering_axis() {
             let (p, q) = (pl.point(lo), pl.point(hi));
             let k = q - p;
-            let m = steering_axis::measures(ax, &p, &(k / norm(&k)), &n, &w, &tyre);
-            set(Metric::Caster, deg(m.caster));
-            set(Metric::KingpinInclination, deg(m.inclination));
-            set(Metric::MechanicalTrail, m.trail);
-            set(Metric::SteeringAxisOffset, m.offset);
-            set(Metric::ScrubRadius, m.scrub);
-            set(Metric::KingpinOffset, m.kingpin_offset);
+            let m = steering_axis::measures(ax, &p, &(k / norm(&k)), &n, &w, tyre);
+            out.set(Metric::Caster, deg(m.caster));
+            out.set(Metric::KingpinInclination, deg(m.inclination));
+            out.set(Metric::MechanicalTrail, m.trail);
+            out.set(Metric::SteeringAxisOffset, m.offset);
+            out.set(Metric::ScrubRadius, m.scrub);
+            out.set(Metric::KingpinOffset, m.kingpin_offset);
         }
     }
-    if groups.has(Group::VirtualAxis) {
+
+    /// The same of the instantaneous screw axis of steering, its pitch, the steer rate and ratio.
+    fn virtual_axis(&self, tyre: &(Vector3<S>, Vector3<S>), out: &mut Out<S>) {
+        let Step {
+            inp,
+            geo,
+            ax,
+            c,
+            w,
+            a,
+            n,
+            ..
+        } = *self;
         let screw = inp
             .steer()
             .and_then(|t| steering_axis::screw_axis(&c, &t.linear, &t.angular));
@@ -367,36 +592,36 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
             // A mirror reverses a screw's hand: the pitch is taken for a
             // toe-out rotation so that it reads the same on both sides.
             Some((p, k, pitch)) => (
-                Some(steering_axis::measures(ax, &p, &k, &n, &w, &tyre)),
+                Some(steering_axis::measures(ax, &p, &k, &n, &w, tyre)),
                 pitch * ax.outward.dot(&geo.frame().left()),
             ),
             None => (None, nan),
         };
-        set(
+        out.set(
             Metric::VirtualCaster,
             m.map(|m| deg(m.caster)).unwrap_or(nan),
         );
-        set(
+        out.set(
             Metric::VirtualKingpinInclination,
             m.map(|m| deg(m.inclination)).unwrap_or(nan),
         );
-        set(
+        out.set(
             Metric::VirtualMechanicalTrail,
             m.map(|m| m.trail).unwrap_or(nan),
         );
-        set(
+        out.set(
             Metric::VirtualSteeringAxisOffset,
             m.map(|m| m.offset).unwrap_or(nan),
         );
-        set(
+        out.set(
             Metric::VirtualScrubRadius,
             m.map(|m| m.scrub).unwrap_or(nan),
         );
-        set(
+        out.set(
             Metric::VirtualKingpinOffset,
             m.map(|m| m.kingpin_offset).unwrap_or(nan),
         );
-        set(Metric::VirtualScrewPitch, pitch);
+        out.set(Metric::VirtualScrewPitch, pitch);
         if geo.rack().is_some() {
             let rate = match inp.steer() {
                 Some(t) => {
@@ -405,46 +630,66 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
                 }
                 None => nan,
             };
-            set(Metric::SteerRate, rate);
+            out.set(Metric::SteerRate, rate);
             if let Some(c) = geo.c_factor() {
-                set(Metric::SteeringRatio, S::cst(360.0 / c) / rate.abs());
+                out.set(Metric::SteeringRatio, S::cst(360.0 / c) / rate.abs());
             }
         }
     }
-    let v_n = bump.velocity_of(&n, &c);
-    if groups.has(Group::InstantCentre) {
+
+    /// The front- and side-view instant centres and swing arms.
+    fn instant_centres(&self, v_n: Vector3<S>, out: &mut Out<S>) {
+        let Step {
+            geo,
+            ax,
+            bump,
+            n,
+            f,
+            o,
+            ..
+        } = *self;
         let nan = S::cst(f64::NAN);
         let w_ = bump.angular;
         match instant_centre::instant_centre(&ax.forward, &n, &v_n, &w_) {
             Some(ic) => {
-                set(Metric::FvicY, ic.y);
-                set(Metric::FvicZ, ic.z);
-                set(Metric::FvsaLength, dot(&(n - ic), &o));
+                out.set(Metric::FvicY, ic.y);
+                out.set(Metric::FvicZ, ic.z);
+                out.set(Metric::FvsaLength, dot(&(n - ic), &o));
             }
             None => {
-                set(Metric::FvicY, nan);
-                set(Metric::FvicZ, nan);
-                set(Metric::FvsaLength, nan);
+                out.set(Metric::FvicY, nan);
+                out.set(Metric::FvicZ, nan);
+                out.set(Metric::FvsaLength, nan);
             }
         }
         match instant_centre::instant_centre(&geo.frame().left(), &n, &v_n, &w_) {
             Some(ic) => {
-                set(Metric::SvicX, ic.x);
-                set(Metric::SvicZ, ic.z);
-                set(Metric::SvsaLength, dot(&(ic - n), &f));
+                out.set(Metric::SvicX, ic.x);
+                out.set(Metric::SvicZ, ic.z);
+                out.set(Metric::SvsaLength, dot(&(ic - n), &f));
             }
             None => {
-                set(Metric::SvicX, nan);
-                set(Metric::SvicZ, nan);
-                set(Metric::SvsaLength, nan);
+                out.set(Metric::SvicX, nan);
+                out.set(Metric::SvicZ, nan);
+                out.set(Metric::SvsaLength, nan);
             }
         }
-        set(
+        out.set(
             Metric::SvsaAngle,
             deg(instant_centre::side_slope(&ax.forward, &ax.up, &v_n).atan()),
         );
     }
-    if groups.has(Group::Anti) {
+
+    /// Anti-dive, anti-lift and anti-squat.
+    fn anti(&self, v_n: Vector3<S>, out: &mut Out<S>) {
+        let Step {
+            geo,
+            ax,
+            bump,
+            c,
+            w,
+            ..
+        } = *self;
         if let Some(v) = geo.vehicle() {
             let at = |m: Mounting| match m {
                 Mounting::Outboard => v_n,
@@ -454,22 +699,19 @@ pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT
                 |share: f64, m: Mounting| anti::percent(v, share, &ax.forward, &ax.up, &at(m));
             match v.axle {
                 Axle::Front => {
-                    set(Metric::AntiDive, pct(v.brake_front_share, v.brakes));
+                    out.set(Metric::AntiDive, pct(v.brake_front_share, v.brakes));
                     if let Some(d) = v.drive {
-                        set(Metric::AntiLift, pct(1.0, d));
+                        out.set(Metric::AntiLift, pct(1.0, d));
                     }
                 }
                 Axle::Rear => {
-                    set(Metric::AntiLift, pct(1.0 - v.brake_front_share, v.brakes));
+                    out.set(Metric::AntiLift, pct(1.0 - v.brake_front_share, v.brakes));
                     if let Some(d) = v.drive {
-                        set(Metric::AntiSquat, pct(1.0, d));
+                        out.set(Metric::AntiSquat, pct(1.0, d));
                     }
                 }
             }
         }
-    }
-    if groups.has(Group::Solver) {
-        set(Metric::LinkLengthError, S::cst(inp.error));
     }
 }
 
