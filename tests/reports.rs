@@ -153,13 +153,60 @@ fn comparison_plots_have_two_series_axis_labels_design_points_limits_and_the_csv
             affine_image(s, &x.into_iter().zip(y).collect::<Vec<_>>());
         }
     }
-    // The roll-centre constraint's limits are drawn on its plot.
+    // The roll-centre constraint holds at design only: its limits are
+    // short marks at travel 0 (8 % of the plot's travel axis wide, which
+    // is padded beyond the swept travel: at least 8 % of the sweep, at most
+    // 1.5 times that), at heights 80 and 110 mm, labelled with rounded
+    // numbers.
     let rc = parse_svg(&res.join("roll_centre.svg"));
     assert!(
-        rc.texts.iter().any(|t| t == "min 80") && rc.texts.iter().any(|t| t == "max 110"),
+        rc.texts.iter().any(|t| t == "min 80 (at design)")
+            && rc.texts.iter().any(|t| t == "max 110 (at design)"),
         "{:?}",
         rc.texts
     );
+    let x = common::column(&h, &rows, "travel_mm");
+    let y = common::column(&h, &rows, "baseline_roll_centre_height_mm");
+    let base = rc
+        .lines
+        .iter()
+        .find(|l| l.len() == rows.len())
+        .expect("the baseline curve");
+    let (first, last) = (0, rows.len() - 1);
+    let (i, j) = (0..rows.len())
+        .flat_map(|i| (0..rows.len()).map(move |j| (i, j)))
+        .max_by(|a, b| (y[a.0] - y[a.1]).abs().total_cmp(&(y[b.0] - y[b.1]).abs()))
+        .expect("rows");
+    let px_x = |v: f64| {
+        base[first].0 + (v - x[first]) * (base[last].0 - base[first].0) / (x[last] - x[first])
+    };
+    let px_y = |v: f64| base[i].1 + (v - y[i]) * (base[j].1 - base[i].1) / (y[j] - y[i]);
+    let half = 0.04 * (x[last] - x[first]);
+    for limit in [80.0, 110.0] {
+        let mark = rc
+            .lines
+            .iter()
+            .find(|l| {
+                l.len() == 2
+                    && (l[0].1 - px_y(limit)).abs() <= PIXEL_TOL
+                    && (l[1].1 - l[0].1).abs() < 0.5
+            })
+            .unwrap_or_else(|| {
+                panic!(
+                    "no mark at {limit} mm (pixel {}) in {:?}",
+                    px_y(limit),
+                    rc.lines.iter().filter(|l| l.len() == 2).collect::<Vec<_>>()
+                )
+            });
+        assert!(
+            ((mark[0].0 + mark[1].0) / 2.0 - px_x(0.0)).abs() <= PIXEL_TOL
+                && (mark[1].0 - mark[0].0).abs() >= px_x(half) - px_x(-half) - PIXEL_TOL
+                && (mark[1].0 - mark[0].0).abs() <= 1.5 * (px_x(half) - px_x(-half)),
+            "the mark at {limit} mm is centred on travel 0 and about ±{half} mm wide: {mark:?}, expected pixels {} to {}",
+            px_x(-half),
+            px_x(half)
+        );
+    }
     // The wheel-centre lateral plot shows the outboard change, not raw y.
     let wc = parse_svg(&res.join("wheel_centre_lateral.svg"));
     assert!(wc
@@ -246,7 +293,11 @@ fn sweep_and_sensitivity_write_plots_and_reports() {
         ],
     );
     assert_eq!(out.status.code(), Some(0));
-    let bars = parse_svg(&dir.path().join("se/sensitivity_ranking.svg"));
+    let ranking = dir.path().join("se/sensitivity_ranking.svg");
+    let (_, rows) = common::read_csv_loose(&dir.path().join("se/sensitivity_ranking.csv"));
+    let names: Vec<String> = rows.iter().take(10).map(|r| r[1].clone()).collect();
+    assert_eq!(bar_labels_are_whole(&ranking, &names), 10);
+    let bars = parse_svg(&ranking);
     for label in ["hard-point coordinate", "A5.z", "B5.z"] {
         assert!(
             bars.texts.iter().any(|t| t == label),
@@ -311,6 +362,12 @@ fn the_bound_study_is_the_same_on_1_and_2_threads_and_reports_its_tradeoff() {
             .collect::<Vec<_>>(),
     );
     assert!(h.contains(&"ride_height_change_mm".to_string()));
+    let (_, ranked) = common::read_csv_loose(&dir.path().join("t1/subsets_ranked.csv"));
+    let names: Vec<String> = ranked.iter().map(|r| r[1].clone()).collect();
+    assert_eq!(
+        bar_labels_are_whole(&dir.path().join("t1/subsets.svg"), &names),
+        21
+    );
     let subsets = parse_svg(&dir.path().join("t1/subsets.svg"));
     assert!(subsets
         .texts
@@ -323,6 +380,77 @@ fn the_bound_study_is_the_same_on_1_and_2_threads_and_reports_its_tradeoff() {
     );
     let html = std::fs::read_to_string(dir.path().join("t1/report.html")).expect("report");
     assert!(html.contains("tradeoff.svg") && html.contains("Subsets ranked"));
+}
+
+/// Every bar label of a bar chart is whole and readable: a text turned a
+/// quarter (`rotate(90, x, y)`, anchored at its start) hanging below the
+/// lowest bar edge (the axis), centred on its bar within a pixel, ending
+/// (0.6 em per character, a generous width for sans-serif) above the axis
+/// title, and the title inside the picture. Returns how many were checked.
+fn bar_labels_are_whole(path: &Path, labels: &[String]) -> usize {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let doc = roxmltree::Document::parse(&text).expect("XML");
+    let svg = doc.root_element();
+    let height: f64 = svg
+        .attribute("height")
+        .and_then(|h| h.parse().ok())
+        .expect("height");
+    let num = |n: &roxmltree::Node, a: &str| -> f64 {
+        n.attribute(a)
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(f64::NAN)
+    };
+    let bars: Vec<(f64, f64)> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("rect") && n.attribute("fill") == Some("#1F77B4"))
+        .map(|n| {
+            (
+                num(&n, "x") + num(&n, "width") / 2.0,
+                num(&n, "y") + num(&n, "height"),
+            )
+        })
+        .collect();
+    let axis = bars.iter().map(|b| b.1).fold(f64::MIN, f64::max);
+    let texts: Vec<roxmltree::Node> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .collect();
+    let title_y = texts
+        .iter()
+        .filter(|n| n.attribute("transform").is_none() && num(n, "y") > axis)
+        .map(|n| num(n, "y"))
+        .fold(f64::NAN, f64::max);
+    assert!(
+        title_y.is_finite() && title_y <= height,
+        "{}: the axis title at {title_y} px in a picture {height} px high",
+        path.display()
+    );
+    let mut checked = 0;
+    for (k, label) in labels.iter().enumerate() {
+        let n = texts
+            .iter()
+            .find(|n| n.text().map(str::trim) == Some(label.as_str()))
+            .unwrap_or_else(|| panic!("{}: no label `{label}`", path.display()));
+        let (x, y, size) = (num(n, "x"), num(n, "y"), num(n, "font-size"));
+        assert_eq!(
+            n.attribute("transform"),
+            Some(format!("rotate(90, {x}, {y})").as_str()),
+            "{label}"
+        );
+        assert_eq!(n.attribute("text-anchor"), Some("start"), "{label}");
+        assert!(
+            (x - bars[k].0).abs() <= 1.0,
+            "{label}: at x {x}, its bar's centre {}",
+            bars[k].0
+        );
+        let end = y + 0.6 * size * label.chars().count() as f64;
+        assert!(
+            y > axis && end < title_y,
+            "{label}: from {y} to {end} px; axis {axis}, title {title_y}"
+        );
+        checked += 1;
+    }
+    checked
 }
 
 /// Numeric tick labels of an SVG with their anchor positions.

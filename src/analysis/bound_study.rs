@@ -337,14 +337,6 @@ pub(crate) fn case_of(
         }
     };
     Ok(CaseOutcome {
-        index: c.index,
-        kind: kind.clone(),
-        label: kind.label(&bs.base),
-        variables: study
-            .variables
-            .iter()
-            .map(|v| geo.coordinate_name(v.coordinate))
-            .collect(),
         status: CaseStatus::Solved(st),
         objective_baseline: finite("objective_baseline", c.objective_baseline)?,
         objective_optimum: finite("objective_optimum", c.objective_optimum)?,
@@ -358,5 +350,6 @@ pub(crate) fn case_of(
         iterations: c.iterations,
         evaluations: c.evaluations,
         optimum,
+        ..CaseOutcome::unsolved(bs, c.index, &study)
     })
 }

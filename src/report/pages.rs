@@ -7,7 +7,7 @@ use super::drawing::mechanism_views;
 use super::error::ReportError;
 use super::format::fixed;
 use super::html::{esc, links, page, para, table};
-use super::plots::{bar_chart, line_chart, Chart, Limit, Series};
+use super::plots::{bar_chart, legend_number, line_chart, Chart, Limit, Series, Span};
 use super::run_report::{variable_note, verdict};
 use super::sensitivity_report::TABLE1_CAPTION;
 use crate::analysis::run::RunResult;
@@ -226,30 +226,38 @@ pub fn sensitivity_pages(d: &SensitivityResult, files: &mut Files) -> Result<(),
 /// The plots and report of a run or relocation.
 pub fn run_pages(d: &RunResult, files: &mut Files) -> Result<(), ReportError> {
     let o = &d.outcome;
+    // A constraint on a curve's design value is marked at travel 0; one on
+    // its largest (smallest) value holds at every step: a line across.
     let limits = |m: Metric| -> Vec<Limit> {
-        d.study
-            .constraints
-            .iter()
-            .filter(|c| {
-                c.metric
-                    == StudyMetric::Curve {
-                        metric: m,
-                        measure: Measure::AtDesign,
-                    }
-            })
-            .flat_map(|c| {
-                c.min
-                    .map(|v| Limit {
-                        label: format!("min {v}"),
-                        y: v,
-                    })
-                    .into_iter()
-                    .chain(c.max.map(|v| Limit {
-                        label: format!("max {v}"),
-                        y: v,
-                    }))
-            })
-            .collect()
+        let mut out = Vec::new();
+        for c in &d.study.constraints {
+            let StudyMetric::Curve { metric, measure } = &c.metric else {
+                continue;
+            };
+            if *metric != m {
+                continue;
+            }
+            let design = |side: &str, v: f64| Limit {
+                label: format!("{side} {} (at design)", legend_number(v)),
+                y: v,
+                span: Span::Design,
+            };
+            let every = |side: &str, v: f64| Limit {
+                label: format!("{side} {} (every step)", legend_number(v)),
+                y: v,
+                span: Span::Travel,
+            };
+            match measure {
+                Measure::AtDesign => {
+                    out.extend(c.min.map(|v| design("min", v)));
+                    out.extend(c.max.map(|v| design("max", v)));
+                }
+                Measure::Max => out.extend(c.max.map(|v| every("max", v))),
+                Measure::Min => out.extend(c.min.map(|v| every("min", v))),
+                _ => {}
+            }
+        }
+        out
     };
     let sets = [
         CurveSet {
@@ -436,8 +444,9 @@ pub fn bound_study_pages(r: &BoundStudyResult, files: &mut Files) -> Result<(), 
             }],
             markers: Vec::new(),
             limits: vec![Limit {
-                label: format!("baseline {:.4}", s.baseline),
+                label: format!("baseline {}", legend_number(s.baseline)),
                 y: s.baseline,
+                span: Span::Travel,
             }],
         };
         plots.extend(push_svgs(

@@ -5,6 +5,7 @@
 
 use super::format::fixed;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// Plot size in pixels: plotting area and legend panel.
 const SIZE: (u32, u32) = (900, 520);
@@ -26,10 +27,41 @@ pub struct Marker {
     pub legend: bool,
 }
 
-/// A horizontal limit line.
+/// A horizontal limit: across the whole travel when it holds at every
+/// step (a baseline, a curve's `_max`/`_min` constraint), or a short mark
+/// at travel 0 when it holds at design only.
 pub struct Limit {
     pub label: String,
     pub y: f64,
+    pub span: Span,
+}
+
+/// Where a [`Limit`] applies.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Span {
+    /// At every step: a dashed line across the plot.
+    Travel,
+    /// At design (travel 0) only: a short solid mark there.
+    Design,
+}
+
+/// The fraction of the x range a design-only limit's mark covers.
+pub const DESIGN_MARK: f64 = 0.08;
+
+/// A number for a legend or a label: at most 4 decimals, trailing zeros
+/// dropped (`3.2182292589` → `3.2182`, `80.0` → `80`), never `-0`.
+pub fn legend_number(v: f64) -> String {
+    let s = crate::conventions::fixed(v, 4);
+    if s.contains('.') {
+        let t = s.trim_end_matches('0').trim_end_matches('.');
+        if t == "-0" {
+            "0".to_string()
+        } else {
+            t.to_string()
+        }
+    } else {
+        s
+    }
 }
 
 /// A line chart.
@@ -167,15 +199,29 @@ pub fn line_chart(file: &str, c: &Chart) -> Result<String, PlotError> {
         }
         for l in &c.limits {
             let grey = RGBColor(90, 90, 90);
-            chart
-                .draw_series(DashedLineSeries::new(
-                    vec![(x0, l.y), (x1, l.y)],
-                    6,
-                    4,
-                    grey.stroke_width(1),
-                ))
-                .map_err(|x| e(x.to_string()))?;
-            entries.push((l.label.clone(), grey, true));
+            match l.span {
+                Span::Travel => {
+                    chart
+                        .draw_series(DashedLineSeries::new(
+                            vec![(x0, l.y), (x1, l.y)],
+                            6,
+                            4,
+                            grey.stroke_width(1),
+                        ))
+                        .map_err(|x| e(x.to_string()))?;
+                    entries.push((l.label.clone(), grey, true));
+                }
+                Span::Design => {
+                    let half = DESIGN_MARK / 2.0 * (x1 - x0);
+                    chart
+                        .draw_series(LineSeries::new(
+                            vec![(-half, l.y), (half, l.y)],
+                            grey.stroke_width(3),
+                        ))
+                        .map_err(|x| e(x.to_string()))?;
+                    entries.push((l.label.clone(), grey, false));
+                }
+            }
         }
         for (i, m) in c.markers.iter().enumerate() {
             // Design points take their curve's colour; named points the next free ones.
@@ -197,6 +243,13 @@ pub fn line_chart(file: &str, c: &Chart) -> Result<String, PlotError> {
     Ok(svg)
 }
 
+/// The height of a bar chart's label area: the longest rotated tick label
+/// (about 7.5 px per character at 12 px) and the axis title below it.
+fn label_area_height(labels: &[String]) -> u32 {
+    let longest = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0);
+    16 + (7.5 * longest as f64).ceil() as u32 + 30
+}
+
 /// A bar chart of labelled values (one series); returns the SVG text.
 pub fn bar_chart(
     file: &str,
@@ -209,17 +262,22 @@ pub fn bar_chart(
     let e = err(file);
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (SIZE.0, 560)).into_drawing_area();
+        let height = 450 + label_area_height(labels);
+        let root = SVGBackend::with_string(&mut svg, (SIZE.0, height)).into_drawing_area();
         root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
         let (mut y0, y1) = extent(values.iter().copied().chain([0.0]));
         if values.iter().all(|v| *v >= 0.0) {
             y0 = 0.0;
         }
         let n = labels.len().max(1);
+        // The rotated tick labels hang below the axis, starting at it: the
+        // label area holds the longest (about 7.5 px per character at
+        // 12 px) and the axis title below it.
+        let label_area = label_area_height(labels);
         let mut chart = ChartBuilder::on(&root)
             .caption(title, ("sans-serif", 20))
             .margin(12)
-            .x_label_area_size(110)
+            .x_label_area_size(label_area)
             .y_label_area_size(84)
             .build_cartesian_2d(-0.5..(n as f64 - 0.5), y0..y1)
             .map_err(|x| e(x.to_string()))?;
@@ -231,19 +289,9 @@ pub fn bar_chart(
             .y_desc(y_label)
             .x_labels(n)
             .y_label_formatter(&fy)
-            .x_label_style(
-                ("sans-serif", 12)
-                    .into_font()
-                    .transform(FontTransform::Rotate90),
-            )
-            .x_label_formatter(&|v| {
-                let i = v.round();
-                if (v - i).abs() < 1e-6 && i >= 0.0 {
-                    names.get(i as usize).cloned().unwrap_or_default()
-                } else {
-                    String::new()
-                }
-            })
+            // The tick labels are drawn below, each hanging from its bar.
+            .x_label_formatter(&|_| String::new())
+            .axis_desc_style(("sans-serif", 14))
             .draw()
             .map_err(|x| e(x.to_string()))?;
         let c = COLOURS[0];
@@ -252,7 +300,41 @@ pub fn bar_chart(
                 Rectangle::new([(i as f64 - 0.4, 0.0), (i as f64 + 0.4, *v)], c.filled())
             }))
             .map_err(|x| e(x.to_string()))?;
+        // Each label turned a quarter, starting just below the axis and
+        // reading downwards, centred on its bar.
+        let style = ("sans-serif", 12)
+            .into_font()
+            .transform(FontTransform::Rotate90)
+            .into_text_style(&root)
+            .pos(Pos::new(HPos::Left, VPos::Center));
+        for (i, name) in names.iter().enumerate() {
+            let (px, py) = chart.backend_coord(&(i as f64, y0));
+            root.draw(&Text::new(name.clone(), (px, py + 10), style.clone()))
+                .map_err(|x| e(x.to_string()))?;
+        }
         root.present().map_err(|x| e(x.to_string()))?;
     }
     Ok(svg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Legend numbers: at most 4 decimals, rounded (not cut), no trailing
+    /// zeros, no `-0`.
+    #[test]
+    fn legend_numbers_are_rounded_and_trimmed() {
+        for (v, s) in [
+            (3.2182292589171477, "3.2182"),
+            (80.0, "80"),
+            (110.5, "110.5"),
+            (-1.23456, "-1.2346"),
+            (-0.00001, "0"),
+            (0.99999, "1"),
+            (1e6, "1000000"),
+        ] {
+            assert_eq!(legend_number(v), s, "{v}");
+        }
+    }
 }

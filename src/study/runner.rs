@@ -3,7 +3,7 @@
 
 use super::cases::{case_study, BoundStudy, CaseKind};
 use crate::geometry::Coordinate;
-use crate::optimise::{optimise, OptimiseError, Status};
+use crate::optimise::{optimise, OptimiseError, Status, Study};
 
 pub use super::parallel::MAX_THREADS;
 
@@ -60,30 +60,39 @@ pub enum RunError {
     Pool(usize, String),
 }
 
+impl CaseOutcome {
+    /// Case `index` before it is solved: what it is (kind, label, its
+    /// variables' names), no numbers yet. Both a run and a shard read back
+    /// start from it.
+    pub fn unsolved(bs: &BoundStudy, index: usize, study: &Study) -> CaseOutcome {
+        let kind = &bs.cases[index];
+        CaseOutcome {
+            index,
+            kind: kind.clone(),
+            label: kind.label(&bs.base),
+            variables: study
+                .variables
+                .iter()
+                .map(|v| study.geometry.coordinate_name(v.coordinate))
+                .collect(),
+            status: CaseStatus::Solved(Status::Unsolved),
+            objective_baseline: f64::NAN,
+            objective_optimum: f64::NAN,
+            constraints: Vec::new(),
+            active_bounds: Vec::new(),
+            largest_move: f64::NAN,
+            iterations: 0,
+            evaluations: 0,
+            optimum: Vec::new(),
+        }
+    }
+}
+
 /// Runs case `index`.
 pub fn run_case(bs: &BoundStudy, index: usize) -> CaseOutcome {
-    let kind = &bs.cases[index];
-    let study = case_study(&bs.base, kind);
+    let study = case_study(&bs.base, &bs.cases[index]);
     let geo = &study.geometry;
-    let mut out = CaseOutcome {
-        index,
-        kind: kind.clone(),
-        label: kind.label(&bs.base),
-        variables: study
-            .variables
-            .iter()
-            .map(|v| geo.coordinate_name(v.coordinate))
-            .collect(),
-        status: CaseStatus::Solved(Status::Unsolved),
-        objective_baseline: f64::NAN,
-        objective_optimum: f64::NAN,
-        constraints: Vec::new(),
-        active_bounds: Vec::new(),
-        largest_move: f64::NAN,
-        iterations: 0,
-        evaluations: 0,
-        optimum: Vec::new(),
-    };
+    let mut out = CaseOutcome::unsolved(bs, index, &study);
     match optimise(&study) {
         Err(e) => out.status = CaseStatus::Failed(e),
         Ok(run) => {
