@@ -558,3 +558,106 @@ fn mechanism_views_are_to_equal_scale_and_label_the_moved_joints() {
         .iter()
         .any(|t| t.contains("anti-geometry reaction line")));
 }
+
+/// The tolerance envelope (issue 19 item 27): each pair of bounds in one
+/// colour with one legend entry, the MC pair in another, and the camber
+/// spec (nominal ± 0.25°, at design) drawn as two marks at travel 0,
+/// symmetric about the nominal (the linear ±3σ curves are exactly
+/// symmetric: their pixel midpoint is the zero line), labelled with the
+/// absolute limits rounded to 4 decimals.
+#[test]
+fn tolerance_envelopes_pair_their_colours_and_draw_the_specs() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let cfg = common::config_path("five_link.toml");
+    let tol = common::config_path("tolerances.toml");
+    let out = common::hpopt(
+        dir.path(),
+        &[
+            "tolerance",
+            cfg.to_str().expect("utf8"),
+            "--tolerances",
+            tol.to_str().expect("utf8"),
+            "--out",
+            "tol",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", common::stderr(&out));
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("tol/summary.json")).expect("summary"),
+    )
+    .expect("JSON");
+    let spec = summary["specs"]
+        .as_array()
+        .expect("specs")
+        .iter()
+        .find(|s| s["metric"] == "camber")
+        .expect("the camber spec");
+    let nominal = spec["nominal"].as_f64().expect("nominal");
+    let path = dir.path().join("tol/envelope_camber.svg");
+    let text = std::fs::read_to_string(&path).expect("envelope");
+    let doc = roxmltree::Document::parse(&text).expect("XML");
+    let texts: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text().map(str::trim))
+        .collect();
+    let round4 = |v: f64| {
+        let s = format!("{v:.4}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    };
+    for label in [
+        "linear ±3σ".to_string(),
+        "MC 0.135 % / 99.865 %".to_string(),
+        "MC mean".to_string(),
+        format!("spec min {} deg", round4(nominal - 0.25)),
+        format!("spec max {} deg", round4(nominal + 0.25)),
+    ] {
+        assert!(texts.contains(&label.as_str()), "no `{label}` in {texts:?}");
+    }
+    let steps = summary["steps"].as_u64().expect("steps") as usize;
+    let lines: Vec<(String, Vec<(f64, f64)>)> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("polyline"))
+        .map(|n| {
+            let pts = n
+                .attribute("points")
+                .unwrap_or("")
+                .split_whitespace()
+                .map(|p| {
+                    let (x, y) = p.split_once(',').expect("x,y");
+                    (x.parse().expect("x"), y.parse().expect("y"))
+                })
+                .collect();
+            (n.attribute("stroke").unwrap_or("").to_string(), pts)
+        })
+        .collect();
+    let curves: Vec<&(String, Vec<(f64, f64)>)> =
+        lines.iter().filter(|(_, p)| p.len() == steps).collect();
+    assert_eq!(curves.len(), 5, "linear ±3σ, MC quantiles, MC mean");
+    assert_eq!(curves[0].0, curves[1].0, "one colour for linear ±3σ");
+    assert_eq!(curves[2].0, curves[3].0, "one colour for the MC pair");
+    assert_ne!(curves[0].0, curves[2].0, "the pairs differ");
+    assert_ne!(curves[4].0, curves[0].0);
+    assert_ne!(curves[4].0, curves[2].0);
+    // The zero line in pixels, and the marks about it at travel 0 (the
+    // middle step of the symmetric sweep; the legend's swatches are not).
+    let mid = steps / 2;
+    let zero = (curves[0].1[mid].1 + curves[1].1[mid].1) / 2.0;
+    let marks: Vec<&Vec<(f64, f64)>> = lines
+        .iter()
+        .filter(|(c, p)| {
+            *c == "#5A5A5A"
+                && p.len() == 2
+                && (p[0].1 - p[1].1).abs() < 0.5
+                && ((p[0].0 + p[1].0) / 2.0 - curves[0].1[mid].0).abs() <= 2.0
+        })
+        .map(|(_, p)| p)
+        .collect();
+    assert_eq!(marks.len(), 2, "{lines:?}");
+    let (a, b) = (marks[0][0].1 - zero, marks[1][0].1 - zero);
+    // Pixels are whole: 2 px between the two rounded positions.
+    assert!(
+        a * b < 0.0 && (a + b).abs() <= 2.0,
+        "marks {a} and {b} px about zero"
+    );
+}

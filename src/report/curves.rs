@@ -157,6 +157,7 @@ pub fn curve_plots(
                 label: s.label.clone(),
                 x: &xs[i],
                 y: &ys[i],
+                colour: None,
             })
             .collect();
         let markers = sets

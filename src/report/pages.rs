@@ -57,6 +57,7 @@ fn steer_plots(rows: &[MetricRow]) -> Result<Vec<(String, String)>, ReportError>
                 label: "at design height".into(),
                 x: &x,
                 y: &y,
+                colour: None,
             }],
             markers: Vec::new(),
             limits: Vec::new(),
@@ -103,6 +104,7 @@ pub fn sweep_pages(d: &SweepResult, files: &mut Files) -> Result<(), ReportError
                 label: format!("Euler step {h} mm"),
                 x: &travel[i],
                 y: &drift[i],
+                colour: None,
             })
             .collect();
         let chart = Chart {
@@ -441,6 +443,7 @@ pub fn bound_study_pages(r: &BoundStudyResult, files: &mut Files) -> Result<(), 
                 label: format!("optimum {}", s.objective),
                 x: &x,
                 y: &y,
+                colour: None,
             }],
             markers: Vec::new(),
             limits: vec![Limit {
@@ -556,11 +559,13 @@ pub fn roll_pages(d: &RollResult, files: &mut Files) -> Result<(), ReportError> 
                         label: "left wheel".into(),
                         x: &roll,
                         y: l,
+                        colour: None,
                     },
                     Series {
                         label: "right wheel".into(),
                         x: &roll,
                         y: r,
+                        colour: None,
                     },
                 ],
                 markers: Vec::new(),
@@ -601,6 +606,7 @@ pub fn roll_pages(d: &RollResult, files: &mut Files) -> Result<(), ReportError> 
                     label: "kinematic roll centre".into(),
                     x,
                     y,
+                    colour: None,
                 }],
                 markers: Vec::new(),
                 limits: Vec::new(),
@@ -658,6 +664,35 @@ pub fn roll_pages(d: &RollResult, files: &mut Files) -> Result<(), ReportError> 
     Ok(())
 }
 
+/// The specs on a curve's design value, drawn on its envelope (which is
+/// about the nominal curve) as marks at travel 0: the limit less the
+/// nominal design value, labelled with the limit itself.
+fn spec_limits(d: &ToleranceResult, m: Metric) -> Vec<Limit> {
+    let mut out = Vec::new();
+    for (spec, sp) in d.analysis.specs.iter().zip(&d.summary.specs) {
+        let StudyMetric::Curve {
+            metric,
+            measure: Measure::AtDesign,
+        } = &spec.metric
+        else {
+            continue;
+        };
+        if *metric != m || !sp.nominal.is_finite() {
+            continue;
+        }
+        for (side, v) in [("min", spec.min), ("max", spec.max)] {
+            if let Some(v) = v {
+                out.push(Limit {
+                    label: format!("spec {side} {} {}", legend_number(v), sp.unit),
+                    y: v - sp.nominal,
+                    span: Span::Design,
+                });
+            }
+        }
+    }
+    out
+}
+
 /// The envelope plots and report of a tolerance analysis.
 pub fn tolerance_pages(d: &ToleranceResult, files: &mut Files) -> Result<(), ReportError> {
     let a = &d.analysis;
@@ -678,35 +713,41 @@ pub fn tolerance_pages(d: &ToleranceResult, files: &mut Files) -> Result<(), Rep
             title: format!("{}: tolerance band about the nominal curve", m.key()),
             x_label: "wheel travel (mm, + bump)".into(),
             y_label: format!("{} − nominal ({})", m.key(), m.unit()),
+            // One colour per pair of bounds, one legend entry each.
             series: vec![
                 Series {
-                    label: "linear −3σ".into(),
+                    label: "linear ±3σ".into(),
                     x: &travel,
                     y: &lo,
+                    colour: Some(0),
                 },
                 Series {
-                    label: "linear +3σ".into(),
+                    label: String::new(),
                     x: &travel,
                     y: &hi,
+                    colour: Some(0),
                 },
                 Series {
-                    label: "MC 0.135 %".into(),
+                    label: "MC 0.135 % / 99.865 %".into(),
                     x: &travel,
                     y: &qlo,
+                    colour: Some(1),
                 },
                 Series {
-                    label: "MC 99.865 %".into(),
+                    label: String::new(),
                     x: &travel,
                     y: &qhi,
+                    colour: Some(1),
                 },
                 Series {
                     label: "MC mean".into(),
                     x: &travel,
                     y: &mean,
+                    colour: Some(2),
                 },
             ],
             markers: Vec::new(),
-            limits: Vec::new(),
+            limits: spec_limits(d, m),
         };
         let svg = line_chart(&file, &chart)?;
         svgs.push((file, svg));

@@ -88,6 +88,7 @@ impl ParetoData<'_> {
                 label: format!("front, {} points", f.points.len()),
                 x: &x,
                 y: &y,
+                colour: None,
             }],
             markers: vec![
                 Marker {

@@ -13,9 +13,13 @@ const LEGEND_PX: u32 = 190;
 
 /// One line of a chart.
 pub struct Series<'a> {
+    /// The legend's text; empty: no entry of its own (the second of a
+    /// pair that shares its first's colour and entry).
     pub label: String,
     pub x: &'a [f64],
     pub y: &'a [f64],
+    /// Index into [`COLOURS`]; `None`: the series' own position.
+    pub colour: Option<usize>,
 }
 
 /// A marked point: the design point of a curve (`legend: false`, one
@@ -185,7 +189,7 @@ pub fn line_chart(file: &str, c: &Chart) -> Result<String, PlotError> {
             .map_err(|x| e(x.to_string()))?;
         let mut entries = Vec::new();
         for (i, s) in c.series.iter().enumerate() {
-            let col = COLOURS[i % COLOURS.len()];
+            let col = COLOURS[s.colour.unwrap_or(i) % COLOURS.len()];
             chart
                 .draw_series(LineSeries::new(
                     s.x.iter()
@@ -195,7 +199,9 @@ pub fn line_chart(file: &str, c: &Chart) -> Result<String, PlotError> {
                     col.stroke_width(2),
                 ))
                 .map_err(|x| e(x.to_string()))?;
-            entries.push((s.label.clone(), col, false));
+            if !s.label.is_empty() {
+                entries.push((s.label.clone(), col, false));
+            }
         }
         for l in &c.limits {
             let grey = RGBColor(90, 90, 90);
