@@ -90,7 +90,7 @@ impl<S: Real> StepInput<'_, S> {
 
 /// Evaluates the metrics of `groups` into `out` (others untouched): the
 /// inputs and wheel angles from the spin axis alone, then, if any other
-/// group is asked, each group from the shared [`Step`].
+/// group is asked, each group from one shared step context.
 pub fn evaluate<S: Real>(inp: &StepInput<S>, groups: Groups, out: &mut [S; COUNT]) {
     let out = &mut Out(out);
     let geo = inp.geo;
