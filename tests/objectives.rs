@@ -271,6 +271,14 @@ fn the_shipped_pareto_front_converges_is_monotone_and_ends_at_the_single_optima(
     // The plot marks the baseline and the knee.
     let svg = std::fs::read_to_string(dir.path().join("front/pareto.svg")).expect("svg");
     assert!(svg.contains("● baseline") && svg.contains("● knee"));
+    // A dot at every point of the front (20), and the two named markers.
+    assert_eq!(
+        svg.matches("<circle").count(),
+        rows.len() + 2,
+        "{} points",
+        rows.len()
+    );
+    assert_eq!(rows.len(), 20);
     let html = std::fs::read_to_string(dir.path().join("front/report.html")).expect("html");
     assert!(html.contains("Pareto front") && html.contains("pareto.svg"));
 }

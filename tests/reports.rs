@@ -661,3 +661,74 @@ fn tolerance_envelopes_pair_their_colours_and_draw_the_specs() {
         "marks {a} and {b} px about zero"
     );
 }
+
+/// The bump × rack grid is plotted (issue 19 item 27): bump steer against
+/// travel at five rack positions (ends, quarters, middle), each curve the
+/// grid.csv rows at its rack.
+#[test]
+fn the_grid_is_plotted_as_bump_steer_at_five_rack_positions() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let cfg = common::config_path("double_wishbone.toml");
+    let out = common::hpopt(
+        dir.path(),
+        &["sweep", cfg.to_str().expect("utf8"), "--out", "dw"],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", common::stderr(&out));
+    let (h, rows) = common::read_csv(&dir.path().join("dw/grid.csv"));
+    let rack = common::column(&h, &rows, "rack_mm");
+    let travel = common::column(&h, &rows, "travel_mm");
+    let steer = common::column(&h, &rows, "bump_steer_deg_per_mm");
+    let mut racks = rack.clone();
+    racks.sort_by(f64::total_cmp);
+    racks.dedup();
+    let n = racks.len() - 1;
+    let shown = [
+        racks[0],
+        racks[n / 4],
+        racks[n / 2],
+        racks[3 * n / 4],
+        racks[n],
+    ];
+    let svg = parse_svg(&dir.path().join("dw/grid_bump_steer.svg"));
+    let per_rack = rows.len() / racks.len();
+    let curves: Vec<&Vec<(f64, f64)>> = svg.lines.iter().filter(|l| l.len() == per_rack).collect();
+    assert_eq!(curves.len(), 5, "five curves of {per_rack} points");
+    for (curve, s) in curves.iter().zip(shown) {
+        let label = format!("rack {} mm", s.round());
+        assert!(
+            svg.texts.contains(&label),
+            "no `{label}` in {:?}",
+            svg.texts
+        );
+        let data: Vec<(f64, f64)> = (0..rows.len())
+            .filter(|&i| rack[i] == s)
+            .map(|i| (travel[i], steer[i]))
+            .collect();
+        affine_image(curve, &data);
+    }
+    let html = std::fs::read_to_string(dir.path().join("dw/report.html")).expect("report");
+    assert!(html.contains("grid_bump_steer.svg"));
+}
+
+/// The roll-centre migration names its points (issue 19 item 27): the
+/// design position (roll 0) and both ends of the roll sweep with their
+/// roll angles, at the written roll centre's y and height.
+#[test]
+fn the_roll_centre_migration_marks_design_and_both_roll_angles() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let cfg = common::config_path("five_link.toml");
+    let out = common::hpopt(
+        dir.path(),
+        &["roll", cfg.to_str().expect("utf8"), "--out", "r"],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", common::stderr(&out));
+    let svg = parse_svg(&dir.path().join("r/roll_centre_migration.svg"));
+    for label in ["● design, roll 0°", "● roll -3°", "● roll +3°"] {
+        assert!(
+            svg.texts.iter().any(|t| t == label),
+            "no `{label}` in {:?}",
+            svg.texts
+        );
+    }
+    assert_eq!(svg.circles, 3);
+}

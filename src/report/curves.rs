@@ -158,6 +158,7 @@ pub fn curve_plots(
                 x: &xs[i],
                 y: &ys[i],
                 colour: None,
+                dots: false,
             })
             .collect();
         let markers = sets

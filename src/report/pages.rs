@@ -7,7 +7,7 @@ use super::drawing::mechanism_views;
 use super::error::ReportError;
 use super::format::fixed;
 use super::html::{esc, links, page, para, table};
-use super::plots::{bar_chart, legend_number, line_chart, Chart, Limit, Series, Span};
+use super::plots::{bar_chart, legend_number, line_chart, Chart, Limit, Marker, Series, Span};
 use super::run_report::{variable_note, verdict};
 use super::sensitivity_report::TABLE1_CAPTION;
 use crate::analysis::run::RunResult;
@@ -30,6 +30,58 @@ fn push_svgs(files: &mut Files, svgs: Vec<(String, String)>) -> Vec<String> {
     let names = svgs.iter().map(|(n, _)| n.clone()).collect();
     files.extend(svgs.into_iter().map(|(n, s)| (n, s.into_bytes())));
     names
+}
+
+/// The bump × rack grid as bump steer against travel at five rack
+/// positions (both ends, the quarters and the middle of the grid's rack
+/// values), one curve each: `grid_bump_steer.svg`.
+fn grid_plot(rows: &[MetricRow]) -> Result<Vec<(String, String)>, ReportError> {
+    let mut racks: Vec<f64> = Vec::new();
+    for r in rows {
+        if !racks.contains(&r[Metric::Rack]) {
+            racks.push(r[Metric::Rack]);
+        }
+    }
+    racks.sort_by(f64::total_cmp);
+    if racks.is_empty() {
+        return Ok(Vec::new());
+    }
+    let last = racks.len() - 1;
+    let mut shown: Vec<f64> = [0, last / 4, last / 2, 3 * last / 4, last]
+        .iter()
+        .map(|&k| racks[k])
+        .collect();
+    shown.dedup();
+    let curves: Vec<(f64, Vec<f64>, Vec<f64>)> = shown
+        .iter()
+        .map(|&s| {
+            let at: Vec<&MetricRow> = rows.iter().filter(|r| r[Metric::Rack] == s).collect();
+            (
+                s,
+                at.iter().map(|r| r[Metric::Travel]).collect(),
+                at.iter().map(|r| r[Metric::BumpSteer]).collect(),
+            )
+        })
+        .collect();
+    let chart = Chart {
+        title: "Bump steer against wheel travel at five rack positions".into(),
+        x_label: Metric::Travel.label().into(),
+        y_label: Metric::BumpSteer.label().into(),
+        series: curves
+            .iter()
+            .map(|(s, x, y)| Series {
+                label: format!("rack {} mm", legend_number(*s)),
+                x,
+                y,
+                colour: None,
+                dots: false,
+            })
+            .collect(),
+        markers: Vec::new(),
+        limits: Vec::new(),
+    };
+    let file = "grid_bump_steer.svg";
+    Ok(vec![(file.to_string(), line_chart(file, &chart)?)])
 }
 
 /// Curves of rows against rack travel.
@@ -58,6 +110,7 @@ fn steer_plots(rows: &[MetricRow]) -> Result<Vec<(String, String)>, ReportError>
                 x: &x,
                 y: &y,
                 colour: None,
+                dots: false,
             }],
             markers: Vec::new(),
             limits: Vec::new(),
@@ -105,6 +158,7 @@ pub fn sweep_pages(d: &SweepResult, files: &mut Files) -> Result<(), ReportError
                 x: &travel[i],
                 y: &drift[i],
                 colour: None,
+                dots: false,
             })
             .collect();
         let chart = Chart {
@@ -125,6 +179,9 @@ pub fn sweep_pages(d: &SweepResult, files: &mut Files) -> Result<(), ReportError
     }
     if let Some(steer) = &d.steer {
         plots.extend(push_svgs(files, steer_plots(steer)?));
+    }
+    if let Some(grid) = &d.grid {
+        plots.extend(push_svgs(files, grid_plot(grid)?));
     }
     plots.extend(views(files, &[&d.picture])?);
     let data: Vec<String> = files
@@ -444,6 +501,7 @@ pub fn bound_study_pages(r: &BoundStudyResult, files: &mut Files) -> Result<(), 
                 x: &x,
                 y: &y,
                 colour: None,
+                dots: false,
             }],
             markers: Vec::new(),
             limits: vec![Limit {
@@ -560,12 +618,14 @@ pub fn roll_pages(d: &RollResult, files: &mut Files) -> Result<(), ReportError> 
                         x: &roll,
                         y: l,
                         colour: None,
+                        dots: false,
                     },
                     Series {
                         label: "right wheel".into(),
                         x: &roll,
                         y: r,
                         colour: None,
+                        dots: false,
                     },
                 ],
                 markers: Vec::new(),
@@ -595,7 +655,13 @@ pub fn roll_pages(d: &RollResult, files: &mut Files) -> Result<(), ReportError> 
             )?,
         ),
     ];
-    let one = |file: &str, title: &str, x_label: &str, y_label: &str, x: &[f64], y: &[f64]| {
+    let one = |file: &str,
+               title: &str,
+               x_label: &str,
+               y_label: &str,
+               x: &[f64],
+               y: &[f64],
+               markers: Vec<Marker>| {
         line_chart(
             file,
             &Chart {
@@ -607,8 +673,9 @@ pub fn roll_pages(d: &RollResult, files: &mut Files) -> Result<(), ReportError> 
                     x,
                     y,
                     colour: None,
+                    dots: false,
                 }],
-                markers: Vec::new(),
+                markers,
                 limits: Vec::new(),
             },
         )
@@ -622,8 +689,31 @@ pub fn roll_pages(d: &RollResult, files: &mut Files) -> Result<(), ReportError> 
             "roll-centre height (mm)",
             &roll,
             &height,
+            Vec::new(),
         )?,
     ));
+    // Where the roll centre is at design (no roll) and at each end of the
+    // roll sweep, each named with its roll angle.
+    let at = |k: usize, what: &str| Marker {
+        label: match roll[k] {
+            r if r > 0.0 => format!("{what} +{}°", legend_number(r)),
+            r => format!("{what} {}°", legend_number(r)),
+        },
+        x: rc_y[k],
+        y: height[k],
+        legend: true,
+    };
+    let mut ends = Vec::new();
+    if let Some(k) = roll.iter().position(|r| *r == 0.0) {
+        ends.push(at(k, "design, roll"));
+    }
+    if let (Some(first), Some(last)) = (roll.first(), roll.last()) {
+        if first < last {
+            ends.push(at(0, "roll"));
+            ends.push(at(roll.len() - 1, "roll"));
+        }
+    }
+    ends.retain(|m| m.x.is_finite() && m.y.is_finite());
     svgs.push((
         "roll_centre_migration.svg".into(),
         one(
@@ -633,6 +723,7 @@ pub fn roll_pages(d: &RollResult, files: &mut Files) -> Result<(), ReportError> 
             "roll-centre height (mm)",
             &rc_y,
             &height,
+            ends,
         )?,
     ));
     let mut plots = push_svgs(files, svgs);
@@ -720,30 +811,35 @@ pub fn tolerance_pages(d: &ToleranceResult, files: &mut Files) -> Result<(), Rep
                     x: &travel,
                     y: &lo,
                     colour: Some(0),
+                    dots: false,
                 },
                 Series {
                     label: String::new(),
                     x: &travel,
                     y: &hi,
                     colour: Some(0),
+                    dots: false,
                 },
                 Series {
                     label: "MC 0.135 % / 99.865 %".into(),
                     x: &travel,
                     y: &qlo,
                     colour: Some(1),
+                    dots: false,
                 },
                 Series {
                     label: String::new(),
                     x: &travel,
                     y: &qhi,
                     colour: Some(1),
+                    dots: false,
                 },
                 Series {
                     label: "MC mean".into(),
                     x: &travel,
                     y: &mean,
                     colour: Some(2),
+                    dots: false,
                 },
             ],
             markers: Vec::new(),

@@ -89,6 +89,7 @@ impl ParetoData<'_> {
                 x: &x,
                 y: &y,
                 colour: None,
+                dots: true,
             }],
             markers: vec![
                 Marker {

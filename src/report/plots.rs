@@ -20,6 +20,9 @@ pub struct Series<'a> {
     pub y: &'a [f64],
     /// Index into [`COLOURS`]; `None`: the series' own position.
     pub colour: Option<usize>,
+    /// A dot at every point as well as the line (a front of discrete
+    /// optima, not a continuous curve).
+    pub dots: bool,
 }
 
 /// A marked point: the design point of a curve (`legend: false`, one
@@ -199,6 +202,16 @@ pub fn line_chart(file: &str, c: &Chart) -> Result<String, PlotError> {
                     col.stroke_width(2),
                 ))
                 .map_err(|x| e(x.to_string()))?;
+            if s.dots {
+                chart
+                    .draw_series(
+                        s.x.iter()
+                            .zip(s.y)
+                            .filter(|(_, y)| y.is_finite())
+                            .map(|(a, b)| Circle::new((*a, *b), 3, col.filled())),
+                    )
+                    .map_err(|x| e(x.to_string()))?;
+            }
             if !s.label.is_empty() {
                 entries.push((s.label.clone(), col, false));
             }
