@@ -89,6 +89,8 @@ struct Picture {
     /// Points that bound the views (the mechanism and the wheel).
     extent: Vec<Vector3<f64>>,
     notes: Vec<String>,
+    /// The frame of the coordinates (where each view is seen from).
+    frame: crate::conventions::Frame,
 }
 
 fn seg(a: Vector3<f64>, b: Vector3<f64>, style: Style) -> Seg {
@@ -296,6 +298,7 @@ fn picture(posed: &Posed) -> Picture {
         side.push(ray(from, svic, dir));
     }
     Picture {
+        frame: geo.frame(),
         segs,
         front,
         side,
@@ -326,6 +329,22 @@ impl View {
             View::Front => Vector2::new(p.y, p.z),
             View::Side => Vector2::new(p.x, p.z),
             View::Top => Vector2::new(p.x, p.y),
+        }
+    }
+    /// The view's title with where it is seen from: the picture's
+    /// horizontal axis is the frame's y (front), x (side) or x (top), so
+    /// the viewpoint follows from the frame's forward and left.
+    fn title(self, frame: crate::conventions::Frame) -> String {
+        match self {
+            View::Front if frame.left().y > 0.0 => {
+                "Front view (design), from ahead, looking rearward".into()
+            }
+            View::Front => "Front view (design), from behind, looking forward".into(),
+            View::Side if frame.forward().x > 0.0 => {
+                "Side view (design), from the right, front to the right".into()
+            }
+            View::Side => "Side view (design), from the left, front to the left".into(),
+            View::Top => "Top view (design), from above".into(),
         }
     }
     fn file(self) -> &'static str {
@@ -454,10 +473,9 @@ fn draw_view(
         let hi = pts
             .iter()
             .fold(Vector2::repeat(f64::NEG_INFINITY), |m, p| m.sup(p));
-        let title = match view {
-            View::Front => "Front view (design)",
-            View::Side => "Side view (design)",
-            View::Top => "Top view (design)",
+        let title = &match sets.first() {
+            Some((_, p)) => view.title(p.frame),
+            None => String::new(),
         };
         // The plotting area's size in pixels, measured on a scratch canvas.
         let px = {
@@ -533,6 +551,8 @@ fn draw_view(
             }
         }
         let mut off_view = Vec::new();
+        // (point in pixels, text, font size, colour) of every label.
+        let mut labels: Vec<((i32, i32), String, u32, RGBColor)> = Vec::new();
         for (i, (label, p)) in sets.iter().enumerate() {
             let c = COLOURS[i % COLOURS.len()];
             let marks = match view {
@@ -561,15 +581,10 @@ fn draw_view(
                 }
                 chart
                     .draw_series(std::iter::once(
-                        EmptyElement::at((q.x, q.y))
-                            + Cross::new((0, 0), 6, c.stroke_width(2))
-                            + Text::new(
-                                m.label.clone(),
-                                (8, -16),
-                                ("sans-serif", 14).into_font().color(&c),
-                            ),
+                        EmptyElement::at((q.x, q.y)) + Cross::new((0, 0), 6, c.stroke_width(2)),
                     ))
                     .map_err(|x| e(x.to_string()))?;
+                labels.push((chart.backend_coord(&(q.x, q.y)), m.label.clone(), 14, c));
             }
         }
         let last = COLOURS[(sets.len().max(1) - 1) % COLOURS.len()];
@@ -577,11 +592,34 @@ fn draw_view(
             let q = view.project(p);
             chart
                 .draw_series(std::iter::once(
-                    EmptyElement::at((q.x, q.y))
-                        + Circle::new((0, 0), 7, last.stroke_width(2))
-                        + Text::new(label.clone(), (10, 4), ("sans-serif", 12)),
+                    EmptyElement::at((q.x, q.y)) + Circle::new((0, 0), 7, last.stroke_width(2)),
                 ))
                 .map_err(|x| e(x.to_string()))?;
+            labels.push((chart.backend_coord(&(q.x, q.y)), label.clone(), 12, BLACK));
+        }
+        // Every label where it overlaps no other label and no marked point
+        // and stays inside the plot; a label moved off its first place gets
+        // a leader line to its point.
+        let (fx, fy) = chart.plotting_area().get_pixel_range();
+        let frame = (fx.start, fy.start, fx.end, fy.end);
+        let anchors: Vec<(i32, i32)> = labels.iter().map(|l| l.0).collect();
+        let mut placed = Vec::new();
+        for ((x, y), text, size, colour) in &labels {
+            let p = place_label((*x, *y), text, *size, frame, &anchors, &placed);
+            if p.leader {
+                root.draw(&PathElement::new(
+                    vec![(*x, *y), (p.leader_to.0, p.leader_to.1)],
+                    RGBColor(150, 150, 150).stroke_width(1),
+                ))
+                .map_err(|x| e(x.to_string()))?;
+            }
+            root.draw(&Text::new(
+                text.clone(),
+                (p.rect.0, p.rect.1),
+                ("sans-serif", *size).into_font().color(colour),
+            ))
+            .map_err(|x| e(x.to_string()))?;
+            placed.push(p.rect);
         }
         // Legend.
         let mut y = 36;
@@ -647,6 +685,80 @@ fn draw_view(
     Ok(svg)
 }
 
+/// A label's place: its box (left, top, right, bottom, pixels) and whether
+/// it needs a leader line to its point (and where that line ends).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Placed {
+    rect: (i32, i32, i32, i32),
+    leader: bool,
+    leader_to: (i32, i32),
+}
+
+/// The box a label of `text` at `size` px takes (0.6 em per character, a
+/// generous sans-serif width).
+fn label_size(text: &str, size: u32) -> (i32, i32) {
+    let w = (0.6 * size as f64 * text.chars().count() as f64).ceil() as i32;
+    (w, size as i32 + 2)
+}
+
+fn overlaps(a: (i32, i32, i32, i32), b: (i32, i32, i32, i32)) -> bool {
+    a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3
+}
+
+/// Places a label near its point `at`: the first of a ring of places
+/// (below right, above right, below left, above left, above, below, then
+/// twice as far, three times) whose box overlaps no placed label and no marked
+/// point (a 16 px square about each) and lies inside `frame`; if none
+/// does, the first place inside the frame. The first place needs no
+/// leader line; any other gets one.
+fn place_label(
+    at: (i32, i32),
+    text: &str,
+    size: u32,
+    frame: (i32, i32, i32, i32),
+    points: &[(i32, i32)],
+    placed: &[(i32, i32, i32, i32)],
+) -> Placed {
+    let (w, h) = label_size(text, size);
+    let mut candidates = Vec::new();
+    for k in 1..=3 {
+        let d = 10 * k;
+        for (dx, dy) in [
+            (d, 4),
+            (d, -h - 4),
+            (-w - d, 4),
+            (-w - d, -h - 4),
+            (-w / 2, -h - d),
+            (-w / 2, d),
+        ] {
+            candidates.push((at.0 + dx, at.1 + dy));
+        }
+    }
+    let rect = |(x, y): (i32, i32)| (x, y, x + w, y + h);
+    let inside = |r: (i32, i32, i32, i32)| {
+        r.0 >= frame.0 && r.1 >= frame.1 && r.2 <= frame.2 && r.3 <= frame.3
+    };
+    let free = |r: (i32, i32, i32, i32)| {
+        placed.iter().all(|p| !overlaps(r, *p))
+            && points
+                .iter()
+                .all(|p| !overlaps(r, (p.0 - 8, p.1 - 8, p.0 + 8, p.1 + 8)))
+    };
+    let chosen = candidates
+        .iter()
+        .position(|c| inside(rect(*c)) && free(rect(*c)))
+        .or_else(|| candidates.iter().position(|c| inside(rect(*c))))
+        .unwrap_or(0);
+    let r = rect(candidates[chosen]);
+    // The leader ends at the box's nearest point.
+    let to = (at.0.clamp(r.0, r.2), at.1.clamp(r.1, r.3));
+    Placed {
+        rect: r,
+        leader: chosen != 0,
+        leader_to: to,
+    }
+}
+
 /// The three views of the designs (the first is the baseline; joints moved
 /// by the last are marked): (file, SVG).
 pub fn mechanism_views(sets: &[&Posed]) -> Result<Vec<(String, String)>, ReportError> {
@@ -679,6 +791,34 @@ mod tests {
             assert!((sx - sy).abs() <= TOL * sx, "{sx} vs {sy} mm/px");
             assert!(x0 <= lo.x && x1 >= hi.x && y0 <= lo.y && y1 >= hi.y);
         }
+    }
+
+    /// Labels never overlap each other or a marked point when there is
+    /// room, stay inside the frame, and a moved label has a leader line.
+    #[test]
+    fn labels_are_placed_apart_inside_the_frame() {
+        let frame = (0, 0, 600, 400);
+        // Two joints 6 px apart (B1/B5 of the five-link) and a third.
+        let points = [(300, 200), (304, 204), (310, 200)];
+        let mut placed = Vec::new();
+        let mut leaders = 0;
+        for (k, p) in points.iter().enumerate() {
+            let t = format!("tierod_{k}: x +10.00, y +10.00, z -8.88 mm");
+            let l = place_label(*p, &t, 12, frame, &points, &placed);
+            assert!(l.rect.0 >= 0 && l.rect.1 >= 0 && l.rect.2 <= 600 && l.rect.3 <= 400);
+            for q in &placed {
+                assert!(!overlaps(l.rect, *q), "{:?} overlaps {q:?}", l.rect);
+            }
+            for q in &points {
+                assert!(!overlaps(l.rect, (q.0 - 8, q.1 - 8, q.0 + 8, q.1 + 8)));
+            }
+            leaders += usize::from(l.leader);
+            placed.push(l.rect);
+        }
+        assert!(leaders >= 1, "at least one label moved off its first place");
+        // At the frame's right edge the label goes to the left.
+        let l = place_label((590, 200), "RC", 14, frame, &[(590, 200)], &[]);
+        assert!(l.rect.2 <= 590, "left of its point: {:?}", l.rect);
     }
 
     #[test]
