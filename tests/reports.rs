@@ -544,6 +544,27 @@ fn mechanism_views_are_to_equal_scale_and_label_the_moved_joints() {
         .texts
         .iter()
         .any(|t| t == "uca_front: x -10.00, y -10.00, z +10.00 mm"));
+    // Every other joint is marked and named (issue 19 item 24).
+    let geo = hpopt::config::load_geometry(&common::config_path("double_wishbone.toml"))
+        .expect("geometry")
+        .geometry;
+    let moved = ["uca_front", "uca_rear", "uca_outer"];
+    let mut named = 0;
+    for p in geo
+        .points()
+        .iter()
+        .filter(|p| p.joint && !moved.contains(&p.name.as_str()))
+    {
+        assert!(
+            front.texts.contains(&p.name),
+            "joint {} is named in the front view: {:?}",
+            p.name,
+            front.texts
+        );
+        named += 1;
+    }
+    assert!(named >= 5, "{named} joints named");
+    assert!(front.texts.iter().any(|t| t == "● joint (design), named"));
     // Baseline and optimum in the legend, the construction named.
     for s in ["baseline", "optimum", "RC: roll centre (Eq. 18)"] {
         assert!(

@@ -452,6 +452,7 @@ fn draw_view(
     view: View,
     sets: &[(String, Picture)],
     moves: &[(Vector3<f64>, String)],
+    joints: &[(Vector3<f64>, String)],
 ) -> Result<String, PlotError> {
     let file = view.file();
     let e = |m: String| PlotError {
@@ -597,6 +598,17 @@ fn draw_view(
                 .map_err(|x| e(x.to_string()))?;
             labels.push((chart.backend_coord(&(q.x, q.y)), label.clone(), 12, BLACK));
         }
+        let dark = RGBColor(80, 80, 80);
+        for (p, name) in joints {
+            let q = view.project(p);
+            if q.x < xr.0 || q.x > xr.1 || q.y < yr.0 || q.y > yr.1 {
+                continue;
+            }
+            chart
+                .draw_series(std::iter::once(Circle::new((q.x, q.y), 3, dark.filled())))
+                .map_err(|x| e(x.to_string()))?;
+            labels.push((chart.backend_coord(&(q.x, q.y)), name.clone(), 11, dark));
+        }
         // Every label where it overlaps no other label and no marked point
         // and stays inside the plot; a label moved off its first place gets
         // a leader line to its point.
@@ -650,6 +662,10 @@ fn draw_view(
         }
         if !moves.is_empty() {
             text("○ moved joint (move in mm)".to_string(), BLACK, y)?;
+            y += 20;
+        }
+        if !joints.is_empty() {
+            text("● joint (design), named".to_string(), BLACK, y)?;
             y += 20;
         }
         match view {
@@ -767,9 +783,26 @@ pub fn mechanism_views(sets: &[&Posed]) -> Result<Vec<(String, String)>, ReportE
         [first, .., last] => moved(&first.geometry, &last.geometry),
         _ => Vec::new(),
     };
+    // Every joint of the last design, named (a moved one by its move).
+    let joints: Vec<(Vector3<f64>, String)> = sets
+        .last()
+        .map(|d| {
+            let g = &d.geometry;
+            g.points()
+                .iter()
+                .filter(|p| p.joint)
+                .filter(|p| {
+                    !moves
+                        .iter()
+                        .any(|(_, m)| m.starts_with(&format!("{}: ", p.name)))
+                })
+                .filter_map(|p| g.point_id(&p.name).map(|id| (g.point(id), p.name.clone())))
+                .collect()
+        })
+        .unwrap_or_default();
     // The three views are independent: drawn on threads, kept in order.
     crate::study::parallel::map_ordered(&[View::Front, View::Side, View::Top], |&v| {
-        Ok((v.file().to_string(), draw_view(v, &pics, &moves)?))
+        Ok((v.file().to_string(), draw_view(v, &pics, &moves, &joints)?))
     })
     .into_iter()
     .collect()
