@@ -199,8 +199,8 @@ pub fn fixed(v: f64, decimals: usize) -> String {
 /// Fast path, exact by construction: for `decimals ≤ 15` and `|v|·10^d <
 /// 2^52`, `m = v·10^d` is computed with one rounding (relative 2⁻⁵³, so
 /// within half an ulp of the exact product). Whenever `m`'s fraction is
-/// more than one ulp away from ½ the exact product rounds to the same
-/// integer as `m`, and that integer's digits are the correctly rounded
+/// more than two ulps away from ½ (four times that error) the exact
+/// product rounds to the same integer as `m`, and that integer's digits are the correctly rounded
 /// decimal Rust's formatter gives. Every other value (near a tie, huge,
 /// non-finite) goes through the formatter itself.
 pub fn push_fixed(out: &mut String, v: f64, decimals: usize) {
@@ -221,17 +221,9 @@ pub fn push_fixed(out: &mut String, v: f64, decimals: usize) {
                     out.push('-');
                 }
                 let scale = POW10[decimals] as u64;
-                let (int, mut rest) = (q / scale, q % scale);
-                push_u64(out, int);
+                let _ = write!(out, "{}", q / scale);
                 if decimals > 0 {
-                    out.push('.');
-                    let mut digits = [b'0'; 15];
-                    for d in digits[..decimals].iter_mut().rev() {
-                        *d = b'0' + (rest % 10) as u8;
-                        rest /= 10;
-                    }
-                    // ASCII digits only.
-                    out.push_str(std::str::from_utf8(&digits[..decimals]).unwrap_or_default());
+                    let _ = write!(out, ".{:0decimals$}", q % scale);
                 }
                 return;
             }
@@ -243,20 +235,6 @@ pub fn push_fixed(out: &mut String, v: f64, decimals: usize) {
     if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
         out.remove(start);
     }
-}
-
-fn push_u64(out: &mut String, mut n: u64) {
-    let mut buf = [0u8; 20];
-    let mut i = buf.len();
-    loop {
-        i -= 1;
-        buf[i] = b'0' + (n % 10) as u8;
-        n /= 10;
-        if n == 0 {
-            break;
-        }
-    }
-    out.push_str(std::str::from_utf8(&buf[i..]).unwrap_or_default());
 }
 
 #[cfg(test)]

@@ -13,6 +13,15 @@ use std::path::Path;
 /// series would show.
 const PIXEL_TOL: f64 = 2.0;
 
+/// A bar label's anchor against its bar's centre: both are whole pixels
+/// from the same coordinate, so at most one rounding apart.
+const BAR_CENTRE_TOL_PX: f64 = 1.0;
+
+/// A design-only limit's mark is 8 % of the plot's travel axis, which is
+/// padded beyond the swept travel: at least 8 % of the sweep, at most this
+/// many times that.
+const MARK_PADDING_MAX: f64 = 1.5;
+
 struct Svg {
     texts: Vec<String>,
     /// Polylines with their points (pixels).
@@ -201,7 +210,7 @@ fn comparison_plots_have_two_series_axis_labels_design_points_limits_and_the_csv
         assert!(
             ((mark[0].0 + mark[1].0) / 2.0 - px_x(0.0)).abs() <= PIXEL_TOL
                 && (mark[1].0 - mark[0].0).abs() >= px_x(half) - px_x(-half) - PIXEL_TOL
-                && (mark[1].0 - mark[0].0).abs() <= 1.5 * (px_x(half) - px_x(-half)),
+                && (mark[1].0 - mark[0].0).abs() <= MARK_PADDING_MAX * (px_x(half) - px_x(-half)),
             "the mark at {limit} mm is centred on travel 0 and about ±{half} mm wide: {mark:?}, expected pixels {} to {}",
             px_x(-half),
             px_x(half)
@@ -439,7 +448,7 @@ fn bar_labels_are_whole(path: &Path, labels: &[String]) -> usize {
         );
         assert_eq!(n.attribute("text-anchor"), Some("start"), "{label}");
         assert!(
-            (x - bars[k].0).abs() <= 1.0,
+            (x - bars[k].0).abs() <= BAR_CENTRE_TOL_PX,
             "{label}: at x {x}, its bar's centre {}",
             bars[k].0
         );
@@ -670,15 +679,15 @@ fn tolerance_envelopes_pair_their_colours_and_draw_the_specs() {
             *c == "#5A5A5A"
                 && p.len() == 2
                 && (p[0].1 - p[1].1).abs() < 0.5
-                && ((p[0].0 + p[1].0) / 2.0 - curves[0].1[mid].0).abs() <= 2.0
+                && ((p[0].0 + p[1].0) / 2.0 - curves[0].1[mid].0).abs() <= PIXEL_TOL
         })
         .map(|(_, p)| p)
         .collect();
     assert_eq!(marks.len(), 2, "{lines:?}");
     let (a, b) = (marks[0][0].1 - zero, marks[1][0].1 - zero);
-    // Pixels are whole: 2 px between the two rounded positions.
+    // Pixels are whole: the two rounded positions are up to PIXEL_TOL apart.
     assert!(
-        a * b < 0.0 && (a + b).abs() <= 2.0,
+        a * b < 0.0 && (a + b).abs() <= PIXEL_TOL,
         "marks {a} and {b} px about zero"
     );
 }

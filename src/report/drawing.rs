@@ -710,11 +710,9 @@ struct Placed {
     leader_to: (i32, i32),
 }
 
-/// The box a label of `text` at `size` px takes (0.6 em per character, a
-/// generous sans-serif width).
+/// The box a label of `text` at `size` px takes.
 fn label_size(text: &str, size: u32) -> (i32, i32) {
-    let w = (0.6 * size as f64 * text.chars().count() as f64).ceil() as i32;
-    (w, size as i32 + 2)
+    (super::plots::text_width(text, size) as i32, size as i32 + 2)
 }
 
 fn overlaps(a: (i32, i32, i32, i32), b: (i32, i32, i32, i32)) -> bool {

@@ -262,11 +262,17 @@ pub fn line_chart(file: &str, c: &Chart) -> Result<String, PlotError> {
     Ok(svg)
 }
 
+/// The width in pixels a text of `size` px takes: 0.6 em per character,
+/// generous for sans-serif (the SVG's reader picks the font).
+pub fn text_width(text: &str, size: u32) -> u32 {
+    (0.6 * size as f64 * text.chars().count() as f64).ceil() as u32
+}
+
 /// The height of a bar chart's label area: the longest rotated tick label
-/// (about 7.5 px per character at 12 px) and the axis title below it.
+/// at 12 px and the axis title below it.
 fn label_area_height(labels: &[String]) -> u32 {
-    let longest = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0);
-    16 + (7.5 * longest as f64).ceil() as u32 + 30
+    let longest = labels.iter().map(|l| text_width(l, 12)).max().unwrap_or(0);
+    16 + longest + 30
 }
 
 /// A bar chart of labelled values (one series); returns the SVG text.
