@@ -161,6 +161,7 @@
 
 pub mod analysis;
 pub mod clock;
+pub mod compliance;
 pub mod config;
 pub mod conventions;
 mod error;

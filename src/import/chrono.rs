@@ -10,6 +10,11 @@
 //! `Spindle/Radius` is the spindle's drawing radius, not the wheel's: the
 //! wheel radius comes from `--radius`.
 //!
+//! Chrono's JSON dialect allows `//` line comments (its vehicle data files
+//! use them): they are blanked before parsing, byte for byte, so every line
+//! and column stays where the file has it. A written-back file is plain
+//! JSON (the comments are not kept).
+//!
 //! Lines: serde_json reports the line of a syntax error; a point's line is
 //! where its key is written.
 
@@ -88,8 +93,47 @@ impl<'de> serde::de::Visitor<'de> for NoDuplicateKeysVisitor {
     }
 }
 
+/// `text` with every `//` comment outside a string replaced by spaces up to
+/// its line's end (Chrono's JSON dialect); lines and columns unchanged.
+pub fn without_comments(text: &str) -> String {
+    let bytes = text.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let (mut in_string, mut escaped, mut comment) = (false, false, false);
+    for (i, &b) in bytes.iter().enumerate() {
+        if comment {
+            if b == b'\n' || b == b'\r' {
+                comment = false;
+                out.push(b);
+            } else {
+                // Blank a multi-byte character byte by byte: still valid UTF-8.
+                out.push(b' ');
+            }
+            continue;
+        }
+        if in_string {
+            if escaped {
+                escaped = false;
+            } else if b == b'\\' {
+                escaped = true;
+            } else if b == b'"' {
+                in_string = false;
+            }
+        } else if b == b'"' {
+            in_string = true;
+        } else if b == b'/' && bytes.get(i + 1) == Some(&b'/') {
+            comment = true;
+            out.push(b' ');
+            continue;
+        }
+        out.push(b);
+    }
+    // Only ASCII bytes were replaced, each by an ASCII space.
+    String::from_utf8(out).unwrap_or_else(|_| text.to_string())
+}
+
 /// Parses a Chrono suspension JSON file.
 pub fn parse(path: &Path, text: &str) -> Result<Source, ImportError> {
+    let text = &without_comments(text);
     serde_json::from_str::<NoDuplicateKeys>(text).map_err(|e| {
         ImportError::line(
             path,
@@ -191,7 +235,7 @@ pub fn write_back(
     source: &Source,
     moved: &[(String, Vector3<f64>)],
 ) -> Result<String, ImportError> {
-    let mut doc: Value = serde_json::from_str(&source.text)
+    let mut doc: Value = serde_json::from_str(&without_comments(&source.text))
         .map_err(|e| ImportError::line(&source.path, e.line(), format!("not valid JSON: {e}")))?;
     for (name, p) in moved {
         let (body, key) = name.split_once('/').ok_or_else(|| {
@@ -218,4 +262,27 @@ pub fn write_back(
     serde_json::to_string_pretty(&doc)
         .map(|s| s + "\n")
         .map_err(|e| ImportError::file(&source.path, format!("cannot write JSON: {e}")))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Comments are blanked to the line's end, strings (with `//` and
+    /// escaped quotes inside) are kept, every byte offset stays put.
+    #[test]
+    fn comments_are_blanked_in_place() {
+        let text = "{\n  // a comment é\n  \"a\": \"x//y \\\" // z\", // tail\n  \"b\": 1 //\n}\n";
+        let out = without_comments(text);
+        assert_eq!(out.len(), text.len());
+        assert_eq!(out.lines().count(), text.lines().count());
+        let v: Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(v["a"], "x//y \" // z");
+        assert_eq!(v["b"], 1);
+        assert!(!out.contains("comment") && !out.contains("tail"));
+        // A syntax error after a comment is reported on its own line.
+        let bad = "{\n// c\n\"a\": ,\n}";
+        let e = parse(Path::new("f.json"), bad).unwrap_err().to_string();
+        assert!(e.contains("line 3"), "{e}");
+    }
 }

@@ -1,0 +1,284 @@
+//! The quasi-static equilibrium of a compliant model under a load case,
+//! by Newton's method with the exact tangent.
+//!
+//! Unknowns x = (δc_k, φ_k for every body; λ for every constraint row).
+//! Residual r(x) = (the wrench sums of every body: element forces, joint
+//! reactions (∂c/∂q)ᵀλ and loads; the constraint rows c). The tangent
+//! ∂r/∂x comes from one evaluation in dual numbers with a lane per unknown
+//! ([`LANES`] at most, the matrix padded with identity rows so nothing
+//! allocates). A Newton step solves ∂r/∂x·δx = −r, applies the increment
+//! (the rotation by the Cayley map, which agrees with exp to second order,
+//! so the convergence stays quadratic) and limits a step to 20 mm and
+//! 0.1 rad.
+//!
+//! Converged when every force residual ≤ 1e-6 N, every moment ≤ 1e-3 N·mm
+//! and every constraint row ≤ 1e-9 mm, or — when the stiffnesses are so
+//! large that the rounding of the positions alone exceeds that force (the
+//! rigid limit: 7e10 N/mm × 1e-13 mm) — when a step moves no point by more
+//! than 1e-10 mm with the rows held. At most 50 iterations.
+//!
+//! Rig conditions: the wheel free (the loads alone on the knuckle) or the
+//! patch height held (a rigid vertical support under the contact point, as
+//! a K&C rig's wheel pad; its multiplier is the pad's force); and
+//! optionally the wheel-centre height driven (a bump or steer sweep under
+//! load; its multiplier is the vertical force the driver adds).
+
+use super::error::ComplianceError;
+use super::load::Load;
+use super::placed::{BodyPose, On, Placed, Wrenches};
+use super::rotation::log;
+use super::{Compliant, Height, Part};
+use crate::math::{Dual, Real};
+use crate::mechanism::pose::cayley;
+use nalgebra::{SMatrix, SVector, Vector3};
+
+/// The most unknowns (six per body and one per row).
+pub const LANES: usize = 40;
+
+/// How the rig holds the wheel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Rig {
+    WheelFree,
+    PatchHeld,
+}
+
+impl Rig {
+    pub const ALL: [Rig; 2] = [Rig::WheelFree, Rig::PatchHeld];
+    pub fn name(self) -> &'static str {
+        match self {
+            Rig::WheelFree => "wheel_free",
+            Rig::PatchHeld => "patch_held",
+        }
+    }
+}
+
+/// The rig's extra rigid rows for a model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Setup {
+    pub rig: Rig,
+    /// The wheel-centre travel driven (mm, + bump), if any.
+    pub travel: Option<f64>,
+    pub(crate) extra: Vec<Part>,
+}
+
+impl Setup {
+    pub fn new(m: &Compliant, rig: Rig, travel: Option<f64>) -> Setup {
+        let mut extra = Vec::new();
+        if rig == Rig::PatchHeld {
+            extra.push(Part::Height(Height {
+                name: "wheel pad".into(),
+                on: On::Body(0),
+                point: m.at.patch,
+                up: m.at.up,
+                height: m.at.patch.dot(&m.at.up),
+            }));
+        }
+        if let Some(t) = travel {
+            extra.push(Part::Height(Height {
+                name: "wheel-centre travel".into(),
+                on: On::Body(0),
+                point: m.at.centre,
+                up: m.at.up,
+                height: m.at.centre.dot(&m.at.up) + t,
+            }));
+        }
+        Setup { rig, travel, extra }
+    }
+
+    pub fn rows(&self) -> usize {
+        self.extra.len()
+    }
+}
+
+/// A solved equilibrium.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Equilibrium {
+    pub poses: Vec<BodyPose>,
+    /// Multipliers: the model's rows, then the setup's.
+    pub lambda: Vec<f64>,
+    pub iterations: usize,
+}
+
+/// The residual (module docs) at the poses moved by `dq`, generic.
+pub(crate) fn residual<S: Real>(
+    m: &Compliant,
+    extra: &[Part],
+    poses: &[BodyPose],
+    dq: &[S],
+    lam: &[S],
+    load: &Load,
+    out: &mut [S],
+) {
+    let nb = m.bodies.len();
+    let pl = Placed::new(&m.origins, poses, dq);
+    let mut w = Wrenches::zero();
+    let mut r = 0;
+    for part in m.parts.iter().chain(extra) {
+        let k = part.rows();
+        part.add(
+            &pl,
+            &lam[r..r + k],
+            &mut w,
+            &mut out[6 * nb + r..6 * nb + r + k],
+        );
+        r += k;
+    }
+    load.add(&m.at, &pl, &mut w);
+    for b in 0..nb {
+        out[6 * b..6 * b + 6].copy_from_slice(&w.w[b]);
+    }
+}
+
+type Tangent = SMatrix<f64, LANES, LANES>;
+
+/// r and ∂r/∂x at (`poses`, `lam`), padded to [`LANES`].
+pub(crate) fn linearise(
+    m: &Compliant,
+    setup: &Setup,
+    poses: &[BodyPose],
+    lam: &[f64],
+    load: &Load,
+) -> (SVector<f64, LANES>, Tangent) {
+    let nb = m.bodies.len();
+    let n = m.unknowns(setup.rows());
+    let zero = Dual::<LANES>::new(0.0, [0.0; LANES]);
+    let mut dq = [zero; 6 * super::placed::MAX_BODIES];
+    for (k, d) in dq.iter_mut().enumerate().take(6 * nb) {
+        *d = Dual::variable(0.0, k);
+    }
+    let mut l = [zero; LANES];
+    for (k, v) in lam.iter().enumerate() {
+        l[k] = Dual::variable(*v, 6 * nb + k);
+    }
+    let mut out = [zero; LANES];
+    residual(
+        m,
+        &setup.extra,
+        poses,
+        &dq[..6 * nb],
+        &l[..n - 6 * nb],
+        load,
+        &mut out[..n],
+    );
+    let mut r = SVector::<f64, LANES>::zeros();
+    let mut a = Tangent::identity();
+    for i in 0..n {
+        r[i] = out[i].re;
+        for j in 0..n {
+            a[(i, j)] = out[i].eps[j];
+        }
+    }
+    (r, a)
+}
+
+/// Largest force (N), moment (N·mm) and row residuals.
+fn norms(nb: usize, n: usize, r: &SVector<f64, LANES>) -> (f64, f64, f64) {
+    let (mut f, mut mo, mut c) = (0.0f64, 0.0f64, 0.0f64);
+    for i in 0..n {
+        let v = r[i].abs();
+        if i < 6 * nb {
+            if i % 6 < 3 {
+                f = f.max(v);
+            } else {
+                mo = mo.max(v);
+            }
+        } else {
+            c = c.max(v);
+        }
+    }
+    (f, mo, c)
+}
+
+impl Compliant {
+    /// The design state for `setup` under `load` (the corner load with the
+    /// wheel free; none with the patch held, whose pad then carries it):
+    /// design poses and the joint reactions that balance them.
+    pub fn start(&self, setup: &Setup, load: &Load) -> Equilibrium {
+        let poses = self.design_poses();
+        let mut lambda = vec![0.0; self.rows + setup.rows()];
+        // The joint reactions at design: solve the wrench balance for λ
+        // (least squares, exact at the preloaded design).
+        let nb = self.bodies.len();
+        let n = self.unknowns(setup.rows());
+        let (r, a) = linearise(self, setup, &poses, &lambda, load);
+        let j = a.view((0, 6 * nb), (6 * nb, n - 6 * nb)).clone_owned();
+        let b = -r.rows(0, 6 * nb).clone_owned();
+        if let Ok(sol) = j.svd(true, true).solve(&b, 1e-12) {
+            for (k, v) in sol.iter().enumerate() {
+                lambda[k] = *v;
+            }
+        }
+        Equilibrium {
+            poses,
+            lambda,
+            iterations: 0,
+        }
+    }
+
+    /// The equilibrium under `load` in `setup`, by Newton from `from`.
+    pub fn solve(
+        &self,
+        setup: &Setup,
+        load: &Load,
+        from: &Equilibrium,
+    ) -> Result<Equilibrium, ComplianceError> {
+        let nb = self.bodies.len();
+        let n = self.unknowns(setup.rows());
+        let mut eq = from.clone();
+        let mut last_step = f64::INFINITY;
+        for it in 0..50 {
+            let (r, a) = linearise(self, setup, &eq.poses, &eq.lambda, load);
+            let (f, mo, c) = norms(nb, n, &r);
+            if !(f.is_finite() && mo.is_finite() && c.is_finite()) {
+                break;
+            }
+            let held = c <= 1e-9;
+            if held && ((f <= 1e-6 && mo <= 1e-3) || last_step <= 1e-10) {
+                eq.iterations = it;
+                return Ok(eq);
+            }
+            let Some(dx) = a.lu().solve(&-r) else {
+                return Err(ComplianceError::Singular(self.describe(setup, load, &eq)));
+            };
+            let (mut tmax, mut rmax) = (0.0f64, 0.0f64);
+            for b in 0..nb {
+                for i in 0..3 {
+                    tmax = tmax.max(dx[6 * b + i].abs());
+                    rmax = rmax.max(dx[6 * b + 3 + i].abs());
+                }
+            }
+            let s = 1.0f64
+                .min(20.0 / tmax.max(1e-300))
+                .min(0.1 / rmax.max(1e-300));
+            for (b, p) in eq.poses.iter_mut().enumerate() {
+                p.centre += Vector3::new(dx[6 * b], dx[6 * b + 1], dx[6 * b + 2]) * s;
+                let w = Vector3::new(dx[6 * b + 3], dx[6 * b + 4], dx[6 * b + 5]) * s;
+                p.rot = cayley(&w) * p.rot;
+                p.theta = log(&p.rot);
+            }
+            for (k, l) in eq.lambda.iter_mut().enumerate() {
+                *l += dx[6 * nb + k] * s;
+            }
+            // A point 1 m from a body's centre moves by |φ|·1e3 mm.
+            last_step = (tmax + rmax * 1e3) * s;
+        }
+        Err(ComplianceError::NoEquilibrium(
+            self.describe(setup, load, from),
+        ))
+    }
+
+    /// A load case and the last equilibrium, for an error.
+    fn describe(&self, setup: &Setup, load: &Load, last: &Equilibrium) -> String {
+        let wc = last.poses[0].centre;
+        format!(
+            "{} rig{}, load: patch force [{:.1}, {:.1}, {:.1}] N, wheel-centre force [{:.1}, {:.1}, {:.1}] N, couple {:.1} N·m; last equilibrium: wheel centre at [{:.3}, {:.3}, {:.3}] mm",
+            setup.rig.name(),
+            setup.travel.map(|t| format!(" at travel {t} mm")).unwrap_or_default(),
+            load.patch.x, load.patch.y, load.patch.z,
+            load.centre.x, load.centre.y, load.centre.z,
+            load.couple / 1e3,
+            wc.x, wc.y, wc.z
+        )
+    }
+}

@@ -1,0 +1,234 @@
+//! The K&C outputs of a corner: what the knuckle does per unit load, as
+//! derivatives at the loaded design (the implicit function theorem on the
+//! equilibrium: ∂r/∂x·dx = −∂r/∂F, with the Newton tangent), in each rig
+//! condition.
+//!
+//! Names after Adams/Car's K&C where it has them; signs: toe + toe-in,
+//! camber + top outboard (ISO 8855:2011 §7.1.6, §7.1.16); forces along the
+//! geometry frame's axes, except braking (along −forward at the patch) and
+//! traction (along +forward at the wheel centre), both per kN of their
+//! magnitude.
+//!
+//! * `lateral_toe`, `lateral_camber` (deg/kN): a force at the patch along
+//!   the frame's +y;
+//! * `aligning_torque_toe` (deg/kN·m): a couple about the vertical, +
+//!   counter-clockwise seen from above;
+//! * `braking_toe`, `traction_toe` (deg/kN);
+//! * `longitudinal_compliance` (mm/kN): the wheel centre's forward motion
+//!   per kN forward at the wheel centre;
+//! * `wheel_centre_rate` (N/mm, frame x, y, z): the force at the wheel
+//!   centre along an axis per mm of the wheel centre along it;
+//! * `wheel_rate` (N/mm, wheel free): the vertical force at the patch per
+//!   mm of vertical wheel-centre motion; `ride_rate`: that in series with
+//!   the tyre's vertical rate, k_w·k_t/(k_w + k_t).
+
+use super::equilibrium::{linearise, residual, Equilibrium, Rig, Setup, LANES};
+use super::error::ComplianceError;
+use super::load::Load;
+use super::placed::{On, Placed};
+use super::Compliant;
+use crate::math::{Dual, Real};
+use crate::metrics::wheel;
+use nalgebra::{SVector, Vector3};
+
+/// What the knuckle's pose reads: toe and camber (rad), wheel centre (mm).
+pub fn read<S: Real>(m: &Compliant, pl: &Placed<S>) -> [S; 5] {
+    let a = pl.direction(On::Body(0), &m.spin_axis);
+    let c = pl.point(On::Body(0), &m.at.centre);
+    [
+        wheel::toe(&m.axes, &a),
+        wheel::camber(&m.axes, &a),
+        c.x,
+        c.y,
+        c.z,
+    ]
+}
+
+/// The readout of an equilibrium: toe and camber in degrees, wheel centre
+/// in mm, the spring force in N.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Readout {
+    pub toe: f64,
+    pub camber: f64,
+    pub centre: [f64; 3],
+    pub spring_force: f64,
+}
+
+impl Compliant {
+    pub fn readout(&self, eq: &Equilibrium) -> Readout {
+        let dq = vec![0.0; 6 * self.bodies.len()];
+        let pl = Placed::<f64>::new(&self.origins, &eq.poses, &dq);
+        let r = read(self, &pl);
+        let spring_force = self
+            .parts
+            .iter()
+            .find_map(|p| match p {
+                super::Part::Coil(c) => Some(c.force(&pl)),
+                _ => None,
+            })
+            .unwrap_or(0.0);
+        Readout {
+            toe: r[0].to_degrees(),
+            camber: r[1].to_degrees(),
+            centre: [r[2], r[3], r[4]],
+            spring_force,
+        }
+    }
+
+    /// The load the rig starts from: the corner load at the patch with the
+    /// wheel free; none with the patch held (its pad carries it).
+    pub fn base_load(&self, rig: Rig) -> Load {
+        match rig {
+            Rig::WheelFree => self.corner(),
+            Rig::PatchHeld => Load::default(),
+        }
+    }
+
+    /// d(readout)/d(load) at the equilibrium `eq` of `setup` under `load`,
+    /// for each of `units` (toe, camber in rad; wheel centre in mm; per N
+    /// or per N·mm).
+    pub fn derivatives(
+        &self,
+        setup: &Setup,
+        load: &Load,
+        eq: &Equilibrium,
+        units: &[Load],
+    ) -> Result<Vec<[f64; 5]>, ComplianceError> {
+        let nb = self.bodies.len();
+        let n = self.unknowns(setup.rows());
+        let (_, a) = linearise(self, setup, &eq.poses, &eq.lambda, load);
+        let lu = a.lu();
+        // Readout gradient along the knuckle's six increments.
+        let mut dq = vec![Dual::<6>::new(0.0, [0.0; 6]); 6 * nb];
+        for (k, d) in dq.iter_mut().enumerate().take(6) {
+            *d = Dual::variable(0.0, k);
+        }
+        let pl = Placed::new(&self.origins, &eq.poses, &dq);
+        let g = read(self, &pl);
+        let base = self.residual_of(setup, eq, load, n);
+        let mut out = Vec::with_capacity(units.len());
+        for u in units {
+            let r = self.residual_of(setup, eq, &load.plus(u), n);
+            let b: SVector<f64, LANES> = base - r;
+            let dx = lu.solve(&b).ok_or_else(|| {
+                ComplianceError::Singular(format!("{} rig at its loaded design", setup.rig.name()))
+            })?;
+            let mut d = [0.0; 5];
+            for (i, gi) in g.iter().enumerate() {
+                d[i] = (0..6).map(|k| gi.eps[k] * dx[k]).sum();
+            }
+            out.push(d);
+        }
+        Ok(out)
+    }
+
+    fn residual_of(
+        &self,
+        setup: &Setup,
+        eq: &Equilibrium,
+        load: &Load,
+        n: usize,
+    ) -> SVector<f64, LANES> {
+        let mut out = [0.0; LANES];
+        let dq = vec![0.0; 6 * self.bodies.len()];
+        residual(
+            self,
+            &setup.extra,
+            &eq.poses,
+            &dq,
+            &eq.lambda,
+            load,
+            &mut out[..n],
+        );
+        SVector::from(out)
+    }
+
+    /// The K&C outputs (module docs) in `rig`, at the loaded design.
+    pub fn compliances(&self, rig: Rig) -> Result<Compliances, ComplianceError> {
+        let setup = Setup::new(self, rig, None);
+        let load = self.base_load(rig);
+        let eq = self.solve(&setup, &load, &self.start(&setup, &load))?;
+        let f = self.axes.forward;
+        let z = self.axes.up;
+        let at_patch = |v: Vector3<f64>| Load {
+            patch: v,
+            ..Load::default()
+        };
+        let at_centre = |v: Vector3<f64>| Load {
+            centre: v,
+            ..Load::default()
+        };
+        let units = [
+            at_patch(Vector3::y()),
+            Load {
+                couple: 1.0,
+                ..Load::default()
+            },
+            at_patch(-f),
+            at_centre(f),
+            at_centre(Vector3::x()),
+            at_centre(Vector3::y()),
+            at_centre(Vector3::z()),
+            at_patch(z),
+        ];
+        let d = self.derivatives(&setup, &load, &eq, &units)?;
+        let deg_per_kn = |v: f64| v.to_degrees() * 1e3;
+        let along = |d: &[f64; 5], v: &Vector3<f64>| d[2] * v.x + d[3] * v.y + d[4] * v.z;
+        let rate = |d: &[f64; 5], v: &Vector3<f64>| {
+            let x = along(d, v);
+            (x.abs() > 1e-300).then(|| 1.0 / x)
+        };
+        let wheel_rate = match rig {
+            Rig::WheelFree => rate(&d[7], &z),
+            Rig::PatchHeld => None,
+        };
+        let ride_rate = match (wheel_rate, self.tyre_vertical_rate) {
+            (Some(w), Some(t)) => Some(w * t / (w + t)),
+            _ => None,
+        };
+        Ok(Compliances {
+            rig,
+            lateral_toe: deg_per_kn(d[0][0]),
+            lateral_camber: deg_per_kn(d[0][1]),
+            aligning_torque_toe: d[1][0].to_degrees() * 1e6,
+            braking_toe: deg_per_kn(d[2][0]),
+            traction_toe: deg_per_kn(d[3][0]),
+            longitudinal_compliance: along(&d[3], &f) * 1e3,
+            wheel_centre_rate: [
+                rate(&d[4], &Vector3::x()),
+                rate(&d[5], &Vector3::y()),
+                rate(&d[6], &Vector3::z()),
+            ],
+            wheel_rate,
+            ride_rate,
+            iterations: eq.iterations,
+        })
+    }
+}
+
+/// The K&C outputs in one rig condition (module docs for each).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Compliances {
+    pub rig: Rig,
+    /// deg/kN.
+    pub lateral_toe: f64,
+    /// deg/kN.
+    pub lateral_camber: f64,
+    /// deg/(kN·m).
+    pub aligning_torque_toe: f64,
+    /// deg/kN.
+    pub braking_toe: f64,
+    /// deg/kN.
+    pub traction_toe: f64,
+    /// mm/kN.
+    pub longitudinal_compliance: f64,
+    /// N/mm along x, y, z (none where the rig holds that motion).
+    pub wheel_centre_rate: [Option<f64>; 3],
+    /// N/mm (wheel free).
+    pub wheel_rate: Option<f64>,
+    /// N/mm (wheel free, with a tyre rate).
+    pub ride_rate: Option<f64>,
+    /// Newton steps from the design (0: the preload holds it).
+    #[serde(skip)]
+    pub iterations: usize,
+}

@@ -1,0 +1,464 @@
+//! A compliant model of a corner: its bodies and elements, built from a
+//! geometry and the compliance data, with the preloads that hold the
+//! design under the corner load.
+//!
+//! Bodies: the knuckle (0) and one body per arm of the geometry. Elements:
+//! a ball joint at each arm's outer joint; at each arm's chassis side the
+//! bushings given for it, or a rigid hinge on its two pivots when none is;
+//! every other link a rigid rod (the rack at its design position); the
+//! spring between its point (on an arm or the knuckle) and its seat.
+//!
+//! Preloads: the design is an equilibrium under the corner load (the
+//! vertical force at the contact patch). Of every set of element forces
+//! that balances it, hpopt takes the one of least complementary energy
+//! Σ f_i²/(2k_i) — the forces a linear elastic structure would carry, and
+//! the only one when the structure is statically determinate (the
+//! HMMWV's: 18 equations, 1 spring + 10 bushing axes + 7 joint rows).
+
+use super::error::ComplianceError;
+use super::load::{Load, LoadPoints};
+use super::placed::{BodyPose, On, MAX_BODIES};
+use super::{Ball, Bushing, Coil, Hinge, Part, Rod};
+use crate::conventions::CornerAxes;
+use crate::geometry::{Geometry, SpringMount};
+use crate::mechanism::{PointId, Role};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+
+/// Where a bushing sits on its arm.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BushingAt {
+    /// The midpoint of the arm's two pivots (Chrono's one bushing per arm).
+    Midpoint,
+    /// At one of the arm's pivots (one bushing per pivot).
+    Pivot(String),
+}
+
+/// The frame a bushing's stiffnesses are given in.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BushingFrame {
+    /// Chrono's: z along the pivot axis front → back, y normal to the arm
+    /// plane ([`super::bushing::chrono_frame`]).
+    Chrono,
+    /// Given axes z and y (y made normal to z), x = y × z.
+    Axes { z: Vector3<f64>, y: Vector3<f64> },
+}
+
+/// One bushing, as given.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct BushingSpec {
+    pub arm: String,
+    pub at: BushingAt,
+    pub frame: BushingFrame,
+    /// N/mm along x, y, z.
+    pub translational: [f64; 3],
+    /// N·mm/rad about x, y, z.
+    pub rotational: [f64; 3],
+}
+
+/// The compliance data of a corner.
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
+pub struct ComplianceSpec {
+    pub bushings: Vec<BushingSpec>,
+    /// Tyre vertical rate, N/mm (for the ride rate).
+    pub tyre_vertical_rate: Option<f64>,
+}
+
+/// A body of the model.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct CompliantBody {
+    pub name: String,
+    /// Design reference point (the wheel centre for the knuckle, the mean
+    /// of an arm's points).
+    pub origin: Vector3<f64>,
+}
+
+/// Bodies, elements and preloads.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Compliant {
+    pub bodies: Vec<CompliantBody>,
+    pub parts: Vec<Part>,
+    /// Constraint rows of the rigid parts.
+    pub rows: usize,
+    pub at: LoadPoints,
+    #[serde(skip)]
+    pub axes: CornerAxes,
+    /// Outward unit spin axis at design.
+    pub spin_axis: Vector3<f64>,
+    /// N, the vertical force at the patch the design stands under.
+    pub corner_load: f64,
+    pub tyre_vertical_rate: Option<f64>,
+    pub(crate) origins: Vec<Vector3<f64>>,
+}
+
+impl Compliant {
+    /// The model of `geo` with `spec`'s bushings, preloaded.
+    pub fn new(geo: &Geometry, spec: &ComplianceSpec) -> Result<Compliant, ComplianceError> {
+        let unsupported = |what: &str| ComplianceError::Unsupported(what.to_string());
+        if geo.strut().is_some() {
+            return Err(unsupported("a MacPherson strut"));
+        }
+        if !geo.hinges().is_empty() {
+            return Err(unsupported("a trailing-arm hinge"));
+        }
+        if !geo.rockers().is_empty() || !geo.pushrods().is_empty() {
+            return Err(unsupported("a rocker or pushrod"));
+        }
+        if geo.arms().len() + 1 > MAX_BODIES {
+            return Err(unsupported("more than five arms"));
+        }
+        let roles = &geo.mechanism().roles;
+        let on_of = |id: PointId| -> Result<On, ComplianceError> {
+            match roles[id.index()] {
+                Role::Body | Role::Rack => Ok(On::Chassis),
+                Role::Knuckle => Ok(On::Body(0)),
+                Role::Arm(k) => Ok(On::Body(k + 1)),
+                _ => Err(unsupported(&format!(
+                    "point `{}` on a moving part",
+                    geo.point_name(id)
+                ))),
+            }
+        };
+        let up = geo.axes().up;
+        let centre = geo.wheel_centre();
+        let at = LoadPoints {
+            centre,
+            patch: centre - up * geo.wheel().radius,
+            up,
+        };
+        let mut bodies = vec![CompliantBody {
+            name: "knuckle".into(),
+            origin: centre,
+        }];
+        let mut parts = Vec::new();
+        let mut in_arm = vec![false; geo.rods().len()];
+        for (k, arm) in geo.arms().iter().enumerate() {
+            let b = k + 1;
+            let mut pts = vec![
+                geo.point(arm.pivots[0]),
+                geo.point(arm.pivots[1]),
+                geo.point(arm.outer),
+            ];
+            pts.extend(arm.points.iter().map(|&p| geo.point(p)));
+            let origin = pts.iter().sum::<Vector3<f64>>() / pts.len() as f64;
+            bodies.push(CompliantBody {
+                name: arm.name.clone(),
+                origin,
+            });
+            for r in arm.rods {
+                in_arm[r] = true;
+            }
+            parts.push(Part::Ball(Ball {
+                name: format!("{} ball joint", arm.name),
+                point: geo.point(arm.outer),
+                sides: [On::Body(b), On::Body(0)],
+            }));
+            let front = geo.point(arm.pivots[0]);
+            let back = geo.point(arm.pivots[1]);
+            let mine: Vec<&BushingSpec> =
+                spec.bushings.iter().filter(|s| s.arm == arm.name).collect();
+            if mine.is_empty() {
+                parts.push(Part::Hinge(Hinge::new(
+                    &format!("{} hinge", arm.name),
+                    b,
+                    front,
+                    back,
+                )));
+            }
+            for s in mine {
+                parts.push(Part::Bushing(bushing_of(geo, arm, b, s, front, back)?));
+            }
+        }
+        for s in &spec.bushings {
+            if !geo.arms().iter().any(|a| a.name == s.arm) {
+                let names: Vec<&str> = geo.arms().iter().map(|a| a.name.as_str()).collect();
+                return Err(ComplianceError::Input(format!(
+                    "bushing on arm `{}`: the geometry has no such arm; its arms: {}",
+                    s.arm,
+                    if names.is_empty() {
+                        "none".to_string()
+                    } else {
+                        names.join(", ")
+                    }
+                )));
+            }
+        }
+        for (r, rod) in geo.rods().iter().enumerate() {
+            if !in_arm[r] {
+                parts.push(Part::Rod(Rod::new(
+                    &rod.name,
+                    (on_of(rod.chassis)?, geo.point(rod.chassis)),
+                    (on_of(rod.knuckle)?, geo.point(rod.knuckle)),
+                )));
+            }
+        }
+        let spring = geo.spring().ok_or_else(|| {
+            ComplianceError::Input("the geometry has no [spring] table; K&C needs the spring (point, body, rate, corner_load)".into())
+        })?;
+        let (point, seat) = match spring.mount {
+            SpringMount::Point { point, seat } => (point, seat),
+            _ => return Err(unsupported("a spring on a rod fraction or the strut (give it on a point of an arm or the knuckle)")),
+        };
+        let rate = spring.rate.ok_or_else(|| {
+            ComplianceError::Input(
+                "[spring] rate is missing: K&C needs the spring rate in N/mm".into(),
+            )
+        })?;
+        let corner_load = spring.corner_load.ok_or_else(|| {
+            ComplianceError::Input(
+                "[spring] corner_load is missing: K&C needs the wheel load at design, N".into(),
+            )
+        })?;
+        if !(rate > 0.0 && rate.is_finite()) {
+            return Err(ComplianceError::Input(format!(
+                "[spring] rate = {rate}: expected a positive finite N/mm"
+            )));
+        }
+        let ends = [
+            (on_of(point)?, geo.point(point)),
+            (on_of(seat)?, geo.point(seat)),
+        ];
+        parts.push(Part::Coil(Coil {
+            name: "spring".into(),
+            length: (ends[0].1 - ends[1].1).norm(),
+            ends,
+            rate,
+            preload: 0.0,
+        }));
+        if let Some(t) = spec.tyre_vertical_rate {
+            if !(t > 0.0 && t.is_finite()) {
+                return Err(ComplianceError::Input(format!(
+                    "[tyre] vertical_rate = {t}: expected a positive finite N/mm"
+                )));
+            }
+        }
+        let rows = parts.iter().map(Part::rows).sum();
+        let origins = bodies.iter().map(|b| b.origin).collect();
+        let mut m = Compliant {
+            bodies,
+            parts,
+            rows,
+            at,
+            axes: *geo.axes(),
+            spin_axis: geo.spin_axis(),
+            corner_load,
+            tyre_vertical_rate: spec.tyre_vertical_rate,
+            origins,
+        };
+        if m.unknowns(0) > super::equilibrium::LANES {
+            return Err(unsupported(&format!(
+                "{} unknowns (at most {})",
+                m.unknowns(0),
+                super::equilibrium::LANES
+            )));
+        }
+        m.preload()?;
+        Ok(m)
+    }
+
+    /// Unknowns of the equilibrium with `extra` rows more: six per body and
+    /// one per constraint row.
+    pub fn unknowns(&self, extra: usize) -> usize {
+        6 * self.bodies.len() + self.rows + extra
+    }
+
+    /// The design poses.
+    pub fn design_poses(&self) -> Vec<BodyPose> {
+        self.origins.iter().map(|&o| BodyPose::design(o)).collect()
+    }
+
+    /// The corner load: its vertical force at the patch.
+    pub fn corner(&self) -> Load {
+        Load {
+            patch: self.at.up * self.corner_load,
+            ..Load::default()
+        }
+    }
+
+    /// Solves the preloads (module docs) and sets them.
+    fn preload(&mut self) -> Result<(), ComplianceError> {
+        let nb = self.bodies.len();
+        let poses = self.design_poses();
+        let base = self.wrenches(&poses, &vec![0.0; self.rows], &self.corner());
+        // Preload slots: (part, axis, compliance 1/k).
+        let mut slots = Vec::new();
+        for (i, p) in self.parts.iter().enumerate() {
+            match p {
+                Part::Coil(c) => slots.push((i, 0, 1.0 / c.rate)),
+                Part::Bushing(b) => {
+                    for k in 0..6 {
+                        if b.stiffness(k) > 0.0 {
+                            slots.push((i, k, 1.0 / b.stiffness(k)));
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+        let (np, m, ne) = (slots.len(), self.rows, 6 * nb);
+        let mut g = DMatrix::zeros(ne, np + m);
+        for (j, &(i, k, _)) in slots.iter().enumerate() {
+            let mut probe = self.clone();
+            set_preload(&mut probe.parts[i], k, 1.0);
+            let w = probe.wrenches(&poses, &vec![0.0; m], &Load::default());
+            g.set_column(j, &DVector::from_vec(w));
+        }
+        let none = Load::default();
+        for r in 0..m {
+            let mut lam = vec![0.0; m];
+            lam[r] = 1.0;
+            g.set_column(
+                np + r,
+                &DVector::from_vec(self.wrenches(&poses, &lam, &none)),
+            );
+        }
+        // min ½Σ w_j y_j² (w = 1/k on preloads, 0 on multipliers) s.t. G y = −base.
+        let n = np + m + ne;
+        let mut kkt = DMatrix::zeros(n, n);
+        for (j, s) in slots.iter().enumerate() {
+            kkt[(j, j)] = s.2;
+        }
+        kkt.view_mut((np + m, 0), (ne, np + m)).copy_from(&g);
+        kkt.view_mut((0, np + m), (np + m, ne))
+            .copy_from(&g.transpose());
+        let mut rhs = DVector::zeros(n);
+        for e in 0..ne {
+            rhs[np + m + e] = -base[e];
+        }
+        let scale = self.corner_load.abs().max(1.0);
+        let y = kkt
+            .clone()
+            .lu()
+            .solve(&rhs)
+            .filter(|y| y.iter().all(|v| v.is_finite()));
+        let ok = y.as_ref().map(|y| {
+            let r = &g * y.rows(0, np + m) + DVector::from_vec(base.clone());
+            r.amax() <= 1e-6 * scale * 1e3
+        });
+        let Some(y) = y.filter(|_| ok == Some(true)) else {
+            return Err(ComplianceError::CannotStand(self.free_motion(&g)));
+        };
+        for (j, &(i, k, _)) in slots.iter().enumerate() {
+            set_preload(&mut self.parts[i], k, y[j]);
+        }
+        Ok(())
+    }
+
+    /// Which body moves freely when G (wrenches of the element forces) lacks
+    /// rank: the body with the largest share of a wrench no force makes.
+    fn free_motion(&self, g: &DMatrix<f64>) -> String {
+        let svd = g.transpose().svd(false, true);
+        let (k, _) =
+            svd.singular_values
+                .iter()
+                .enumerate()
+                .fold(
+                    (0, f64::INFINITY),
+                    |a, (i, &s)| if s < a.1 { (i, s) } else { a },
+                );
+        let dir = svd
+            .v_t
+            .as_ref()
+            .map(|v| v.row(k).transpose())
+            .unwrap_or_else(|| DVector::zeros(g.nrows()));
+        let (i, _) =
+            dir.iter().enumerate().fold(
+                (0, 0.0),
+                |a, (i, &v)| if v.abs() > a.1 { (i, v.abs()) } else { a },
+            );
+        let axis = [
+            "x",
+            "y",
+            "z",
+            "rotation about x",
+            "rotation about y",
+            "rotation about z",
+        ][i % 6];
+        format!(
+            "no element holds the {} along {axis} under the corner load (a bushing with every axis free, or a spring missing); give that motion a stiffness",
+            self.bodies[i / 6].name
+        )
+    }
+
+    /// The body wrench sums at `poses` (f64) with multipliers `lam`.
+    pub(crate) fn wrenches(&self, poses: &[BodyPose], lam: &[f64], load: &Load) -> Vec<f64> {
+        let n = self.unknowns(0);
+        let mut out = vec![0.0; n];
+        let dq = vec![0.0; 6 * self.bodies.len()];
+        super::equilibrium::residual(self, &[], poses, &dq, lam, load, &mut out);
+        out.truncate(6 * self.bodies.len());
+        out
+    }
+}
+
+fn set_preload(p: &mut Part, k: usize, v: f64) {
+    match p {
+        Part::Coil(c) => c.preload = v,
+        Part::Bushing(b) => b.preload[k] = v,
+        _ => {}
+    }
+}
+
+fn bushing_of(
+    geo: &Geometry,
+    arm: &crate::mechanism::Arm,
+    body: usize,
+    s: &BushingSpec,
+    front: Vector3<f64>,
+    back: Vector3<f64>,
+) -> Result<Bushing, ComplianceError> {
+    let name = match &s.at {
+        BushingAt::Midpoint => format!("{} bushing", arm.name),
+        BushingAt::Pivot(p) => format!("{} bushing at {p}", arm.name),
+    };
+    for (k, v) in s.translational.iter().chain(&s.rotational).enumerate() {
+        if !(v.is_finite() && *v >= 0.0) {
+            let what = if k < 3 { "translational" } else { "rotational" };
+            return Err(ComplianceError::Input(format!(
+                "{name}: {what} stiffness {} = {v}: expected a finite value ≥ 0 (0 leaves the axis free)",
+                ["x", "y", "z"][k % 3]
+            )));
+        }
+    }
+    let point = match &s.at {
+        BushingAt::Midpoint => (front + back) * 0.5,
+        BushingAt::Pivot(p) => {
+            let id = arm
+                .pivots
+                .iter()
+                .find(|&&id| geo.point_name(id) == p)
+                .ok_or_else(|| {
+                    ComplianceError::Input(format!(
+                        "{name}: `{p}` is not a pivot of `{}`; its pivots: {}, {}",
+                        arm.name,
+                        geo.point_name(arm.pivots[0]),
+                        geo.point_name(arm.pivots[1])
+                    ))
+                })?;
+            geo.point(*id)
+        }
+    };
+    let axes = match &s.frame {
+        BushingFrame::Chrono => super::bushing::chrono_frame(&front, &back, &geo.point(arm.outer)),
+        BushingFrame::Axes { z, y } => {
+            let z = z.normalize();
+            let y = (y - z * y.dot(&z)).normalize();
+            if !(z.iter().chain(y.iter()).all(|v| v.is_finite())) {
+                return Err(ComplianceError::Input(format!(
+                    "{name}: its axes z and y must be non-zero and not parallel"
+                )));
+            }
+            Matrix3::from_columns(&[y.cross(&z), y, z])
+        }
+    };
+    Ok(Bushing {
+        name,
+        body,
+        point,
+        axes,
+        translational: s.translational,
+        rotational: s.rotational,
+        preload: [0.0; 6],
+    })
+}

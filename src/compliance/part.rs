@@ -1,0 +1,66 @@
+//! Every element kind of a compliant model, dispatched in one place: the
+//! rigid joints ([`Ball`], [`Rod`], [`Hinge`], [`Height`]) with their
+//! constraint rows and reactions, and the compliant elements ([`Bushing`],
+//! [`Coil`]) with their wrenches and energy.
+
+use super::placed::{Placed, Wrenches};
+use super::{Ball, Bushing, Coil, Height, Hinge, Rod};
+use crate::math::Real;
+
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Part {
+    Ball(Ball),
+    Rod(Rod),
+    Hinge(Hinge),
+    Height(Height),
+    Bushing(Bushing),
+    Coil(Coil),
+}
+
+impl Part {
+    /// Its constraint rows (0 for a compliant element).
+    pub fn rows(&self) -> usize {
+        match self {
+            Part::Ball(_) => Ball::ROWS,
+            Part::Rod(_) => Rod::ROWS,
+            Part::Hinge(_) => Hinge::ROWS,
+            Part::Height(_) => Height::ROWS,
+            Part::Bushing(_) | Part::Coil(_) => 0,
+        }
+    }
+
+    pub fn name(&self) -> &str {
+        match self {
+            Part::Ball(p) => &p.name,
+            Part::Rod(p) => &p.name,
+            Part::Hinge(p) => &p.name,
+            Part::Height(p) => &p.name,
+            Part::Bushing(p) => &p.name,
+            Part::Coil(p) => &p.name,
+        }
+    }
+
+    /// Adds its wrenches (a rigid joint's reactions for the multipliers
+    /// `lam`) and writes its constraint rows.
+    #[inline]
+    pub fn add<S: Real>(&self, pl: &Placed<S>, lam: &[S], w: &mut Wrenches<S>, rows: &mut [S]) {
+        match self {
+            Part::Ball(p) => p.add(pl, lam, w, rows),
+            Part::Rod(p) => p.add(pl, lam, w, rows),
+            Part::Hinge(p) => p.add(pl, lam, w, rows),
+            Part::Height(p) => p.add(pl, lam, w, rows),
+            Part::Bushing(p) => p.add(pl, w),
+            Part::Coil(p) => p.add(pl, w),
+        }
+    }
+
+    /// The stored energy, N·mm (0 for a rigid joint).
+    pub fn energy(&self, pl: &Placed<f64>) -> f64 {
+        match self {
+            Part::Bushing(p) => p.energy(pl),
+            Part::Coil(p) => p.energy(pl),
+            _ => 0.0,
+        }
+    }
+}
