@@ -11,11 +11,13 @@
 //! so the convergence stays quadratic) and limits a step to 20 mm and
 //! 0.1 rad.
 //!
-//! Converged when every force residual ≤ 1e-6 N, every moment ≤ 1e-3 N·mm
-//! and every constraint row ≤ 1e-9 mm, or — when the stiffnesses are so
-//! large that the rounding of the positions alone exceeds that force (the
-//! rigid limit: 7e10 N/mm × 1e-13 mm) — when a step moves no point by more
-//! than 1e-10 mm with the rows held. At most 50 iterations.
+//! Converged when every constraint row is ≤ 1e-9 mm and either the residual
+//! is already ≤ 1e-8 N and 1e-5 N·mm, or a Newton step (applied) moved no
+//! point within 1 m of its body's centre by more than 1e-9 mm — the error
+//! left is then of the order of the next step, ~1e-18 mm by the quadratic
+//! convergence, and the force residual is at its rounding floor (for the
+//! stiffest bushings, 7e10 N/mm × 1e-13 mm of position rounding ≈ 0.01 N;
+//! [`Equilibrium::residual`] says what it was). At most 50 steps.
 //!
 //! Rig conditions: the wheel free (the loads alone on the knuckle) or the
 //! patch height held (a rigid vertical support under the contact point, as
@@ -97,7 +99,10 @@ pub struct Equilibrium {
     pub poses: Vec<BodyPose>,
     /// Multipliers: the model's rows, then the setup's.
     pub lambda: Vec<f64>,
+    /// Newton steps taken.
     pub iterations: usize,
+    /// The largest force residual (N) before the last step.
+    pub residual: f64,
 }
 
 /// The residual (module docs) at the poses moved by `dq`, generic.
@@ -213,6 +218,7 @@ impl Compliant {
             poses,
             lambda,
             iterations: 0,
+            residual: f64::NAN,
         }
     }
 
@@ -226,15 +232,14 @@ impl Compliant {
         let nb = self.bodies.len();
         let n = self.unknowns(setup.rows());
         let mut eq = from.clone();
-        let mut last_step = f64::INFINITY;
         for it in 0..50 {
             let (r, a) = linearise(self, setup, &eq.poses, &eq.lambda, load);
             let (f, mo, c) = norms(nb, n, &r);
             if !(f.is_finite() && mo.is_finite() && c.is_finite()) {
                 break;
             }
-            let held = c <= 1e-9;
-            if held && ((f <= 1e-6 && mo <= 1e-3) || last_step <= 1e-10) {
+            eq.residual = f;
+            if c <= 1e-9 && f <= 1e-8 && mo <= 1e-5 {
                 eq.iterations = it;
                 return Ok(eq);
             }
@@ -261,7 +266,10 @@ impl Compliant {
                 *l += dx[6 * nb + k] * s;
             }
             // A point 1 m from a body's centre moves by |φ|·1e3 mm.
-            last_step = (tmax + rmax * 1e3) * s;
+            if c <= 1e-9 && s == 1.0 && tmax + rmax * 1e3 <= 1e-9 {
+                eq.iterations = it + 1;
+                return Ok(eq);
+            }
         }
         Err(ComplianceError::NoEquilibrium(
             self.describe(setup, load, from),

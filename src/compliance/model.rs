@@ -345,40 +345,23 @@ impl Compliant {
         Ok(())
     }
 
-    /// Which body moves freely when G (wrenches of the element forces) lacks
-    /// rank: the body with the largest share of a wrench no force makes.
+    /// Which body moves freely when G (the wrenches of the element forces)
+    /// lacks rank: the first whose six rows the forces do not span.
     fn free_motion(&self, g: &DMatrix<f64>) -> String {
-        let svd = g.transpose().svd(false, true);
-        let (k, _) =
-            svd.singular_values
-                .iter()
-                .enumerate()
-                .fold(
-                    (0, f64::INFINITY),
-                    |a, (i, &s)| if s < a.1 { (i, s) } else { a },
+        for (b, body) in self.bodies.iter().enumerate() {
+            let block = g.rows(6 * b, 6).clone_owned();
+            let sv = block.singular_values();
+            let top = sv.iter().fold(0.0f64, |m, v| m.max(*v));
+            let rank = sv.iter().filter(|v| **v > 1e-9 * top).count();
+            if rank < 6 {
+                return format!(
+                    "no element holds {} of the {}'s six motions (a bushing with every axis free, or a spring missing); give it a stiffness or a joint",
+                    6 - rank,
+                    body.name
                 );
-        let dir = svd
-            .v_t
-            .as_ref()
-            .map(|v| v.row(k).transpose())
-            .unwrap_or_else(|| DVector::zeros(g.nrows()));
-        let (i, _) =
-            dir.iter().enumerate().fold(
-                (0, 0.0),
-                |a, (i, &v)| if v.abs() > a.1 { (i, v.abs()) } else { a },
-            );
-        let axis = [
-            "x",
-            "y",
-            "z",
-            "rotation about x",
-            "rotation about y",
-            "rotation about z",
-        ][i % 6];
-        format!(
-            "no element holds the {} along {axis} under the corner load (a bushing with every axis free, or a spring missing); give that motion a stiffness",
-            self.bodies[i / 6].name
-        )
+            }
+        }
+        "the elements together leave a motion free (every body is held, but not all at once); check the bushings' free axes".into()
     }
 
     /// The body wrench sums at `poses` (f64) with multipliers `lam`.
