@@ -93,6 +93,22 @@ pub enum Command {
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
     },
+    /// Kinematics and compliance: the corner on its bushings under loads, like a K&C rig.
+    ///
+    /// Reads a K&C file (`geometry = …` and a [kc] table: bushings as
+    /// [[bushings]] or from Chrono's "Bushing Data", the tyre's vertical
+    /// rate, the load ranges; see configs/hmmwv_kc.toml), solves the
+    /// quasi-static equilibrium exactly (Newton, exact tangent) and writes
+    /// DIR/kc.csv (vertical, lateral, braking, traction and aligning tests,
+    /// wheel free and patch held), the compliances at the loaded design
+    /// (deg/kN, mm/kN, N/mm) in summary.json/md, plots and report.html.
+    Kc {
+        /// K&C file (TOML).
+        config: PathBuf,
+        /// Output folder [default: results/<name>/]; replaced whole.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+    },
     /// Import hard points from Adams/Car, Chrono or CSV as an hpopt geometry file.
     ///
     /// Reads an Adams/Car TeimOrbit file (.sub, .tpl, .asy: [UNITS],

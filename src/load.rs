@@ -30,6 +30,8 @@ pub enum Kind {
     BoundStudy,
     /// A tolerance file (`[[bands]]`).
     Tolerances,
+    /// A K&C file (`[kc]`).
+    Kc,
     /// A TOML file of none of these kinds.
     Unknown,
 }
@@ -41,6 +43,7 @@ impl Kind {
             Kind::Study => "a study file",
             Kind::BoundStudy => "a bound-study file",
             Kind::Tolerances => "a tolerance file",
+            Kind::Kc => "a K&C file",
             Kind::Unknown => "not an hpopt file",
         }
     }
@@ -92,6 +95,8 @@ fn kind_of_text(text: &str) -> Kind {
     };
     if table.contains_key("suspension") {
         Kind::Geometry
+    } else if table.contains_key("kc") {
+        Kind::Kc
     } else if table.contains_key("geometry") {
         Kind::Study
     } else if table.contains_key("study") {
@@ -192,6 +197,15 @@ fn geometry_of_kind(
             wanted,
             "give it with `hpopt tolerance GEOMETRY --tolerances FILE`".into(),
         )),
+        Kind::Kc => Err(wrong(
+            path,
+            Kind::Kc,
+            wanted,
+            format!(
+                "use `hpopt kc` on it; its geometry is {}",
+                named(path, "geometry").unwrap_or_else(|| "the file its `geometry` names".into())
+            ),
+        )),
         // Not a known kind: the geometry parser names what is wrong.
         Kind::Unknown => Ok(config::load_geometry(path)?),
     }
@@ -246,6 +260,14 @@ pub fn study(path: &Path) -> Result<StudyFile, LoadError> {
                 Kind::Tolerances,
                 "a study file",
                 "give it with `hpopt tolerance GEOMETRY --tolerances FILE`".into(),
+            ))
+        }
+        Kind::Kc => {
+            return Err(wrong(
+                path,
+                Kind::Kc,
+                "a study file",
+                "use `hpopt kc` on it".into(),
             ))
         }
     }
@@ -355,4 +377,87 @@ pub fn tolerances(path: &Path, gfile: &GeometryFile) -> Result<ToleranceFile, Lo
             "a tolerance file holds [[bands]] (and optionally [[specs]]); see configs/tolerances.toml".into(),
         )),
     }
+}
+
+/// A K&C file with everything it names: its geometry and its bushings
+/// (those of `bushings_from`, a Chrono suspension JSON, then the file's
+/// own `[[bushings]]`, which replace them arm by arm).
+#[derive(Debug, Clone)]
+pub struct KcInputs {
+    pub file: config::KcFile,
+    pub geometry: GeometryFile,
+    pub spec: crate::compliance::ComplianceSpec,
+    /// Every file read (no output may replace one).
+    pub inputs: Vec<PathBuf>,
+}
+
+/// Chrono's control arms and the arms `hpopt import` names for them.
+const CHRONO_ARMS: [(&str, &str); 2] = [
+    ("Lower Control Arm", "lower arm"),
+    ("Upper Control Arm", "upper arm"),
+];
+
+/// A K&C file (`[kc]`) and what it names.
+pub fn kc(path: &Path) -> Result<KcInputs, LoadError> {
+    match kind(path)? {
+        Kind::Kc | Kind::Unknown => {}
+        k => {
+            return Err(wrong(
+                path,
+                k,
+                "a K&C file",
+                "a K&C file names a geometry (`geometry = …`) and holds a [kc] table with its bushings; see configs/hmmwv_kc.toml".into(),
+            ))
+        }
+    }
+    let file = config::load_kc(path)?;
+    let raw_geometry = file.raw.geometry.clone();
+    let (geometry, mut inputs) = match geometry_and_inputs(&file.geometry_path) {
+        Ok(g) => g,
+        Err(LoadError::Config(e)) => {
+            return Err(named_by(path, "geometry", &raw_geometry, *e).into())
+        }
+        Err(e) => return Err(e),
+    };
+    inputs.insert(0, path.to_path_buf());
+    let mut bushings = Vec::new();
+    if let Some(from) = &file.bushings_from {
+        let text = read_text(from)?;
+        for b in import::chrono::bushing_data(from, &text)? {
+            let arm = CHRONO_ARMS.iter().find(|(c, _)| *c == b.body).map(|(_, a)| *a).ok_or_else(|| {
+                LoadError::from(ImportError::line(
+                    from,
+                    b.line,
+                    format!(
+                        "\"{}\" holds \"Bushing Data\" but is not a control arm hpopt maps (\"Lower Control Arm\", \"Upper Control Arm\"); give its bushing as [[bushings]] in {}",
+                        b.body,
+                        path.display()
+                    ),
+                ))
+            })?;
+            if file.bushings.iter().any(|s| s.arm == arm) {
+                continue;
+            }
+            let r = b.rotational * 1e3;
+            bushings.push(crate::compliance::BushingSpec {
+                arm: arm.to_string(),
+                at: crate::compliance::BushingAt::Midpoint,
+                frame: crate::compliance::BushingFrame::Chrono,
+                translational: [b.linear / 1e3; 3],
+                rotational: [r, r, b.dof_rotational * 1e3],
+            });
+        }
+        inputs.push(from.clone());
+    }
+    bushings.extend(file.bushings.iter().cloned());
+    let spec = crate::compliance::ComplianceSpec {
+        bushings,
+        tyre_vertical_rate: file.tyre_vertical_rate,
+    };
+    Ok(KcInputs {
+        file,
+        geometry,
+        spec,
+        inputs,
+    })
 }

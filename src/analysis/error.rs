@@ -53,6 +53,12 @@ pub enum AnalysisError {
         #[source]
         source: Box<ToleranceError>,
     },
+    #[error("{context}: {source}")]
+    Compliance {
+        context: String,
+        #[source]
+        source: Box<crate::compliance::ComplianceError>,
+    },
     #[error(transparent)]
     Cases(#[from] RunError),
     /// An option or a value given in code (the message names it).

@@ -12,11 +12,13 @@
 //!   hand relocation.
 //! * [`bound_study()`]: an optimisation over boxes and subsets, sharded.
 //! * [`tolerance()`]: linear and Monte Carlo tolerance analysis, sharded.
+//! * [`kc()`]: a K&C sequence on a compliant corner and its compliances.
 //! * [`shard`]: shard planning and the merge of shards' contents;
 //!   [`merge()`] reads shard folders and merges them.
 
 pub mod bound_study;
 mod error;
+pub mod kc;
 pub mod merge;
 mod posed;
 pub mod roll;
@@ -28,6 +30,7 @@ pub mod tolerance;
 
 pub use bound_study::{bound_study, BoundStudyOptions, BoundStudyOutput, BoundStudyResult};
 pub use error::AnalysisError;
+pub use kc::{kc, KcResult};
 pub use merge::{merge, Merged};
 pub use posed::Posed;
 pub use roll::{roll_sweep as roll, RollResult};

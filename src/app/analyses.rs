@@ -1,4 +1,4 @@
-//! `hpopt sweep`, `sensitivity`, `roll`, `run` and `relocate`.
+//! `hpopt sweep`, `sensitivity`, `roll`, `kc`, `run` and `relocate`.
 
 use super::{output_dir, write};
 use hpopt::analysis::{self, SensitivityOptions, SweepOptions};
@@ -58,6 +58,18 @@ pub fn roll(config: &Path, out: Option<&Path>) -> Result<u8, Error> {
     pages::roll_pages(&r, &mut files)?;
     let dir = output_dir(config, out, "_roll");
     write(&dir, &files, "roll", &paths(&read), &r.text())?;
+    Ok(0)
+}
+
+pub fn kc(config: &Path, out: Option<&Path>) -> Result<u8, Error> {
+    let inputs = load::kc(config)?;
+    let r = analysis::kc(&inputs)?;
+    let mut files = r.data_files()?;
+    pages::kc_pages(&r, &mut files)?;
+    let dir = out
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("results").join(&r.name));
+    write(&dir, &files, "kc", &paths(&inputs.inputs), &r.text())?;
     Ok(0)
 }
 

@@ -36,6 +36,7 @@ pub fn run(cli: Cli) -> Result<u8, Error> {
             validate_mm,
         ),
         Command::Roll { config, out } => analyses::roll(&config, out.as_deref()),
+        Command::Kc { config, out } => analyses::kc(&config, out.as_deref()),
         Command::Import { file, out, flags } => {
             interop::import(&file, &out, &interop::options(flags.text())?)
         }

@@ -6,6 +6,7 @@
 mod bound_study_file;
 mod error;
 mod geometry_file;
+mod kc_file;
 pub mod raw;
 mod study_file;
 mod text;
@@ -21,6 +22,7 @@ pub use geometry_file::{
     from_spec, load_geometry, parse_geometry, GeometryFile, SweepMethod, DEFAULT_ROLL,
     DEFAULT_SWEEP,
 };
+pub use kc_file::{load_kc, KcFile, KcRig, RawBushing, RawKc, RawKcFile, RawTyre, NM_PER_DEG};
 pub use raw::RawProvenance;
 pub use study_file::{
     geometry_path, load_study, named_by, parse_study, read_raw_study, study_from_parts,

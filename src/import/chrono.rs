@@ -286,3 +286,77 @@ mod tests {
         assert!(e.contains("line 3"), "{e}");
     }
 }
+
+/// A control arm's `"Bushing Data"` as Chrono gives it (SI units).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChronoBushing {
+    /// The Chrono body (`"Lower Control Arm"`).
+    pub body: String,
+    /// Its line in the file.
+    pub line: usize,
+    /// `"Stiffness Linear"`, N/m: every translation.
+    pub linear: f64,
+    /// `"Stiffness Rotational"`, N·m/rad: the rotations about x and y.
+    pub rotational: f64,
+    /// `"DOF"` / `"Stiffness Rotational"`, N·m/rad: the rotation about z,
+    /// the hinge's own (Chrono replaces a revolute joint by the bushing:
+    /// the DOF value is the stiffness of the motion the joint allowed).
+    pub dof_rotational: f64,
+}
+
+/// Every body's `"Bushing Data"` of a Chrono suspension file (damping
+/// values are not read: K&C is quasi-static).
+pub fn bushing_data(path: &Path, text: &str) -> Result<Vec<ChronoBushing>, ImportError> {
+    let text = &without_comments(text);
+    let doc: Value = serde_json::from_str(text).map_err(|e| {
+        ImportError::line(
+            path,
+            e.line(),
+            format!("not valid JSON: {e}; expected a Chrono suspension object"),
+        )
+    })?;
+    let mut out = Vec::new();
+    let Some(obj) = doc.as_object() else {
+        return Err(ImportError::line(
+            path,
+            1,
+            "expected a JSON object (a Chrono suspension file)",
+        ));
+    };
+    for (body, v) in obj {
+        let Some(data) = v.get("Bushing Data") else {
+            continue;
+        };
+        let body_at = line_of(text, body, 0).map(|x| x.1).unwrap_or(0);
+        let line = line_of(text, "Bushing Data", body_at)
+            .map(|x| x.0)
+            .unwrap_or(1);
+        let num = |v: Option<&Value>, key: &str| -> Result<f64, ImportError> {
+            let n = v.and_then(Value::as_f64).ok_or_else(|| {
+                ImportError::line(
+                    path,
+                    line,
+                    format!(
+                        "\"{body}\" / \"Bushing Data\" / {key}: expected a number, found {}",
+                        v.map(|x| x.to_string()).unwrap_or_else(|| "nothing".into())
+                    ),
+                )
+            })?;
+            if !(n.is_finite() && n >= 0.0) {
+                return Err(ImportError::line(path, line, format!("\"{body}\" / \"Bushing Data\" / {key} = {n}: expected a finite stiffness ≥ 0")));
+            }
+            Ok(n)
+        };
+        out.push(ChronoBushing {
+            body: body.clone(),
+            line,
+            linear: num(data.get("Stiffness Linear"), "\"Stiffness Linear\"")?,
+            rotational: num(data.get("Stiffness Rotational"), "\"Stiffness Rotational\"")?,
+            dof_rotational: num(
+                data.get("DOF").and_then(|d| d.get("Stiffness Rotational")),
+                "\"DOF\" / \"Stiffness Rotational\"",
+            )?,
+        });
+    }
+    Ok(out)
+}

@@ -14,6 +14,7 @@ pub mod drawing;
 pub mod error;
 pub mod format;
 pub(crate) mod html;
+pub mod kc_report;
 #[cfg(feature = "fs")]
 pub mod output;
 #[cfg(feature = "plots")]

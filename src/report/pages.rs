@@ -903,3 +903,103 @@ pub fn tolerance_pages(d: &ToleranceResult, files: &mut Files) -> Result<(), Rep
     ));
     Ok(())
 }
+
+/// The plots and `report.html` of `hpopt kc`: toe and camber against each
+/// test's input, both rig conditions on one plot (the vertical test with
+/// the kinematic curve beside the compliant one).
+pub fn kc_pages(d: &crate::analysis::KcResult, files: &mut Files) -> Result<(), ReportError> {
+    let mut svgs = Vec::new();
+    let tests = ["vertical", "lateral", "braking", "traction", "aligning"];
+    let x_label = |input: &str| match input {
+        "travel_mm" => "wheel travel (mm, + bump)".to_string(),
+        "lateral_force_n" => "lateral force at the patch (N, + frame y)".to_string(),
+        "braking_force_n" => "braking force at the patch (N)".to_string(),
+        "traction_force_n" => "traction force at the wheel centre (N)".to_string(),
+        "aligning_torque_nm" => "aligning torque (N·m, + about up)".to_string(),
+        other => other.to_string(),
+    };
+    for name in tests {
+        let of: Vec<&crate::analysis::kc::KcTest> =
+            d.tests.iter().filter(|t| t.test == name).collect();
+        let Some(first) = of.first() else { continue };
+        for (what, unit, pick, kin) in [
+            (
+                "toe",
+                "toe (deg, + toe-in)",
+                (|r: &crate::analysis::kc::KcRow| r.toe_deg)
+                    as fn(&crate::analysis::kc::KcRow) -> f64,
+                (|r: &crate::analysis::kc::KcRow| r.kinematic_toe_deg)
+                    as fn(&crate::analysis::kc::KcRow) -> Option<f64>,
+            ),
+            (
+                "camber",
+                "camber (deg, + top out)",
+                |r| r.camber_deg,
+                |r| r.kinematic_camber_deg,
+            ),
+        ] {
+            let xs: Vec<Vec<f64>> = of
+                .iter()
+                .map(|t| t.rows.iter().map(|r| r.input).collect())
+                .collect();
+            let ys: Vec<Vec<f64>> = of
+                .iter()
+                .map(|t| t.rows.iter().map(pick).collect())
+                .collect();
+            let mut series: Vec<Series> = of
+                .iter()
+                .enumerate()
+                .map(|(i, t)| Series {
+                    label: format!("compliant, {}", t.rig.name().replace('_', " ")),
+                    x: &xs[i],
+                    y: &ys[i],
+                    colour: None,
+                    dots: false,
+                })
+                .collect();
+            let kin_y: Vec<f64> = first
+                .rows
+                .iter()
+                .map(|r| kin(r).unwrap_or(f64::NAN))
+                .collect();
+            if kin_y.iter().all(|v| v.is_finite()) {
+                series.push(Series {
+                    label: "kinematic (rigid joints)".into(),
+                    x: &xs[0],
+                    y: &kin_y,
+                    colour: None,
+                    dots: false,
+                });
+            }
+            let file = format!("kc_{name}_{what}.svg");
+            let svg = line_chart(
+                &file,
+                &Chart {
+                    title: format!("{} against {} ({} test)", what, x_label(first.input), name),
+                    x_label: x_label(first.input),
+                    y_label: unit.into(),
+                    series,
+                    markers: Vec::new(),
+                    limits: Vec::new(),
+                },
+            )?;
+            svgs.push((file, svg));
+        }
+    }
+    let plots = push_svgs(files, svgs);
+    let data: Vec<String> = files
+        .iter()
+        .map(|(n, _)| n.clone())
+        .filter(|n| n.ends_with(".csv") || n.ends_with(".json") || n.ends_with(".md"))
+        .collect();
+    let sections = vec![
+        ("Summary".to_string(), format!("<pre>{}</pre>", esc(&d.text()))),
+        ("Definitions".to_string(), para(&format!("Law: {}. Wheel free: the loads alone on the knuckle (the corner load on the patch), held by the spring, the bushings and the rigid joints. Patch held: the contact point's height held by a rigid pad (its force is the vertical load). The contact patch is fixed to the knuckle at the loaded radius below the wheel centre. Compliances are derivatives at the loaded design (implicit function theorem); the plots are Newton solves at each load.", d.law))),
+        ("Files".to_string(), links(&data)),
+    ];
+    files.push((
+        "report.html".into(),
+        page(&format!("hpopt kc: {}", d.name), &sections, &plots),
+    ));
+    Ok(())
+}

@@ -1,0 +1,310 @@
+//! `hpopt kc`: a K&C sequence like a rig's on a compliant corner, and its
+//! compliances at the loaded design ([`crate::compliance`]).
+//!
+//! The tests, each marched from the design (every step's Newton solve
+//! starts from its neighbour's equilibrium):
+//!
+//! * `vertical` (wheel free): the wheel-centre height driven over the
+//!   travel, the corner load on the patch; beside it the kinematic toe and
+//!   camber at the same travel (the rigid mechanism);
+//! * `lateral`: a force along the frame's +y at the patch, −F … +F;
+//! * `braking`: a force along −forward at the patch, 0 … F;
+//! * `traction`: a force along +forward at the wheel centre, 0 … F;
+//! * `aligning`: a couple about the vertical, −M … +M;
+//!
+//! the last four with the wheel free (the corner load on the patch) and
+//! with the patch height held (the pad carries the vertical load).
+
+use super::error::AnalysisError;
+use crate::compliance::kc::Compliances;
+use crate::compliance::{ComplianceError, Compliant, Equilibrium, Load, Part, Rig, Setup};
+use crate::kinematics::{NewtonSettings, SweepSpec};
+use crate::load::KcInputs;
+use crate::metrics::evaluate::sweep_metrics;
+use crate::metrics::Metric;
+use nalgebra::Vector3;
+use serde::Serialize;
+
+/// One step of a test.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KcRow {
+    /// The test's input: mm of travel, N, or N·m.
+    pub input: f64,
+    pub toe_deg: f64,
+    pub camber_deg: f64,
+    pub wheel_centre_mm: [f64; 3],
+    /// Compression positive.
+    pub spring_force_n: f64,
+    /// The vertical force on the patch: the corner load (wheel free), the
+    /// pad's (patch held), the corner load plus the driver's (vertical).
+    pub vertical_force_n: f64,
+    /// The rigid mechanism at the same travel (vertical test only).
+    pub kinematic_toe_deg: Option<f64>,
+    pub kinematic_camber_deg: Option<f64>,
+}
+
+/// One test of the sequence.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KcTest {
+    pub test: &'static str,
+    pub rig: Rig,
+    /// What `input` is, with its unit.
+    pub input: &'static str,
+    pub rows: Vec<KcRow>,
+}
+
+/// A bushing as modelled: where, its frame, rates and design preload.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BushingRow {
+    pub name: String,
+    pub point_mm: [f64; 3],
+    /// Its x, y, z axes in the geometry's frame.
+    pub axes: [[f64; 3]; 3],
+    pub translational_n_per_mm: [f64; 3],
+    pub rotational_nm_per_deg: [f64; 3],
+    /// The preload force (N) and moment (N·m) in its frame.
+    pub preload_n: [f64; 3],
+    pub preload_nm: [f64; 3],
+}
+
+/// Everything `hpopt kc` reports.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KcResult {
+    pub name: String,
+    pub geometry: String,
+    pub frame: &'static str,
+    pub law: &'static str,
+    pub corner_load_n: f64,
+    pub design_spring_force_n: f64,
+    pub tyre_vertical_rate_n_per_mm: Option<f64>,
+    pub bushings: Vec<BushingRow>,
+    /// Wheel free, then patch held.
+    pub compliances: Vec<Compliances>,
+    pub tests: Vec<KcTest>,
+}
+
+/// The bushing law in words (the README and every summary state it).
+pub const LAW: &str = "bushing deflection = the arm's translation u at the bushing and its rotation vector θ relative to design, both in the bushing's frame fixed to the body; energy ½uᵀK_t u + ½θᵀK_r θ plus the preload term that makes the design an equilibrium under the corner load; a stiffness of 0 leaves that axis free";
+
+fn err(inputs: &KcInputs) -> impl Fn(ComplianceError) -> AnalysisError + '_ {
+    move |e| AnalysisError::Compliance {
+        context: inputs.file.path.display().to_string(),
+        source: Box::new(e),
+    }
+}
+
+/// The grid values of `spec`, visited from the design outward: indices
+/// from the first ≥ 0 up, then from the last < 0 down.
+fn outward(n: usize, value: impl Fn(usize) -> f64) -> Vec<usize> {
+    let split = (0..n).find(|&j| value(j) >= 0.0).unwrap_or(n);
+    (split..n).chain((0..split).rev()).collect()
+}
+
+/// Marches `setup_of(value)` / `load_of(value)` over `values` from the design.
+fn march(
+    m: &Compliant,
+    values: &[f64],
+    rig: Rig,
+    setup_of: &dyn Fn(f64) -> Setup,
+    load_of: &dyn Fn(f64) -> Load,
+) -> Result<Vec<(Equilibrium, Setup)>, ComplianceError> {
+    let mut out: Vec<Option<(Equilibrium, Setup)>> = vec![None; values.len()];
+    let start = {
+        let s = setup_of(0.0);
+        m.start(&s, &m.base_load(rig))
+    };
+    let order = outward(values.len(), |j| values[j]);
+    let split = order.first().copied().unwrap_or(0);
+    let mut prev = start.clone();
+    for &j in &order {
+        if j + 1 == split {
+            // The steps below the design march down from it afresh.
+            prev = start.clone();
+        }
+        let s = setup_of(values[j]);
+        let eq = m.solve(&s, &load_of(values[j]), &prev)?;
+        prev = eq.clone();
+        out[j] = Some((eq, s));
+    }
+    Ok(out.into_iter().flatten().collect())
+}
+
+fn row(m: &Compliant, eq: &Equilibrium, input: f64, vertical: f64) -> KcRow {
+    let r = m.readout(eq);
+    KcRow {
+        input,
+        toe_deg: r.toe,
+        camber_deg: r.camber,
+        wheel_centre_mm: r.centre,
+        spring_force_n: r.spring_force,
+        vertical_force_n: vertical,
+        kinematic_toe_deg: None,
+        kinematic_camber_deg: None,
+    }
+}
+
+/// Runs the K&C sequence of a loaded K&C file.
+pub fn kc(inputs: &KcInputs) -> Result<KcResult, AnalysisError> {
+    let geo = &inputs.geometry.geometry;
+    let e = err(inputs);
+    let m = Compliant::new(geo, &inputs.spec).map_err(&e)?;
+    let rig = &inputs.file.rig;
+    let compliances = Rig::ALL
+        .iter()
+        .map(|&r| m.compliances(r))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(&e)?;
+    let mut tests = Vec::new();
+    // Vertical: the travel of the file, else the geometry's sweep.
+    let sw = inputs.geometry.sweep;
+    let spec = SweepSpec {
+        min: rig.travel.map(|t| t[0]).unwrap_or(sw.min),
+        max: rig.travel.map(|t| t[1]).unwrap_or(sw.max),
+        steps: rig.travel_steps.unwrap_or(sw.steps),
+    };
+    let travels: Vec<f64> = (0..spec.steps).map(|j| spec.value(j)).collect();
+    let kin = sweep_metrics(geo, &spec, &NewtonSettings::default()).map_err(|s| {
+        AnalysisError::Solve {
+            context: inputs.geometry.path.display().to_string(),
+            source: Box::new(s),
+        }
+    })?;
+    let corner = m.corner();
+    let solved = march(
+        &m,
+        &travels,
+        Rig::WheelFree,
+        &|t| Setup::new(&m, Rig::WheelFree, Some(t)),
+        &|_| corner,
+    )
+    .map_err(&e)?;
+    let rows = solved
+        .iter()
+        .zip(&travels)
+        .zip(&kin)
+        .map(|(((eq, _), &t), k)| {
+            let driver = eq.lambda[eq.lambda.len() - 1];
+            let mut r = row(&m, eq, t, m.corner_load + driver);
+            r.kinematic_toe_deg = Some(k[Metric::Toe]);
+            r.kinematic_camber_deg = Some(k[Metric::Camber]);
+            r
+        })
+        .collect();
+    tests.push(KcTest {
+        test: "vertical",
+        rig: Rig::WheelFree,
+        input: "travel_mm",
+        rows,
+    });
+    let f = m.axes.forward;
+    let grid = |lo: f64, hi: f64| -> Vec<f64> {
+        let s = SweepSpec {
+            min: lo,
+            max: hi,
+            steps: rig.steps,
+        };
+        (0..rig.steps).map(|j| s.value(j)).collect()
+    };
+    type LoadOf = Box<dyn Fn(f64) -> Load>;
+    let cases: [(&'static str, &'static str, Vec<f64>, LoadOf); 4] = [
+        (
+            "lateral",
+            "lateral_force_n",
+            grid(-rig.lateral, rig.lateral),
+            Box::new(|v| Load {
+                patch: Vector3::y() * v,
+                ..Load::default()
+            }),
+        ),
+        (
+            "braking",
+            "braking_force_n",
+            grid(0.0, rig.longitudinal),
+            Box::new(move |v| Load {
+                patch: -f * v,
+                ..Load::default()
+            }),
+        ),
+        (
+            "traction",
+            "traction_force_n",
+            grid(0.0, rig.longitudinal),
+            Box::new(move |v| Load {
+                centre: f * v,
+                ..Load::default()
+            }),
+        ),
+        (
+            "aligning",
+            "aligning_torque_nm",
+            grid(-rig.aligning, rig.aligning),
+            Box::new(|v| Load {
+                couple: v,
+                ..Load::default()
+            }),
+        ),
+    ];
+    for (test, input, values, load_of) in &cases {
+        for r in Rig::ALL {
+            let base = m.base_load(r);
+            let solved = march(&m, values, r, &|_| Setup::new(&m, r, None), &|v| {
+                base.plus(&load_of(v))
+            })
+            .map_err(&e)?;
+            let scale = if *test == "aligning" { 1e-3 } else { 1.0 };
+            let rows = solved
+                .iter()
+                .zip(values)
+                .map(|((eq, _), &v)| {
+                    let vertical = match r {
+                        Rig::WheelFree => m.corner_load,
+                        Rig::PatchHeld => eq.lambda[eq.lambda.len() - 1],
+                    };
+                    row(&m, eq, v * scale, vertical)
+                })
+                .collect();
+            tests.push(KcTest {
+                test,
+                rig: r,
+                input,
+                rows,
+            });
+        }
+    }
+    let bushings = m
+        .parts
+        .iter()
+        .filter_map(|p| match p {
+            Part::Bushing(b) => Some(BushingRow {
+                name: b.name.clone(),
+                point_mm: b.point.into(),
+                axes: [
+                    b.axes.column(0).into(),
+                    b.axes.column(1).into(),
+                    b.axes.column(2).into(),
+                ],
+                translational_n_per_mm: b.translational,
+                rotational_nm_per_deg: b.rotational.map(|k| k / crate::config::NM_PER_DEG),
+                preload_n: [b.preload[0], b.preload[1], b.preload[2]],
+                preload_nm: [b.preload[3] / 1e3, b.preload[4] / 1e3, b.preload[5] / 1e3],
+            }),
+            _ => None,
+        })
+        .collect();
+    let design = {
+        let s = Setup::new(&m, Rig::WheelFree, None);
+        m.readout(&m.start(&s, &corner))
+    };
+    Ok(KcResult {
+        name: inputs.file.name.clone(),
+        geometry: geo.name().to_string(),
+        frame: geo.frame().name(),
+        law: LAW,
+        corner_load_n: m.corner_load,
+        design_spring_force_n: design.spring_force,
+        tyre_vertical_rate_n_per_mm: m.tyre_vertical_rate,
+        bushings,
+        compliances,
+        tests,
+    })
+}

@@ -1,0 +1,273 @@
+//! The K&C file (TOML) of `hpopt kc FILE`, validated into a [`KcFile`].
+//!
+//! ```toml
+//! geometry = "hmmwv_front.toml"   # the corner (with its [spring]: rate, corner_load)
+//! name = "hmmwv_kc"               # results go to results/<name>/
+//! [kc]                            # marks a K&C file; the rig sequence
+//! bushings_from = "import/HMMWV_DoubleWishboneFront_bushings.json"  # Chrono's "Bushing Data"
+//! lateral = 4000.0                # N: lateral force at the patch, −this … +this
+//! longitudinal = 4000.0           # N: braking (patch) and traction (wheel centre), 0 … this
+//! aligning = 400.0                # N·m: aligning couple, −this … +this
+//! steps = 21                      # steps of each load test
+//! travel = [-80.0, 80.0]          # mm, the vertical test (default: the geometry's [sweep])
+//! travel_steps = 33
+//! [tyre]
+//! vertical_rate = 411.121         # N/mm (for the ride rate)
+//! [[bushings]]                    # in place of (or beside) bushings_from
+//! arm = "lower arm"
+//! at = "midpoint"                 # of the arm's pivots, or one pivot's name
+//! frame = "chrono"                # z along the pivots front → back, y normal to the arm
+//! # z = [0, -1, 0]  y = [0, 0, 1] # or the frame's axes, in the geometry's frame
+//! translational = [70000.0, 70000.0, 70000.0]  # N/mm along x, y, z
+//! rotational = [1745.33, 1745.33, 0.0]         # N·m/deg about x, y, z (0: free)
+//! ```
+//!
+//! A bushing named in `[[bushings]]` for an arm replaces the one
+//! `bushings_from` gives that arm.
+
+use super::study_file::geometry_path;
+use super::text::{check_name, parse_toml, read_text};
+use super::ConfigError;
+use crate::compliance::{BushingAt, BushingFrame, BushingSpec};
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawKcFile {
+    pub geometry: String,
+    pub name: String,
+    pub kc: RawKc,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tyre: Option<RawTyre>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub bushings: Vec<RawBushing>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawKc {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bushings_from: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lateral: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub longitudinal: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub aligning: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steps: Option<i64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub travel: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub travel_steps: Option<i64>,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawTyre {
+    pub vertical_rate: f64,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawBushing {
+    pub arm: String,
+    #[serde(default = "midpoint")]
+    pub at: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frame: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub z: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub y: Option<Vec<f64>>,
+    pub translational: Vec<f64>,
+    pub rotational: Vec<f64>,
+}
+
+fn midpoint() -> String {
+    "midpoint".into()
+}
+
+/// The rig sequence, validated (internal units: N, N·mm, mm).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct KcRig {
+    /// N.
+    pub lateral: f64,
+    /// N.
+    pub longitudinal: f64,
+    /// N·mm.
+    pub aligning: f64,
+    pub steps: usize,
+    /// mm, the vertical test; `None`: the geometry's sweep.
+    pub travel: Option<[f64; 2]>,
+    pub travel_steps: Option<usize>,
+}
+
+/// A validated K&C file (its geometry and Chrono bushing file not yet read:
+/// [`crate::load::kc`] does).
+#[derive(Debug, Clone)]
+pub struct KcFile {
+    pub path: PathBuf,
+    pub name: String,
+    pub geometry_path: PathBuf,
+    pub bushings_from: Option<PathBuf>,
+    pub bushings: Vec<BushingSpec>,
+    pub tyre_vertical_rate: Option<f64>,
+    pub rig: KcRig,
+    pub raw: RawKcFile,
+}
+
+/// N·m/deg → N·mm/rad.
+pub const NM_PER_DEG: f64 = 1e3 * 180.0 / std::f64::consts::PI;
+
+/// Reads a K&C file.
+pub fn load_kc(path: &Path) -> Result<KcFile, ConfigError> {
+    let raw: RawKcFile = parse_toml(&read_text(path)?, path)?;
+    kc_from_raw(raw, path)
+}
+
+fn kc_from_raw(raw: RawKcFile, path: &Path) -> Result<KcFile, ConfigError> {
+    check_name(path, &raw.name)?;
+    let bad =
+        |key: &str, v: &dyn std::fmt::Debug, what: &str| ConfigError::invalid(path, key, v, what);
+    let positive = |key: &str, v: Option<f64>, default: f64| -> Result<f64, ConfigError> {
+        let v = v.unwrap_or(default);
+        if v.is_finite() && v > 0.0 && v <= 1e7 {
+            Ok(v)
+        } else {
+            Err(bad(
+                key,
+                &v,
+                "expected a load > 0 and at most 1e7 (N or N·m)",
+            ))
+        }
+    };
+    let steps = |key: &str, v: Option<i64>, default: i64| -> Result<usize, ConfigError> {
+        let s = v.unwrap_or(default);
+        if (2..=10_001).contains(&s) {
+            Ok(s as usize)
+        } else {
+            Err(bad(
+                key,
+                &s,
+                "expected a whole number of steps from 2 to 10001",
+            ))
+        }
+    };
+    let k = &raw.kc;
+    let travel = match &k.travel {
+        None => None,
+        Some(t)
+            if t.len() == 2
+                && t.iter().all(|v| v.is_finite() && v.abs() <= 1e4)
+                && t[0] < 0.0
+                && t[1] > 0.0 =>
+        {
+            Some([t[0], t[1]])
+        }
+        Some(t) => {
+            return Err(bad(
+                "kc.travel",
+                t,
+                "expected [min, max] in mm with min < 0 < max (the design in between)",
+            ))
+        }
+    };
+    let rig = KcRig {
+        lateral: positive("kc.lateral", k.lateral, 4000.0)?,
+        longitudinal: positive("kc.longitudinal", k.longitudinal, 4000.0)?,
+        aligning: positive("kc.aligning", k.aligning, 400.0)? * 1e3,
+        steps: steps("kc.steps", k.steps, 21)?,
+        travel,
+        travel_steps: k
+            .travel_steps
+            .map(|s| steps("kc.travel_steps", Some(s), 33))
+            .transpose()?,
+    };
+    let tyre_vertical_rate = match &raw.tyre {
+        None => None,
+        Some(t) if t.vertical_rate.is_finite() && t.vertical_rate > 0.0 => Some(t.vertical_rate),
+        Some(t) => {
+            return Err(bad(
+                "tyre.vertical_rate",
+                &t.vertical_rate,
+                "expected a positive finite rate in N/mm",
+            ))
+        }
+    };
+    let mut bushings = Vec::new();
+    for (i, b) in raw.bushings.iter().enumerate() {
+        bushings.push(bushing_of(path, i, b)?);
+    }
+    if bushings.is_empty() && k.bushings_from.is_none() {
+        return Err(ConfigError::invalid(
+            path,
+            "bushings",
+            "none",
+            "give [[bushings]] tables or kc.bushings_from = a Chrono suspension JSON with \"Bushing Data\" (without bushings every joint is rigid: use `hpopt sweep`)",
+        ));
+    }
+    Ok(KcFile {
+        path: path.to_path_buf(),
+        name: raw.name.clone(),
+        geometry_path: geometry_path(path, &raw.geometry),
+        bushings_from: k.bushings_from.as_deref().map(|f| geometry_path(path, f)),
+        bushings,
+        tyre_vertical_rate,
+        rig,
+        raw,
+    })
+}
+
+fn vec3(path: &Path, key: &str, v: &[f64], what: &str) -> Result<Vector3<f64>, ConfigError> {
+    if v.len() == 3 && v.iter().all(|x| x.is_finite()) {
+        Ok(Vector3::new(v[0], v[1], v[2]))
+    } else {
+        Err(ConfigError::invalid(path, key, v, what))
+    }
+}
+
+fn bushing_of(path: &Path, i: usize, b: &RawBushing) -> Result<BushingSpec, ConfigError> {
+    let key = |k: &str| format!("bushings[{i}].{k}");
+    let stiff = |k: &str, v: &[f64]| -> Result<[f64; 3], ConfigError> {
+        if v.len() == 3 && v.iter().all(|x| x.is_finite() && *x >= 0.0 && *x <= 1e15) {
+            Ok([v[0], v[1], v[2]])
+        } else {
+            Err(ConfigError::invalid(path, key(k), v, "expected three finite stiffnesses ≥ 0 (x, y, z of the bushing's frame; 0 leaves that axis free)"))
+        }
+    };
+    let t = stiff("translational", &b.translational)?;
+    let r = stiff("rotational", &b.rotational)?;
+    let frame = match (b.frame.as_deref(), &b.z, &b.y) {
+        (None | Some("chrono"), None, None) => BushingFrame::Chrono,
+        (None | Some("axes"), Some(z), Some(y)) => {
+            let z = vec3(path, &key("z"), z, "expected the frame's z axis, three numbers")?;
+            let y = vec3(path, &key("y"), y, "expected the frame's y axis, three numbers")?;
+            if z.norm() == 0.0 || z.cross(&y).norm() <= 1e-9 * z.norm() * y.norm() {
+                return Err(ConfigError::invalid(path, key("y"), y.as_slice(), "expected y not parallel to z (and neither zero)"));
+            }
+            BushingFrame::Axes { z, y }
+        }
+        (f, _, _) => {
+            return Err(ConfigError::invalid(
+                path,
+                key("frame"),
+                f.unwrap_or("none"),
+                "expected frame = \"chrono\" (z along the pivots front → back), or both z = [..] and y = [..]",
+            ))
+        }
+    };
+    Ok(BushingSpec {
+        arm: b.arm.clone(),
+        at: if b.at == "midpoint" {
+            BushingAt::Midpoint
+        } else {
+            BushingAt::Pivot(b.at.clone())
+        },
+        frame,
+        translational: t,
+        rotational: [r[0] * NM_PER_DEG, r[1] * NM_PER_DEG, r[2] * NM_PER_DEG],
+    })
+}

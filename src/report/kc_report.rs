@@ -1,0 +1,202 @@
+//! The files of `hpopt kc`: `kc.csv` (one row per step of every test of
+//! the sequence, [`crate::analysis::kc`]), the summary (JSON, Markdown,
+//! text): the compliances at the loaded design in both rig conditions,
+//! the bushings with their preloads, the law.
+
+use super::error::{json, ReportError};
+use super::format::{check_numbers, csv, fixed};
+use crate::analysis::kc::KcResult;
+use crate::compliance::kc::Compliances;
+use std::fmt::Write;
+
+/// The columns of `kc.csv`.
+pub const KC_COLUMNS: [&str; 13] = [
+    "test",
+    "rig",
+    "input",
+    "value",
+    "toe_deg",
+    "camber_deg",
+    "wheel_centre_x_mm",
+    "wheel_centre_y_mm",
+    "wheel_centre_z_mm",
+    "spring_force_n",
+    "vertical_force_n",
+    "kinematic_toe_deg",
+    "kinematic_camber_deg",
+];
+
+fn opt(v: Option<f64>, d: usize) -> String {
+    v.map(|x| fixed(x, d)).unwrap_or_else(|| "-".into())
+}
+
+/// The compliances as (name, unit, wheel free, patch held) lines.
+fn lines(c: &[Compliances]) -> Vec<(&'static str, &'static str, [Option<f64>; 2])> {
+    let pick =
+        |f: &dyn Fn(&Compliances) -> Option<f64>| [c.first().and_then(f), c.get(1).and_then(f)];
+    vec![
+        ("lateral_toe", "deg/kN", pick(&|c| Some(c.lateral_toe))),
+        (
+            "lateral_camber",
+            "deg/kN",
+            pick(&|c| Some(c.lateral_camber)),
+        ),
+        (
+            "aligning_torque_toe",
+            "deg/kNm",
+            pick(&|c| Some(c.aligning_torque_toe)),
+        ),
+        ("braking_toe", "deg/kN", pick(&|c| Some(c.braking_toe))),
+        ("traction_toe", "deg/kN", pick(&|c| Some(c.traction_toe))),
+        (
+            "longitudinal_compliance",
+            "mm/kN",
+            pick(&|c| Some(c.longitudinal_compliance)),
+        ),
+        (
+            "wheel_centre_rate_x",
+            "N/mm",
+            pick(&|c| c.wheel_centre_rate[0]),
+        ),
+        (
+            "wheel_centre_rate_y",
+            "N/mm",
+            pick(&|c| c.wheel_centre_rate[1]),
+        ),
+        (
+            "wheel_centre_rate_z",
+            "N/mm",
+            pick(&|c| c.wheel_centre_rate[2]),
+        ),
+        ("wheel_rate", "N/mm", pick(&|c| c.wheel_rate)),
+        ("ride_rate", "N/mm", pick(&|c| c.ride_rate)),
+    ]
+}
+
+impl KcResult {
+    /// The text `hpopt kc` prints.
+    pub fn text(&self) -> String {
+        let mut t = String::new();
+        let _ = writeln!(
+            t,
+            "{}: K&C of {} (frame {}), corner load {} N, spring force at design {} N",
+            self.name,
+            self.geometry,
+            self.frame,
+            fixed(self.corner_load_n, 3),
+            fixed(self.design_spring_force_n, 3)
+        );
+        let _ = writeln!(t, "at the loaded design (derivatives; toe + toe-in, camber + top out; forces along the frame's axes, braking along -forward at the patch, traction along +forward at the wheel centre):");
+        let _ = writeln!(
+            t,
+            "{:<26}{:>9}{:>16}{:>16}",
+            "", "unit", "wheel free", "patch held"
+        );
+        for (name, unit, v) in lines(&self.compliances) {
+            let _ = writeln!(
+                t,
+                "{name:<26}{unit:>9}{:>16}{:>16}",
+                opt(v[0], 6),
+                opt(v[1], 6)
+            );
+        }
+        for b in &self.bushings {
+            let _ = writeln!(
+                t,
+                "{}: preload {} N, {} N·m (bushing frame)",
+                b.name,
+                b.preload_n.map(|v| fixed(v, 2)).join(" "),
+                b.preload_nm.map(|v| fixed(v, 3)).join(" ")
+            );
+        }
+        t
+    }
+
+    /// Markdown summary.
+    pub fn markdown(&self) -> String {
+        let mut m = format!("# hpopt kc: {}\n\n", self.name);
+        let _ = writeln!(m, "Law: {}.\n", self.law);
+        m.push_str("| output | unit | wheel free | patch held |\n|---|---|---:|---:|\n");
+        for (name, unit, v) in lines(&self.compliances) {
+            let _ = writeln!(
+                m,
+                "| {name} | {unit} | {} | {} |",
+                opt(v[0], 6),
+                opt(v[1], 6)
+            );
+        }
+        m.push_str("\n```\n");
+        m.push_str(&self.text());
+        m.push_str("```\n\nFiles: kc.csv, summary.json; kc_<test>_toe.svg, kc_<test>_camber.svg, report.html.\n");
+        m
+    }
+
+    fn kc_csv(&self) -> Result<Vec<u8>, ReportError> {
+        for t in &self.tests {
+            for r in &t.rows {
+                check_numbers(
+                    "kc.csv",
+                    &[
+                        (
+                            format!("{} {} toe at {}", t.test, t.rig.name(), r.input),
+                            r.toe_deg,
+                        ),
+                        (
+                            format!("{} {} camber at {}", t.test, t.rig.name(), r.input),
+                            r.camber_deg,
+                        ),
+                        (
+                            format!("{} {} spring force at {}", t.test, t.rig.name(), r.input),
+                            r.spring_force_n,
+                        ),
+                        (
+                            format!("{} {} vertical force at {}", t.test, t.rig.name(), r.input),
+                            r.vertical_force_n,
+                        ),
+                    ],
+                )?;
+            }
+        }
+        let header: Vec<String> = KC_COLUMNS.iter().map(|s| s.to_string()).collect();
+        let rows = self.tests.iter().flat_map(|t| {
+            t.rows.iter().map(move |r| {
+                let o = |v: Option<f64>| v.map(|x| fixed(x, 9)).unwrap_or_default();
+                vec![
+                    t.test.to_string(),
+                    t.rig.name().to_string(),
+                    t.input.to_string(),
+                    fixed(r.input, 6),
+                    fixed(r.toe_deg, 9),
+                    fixed(r.camber_deg, 9),
+                    fixed(r.wheel_centre_mm[0], 9),
+                    fixed(r.wheel_centre_mm[1], 9),
+                    fixed(r.wheel_centre_mm[2], 9),
+                    fixed(r.spring_force_n, 6),
+                    fixed(r.vertical_force_n, 6),
+                    o(r.kinematic_toe_deg),
+                    o(r.kinematic_camber_deg),
+                ]
+            })
+        });
+        Ok(csv(&header, rows))
+    }
+
+    /// Every data file (no plots).
+    pub fn data_files(&self) -> Result<Vec<(String, Vec<u8>)>, ReportError> {
+        let mut numbers = vec![(
+            "design spring force".to_string(),
+            self.design_spring_force_n,
+        )];
+        for (name, _, v) in lines(&self.compliances) {
+            for x in v.iter().flatten() {
+                numbers.push((name.to_string(), *x));
+            }
+        }
+        check_numbers("summary.json", &numbers)?;
+        Ok(vec![
+            ("kc.csv".into(), self.kc_csv()?),
+            ("summary.json".into(), json("summary.json", self)?),
+            ("summary.md".into(), self.markdown().into_bytes()),
+        ])
+    }
+}
