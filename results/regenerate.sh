@@ -30,5 +30,7 @@ $hp run configs/fsae_motion_ratio.toml
 $hp run configs/fsae_ackermann.toml
 $hp study configs/bound_study.toml
 $hp tolerance configs/five_link.toml --tolerances configs/tolerances.toml
+$hp sweep configs/hmmwv_front.toml
+$hp kc configs/hmmwv_kc.toml
 # sensitivity.csv is large and regenerated on demand, not committed.
 rm -f results/five_link_sensitivity/sensitivity.csv

@@ -1,0 +1,210 @@
+//! `hpopt kc`: the shipped HMMWV K&C file runs, its files carry the
+//! library's numbers, Chrono's bushing data is read as stated, bad input
+//! exits 2 naming the culprit.
+
+mod common;
+use common::{config_path, hpopt, read_csv_loose, read_json, repo, stderr};
+use hpopt::compliance::{BushingAt, BushingFrame, Compliant, Load, Rig, Setup};
+use nalgebra::Vector3;
+
+/// Chrono's "Bushing Data" become N/mm and N·mm/rad, midpoint, Chrono's
+/// frame; the tyre rate and the rig ranges as the file says.
+#[test]
+fn chrono_bushing_data_is_read_in_hpopt_units() {
+    let k = hpopt::load::kc(&config_path("hmmwv_kc.toml")).unwrap();
+    assert_eq!(k.spec.bushings.len(), 2);
+    for b in &k.spec.bushings {
+        assert!(b.arm == "lower arm" || b.arm == "upper arm");
+        assert_eq!(b.at, BushingAt::Midpoint);
+        assert_eq!(b.frame, BushingFrame::Chrono);
+        assert_eq!(b.translational, [7e4; 3]); // 7e7 N/m
+        assert_eq!(b.rotational, [1e8, 1e8, 0.0]); // 1e5 N·m/rad; the hinge's own rotation free
+    }
+    assert_eq!(k.spec.tyre_vertical_rate, Some(411.121));
+    assert_eq!(k.file.rig.aligning, 4e5); // 400 N·m in N·mm
+    assert!(k
+        .inputs
+        .iter()
+        .any(|p| p.ends_with("HMMWV_DoubleWishboneFront_bushings.json")));
+}
+
+/// The command's kc.csv and summary.json against the library's own
+/// solves: the lateral test's last wheel-free step to the printed digits
+/// (9 decimals), the compliances to rounding.
+#[test]
+fn kc_files_carry_the_library_numbers() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("kc");
+    let o = hpopt(
+        &repo(),
+        &[
+            "kc",
+            "configs/hmmwv_kc.toml",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let k = hpopt::load::kc(&config_path("hmmwv_kc.toml")).unwrap();
+    let m = Compliant::new(&k.geometry.geometry, &k.spec).unwrap();
+    let setup = Setup::new(&m, Rig::WheelFree, None);
+    let base = m.corner();
+    let mut eq = m.start(&setup, &base);
+    // The command marches 0, 400, …, 4000 N; a direct solve reaches the
+    // same equilibrium (to the Newton tolerance, far below 1e-9°).
+    for j in 1..=10 {
+        let l = base.plus(&Load {
+            patch: Vector3::y() * (400.0 * j as f64),
+            ..Load::default()
+        });
+        eq = m.solve(&setup, &l, &eq).unwrap();
+    }
+    let lib = m.readout(&eq);
+    let (h, rows) = read_csv_loose(&out.join("kc.csv"));
+    let col = |n: &str| h.iter().position(|x| x == n).unwrap();
+    let row = rows
+        .iter()
+        .find(|r| {
+            r[col("test")] == "lateral"
+                && r[col("rig")] == "wheel_free"
+                && r[col("value")] == "4000.000000"
+        })
+        .expect("the lateral test's last step");
+    let toe: f64 = row[col("toe_deg")].parse().unwrap();
+    let camber: f64 = row[col("camber_deg")].parse().unwrap();
+    assert!(
+        (toe - lib.toe).abs() <= 5e-10 && (camber - lib.camber).abs() <= 5e-10,
+        "{toe} {camber} vs {lib:?}"
+    );
+    assert!(toe < -0.1, "4 kN outward steers the wheel out: {toe}");
+    // 33 vertical + 4 tests × 2 rigs × 21 steps.
+    assert_eq!(rows.len(), 33 + 8 * 21);
+    let s = read_json(&out.join("summary.json"));
+    let c = m.compliances(Rig::PatchHeld).unwrap();
+    let got = s["compliances"][1]["lateral_toe"].as_f64().unwrap();
+    assert_eq!(s["compliances"][1]["rig"], "patch_held");
+    assert!(
+        (got - c.lateral_toe).abs() <= 1e-15 * c.lateral_toe.abs().max(1.0),
+        "{got} vs {}",
+        c.lateral_toe
+    );
+    assert!(s["law"].as_str().unwrap().contains("½uᵀK_t u"));
+    for f in [
+        "summary.md",
+        "report.html",
+        "kc_lateral_toe.svg",
+        "kc_vertical_camber.svg",
+    ] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    // The vertical test: the kinematic columns are the rigid mechanism's.
+    let v = rows
+        .iter()
+        .find(|r| r[col("test")] == "vertical" && r[col("value")] == "80.000000")
+        .unwrap();
+    let kin: f64 = v[col("kinematic_camber_deg")].parse().unwrap();
+    assert!((kin - (-2.4943)).abs() < 1e-4, "{kin}");
+}
+
+fn write(dir: &std::path::Path, name: &str, text: &str) -> std::path::PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// Bad K&C input: exit 2, the file, key and value named, nothing written.
+#[test]
+fn bad_kc_input_exits_2_naming_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let geo = config_path("hmmwv_front.toml");
+    let head = format!("geometry = {:?}\nname = \"x\"\n", geo.display().to_string());
+    let bushing = |t: &str, r: &str| {
+        format!("[[bushings]]\narm = \"lower arm\"\ntranslational = {t}\nrotational = {r}\n")
+    };
+    let cases = [
+        (
+            format!(
+                "{head}[kc]\n{}",
+                bushing("[70000.0, -1.0, 70000.0]", "[1.0, 1.0, 0.0]")
+            ),
+            "bushings[0].translational",
+        ),
+        (
+            format!(
+                "{head}[kc]\n{}",
+                bushing("[70000.0, 70000.0, 70000.0]", "[1.0, 1.0]")
+            ),
+            "bushings[0].rotational",
+        ),
+        (
+            format!(
+                "{head}[kc]\nlateral = -5.0\n{}",
+                bushing("[1.0, 1.0, 1.0]", "[1.0, 1.0, 0.0]")
+            ),
+            "kc.lateral",
+        ),
+        (
+            format!(
+                "{head}[kc]\nlateral = inf\n{}",
+                bushing("[1.0, 1.0, 1.0]", "[1.0, 1.0, 0.0]")
+            ),
+            "kc.lateral",
+        ),
+        (format!("{head}[kc]\n"), "bushings"),
+        (
+            format!(
+                "{head}[kc]\n{}",
+                bushing("[0.0, 0.0, 0.0]", "[0.0, 0.0, 0.0]")
+            ),
+            "lower arm",
+        ),
+        (
+            format!(
+                "{head}[kc]\nsteps = 1\n{}",
+                bushing("[1.0, 1.0, 1.0]", "[1.0, 1.0, 0.0]")
+            ),
+            "kc.steps",
+        ),
+        (
+            format!(
+                "{head}[kc]\n[tyre]\nvertical_rate = 0.0\n{}",
+                bushing("[1.0, 1.0, 1.0]", "[1.0, 1.0, 0.0]")
+            ),
+            "tyre.vertical_rate",
+        ),
+        (
+            format!("{head}[kc]\nbushings_form = \"x.json\"\n"),
+            "bushings_form",
+        ),
+    ];
+    for (i, (text, culprit)) in cases.iter().enumerate() {
+        let f = write(dir.path(), &format!("k{i}.toml"), text);
+        let out = dir.path().join(format!("out{i}"));
+        let o = hpopt(
+            dir.path(),
+            &["kc", f.to_str().unwrap(), "--out", out.to_str().unwrap()],
+        );
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "case {i}: {e}");
+        assert!(
+            e.contains(culprit) && e.contains(&format!("k{i}.toml")),
+            "case {i}: {e}"
+        );
+        assert!(!out.exists(), "case {i} wrote nothing");
+    }
+    // A geometry given to kc, and the K&C file given to sweep: wrong kind.
+    let o = hpopt(dir.path(), &["kc", geo.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("not a K&C file"), "{}", stderr(&o));
+    let o = hpopt(
+        &repo(),
+        &[
+            "sweep",
+            "configs/hmmwv_kc.toml",
+            "--out",
+            dir.path().join("s").to_str().unwrap(),
+        ],
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("hpopt kc"), "{}", stderr(&o));
+}
