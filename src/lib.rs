@@ -30,6 +30,8 @@
 //! * [`kinematics`]: the Newton position solve, twists, sweeps, the
 //!   paper's velocity method.
 //! * [`metrics`]: the metric catalogue and its evaluation.
+//! * [`compliance`]: kinematics and compliance (K&C): the corner on its
+//!   bushings and spring under loads, Newton with the exact tangent.
 //! * [`sensitivity`]: exact derivatives of every metric (implicit function
 //!   theorem + forward-mode dual numbers), the paper's Table 1 (Eq. 20–22).
 //! * [`optimise`]: a problem trait, the augmented-Lagrangian L-BFGS and

@@ -19,7 +19,7 @@
 //! isotropic K_r it is −k·θ exactly).
 
 use super::placed::{On, Placed, Wrenches};
-use super::rotation::inv_left_jacobian;
+use super::rotation::{f_mat_vec, inv_left_jacobian_t_times};
 use crate::math::{dot, Real};
 use nalgebra::{Matrix3, Vector3};
 
@@ -52,15 +52,14 @@ impl Bushing {
     /// (u, θ_b): the deflection in the bushing's frame.
     fn deflection<S: Real>(&self, pl: &Placed<S>) -> (Vector3<S>, Vector3<S>, Vector3<S>) {
         let p = pl.point(On::Body(self.body), &self.point);
-        let bt = self.axes.transpose().map(S::cst);
-        let u = bt * (p - self.point.map(S::cst));
-        let th = bt * pl.bodies[self.body].theta;
+        let bt = self.axes.transpose();
+        let u = f_mat_vec(&bt, &(p - self.point.map(S::cst)));
+        let th = f_mat_vec(&bt, &pl.bodies[self.body].theta);
         (p, u, th)
     }
 
     pub fn add<S: Real>(&self, pl: &Placed<S>, w: &mut Wrenches<S>) {
         let (p, u, th) = self.deflection(pl);
-        let b = self.axes.map(S::cst);
         let mut ft = Vector3::new(S::zero(), S::zero(), S::zero());
         let mut fr = ft;
         for k in 0..3 {
@@ -68,9 +67,9 @@ impl Bushing {
             fr[k] = th[k] * self.rotational[k] + self.preload[3 + k];
         }
         let on = On::Body(self.body);
-        w.force(pl, on, &p, &-(b * ft));
-        let jinv_t = inv_left_jacobian(&pl.bodies[self.body].theta).transpose();
-        w.couple(on, &-(jinv_t * (b * fr)));
+        w.force(pl, on, &p, &-f_mat_vec(&self.axes, &ft));
+        let m = inv_left_jacobian_t_times(&pl.bodies[self.body].theta, &f_mat_vec(&self.axes, &fr));
+        w.couple(on, &-m);
     }
 
     /// E, N·mm (for tests and reports).

@@ -11,13 +11,16 @@
 //! so the convergence stays quadratic) and limits a step to 20 mm and
 //! 0.1 rad.
 //!
-//! Converged when every constraint row is ≤ 1e-9 mm and either the residual
-//! is already ≤ 1e-8 N and 1e-5 N·mm, or a Newton step (applied) moved no
-//! point within 1 m of its body's centre by more than 1e-9 mm — the error
-//! left is then of the order of the next step, ~1e-18 mm by the quadratic
-//! convergence, and the force residual is at its rounding floor (for the
-//! stiffest bushings, 7e10 N/mm × 1e-13 mm of position rounding ≈ 0.01 N;
-//! [`Equilibrium::residual`] says what it was). At most 50 steps.
+//! Converged when the residual is already ≤ 1e-8 N and 1e-5 N·mm with
+//! every constraint row ≤ 1e-9 mm, or after a full Newton step δ_k when the
+//! error it leaves is below 1e-10 mm: either |δ_k| ≤ 1e-9 mm itself (the
+//! rows held before it), or — converging quadratically, |δ_k| ≤ 1e-3 mm
+//! and ≤ |δ_{k−1}|/10 — the next step's estimate κ|δ_k|², κ =
+//! |δ_k|/|δ_{k−1}|², is ≤ 1e-10 mm (Deuflhard's a-posteriori estimate).
+//! |δ| is the largest motion of a point within 1 m of its body's centre.
+//! The force residual then sits near its rounding floor (for the stiffest
+//! bushings 7e10 N/mm × 1e-13 mm of position rounding ≈ 0.01 N;
+//! [`Equilibrium::residual`] reports it). At most 50 steps.
 //!
 //! Rig conditions: the wheel free (the loads alone on the knuckle) or the
 //! patch height held (a rigid vertical support under the contact point, as
@@ -137,7 +140,12 @@ pub(crate) fn residual<S: Real>(
 
 type Tangent = SMatrix<f64, LANES, LANES>;
 
-/// r and ∂r/∂x at (`poses`, `lam`), padded to [`LANES`].
+/// r and ∂r/∂x at (`poses`, `lam`), padded to [`LANES`] with identity.
+///
+/// Only the pose increments need dual lanes (six per body): the residual
+/// is linear in λ, and its λ columns are the reactions' directions
+/// (∂c/∂q)ᵀ — the transpose of the rows' own pose derivatives, which every
+/// rigid element's test checks — so ∂r/∂λ is filled in from ∂c/∂q.
 pub(crate) fn linearise(
     m: &Compliant,
     setup: &Setup,
@@ -145,24 +153,42 @@ pub(crate) fn linearise(
     lam: &[f64],
     load: &Load,
 ) -> (SVector<f64, LANES>, Tangent) {
+    match m.bodies.len() {
+        1 => linearise_with::<6>(m, setup, poses, lam, load),
+        2 => linearise_with::<12>(m, setup, poses, lam, load),
+        3 => linearise_with::<18>(m, setup, poses, lam, load),
+        4 => linearise_with::<24>(m, setup, poses, lam, load),
+        5 => linearise_with::<30>(m, setup, poses, lam, load),
+        _ => linearise_with::<36>(m, setup, poses, lam, load),
+    }
+}
+
+fn linearise_with<const L: usize>(
+    m: &Compliant,
+    setup: &Setup,
+    poses: &[BodyPose],
+    lam: &[f64],
+    load: &Load,
+) -> (SVector<f64, LANES>, Tangent) {
     let nb = m.bodies.len();
+    let np = 6 * nb;
     let n = m.unknowns(setup.rows());
-    let zero = Dual::<LANES>::new(0.0, [0.0; LANES]);
+    let zero = Dual::<L>::new(0.0, [0.0; L]);
     let mut dq = [zero; 6 * super::placed::MAX_BODIES];
-    for (k, d) in dq.iter_mut().enumerate().take(6 * nb) {
+    for (k, d) in dq.iter_mut().enumerate().take(np) {
         *d = Dual::variable(0.0, k);
     }
     let mut l = [zero; LANES];
     for (k, v) in lam.iter().enumerate() {
-        l[k] = Dual::variable(*v, 6 * nb + k);
+        l[k] = Dual::new(*v, [0.0; L]);
     }
     let mut out = [zero; LANES];
     residual(
         m,
         &setup.extra,
         poses,
-        &dq[..6 * nb],
-        &l[..n - 6 * nb],
+        &dq[..np],
+        &l[..n - np],
         load,
         &mut out[..n],
     );
@@ -170,11 +196,63 @@ pub(crate) fn linearise(
     let mut a = Tangent::identity();
     for i in 0..n {
         r[i] = out[i].re;
-        for j in 0..n {
+        for j in 0..np {
             a[(i, j)] = out[i].eps[j];
         }
     }
+    for i in np..n {
+        a[(i, i)] = 0.0;
+        for j in 0..np {
+            a[(j, i)] = out[i].eps[j];
+        }
+    }
     (r, a)
+}
+
+/// Solves a·x = b for the leading n×n block (the rest of `b` kept):
+/// Gaussian elimination with partial pivoting over n rows only (n³/3
+/// operations, no allocation); `None` when a pivot is zero or not finite.
+pub(crate) fn solve_block(
+    a: &Tangent,
+    b: &SVector<f64, LANES>,
+    n: usize,
+) -> Option<SVector<f64, LANES>> {
+    let mut m = *a;
+    let mut x = *b;
+    for k in 0..n {
+        let (mut p, mut best) = (k, m[(k, k)].abs());
+        for i in k + 1..n {
+            let v = m[(i, k)].abs();
+            if v > best {
+                (p, best) = (i, v);
+            }
+        }
+        if best == 0.0 || !best.is_finite() {
+            return None;
+        }
+        if p != k {
+            m.swap_rows(k, p);
+            x.swap_rows(k, p);
+        }
+        let piv = m[(k, k)];
+        for i in k + 1..n {
+            let f = m[(i, k)] / piv;
+            if f != 0.0 {
+                for j in k + 1..n {
+                    m[(i, j)] -= f * m[(k, j)];
+                }
+                x[i] -= f * x[k];
+            }
+        }
+    }
+    for k in (0..n).rev() {
+        let mut v = x[k];
+        for j in k + 1..n {
+            v -= m[(k, j)] * x[j];
+        }
+        x[k] = v / m[(k, k)];
+    }
+    x.iter().all(|v| v.is_finite()).then_some(x)
 }
 
 /// Largest force (N), moment (N·mm) and row residuals.
@@ -232,6 +310,7 @@ impl Compliant {
         let nb = self.bodies.len();
         let n = self.unknowns(setup.rows());
         let mut eq = from.clone();
+        let mut last = f64::INFINITY;
         for it in 0..50 {
             let (r, a) = linearise(self, setup, &eq.poses, &eq.lambda, load);
             let (f, mo, c) = norms(nb, n, &r);
@@ -243,7 +322,7 @@ impl Compliant {
                 eq.iterations = it;
                 return Ok(eq);
             }
-            let Some(dx) = a.lu().solve(&-r) else {
+            let Some(dx) = solve_block(&a, &-r, n) else {
                 return Err(ComplianceError::Singular(self.describe(setup, load, &eq)));
             };
             let (mut tmax, mut rmax) = (0.0f64, 0.0f64);
@@ -266,10 +345,18 @@ impl Compliant {
                 *l += dx[6 * nb + k] * s;
             }
             // A point 1 m from a body's centre moves by |φ|·1e3 mm.
-            if c <= 1e-9 && s == 1.0 && tmax + rmax * 1e3 <= 1e-9 {
+            let step = tmax + rmax * 1e3;
+            // Quadratic convergence: the next step would be about
+            // κ·step² with κ = step/last²; the error left is that.
+            let next = step * step * step / (last * last);
+            if s == 1.0
+                && (c <= 1e-9 && step <= 1e-9
+                    || c <= 1e-6 && step <= 1e-3 && step <= 0.1 * last && next <= 1e-10)
+            {
                 eq.iterations = it + 1;
                 return Ok(eq);
             }
+            last = step;
         }
         Err(ComplianceError::NoEquilibrium(
             self.describe(setup, load, from),

@@ -14,7 +14,7 @@
 //! the increment (δc, φ) is F·δc + M·φ, so summing the wrenches gives the
 //! generalised forces of the equilibrium.
 
-use super::rotation::{inv_left_jacobian, skew};
+use super::rotation::{f_mat_vec, inv_left_jacobian, mat_vec_f, turned};
 use crate::math::{cross, Real};
 use nalgebra::{Matrix3, Vector3};
 
@@ -80,13 +80,11 @@ impl<S: Real> Placed<S> {
         for (k, (o, p)) in origins.iter().zip(poses).enumerate() {
             let d = &dq[6 * k..6 * k + 6];
             let phi = Vector3::new(d[3], d[4], d[5]);
-            let rot0 = p.rot.map(S::cst);
-            let theta0 = p.theta.map(S::cst);
             bodies[k] = BodyAt {
                 origin: *o,
                 centre: p.centre.map(S::cst) + Vector3::new(d[0], d[1], d[2]),
-                rot: rot0 + skew(&phi) * rot0,
-                theta: theta0 + inv_left_jacobian(&theta0) * phi,
+                rot: turned(&phi, &p.rot),
+                theta: p.theta.map(S::cst) + f_mat_vec(&inv_left_jacobian(&p.theta), &phi),
             };
         }
         Placed {
@@ -102,7 +100,7 @@ impl<S: Real> Placed<S> {
             On::Chassis => p0.map(S::cst),
             On::Body(k) => {
                 let b = &self.bodies[k];
-                b.centre + b.rot * (p0 - b.origin).map(S::cst)
+                b.centre + mat_vec_f(&b.rot, &(p0 - b.origin))
             }
         }
     }
@@ -112,7 +110,7 @@ impl<S: Real> Placed<S> {
     pub fn direction(&self, on: On, d0: &Vector3<f64>) -> Vector3<S> {
         match on {
             On::Chassis => d0.map(S::cst),
-            On::Body(k) => self.bodies[k].rot * d0.map(S::cst),
+            On::Body(k) => mat_vec_f(&self.bodies[k].rot, d0),
         }
     }
 }

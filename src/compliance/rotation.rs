@@ -34,21 +34,79 @@ pub fn log(r: &Matrix3<f64>) -> Vector3<f64> {
     }
 }
 
-/// J_l⁻¹(θ) for a generic θ.
-pub fn inv_left_jacobian<S: Real>(theta: &Vector3<S>) -> Matrix3<S> {
-    let t2 = crate::math::dot(theta, theta);
-    let c = if t2.re() < 1e-4 {
+/// c(|θ|) of J_l⁻¹ (module docs), from t² = |θ|².
+fn coefficient<S: Real>(t2: S) -> S {
+    if t2.re() < 1e-4 {
         S::cst(1.0 / 12.0) + t2 * (1.0 / 720.0) + t2 * t2 * (1.0 / 30240.0)
     } else {
         let t = t2.sqrt();
         S::one() / t2 - (S::one() + t.cos()) / (t * t.sin() * 2.0)
-    };
+    }
+}
+
+/// J_l⁻¹(θ) for a generic θ.
+pub fn inv_left_jacobian<S: Real>(theta: &Vector3<S>) -> Matrix3<S> {
+    let c = coefficient(crate::math::dot(theta, theta));
     let w = skew(theta);
     let mut m = w * S::cst(-0.5) + w * w * c;
     for i in 0..3 {
         m[(i, i)] += S::one();
     }
     m
+}
+
+/// J_l⁻¹(θ)·v = v − ½θ×v + c·θ×(θ×v), without forming the matrix.
+#[inline]
+pub fn inv_left_jacobian_times<S: Real>(theta: &Vector3<S>, v: &Vector3<S>) -> Vector3<S> {
+    let c = coefficient(crate::math::dot(theta, theta));
+    let tv = crate::math::cross(theta, v);
+    v - tv * S::cst(0.5) + crate::math::cross(theta, &tv) * c
+}
+
+/// J_l⁻ᵀ(θ)·v = v + ½θ×v + c·θ×(θ×v) (\[θ\]×ᵀ = −\[θ\]×).
+#[inline]
+pub fn inv_left_jacobian_t_times<S: Real>(theta: &Vector3<S>, v: &Vector3<S>) -> Vector3<S> {
+    let c = coefficient(crate::math::dot(theta, theta));
+    let tv = crate::math::cross(theta, v);
+    v + tv * S::cst(0.5) + crate::math::cross(theta, &tv) * c
+}
+
+/// m·v for a generic matrix and an f64 vector.
+#[inline(always)]
+pub fn mat_vec_f<S: Real>(m: &Matrix3<S>, v: &Vector3<f64>) -> Vector3<S> {
+    Vector3::new(
+        m[(0, 0)] * v.x + m[(0, 1)] * v.y + m[(0, 2)] * v.z,
+        m[(1, 0)] * v.x + m[(1, 1)] * v.y + m[(1, 2)] * v.z,
+        m[(2, 0)] * v.x + m[(2, 1)] * v.y + m[(2, 2)] * v.z,
+    )
+}
+
+/// m·v for an f64 matrix and a generic vector.
+#[inline(always)]
+pub fn f_mat_vec<S: Real>(m: &Matrix3<f64>, v: &Vector3<S>) -> Vector3<S> {
+    Vector3::new(
+        v.x * m[(0, 0)] + v.y * m[(0, 1)] + v.z * m[(0, 2)],
+        v.x * m[(1, 0)] + v.y * m[(1, 1)] + v.z * m[(1, 2)],
+        v.x * m[(2, 0)] + v.y * m[(2, 1)] + v.z * m[(2, 2)],
+    )
+}
+
+/// (I + \[φ\]×)·R for an f64 rotation R: its columns r_j + φ × r_j.
+#[inline(always)]
+pub fn turned<S: Real>(phi: &Vector3<S>, r: &Matrix3<f64>) -> Matrix3<S> {
+    let mut out = r.map(S::cst);
+    for j in 0..3 {
+        let c = Vector3::new(r[(0, j)], r[(1, j)], r[(2, j)]);
+        let d = Vector3::new(
+            phi.y * c.z - phi.z * c.y,
+            phi.z * c.x - phi.x * c.z,
+            phi.x * c.y - phi.y * c.x,
+        );
+        for i in 0..3 {
+            out[(i, j)] += d[i];
+        }
+    }
+    out
 }
 
 /// \[v\]×.
@@ -107,6 +165,27 @@ mod tests {
                     "θ {theta} lane {k}: {fd} vs {col}"
                 );
             }
+        }
+    }
+
+    /// The vector forms equal the matrix's products (to rounding).
+    #[test]
+    fn vector_forms_match_the_matrix() {
+        let v = Vector3::new(0.3, -1.1, 2.0);
+        for theta in [
+            Vector3::new(0.003, -0.002, 0.001),
+            Vector3::new(0.2, 0.4, -0.3),
+        ] {
+            let m = inv_left_jacobian(&theta);
+            assert!((inv_left_jacobian_times(&theta, &v) - m * v).amax() < 1e-15);
+            assert!((inv_left_jacobian_t_times(&theta, &v) - m.transpose() * v).amax() < 1e-15);
+            let r = exp(&theta);
+            let phi = Vector3::new(0.01, 0.02, -0.03);
+            assert!((turned(&phi, &r) - (Matrix3::identity() + skew(&phi)) * r).amax() < 1e-16);
+            assert!(
+                (mat_vec_f(&r, &v) - r * v).amax() < 1e-15
+                    && (f_mat_vec(&r, &v) - r * v).amax() < 1e-15
+            );
         }
     }
 

@@ -1,0 +1,46 @@
+//! Criterion benches of K&C on the HMMWV front corner (Chrono's bushings):
+//! one load case solved from the design (Newton with the dual tangent),
+//! the compliances of both rigs (IFT), and the whole `hpopt kc` sequence
+//! in-process (8 load tests of 21 steps and the 33-step vertical test).
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use hpopt::compliance::{Compliant, Load, Rig, Setup};
+use nalgebra::Vector3;
+use std::path::Path;
+
+fn bench_kc(c: &mut Criterion) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/hmmwv_kc.toml");
+    let inputs = hpopt::load::kc(&path).expect("the shipped K&C file loads");
+    let m = Compliant::new(&inputs.geometry.geometry, &inputs.spec).expect("the model builds");
+    let setup = Setup::new(&m, Rig::WheelFree, None);
+    let base = m.corner();
+    let start = m.start(&setup, &base);
+    let load = base.plus(&Load {
+        patch: Vector3::new(-1000.0, 2000.0, 0.0),
+        ..Load::default()
+    });
+    let eq = m.solve(&setup, &load, &start).expect("solves");
+    eprintln!(
+        "one load case: {} Newton steps, residual {:.2e} N",
+        eq.iterations, eq.residual
+    );
+    let mut g = c.benchmark_group("kc");
+    g.bench_function("one_load_case_hmmwv", |b| {
+        b.iter(|| black_box(m.solve(&setup, black_box(&load), &start).expect("solves")))
+    });
+    g.bench_function("compliances_both_rigs_hmmwv", |b| {
+        b.iter(|| {
+            for r in Rig::ALL {
+                black_box(m.compliances(r).expect("compliances"));
+            }
+        })
+    });
+    g.sample_size(20);
+    g.bench_function("kc_sequence_hmmwv", |b| {
+        b.iter(|| black_box(hpopt::analysis::kc(&inputs).expect("the sequence runs")))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench_kc);
+criterion_main!(benches);
