@@ -275,19 +275,21 @@ pub fn kc(inputs: &KcInputs) -> Result<KcResult, AnalysisError> {
         .parts
         .iter()
         .filter_map(|p| match p {
-            Part::Bushing(b) => Some(BushingRow {
-                name: b.name.clone(),
-                point_mm: b.point.into(),
-                axes: [
-                    b.axes.column(0).into(),
-                    b.axes.column(1).into(),
-                    b.axes.column(2).into(),
-                ],
-                translational_n_per_mm: b.translational,
-                rotational_nm_per_deg: b.rotational.map(|k| k / crate::config::NM_PER_DEG),
-                preload_n: [b.preload[0], b.preload[1], b.preload[2]],
-                preload_nm: [b.preload[3] / 1e3, b.preload[4] / 1e3, b.preload[5] / 1e3],
-            }),
+            Part::Bushing(b) => {
+                let (centre, axes) = b.frame::<f64>(&m.values);
+                let v = |i: usize| m.values.rates[b.rates + i];
+                let f = |i: usize| m.values.preloads[b.rates + i];
+                Some(BushingRow {
+                    name: b.name.clone(),
+                    point_mm: centre.into(),
+                    axes: axes.map(|a| a.into()),
+                    translational_n_per_mm: [v(0), v(1), v(2)],
+                    rotational_nm_per_deg: [v(3), v(4), v(5)]
+                        .map(|k| k / crate::config::NM_PER_DEG),
+                    preload_n: [f(0), f(1), f(2)],
+                    preload_nm: [f(3) / 1e3, f(4) / 1e3, f(5) / 1e3],
+                })
+            }
             _ => None,
         })
         .collect();

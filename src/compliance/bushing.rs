@@ -2,10 +2,10 @@
 //! place of a rigid joint (an arm's chassis hinge).
 //!
 //! The law (hpopt's default, stated in the README): with B the bushing's
-//! frame (columns x, y, z; fixed to the chassis at design), the
-//! deflection is the translation u = Bᵀ(P − P0) of the body's point at the
-//! bushing and the rotation θ_b = Bᵀθ of the body relative to design (θ
-//! its rotation vector), and the energy is
+//! frame (axes x, y, z; fixed to the chassis at design), the deflection
+//! is the translation u = Bᵀ(P − P0) of the body's point at the bushing
+//! and the rotation θ_b = Bᵀθ of the body relative to design (θ its
+//! rotation vector), and the energy is
 //!
 //! E = ½uᵀK_t u + ½θ_bᵀK_r θ_b + f_tᵀu + f_rᵀθ_b,
 //!
@@ -17,93 +17,115 @@
 //! the force F = −B(K_t u + f_t) at P and the couple
 //! M = −J_l⁻ᵀ(θ)·B(K_r θ_b + f_r) (J_l⁻¹ of [`super::rotation`]; for an
 //! isotropic K_r it is −k·θ exactly).
+//!
+//! Its six stiffnesses and preloads are entries `rates .. rates + 6` of
+//! the design data (x, y, z translational, then rotational).
 
+use super::data::Data;
 use super::placed::{On, Placed, Wrenches};
-use super::rotation::{f_mat_vec, inv_left_jacobian_t_times};
-use crate::math::{dot, Real};
+use super::rotation::inv_left_jacobian_t_times;
+use crate::math::{cross, dot, normalize, Real};
 use nalgebra::{Matrix3, Vector3};
+
+/// Where a bushing's frame comes from.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Axes {
+    /// Chrono's frame of an arm ([`chrono_frame`]) from three points.
+    Chrono {
+        front: usize,
+        back: usize,
+        outer: usize,
+    },
+    /// Given axes (columns x, y, z).
+    Fixed(Matrix3<f64>),
+}
 
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Bushing {
     pub name: String,
     pub body: usize,
-    /// Design position of its centre.
-    pub point: Vector3<f64>,
-    /// Its frame: the columns are its x, y, z axes (unit, orthogonal).
-    pub axes: Matrix3<f64>,
-    /// N/mm along x, y, z.
-    pub translational: [f64; 3],
-    /// N·mm/rad about x, y, z.
-    pub rotational: [f64; 3],
-    /// The preload (f_t N, f_r N·mm) in the bushing's frame.
-    pub preload: [f64; 6],
+    /// Its centre: the midpoint of these two points (the same twice for a
+    /// bushing at a point).
+    pub at: [usize; 2],
+    pub axes: Axes,
+    /// Index of its first stiffness (and preload) in the design data.
+    pub rates: usize,
 }
 
 impl Bushing {
-    /// The stiffness of axis k (0..3 translational, 3..6 rotational).
-    pub fn stiffness(&self, k: usize) -> f64 {
-        if k < 3 {
-            self.translational[k]
-        } else {
-            self.rotational[k - 3]
-        }
+    /// Its centre and its frame's axes x, y, z.
+    pub fn frame<S: Real>(&self, d: &impl Data<S>) -> (Vector3<S>, [Vector3<S>; 3]) {
+        let centre = (d.point(self.at[0]) + d.point(self.at[1])) * S::cst(0.5);
+        let axes = match &self.axes {
+            Axes::Chrono { front, back, outer } => {
+                chrono_frame(&d.point(*front), &d.point(*back), &d.point(*outer))
+            }
+            Axes::Fixed(m) => {
+                [0, 1, 2].map(|j| Vector3::new(m[(0, j)], m[(1, j)], m[(2, j)]).map(S::cst))
+            }
+        };
+        (centre, axes)
     }
 
-    /// (u, θ_b): the deflection in the bushing's frame.
-    fn deflection<S: Real>(&self, pl: &Placed<S>) -> (Vector3<S>, Vector3<S>, Vector3<S>) {
-        let p = pl.point(On::Body(self.body), &self.point);
-        let bt = self.axes.transpose();
-        let u = f_mat_vec(&bt, &(p - self.point.map(S::cst)));
-        let th = f_mat_vec(&bt, &pl.bodies[self.body].theta);
-        (p, u, th)
-    }
-
-    pub fn add<S: Real>(&self, pl: &Placed<S>, w: &mut Wrenches<S>) {
-        let (p, u, th) = self.deflection(pl);
-        let mut ft = Vector3::new(S::zero(), S::zero(), S::zero());
-        let mut fr = ft;
-        for k in 0..3 {
-            ft[k] = u[k] * self.translational[k] + self.preload[k];
-            fr[k] = th[k] * self.rotational[k] + self.preload[3 + k];
-        }
+    /// (P, u, θ_b): the point now and the deflection in the bushing's frame.
+    fn deflection<S: Real>(
+        &self,
+        pl: &Placed<S>,
+        d: &impl Data<S>,
+        p0: &Vector3<S>,
+        b: &[Vector3<S>; 3],
+    ) -> (Vector3<S>, Vector3<S>, Vector3<S>) {
+        // Placing is affine: the midpoint placed is the placed midpoint.
         let on = On::Body(self.body);
-        w.force(pl, on, &p, &-f_mat_vec(&self.axes, &ft));
-        let m = inv_left_jacobian_t_times(&pl.bodies[self.body].theta, &f_mat_vec(&self.axes, &fr));
+        let p = (d.placed(pl, on, self.at[0]) + d.placed(pl, on, self.at[1])) * S::cst(0.5);
+        let du = p - p0;
+        let th = pl.bodies[self.body].theta;
+        let u = Vector3::new(dot(&b[0], &du), dot(&b[1], &du), dot(&b[2], &du));
+        let t = Vector3::new(dot(&b[0], &th), dot(&b[1], &th), dot(&b[2], &th));
+        (p, u, t)
+    }
+
+    pub fn add<S: Real>(&self, pl: &Placed<S>, d: &impl Data<S>, w: &mut Wrenches<S>) {
+        let (p0, b) = self.frame(d);
+        let (p, u, th) = self.deflection(pl, d, &p0, &b);
+        let k = self.rates;
+        let ft = [0, 1, 2].map(|i| u[i] * d.rate(k + i) + d.preload(k + i));
+        let fr = [0, 1, 2].map(|i| th[i] * d.rate(k + 3 + i) + d.preload(k + 3 + i));
+        let along = |f: [S; 3]| b[0] * f[0] + b[1] * f[1] + b[2] * f[2];
+        let on = On::Body(self.body);
+        w.force(pl, on, &p, &-along(ft));
+        let m = inv_left_jacobian_t_times(&pl.bodies[self.body].theta, &along(fr));
         w.couple(on, &-m);
     }
 
     /// E, N·mm (for tests and reports).
-    pub fn energy(&self, pl: &Placed<f64>) -> f64 {
-        let (_, u, th) = self.deflection(pl);
+    pub fn energy(&self, pl: &Placed<f64>, d: &impl Data<f64>) -> f64 {
+        let (p0, b) = self.frame(d);
+        let (_, u, th) = self.deflection(pl, d, &p0, &b);
+        let k = self.rates;
         let mut e = 0.0;
-        for k in 0..3 {
-            e += 0.5 * self.translational[k] * u[k] * u[k] + self.preload[k] * u[k];
-            e += 0.5 * self.rotational[k] * th[k] * th[k] + self.preload[3 + k] * th[k];
+        for i in 0..3 {
+            e += 0.5 * d.rate(k + i) * u[i] * u[i] + d.preload(k + i) * u[i];
+            e += 0.5 * d.rate(k + 3 + i) * th[i] * th[i] + d.preload(k + 3 + i) * th[i];
         }
         e
     }
-
-    /// The deflection (u mm, θ_b rad) at `pl`.
-    pub fn deflection_of(&self, pl: &Placed<f64>) -> [f64; 6] {
-        let (_, u, th) = self.deflection(pl);
-        [u.x, u.y, u.z, th.x, th.y, th.z]
-    }
 }
 
-/// Chrono's frame of an arm's bushing (stated in Chrono's
-/// `ChDoubleWishbone`): z along the chassis axis front → back, y normal to
-/// the arm's plane (the plane of that axis and the outer joint, pointing
-/// to the side of z × (outer − front)), x = y × z.
-pub fn chrono_frame(
-    front: &Vector3<f64>,
-    back: &Vector3<f64>,
-    outer: &Vector3<f64>,
-) -> Matrix3<f64> {
-    let z = (back - front).normalize();
-    let y = z.cross(&(outer - front)).normalize();
-    let x = y.cross(&z);
-    debug_assert!(dot(&x, &z).abs() < 1e-12);
-    Matrix3::from_columns(&[x, y, z])
+/// Chrono's frame of an arm's bushing (as the issue and Chrono's
+/// `ChDoubleWishbone` state it): z along the chassis axis front → back, y
+/// normal to the arm's plane (the plane of that axis and the outer joint,
+/// toward z × (outer − front)), x = y × z.
+pub fn chrono_frame<S: Real>(
+    front: &Vector3<S>,
+    back: &Vector3<S>,
+    outer: &Vector3<S>,
+) -> [Vector3<S>; 3] {
+    let z = normalize(&(back - front));
+    let y = normalize(&cross(&z, &(outer - front)));
+    let x = cross(&y, &z);
+    [x, y, z]
 }
 
 #[cfg(test)]
@@ -112,24 +134,28 @@ mod tests {
     use super::*;
 
     /// The wrench is −∂E/∂q (central differences of the energy), for an
-    /// anisotropic bushing with a preload on a rotated body.
+    /// anisotropic bushing with a preload on a rotated body; the frame is
+    /// a rotation.
     #[test]
     fn wrench_is_minus_the_energy_gradient() {
-        let (origins, poses) = two_bodies();
-        let front = Vector3::new(223.0, 307.0, 0.0);
-        let back = Vector3::new(-223.0, 307.0, 0.0);
-        let axes = chrono_frame(&front, &back, &Vector3::new(-36.0, 787.0, -118.0));
-        assert!((axes.transpose() * axes - Matrix3::identity()).amax() < 1e-15);
-        assert!((axes.determinant() - 1.0).abs() < 1e-15);
+        let (origins, poses, mut data) = two_bodies();
         let b = Bushing {
             name: "lower arm bushing".into(),
             body: 1,
-            point: (front + back) * 0.5,
-            axes,
-            translational: [700.0, 1100.0, 300.0],
-            rotational: [2.0e6, 5.0e5, 0.0],
-            preload: [10.0, -20.0, 5.0, 3000.0, -1500.0, 0.0],
+            at: [4, 5],
+            axes: Axes::Chrono {
+                front: 4,
+                back: 5,
+                outer: 3,
+            },
+            rates: 0,
         };
-        check_compliant(&super::super::Part::Bushing(b), &origins, &poses);
+        let (_, ax) = b.frame::<f64>(&data);
+        let m = Matrix3::from_columns(&ax);
+        assert!((m.transpose() * m - Matrix3::identity()).amax() < 1e-15);
+        assert!((m.determinant() - 1.0).abs() < 1e-15);
+        data.rates = vec![700.0, 1100.0, 300.0, 2.0e6, 5.0e5, 0.0];
+        data.preloads = vec![10.0, -20.0, 5.0, 3000.0, -1500.0, 0.0];
+        check_compliant(&super::super::Part::Bushing(b), &origins, &poses, &data);
     }
 }

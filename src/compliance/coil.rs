@@ -2,12 +2,15 @@
 //! its seat on the body), linear, with the preload that holds the design
 //! under the corner load.
 //!
-//! * length L = |P_a − P_b|, design length L0;
+//! * length L = |P_a − P_b|, design length L0 = |A − B|;
 //! * force (compression positive) f = f0 + k·(L0 − L), k in N/mm, f0 the
 //!   preload at design; it pushes the ends apart: f·d/L on side a at P_a,
 //!   d = P_a − P_b, and its opposite on side b;
 //! * energy E = −f0·(L − L0) + ½k(L − L0)².
+//!
+//! k and f0 are entry `rate` of the design data's stiffnesses and preloads.
 
+use super::data::Data;
 use super::placed::{On, Placed, Wrenches};
 use crate::math::{norm, Real};
 use nalgebra::Vector3;
@@ -15,42 +18,39 @@ use nalgebra::Vector3;
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Coil {
     pub name: String,
-    pub ends: [(On, Vector3<f64>); 2],
-    /// N/mm.
-    pub rate: f64,
-    /// Design length, mm.
-    pub length: f64,
-    /// Force at design, N (compression positive).
-    pub preload: f64,
+    pub ends: [(On, usize); 2],
+    /// Index of its rate (and preload) in the design data.
+    pub rate: usize,
 }
 
 impl Coil {
-    fn placed<S: Real>(&self, pl: &Placed<S>) -> (Vector3<S>, Vector3<S>, S) {
-        let pa = pl.point(self.ends[0].0, &self.ends[0].1);
-        let pb = pl.point(self.ends[1].0, &self.ends[1].1);
-        let l = norm(&(pa - pb));
-        (pa, pb, l)
+    /// (P_a, P_b, L, L0).
+    fn placed<S: Real>(&self, pl: &Placed<S>, d: &impl Data<S>) -> (Vector3<S>, Vector3<S>, S, S) {
+        let (a0, b0) = (d.point(self.ends[0].1), d.point(self.ends[1].1));
+        let pa = d.placed(pl, self.ends[0].0, self.ends[0].1);
+        let pb = d.placed(pl, self.ends[1].0, self.ends[1].1);
+        (pa, pb, norm(&(pa - pb)), norm(&(a0 - b0)))
     }
 
     /// The force (N, compression positive) at `pl`.
-    pub fn force<S: Real>(&self, pl: &Placed<S>) -> S {
-        let (_, _, l) = self.placed(pl);
-        (S::cst(self.length) - l) * self.rate + self.preload
+    pub fn force<S: Real>(&self, pl: &Placed<S>, d: &impl Data<S>) -> S {
+        let (_, _, l, l0) = self.placed(pl, d);
+        (l0 - l) * d.rate(self.rate) + d.preload(self.rate)
     }
 
-    pub fn add<S: Real>(&self, pl: &Placed<S>, w: &mut Wrenches<S>) {
-        let (pa, pb, l) = self.placed(pl);
-        let f = (S::cst(self.length) - l) * self.rate + self.preload;
+    pub fn add<S: Real>(&self, pl: &Placed<S>, d: &impl Data<S>, w: &mut Wrenches<S>) {
+        let (pa, pb, l, l0) = self.placed(pl, d);
+        let f = (l0 - l) * d.rate(self.rate) + d.preload(self.rate);
         let v = (pa - pb) * (f / l);
         w.force(pl, self.ends[0].0, &pa, &v);
         w.force(pl, self.ends[1].0, &pb, &-v);
     }
 
     /// E, N·mm.
-    pub fn energy(&self, pl: &Placed<f64>) -> f64 {
-        let (_, _, l) = self.placed(pl);
-        let s = l - self.length;
-        -self.preload * s + 0.5 * self.rate * s * s
+    pub fn energy(&self, pl: &Placed<f64>, d: &impl Data<f64>) -> f64 {
+        let (_, _, l, l0) = self.placed(pl, d);
+        let s = l - l0;
+        -d.preload(self.rate) * s + 0.5 * d.rate(self.rate) * s * s
     }
 }
 
@@ -61,20 +61,16 @@ mod tests {
 
     #[test]
     fn wrench_is_minus_the_energy_gradient() {
-        let (origins, poses) = two_bodies();
-        let a = (On::Body(1), Vector3::new(97.0, 543.0, -47.0));
-        for b in [
-            (On::Chassis, Vector3::new(104.0, 510.0, 197.0)),
-            (On::Body(0), Vector3::new(-40.0, 800.0, 60.0)),
-        ] {
+        let (origins, poses, mut data) = two_bodies();
+        data.rates = vec![167.062];
+        data.preloads = vec![4200.0];
+        for b in [(On::Chassis, 7), (On::Body(0), 2)] {
             let c = Coil {
                 name: "spring".into(),
-                ends: [a, b],
-                rate: 167.062,
-                length: (a.1 - b.1).norm() + 3.0,
-                preload: 4200.0,
+                ends: [(On::Body(1), 3), b],
+                rate: 0,
             };
-            check_compliant(&super::super::Part::Coil(c), &origins, &poses);
+            check_compliant(&super::super::Part::Coil(c), &origins, &poses, &data);
         }
     }
 }

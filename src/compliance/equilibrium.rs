@@ -28,6 +28,7 @@
 //! optionally the wheel-centre height driven (a bump or steer sweep under
 //! load; its multiplier is the vertical force the driver adds).
 
+use super::data::Data;
 use super::error::ComplianceError;
 use super::load::Load;
 use super::placed::{BodyPose, On, Placed, Wrenches};
@@ -74,9 +75,10 @@ impl Setup {
             extra.push(Part::Height(Height {
                 name: "wheel pad".into(),
                 on: On::Body(0),
-                point: m.at.patch,
+                point: m.at.centre,
+                offset: m.at.patch_offset(),
                 up: m.at.up,
-                height: m.at.patch.dot(&m.at.up),
+                travel: 0.0,
             }));
         }
         if let Some(t) = travel {
@@ -84,8 +86,9 @@ impl Setup {
                 name: "wheel-centre travel".into(),
                 on: On::Body(0),
                 point: m.at.centre,
+                offset: Vector3::zeros(),
                 up: m.at.up,
-                height: m.at.centre.dot(&m.at.up) + t,
+                travel: t,
             }));
         }
         Setup { rig, travel, extra }
@@ -108,13 +111,16 @@ pub struct Equilibrium {
     pub residual: f64,
 }
 
-/// The residual (module docs) at the poses moved by `dq`, generic.
+/// The residual (module docs) at the poses moved by `dq`, generic, with
+/// the design data `d` (the model's own, or seeded with derivatives).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn residual<S: Real>(
     m: &Compliant,
     extra: &[Part],
     poses: &[BodyPose],
     dq: &[S],
     lam: &[S],
+    d: &impl Data<S>,
     load: &Load,
     out: &mut [S],
 ) {
@@ -126,13 +132,14 @@ pub(crate) fn residual<S: Real>(
         let k = part.rows();
         part.add(
             &pl,
+            d,
             &lam[r..r + k],
             &mut w,
             &mut out[6 * nb + r..6 * nb + r + k],
         );
         r += k;
     }
-    load.add(&m.at, &pl, &mut w);
+    load.add(&m.at, d, &pl, &mut w);
     for b in 0..nb {
         out[6 * b..6 * b + 6].copy_from_slice(&w.w[b]);
     }
@@ -189,6 +196,7 @@ fn linearise_with<const L: usize>(
         poses,
         &dq[..np],
         &l[..n - np],
+        &m.values,
         load,
         &mut out[..n],
     );

@@ -22,6 +22,7 @@
 //!   mm of vertical wheel-centre motion; `ride_rate`: that in series with
 //!   the tyre's vertical rate, k_w·k_t/(k_w + k_t).
 
+use super::data::Data;
 use super::equilibrium::{linearise, residual, Equilibrium, Rig, Setup, LANES};
 use super::error::ComplianceError;
 use super::load::Load;
@@ -32,9 +33,9 @@ use crate::metrics::wheel;
 use nalgebra::{SVector, Vector3};
 
 /// What the knuckle's pose reads: toe and camber (rad), wheel centre (mm).
-pub fn read<S: Real>(m: &Compliant, pl: &Placed<S>) -> [S; 5] {
-    let a = pl.direction(On::Body(0), &m.spin_axis);
-    let c = pl.point(On::Body(0), &m.at.centre);
+pub fn read<S: Real>(m: &Compliant, pl: &Placed<S>, d: &impl Data<S>) -> [S; 5] {
+    let a = pl.direction_f(On::Body(0), &m.spin_axis);
+    let c = pl.point(On::Body(0), &d.point(m.at.centre));
     [
         wheel::toe(&m.axes, &a),
         wheel::camber(&m.axes, &a),
@@ -58,12 +59,12 @@ impl Compliant {
     pub fn readout(&self, eq: &Equilibrium) -> Readout {
         let dq = vec![0.0; 6 * self.bodies.len()];
         let pl = Placed::<f64>::new(&self.origins, &eq.poses, &dq);
-        let r = read(self, &pl);
+        let r = read(self, &pl, &self.values);
         let spring_force = self
             .parts
             .iter()
             .find_map(|p| match p {
-                super::Part::Coil(c) => Some(c.force(&pl)),
+                super::Part::Coil(c) => Some(c.force(&pl, &self.values)),
                 _ => None,
             })
             .unwrap_or(0.0);
@@ -104,7 +105,7 @@ impl Compliant {
             *d = Dual::variable(0.0, k);
         }
         let pl = Placed::new(&self.origins, &eq.poses, &dq);
-        let g = read(self, &pl);
+        let g = read(self, &pl, &self.values);
         let base = self.residual_of(setup, eq, load, n);
         let mut out = Vec::with_capacity(units.len());
         for u in units {
@@ -137,6 +138,7 @@ impl Compliant {
             &eq.poses,
             &dq,
             &eq.lambda,
+            &self.values,
             load,
             &mut out[..n],
         );

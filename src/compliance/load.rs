@@ -9,6 +9,7 @@
 //! Braking acts at the patch (the brake reacts on the knuckle); traction at
 //! the wheel centre (through the drive shaft, no reaction on the knuckle).
 
+use super::data::Data;
 use super::placed::{On, Placed, Wrenches};
 use crate::math::Real;
 use nalgebra::Vector3;
@@ -24,20 +25,35 @@ pub struct Load {
     pub couple: f64,
 }
 
-/// Where the loads act on the knuckle (body 0), at design.
+/// Where the loads act on the knuckle (body 0): the wheel centre (a point
+/// of the table) and the patch `radius` below it along `up`.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct LoadPoints {
-    pub centre: Vector3<f64>,
-    pub patch: Vector3<f64>,
+    pub centre: usize,
+    pub radius: f64,
     pub up: Vector3<f64>,
 }
 
+impl LoadPoints {
+    /// The patch's offset from the wheel centre.
+    pub fn patch_offset(&self) -> Vector3<f64> {
+        -self.up * self.radius
+    }
+}
+
 impl Load {
-    pub fn add<S: Real>(&self, at: &LoadPoints, pl: &Placed<S>, w: &mut Wrenches<S>) {
+    pub fn add<S: Real>(
+        &self,
+        at: &LoadPoints,
+        d: &impl Data<S>,
+        pl: &Placed<S>,
+        w: &mut Wrenches<S>,
+    ) {
         let k = On::Body(0);
-        let p = pl.point(k, &at.patch);
+        let centre = d.point(at.centre);
+        let p = pl.point(k, &(centre + at.patch_offset().map(S::cst)));
         w.force(pl, k, &p, &self.patch.map(S::cst));
-        let c = pl.point(k, &at.centre);
+        let c = pl.point(k, &centre);
         w.force(pl, k, &c, &self.centre.map(S::cst));
         w.couple(k, &(at.up * self.couple).map(S::cst));
     }

@@ -7,6 +7,8 @@
 //!   differences: the rigid joints [`ball`], [`rod`], [`hinge`],
 //!   [`height`] (rows and reactions); the compliant [`bushing`] (the law)
 //!   and [`coil`] (the spring); [`part`] dispatches over them.
+//! * [`data`]: the design data (hard points, stiffnesses, preloads) the
+//!   elements read by index, plain or seeded with derivatives.
 //! * [`load`]: a load case (patch force, wheel-centre force, couple).
 //! * [`model`]: a corner's compliant model from a geometry, preloaded.
 //! * [`equilibrium`]: Newton with the exact (dual-number) tangent; the rig
@@ -21,6 +23,7 @@
 pub mod ball;
 pub mod bushing;
 pub mod coil;
+pub mod data;
 pub mod equilibrium;
 mod error;
 pub mod height;

@@ -15,6 +15,8 @@
 //! the only one when the structure is statically determinate (the
 //! HMMWV's: 18 equations, 1 spring + 10 bushing axes + 7 joint rows).
 
+use super::bushing::Axes;
+use super::data::Values;
 use super::error::ComplianceError;
 use super::load::{Load, LoadPoints};
 use super::placed::{BodyPose, On, MAX_BODIES};
@@ -89,6 +91,8 @@ pub struct Compliant {
     /// N, the vertical force at the patch the design stands under.
     pub corner_load: f64,
     pub tyre_vertical_rate: Option<f64>,
+    /// Hard points (the geometry's table), stiffnesses and preloads.
+    pub values: Values,
     pub(crate) origins: Vec<Vector3<f64>>,
 }
 
@@ -122,10 +126,18 @@ impl Compliant {
         };
         let up = geo.axes().up;
         let centre = geo.wheel_centre();
+        let wc = geo.wheel().centre.index();
         let at = LoadPoints {
-            centre,
-            patch: centre - up * geo.wheel().radius,
+            centre: wc,
+            radius: geo.wheel().radius,
             up,
+        };
+        let mut values = Values {
+            points: (0..geo.points().len())
+                .map(|i| geo.point(PointId(i)))
+                .collect(),
+            rates: Vec::new(),
+            preloads: Vec::new(),
         };
         let mut bodies = vec![CompliantBody {
             name: "knuckle".into(),
@@ -151,23 +163,22 @@ impl Compliant {
             }
             parts.push(Part::Ball(Ball {
                 name: format!("{} ball joint", arm.name),
-                point: geo.point(arm.outer),
+                point: arm.outer.index(),
                 sides: [On::Body(b), On::Body(0)],
             }));
-            let front = geo.point(arm.pivots[0]);
-            let back = geo.point(arm.pivots[1]);
             let mine: Vec<&BushingSpec> =
                 spec.bushings.iter().filter(|s| s.arm == arm.name).collect();
             if mine.is_empty() {
                 parts.push(Part::Hinge(Hinge::new(
                     &format!("{} hinge", arm.name),
                     b,
-                    front,
-                    back,
+                    [arm.pivots[0].index(), arm.pivots[1].index()],
+                    geo.point(arm.pivots[0]),
+                    geo.point(arm.pivots[1]),
                 )));
             }
             for s in mine {
-                parts.push(Part::Bushing(bushing_of(geo, arm, b, s, front, back)?));
+                parts.push(Part::Bushing(bushing_of(geo, arm, b, s, &mut values)?));
             }
         }
         for s in &spec.bushings {
@@ -186,11 +197,13 @@ impl Compliant {
         }
         for (r, rod) in geo.rods().iter().enumerate() {
             if !in_arm[r] {
-                parts.push(Part::Rod(Rod::new(
-                    &rod.name,
-                    (on_of(rod.chassis)?, geo.point(rod.chassis)),
-                    (on_of(rod.knuckle)?, geo.point(rod.knuckle)),
-                )));
+                parts.push(Part::Rod(Rod {
+                    name: rod.name.clone(),
+                    ends: [
+                        (on_of(rod.chassis)?, rod.chassis.index()),
+                        (on_of(rod.knuckle)?, rod.knuckle.index()),
+                    ],
+                }));
             }
         }
         let spring = geo.spring().ok_or_else(|| {
@@ -215,17 +228,13 @@ impl Compliant {
                 "[spring] rate = {rate}: expected a positive finite N/mm"
             )));
         }
-        let ends = [
-            (on_of(point)?, geo.point(point)),
-            (on_of(seat)?, geo.point(seat)),
-        ];
         parts.push(Part::Coil(Coil {
             name: "spring".into(),
-            length: (ends[0].1 - ends[1].1).norm(),
-            ends,
-            rate,
-            preload: 0.0,
+            ends: [(on_of(point)?, point.index()), (on_of(seat)?, seat.index())],
+            rate: values.rates.len(),
         }));
+        values.rates.push(rate);
+        values.preloads.push(0.0);
         if let Some(t) = spec.tyre_vertical_rate {
             if !(t > 0.0 && t.is_finite()) {
                 return Err(ComplianceError::Input(format!(
@@ -244,6 +253,7 @@ impl Compliant {
             spin_axis: geo.spin_axis(),
             corner_load,
             tyre_vertical_rate: spec.tyre_vertical_rate,
+            values,
             origins,
         };
         if m.unknowns(0) > super::equilibrium::LANES {
@@ -281,26 +291,16 @@ impl Compliant {
         let nb = self.bodies.len();
         let poses = self.design_poses();
         let base = self.wrenches(&poses, &vec![0.0; self.rows], &self.corner());
-        // Preload slots: (part, axis, compliance 1/k).
-        let mut slots = Vec::new();
-        for (i, p) in self.parts.iter().enumerate() {
-            match p {
-                Part::Coil(c) => slots.push((i, 0, 1.0 / c.rate)),
-                Part::Bushing(b) => {
-                    for k in 0..6 {
-                        if b.stiffness(k) > 0.0 {
-                            slots.push((i, k, 1.0 / b.stiffness(k)));
-                        }
-                    }
-                }
-                _ => {}
-            }
-        }
+        // Preload slots: every stiffness > 0, its compliance 1/k.
+        let slots: Vec<(usize, f64)> = (0..self.values.rates.len())
+            .filter(|&i| self.values.rates[i] > 0.0)
+            .map(|i| (i, 1.0 / self.values.rates[i]))
+            .collect();
         let (np, m, ne) = (slots.len(), self.rows, 6 * nb);
         let mut g = DMatrix::zeros(ne, np + m);
-        for (j, &(i, k, _)) in slots.iter().enumerate() {
+        for (j, &(i, _)) in slots.iter().enumerate() {
             let mut probe = self.clone();
-            set_preload(&mut probe.parts[i], k, 1.0);
+            probe.values.preloads[i] = 1.0;
             let w = probe.wrenches(&poses, &vec![0.0; m], &Load::default());
             g.set_column(j, &DVector::from_vec(w));
         }
@@ -317,7 +317,7 @@ impl Compliant {
         let n = np + m + ne;
         let mut kkt = DMatrix::zeros(n, n);
         for (j, s) in slots.iter().enumerate() {
-            kkt[(j, j)] = s.2;
+            kkt[(j, j)] = s.1;
         }
         kkt.view_mut((np + m, 0), (ne, np + m)).copy_from(&g);
         kkt.view_mut((0, np + m), (np + m, ne))
@@ -339,8 +339,8 @@ impl Compliant {
         let Some(y) = y.filter(|_| ok == Some(true)) else {
             return Err(ComplianceError::CannotStand(self.free_motion(&g)));
         };
-        for (j, &(i, k, _)) in slots.iter().enumerate() {
-            set_preload(&mut self.parts[i], k, y[j]);
+        for (j, &(i, _)) in slots.iter().enumerate() {
+            self.values.preloads[i] = y[j];
         }
         Ok(())
     }
@@ -369,17 +369,9 @@ impl Compliant {
         let n = self.unknowns(0);
         let mut out = vec![0.0; n];
         let dq = vec![0.0; 6 * self.bodies.len()];
-        super::equilibrium::residual(self, &[], poses, &dq, lam, load, &mut out);
+        super::equilibrium::residual(self, &[], poses, &dq, lam, &self.values, load, &mut out);
         out.truncate(6 * self.bodies.len());
         out
-    }
-}
-
-fn set_preload(p: &mut Part, k: usize, v: f64) {
-    match p {
-        Part::Coil(c) => c.preload = v,
-        Part::Bushing(b) => b.preload[k] = v,
-        _ => {}
     }
 }
 
@@ -388,8 +380,7 @@ fn bushing_of(
     arm: &crate::mechanism::Arm,
     body: usize,
     s: &BushingSpec,
-    front: Vector3<f64>,
-    back: Vector3<f64>,
+    values: &mut Values,
 ) -> Result<Bushing, ComplianceError> {
     let name = match &s.at {
         BushingAt::Midpoint => format!("{} bushing", arm.name),
@@ -404,8 +395,9 @@ fn bushing_of(
             )));
         }
     }
-    let point = match &s.at {
-        BushingAt::Midpoint => (front + back) * 0.5,
+    let (front, back) = (arm.pivots[0].index(), arm.pivots[1].index());
+    let at = match &s.at {
+        BushingAt::Midpoint => [front, back],
         BushingAt::Pivot(p) => {
             let id = arm
                 .pivots
@@ -419,11 +411,15 @@ fn bushing_of(
                         geo.point_name(arm.pivots[1])
                     ))
                 })?;
-            geo.point(*id)
+            [id.index(), id.index()]
         }
     };
     let axes = match &s.frame {
-        BushingFrame::Chrono => super::bushing::chrono_frame(&front, &back, &geo.point(arm.outer)),
+        BushingFrame::Chrono => Axes::Chrono {
+            front,
+            back,
+            outer: arm.outer.index(),
+        },
         BushingFrame::Axes { z, y } => {
             let z = z.normalize();
             let y = (y - z * y.dot(&z)).normalize();
@@ -432,16 +428,19 @@ fn bushing_of(
                     "{name}: its axes z and y must be non-zero and not parallel"
                 )));
             }
-            Matrix3::from_columns(&[y.cross(&z), y, z])
+            Axes::Fixed(Matrix3::from_columns(&[y.cross(&z), y, z]))
         }
     };
+    let rates = values.rates.len();
+    values
+        .rates
+        .extend(s.translational.iter().chain(&s.rotational));
+    values.preloads.extend([0.0; 6]);
     Ok(Bushing {
         name,
         body,
-        point,
+        at,
         axes,
-        translational: s.translational,
-        rotational: s.rotational,
-        preload: [0.0; 6],
+        rates,
     })
 }

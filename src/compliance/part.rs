@@ -3,6 +3,7 @@
 //! constraint rows and reactions, and the compliant elements ([`Bushing`],
 //! [`Coil`]) with their wrenches and energy.
 
+use super::data::Data;
 use super::placed::{Placed, Wrenches};
 use super::{Ball, Bushing, Coil, Height, Hinge, Rod};
 use crate::math::Real;
@@ -44,22 +45,29 @@ impl Part {
     /// Adds its wrenches (a rigid joint's reactions for the multipliers
     /// `lam`) and writes its constraint rows.
     #[inline]
-    pub fn add<S: Real>(&self, pl: &Placed<S>, lam: &[S], w: &mut Wrenches<S>, rows: &mut [S]) {
+    pub fn add<S: Real>(
+        &self,
+        pl: &Placed<S>,
+        d: &impl Data<S>,
+        lam: &[S],
+        w: &mut Wrenches<S>,
+        rows: &mut [S],
+    ) {
         match self {
-            Part::Ball(p) => p.add(pl, lam, w, rows),
-            Part::Rod(p) => p.add(pl, lam, w, rows),
-            Part::Hinge(p) => p.add(pl, lam, w, rows),
-            Part::Height(p) => p.add(pl, lam, w, rows),
-            Part::Bushing(p) => p.add(pl, w),
-            Part::Coil(p) => p.add(pl, w),
+            Part::Ball(p) => p.add(pl, d, lam, w, rows),
+            Part::Rod(p) => p.add(pl, d, lam, w, rows),
+            Part::Hinge(p) => p.add(pl, d, lam, w, rows),
+            Part::Height(p) => p.add(pl, d, lam, w, rows),
+            Part::Bushing(p) => p.add(pl, d, w),
+            Part::Coil(p) => p.add(pl, d, w),
         }
     }
 
     /// The stored energy, N·mm (0 for a rigid joint).
-    pub fn energy(&self, pl: &Placed<f64>) -> f64 {
+    pub fn energy(&self, pl: &Placed<f64>, d: &impl Data<f64>) -> f64 {
         match self {
-            Part::Bushing(p) => p.energy(pl),
-            Part::Coil(p) => p.energy(pl),
+            Part::Bushing(p) => p.energy(pl, d),
+            Part::Coil(p) => p.energy(pl, d),
             _ => 0.0,
         }
     }

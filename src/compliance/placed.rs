@@ -95,7 +95,19 @@ impl<S: Real> Placed<S> {
 
     /// Where the point with design position `p0` riding on `on` is.
     #[inline]
-    pub fn point(&self, on: On, p0: &Vector3<f64>) -> Vector3<S> {
+    pub fn point(&self, on: On, p0: &Vector3<S>) -> Vector3<S> {
+        match on {
+            On::Chassis => *p0,
+            On::Body(k) => {
+                let b = &self.bodies[k];
+                b.centre + b.rot * (p0 - b.origin.map(S::cst))
+            }
+        }
+    }
+
+    /// As [`Placed::point`] for an f64 design position.
+    #[inline]
+    pub fn point_f(&self, on: On, p0: &Vector3<f64>) -> Vector3<S> {
         match on {
             On::Chassis => p0.map(S::cst),
             On::Body(k) => {
@@ -107,7 +119,16 @@ impl<S: Real> Placed<S> {
 
     /// A direction fixed to `on` (design `d0`), now.
     #[inline]
-    pub fn direction(&self, on: On, d0: &Vector3<f64>) -> Vector3<S> {
+    pub fn direction(&self, on: On, d0: &Vector3<S>) -> Vector3<S> {
+        match on {
+            On::Chassis => *d0,
+            On::Body(k) => self.bodies[k].rot * d0,
+        }
+    }
+
+    /// As [`Placed::direction`] for an f64 design direction.
+    #[inline]
+    pub fn direction_f(&self, on: On, d0: &Vector3<f64>) -> Vector3<S> {
         match on {
             On::Chassis => d0.map(S::cst),
             On::Body(k) => mat_vec_f(&self.bodies[k].rot, d0),
