@@ -313,3 +313,82 @@ fn bad_compliance_data_is_refused_by_name() {
         "{e}"
     );
 }
+
+/// Every compliance's exact derivative (second-order forward mode through
+/// the equilibrium, the preloads and the reactions moving with the
+/// parameter) against central differences of models with the parameter
+/// moved and their preloads solved again: hard-point coordinates of every
+/// kind of element (a ball joint, a bushing's pivot, the tie rod, the
+/// spring's point, the wheel centre) with h = 0.05 mm, and stiffnesses (a
+/// bushing's translational and rotational rate, the spring) with h = 1e-3
+/// of the rate. The truncation O((h/L)²) is ~1e-8 relative (L ~ 500 mm
+/// lever arms); the rounding of each compliance (1e-12 relative, two
+/// eliminations) over 2h adds 1e-11·|C|/h: the tolerance is 1e-5 of the
+/// difference plus that floor, both rigs.
+#[test]
+fn compliance_derivatives_match_differences_of_moved_models() {
+    use hpopt::compliance::kc::Compliances;
+    use hpopt::compliance::Parameter;
+    let geo = geometry();
+    let m = Compliant::new(&geo, &hmmwv(1.0)).unwrap();
+    let pt = |name: &str, axis: usize| Parameter::Coordinate {
+        point: geo.point_id(name).unwrap().index(),
+        axis,
+    };
+    // Rates: the lower arm's bushing first (0..6), then the upper's, then the spring.
+    let params = [
+        (pt("lca_outer", 2), 0.05),
+        (pt("uca_front", 1), 0.05),
+        (pt("lca_rear", 0), 0.05),
+        (pt("tierod_outer", 0), 0.05),
+        (pt("lca_spring", 2), 0.05),
+        (pt("wheel_centre", 1), 0.05),
+        (Parameter::Rate(1), 70.0),
+        (Parameter::Rate(9), 1e5),
+        (Parameter::Rate(12), 0.167),
+    ];
+    let fields = |c: &Compliances| -> Vec<f64> {
+        let mut v = vec![
+            c.lateral_toe,
+            c.lateral_camber,
+            c.aligning_torque_toe,
+            c.braking_toe,
+            c.traction_toe,
+            c.longitudinal_compliance,
+        ];
+        v.extend(c.wheel_centre_rate.iter().flatten());
+        v.extend(c.wheel_rate);
+        v.extend(c.ride_rate);
+        v
+    };
+    let ps: Vec<Parameter> = params.iter().map(|p| p.0).collect();
+    let mut moved_any = 0;
+    for rig in Rig::ALL {
+        let (value, exact) = m.compliance_derivatives(rig, &ps).unwrap();
+        let base = fields(&value);
+        // The value beside the derivatives is the compliance itself (the
+        // Dir evaluation's inner lanes; 1e-10 relative: two eliminations).
+        for (a, b) in base.iter().zip(&fields(&m.compliances(rig).unwrap())) {
+            assert!((a - b).abs() <= 1e-10 * b.abs().max(1.0), "{a} vs {b}");
+        }
+        for ((p, h), e) in params.iter().zip(&exact) {
+            let plus = fields(&m.moved(*p, *h).unwrap().compliances(rig).unwrap());
+            let minus = fields(&m.moved(*p, -*h).unwrap().compliances(rig).unwrap());
+            for (k, (ex, (a, b))) in fields(e).iter().zip(plus.iter().zip(&minus)).enumerate() {
+                let fd = (a - b) / (2.0 * h);
+                let tol = 1e-5 * fd.abs() + 1e-11 * base[k].abs() / h + 1e-15;
+                assert!(
+                    (ex - fd).abs() <= tol,
+                    "{rig:?} {p:?} output {k}: {ex} vs {fd}"
+                );
+                if fd.abs() > 1e-6 * base[k].abs() {
+                    moved_any += 1;
+                }
+            }
+        }
+    }
+    assert!(
+        moved_any > 50,
+        "the parameters move the outputs: {moved_any}"
+    );
+}

@@ -145,13 +145,11 @@ impl Compliant {
         SVector::from(out)
     }
 
-    /// The K&C outputs (module docs) in `rig`, at the loaded design.
-    pub fn compliances(&self, rig: Rig) -> Result<Compliances, ComplianceError> {
-        let setup = Setup::new(self, rig, None);
-        let load = self.base_load(rig);
-        let eq = self.solve(&setup, &load, &self.start(&setup, &load))?;
+    /// The unit loads of the outputs: a patch force along +y, a couple
+    /// about up, braking (−forward at the patch), traction (+forward at the
+    /// wheel centre), wheel-centre forces along x, y, z, a patch force up.
+    pub fn units(&self) -> [Load; 8] {
         let f = self.axes.forward;
-        let z = self.axes.up;
         let at_patch = |v: Vector3<f64>| Load {
             patch: v,
             ..Load::default()
@@ -160,7 +158,7 @@ impl Compliant {
             centre: v,
             ..Load::default()
         };
-        let units = [
+        [
             at_patch(Vector3::y()),
             Load {
                 couple: 1.0,
@@ -171,11 +169,23 @@ impl Compliant {
             at_centre(Vector3::x()),
             at_centre(Vector3::y()),
             at_centre(Vector3::z()),
-            at_patch(z),
-        ];
-        let d = self.derivatives(&setup, &load, &eq, &units)?;
+            at_patch(self.axes.up),
+        ]
+    }
+
+    /// The K&C outputs (module docs) in `rig`, at the loaded design.
+    pub fn compliances(&self, rig: Rig) -> Result<Compliances, ComplianceError> {
+        let setup = Setup::new(self, rig, None);
+        let load = self.base_load(rig);
+        let eq = self.solve(&setup, &load, &self.start(&setup, &load))?;
+        let d = self.derivatives(&setup, &load, &eq, &self.units())?;
+        Ok(self.assemble(rig, &d, eq.iterations))
+    }
+
+    /// The outputs from the readouts' derivatives `d` per unit load.
+    pub(crate) fn assemble(&self, rig: Rig, d: &[[f64; 5]], iterations: usize) -> Compliances {
+        let (f, z) = (self.axes.forward, self.axes.up);
         let deg_per_kn = |v: f64| v.to_degrees() * 1e3;
-        let along = |d: &[f64; 5], v: &Vector3<f64>| d[2] * v.x + d[3] * v.y + d[4] * v.z;
         let rate = |d: &[f64; 5], v: &Vector3<f64>| {
             let x = along(d, v);
             (x.abs() > 1e-300).then(|| 1.0 / x)
@@ -188,7 +198,7 @@ impl Compliant {
             (Some(w), Some(t)) => Some(w * t / (w + t)),
             _ => None,
         };
-        Ok(Compliances {
+        Compliances {
             rig,
             lateral_toe: deg_per_kn(d[0][0]),
             lateral_camber: deg_per_kn(d[0][1]),
@@ -203,9 +213,49 @@ impl Compliant {
             ],
             wheel_rate,
             ride_rate,
-            iterations: eq.iterations,
-        })
+            iterations,
+        }
     }
+
+    /// The outputs' derivatives along a parameter from `d` and its
+    /// derivative `dd` (a rate 1/x moves at −x'/x²; the ride rate
+    /// w·t/(w + t) at w'·t²/(w + t)²).
+    pub(crate) fn assemble_derivative(
+        &self,
+        rig: Rig,
+        d: &[[f64; 5]],
+        dd: &[[f64; 5]],
+    ) -> Compliances {
+        let linear = self.assemble(rig, dd, 0);
+        let (z, value) = (self.axes.up, self.assemble(rig, d, 0));
+        let rate_d = |i: usize, v: &Vector3<f64>| {
+            let (x, xd) = (along(&d[i], v), along(&dd[i], v));
+            (x.abs() > 1e-300).then(|| -xd / (x * x))
+        };
+        let wheel_rate = match rig {
+            Rig::WheelFree => rate_d(7, &z),
+            Rig::PatchHeld => None,
+        };
+        let ride_rate = match (value.wheel_rate, wheel_rate, self.tyre_vertical_rate) {
+            (Some(w), Some(wd), Some(t)) => Some(wd * t * t / ((w + t) * (w + t))),
+            _ => None,
+        };
+        Compliances {
+            wheel_centre_rate: [
+                rate_d(4, &Vector3::x()),
+                rate_d(5, &Vector3::y()),
+                rate_d(6, &Vector3::z()),
+            ],
+            wheel_rate,
+            ride_rate,
+            ..linear
+        }
+    }
+}
+
+/// The wheel-centre part of a readout derivative along `v`.
+fn along(d: &[f64; 5], v: &Vector3<f64>) -> f64 {
+    d[2] * v.x + d[3] * v.y + d[4] * v.z
 }
 
 /// The K&C outputs in one rig condition (module docs for each).

@@ -76,6 +76,17 @@ pub struct CompliantBody {
     pub origin: Vector3<f64>,
 }
 
+/// The solved preload problem ([`Compliant::preload_system`]).
+pub(crate) struct PreloadSystem {
+    /// The stiffness indices that carry a preload.
+    pub slots: Vec<usize>,
+    pub kkt: nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
+    /// (f on the slots, λ, μ).
+    pub solution: DVector<f64>,
+    /// Joint rows m.
+    pub reactions: usize,
+}
+
 /// Bodies, elements and preloads.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Compliant {
@@ -288,20 +299,33 @@ impl Compliant {
 
     /// Solves the preloads (module docs) and sets them.
     fn preload(&mut self) -> Result<(), ComplianceError> {
+        let sys = self.preload_system()?;
+        for (j, &i) in sys.slots.iter().enumerate() {
+            self.values.preloads[i] = sys.solution[j];
+        }
+        Ok(())
+    }
+
+    /// The preload problem of the module docs at this model's points and
+    /// rates (its own preloads ignored): min ½Σ f_i²/k_i over the preload
+    /// slots (every stiffness > 0) and the joint reactions λ, subject to
+    /// G·(f, λ) = −r0 (the wrench balance of every body under the corner
+    /// load), solved by its KKT system.
+    pub(crate) fn preload_system(&self) -> Result<PreloadSystem, ComplianceError> {
         let nb = self.bodies.len();
         let poses = self.design_poses();
-        let base = self.wrenches(&poses, &vec![0.0; self.rows], &self.corner());
-        // Preload slots: every stiffness > 0, its compliance 1/k.
-        let slots: Vec<(usize, f64)> = (0..self.values.rates.len())
+        let mut probe = self.clone();
+        probe.values.preloads.iter_mut().for_each(|f| *f = 0.0);
+        let base = probe.wrenches(&poses, &vec![0.0; self.rows], &self.corner());
+        let slots: Vec<usize> = (0..self.values.rates.len())
             .filter(|&i| self.values.rates[i] > 0.0)
-            .map(|i| (i, 1.0 / self.values.rates[i]))
             .collect();
         let (np, m, ne) = (slots.len(), self.rows, 6 * nb);
         let mut g = DMatrix::zeros(ne, np + m);
-        for (j, &(i, _)) in slots.iter().enumerate() {
-            let mut probe = self.clone();
-            probe.values.preloads[i] = 1.0;
-            let w = probe.wrenches(&poses, &vec![0.0; m], &Load::default());
+        for (j, &i) in slots.iter().enumerate() {
+            let mut unit = probe.clone();
+            unit.values.preloads[i] = 1.0;
+            let w = unit.wrenches(&poses, &vec![0.0; m], &Load::default());
             g.set_column(j, &DVector::from_vec(w));
         }
         let none = Load::default();
@@ -310,14 +334,13 @@ impl Compliant {
             lam[r] = 1.0;
             g.set_column(
                 np + r,
-                &DVector::from_vec(self.wrenches(&poses, &lam, &none)),
+                &DVector::from_vec(probe.wrenches(&poses, &lam, &none)),
             );
         }
-        // min ½Σ w_j y_j² (w = 1/k on preloads, 0 on multipliers) s.t. G y = −base.
         let n = np + m + ne;
         let mut kkt = DMatrix::zeros(n, n);
-        for (j, s) in slots.iter().enumerate() {
-            kkt[(j, j)] = s.1;
+        for (j, &i) in slots.iter().enumerate() {
+            kkt[(j, j)] = 1.0 / self.values.rates[i];
         }
         kkt.view_mut((np + m, 0), (ne, np + m)).copy_from(&g);
         kkt.view_mut((0, np + m), (np + m, ne))
@@ -327,22 +350,21 @@ impl Compliant {
             rhs[np + m + e] = -base[e];
         }
         let scale = self.corner_load.abs().max(1.0);
-        let y = kkt
-            .clone()
-            .lu()
-            .solve(&rhs)
-            .filter(|y| y.iter().all(|v| v.is_finite()));
+        let lu = kkt.clone().lu();
+        let y = lu.solve(&rhs).filter(|y| y.iter().all(|v| v.is_finite()));
         let ok = y.as_ref().map(|y| {
             let r = &g * y.rows(0, np + m) + DVector::from_vec(base.clone());
             r.amax() <= 1e-6 * scale * 1e3
         });
-        let Some(y) = y.filter(|_| ok == Some(true)) else {
+        let Some(solution) = y.filter(|_| ok == Some(true)) else {
             return Err(ComplianceError::CannotStand(self.free_motion(&g)));
         };
-        for (j, &(i, _)) in slots.iter().enumerate() {
-            self.values.preloads[i] = y[j];
-        }
-        Ok(())
+        Ok(PreloadSystem {
+            slots,
+            kkt: lu,
+            solution,
+            reactions: m,
+        })
     }
 
     /// Which body moves freely when G (the wrenches of the element forces)

@@ -12,8 +12,10 @@
 //! function theorem supplies the pose's own derivative (see
 //! [`crate::sensitivity`]).
 
+mod dir;
 mod dual;
 mod real;
 
+pub use dir::Dir;
 pub use dual::Dual;
 pub use real::{cross, dot, norm, normalize, Real};

@@ -1,0 +1,332 @@
+//! Exact derivatives of the K&C outputs with respect to a hard-point
+//! coordinate or a stiffness (a bushing rate, the spring rate).
+//!
+//! A compliance is C = g·dx with ∂r/∂x·dx = −∂r/∂F (g the readout's
+//! gradient, r the equilibrium residual at the loaded design). The loaded
+//! design stays the equilibrium for every value of a parameter p (its
+//! preloads f0(p) are solved for it), so only the tangent, the load's
+//! wrench and g move with p, and with them the joint reactions λ(p):
+//!
+//! dC/dp = g'·dx + g·dx',   ∂r/∂x·dx' = −(∂r/∂x)'·dx − (∂r/∂F)',
+//!
+//! every ' a total derivative along p. The preloads' f0' is the
+//! derivative of their least-complementary-energy problem (the KKT system
+//! K·z = rhs of [`super::model`]: K·z' = rhs' − K'·z, with G' and r0' from
+//! one dual evaluation each); λ' solves the design's wrench balance
+//! Jᵀλ' = −∂r/∂p (least squares, consistent); and (∂r/∂x)', (∂r/∂F)' and
+//! g' come from one evaluation in [`Dir`] numbers: the pose increments in
+//! the inner lanes, p (with f0', λ') along η.
+
+use super::data::Seeded;
+use super::equilibrium::{linearise, residual, solve_block, Equilibrium, Rig, Setup, LANES};
+use super::error::ComplianceError;
+use super::kc::{read, Compliances};
+use super::load::Load;
+use super::placed::{BodyPose, Placed};
+use super::Compliant;
+use crate::math::{Dir, Dual, Real};
+use nalgebra::{DMatrix, DVector};
+
+/// A parameter of a compliant model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Parameter {
+    /// Coordinate `axis` (0 x, 1 y, 2 z) of point `point` (the geometry's
+    /// point table), mm.
+    Coordinate { point: usize, axis: usize },
+    /// Stiffness `k` of the design data (N/mm or N·mm/rad).
+    Rate(usize),
+}
+
+impl Compliant {
+    /// This model with `p` moved by `delta` and its preloads solved again.
+    pub fn moved(&self, p: Parameter, delta: f64) -> Result<Compliant, ComplianceError> {
+        let mut m = self.clone();
+        match p {
+            Parameter::Coordinate { point, axis } => m.values.points[point][axis] += delta,
+            Parameter::Rate(k) => m.values.rates[k] += delta,
+        }
+        let sys = m.preload_system()?;
+        m.values.preloads.iter_mut().for_each(|f| *f = 0.0);
+        for (j, &i) in sys.slots.iter().enumerate() {
+            m.values.preloads[i] = sys.solution[j];
+        }
+        Ok(m)
+    }
+
+    /// The design data as first-order duals along `p`, the preloads moving
+    /// at `f0d`.
+    fn seeded(&self, p: Parameter, f0d: &[f64]) -> Seeded<Dual<1>> {
+        let mut s = Seeded::<Dual<1>>::of(&self.values);
+        match p {
+            Parameter::Coordinate { point, axis } => s.points[point][axis].eps[0] = 1.0,
+            Parameter::Rate(k) => s.rates[k].eps[0] = 1.0,
+        }
+        for (f, d) in s.preloads.iter_mut().zip(f0d) {
+            f.eps[0] = *d;
+        }
+        s
+    }
+
+    /// The body wrench sums along p (their derivative), at the design.
+    fn wrench_rates(
+        &self,
+        data: &Seeded<Dual<1>>,
+        extra: &[super::Part],
+        lam: &[f64],
+        load: &Load,
+    ) -> Vec<f64> {
+        let nb = self.bodies.len();
+        let n = 6 * nb + self.rows + extra.len();
+        let poses = self.design_poses();
+        let z = Dual::<1>::cst(0.0);
+        let dq = vec![z; 6 * nb];
+        let l: Vec<Dual<1>> = lam.iter().map(|&v| Dual::cst(v)).collect();
+        let mut out = vec![z; n];
+        residual(self, extra, &poses, &dq, &l, data, load, &mut out);
+        out[..6 * nb].iter().map(|v| v.eps[0]).collect()
+    }
+
+    /// d(preloads)/dp, one per stiffness index (0 where none is carried).
+    pub fn preload_derivative(&self, p: Parameter) -> Result<Vec<f64>, ComplianceError> {
+        let sys = self.preload_system()?;
+        let (np, m) = (sys.slots.len(), sys.reactions);
+        let ne = 6 * self.bodies.len();
+        let zero_f = vec![0.0; self.values.rates.len()];
+        let mut probe = self.clone();
+        probe.values.preloads.iter_mut().for_each(|f| *f = 0.0);
+        let data = probe.seeded(p, &zero_f);
+        let none = Load::default();
+        // G' columns and r0'.
+        let mut gd = DMatrix::zeros(ne, np + m);
+        for (j, &i) in sys.slots.iter().enumerate() {
+            let mut d = data.clone();
+            d.preloads[i] = Dual::cst(1.0);
+            gd.set_column(
+                j,
+                &DVector::from_vec(probe.wrench_rates(&d, &[], &vec![0.0; m], &none)),
+            );
+        }
+        for r in 0..m {
+            let mut lam = vec![0.0; m];
+            lam[r] = 1.0;
+            gd.set_column(
+                np + r,
+                &DVector::from_vec(probe.wrench_rates(&data, &[], &lam, &none)),
+            );
+        }
+        let r0d = DVector::from_vec(probe.wrench_rates(&data, &[], &vec![0.0; m], &self.corner()));
+        let z = &sys.solution;
+        let y = z.rows(0, np + m).clone_owned();
+        let mu = z.rows(np + m, ne).clone_owned();
+        let mut rhs = DVector::zeros(np + m + ne);
+        let top = -(gd.transpose() * &mu);
+        for j in 0..np + m {
+            rhs[j] = top[j];
+        }
+        if let Parameter::Rate(k) = p {
+            if let Some(j) = sys.slots.iter().position(|&i| i == k) {
+                // W = diag(1/k): W' = −1/k².
+                rhs[j] += y[j] / (self.values.rates[k] * self.values.rates[k]);
+            }
+        }
+        let bottom = -(r0d + &gd * &y);
+        for e in 0..ne {
+            rhs[np + m + e] = bottom[e];
+        }
+        let zd = sys.kkt.solve(&rhs).ok_or_else(|| {
+            ComplianceError::CannotStand("the preload problem is singular".into())
+        })?;
+        let mut out = vec![0.0; self.values.rates.len()];
+        for (j, &i) in sys.slots.iter().enumerate() {
+            out[i] = zd[j];
+        }
+        Ok(out)
+    }
+
+    /// dλ/dp at the loaded design of `setup` (its reactions `eq.lambda`):
+    /// the least-squares solution of Jᵀλ' = −∂r/∂p (with the preloads
+    /// moving at `f0d`).
+    fn reaction_derivative(
+        &self,
+        setup: &Setup,
+        eq: &Equilibrium,
+        load: &Load,
+        p: Parameter,
+        f0d: &[f64],
+    ) -> Result<Vec<f64>, ComplianceError> {
+        let nb = self.bodies.len();
+        let np = 6 * nb;
+        let n = self.unknowns(setup.rows());
+        let t = self.wrench_rates(&self.seeded(p, f0d), &setup.extra, &eq.lambda, load);
+        let (_, a) = linearise(self, setup, &eq.poses, &eq.lambda, load);
+        let jt = DMatrix::from_fn(np, n - np, |i, j| a[(i, np + j)]);
+        let b = -DVector::from_vec(t);
+        let sol =
+            jt.clone().svd(true, true).solve(&b, 1e-12).map_err(|e| {
+                ComplianceError::Singular(format!("the reactions' derivative: {e}"))
+            })?;
+        Ok(sol.iter().copied().collect())
+    }
+
+    /// The raw derivatives of [`Compliant::derivatives`] and their
+    /// derivative along `p`, at the loaded design of `rig`.
+    pub fn derivatives_along(
+        &self,
+        rig: Rig,
+        units: &[Load],
+        p: Parameter,
+    ) -> Result<(Vec<[f64; 5]>, Vec<[f64; 5]>), ComplianceError> {
+        let setup = Setup::new(self, rig, None);
+        let load = self.base_load(rig);
+        let eq = self.solve(&setup, &load, &self.start(&setup, &load))?;
+        let f0d = self.preload_derivative(p)?;
+        let lamd = self.reaction_derivative(&setup, &eq, &load, p, &f0d)?;
+        match self.bodies.len() {
+            1 => Ok(second::<6>(self, &setup, &eq, &load, p, &f0d, &lamd, units)),
+            2 => Ok(second::<12>(
+                self, &setup, &eq, &load, p, &f0d, &lamd, units,
+            )),
+            3 => Ok(second::<18>(
+                self, &setup, &eq, &load, p, &f0d, &lamd, units,
+            )),
+            4 => Ok(second::<24>(
+                self, &setup, &eq, &load, p, &f0d, &lamd, units,
+            )),
+            5 => Ok(second::<30>(
+                self, &setup, &eq, &load, p, &f0d, &lamd, units,
+            )),
+            _ => Ok(second::<36>(
+                self, &setup, &eq, &load, p, &f0d, &lamd, units,
+            )),
+        }
+        .and_then(|r| {
+            r.ok_or_else(|| {
+                ComplianceError::Singular(format!("{} rig at its loaded design", rig.name()))
+            })
+        })
+    }
+
+    /// The compliances of `rig` at the loaded design and their exact
+    /// derivatives with respect to each of `params` (per mm, or per unit
+    /// of the stiffness).
+    pub fn compliance_derivatives(
+        &self,
+        rig: Rig,
+        params: &[Parameter],
+    ) -> Result<(Compliances, Vec<Compliances>), ComplianceError> {
+        let units = self.units();
+        let mut value = None;
+        let mut out = Vec::with_capacity(params.len());
+        for &p in params {
+            let (d, dd) = self.derivatives_along(rig, &units, p)?;
+            if value.is_none() {
+                value = Some(self.assemble(rig, &d, 0));
+            }
+            out.push(self.assemble_derivative(rig, &d, &dd));
+        }
+        let value = match value {
+            Some(v) => v,
+            None => self.compliances(rig)?,
+        };
+        Ok((value, out))
+    }
+}
+
+/// The second-order evaluation (module docs); `None` when the tangent is
+/// singular.
+#[allow(clippy::too_many_arguments)]
+fn second<const L: usize>(
+    m: &Compliant,
+    setup: &Setup,
+    eq: &Equilibrium,
+    load: &Load,
+    p: Parameter,
+    f0d: &[f64],
+    lamd: &[f64],
+    units: &[Load],
+) -> Option<(Vec<[f64; 5]>, Vec<[f64; 5]>)> {
+    type T = nalgebra::SMatrix<f64, LANES, LANES>;
+    let nb = m.bodies.len();
+    let np = 6 * nb;
+    let n = m.unknowns(setup.rows());
+    let z = Dual::<L>::new(0.0, [0.0; L]);
+    let dz = Dir::new(z, z);
+    let mut data = Seeded::<Dir<L>>::of(&m.values);
+    match p {
+        Parameter::Coordinate { point, axis } => data.points[point][axis].d = Dual::cst(1.0),
+        Parameter::Rate(k) => data.rates[k].d = Dual::cst(1.0),
+    }
+    for (f, d) in data.preloads.iter_mut().zip(f0d) {
+        f.d = Dual::cst(*d);
+    }
+    let mut dq = [dz; 6 * super::placed::MAX_BODIES];
+    for (k, d) in dq.iter_mut().enumerate().take(np) {
+        d.v = Dual::variable(0.0, k);
+    }
+    let lam: Vec<Dir<L>> = eq
+        .lambda
+        .iter()
+        .zip(lamd)
+        .map(|(&l, &d)| Dir::new(Dual::cst(l), Dual::cst(d)))
+        .collect();
+    let poses: &[BodyPose] = &eq.poses;
+    let eval = |ld: &Load| {
+        let mut out = [dz; LANES];
+        residual(
+            m,
+            &setup.extra,
+            poses,
+            &dq[..np],
+            &lam,
+            &data,
+            ld,
+            &mut out[..n],
+        );
+        out
+    };
+    let base = eval(load);
+    let mut a = T::identity();
+    let mut ad = T::zeros();
+    for i in 0..n {
+        for j in 0..np {
+            a[(i, j)] = base[i].v.eps[j];
+            ad[(i, j)] = base[i].d.eps[j];
+        }
+    }
+    for i in np..n {
+        a[(i, i)] = 0.0;
+        for j in 0..np {
+            a[(j, i)] = base[i].v.eps[j];
+            ad[(j, i)] = base[i].d.eps[j];
+        }
+    }
+    let pl = Placed::new(&m.origins, poses, &dq[..np]);
+    let g = read(m, &pl, &data);
+    let mut values = Vec::with_capacity(units.len());
+    let mut rates = Vec::with_capacity(units.len());
+    for u in units {
+        let r = eval(&load.plus(u));
+        let mut b = nalgebra::SVector::<f64, LANES>::zeros();
+        let mut bd = nalgebra::SVector::<f64, LANES>::zeros();
+        for i in 0..n {
+            b[i] = base[i].v.re - r[i].v.re;
+            bd[i] = base[i].d.re - r[i].d.re;
+        }
+        // ∂r/∂x·dx = −∂r/∂F = b.
+        let dx = solve_block(&a, &b, n)?;
+        let rhs = bd - ad * dx;
+        let dxd = solve_block(&a, &rhs, n)?;
+        let mut v = [0.0; 5];
+        let mut vd = [0.0; 5];
+        for (i, gi) in g.iter().enumerate() {
+            for k in 0..6 {
+                v[i] += gi.v.eps[k] * dx[k];
+                vd[i] += gi.d.eps[k] * dx[k] + gi.v.eps[k] * dxd[k];
+            }
+        }
+        values.push(v);
+        rates.push(vd);
+    }
+    Some((values, rates))
+}
