@@ -67,6 +67,18 @@ pub struct BushingRow {
     pub preload_nm: [f64; 3],
 }
 
+/// The derivatives of every K&C output with respect to one parameter.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KcDerivative {
+    pub rig: Rig,
+    /// `point.axis` or a stiffness's name.
+    pub parameter: String,
+    /// Per what: "mm", "N/mm" or "N·m/deg".
+    pub per: &'static str,
+    /// d(output)/d(parameter), each output in its own unit.
+    pub outputs: Compliances,
+}
+
 /// Everything `hpopt kc` reports.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct KcResult {
@@ -81,6 +93,9 @@ pub struct KcResult {
     /// Wheel free, then patch held.
     pub compliances: Vec<Compliances>,
     pub tests: Vec<KcTest>,
+    /// Every output's exact derivative with respect to every movable hard
+    /// point's coordinates and every stiffness, both rigs.
+    pub derivatives: Vec<KcDerivative>,
 }
 
 /// The bushing law in words (the README and every summary state it).
@@ -293,6 +308,7 @@ pub fn kc(inputs: &KcInputs) -> Result<KcResult, AnalysisError> {
             _ => None,
         })
         .collect();
+    let derivatives = derivatives_of(&m, geo).map_err(&e)?;
     let design = {
         let s = Setup::new(&m, Rig::WheelFree, None);
         m.readout(&m.start(&s, &corner))
@@ -308,5 +324,50 @@ pub fn kc(inputs: &KcInputs) -> Result<KcResult, AnalysisError> {
         bushings,
         compliances,
         tests,
+        derivatives,
     })
+}
+
+/// Every output's derivative to every movable hard point's coordinates
+/// and every stiffness (rotational ones per N·m/deg), both rigs.
+fn derivatives_of(
+    m: &Compliant,
+    geo: &crate::geometry::Geometry,
+) -> Result<Vec<KcDerivative>, ComplianceError> {
+    use crate::compliance::Parameter;
+    let mut params = Vec::new();
+    for (i, h) in geo.points().iter().enumerate() {
+        if h.movable {
+            for (axis, a) in ["x", "y", "z"].iter().enumerate() {
+                params.push((
+                    Parameter::Coordinate { point: i, axis },
+                    format!("{}.{a}", h.name),
+                    "mm",
+                    1.0,
+                ));
+            }
+        }
+    }
+    for (k, name) in m.rate_names.iter().enumerate() {
+        let (per, scale) = if name.contains(".rotational_") {
+            ("N·m/deg", crate::config::NM_PER_DEG)
+        } else {
+            ("N/mm", 1.0)
+        };
+        params.push((Parameter::Rate(k), name.clone(), per, scale));
+    }
+    let ps: Vec<Parameter> = params.iter().map(|p| p.0).collect();
+    let mut out = Vec::new();
+    for rig in Rig::ALL {
+        let (_, d) = m.compliance_derivatives(rig, &ps)?;
+        for ((_, name, per, scale), c) in params.iter().zip(d) {
+            out.push(KcDerivative {
+                rig,
+                parameter: name.clone(),
+                per,
+                outputs: c.scaled(*scale),
+            });
+        }
+    }
+    Ok(out)
 }

@@ -89,7 +89,14 @@ impl Compliant {
 
     /// d(preloads)/dp, one per stiffness index (0 where none is carried).
     pub fn preload_derivative(&self, p: Parameter) -> Result<Vec<f64>, ComplianceError> {
-        let sys = self.preload_system()?;
+        self.preload_derivative_of(&self.preload_system()?, p)
+    }
+
+    fn preload_derivative_of(
+        &self,
+        sys: &super::model::PreloadSystem,
+        p: Parameter,
+    ) -> Result<Vec<f64>, ComplianceError> {
         let (np, m) = (sys.slots.len(), sys.reactions);
         let ne = 6 * self.bodies.len();
         let zero_f = vec![0.0; self.values.rates.len()];
@@ -169,82 +176,85 @@ impl Compliant {
         Ok(sol.iter().copied().collect())
     }
 
-    /// The raw derivatives of [`Compliant::derivatives`] and their
-    /// derivative along `p`, at the loaded design of `rig`.
+    /// The raw derivatives of [`Compliant::derivatives`] for `units` and
+    /// their derivatives along each of `params`, at the loaded design of
+    /// `rig` (solved once).
     pub fn derivatives_along(
         &self,
         rig: Rig,
         units: &[Load],
-        p: Parameter,
-    ) -> Result<(Vec<[f64; 5]>, Vec<[f64; 5]>), ComplianceError> {
+        params: &[Parameter],
+    ) -> Result<(Vec<[f64; 5]>, Vec<Vec<[f64; 5]>>), ComplianceError> {
         let setup = Setup::new(self, rig, None);
         let load = self.base_load(rig);
         let eq = self.solve(&setup, &load, &self.start(&setup, &load))?;
-        let f0d = self.preload_derivative(p)?;
-        let lamd = self.reaction_derivative(&setup, &eq, &load, p, &f0d)?;
-        match self.bodies.len() {
-            1 => Ok(second::<6>(self, &setup, &eq, &load, p, &f0d, &lamd, units)),
-            2 => Ok(second::<12>(
-                self, &setup, &eq, &load, p, &f0d, &lamd, units,
-            )),
-            3 => Ok(second::<18>(
-                self, &setup, &eq, &load, p, &f0d, &lamd, units,
-            )),
-            4 => Ok(second::<24>(
-                self, &setup, &eq, &load, p, &f0d, &lamd, units,
-            )),
-            5 => Ok(second::<30>(
-                self, &setup, &eq, &load, p, &f0d, &lamd, units,
-            )),
-            _ => Ok(second::<36>(
-                self, &setup, &eq, &load, p, &f0d, &lamd, units,
-            )),
+        let sys = self.preload_system()?;
+        let singular =
+            || ComplianceError::Singular(format!("{} rig at its loaded design", rig.name()));
+        let mut value = self.derivatives(&setup, &load, &eq, units)?;
+        let mut out = Vec::with_capacity(params.len());
+        for &p in params {
+            let f0d = self.preload_derivative_of(&sys, p)?;
+            let lamd = self.reaction_derivative(&setup, &eq, &load, p, &f0d)?;
+            let args = (
+                self,
+                &setup,
+                &eq,
+                &load,
+                p,
+                f0d.as_slice(),
+                lamd.as_slice(),
+                units,
+            );
+            let r = match self.bodies.len() {
+                1 => second::<6>(args),
+                2 => second::<12>(args),
+                3 => second::<18>(args),
+                4 => second::<24>(args),
+                5 => second::<30>(args),
+                _ => second::<36>(args),
+            };
+            let (v, d) = r.ok_or_else(singular)?;
+            value = v;
+            out.push(d);
         }
-        .and_then(|r| {
-            r.ok_or_else(|| {
-                ComplianceError::Singular(format!("{} rig at its loaded design", rig.name()))
-            })
-        })
+        Ok((value, out))
     }
 
     /// The compliances of `rig` at the loaded design and their exact
     /// derivatives with respect to each of `params` (per mm, or per unit
-    /// of the stiffness).
+    /// of the stiffness: N/mm, N·mm/rad).
     pub fn compliance_derivatives(
         &self,
         rig: Rig,
         params: &[Parameter],
     ) -> Result<(Compliances, Vec<Compliances>), ComplianceError> {
-        let units = self.units();
-        let mut value = None;
-        let mut out = Vec::with_capacity(params.len());
-        for &p in params {
-            let (d, dd) = self.derivatives_along(rig, &units, p)?;
-            if value.is_none() {
-                value = Some(self.assemble(rig, &d, 0));
-            }
-            out.push(self.assemble_derivative(rig, &d, &dd));
-        }
-        let value = match value {
-            Some(v) => v,
-            None => self.compliances(rig)?,
-        };
-        Ok((value, out))
+        let (d, dd) = self.derivatives_along(rig, &self.units(), params)?;
+        let value = self.assemble(rig, &d, 0);
+        Ok((
+            value,
+            dd.iter()
+                .map(|x| self.assemble_derivative(rig, &d, x))
+                .collect(),
+        ))
     }
 }
 
+type Args<'a> = (
+    &'a Compliant,
+    &'a Setup,
+    &'a Equilibrium,
+    &'a Load,
+    Parameter,
+    &'a [f64],
+    &'a [f64],
+    &'a [Load],
+);
+
 /// The second-order evaluation (module docs); `None` when the tangent is
 /// singular.
-#[allow(clippy::too_many_arguments)]
 fn second<const L: usize>(
-    m: &Compliant,
-    setup: &Setup,
-    eq: &Equilibrium,
-    load: &Load,
-    p: Parameter,
-    f0d: &[f64],
-    lamd: &[f64],
-    units: &[Load],
+    (m, setup, eq, load, p, f0d, lamd, units): Args,
 ) -> Option<(Vec<[f64; 5]>, Vec<[f64; 5]>)> {
     type T = nalgebra::SMatrix<f64, LANES, LANES>;
     let nb = m.bodies.len();
@@ -306,12 +316,15 @@ fn second<const L: usize>(
     let mut values = Vec::with_capacity(units.len());
     let mut rates = Vec::with_capacity(units.len());
     for u in units {
-        let r = eval(&load.plus(u));
+        // The residual is affine in the load: −∂r/∂F is minus the unit
+        // load's own wrench (and its derivative along p).
+        let mut w = super::placed::Wrenches::zero();
+        u.add(&m.at, &data, &pl, &mut w);
         let mut b = nalgebra::SVector::<f64, LANES>::zeros();
         let mut bd = nalgebra::SVector::<f64, LANES>::zeros();
-        for i in 0..n {
-            b[i] = base[i].v.re - r[i].v.re;
-            bd[i] = base[i].d.re - r[i].d.re;
+        for i in 0..np {
+            b[i] = -w.w[i / 6][i % 6].v.re;
+            bd[i] = -w.w[i / 6][i % 6].d.re;
         }
         // ∂r/∂x·dx = −∂r/∂F = b.
         let dx = solve_block(&a, &b, n)?;

@@ -253,6 +253,26 @@ impl Compliant {
     }
 }
 
+impl Compliances {
+    /// Every output times `k` (a derivative per another unit).
+    pub fn scaled(&self, k: f64) -> Compliances {
+        let o = |v: Option<f64>| v.map(|x| x * k);
+        Compliances {
+            rig: self.rig,
+            lateral_toe: self.lateral_toe * k,
+            lateral_camber: self.lateral_camber * k,
+            aligning_torque_toe: self.aligning_torque_toe * k,
+            braking_toe: self.braking_toe * k,
+            traction_toe: self.traction_toe * k,
+            longitudinal_compliance: self.longitudinal_compliance * k,
+            wheel_centre_rate: self.wheel_centre_rate.map(o),
+            wheel_rate: o(self.wheel_rate),
+            ride_rate: o(self.ride_rate),
+            iterations: self.iterations,
+        }
+    }
+}
+
 /// The wheel-centre part of a readout derivative along `v`.
 fn along(d: &[f64; 5], v: &Vector3<f64>) -> f64 {
     d[2] * v.x + d[3] * v.y + d[4] * v.z

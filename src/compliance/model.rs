@@ -104,6 +104,9 @@ pub struct Compliant {
     pub tyre_vertical_rate: Option<f64>,
     /// Hard points (the geometry's table), stiffnesses and preloads.
     pub values: Values,
+    /// Each stiffness's name: `<bushing>.translational_x` … `.rotational_z`,
+    /// `spring.rate`.
+    pub rate_names: Vec<String>,
     pub(crate) origins: Vec<Vector3<f64>>,
 }
 
@@ -246,6 +249,22 @@ impl Compliant {
         }));
         values.rates.push(rate);
         values.preloads.push(0.0);
+        let mut rate_names = Vec::new();
+        for p in &parts {
+            if let Part::Bushing(b) = p {
+                for k in [
+                    "translational_x",
+                    "translational_y",
+                    "translational_z",
+                    "rotational_x",
+                    "rotational_y",
+                    "rotational_z",
+                ] {
+                    rate_names.push(format!("{}.{k}", b.name));
+                }
+            }
+        }
+        rate_names.push("spring.rate".to_string());
         if let Some(t) = spec.tyre_vertical_rate {
             if !(t > 0.0 && t.is_finite()) {
                 return Err(ComplianceError::Input(format!(
@@ -265,6 +284,7 @@ impl Compliant {
             corner_load,
             tyre_vertical_rate: spec.tyre_vertical_rate,
             values,
+            rate_names,
             origins,
         };
         if m.unknowns(0) > super::equilibrium::LANES {

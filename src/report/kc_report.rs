@@ -100,6 +100,30 @@ impl KcResult {
                 opt(v[1], 6)
             );
         }
+        // The hard points that move the patch-held lateral-force toe most.
+        let mut ranked: Vec<&crate::analysis::kc::KcDerivative> = self
+            .derivatives
+            .iter()
+            .filter(|d| d.rig == crate::compliance::Rig::PatchHeld && d.per == "mm")
+            .collect();
+        ranked.sort_by(|a, b| {
+            b.outputs
+                .lateral_toe
+                .abs()
+                .total_cmp(&a.outputs.lateral_toe.abs())
+        });
+        if !ranked.is_empty() {
+            let top: Vec<String> = ranked
+                .iter()
+                .take(5)
+                .map(|d| format!("{} {:+.3e}", d.parameter, d.outputs.lateral_toe))
+                .collect();
+            let _ = writeln!(
+                t,
+                "d(lateral_toe, patch held)/d(coordinate), deg/kN per mm, largest: {}",
+                top.join(", ")
+            );
+        }
         for b in &self.bushings {
             let _ = writeln!(
                 t,
@@ -127,7 +151,7 @@ impl KcResult {
         }
         m.push_str("\n```\n");
         m.push_str(&self.text());
-        m.push_str("```\n\nFiles: kc.csv, summary.json; kc_<test>_toe.svg, kc_<test>_camber.svg, report.html.\n");
+        m.push_str("```\n\nFiles: kc.csv, kc_sensitivity.csv (every output's exact derivative to every movable hard-point coordinate and every stiffness, per mm, N/mm or N·m/deg), summary.json; kc_<test>_toe.svg, kc_<test>_camber.svg, report.html.\n");
         m
     }
 
@@ -181,6 +205,36 @@ impl KcResult {
         Ok(csv(&header, rows))
     }
 
+    fn sensitivity_csv(&self) -> Result<Vec<u8>, ReportError> {
+        let mut header = vec![
+            "rig".to_string(),
+            "parameter".to_string(),
+            "per".to_string(),
+        ];
+        let names: Vec<&str> = lines(&self.compliances).iter().map(|l| l.0).collect();
+        header.extend(names.iter().map(|n| n.to_string()));
+        let mut rows = Vec::new();
+        for d in &self.derivatives {
+            let values = lines(std::slice::from_ref(&d.outputs));
+            let mut row = vec![
+                d.rig.name().to_string(),
+                d.parameter.clone(),
+                d.per.to_string(),
+            ];
+            for (name, _, v) in &values {
+                if let Some(x) = v[0] {
+                    check_numbers(
+                        "kc_sensitivity.csv",
+                        &[(format!("d({name})/d({})", d.parameter), x)],
+                    )?;
+                }
+                row.push(v[0].map(|x| format!("{x:.9e}")).unwrap_or_default());
+            }
+            rows.push(row);
+        }
+        Ok(csv(&header, rows))
+    }
+
     /// Every data file (no plots).
     pub fn data_files(&self) -> Result<Vec<(String, Vec<u8>)>, ReportError> {
         let mut numbers = vec![(
@@ -195,6 +249,7 @@ impl KcResult {
         check_numbers("summary.json", &numbers)?;
         Ok(vec![
             ("kc.csv".into(), self.kc_csv()?),
+            ("kc_sensitivity.csv".into(), self.sensitivity_csv()?),
             ("summary.json".into(), json("summary.json", self)?),
             ("summary.md".into(), self.markdown().into_bytes()),
         ])
