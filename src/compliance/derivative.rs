@@ -20,7 +20,7 @@
 use super::data::Seeded;
 use super::equilibrium::{linearise, residual, solve_block, Equilibrium, Rig, Setup, LANES};
 use super::error::ComplianceError;
-use super::kc::{read, Compliances};
+use super::kc::{read, Compliances, Readouts};
 use super::load::Load;
 use super::placed::{BodyPose, Placed};
 use super::Compliant;
@@ -184,7 +184,7 @@ impl Compliant {
         rig: Rig,
         units: &[Load],
         params: &[Parameter],
-    ) -> Result<(Vec<[f64; 5]>, Vec<Vec<[f64; 5]>>), ComplianceError> {
+    ) -> Result<(Readouts, Vec<Readouts>), ComplianceError> {
         let setup = Setup::new(self, rig, None);
         let load = self.base_load(rig);
         let eq = self.solve(&setup, &load, &self.start(&setup, &load))?;
@@ -255,7 +255,7 @@ type Args<'a> = (
 /// singular.
 fn second<const L: usize>(
     (m, setup, eq, load, p, f0d, lamd, units): Args,
-) -> Option<(Vec<[f64; 5]>, Vec<[f64; 5]>)> {
+) -> Option<(Readouts, Readouts)> {
     type T = nalgebra::SMatrix<f64, LANES, LANES>;
     let nb = m.bodies.len();
     let np = 6 * nb;

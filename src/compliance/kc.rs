@@ -32,6 +32,10 @@ use crate::math::{Dual, Real};
 use crate::metrics::wheel;
 use nalgebra::{SVector, Vector3};
 
+/// The readout's derivatives per unit load, one per load: d(toe, camber
+/// rad; wheel centre x, y, z mm)/dF.
+pub type Readouts = Vec<[f64; 5]>;
+
 /// What the knuckle's pose reads: toe and camber (rad), wheel centre (mm).
 pub fn read<S: Real>(m: &Compliant, pl: &Placed<S>, d: &impl Data<S>) -> [S; 5] {
     let a = pl.direction_f(On::Body(0), &m.spin_axis);
@@ -94,7 +98,7 @@ impl Compliant {
         load: &Load,
         eq: &Equilibrium,
         units: &[Load],
-    ) -> Result<Vec<[f64; 5]>, ComplianceError> {
+    ) -> Result<Readouts, ComplianceError> {
         let nb = self.bodies.len();
         let n = self.unknowns(setup.rows());
         let (_, a) = linearise(self, setup, &eq.poses, &eq.lambda, load);

@@ -126,6 +126,7 @@ fn close(a: f64, b: f64, scale: f64, what: &str) {
 
 /// A rigid joint: its rows' derivatives match differences, and its
 /// reaction wrenches are (∂c/∂q)ᵀλ.
+#[allow(clippy::needless_range_loop)] // lane j indexes rows and wrenches alike
 pub fn check_rigid(part: &Part, origins: &[Vector3<f64>], poses: &[BodyPose], data: &Values) {
     let lam: Vec<f64> = (0..part.rows()).map(|i| 100.0 + 37.0 * i as f64).collect();
     let (jac, _) = tangent(part, origins, poses, data, &lam);
