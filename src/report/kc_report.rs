@@ -1,5 +1,5 @@
 //! The files of `hpopt kc`: `kc.csv` (one row per step of every test of
-//! the sequence, [`crate::analysis::kc`]), the summary (JSON, Markdown,
+//! the sequence, [`mod@crate::analysis::kc`]), the summary (JSON, Markdown,
 //! text): the compliances at the loaded design in both rig conditions,
 //! the bushings with their preloads, the law.
 
