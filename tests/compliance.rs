@@ -392,3 +392,47 @@ fn compliance_derivatives_match_differences_of_moved_models() {
         "the parameters move the outputs: {moved_any}"
     );
 }
+
+/// The compliant steer sweep (rack moved, the wheel centre held at its
+/// design height, the corner load on the patch): bushings ×10⁶ give the
+/// kinematic rack sweep's toe and camber to 1e-6°; Chrono's bushings give
+/// measurably less toe (the tie rod's reaction deflects them).
+#[test]
+fn the_rigid_limit_reproduces_the_kinematic_steer_sweep() {
+    let geo = geometry();
+    let rack = SweepSpec {
+        min: -30.0,
+        max: 30.0,
+        steps: 7,
+    };
+    let mut ws = SweepWorkspace::new();
+    ws.solve_rack(&geo, &rack, &NewtonSettings::default())
+        .unwrap();
+    let mut kin = Vec::new();
+    hpopt::metrics::evaluate::evaluate_all(&geo, &ws.states, &mut kin);
+    for (scale, stiff) in [(1e6, true), (1.0, false)] {
+        let m = Compliant::new(&geo, &hmmwv(scale)).unwrap();
+        let load = m.corner();
+        let mut eq = m.start(&Setup::new(&m, Rig::WheelFree, Some(0.0)), &load);
+        let mut worst: f64 = 0.0;
+        // March up from the design, then down from it.
+        for j in (3..7).chain((0..3).rev()) {
+            if j == 2 {
+                eq = m.start(&Setup::new(&m, Rig::WheelFree, Some(0.0)), &load);
+            }
+            let s = Setup::new(&m, Rig::WheelFree, Some(0.0))
+                .with_rack(&m, rack.value(j))
+                .unwrap();
+            eq = m.solve(&s, &load, &eq).unwrap();
+            let r = m.readout(&eq);
+            worst = worst
+                .max((r.toe - kin[j][Metric::Toe]).abs())
+                .max((r.camber - kin[j][Metric::Camber]).abs());
+        }
+        if stiff {
+            assert!(worst < 1e-6, "rigid limit: {worst} deg");
+        } else {
+            assert!(worst > 1e-3, "Chrono's bushings: {worst} deg");
+        }
+    }
+}

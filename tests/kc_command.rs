@@ -77,8 +77,13 @@ fn kc_files_carry_the_library_numbers() {
         "{toe} {camber} vs {lib:?}"
     );
     assert!(toe < -0.1, "4 kN outward steers the wheel out: {toe}");
-    // 33 vertical + 4 tests × 2 rigs × 21 steps.
-    assert_eq!(rows.len(), 33 + 8 * 21);
+    // 33 vertical + 13 steer + 4 tests × 2 rigs × 21 steps.
+    assert_eq!(rows.len(), 33 + 13 + 8 * 21);
+    // The steer test holds the wheel centre at its design height.
+    let steer: Vec<&Vec<String>> = rows.iter().filter(|r| r[col("test")] == "steer").collect();
+    assert!(steer
+        .iter()
+        .all(|r| r[col("wheel_centre_z_mm")] == "-26.000000000"));
     let s = read_json(&out.join("summary.json"));
     let c = m.compliances(Rig::PatchHeld).unwrap();
     let got = s["compliances"][1]["lateral_toe"].as_f64().unwrap();

@@ -211,6 +211,9 @@ pub fn kc(inputs: &KcInputs) -> Result<KcResult, AnalysisError> {
         input: "travel_mm",
         rows,
     });
+    if let (Some(rack), Some(_)) = (inputs.geometry.rack, m.rack_direction) {
+        tests.push(steer_test(&m, geo, &rack, inputs).map_err(&e)??);
+    }
     let f = m.axes.forward;
     let grid = |lo: f64, hi: f64| -> Vec<f64> {
         let s = SweepSpec {
@@ -326,6 +329,58 @@ pub fn kc(inputs: &KcInputs) -> Result<KcResult, AnalysisError> {
         tests,
         derivatives,
     })
+}
+
+/// The compliant steer sweep: the rack over the geometry's `[sweep] rack`
+/// with the wheel centre held at its design height and the corner load on
+/// the patch, beside the rigid mechanism's steer sweep.
+fn steer_test(
+    m: &Compliant,
+    geo: &crate::geometry::Geometry,
+    rack: &SweepSpec,
+    inputs: &KcInputs,
+) -> Result<Result<KcTest, AnalysisError>, ComplianceError> {
+    let mut ws = crate::kinematics::SweepWorkspace::new();
+    if let Err(s) = ws.solve_rack(geo, rack, &NewtonSettings::default()) {
+        return Ok(Err(AnalysisError::Solve {
+            context: inputs.geometry.path.display().to_string(),
+            source: Box::new(s),
+        }));
+    }
+    let mut kin = Vec::new();
+    crate::metrics::evaluate::evaluate_all(geo, &ws.states, &mut kin);
+    let values: Vec<f64> = (0..rack.steps).map(|j| rack.value(j)).collect();
+    let corner = m.corner();
+    let setups: Vec<Setup> = values
+        .iter()
+        .map(|&r| Setup::new(m, Rig::WheelFree, Some(0.0)).with_rack(m, r))
+        .collect::<Result<_, _>>()?;
+    let of = |v: f64| values.iter().position(|x| *x == v).unwrap_or(0);
+    let solved = march(
+        m,
+        &values,
+        Rig::WheelFree,
+        &|v| setups[of(v)].clone(),
+        &|_| corner,
+    )?;
+    let rows = solved
+        .iter()
+        .zip(&values)
+        .zip(&kin)
+        .map(|(((eq, _), &v), k)| {
+            let driver = eq.lambda[eq.lambda.len() - 1];
+            let mut r = row(m, eq, v, m.corner_load + driver);
+            r.kinematic_toe_deg = Some(k[Metric::Toe]);
+            r.kinematic_camber_deg = Some(k[Metric::Camber]);
+            r
+        })
+        .collect();
+    Ok(Ok(KcTest {
+        test: "steer",
+        rig: Rig::WheelFree,
+        input: "rack_mm",
+        rows,
+    }))
 }
 
 /// Every output's derivative to every movable hard point's coordinates

@@ -72,18 +72,18 @@ impl Compliant {
     fn wrench_rates(
         &self,
         data: &Seeded<Dual<1>>,
-        extra: &[super::Part],
+        setup: &Setup,
         lam: &[f64],
         load: &Load,
     ) -> Vec<f64> {
         let nb = self.bodies.len();
-        let n = 6 * nb + self.rows + extra.len();
+        let n = 6 * nb + self.rows + setup.rows();
         let poses = self.design_poses();
         let z = Dual::<1>::cst(0.0);
         let dq = vec![z; 6 * nb];
         let l: Vec<Dual<1>> = lam.iter().map(|&v| Dual::cst(v)).collect();
         let mut out = vec![z; n];
-        residual(self, extra, &poses, &dq, &l, data, load, &mut out);
+        residual(self, setup, &poses, &dq, &l, data, load, &mut out);
         out[..6 * nb].iter().map(|v| v.eps[0]).collect()
     }
 
@@ -104,6 +104,7 @@ impl Compliant {
         probe.values.preloads.iter_mut().for_each(|f| *f = 0.0);
         let data = probe.seeded(p, &zero_f);
         let none = Load::default();
+        let none_setup = Setup::none();
         // G' columns and r0'.
         let mut gd = DMatrix::zeros(ne, np + m);
         for (j, &i) in sys.slots.iter().enumerate() {
@@ -111,7 +112,7 @@ impl Compliant {
             d.preloads[i] = Dual::cst(1.0);
             gd.set_column(
                 j,
-                &DVector::from_vec(probe.wrench_rates(&d, &[], &vec![0.0; m], &none)),
+                &DVector::from_vec(probe.wrench_rates(&d, &none_setup, &vec![0.0; m], &none)),
             );
         }
         for r in 0..m {
@@ -119,10 +120,15 @@ impl Compliant {
             lam[r] = 1.0;
             gd.set_column(
                 np + r,
-                &DVector::from_vec(probe.wrench_rates(&data, &[], &lam, &none)),
+                &DVector::from_vec(probe.wrench_rates(&data, &none_setup, &lam, &none)),
             );
         }
-        let r0d = DVector::from_vec(probe.wrench_rates(&data, &[], &vec![0.0; m], &self.corner()));
+        let r0d = DVector::from_vec(probe.wrench_rates(
+            &data,
+            &none_setup,
+            &vec![0.0; m],
+            &self.corner(),
+        ));
         let z = &sys.solution;
         let y = z.rows(0, np + m).clone_owned();
         let mu = z.rows(np + m, ne).clone_owned();
@@ -165,7 +171,7 @@ impl Compliant {
         let nb = self.bodies.len();
         let np = 6 * nb;
         let n = self.unknowns(setup.rows());
-        let t = self.wrench_rates(&self.seeded(p, f0d), &setup.extra, &eq.lambda, load);
+        let t = self.wrench_rates(&self.seeded(p, f0d), setup, &eq.lambda, load);
         let (_, a) = linearise(self, setup, &eq.poses, &eq.lambda, load);
         let jt = DMatrix::from_fn(np, n - np, |i, j| a[(i, np + j)]);
         let b = -DVector::from_vec(t);
@@ -283,16 +289,7 @@ fn second<const L: usize>(
     let poses: &[BodyPose] = &eq.poses;
     let eval = |ld: &Load| {
         let mut out = [dz; LANES];
-        residual(
-            m,
-            &setup.extra,
-            poses,
-            &dq[..np],
-            &lam,
-            &data,
-            ld,
-            &mut out[..n],
-        );
+        residual(m, setup, poses, &dq[..np], &lam, &data, ld, &mut out[..n]);
         out
     };
     let base = eval(load);

@@ -65,7 +65,10 @@ pub struct Setup {
     pub rig: Rig,
     /// The wheel-centre travel driven (mm, + bump), if any.
     pub travel: Option<f64>,
+    /// The rack travel held (mm along the rack's direction; 0 without one).
+    pub rack: f64,
     pub(crate) extra: Vec<Part>,
+    pub(crate) rack_offset: Vector3<f64>,
 }
 
 impl Setup {
@@ -91,7 +94,35 @@ impl Setup {
                 travel: t,
             }));
         }
-        Setup { rig, travel, extra }
+        Setup {
+            rig,
+            travel,
+            rack: 0.0,
+            extra,
+            rack_offset: Vector3::zeros(),
+        }
+    }
+
+    /// The same with the rack moved `rack` mm along its direction (a
+    /// compliant steer sweep); refused without a rack.
+    pub fn with_rack(mut self, m: &Compliant, rack: f64) -> Result<Setup, ComplianceError> {
+        let dir = m.rack_direction.ok_or_else(|| {
+            ComplianceError::Input("the geometry has no [rack]: a steer sweep needs one".into())
+        })?;
+        self.rack = rack;
+        self.rack_offset = dir * rack;
+        Ok(self)
+    }
+
+    /// No rig rows, the rack at design (the model's own balance).
+    pub(crate) fn none() -> Setup {
+        Setup {
+            rig: Rig::WheelFree,
+            travel: None,
+            rack: 0.0,
+            extra: Vec::new(),
+            rack_offset: Vector3::zeros(),
+        }
     }
 
     pub fn rows(&self) -> usize {
@@ -116,7 +147,7 @@ pub struct Equilibrium {
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn residual<S: Real>(
     m: &Compliant,
-    extra: &[Part],
+    setup: &Setup,
     poses: &[BodyPose],
     dq: &[S],
     lam: &[S],
@@ -125,10 +156,11 @@ pub(crate) fn residual<S: Real>(
     out: &mut [S],
 ) {
     let nb = m.bodies.len();
-    let pl = Placed::new(&m.origins, poses, dq);
+    let mut pl = Placed::new(&m.origins, poses, dq);
+    pl.rack = setup.rack_offset;
     let mut w = Wrenches::zero();
     let mut r = 0;
-    for part in m.parts.iter().chain(extra) {
+    for part in m.parts.iter().chain(&setup.extra) {
         let k = part.rows();
         part.add(
             &pl,
@@ -192,7 +224,7 @@ fn linearise_with<const L: usize>(
     let mut out = [zero; LANES];
     residual(
         m,
-        &setup.extra,
+        setup,
         poses,
         &dq[..np],
         &l[..n - np],

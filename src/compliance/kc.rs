@@ -138,7 +138,7 @@ impl Compliant {
         let dq = vec![0.0; 6 * self.bodies.len()];
         residual(
             self,
-            &setup.extra,
+            setup,
             &eq.poses,
             &dq,
             &eq.lambda,

@@ -102,6 +102,8 @@ pub struct Compliant {
     /// N, the vertical force at the patch the design stands under.
     pub corner_load: f64,
     pub tyre_vertical_rate: Option<f64>,
+    /// The rack's unit direction, if the corner has a rack.
+    pub rack_direction: Option<Vector3<f64>>,
     /// Hard points (the geometry's table), stiffnesses and preloads.
     pub values: Values,
     /// Each stiffness's name: `<bushing>.translational_x` … `.rotational_z`,
@@ -129,7 +131,8 @@ impl Compliant {
         let roles = &geo.mechanism().roles;
         let on_of = |id: PointId| -> Result<On, ComplianceError> {
             match roles[id.index()] {
-                Role::Body | Role::Rack => Ok(On::Chassis),
+                Role::Body => Ok(On::Chassis),
+                Role::Rack => Ok(On::Rack),
                 Role::Knuckle => Ok(On::Body(0)),
                 Role::Arm(k) => Ok(On::Body(k + 1)),
                 _ => Err(unsupported(&format!(
@@ -283,6 +286,7 @@ impl Compliant {
             spin_axis: geo.spin_axis(),
             corner_load,
             tyre_vertical_rate: spec.tyre_vertical_rate,
+            rack_direction: geo.rack().filter(|r| r.is_rack()).map(|r| r.direction),
             values,
             rate_names,
             origins,
@@ -411,7 +415,16 @@ impl Compliant {
         let n = self.unknowns(0);
         let mut out = vec![0.0; n];
         let dq = vec![0.0; 6 * self.bodies.len()];
-        super::equilibrium::residual(self, &[], poses, &dq, lam, &self.values, load, &mut out);
+        super::equilibrium::residual(
+            self,
+            &super::equilibrium::Setup::none(),
+            poses,
+            &dq,
+            lam,
+            &self.values,
+            load,
+            &mut out,
+        );
         out.truncate(6 * self.bodies.len());
         out
     }

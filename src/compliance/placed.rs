@@ -27,6 +27,8 @@ pub const MAX_BODIES: usize = 6;
 pub enum On {
     /// The vehicle body: fixed.
     Chassis,
+    /// A chassis point on the steering rack: moved by the rack travel.
+    Rack,
     /// Compliant-model body k (0 is the knuckle).
     Body(usize),
 }
@@ -64,6 +66,8 @@ pub struct BodyAt<S: Real> {
 pub struct Placed<S: Real> {
     pub bodies: [BodyAt<S>; MAX_BODIES],
     pub count: usize,
+    /// The rack's displacement (travel × direction), mm.
+    pub rack: Vector3<f64>,
 }
 
 impl<S: Real> Placed<S> {
@@ -90,6 +94,7 @@ impl<S: Real> Placed<S> {
         Placed {
             bodies,
             count: origins.len(),
+            rack: Vector3::zeros(),
         }
     }
 
@@ -98,6 +103,7 @@ impl<S: Real> Placed<S> {
     pub fn point(&self, on: On, p0: &Vector3<S>) -> Vector3<S> {
         match on {
             On::Chassis => *p0,
+            On::Rack => p0 + self.rack.map(S::cst),
             On::Body(k) => {
                 let b = &self.bodies[k];
                 b.centre + b.rot * (p0 - b.origin.map(S::cst))
@@ -110,6 +116,7 @@ impl<S: Real> Placed<S> {
     pub fn point_f(&self, on: On, p0: &Vector3<f64>) -> Vector3<S> {
         match on {
             On::Chassis => p0.map(S::cst),
+            On::Rack => (p0 + self.rack).map(S::cst),
             On::Body(k) => {
                 let b = &self.bodies[k];
                 b.centre + mat_vec_f(&b.rot, &(p0 - b.origin))
@@ -121,7 +128,7 @@ impl<S: Real> Placed<S> {
     #[inline]
     pub fn direction(&self, on: On, d0: &Vector3<S>) -> Vector3<S> {
         match on {
-            On::Chassis => *d0,
+            On::Chassis | On::Rack => *d0,
             On::Body(k) => self.bodies[k].rot * d0,
         }
     }
@@ -130,7 +137,7 @@ impl<S: Real> Placed<S> {
     #[inline]
     pub fn direction_f(&self, on: On, d0: &Vector3<f64>) -> Vector3<S> {
         match on {
-            On::Chassis => d0.map(S::cst),
+            On::Chassis | On::Rack => d0.map(S::cst),
             On::Body(k) => mat_vec_f(&self.bodies[k].rot, d0),
         }
     }

@@ -909,9 +909,12 @@ pub fn tolerance_pages(d: &ToleranceResult, files: &mut Files) -> Result<(), Rep
 /// the kinematic curve beside the compliant one).
 pub fn kc_pages(d: &crate::analysis::KcResult, files: &mut Files) -> Result<(), ReportError> {
     let mut svgs = Vec::new();
-    let tests = ["vertical", "lateral", "braking", "traction", "aligning"];
+    let tests = [
+        "vertical", "steer", "lateral", "braking", "traction", "aligning",
+    ];
     let x_label = |input: &str| match input {
         "travel_mm" => "wheel travel (mm, + bump)".to_string(),
+        "rack_mm" => "rack travel (mm, along the rack's direction)".to_string(),
         "lateral_force_n" => "lateral force at the patch (N, + frame y)".to_string(),
         "braking_force_n" => "braking force at the patch (N)".to_string(),
         "traction_force_n" => "traction force at the wheel centre (N)".to_string(),
