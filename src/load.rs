@@ -423,7 +423,18 @@ pub fn kc(path: &Path) -> Result<KcInputs, LoadError> {
     let mut bushings = Vec::new();
     if let Some(from) = &file.bushings_from {
         let text = read_text(from)?;
-        for b in import::chrono::bushing_data(from, &text)? {
+        let data = import::chrono::bushing_data(from, &text)?;
+        if data.is_empty() {
+            return Err(ImportError::file(
+                from,
+                format!(
+                    "holds no \"Bushing Data\" (Chrono's rigid-joint variant?); name a file with bushings in `kc.bushings_from` of {}, or give [[bushings]] there",
+                    path.display()
+                ),
+            )
+            .into());
+        }
+        for b in data {
             let arm = CHRONO_ARMS.iter().find(|(c, _)| *c == b.body).map(|(_, a)| *a).ok_or_else(|| {
                 LoadError::from(ImportError::line(
                     from,

@@ -197,6 +197,58 @@ fn bad_kc_input_exits_2_naming_it() {
         );
         assert!(!out.exists(), "case {i} wrote nothing");
     }
+    // bushings_from naming a Chrono file without "Bushing Data" (as its
+    // rigid-joint variant is), with a // comment in Chrono's dialect.
+    let json = write(
+        dir.path(),
+        "rigid.json",
+        "{\n  // Chrono's rigid joints\n  \"Template\": \"DoubleWishbone\",\n  \"Upper Control Arm\": { \"Mass\": 5.8 }\n}\n",
+    );
+    let f = write(
+        dir.path(),
+        "rigid.toml",
+        &format!(
+            "{head}[kc]\nbushings_from = {:?}\n",
+            json.display().to_string()
+        ),
+    );
+    let o = hpopt(
+        dir.path(),
+        &[
+            "kc",
+            f.to_str().unwrap(),
+            "--out",
+            dir.path().join("r").to_str().unwrap(),
+        ],
+    );
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("rigid.json") && e.contains("no \"Bushing Data\"") && e.contains("rigid.toml"),
+        "{e}"
+    );
+    assert!(!dir.path().join("r").exists());
+    // --out at the K&C file's own folder's input: refused, nothing lost.
+    let own = write(
+        dir.path(),
+        "own.toml",
+        &format!(
+            "{head}[kc]\n{}",
+            bushing("[70000.0, 70000.0, 70000.0]", "[1745.0, 1745.0, 0.0]")
+        ),
+    );
+    let before = std::fs::read(&own).unwrap();
+    let o = hpopt(
+        dir.path(),
+        &[
+            "kc",
+            own.to_str().unwrap(),
+            "--out",
+            dir.path().to_str().unwrap(),
+        ],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert_eq!(std::fs::read(&own).unwrap(), before);
     // A geometry given to kc, and the K&C file given to sweep: wrong kind.
     let o = hpopt(dir.path(), &["kc", geo.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
