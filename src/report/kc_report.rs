@@ -151,7 +151,7 @@ impl KcResult {
         }
         m.push_str("\n```\n");
         m.push_str(&self.text());
-        m.push_str("```\n\nFiles: kc.csv, kc_sensitivity.csv (every output's exact derivative to every movable hard-point coordinate and every stiffness, per mm, N/mm or N·m/deg), summary.json; kc_<test>_toe.svg, kc_<test>_camber.svg, report.html.\n");
+        m.push_str("```\n\nFiles: kc.csv, kc_sensitivity.csv (every output's exact derivative to every movable hard-point coordinate and every stiffness, per mm, N/mm or N·m/deg), summary.json; kc_<test>_toe.svg, kc_<test>_camber.svg (and for the vertical and steer sweeps kc_<test>_<toe|camber>_compliant_minus_kinematic.svg), report.html.\n");
         m
     }
 

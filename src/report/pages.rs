@@ -974,6 +974,30 @@ pub fn kc_pages(d: &crate::analysis::KcResult, files: &mut Files) -> Result<(), 
                     dots: false,
                 });
             }
+            // Where the rigid curve stands beside it, the difference too:
+            // on one plot the two overlay within a line's width.
+            if kin_y.iter().all(|v| v.is_finite()) {
+                let diff: Vec<f64> = ys[0].iter().zip(&kin_y).map(|(c, k)| c - k).collect();
+                let file = format!("kc_{name}_{what}_compliant_minus_kinematic.svg");
+                let svg = line_chart(
+                    &file,
+                    &Chart {
+                        title: format!("{what}: compliant less kinematic ({name} test)"),
+                        x_label: x_label(first.input),
+                        y_label: format!("{unit}, compliant − kinematic"),
+                        series: vec![Series {
+                            label: "compliant − kinematic".into(),
+                            x: &xs[0],
+                            y: &diff,
+                            colour: None,
+                            dots: false,
+                        }],
+                        markers: Vec::new(),
+                        limits: Vec::new(),
+                    },
+                )?;
+                svgs.push((file, svg));
+            }
             let file = format!("kc_{name}_{what}.svg");
             let svg = line_chart(
                 &file,
