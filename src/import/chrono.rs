@@ -131,23 +131,22 @@ pub fn without_comments(text: &str) -> String {
     String::from_utf8(out).unwrap_or_else(|_| text.to_string())
 }
 
+/// `text` as JSON of type `T`, a syntax error reported at its line.
+fn json_of<T: serde::de::DeserializeOwned>(path: &Path, text: &str) -> Result<T, ImportError> {
+    serde_json::from_str(text).map_err(|e| {
+        ImportError::line(
+            path,
+            e.line(),
+            format!("not valid JSON: {e}; expected a Chrono suspension object"),
+        )
+    })
+}
+
 /// Parses a Chrono suspension JSON file.
 pub fn parse(path: &Path, text: &str) -> Result<Source, ImportError> {
     let text = &without_comments(text);
-    serde_json::from_str::<NoDuplicateKeys>(text).map_err(|e| {
-        ImportError::line(
-            path,
-            e.line(),
-            format!("not valid JSON: {e}; expected a Chrono suspension object"),
-        )
-    })?;
-    let doc: Value = serde_json::from_str(text).map_err(|e| {
-        ImportError::line(
-            path,
-            e.line(),
-            format!("not valid JSON: {e}; expected a Chrono suspension object"),
-        )
-    })?;
+    json_of::<NoDuplicateKeys>(path, text)?;
+    let doc: Value = json_of(path, text)?;
     let obj = doc.as_object().ok_or_else(|| {
         ImportError::line(path, 1, "expected a JSON object (a Chrono suspension file)")
     })?;
@@ -308,13 +307,7 @@ pub struct ChronoBushing {
 /// values are not read: K&C is quasi-static).
 pub fn bushing_data(path: &Path, text: &str) -> Result<Vec<ChronoBushing>, ImportError> {
     let text = &without_comments(text);
-    let doc: Value = serde_json::from_str(text).map_err(|e| {
-        ImportError::line(
-            path,
-            e.line(),
-            format!("not valid JSON: {e}; expected a Chrono suspension object"),
-        )
-    })?;
+    let doc: Value = json_of(path, text)?;
     let mut out = Vec::new();
     let Some(obj) = doc.as_object() else {
         return Err(ImportError::line(
