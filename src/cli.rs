@@ -99,9 +99,12 @@ pub enum Command {
     /// [[bushings]] or from Chrono's "Bushing Data", the tyre's vertical
     /// rate, the load ranges; see configs/hmmwv_kc.toml), solves the
     /// quasi-static equilibrium exactly (Newton, exact tangent) and writes
-    /// DIR/kc.csv (vertical, lateral, braking, traction and aligning tests,
+    /// DIR/kc.csv (bump and steer sweeps under load beside the rigid
+    /// mechanism's curves; lateral, braking, traction and aligning tests,
     /// wheel free and patch held), the compliances at the loaded design
-    /// (deg/kN, mm/kN, N/mm) in summary.json/md, plots and report.html.
+    /// (deg/kN, mm/kN, N/mm) in summary.json/md, their exact derivatives to
+    /// every hard-point coordinate and stiffness in kc_sensitivity.csv,
+    /// plots and report.html.
     Kc {
         /// K&C file (TOML).
         config: PathBuf,

@@ -212,7 +212,7 @@ pub fn kc(inputs: &KcInputs) -> Result<KcResult, AnalysisError> {
         rows,
     });
     if let (Some(rack), Some(_)) = (inputs.geometry.rack, m.rack_direction) {
-        tests.push(steer_test(&m, geo, &rack, inputs).map_err(&e)??);
+        tests.push(steer_test(&m, geo, &rack, inputs)?);
     }
     let f = m.axes.forward;
     let grid = |lo: f64, hi: f64| -> Vec<f64> {
@@ -339,14 +339,14 @@ fn steer_test(
     geo: &crate::geometry::Geometry,
     rack: &SweepSpec,
     inputs: &KcInputs,
-) -> Result<Result<KcTest, AnalysisError>, ComplianceError> {
+) -> Result<KcTest, AnalysisError> {
+    let e = err(inputs);
     let mut ws = crate::kinematics::SweepWorkspace::new();
-    if let Err(s) = ws.solve_rack(geo, rack, &NewtonSettings::default()) {
-        return Ok(Err(AnalysisError::Solve {
+    ws.solve_rack(geo, rack, &NewtonSettings::default())
+        .map_err(|s| AnalysisError::Solve {
             context: inputs.geometry.path.display().to_string(),
             source: Box::new(s),
-        }));
-    }
+        })?;
     let mut kin = Vec::new();
     crate::metrics::evaluate::evaluate_all(geo, &ws.states, &mut kin);
     let values: Vec<f64> = (0..rack.steps).map(|j| rack.value(j)).collect();
@@ -354,7 +354,8 @@ fn steer_test(
     let setups: Vec<Setup> = values
         .iter()
         .map(|&r| Setup::new(m, Rig::WheelFree, Some(0.0)).with_rack(m, r))
-        .collect::<Result<_, _>>()?;
+        .collect::<Result<_, _>>()
+        .map_err(&e)?;
     let of = |v: f64| values.iter().position(|x| *x == v).unwrap_or(0);
     let solved = march(
         m,
@@ -362,7 +363,8 @@ fn steer_test(
         Rig::WheelFree,
         &|v| setups[of(v)].clone(),
         &|_| corner,
-    )?;
+    )
+    .map_err(&e)?;
     let rows = solved
         .iter()
         .zip(&values)
@@ -375,12 +377,12 @@ fn steer_test(
             r
         })
         .collect();
-    Ok(Ok(KcTest {
+    Ok(KcTest {
         test: "steer",
         rig: Rig::WheelFree,
         input: "rack_mm",
         rows,
-    }))
+    })
 }
 
 /// Every output's derivative to every movable hard point's coordinates

@@ -76,15 +76,11 @@ impl Compliant {
         lam: &[f64],
         load: &Load,
     ) -> Vec<f64> {
-        let nb = self.bodies.len();
-        let n = 6 * nb + self.rows + setup.rows();
-        let poses = self.design_poses();
-        let z = Dual::<1>::cst(0.0);
-        let dq = vec![z; 6 * nb];
         let l: Vec<Dual<1>> = lam.iter().map(|&v| Dual::cst(v)).collect();
-        let mut out = vec![z; n];
-        residual(self, setup, &poses, &dq, &l, data, load, &mut out);
-        out[..6 * nb].iter().map(|v| v.eps[0]).collect()
+        self.wrenches_at_design(setup, &l, data, load)
+            .iter()
+            .map(|v| v.eps[0])
+            .collect()
     }
 
     /// d(preloads)/dp, one per stiffness index (0 where none is carried).

@@ -73,9 +73,11 @@ pub struct Setup {
 
 impl Setup {
     pub fn new(m: &Compliant, rig: Rig, travel: Option<f64>) -> Setup {
-        let mut extra = Vec::new();
+        let mut s = Setup::none();
+        s.rig = rig;
+        s.travel = travel;
         if rig == Rig::PatchHeld {
-            extra.push(Part::Height(Height {
+            s.extra.push(Part::Height(Height {
                 name: "wheel pad".into(),
                 on: On::Body(0),
                 point: m.at.centre,
@@ -85,7 +87,7 @@ impl Setup {
             }));
         }
         if let Some(t) = travel {
-            extra.push(Part::Height(Height {
+            s.extra.push(Part::Height(Height {
                 name: "wheel-centre travel".into(),
                 on: On::Body(0),
                 point: m.at.centre,
@@ -94,13 +96,7 @@ impl Setup {
                 travel: t,
             }));
         }
-        Setup {
-            rig,
-            travel,
-            rack: 0.0,
-            extra,
-            rack_offset: Vector3::zeros(),
-        }
+        s
     }
 
     /// The same with the rack moved `rack` mm along its direction (a
@@ -407,9 +403,10 @@ impl Compliant {
     fn describe(&self, setup: &Setup, load: &Load, last: &Equilibrium) -> String {
         let wc = last.poses[0].centre;
         format!(
-            "{} rig{}, load: patch force [{:.1}, {:.1}, {:.1}] N, wheel-centre force [{:.1}, {:.1}, {:.1}] N, couple {:.1} N·m; last equilibrium: wheel centre at [{:.3}, {:.3}, {:.3}] mm",
+            "{} rig{}{}, load: patch force [{:.1}, {:.1}, {:.1}] N, wheel-centre force [{:.1}, {:.1}, {:.1}] N, couple {:.1} N·m; last equilibrium: wheel centre at [{:.3}, {:.3}, {:.3}] mm",
             setup.rig.name(),
             setup.travel.map(|t| format!(" at travel {t} mm")).unwrap_or_default(),
+            if setup.rack != 0.0 { format!(", rack {} mm", setup.rack) } else { String::new() },
             load.patch.x, load.patch.y, load.patch.z,
             load.centre.x, load.centre.y, load.centre.z,
             load.couple / 1e3,

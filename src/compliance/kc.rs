@@ -23,7 +23,7 @@
 //!   the tyre's vertical rate, k_w·k_t/(k_w + k_t).
 
 use super::data::Data;
-use super::equilibrium::{linearise, residual, Equilibrium, Rig, Setup, LANES};
+use super::equilibrium::{linearise, residual, solve_block, Equilibrium, Rig, Setup, LANES};
 use super::error::ComplianceError;
 use super::load::Load;
 use super::placed::{On, Placed};
@@ -102,7 +102,6 @@ impl Compliant {
         let nb = self.bodies.len();
         let n = self.unknowns(setup.rows());
         let (_, a) = linearise(self, setup, &eq.poses, &eq.lambda, load);
-        let lu = a.lu();
         // Readout gradient along the knuckle's six increments.
         let mut dq = vec![Dual::<6>::new(0.0, [0.0; 6]); 6 * nb];
         for (k, d) in dq.iter_mut().enumerate().take(6) {
@@ -115,7 +114,7 @@ impl Compliant {
         for u in units {
             let r = self.residual_of(setup, eq, &load.plus(u), n);
             let b: SVector<f64, LANES> = base - r;
-            let dx = lu.solve(&b).ok_or_else(|| {
+            let dx = solve_block(&a, &b, n).ok_or_else(|| {
                 ComplianceError::Singular(format!("{} rig at its loaded design", setup.rig.name()))
             })?;
             let mut d = [0.0; 5];

@@ -337,10 +337,9 @@ impl Compliant {
     /// load), solved by its KKT system.
     pub(crate) fn preload_system(&self) -> Result<PreloadSystem, ComplianceError> {
         let nb = self.bodies.len();
-        let poses = self.design_poses();
         let mut probe = self.clone();
         probe.values.preloads.iter_mut().for_each(|f| *f = 0.0);
-        let base = probe.wrenches(&poses, &vec![0.0; self.rows], &self.corner());
+        let base = probe.wrenches(&vec![0.0; self.rows], &self.corner());
         let slots: Vec<usize> = (0..self.values.rates.len())
             .filter(|&i| self.values.rates[i] > 0.0)
             .collect();
@@ -349,17 +348,14 @@ impl Compliant {
         for (j, &i) in slots.iter().enumerate() {
             let mut unit = probe.clone();
             unit.values.preloads[i] = 1.0;
-            let w = unit.wrenches(&poses, &vec![0.0; m], &Load::default());
+            let w = unit.wrenches(&vec![0.0; m], &Load::default());
             g.set_column(j, &DVector::from_vec(w));
         }
         let none = Load::default();
         for r in 0..m {
             let mut lam = vec![0.0; m];
             lam[r] = 1.0;
-            g.set_column(
-                np + r,
-                &DVector::from_vec(probe.wrenches(&poses, &lam, &none)),
-            );
+            g.set_column(np + r, &DVector::from_vec(probe.wrenches(&lam, &none)));
         }
         let n = np + m + ne;
         let mut kkt = DMatrix::zeros(n, n);
@@ -410,22 +406,26 @@ impl Compliant {
         "the elements together leave a motion free (every body is held, but not all at once); check the bushings' free axes".into()
     }
 
-    /// The body wrench sums at `poses` (f64) with multipliers `lam`.
-    pub(crate) fn wrenches(&self, poses: &[BodyPose], lam: &[f64], load: &Load) -> Vec<f64> {
-        let n = self.unknowns(0);
-        let mut out = vec![0.0; n];
-        let dq = vec![0.0; 6 * self.bodies.len()];
-        super::equilibrium::residual(
-            self,
-            &super::equilibrium::Setup::none(),
-            poses,
-            &dq,
-            lam,
-            &self.values,
-            load,
-            &mut out,
-        );
-        out.truncate(6 * self.bodies.len());
+    /// The body wrench sums at the design (f64) with multipliers `lam`.
+    pub(crate) fn wrenches(&self, lam: &[f64], load: &Load) -> Vec<f64> {
+        self.wrenches_at_design(&super::equilibrium::Setup::none(), lam, &self.values, load)
+    }
+
+    /// The body wrench sums at the design in `setup`, generic: the design
+    /// data `d` may carry derivatives.
+    pub(crate) fn wrenches_at_design<S: crate::math::Real>(
+        &self,
+        setup: &super::equilibrium::Setup,
+        lam: &[S],
+        d: &impl super::data::Data<S>,
+        load: &Load,
+    ) -> Vec<S> {
+        let nb = self.bodies.len();
+        let mut out = vec![S::zero(); self.unknowns(setup.rows())];
+        let dq = vec![S::zero(); 6 * nb];
+        let poses = self.design_poses();
+        super::equilibrium::residual(self, setup, &poses, &dq, lam, d, load, &mut out);
+        out.truncate(6 * nb);
         out
     }
 }
