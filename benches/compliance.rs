@@ -1,10 +1,15 @@
 //! Criterion benches of K&C on the HMMWV front corner (Chrono's bushings):
 //! one load case solved from the design (Newton with the dual tangent),
 //! the compliances of both rigs (IFT), and the whole `hpopt kc` sequence
-//! in-process (8 load tests of 21 steps and the 33-step vertical test).
+//! in-process (8 load tests of 21 steps and the 33-step vertical test),
+//! and one evaluation of the shipped K&C study (`hmmwv_kc_study.toml`: 5
+//! hard points and 3 bushing rates; its kinematic sweep and sensitivities,
+//! the compliant model rebuilt, both rigs' outputs with their exact
+//! derivatives along all 8 variables).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use hpopt::compliance::{Compliant, Load, Rig, Setup};
+use hpopt::optimise::Problem;
 use nalgebra::Vector3;
 use std::path::Path;
 
@@ -38,6 +43,13 @@ fn bench_kc(c: &mut Criterion) {
     g.sample_size(20);
     g.bench_function("kc_sequence_hmmwv", |b| {
         b.iter(|| black_box(hpopt::analysis::kc(&inputs).expect("the sequence runs")))
+    });
+    let spath = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/hmmwv_kc_study.toml");
+    let study = hpopt::load::kc_study(&spath).expect("the shipped K&C study loads");
+    let p = hpopt::optimise::kc_study::KcProblem::new(&study.file.study).expect("its problem");
+    let x = study.file.study.baseline();
+    g.bench_function("kc_study_evaluation_hmmwv", |b| {
+        b.iter(|| black_box(p.evaluate(black_box(&x)).expect("evaluates")))
     });
     g.finish();
 }

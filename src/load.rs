@@ -32,6 +32,8 @@ pub enum Kind {
     Tolerances,
     /// A K&C file (`[kc]`).
     Kc,
+    /// A K&C study file (`kc = "…"`, naming a K&C file).
+    KcStudy,
     /// A TOML file of none of these kinds.
     Unknown,
 }
@@ -44,6 +46,7 @@ impl Kind {
             Kind::BoundStudy => "a bound-study file",
             Kind::Tolerances => "a tolerance file",
             Kind::Kc => "a K&C file",
+            Kind::KcStudy => "a K&C study file",
             Kind::Unknown => "not an hpopt file",
         }
     }
@@ -95,6 +98,8 @@ fn kind_of_text(text: &str) -> Kind {
     };
     if table.contains_key("suspension") {
         Kind::Geometry
+    } else if table.get("kc").is_some_and(toml::Value::is_str) {
+        Kind::KcStudy
     } else if table.contains_key("kc") {
         Kind::Kc
     } else if table.contains_key("geometry") {
@@ -206,6 +211,15 @@ fn geometry_of_kind(
                 named(path, "geometry").unwrap_or_else(|| "the file its `geometry` names".into())
             ),
         )),
+        Kind::KcStudy => Err(wrong(
+            path,
+            Kind::KcStudy,
+            wanted,
+            format!(
+                "use `hpopt run` on it; its K&C file is {}",
+                named(path, "kc").unwrap_or_else(|| "the file its `kc` names".into())
+            ),
+        )),
         // Not a known kind: the geometry parser names what is wrong.
         Kind::Unknown => Ok(config::load_geometry(path)?),
     }
@@ -268,6 +282,15 @@ pub fn study(path: &Path) -> Result<StudyFile, LoadError> {
                 Kind::Kc,
                 "a study file",
                 "use `hpopt kc` on it".into(),
+            ))
+        }
+        Kind::KcStudy => {
+            return Err(wrong(
+                path,
+                Kind::KcStudy,
+                "a study file",
+                "use `hpopt run` on it (it optimises hard points and bushing rates for K&C targets)"
+                    .into(),
             ))
         }
     }
@@ -401,6 +424,17 @@ const CHRONO_ARMS: [(&str, &str); 2] = [
 pub fn kc(path: &Path) -> Result<KcInputs, LoadError> {
     match kind(path)? {
         Kind::Kc | Kind::Unknown => {}
+        Kind::KcStudy => {
+            return Err(wrong(
+                path,
+                Kind::KcStudy,
+                "a K&C file",
+                format!(
+                    "use `hpopt run` on it; the K&C file it names is {}",
+                    named(path, "kc").unwrap_or_else(|| "the file its `kc` names".into())
+                ),
+            ))
+        }
         k => {
             return Err(wrong(
                 path,
@@ -471,4 +505,40 @@ pub fn kc(path: &Path) -> Result<KcInputs, LoadError> {
         spec,
         inputs,
     })
+}
+
+/// A K&C study file with its K&C file, geometry and bushings, and every
+/// file they read.
+#[derive(Debug, Clone)]
+pub struct KcStudyInputs {
+    pub file: config::KcStudyFile,
+    pub kc: KcInputs,
+    /// Every file read (no output may replace one).
+    pub inputs: Vec<PathBuf>,
+}
+
+/// A K&C study file (`kc = "…"`) and what it names.
+pub fn kc_study(path: &Path) -> Result<KcStudyInputs, LoadError> {
+    match kind(path)? {
+        Kind::KcStudy | Kind::Unknown => {}
+        k => {
+            return Err(wrong(
+                path,
+                k,
+                "a K&C study file",
+                "a K&C study names a K&C file (`kc = \"hmmwv_kc.toml\"`) and holds an [objective] with [[variables]] or [[rates]]; see configs/hmmwv_kc_study.toml".into(),
+            ))
+        }
+    }
+    let raw = config::read_raw_kc_study(path)?;
+    let kpath = config::kc_path(path, &raw);
+    let kc = match kc(&kpath) {
+        Ok(k) => k,
+        Err(LoadError::Config(e)) => return Err(named_by(path, "kc", &raw.kc, *e).into()),
+        Err(e) => return Err(e),
+    };
+    let mut inputs = vec![path.to_path_buf()];
+    inputs.extend(kc.inputs.iter().cloned());
+    let file = config::kc_study_from_parts(raw, path, kc.geometry.clone(), kc.spec.clone())?;
+    Ok(KcStudyInputs { file, kc, inputs })
 }

@@ -12,13 +12,15 @@
 //!   hand relocation.
 //! * [`bound_study()`]: an optimisation over boxes and subsets, sharded.
 //! * [`tolerance()`]: linear and Monte Carlo tolerance analysis, sharded.
-//! * [`kc()`]: a K&C sequence on a compliant corner and its compliances.
+//! * [`kc()`]: a K&C sequence on a compliant corner and its compliances;
+//!   [`kc_study()`]: hard points and bushing rates optimised for K&C targets.
 //! * [`shard`]: shard planning and the merge of shards' contents;
 //!   [`merge()`] reads shard folders and merges them.
 
 pub mod bound_study;
 mod error;
 pub mod kc;
+pub mod kc_study;
 pub mod merge;
 mod posed;
 pub mod roll;
@@ -31,6 +33,7 @@ pub mod tolerance;
 pub use bound_study::{bound_study, BoundStudyOptions, BoundStudyOutput, BoundStudyResult};
 pub use error::AnalysisError;
 pub use kc::{kc, KcResult};
+pub use kc_study::{kc_study, KcStudyResult};
 pub use merge::{merge, Merged};
 pub use posed::Posed;
 pub use roll::{roll_sweep as roll, RollResult};

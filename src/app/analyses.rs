@@ -74,6 +74,9 @@ pub fn kc(config: &Path, out: Option<&Path>) -> Result<u8, Error> {
 }
 
 pub fn run(path: &Path, out: Option<&Path>, dump_qp: Option<&Path>) -> Result<u8, Error> {
+    if load::kind(path)? == load::Kind::KcStudy {
+        return kc_study(path, out, dump_qp);
+    }
     let sf = load::study(path)?;
     let dir = out
         .map(Path::to_path_buf)
@@ -122,4 +125,28 @@ pub fn relocate(config: &Path, moves: &[String], out: Option<&Path>) -> Result<u
     let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
     write(&dir, &files, "relocate", &inputs, &r.text())?;
     Ok(0)
+}
+
+/// `run` on a K&C study: hard points and bushing rates for K&C targets.
+fn kc_study(path: &Path, out: Option<&Path>, dump_qp: Option<&Path>) -> Result<u8, Error> {
+    let inputs = load::kc_study(path)?;
+    let dir = out
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("results").join(&inputs.file.study.name));
+    if let Some(d) = dump_qp {
+        hpopt::report::check_apart(d, "--dump-qp", &dir, "--out")?;
+    }
+    let mut qps = QpRecorder::default();
+    let observer: &mut dyn Observer = if dump_qp.is_some() { &mut qps } else { &mut () };
+    let r = analysis::kc_study(&inputs, observer)?;
+    let files = r.data_files()?;
+    let read = paths(&inputs.inputs);
+    write(&dir, &files, "run", &read, &r.text())?;
+    if let Some(d) = dump_qp {
+        let mut keep = read.clone();
+        keep.push(&dir);
+        hpopt::report::write_result_dir(d, &qps.files(), "run --dump-qp", &keep, super::force())?;
+        super::sayln!("wrote {} QP(s) to {}/", qps.qps.len(), d.display());
+    }
+    Ok(r.exit_code())
 }

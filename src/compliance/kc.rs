@@ -307,3 +307,88 @@ pub struct Compliances {
     #[serde(skip)]
     pub iterations: usize,
 }
+
+/// One K&C output by name (the names of `kc.csv`, `summary.json` and a
+/// K&C study's objective and constraints).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Output {
+    LateralToe,
+    LateralCamber,
+    AligningTorqueToe,
+    BrakingToe,
+    TractionToe,
+    LongitudinalCompliance,
+    WheelCentreRateX,
+    WheelCentreRateY,
+    WheelCentreRateZ,
+    WheelRate,
+    RideRate,
+}
+
+impl Output {
+    pub const ALL: [Output; 11] = [
+        Output::LateralToe,
+        Output::LateralCamber,
+        Output::AligningTorqueToe,
+        Output::BrakingToe,
+        Output::TractionToe,
+        Output::LongitudinalCompliance,
+        Output::WheelCentreRateX,
+        Output::WheelCentreRateY,
+        Output::WheelCentreRateZ,
+        Output::WheelRate,
+        Output::RideRate,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Output::LateralToe => "lateral_toe",
+            Output::LateralCamber => "lateral_camber",
+            Output::AligningTorqueToe => "aligning_torque_toe",
+            Output::BrakingToe => "braking_toe",
+            Output::TractionToe => "traction_toe",
+            Output::LongitudinalCompliance => "longitudinal_compliance",
+            Output::WheelCentreRateX => "wheel_centre_rate_x",
+            Output::WheelCentreRateY => "wheel_centre_rate_y",
+            Output::WheelCentreRateZ => "wheel_centre_rate_z",
+            Output::WheelRate => "wheel_rate",
+            Output::RideRate => "ride_rate",
+        }
+    }
+
+    pub fn unit(self) -> &'static str {
+        match self {
+            Output::LateralToe
+            | Output::LateralCamber
+            | Output::BrakingToe
+            | Output::TractionToe => "deg/kN",
+            Output::AligningTorqueToe => "deg/kNm",
+            Output::LongitudinalCompliance => "mm/kN",
+            _ => "N/mm",
+        }
+    }
+
+    /// The output of that name, if one is.
+    pub fn parse(name: &str) -> Option<Output> {
+        Output::ALL.into_iter().find(|o| o.name() == name)
+    }
+
+    /// Its value in `c`; `None` where the rig holds that motion (a wheel
+    /// rate with the patch held) or a rate is infinite.
+    pub fn of(self, c: &Compliances) -> Option<f64> {
+        match self {
+            Output::LateralToe => Some(c.lateral_toe),
+            Output::LateralCamber => Some(c.lateral_camber),
+            Output::AligningTorqueToe => Some(c.aligning_torque_toe),
+            Output::BrakingToe => Some(c.braking_toe),
+            Output::TractionToe => Some(c.traction_toe),
+            Output::LongitudinalCompliance => Some(c.longitudinal_compliance),
+            Output::WheelCentreRateX => c.wheel_centre_rate[0],
+            Output::WheelCentreRateY => c.wheel_centre_rate[1],
+            Output::WheelCentreRateZ => c.wheel_centre_rate[2],
+            Output::WheelRate => c.wheel_rate,
+            Output::RideRate => c.ride_rate,
+        }
+    }
+}

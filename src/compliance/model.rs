@@ -59,6 +59,36 @@ pub struct BushingSpec {
     pub rotational: [f64; 3],
 }
 
+/// The names of a bushing's six stiffnesses, in the order of
+/// [`BushingSpec::rate`].
+pub const BUSHING_RATES: [&str; 6] = [
+    "translational_x",
+    "translational_y",
+    "translational_z",
+    "rotational_x",
+    "rotational_y",
+    "rotational_z",
+];
+
+impl BushingSpec {
+    /// `lower arm bushing`, or `lower arm bushing at <pivot>`.
+    pub fn name(&self) -> String {
+        match &self.at {
+            BushingAt::Midpoint => format!("{} bushing", self.arm),
+            BushingAt::Pivot(p) => format!("{} bushing at {p}", self.arm),
+        }
+    }
+
+    /// Stiffness `k` (0–2 translational N/mm, 3–5 rotational N·mm/rad).
+    pub fn rate(&mut self, k: usize) -> &mut f64 {
+        if k < 3 {
+            &mut self.translational[k]
+        } else {
+            &mut self.rotational[k - 3]
+        }
+    }
+}
+
 /// The compliance data of a corner.
 #[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
 pub struct ComplianceSpec {
@@ -255,14 +285,7 @@ impl Compliant {
         let mut rate_names = Vec::new();
         for p in &parts {
             if let Part::Bushing(b) = p {
-                for k in [
-                    "translational_x",
-                    "translational_y",
-                    "translational_z",
-                    "rotational_x",
-                    "rotational_y",
-                    "rotational_z",
-                ] {
+                for k in BUSHING_RATES {
                     rate_names.push(format!("{}.{k}", b.name));
                 }
             }
@@ -437,10 +460,7 @@ fn bushing_of(
     s: &BushingSpec,
     values: &mut Values,
 ) -> Result<Bushing, ComplianceError> {
-    let name = match &s.at {
-        BushingAt::Midpoint => format!("{} bushing", arm.name),
-        BushingAt::Pivot(p) => format!("{} bushing at {p}", arm.name),
-    };
+    let name = s.name();
     for (k, v) in s.translational.iter().chain(&s.rotational).enumerate() {
         if !(v.is_finite() && *v >= 0.0) {
             let what = if k < 3 { "translational" } else { "rotational" };

@@ -7,6 +7,7 @@ mod bound_study_file;
 mod error;
 mod geometry_file;
 mod kc_file;
+mod kc_study_file;
 pub mod raw;
 mod study_file;
 mod text;
@@ -23,6 +24,10 @@ pub use geometry_file::{
     DEFAULT_SWEEP,
 };
 pub use kc_file::{load_kc, KcFile, KcRig, RawBushing, RawKc, RawKcFile, RawTyre, NM_PER_DEG};
+pub use kc_study_file::{
+    kc_path, kc_study_from_parts, read_raw_kc_study, KcStudyFile, RawKcConstraint, RawKcObjective,
+    RawKcStudy, RawRate,
+};
 pub use raw::RawProvenance;
 pub use study_file::{
     geometry_path, load_study, named_by, parse_study, read_raw_study, study_from_parts,

@@ -19,6 +19,7 @@ pub mod augmented_lagrangian;
 pub mod axle;
 mod builder;
 pub mod evaluator;
+pub mod kc_study;
 pub mod kkt;
 pub mod lbfgs;
 pub mod measures;

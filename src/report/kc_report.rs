@@ -6,7 +6,7 @@
 use super::error::{json, ReportError};
 use super::format::{check_numbers, csv, fixed};
 use crate::analysis::kc::KcResult;
-use crate::compliance::kc::Compliances;
+use crate::compliance::kc::{Compliances, Output};
 use std::fmt::Write;
 
 /// The columns of `kc.csv`.
@@ -32,45 +32,19 @@ fn opt(v: Option<f64>, d: usize) -> String {
 
 /// The compliances as (name, unit, wheel free, patch held) lines.
 fn lines(c: &[Compliances]) -> Vec<(&'static str, &'static str, [Option<f64>; 2])> {
-    let pick =
-        |f: &dyn Fn(&Compliances) -> Option<f64>| [c.first().and_then(f), c.get(1).and_then(f)];
-    vec![
-        ("lateral_toe", "deg/kN", pick(&|c| Some(c.lateral_toe))),
-        (
-            "lateral_camber",
-            "deg/kN",
-            pick(&|c| Some(c.lateral_camber)),
-        ),
-        (
-            "aligning_torque_toe",
-            "deg/kNm",
-            pick(&|c| Some(c.aligning_torque_toe)),
-        ),
-        ("braking_toe", "deg/kN", pick(&|c| Some(c.braking_toe))),
-        ("traction_toe", "deg/kN", pick(&|c| Some(c.traction_toe))),
-        (
-            "longitudinal_compliance",
-            "mm/kN",
-            pick(&|c| Some(c.longitudinal_compliance)),
-        ),
-        (
-            "wheel_centre_rate_x",
-            "N/mm",
-            pick(&|c| c.wheel_centre_rate[0]),
-        ),
-        (
-            "wheel_centre_rate_y",
-            "N/mm",
-            pick(&|c| c.wheel_centre_rate[1]),
-        ),
-        (
-            "wheel_centre_rate_z",
-            "N/mm",
-            pick(&|c| c.wheel_centre_rate[2]),
-        ),
-        ("wheel_rate", "N/mm", pick(&|c| c.wheel_rate)),
-        ("ride_rate", "N/mm", pick(&|c| c.ride_rate)),
-    ]
+    Output::ALL
+        .iter()
+        .map(|o| {
+            (
+                o.name(),
+                o.unit(),
+                [
+                    c.first().and_then(|c| o.of(c)),
+                    c.get(1).and_then(|c| o.of(c)),
+                ],
+            )
+        })
+        .collect()
 }
 
 impl KcResult {

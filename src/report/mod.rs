@@ -15,6 +15,7 @@ pub mod error;
 pub mod format;
 pub(crate) mod html;
 pub mod kc_report;
+pub mod kc_study_report;
 #[cfg(feature = "fs")]
 pub mod output;
 #[cfg(feature = "plots")]
