@@ -498,6 +498,7 @@ pub fn kc(path: &Path) -> Result<KcInputs, LoadError> {
     let spec = crate::compliance::ComplianceSpec {
         bushings,
         tyre_vertical_rate: file.tyre_vertical_rate,
+        stops: file.stops.clone(),
     };
     Ok(KcInputs {
         file,

@@ -31,6 +31,7 @@ fn hmmwv(scale: f64) -> ComplianceSpec {
     ComplianceSpec {
         bushings: vec![b("lower arm"), b("upper arm")],
         tyre_vertical_rate: Some(411.121),
+        stops: Vec::new(),
     }
 }
 
@@ -347,19 +348,13 @@ fn compliance_derivatives_match_differences_of_moved_models() {
         (Parameter::Rate(9), 1e5),
         (Parameter::Rate(12), 0.167),
     ];
+    // Every output the rig defines (the roll rates' track moves with the
+    // wheel centre's y).
     let fields = |c: &Compliances| -> Vec<f64> {
-        let mut v = vec![
-            c.lateral_toe,
-            c.lateral_camber,
-            c.aligning_torque_toe,
-            c.braking_toe,
-            c.traction_toe,
-            c.longitudinal_compliance,
-        ];
-        v.extend(c.wheel_centre_rate.iter().flatten());
-        v.extend(c.wheel_rate);
-        v.extend(c.ride_rate);
-        v
+        hpopt::compliance::kc::Output::ALL
+            .iter()
+            .filter_map(|o| o.of(c))
+            .collect()
     };
     let ps: Vec<Parameter> = params.iter().map(|p| p.0).collect();
     let mut moved_any = 0;
@@ -435,4 +430,118 @@ fn the_rigid_limit_reproduces_the_kinematic_steer_sweep() {
             assert!(worst > 1e-3, "Chrono's bushings: {worst} deg");
         }
     }
+}
+
+/// A bump stop in the rigid limit (bushings ×10⁶): by virtual work the
+/// driver's extra vertical force is the stop's force times the spring's
+/// compression per mm of travel, −f_s·dL/dz (dL/dz from the kinematic
+/// sweep by central differences, h = 0.01 mm), to 1e-4 relative; the stop
+/// force is its curve at the kinematic engagement (L0 − gap − L) to
+/// 1e-3 N; before it engages nothing changes (1e-6 N).
+#[test]
+fn a_bump_stop_adds_its_force_through_the_motion_ratio() {
+    use hpopt::compliance::StopSpec;
+    let geo = geometry();
+    let plain = Compliant::new(&geo, &hmmwv(1e6)).unwrap();
+    let mut spec = hmmwv(1e6);
+    spec.stops.push(StopSpec {
+        rebound: false,
+        gap: 20.0,
+        curve: vec![[5.0, 1000.0], [20.0, 8000.0]],
+    });
+    let stopped = Compliant::new(&geo, &spec).unwrap();
+    let settings = NewtonSettings::default();
+    let l0 = sweep_metrics(
+        &geo,
+        &SweepSpec {
+            min: 0.0,
+            max: 0.0,
+            steps: 1,
+        },
+        &settings,
+    )
+    .unwrap()[0][Metric::SpringLength];
+    let load = plain.corner();
+    let driver = |m: &Compliant, t: f64| {
+        let eq = m
+            .solve(
+                &Setup::new(m, Rig::WheelFree, Some(t)),
+                &load,
+                &m.start(&Setup::new(m, Rig::WheelFree, Some(0.0)), &load),
+            )
+            .unwrap();
+        (eq.lambda[eq.lambda.len() - 1], m.readout(&eq).stop_force)
+    };
+    let mut engaged = 0;
+    for t in [0.0, 30.0, 50.0, 62.0, 75.0] {
+        let (f0, s0) = driver(&plain, t);
+        let (f1, s1) = driver(&stopped, t);
+        assert_eq!(s0, 0.0);
+        let h = 0.01;
+        let k = sweep_metrics(
+            &geo,
+            &SweepSpec {
+                min: t - h,
+                max: t + h,
+                steps: 3,
+            },
+            &settings,
+        )
+        .unwrap();
+        let dl = (k[2][Metric::SpringLength] - k[0][Metric::SpringLength]) / (2.0 * h);
+        let delta = l0 - 20.0 - k[1][Metric::SpringLength];
+        let expect_stop = if delta <= 0.0 {
+            0.0
+        } else if delta < 5.0 {
+            200.0 * delta
+        } else {
+            1000.0 + (delta - 5.0) * 7000.0 / 15.0
+        };
+        assert!(
+            (s1 - expect_stop).abs() < 1e-3,
+            "travel {t}: stop {s1} vs {expect_stop}"
+        );
+        let expect = -s1 * dl;
+        assert!(
+            ((f1 - f0) - expect).abs() <= 1e-4 * expect.abs() + 1e-6,
+            "travel {t}: extra force {} vs {expect}",
+            f1 - f0
+        );
+        if s1 > 0.0 {
+            engaged += 1;
+        }
+    }
+    assert_eq!(engaged, 3, "the stop engages beyond about +44 mm");
+}
+
+/// The roll rate ½·t²·k_w against the axle rolled by `hpopt roll`'s
+/// solver: in the rigid limit, by virtual work on the two wheels, the
+/// roll stiffness is 2·k_w·(dz/dφ)² with dz/dφ the wheel travel per
+/// radian of road roll through both contact points (central differences
+/// of the roll sweep at ±0.01°), to 1e-4 relative; the track is twice the
+/// patch's lateral coordinate.
+#[test]
+fn the_roll_rate_is_the_wheel_rate_through_the_rolled_axle() {
+    let geo = geometry();
+    let m = Compliant::new(&geo, &hmmwv(1e6)).unwrap();
+    let c = m.compliances(Rig::WheelFree).unwrap();
+    assert!((m.track() - 1820.0).abs() < 1e-9, "{}", m.track());
+    let spec = SweepSpec {
+        min: -0.01,
+        max: 0.01,
+        steps: 3,
+    };
+    let roll = hpopt::metrics::roll::sweep(&geo, &spec, &NewtonSettings::default()).unwrap();
+    let dz = (roll[2].left_travel - roll[0].left_travel) / (0.02f64).to_radians();
+    let kw = c.wheel_rate.unwrap();
+    let expect = 2.0 * kw * dz * dz * std::f64::consts::PI / 180.0 / 1e3;
+    let got = c.roll_rate.unwrap();
+    assert!(
+        (got - expect).abs() <= 1e-4 * expect,
+        "roll rate {got} vs {expect} N·m/deg"
+    );
+    let t = 411.121;
+    let with = c.roll_rate_with_tyres.unwrap();
+    assert!((with - got * t / (kw + t)).abs() <= 1e-12 * got);
+    assert!(m.compliances(Rig::PatchHeld).unwrap().roll_rate.is_none());
 }

@@ -158,6 +158,27 @@ fn bad_kc_input_exits_2_naming_it() {
         (format!("{head}[kc]\n"), "bushings"),
         (
             format!(
+                "{head}[kc]\n{}[[stops]]\nkind = \"bumper\"\ngap = 20.0\ncurve = [[5.0, 1000.0]]\n",
+                bushing("[1.0, 1.0, 1.0]", "[1.0, 1.0, 0.0]")
+            ),
+            "stops[0].kind",
+        ),
+        (
+            format!(
+                "{head}[kc]\n{}[[stops]]\nkind = \"bump\"\ngap = 20.0\ncurve = [[5.0, 1000.0], [5.0, 2000.0]]\n",
+                bushing("[1.0, 1.0, 1.0]", "[1.0, 1.0, 0.0]")
+            ),
+            "stops[0].curve",
+        ),
+        (
+            format!(
+                "{head}[kc]\n{}[[stops]]\nkind = \"rebound\"\ngap = -1.0\ncurve = [[5.0, 1000.0]]\n",
+                bushing("[1.0, 1.0, 1.0]", "[1.0, 1.0, 0.0]")
+            ),
+            "stops[0].gap",
+        ),
+        (
+            format!(
                 "{head}[kc]\n{}",
                 bushing("[0.0, 0.0, 0.0]", "[0.0, 0.0, 0.0]")
             ),
@@ -264,4 +285,61 @@ fn bad_kc_input_exits_2_naming_it() {
     );
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("hpopt kc"), "{}", stderr(&o));
+}
+
+/// A bump stop given in the K&C file reaches the vertical test: no force
+/// until the spring has closed its gap (the design and rebound rows carry
+/// none), then a growing one, and the rows before it engages are those of
+/// the file without it (the same f64s: the stop adds nothing there).
+#[test]
+fn a_bump_stop_shows_in_the_vertical_test() {
+    let dir = tempfile::tempdir().unwrap();
+    let kc = std::fs::read_to_string(config_path("hmmwv_kc.toml")).unwrap();
+    let abs = |name: &str| format!("{:?}", config_path(name).display().to_string());
+    let kc = kc
+        .replace("\"hmmwv_front.toml\"", &abs("hmmwv_front.toml"))
+        .replace(
+            "\"import/HMMWV_DoubleWishboneFront_bushings.json\"",
+            &abs("import/HMMWV_DoubleWishboneFront_bushings.json"),
+        );
+    let with = format!(
+        "{kc}\n[[stops]]\nkind = \"bump\"\ngap = 20.0\ncurve = [[5.0, 1000.0], [20.0, 8000.0]]\n"
+    );
+    let run = |text: &str, name: &str| {
+        let p = dir.path().join(format!("{name}.toml"));
+        std::fs::write(&p, text).unwrap();
+        let out = dir.path().join(name);
+        let o = hpopt(
+            &repo(),
+            &["kc", p.to_str().unwrap(), "--out", out.to_str().unwrap()],
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        read_csv_loose(&out.join("kc.csv"))
+    };
+    let ((head, plain), (_, stopped)) = (run(&kc, "plain"), run(&with, "stopped"));
+    let col = |name: &str| head.iter().position(|c| c == name).unwrap();
+    let (i_test, i_in, i_stop, i_fz) = (
+        col("test"),
+        col("value"),
+        col("stop_force_n"),
+        col("vertical_force_n"),
+    );
+    let mut engaged = 0;
+    for (a, b) in plain.iter().zip(&stopped) {
+        if b[i_test] != "vertical" {
+            continue;
+        }
+        let travel: f64 = b[i_in].parse().unwrap();
+        let stop: f64 = b[i_stop].parse().unwrap();
+        if travel <= 20.0 {
+            assert_eq!(stop, 0.0, "travel {travel}");
+            assert_eq!(a, b, "travel {travel}");
+        }
+        if stop > 0.0 {
+            engaged += 1;
+            let (fa, fb): (f64, f64) = (a[i_fz].parse().unwrap(), b[i_fz].parse().unwrap());
+            assert!(fb > fa, "travel {travel}: {fb} vs {fa}");
+        }
+    }
+    assert!(engaged >= 5, "{engaged} rows with the stop engaged");
 }

@@ -266,8 +266,9 @@ fn the_shipped_study_meets_its_targets_and_its_optimum_reproduces() {
         );
         checked += 1;
     }
-    // 11 outputs wheel free, 8 patch held (no wheel-centre z rate, wheel or ride rate).
-    assert_eq!(checked, 19);
+    // 13 outputs wheel free, 8 patch held (no wheel-centre z rate, wheel,
+    // ride or roll rate).
+    assert_eq!(checked, 21);
 }
 
 /// Bad input: exit 2 naming the file, the key and what would be valid.

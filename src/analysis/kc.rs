@@ -35,6 +35,8 @@ pub struct KcRow {
     pub wheel_centre_mm: [f64; 3],
     /// Compression positive.
     pub spring_force_n: f64,
+    /// The bump and rebound stops' force along the spring (compression +).
+    pub stop_force_n: f64,
     /// The vertical force on the patch: the corner load (wheel free), the
     /// pad's (patch held), the corner load plus the driver's (vertical).
     pub vertical_force_n: f64,
@@ -152,6 +154,7 @@ fn row(m: &Compliant, eq: &Equilibrium, input: f64, vertical: f64) -> KcRow {
         camber_deg: r.camber,
         wheel_centre_mm: r.centre,
         spring_force_n: r.spring_force,
+        stop_force_n: r.stop_force,
         vertical_force_n: vertical,
         kinematic_toe_deg: None,
         kinematic_camber_deg: None,

@@ -252,7 +252,8 @@ impl Compliant {
         Ok((
             value,
             dd.iter()
-                .map(|x| self.assemble_derivative(rig, &d, x))
+                .zip(params)
+                .map(|(x, &p)| self.assemble_derivative(rig, &d, x, p))
                 .collect(),
         ))
     }

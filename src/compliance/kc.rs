@@ -57,6 +57,8 @@ pub struct Readout {
     pub camber: f64,
     pub centre: [f64; 3],
     pub spring_force: f64,
+    /// The stops' force along the spring's axis, N (compression positive).
+    pub stop_force: f64,
 }
 
 impl Compliant {
@@ -72,7 +74,17 @@ impl Compliant {
                 _ => None,
             })
             .unwrap_or(0.0);
+        let stop_force = self
+            .parts
+            .iter()
+            .map(|p| match p {
+                super::Part::Stop(s) if s.rebound => -s.force(&pl, &self.values),
+                super::Part::Stop(s) => s.force(&pl, &self.values),
+                _ => 0.0,
+            })
+            .sum();
         Readout {
+            stop_force,
             toe: r[0].to_degrees(),
             camber: r[1].to_degrees(),
             centre: [r[2], r[3], r[4]],
@@ -201,7 +213,10 @@ impl Compliant {
             (Some(w), Some(t)) => Some(w * t / (w + t)),
             _ => None,
         };
+        let roll = |k: Option<f64>| k.map(|k| 0.5 * self.track().powi(2) * k * NM_DEG);
         Compliances {
+            roll_rate: roll(wheel_rate),
+            roll_rate_with_tyres: roll(ride_rate),
             rig,
             lateral_toe: deg_per_kn(d[0][0]),
             lateral_camber: deg_per_kn(d[0][1]),
@@ -228,6 +243,7 @@ impl Compliant {
         rig: Rig,
         d: &[[f64; 5]],
         dd: &[[f64; 5]],
+        p: super::Parameter,
     ) -> Compliances {
         let linear = self.assemble(rig, dd, 0);
         let (z, value) = (self.axes.up, self.assemble(rig, d, 0));
@@ -243,7 +259,20 @@ impl Compliant {
             (Some(w), Some(wd), Some(t)) => Some(wd * t * t / ((w + t) * (w + t))),
             _ => None,
         };
+        // ½t²k moves at ½t²k' + t·t'·k; the track t = 2|y_patch| moves
+        // with the wheel centre's y only.
+        let t = self.track();
+        let td = match p {
+            super::Parameter::Coordinate { point, axis: 1 } if point == self.at.centre => {
+                2.0 * self.patch_y().signum()
+            }
+            _ => 0.0,
+        };
+        let roll =
+            |k: Option<f64>, kd: Option<f64>| Some((0.5 * t * t * kd? + t * td * k?) * NM_DEG);
         Compliances {
+            roll_rate: roll(value.wheel_rate, wheel_rate),
+            roll_rate_with_tyres: roll(value.ride_rate, ride_rate),
             wheel_centre_rate: [
                 rate_d(4, &Vector3::x()),
                 rate_d(5, &Vector3::y()),
@@ -271,8 +300,26 @@ impl Compliances {
             wheel_centre_rate: self.wheel_centre_rate.map(o),
             wheel_rate: o(self.wheel_rate),
             ride_rate: o(self.ride_rate),
+            roll_rate: o(self.roll_rate),
+            roll_rate_with_tyres: o(self.roll_rate_with_tyres),
             iterations: self.iterations,
         }
+    }
+}
+
+/// N·mm/rad → N·m/deg.
+const NM_DEG: f64 = std::f64::consts::PI / 180.0 / 1e3;
+
+impl Compliant {
+    /// The lateral coordinate of the contact patch at design, mm.
+    fn patch_y(&self) -> f64 {
+        (self.values.points[self.at.centre] + self.at.patch_offset()).y
+    }
+
+    /// The axle's track at design: twice the patch's distance from the
+    /// frame's x–z plane (the corner and its mirror), mm.
+    pub fn track(&self) -> f64 {
+        2.0 * self.patch_y().abs()
     }
 }
 
@@ -303,6 +350,15 @@ pub struct Compliances {
     pub wheel_rate: Option<f64>,
     /// N/mm (wheel free, with a tyre rate).
     pub ride_rate: Option<f64>,
+    /// N·m/deg (wheel free): the roll stiffness of the axle of this corner
+    /// and its mirror, ½·t²·wheel_rate with t = 2|y| of the contact patch
+    /// at design (the track; Milliken & Milliken, *Race Car Vehicle
+    /// Dynamics*, ch. 16: roll rate from wheel rate and track, equal wheel
+    /// rates, no anti-roll bar).
+    pub roll_rate: Option<f64>,
+    /// N·m/deg (wheel free, with a tyre rate): ½·t²·ride_rate, the tyres in
+    /// series.
+    pub roll_rate_with_tyres: Option<f64>,
     /// Newton steps from the design (0: the preload holds it).
     #[serde(skip)]
     pub iterations: usize,
@@ -324,10 +380,12 @@ pub enum Output {
     WheelCentreRateZ,
     WheelRate,
     RideRate,
+    RollRate,
+    RollRateWithTyres,
 }
 
 impl Output {
-    pub const ALL: [Output; 11] = [
+    pub const ALL: [Output; 13] = [
         Output::LateralToe,
         Output::LateralCamber,
         Output::AligningTorqueToe,
@@ -339,6 +397,8 @@ impl Output {
         Output::WheelCentreRateZ,
         Output::WheelRate,
         Output::RideRate,
+        Output::RollRate,
+        Output::RollRateWithTyres,
     ];
 
     pub fn name(self) -> &'static str {
@@ -354,6 +414,8 @@ impl Output {
             Output::WheelCentreRateZ => "wheel_centre_rate_z",
             Output::WheelRate => "wheel_rate",
             Output::RideRate => "ride_rate",
+            Output::RollRate => "roll_rate",
+            Output::RollRateWithTyres => "roll_rate_with_tyres",
         }
     }
 
@@ -365,6 +427,7 @@ impl Output {
             | Output::TractionToe => "deg/kN",
             Output::AligningTorqueToe => "deg/kNm",
             Output::LongitudinalCompliance => "mm/kN",
+            Output::RollRate | Output::RollRateWithTyres => "N·m/deg",
             _ => "N/mm",
         }
     }
@@ -389,6 +452,8 @@ impl Output {
             Output::WheelCentreRateZ => c.wheel_centre_rate[2],
             Output::WheelRate => c.wheel_rate,
             Output::RideRate => c.ride_rate,
+            Output::RollRate => c.roll_rate,
+            Output::RollRateWithTyres => c.roll_rate_with_tyres,
         }
     }
 }

@@ -5,8 +5,9 @@
 //!   [`rotation`]: rotation vectors and J_l⁻¹.
 //! * one file per element kind, each with its test against central
 //!   differences: the rigid joints [`ball`], [`rod`], [`hinge`],
-//!   [`height`] (rows and reactions); the compliant [`bushing`] (the law)
-//!   and [`coil`] (the spring); [`part`] dispatches over them.
+//!   [`height`] (rows and reactions); the compliant [`bushing`] (the law),
+//!   [`coil`] (the spring) and [`stop`] (its bump and rebound stops);
+//!   [`part`] dispatches over them.
 //! * [`data`]: the design data (hard points, stiffnesses, preloads) the
 //!   elements read by index, plain or seeded with derivatives.
 //! * [`load`]: a load case (patch force, wheel-centre force, couple).
@@ -36,6 +37,7 @@ pub mod part;
 pub mod placed;
 pub mod rod;
 pub mod rotation;
+pub mod stop;
 #[cfg(test)]
 mod testing;
 
@@ -48,6 +50,7 @@ pub use error::ComplianceError;
 pub use height::Height;
 pub use hinge::Hinge;
 pub use load::Load;
-pub use model::{BushingAt, BushingFrame, BushingSpec, ComplianceSpec, Compliant};
+pub use model::{BushingAt, BushingFrame, BushingSpec, ComplianceSpec, Compliant, StopSpec};
 pub use part::Part;
 pub use rod::Rod;
+pub use stop::Stop;

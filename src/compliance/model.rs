@@ -95,6 +95,19 @@ pub struct ComplianceSpec {
     pub bushings: Vec<BushingSpec>,
     /// Tyre vertical rate, N/mm (for the ride rate).
     pub tyre_vertical_rate: Option<f64>,
+    /// Bump and rebound stops on the spring's axis.
+    pub stops: Vec<StopSpec>,
+}
+
+/// A bump or rebound stop, as given ([`super::stop`]).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct StopSpec {
+    pub rebound: bool,
+    /// mm of spring travel from design before it engages (≥ 0).
+    pub gap: f64,
+    /// (engagement mm, force N) after (0, 0): engagement increasing,
+    /// forces finite and ≥ 0.
+    pub curve: Vec<[f64; 2]>,
 }
 
 /// A body of the model.
@@ -282,6 +295,38 @@ impl Compliant {
         }));
         values.rates.push(rate);
         values.preloads.push(0.0);
+        for s in &spec.stops {
+            let name = if s.rebound {
+                "rebound stop"
+            } else {
+                "bump stop"
+            };
+            let mut prev = 0.0;
+            let curve_ok = !s.curve.is_empty()
+                && s.curve.iter().all(|p| {
+                    let ok = p[0].is_finite()
+                        && p[0] > prev
+                        && p[0] <= 1e4
+                        && p[1].is_finite()
+                        && p[1] >= 0.0
+                        && p[1] <= 1e9;
+                    prev = p[0];
+                    ok
+                });
+            if !(s.gap.is_finite() && s.gap >= 0.0 && s.gap <= 1e4 && curve_ok) {
+                return Err(ComplianceError::Input(format!(
+                    "{name}: gap {} mm, curve {:?}: expected a gap of 0 to 1e4 mm and at least one [engagement mm, force N] with engagements increasing from > 0 and forces finite and >= 0",
+                    s.gap, s.curve
+                )));
+            }
+            parts.push(Part::Stop(super::Stop {
+                name: name.into(),
+                ends: [(on_of(point)?, point.index()), (on_of(seat)?, seat.index())],
+                rebound: s.rebound,
+                gap: s.gap,
+                curve: s.curve.clone(),
+            }));
+        }
         let mut rate_names = Vec::new();
         for p in &parts {
             if let Part::Bushing(b) = p {

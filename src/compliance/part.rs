@@ -1,11 +1,11 @@
 //! Every element kind of a compliant model, dispatched in one place: the
 //! rigid joints ([`Ball`], [`Rod`], [`Hinge`], [`Height`]) with their
 //! constraint rows and reactions, and the compliant elements ([`Bushing`],
-//! [`Coil`]) with their wrenches and energy.
+//! [`Coil`], [`Stop`]) with their wrenches and energy.
 
 use super::data::Data;
 use super::placed::{Placed, Wrenches};
-use super::{Ball, Bushing, Coil, Height, Hinge, Rod};
+use super::{Ball, Bushing, Coil, Height, Hinge, Rod, Stop};
 use crate::math::Real;
 
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -17,6 +17,7 @@ pub enum Part {
     Height(Height),
     Bushing(Bushing),
     Coil(Coil),
+    Stop(Stop),
 }
 
 impl Part {
@@ -27,7 +28,7 @@ impl Part {
             Part::Rod(_) => Rod::ROWS,
             Part::Hinge(_) => Hinge::ROWS,
             Part::Height(_) => Height::ROWS,
-            Part::Bushing(_) | Part::Coil(_) => 0,
+            Part::Bushing(_) | Part::Coil(_) | Part::Stop(_) => 0,
         }
     }
 
@@ -39,6 +40,7 @@ impl Part {
             Part::Height(p) => &p.name,
             Part::Bushing(p) => &p.name,
             Part::Coil(p) => &p.name,
+            Part::Stop(p) => &p.name,
         }
     }
 
@@ -60,6 +62,7 @@ impl Part {
             Part::Height(p) => p.add(pl, d, lam, w, rows),
             Part::Bushing(p) => p.add(pl, d, w),
             Part::Coil(p) => p.add(pl, d, w),
+            Part::Stop(p) => p.add(pl, d, w),
         }
     }
 
@@ -68,6 +71,7 @@ impl Part {
         match self {
             Part::Bushing(p) => p.energy(pl, d),
             Part::Coil(p) => p.energy(pl, d),
+            Part::Stop(p) => p.energy(pl, d),
             _ => 0.0,
         }
     }

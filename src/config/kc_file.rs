@@ -20,6 +20,10 @@
 //! # z = [0, -1, 0]  y = [0, 0, 1] # or the frame's axes, in the geometry's frame
 //! translational = [70000.0, 70000.0, 70000.0]  # N/mm along x, y, z
 //! rotational = [1745.33, 1745.33, 0.0]         # N·m/deg about x, y, z (0: free)
+//! [[stops]]                       # optional: on the spring's axis
+//! kind = "bump"                   # or "rebound"
+//! gap = 40.0                      # mm of spring travel from design before it engages
+//! curve = [[5.0, 500.0], [15.0, 6000.0]]  # [engagement mm, force N] after (0, 0)
 //! ```
 //!
 //! A bushing named in `[[bushings]]` for an arm replaces the one
@@ -28,7 +32,7 @@
 use super::study_file::geometry_path;
 use super::text::{check_name, parse_toml, read_text};
 use super::ConfigError;
-use crate::compliance::{BushingAt, BushingFrame, BushingSpec};
+use crate::compliance::{BushingAt, BushingFrame, BushingSpec, StopSpec};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -43,6 +47,20 @@ pub struct RawKcFile {
     pub tyre: Option<RawTyre>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub bushings: Vec<RawBushing>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub stops: Vec<RawStop>,
+}
+
+/// One `[[stops]]` table: a bump or rebound stop on the spring's axis.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawStop {
+    /// "bump" or "rebound".
+    pub kind: String,
+    /// mm of spring travel from design before it engages.
+    pub gap: f64,
+    /// [engagement mm, force N] points after (0, 0).
+    pub curve: Vec<Vec<f64>>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
@@ -115,6 +133,7 @@ pub struct KcFile {
     pub bushings_from: Option<PathBuf>,
     pub bushings: Vec<BushingSpec>,
     pub tyre_vertical_rate: Option<f64>,
+    pub stops: Vec<StopSpec>,
     pub rig: KcRig,
     pub raw: RawKcFile,
 }
@@ -209,7 +228,53 @@ fn kc_from_raw(raw: RawKcFile, path: &Path) -> Result<KcFile, ConfigError> {
             "give [[bushings]] tables or kc.bushings_from = a Chrono suspension JSON with \"Bushing Data\" (without bushings every joint is rigid: use `hpopt sweep`)",
         ));
     }
+    let mut stops = Vec::new();
+    for (i, s) in raw.stops.iter().enumerate() {
+        let key = |k: &str| format!("stops[{i}].{k}");
+        let rebound = match s.kind.as_str() {
+            "bump" => false,
+            "rebound" => true,
+            other => {
+                return Err(bad(
+                    &key("kind"),
+                    &other,
+                    "expected \"bump\" or \"rebound\"",
+                ))
+            }
+        };
+        if !(s.gap.is_finite() && s.gap >= 0.0 && s.gap <= 1e4) {
+            return Err(bad(
+                &key("gap"),
+                &s.gap,
+                "expected mm of spring travel from design, 0 to 1e4",
+            ));
+        }
+        let mut curve = Vec::with_capacity(s.curve.len());
+        let mut prev = 0.0;
+        for p in &s.curve {
+            match p.as_slice() {
+                [x, f] if x.is_finite() && *x > prev && *x <= 1e4 && f.is_finite() && *f >= 0.0 && *f <= 1e9 => {
+                    curve.push([*x, *f]);
+                    prev = *x;
+                }
+                _ => return Err(bad(&key("curve"), &s.curve, "expected [[engagement mm, force N], ...] after (0, 0): engagements increasing from > 0, forces finite and >= 0")),
+            }
+        }
+        if curve.is_empty() {
+            return Err(bad(
+                &key("curve"),
+                &s.curve,
+                "expected at least one [engagement mm, force N]",
+            ));
+        }
+        stops.push(StopSpec {
+            rebound,
+            gap: s.gap,
+            curve,
+        });
+    }
     Ok(KcFile {
+        stops,
         path: path.to_path_buf(),
         name: raw.name.clone(),
         geometry_path: geometry_path(path, &raw.geometry),

@@ -10,7 +10,7 @@ use crate::compliance::kc::{Compliances, Output};
 use std::fmt::Write;
 
 /// The columns of `kc.csv`.
-pub const KC_COLUMNS: [&str; 13] = [
+pub const KC_COLUMNS: [&str; 14] = [
     "test",
     "rig",
     "input",
@@ -21,6 +21,7 @@ pub const KC_COLUMNS: [&str; 13] = [
     "wheel_centre_y_mm",
     "wheel_centre_z_mm",
     "spring_force_n",
+    "stop_force_n",
     "vertical_force_n",
     "kinematic_toe_deg",
     "kinematic_camber_deg",
@@ -151,6 +152,10 @@ impl KcResult {
                             format!("{} {} vertical force at {}", t.test, t.rig.name(), r.input),
                             r.vertical_force_n,
                         ),
+                        (
+                            format!("{} {} stop force at {}", t.test, t.rig.name(), r.input),
+                            r.stop_force_n,
+                        ),
                     ],
                 )?;
             }
@@ -170,6 +175,7 @@ impl KcResult {
                     fixed(r.wheel_centre_mm[1], 9),
                     fixed(r.wheel_centre_mm[2], 9),
                     fixed(r.spring_force_n, 6),
+                    fixed(r.stop_force_n, 6),
                     fixed(r.vertical_force_n, 6),
                     o(r.kinematic_toe_deg),
                     o(r.kinematic_camber_deg),
