@@ -153,10 +153,14 @@ pub enum Command {
     /// (status, objective, every variable and constraint before and after,
     /// each constraint marked satisfied or violated), joints.csv, curves.csv,
     /// study.toml (the resolved study), geometry.toml and
-    /// optimum_geometry.toml, plots and report.html. Exit code 0 converged,
-    /// 1 not converged or infeasible (results still written), 2 bad input.
+    /// optimum_geometry.toml, plots and report.html. A K&C study (a file
+    /// with `kc = "<K&C file>"`, e.g. configs/hmmwv_kc_study.toml) moves hard
+    /// points and bushing rates for K&C targets and writes summary.json,
+    /// summary.md, compliances.csv, the baseline and optimum geometries and
+    /// K&C files, and kc_study.toml. Exit code 0 converged, 1 not converged
+    /// or infeasible (results still written), 2 bad input.
     Run {
-        /// Study file (TOML), e.g. configs/min_camber.toml.
+        /// Study or K&C study file (TOML), e.g. configs/min_camber.toml.
         study: PathBuf,
         /// Output folder [default: results/<study name>/]; replaced whole.
         #[arg(long, value_name = "DIR")]

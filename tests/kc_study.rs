@@ -23,6 +23,22 @@ fn study_file(dir: &Path, body: &str) -> std::path::PathBuf {
     p
 }
 
+/// `hpopt kc` on the optimum's K&C file a run wrote to `out`: its summary.
+fn kc_of_optimum(dir: &Path, out: &Path) -> serde_json::Value {
+    let kc = dir.join("kc");
+    let o = hpopt(
+        &repo(),
+        &[
+            "kc",
+            out.join("optimum_kc.toml").to_str().unwrap(),
+            "--out",
+            kc.to_str().unwrap(),
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    read_json(&kc.join("summary.json"))
+}
+
 /// Smooth functions only (no range), every kind of variable: points that
 /// move the K&C model's bodies, its load point (the wheel centre), its
 /// bushings' frames (the lower arm's pivots), and three rate factors.
@@ -170,18 +186,7 @@ factor = [0.5, 2.0]
     let rate = |i: usize| s["variables"][i]["rate"][1].as_f64().unwrap();
     assert!((rate(0) - 1e5 * std::f64::consts::PI / 180.0 * 0.5).abs() < 1e-9);
     assert!((rate(1) - 1e5 * std::f64::consts::PI / 180.0 * 2.0).abs() < 1e-9);
-    let kc = dir.path().join("kc");
-    let o = hpopt(
-        &repo(),
-        &[
-            "kc",
-            out.join("optimum_kc.toml").to_str().unwrap(),
-            "--out",
-            kc.to_str().unwrap(),
-        ],
-    );
-    assert!(o.status.success(), "{}", stderr(&o));
-    let k = read_json(&kc.join("summary.json"));
+    let k = kc_of_optimum(dir.path(), &out);
     let toe = k["compliances"][1]["lateral_toe"].as_f64().unwrap();
     let opt = s["objective"]["optimum"].as_f64().unwrap();
     assert!((toe - opt).abs() <= 1e-9 * opt.abs(), "{toe} vs {opt}");
@@ -231,18 +236,7 @@ fn the_shipped_study_meets_its_targets_and_its_optimum_reproduces() {
         .filter(|v| v["unit"] == "factor" && v["at_bound"].is_null())
         .count();
     assert!(inside >= 1);
-    let kc = dir.path().join("kc");
-    let o = hpopt(
-        &repo(),
-        &[
-            "kc",
-            out.join("optimum_kc.toml").to_str().unwrap(),
-            "--out",
-            kc.to_str().unwrap(),
-        ],
-    );
-    assert!(o.status.success(), "{}", stderr(&o));
-    let k = read_json(&kc.join("summary.json"));
+    let k = kc_of_optimum(dir.path(), &out);
     let mut checked = 0;
     for c in s["compliances"].as_array().unwrap() {
         let name = c["name"].as_str().unwrap();

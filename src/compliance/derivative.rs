@@ -41,26 +41,10 @@ pub enum Parameter {
 impl Compliant {
     /// This model with `p` moved by `delta` and its preloads solved again.
     pub fn moved(&self, p: Parameter, delta: f64) -> Result<Compliant, ComplianceError> {
-        self.with(&[(p, self.parameter(p) + delta)])
-    }
-
-    /// The value of `p` in this model (mm, N/mm or N·mm/rad).
-    pub fn parameter(&self, p: Parameter) -> f64 {
-        match p {
-            Parameter::Coordinate { point, axis } => self.values.points[point][axis],
-            Parameter::Rate(k) => self.values.rates[k],
-        }
-    }
-
-    /// This model with each `(parameter, value)` set and its preloads
-    /// solved again.
-    pub fn with(&self, values: &[(Parameter, f64)]) -> Result<Compliant, ComplianceError> {
         let mut m = self.clone();
-        for &(p, v) in values {
-            match p {
-                Parameter::Coordinate { point, axis } => m.values.points[point][axis] = v,
-                Parameter::Rate(k) => m.values.rates[k] = v,
-            }
+        match p {
+            Parameter::Coordinate { point, axis } => m.values.points[point][axis] += delta,
+            Parameter::Rate(k) => m.values.rates[k] += delta,
         }
         let sys = m.preload_system()?;
         m.values.preloads.iter_mut().for_each(|f| *f = 0.0);

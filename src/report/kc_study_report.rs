@@ -6,7 +6,7 @@
 //! optimum's K&C sequence), and the study itself over the baseline's.
 
 use super::error::{json, ReportError};
-use super::format::{check_numbers, csv, fixed};
+use super::format::{check_numbers, csv};
 use crate::analysis::kc_study::{file_rates, ConstraintChange, KcStudyOutcome, KcStudyResult};
 use crate::compliance::{BushingAt, BushingFrame, ComplianceSpec};
 use crate::config::write::{geometry_to_raw, toml_text};
@@ -16,11 +16,7 @@ use crate::optimise::outcome::Bound;
 use std::fmt::Write;
 
 fn verdict(c: &ConstraintChange) -> String {
-    match (c.satisfied, c.active) {
-        (true, true) => "✔ satisfied (active)".into(),
-        (true, false) => "✔ satisfied".into(),
-        _ => format!("✘ violated by {} {}", fixed(c.violation, 6), c.unit),
-    }
+    super::run_report::verdict_of(c.satisfied, c.active, c.violation, c.unit)
 }
 
 fn bound(b: Option<Bound>) -> &'static str {

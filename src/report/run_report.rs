@@ -66,14 +66,19 @@ pub fn curve_metrics(d: &RunResult) -> Vec<Metric> {
 
 /// A verdict cell: `✔ satisfied` or `✘ violated by 0.0123 mm`.
 pub fn verdict(c: &crate::optimise::outcome::ConstraintOutcome) -> String {
-    if c.satisfied {
-        if c.active {
+    verdict_of(c.satisfied, c.active, c.violation, c.unit)
+}
+
+/// The verdict cell of any constraint.
+pub fn verdict_of(satisfied: bool, active: bool, violation: f64, unit: &str) -> String {
+    if satisfied {
+        if active {
             "✔ satisfied (active)".to_string()
         } else {
             "✔ satisfied".to_string()
         }
     } else {
-        format!("✘ violated by {} {}", fixed(c.violation, 6), c.unit)
+        format!("✘ violated by {} {}", fixed(violation, 6), unit)
     }
 }
 
