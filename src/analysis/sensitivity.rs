@@ -122,6 +122,23 @@ impl Serialize for SensitivityResult {
     }
 }
 
+/// The exact derivatives of `metrics` over `file`'s bump sweep with
+/// respect to `coordinates` (the numbers of `sensitivity.csv` for those
+/// metrics and coordinates): the travel of each step and the derivatives.
+pub fn curve_sensitivities(
+    file: &GeometryFile,
+    metrics: &[Metric],
+    coordinates: &[Coordinate],
+) -> Result<(Vec<f64>, CurveSensitivities), AnalysisError> {
+    let s = NewtonSettings::default();
+    let mut ws = SweepWorkspace::new();
+    ws.solve(&file.geometry, &file.sweep, &s)
+        .map_err(solve(&file.path))?;
+    let mut sens = CurveSensitivities::default();
+    sens.compute(&file.geometry, &ws.states, coordinates, Groups::of(metrics));
+    Ok((ws.states.iter().map(|st| st.travel).collect(), sens))
+}
+
 /// The sensitivities of a geometry file's sweep.
 pub fn sensitivity(
     file: &GeometryFile,

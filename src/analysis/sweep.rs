@@ -298,6 +298,80 @@ fn summary(r: &SweepResult) -> SweepSummary {
     }
 }
 
+/// The exact bump sweep of `file` (every metric), at rack travel
+/// `rack_mm` held (mm; 0 when `None`): at 0, the rows `sweep.csv` holds for
+/// an exact sweep. The rack is moved to `rack_mm` at design height first
+/// (1 mm steps), then the wheel swept from there.
+pub fn bump_rows(
+    file: &GeometryFile,
+    rack_mm: Option<f64>,
+) -> Result<Vec<MetricRow>, AnalysisError> {
+    let geo = &file.geometry;
+    let s = NewtonSettings::default();
+    let path = &file.path;
+    let r = rack_mm.unwrap_or(0.0);
+    if r == 0.0 {
+        return sweep_metrics(geo, &file.sweep, &s).map_err(solve(path));
+    }
+    use crate::config::MAX_RACK_MM;
+    if geo.rack().is_none() || !(r.is_finite() && r.abs() <= MAX_RACK_MM) {
+        return Err(AnalysisError::Input(format!(
+            "{}: rack {}: expected a rack travel in mm within ±{MAX_RACK_MM}{}",
+            ctx(path),
+            crate::conventions::short(r),
+            if geo.rack().is_none() {
+                " of a geometry with a [rack] (this one has none: give no rack)"
+            } else {
+                ""
+            }
+        )));
+    }
+    let to = SweepSpec {
+        min: r.min(0.0),
+        max: r.max(0.0),
+        steps: (r.abs().ceil() as usize + 1).max(2),
+    };
+    let mut ws = SweepWorkspace::new();
+    ws.solve_rack(geo, &to, &s).map_err(solve(path))?;
+    let at = if r > 0.0 {
+        ws.states.last()
+    } else {
+        ws.states.first()
+    };
+    let start = at.cloned().expect("a rack sweep has at least two steps");
+    ws.solve_from(geo, start, &file.sweep, &s)
+        .map_err(solve(path))?;
+    let mut rows = Vec::with_capacity(file.sweep.steps);
+    evaluate_all(geo, &ws.states, &mut rows);
+    Ok(rows)
+}
+
+/// The steering sweep over `rack` at design height: the rows of `steer.csv`.
+pub fn steer_rows(file: &GeometryFile, rack: &SweepSpec) -> Result<Vec<MetricRow>, AnalysisError> {
+    let mut ws = SweepWorkspace::new();
+    ws.solve_rack(&file.geometry, rack, &NewtonSettings::default())
+        .map_err(solve(&file.path))?;
+    let mut r = Vec::with_capacity(rack.steps);
+    evaluate_all(&file.geometry, &ws.states, &mut r);
+    Ok(r)
+}
+
+/// The bump × rack grid of `file`'s sweep and `rack`: the rows of
+/// `grid.csv` (rack step i, travel step j at row i·steps + j).
+pub fn grid_rows(file: &GeometryFile, rack: &SweepSpec) -> Result<Vec<MetricRow>, AnalysisError> {
+    let mut g = GridWorkspace::new();
+    g.solve(
+        &file.geometry,
+        &file.sweep,
+        rack,
+        &NewtonSettings::default(),
+    )
+    .map_err(solve(&file.path))?;
+    let mut r = Vec::with_capacity(g.states.len());
+    evaluate_all(&file.geometry, &g.states, &mut r);
+    Ok(r)
+}
+
 /// The sweep of a geometry file.
 pub fn sweep(file: &GeometryFile, o: &SweepOptions) -> Result<SweepResult, AnalysisError> {
     let geo = &file.geometry;
@@ -323,10 +397,7 @@ pub fn sweep(file: &GeometryFile, o: &SweepOptions) -> Result<SweepResult, Analy
     };
     let (mut steer, mut axle, mut grid) = (None, None, None);
     if let Some(rack) = &file.rack {
-        let mut ws = SweepWorkspace::new();
-        ws.solve_rack(geo, rack, &s).map_err(solve(path))?;
-        let mut r = Vec::new();
-        evaluate_all(geo, &ws.states, &mut r);
+        let r = steer_rows(file, rack)?;
         // The other wheel at s is this corner at −s (mirrored): the rack
         // sweep over the mirrored range, read backwards.
         let opposite = SweepSpec {
@@ -334,17 +405,11 @@ pub fn sweep(file: &GeometryFile, o: &SweepOptions) -> Result<SweepResult, Analy
             max: -rack.min,
             steps: rack.steps,
         };
-        ws.solve_rack(geo, &opposite, &s).map_err(solve(path))?;
-        let mut o = Vec::new();
-        evaluate_all(geo, &ws.states, &mut o);
+        let mut o = steer_rows(file, &opposite)?;
         o.reverse();
         axle = Some(axle_steer(geo, &AxleData::of(geo, &design), &r, &o));
         steer = Some(r);
-        let mut g = GridWorkspace::new();
-        g.solve(geo, &file.sweep, rack, &s).map_err(solve(path))?;
-        let mut r = Vec::new();
-        evaluate_all(geo, &g.states, &mut r);
-        grid = Some(r);
+        grid = Some(grid_rows(file, rack)?);
     }
     let compare = if o.compare {
         let runs: Vec<(f64, Vec<VelocityStep>)> = FIG10_STEPS_MM

@@ -382,6 +382,31 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
     })
 }
 
+impl GeometryFile {
+    /// A copy whose sweeps are `raw` over this file's (what a `[sweep]`
+    /// table of a study does to its geometry's), validated as a file's
+    /// `[sweep]` is: a message names `sweep.<key>`, the value and what
+    /// would be valid.
+    pub fn with_sweep(&self, raw: &RawSweep) -> Result<GeometryFile, ConfigError> {
+        let sw = sweep_spec(
+            &self.path,
+            raw,
+            Sweeps {
+                sweep: self.sweep,
+                rack: self.rack,
+                method: self.method,
+            },
+            self.geometry.rack().is_some(),
+        )?;
+        Ok(GeometryFile {
+            sweep: sw.sweep,
+            rack: sw.rack,
+            method: sw.method,
+            ..self.clone()
+        })
+    }
+}
+
 fn frame_of(raw: &RawGeometryFile, path: &Path) -> Result<Frame, ConfigError> {
     Frame::parse(&raw.suspension.frame).ok_or_else(|| {
         ConfigError::invalid(

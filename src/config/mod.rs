@@ -21,7 +21,7 @@ pub use bound_study_file::{
 pub use error::ConfigError;
 pub use geometry_file::{
     from_spec, load_geometry, parse_geometry, GeometryFile, SweepMethod, DEFAULT_ROLL,
-    DEFAULT_SWEEP,
+    DEFAULT_SWEEP, MAX_RACK_MM, MAX_ROLL_DEG, MAX_STEPS, MAX_TRAVEL_MM,
 };
 pub use kc_file::{load_kc, KcFile, KcRig, RawBushing, RawKc, RawKcFile, RawTyre, NM_PER_DEG};
 pub use kc_study_file::{

@@ -225,6 +225,26 @@ pub fn parse(path: &Path, opts: &ImportOptions) -> Result<(Source, String), Impo
         Format::Chrono => chrono::parse(path, &text)?,
         Format::Csv => csv_format::parse(path, &text, opts.units.unwrap_or(Unit::Mm))?,
     };
+    Ok((source, how.to_string()))
+}
+
+/// Imports a foreign file as a geometry (its messages name `path`).
+pub fn import_file(path: &Path, opts: &ImportOptions) -> Result<Imported, ImportError> {
+    let (source, format_how) = parse(path, opts)?;
+    import_source(source, &format_how, opts)
+}
+
+/// Builds a geometry from hard points already read (`source`: from a file
+/// by [`parse`], or given in code with `path` naming where from);
+/// `format_how` says how its format was chosen.
+pub fn import_source(
+    source: Source,
+    format_how: &str,
+    opts: &ImportOptions,
+) -> Result<Imported, ImportError> {
+    let path = source.path.clone();
+    let path = path.as_path();
+    let format_how = format_how.to_string();
     // A coordinate our geometry files would refuse is refused here, at its
     // line in the source, not later in the written file.
     let max = crate::geometry::MAX_COORDINATE_MM;
@@ -244,12 +264,6 @@ pub fn parse(path: &Path, opts: &ImportOptions) -> Result<(Source, String), Impo
             ));
         }
     }
-    Ok((source, how.to_string()))
-}
-
-/// Imports a foreign file as a geometry (its messages name `path`).
-pub fn import_file(path: &Path, opts: &ImportOptions) -> Result<Imported, ImportError> {
-    let (source, format_how) = parse(path, opts)?;
     let map = match &opts.map {
         Some(m) => MapFile::load(m)?,
         None => MapFile::default(),

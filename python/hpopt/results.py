@@ -1,0 +1,154 @@
+"""Typed results of hpopt's analyses: numpy fields, ``to_dict()`` giving
+the same JSON as the command line's ``summary.json``.
+
+Units are hpopt's everywhere: mm, N, degrees; travel positive in bump,
+camber positive top-out, toe positive toe-in; every value in the
+geometry's own frame (``iso8855`` or ``adams``).
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Optional
+
+import numpy as np
+
+__all__ = [
+    "Curves",
+    "Sensitivity",
+    "RunResult",
+    "ToleranceResult",
+    "ToleranceShard",
+]
+
+
+class Curves(dict):
+    """Curves over a sweep: catalogue name (``travel_mm``, ``camber_deg``,
+    ...) -> 1-D ``numpy.ndarray``, one value per step (NaN where a value is
+    undefined by definition, e.g. an instant centre at infinity)."""
+
+    def to_pandas(self):
+        """The curves as a ``pandas.DataFrame`` (needs pandas)."""
+        try:
+            import pandas as pd
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError("Curves.to_pandas needs pandas: pip install pandas") from e
+        return pd.DataFrame({k: np.asarray(v) for k, v in self.items()})
+
+    def __repr__(self) -> str:
+        n = len(next(iter(self.values()))) if self else 0
+        return f"Curves({len(self)} curves x {n} steps: {', '.join(list(self)[:6])}{', ...' if len(self) > 6 else ''})"
+
+
+@dataclass(frozen=True)
+class Sensitivity:
+    """Exact derivatives of metrics over a bump sweep with respect to
+    hard-point coordinates: ``values[j, i, k]`` is d(metric i)/d(coordinate
+    k) at step j, in the metric's unit per mm."""
+
+    values: np.ndarray
+    travel: np.ndarray
+    metrics: List[str]
+    coordinates: List[str]
+
+    def of(self, metric: str, coordinate: str) -> np.ndarray:
+        """The derivative curve of one metric (catalogue name) to one
+        coordinate (``NAME.axis``), one value per step."""
+        try:
+            i = self.metrics.index(metric)
+        except ValueError:
+            raise KeyError(f"metric {metric!r} not computed; computed: {', '.join(self.metrics)}") from None
+        try:
+            k = self.coordinates.index(coordinate)
+        except ValueError:
+            raise KeyError(
+                f"coordinate {coordinate!r} not computed; computed: {', '.join(self.coordinates)}"
+            ) from None
+        return self.values[:, i, k]
+
+    def to_dict(self) -> Dict[str, Any]:
+        return {
+            "travel_mm": self.travel.tolist(),
+            "metrics": list(self.metrics),
+            "coordinates": list(self.coordinates),
+            "values": self.values.tolist(),
+        }
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """An optimisation (or relocation) run of a study, as ``hpopt run``
+    writes it: ``summary`` is its ``summary.json``."""
+
+    summary: Dict[str, Any]
+    exit_code: int
+    label: str
+    baseline: Any
+    candidate: Any
+    variables: List[str]
+    x0: np.ndarray
+    x: np.ndarray
+    baseline_curves: Curves
+    candidate_curves: Curves
+
+    @property
+    def objective(self) -> Dict[str, Any]:
+        """The objective's baseline and optimum values (from the summary)."""
+        return self.summary["objective"]
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The same JSON as the CLI's ``summary.json``."""
+        return self.summary
+
+
+@dataclass(frozen=True)
+class ToleranceResult:
+    """A tolerance analysis (linear and Monte Carlo), as ``hpopt
+    tolerance`` writes it: ``summary`` is its ``summary.json``."""
+
+    summary: Dict[str, Any]
+
+    @property
+    def pass_rate(self) -> float:
+        return self.summary["pass_rate"]
+
+    @property
+    def samples(self) -> int:
+        return self.summary["samples"]
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The same JSON as the CLI's ``summary.json``."""
+        return self.summary
+
+
+@dataclass(frozen=True)
+class ToleranceShard:
+    """One shard's Monte Carlo samples (``hpopt tolerance --shard K/N``, K
+    from 0): plain data, so it pickles to and from any worker (Dask,
+    multiprocessing). ``hpopt.merge_tolerance`` checks and merges shards."""
+
+    shard: int
+    shards: int
+    fingerprint: str
+    samples: int
+    seed: int
+    record_len: int
+    indices: np.ndarray
+    records: np.ndarray = field(repr=False)
+
+    def _parts(self):
+        return (
+            self.shard,
+            self.shards,
+            self.fingerprint,
+            self.samples,
+            self.seed,
+            self.record_len,
+            [int(i) for i in self.indices],
+            [list(map(float, r)) for r in self.records],
+        )
+
+
+def _summary(text: str) -> Dict[str, Any]:
+    return json.loads(text)

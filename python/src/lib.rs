@@ -1,0 +1,843 @@
+//! `hpopt._hpopt`: the Python extension (PyO3). Thin glue over the
+//! library's [`hpopt::analysis`] layer and the kinematics it is built on:
+//! every number comes from the same functions the command line calls, so
+//! the Python API and the CLI cannot differ. The Python package
+//! (`python/hpopt/`) wraps these functions in typed results.
+//!
+//! Conventions are the library's (mm, N, degrees; travel + bump, camber +
+//! top-out, toe + toe-in; each value in the geometry's own frame).
+//! Every computation runs with the GIL released.
+
+use hpopt::analysis::shard::{merge_tolerance as merge_shards, ShardPlan, ToleranceShardInfo};
+use hpopt::analysis::{self, AnalysisError, ToleranceOptions, ToleranceOutput};
+use hpopt::config::raw::RawSweep;
+use hpopt::config::GeometryFile;
+use hpopt::geometry::{Axis, Coordinate, Geometry as Geo};
+use hpopt::import::source::{key_of, Format, Source, SourcePoint, Unit, VehicleHints};
+use hpopt::import::{ImportOptions, OptionText};
+use hpopt::metrics::{Metric, MetricRow};
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use pyo3::create_exception;
+use pyo3::exceptions::PyException;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+use std::path::PathBuf;
+
+create_exception!(
+    _hpopt,
+    HpoptError,
+    PyException,
+    "Every error hpopt raises; its message is the command line's."
+);
+create_exception!(
+    _hpopt,
+    InputError,
+    HpoptError,
+    "Bad input: the message names the file, key or argument, the value and what would be valid (the CLI's exit code 2)."
+);
+create_exception!(
+    _hpopt,
+    SolveError,
+    HpoptError,
+    "The mechanism cannot reach what was asked (a travel, a rack position, a roll angle), or a solver failed."
+);
+
+/// The Python exception of a library error, with the CLI's message.
+fn py_err(e: impl Into<hpopt::Error>) -> PyErr {
+    let e: hpopt::Error = e.into();
+    let msg = e.to_string();
+    let solve = match &e {
+        hpopt::Error::Analysis(a) => !matches!(
+            **a,
+            AnalysisError::Load(_) | AnalysisError::Input(_) | AnalysisError::Cases(_)
+        ),
+        _ => false,
+    };
+    if solve {
+        SolveError::new_err(msg)
+    } else {
+        InputError::new_err(msg)
+    }
+}
+
+fn input(msg: String) -> PyErr {
+    InputError::new_err(msg)
+}
+
+/// A suspension corner: a validated geometry with its sweeps (read from
+/// any file hpopt reads, or built from points in code).
+#[pyclass(name = "Geometry", module = "hpopt._hpopt", frozen)]
+#[derive(Clone)]
+pub struct PyGeometry {
+    pub file: GeometryFile,
+}
+
+fn with_sweep(
+    file: &GeometryFile,
+    travel: Option<(f64, f64)>,
+    steps: Option<i64>,
+    rack: Option<(f64, f64)>,
+    rack_steps: Option<i64>,
+) -> PyResult<GeometryFile> {
+    let raw = RawSweep {
+        travel: travel.map(|(a, b)| vec![a, b]),
+        steps,
+        rack: rack.map(|(a, b)| vec![a, b]),
+        rack_steps,
+        method: None,
+        step_mm: None,
+    };
+    file.with_sweep(&raw).map_err(py_err)
+}
+
+/// The metrics asked for (catalogue names: `camber_deg` or `camber`), or
+/// every one the geometry makes meaningful.
+fn metric_list(geo: &Geo, names: Option<Vec<String>>, all: Vec<Metric>) -> PyResult<Vec<Metric>> {
+    let Some(names) = names else {
+        return Ok(all);
+    };
+    if names.is_empty() {
+        return Err(input(
+            "metrics: an empty list; give catalogue names (e.g. [\"camber_deg\"]) or None for all"
+                .into(),
+        ));
+    }
+    let mut out = Vec::with_capacity(names.len());
+    for n in &names {
+        let m = Metric::parse(n).map_err(|e| input(format!("metrics: {e}")))?;
+        if !m.available(geo) {
+            return Err(input(format!(
+                "metrics: `{}` is not available for this {}: {}",
+                m.header(),
+                geo.family().name(),
+                m.unavailable_reason()
+            )));
+        }
+        if !out.contains(&m) {
+            out.push(m);
+        }
+    }
+    Ok(out)
+}
+
+/// An instance of a class of the Python package's `hpopt.results`.
+fn result<'py>(
+    py: Python<'py>,
+    class: &str,
+    args: impl pyo3::call::PyCallArgs<'py>,
+) -> PyResult<Bound<'py, PyAny>> {
+    py.import("hpopt.results")?.getattr(class)?.call1(args)
+}
+
+/// Columns of metric rows as `hpopt.results.Curves` (a dict of 1-D
+/// arrays keyed by catalogue name).
+fn columns<'py>(
+    py: Python<'py>,
+    metrics: &[Metric],
+    rows: &[MetricRow],
+) -> PyResult<Bound<'py, PyAny>> {
+    let d = PyDict::new(py);
+    for m in metrics {
+        let v: Vec<f64> = rows.iter().map(|r| r[*m]).collect();
+        d.set_item(m.header(), PyArray1::from_vec(py, v))?;
+    }
+    result(py, "Curves", (d,))
+}
+
+/// `name.axis` coordinates, or the geometry's joint coordinates.
+fn coordinate_list(geo: &Geo, names: Option<Vec<String>>) -> PyResult<Vec<Coordinate>> {
+    match names {
+        None => Ok(geo.joint_coordinates()),
+        Some(n) if n.is_empty() => Err(input(
+            "coordinates: an empty list; give POINT.AXIS names (e.g. [\"A5.z\"]) or None for every joint's"
+                .into(),
+        )),
+        Some(n) => n
+            .iter()
+            .map(|s| {
+                geo.parse_coordinate(s)
+                    .map_err(|e| input(format!("coordinates: {e}")))
+            })
+            .collect(),
+    }
+}
+
+fn frame_of(name: &str) -> PyResult<hpopt::conventions::Frame> {
+    match name {
+        "iso8855" => Ok(hpopt::conventions::Frame::Iso8855),
+        "adams" => Ok(hpopt::conventions::Frame::Adams),
+        other => Err(input(format!(
+            "frame {other:?}: expected \"iso8855\" (x forward, y left, z up) or \"adams\" (x rearward, y right, z up)"
+        ))),
+    }
+}
+
+#[pymethods]
+impl PyGeometry {
+    /// Reads a geometry from any file hpopt reads: an hpopt geometry or
+    /// study TOML (a study gives its geometry), Adams/Car `.sub`/`.tpl`,
+    /// Chrono JSON, CSV hard points.
+    #[staticmethod]
+    fn load(py: Python<'_>, path: PathBuf) -> PyResult<PyGeometry> {
+        let file = py.detach(|| hpopt::load::geometry(&path)).map_err(py_err)?;
+        Ok(PyGeometry { file })
+    }
+
+    /// A geometry from named hard points given in code, as `hpopt import`
+    /// builds one from a CSV file: the names are matched to roles by the
+    /// importer's built-in aliases (or `family` says which layout).
+    #[staticmethod]
+    #[pyo3(signature = (points, *, frame="iso8855", radius=None, family=None, side=None, unit="mm", camber=None, toe=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn from_points(
+        points: Vec<(String, (f64, f64, f64))>,
+        frame: &str,
+        radius: Option<f64>,
+        family: Option<&str>,
+        side: Option<&str>,
+        unit: &str,
+        camber: Option<f64>,
+        toe: Option<f64>,
+    ) -> PyResult<PyGeometry> {
+        let unit = Unit::parse(unit)
+            .ok_or_else(|| input(format!("unit {unit:?}: expected {}", "mm, cm, m or inch")))?;
+        let frame = frame_of(frame)?;
+        let path = PathBuf::from("Geometry.from_points");
+        let scale = match unit {
+            Unit::Mm => 1.0,
+            Unit::Cm => 10.0,
+            Unit::M => 1000.0,
+            Unit::Inch => 25.4,
+        };
+        let mut pts: Vec<SourcePoint> = Vec::with_capacity(points.len());
+        for (i, (name, (x, y, z))) in points.iter().enumerate() {
+            let key = key_of(name);
+            if let Some(p) = pts.iter().find(|p| p.key == key) {
+                return Err(input(format!(
+                    "Geometry.from_points: points {:?} and {name:?} are the same point to the importer (names match without case and an hpl_/hpr_/hps_ prefix); give each point once",
+                    p.name
+                )));
+            }
+            pts.push(SourcePoint {
+                name: name.clone(),
+                key,
+                position: nalgebra::Vector3::new(x * scale, y * scale, z * scale),
+                line: i + 1,
+                spans: None,
+                tokens: [x.to_string(), y.to_string(), z.to_string()],
+                symmetric: false,
+            });
+        }
+        let source = Source {
+            format: Format::Csv,
+            path,
+            text: String::new(),
+            points: pts,
+            unit,
+            frame,
+            camber_deg: None,
+            toe_deg: None,
+            radius_mm: None,
+            vehicle: VehicleHints::default(),
+            template: None,
+        };
+        let key = |k: &str| k.to_string();
+        let opts = ImportOptions::from_text(
+            OptionText {
+                family,
+                side,
+                radius,
+                camber,
+                toe,
+                ..OptionText::default()
+            },
+            &key,
+        )
+        .map_err(py_err)?;
+        let imported =
+            hpopt::import::import_source(source, "given in code", &opts).map_err(py_err)?;
+        Ok(PyGeometry {
+            file: imported.file,
+        })
+    }
+
+    /// The geometry's name.
+    #[getter]
+    fn name(&self) -> String {
+        self.file.geometry.name().to_string()
+    }
+
+    /// The layout: five_link, double_wishbone, macpherson, trailing_arm, …
+    #[getter]
+    fn family(&self) -> &'static str {
+        self.file.geometry.family().name()
+    }
+
+    /// `iso8855` or `adams`.
+    #[getter]
+    fn frame(&self) -> &'static str {
+        self.file.geometry.frame().name()
+    }
+
+    /// `left` or `right`.
+    #[getter]
+    fn side(&self) -> &'static str {
+        self.file.geometry.side().name()
+    }
+
+    /// The file it was read from (`Geometry.from_points` when built in code).
+    #[getter]
+    fn path(&self) -> PathBuf {
+        self.file.path.clone()
+    }
+
+    /// Every hard point, name → (x, y, z) in mm in the geometry's frame.
+    #[getter]
+    fn points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let g = &self.file.geometry;
+        let d = PyDict::new(py);
+        for p in g.points() {
+            let Some(id) = g.point_id(&p.name) else {
+                continue;
+            };
+            let v = g.point(id);
+            d.set_item(&p.name, PyTuple::new(py, [v.x, v.y, v.z])?)?;
+        }
+        Ok(d)
+    }
+
+    /// The coordinates of every joint (`NAME.x` …): the default of
+    /// `sensitivity`.
+    #[getter]
+    fn coordinates(&self) -> Vec<String> {
+        let g = &self.file.geometry;
+        g.joint_coordinates()
+            .into_iter()
+            .map(|c| g.coordinate_name(c))
+            .collect()
+    }
+
+    /// The catalogue names of every metric this geometry makes meaningful
+    /// (the columns of `hpopt sweep`'s sweep.csv).
+    #[getter]
+    fn metrics(&self) -> Vec<&'static str> {
+        analysis::sweep::sweep_columns(&self.file.geometry)
+            .into_iter()
+            .map(Metric::header)
+            .collect()
+    }
+
+    /// The file's bump sweep: (min, max, steps), mm.
+    #[getter]
+    fn travel(&self) -> (f64, f64, usize) {
+        let s = self.file.sweep;
+        (s.min, s.max, s.steps)
+    }
+
+    /// A moved copy: `{"A5": (x, y, z)}` sets a point, `{"A5.z": 1070.0}`
+    /// one coordinate (mm). Link lengths follow; static camber and toe are
+    /// kept.
+    fn with_points(&self, moves: &Bound<'_, PyDict>) -> PyResult<PyGeometry> {
+        let g = &self.file.geometry;
+        let mut set: Vec<(Coordinate, f64)> = Vec::new();
+        for (k, v) in moves.iter() {
+            let key: String = k
+                .extract()
+                .map_err(|_| input(format!("with_points: the key {k} is not a string")))?;
+            if let Some(id) = g.point_id(&key) {
+                let (x, y, z): (f64, f64, f64) = v.extract().map_err(|_| {
+                    input(format!(
+                        "with_points: {key:?}: {v} is not a point; expected (x, y, z) in mm"
+                    ))
+                })?;
+                for (axis, value) in [Axis::X, Axis::Y, Axis::Z].into_iter().zip([x, y, z]) {
+                    set.push((Coordinate { point: id, axis }, value));
+                }
+            } else {
+                let c = g
+                    .parse_coordinate(&key)
+                    .map_err(|e| input(format!("with_points: {e}")))?;
+                let value: f64 = v.extract().map_err(|_| {
+                    input(format!(
+                        "with_points: {key:?}: {v} is not a coordinate value in mm"
+                    ))
+                })?;
+                set.push((c, value));
+            }
+        }
+        let geometry = g
+            .with_coordinates(&set)
+            .map_err(|e| input(format!("with_points: {e}")))?;
+        Ok(PyGeometry {
+            file: GeometryFile {
+                geometry,
+                ..self.file.clone()
+            },
+        })
+    }
+
+    /// The exact bump sweep: a dict of 1-D arrays keyed by catalogue name
+    /// (`travel_mm`, `camber_deg`, …), one value per step. `travel` and
+    /// `steps` replace the file's `[sweep]`; `rack` holds the rack at that
+    /// travel (mm) during the sweep; `metrics` picks columns.
+    #[pyo3(signature = (travel=None, steps=None, rack=None, metrics=None))]
+    fn sweep<'py>(
+        &self,
+        py: Python<'py>,
+        travel: Option<(f64, f64)>,
+        steps: Option<i64>,
+        rack: Option<f64>,
+        metrics: Option<Vec<String>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let g = &self.file.geometry;
+        let file = with_sweep(&self.file, travel, steps, None, None)?;
+        let cols = metric_list(g, metrics, analysis::sweep::sweep_columns(g))?;
+        let rows = py
+            .detach(|| analysis::sweep::bump_rows(&file, rack))
+            .map_err(py_err)?;
+        columns(py, &cols, &rows)
+    }
+
+    /// The steering sweep at design height over `rack` (mm, default the
+    /// file's `[sweep] rack` or ±30): `hpopt sweep`'s steer.csv as arrays.
+    #[pyo3(signature = (rack=None, steps=None, metrics=None))]
+    fn steer<'py>(
+        &self,
+        py: Python<'py>,
+        rack: Option<(f64, f64)>,
+        steps: Option<i64>,
+        metrics: Option<Vec<String>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let g = &self.file.geometry;
+        let file = self.rack_file(rack, steps)?;
+        let mut all = vec![Metric::Rack];
+        all.extend(analysis::sweep::sweep_columns(g));
+        let cols = metric_list(g, metrics, all)?;
+        let spec = file.rack.expect("rack_file sets the rack sweep");
+        let rows = py
+            .detach(|| analysis::sweep::steer_rows(&file, &spec))
+            .map_err(py_err)?;
+        columns(py, &cols, &rows)
+    }
+
+    /// The bump × rack grid (`hpopt sweep`'s grid.csv as arrays: rack step
+    /// i, travel step j at index i·steps + j).
+    #[pyo3(signature = (travel=None, steps=None, rack=None, rack_steps=None, metrics=None))]
+    fn grid<'py>(
+        &self,
+        py: Python<'py>,
+        travel: Option<(f64, f64)>,
+        steps: Option<i64>,
+        rack: Option<(f64, f64)>,
+        rack_steps: Option<i64>,
+        metrics: Option<Vec<String>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let g = &self.file.geometry;
+        let file = with_sweep(&self.file, travel, steps, None, None)?;
+        let file = PyGeometry { file }.rack_file(rack, rack_steps)?;
+        let mut all = vec![Metric::Travel, Metric::Rack];
+        all.extend(
+            analysis::sweep::sweep_columns(g)
+                .into_iter()
+                .filter(|m| *m != Metric::Travel),
+        );
+        let cols = metric_list(g, metrics, all)?;
+        let spec = file.rack.expect("rack_file sets the rack sweep");
+        let rows = py
+            .detach(|| analysis::sweep::grid_rows(&file, &spec))
+            .map_err(py_err)?;
+        columns(py, &cols, &rows)
+    }
+
+    /// The axle (this corner and its mirror) rolled about its roll centre:
+    /// `hpopt roll`'s roll.csv as arrays (`angle` in degrees, default the
+    /// file's `[roll]` or ±3° in 61 steps). Undefined roll centres are NaN.
+    #[pyo3(signature = (angle=None, steps=None))]
+    fn roll<'py>(
+        &self,
+        py: Python<'py>,
+        angle: Option<(f64, f64)>,
+        steps: Option<i64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let mut file = self.file.clone();
+        if let Some((a, b)) = angle {
+            use hpopt::config::MAX_ROLL_DEG;
+            if !(a.is_finite() && b.is_finite() && a < b && a.abs().max(b.abs()) <= MAX_ROLL_DEG) {
+                return Err(input(format!(
+                    "angle ({a}, {b}): expected (min, max) in degrees, finite, within ±{MAX_ROLL_DEG} with min < max"
+                )));
+            }
+            file.roll.min = a;
+            file.roll.max = b;
+        }
+        if let Some(n) = steps {
+            if !(2..=10_001).contains(&n) {
+                return Err(input(format!(
+                    "steps {n}: expected a whole number of roll steps from 2 to 10001"
+                )));
+            }
+            file.roll.steps = n as usize;
+        }
+        let r = py.detach(|| analysis::roll(&file)).map_err(py_err)?;
+        let nan = f64::NAN;
+        let cols: [(&str, Vec<f64>); 11] = [
+            ("roll_deg", r.steps.iter().map(|s| s.roll_deg).collect()),
+            (
+                "left_travel_mm",
+                r.steps.iter().map(|s| s.left_travel).collect(),
+            ),
+            (
+                "right_travel_mm",
+                r.steps.iter().map(|s| s.right_travel).collect(),
+            ),
+            (
+                "roll_centre_y_mm",
+                r.steps
+                    .iter()
+                    .map(|s| s.roll_centre.map_or(nan, |c| c.y))
+                    .collect(),
+            ),
+            (
+                "roll_centre_z_mm",
+                r.steps
+                    .iter()
+                    .map(|s| s.roll_centre.map_or(nan, |c| c.z))
+                    .collect(),
+            ),
+            (
+                "roll_centre_height_mm",
+                r.steps
+                    .iter()
+                    .map(|s| s.roll_centre_height.unwrap_or(nan))
+                    .collect(),
+            ),
+            (
+                "camber_to_ground_left_deg",
+                r.steps.iter().map(|s| s.camber_to_ground[0]).collect(),
+            ),
+            (
+                "camber_to_ground_right_deg",
+                r.steps.iter().map(|s| s.camber_to_ground[1]).collect(),
+            ),
+            ("toe_left_deg", r.steps.iter().map(|s| s.toe[0]).collect()),
+            ("toe_right_deg", r.steps.iter().map(|s| s.toe[1]).collect()),
+            (
+                "link_length_error_mm",
+                r.steps.iter().map(|s| s.error).collect(),
+            ),
+        ];
+        let d = PyDict::new(py);
+        for (k, v) in cols {
+            d.set_item(k, PyArray1::from_vec(py, v))?;
+        }
+        result(py, "Curves", (d,))
+    }
+
+    /// Exact derivatives of the bump sweep's metrics with respect to
+    /// hard-point coordinates (implicit function theorem + dual numbers):
+    /// (values of shape (steps, metrics, coordinates) in the metric's unit
+    /// per mm, travel of shape (steps,), metric names, coordinate names)
+    /// as `hpopt.results.Sensitivity`.
+    #[pyo3(signature = (metrics=None, coordinates=None, travel=None, steps=None))]
+    fn sensitivity<'py>(
+        &self,
+        py: Python<'py>,
+        metrics: Option<Vec<String>>,
+        coordinates: Option<Vec<String>>,
+        travel: Option<(f64, f64)>,
+        steps: Option<i64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let g = &self.file.geometry;
+        let file = with_sweep(&self.file, travel, steps, None, None)?;
+        let all: Vec<Metric> = Metric::available_for(g)
+            .into_iter()
+            .filter(|m| m.is_parameter())
+            .collect();
+        let ms = metric_list(g, metrics, all)?;
+        let cs = coordinate_list(g, coordinates)?;
+        let (travels, sens) = py
+            .detach(|| analysis::sensitivity::curve_sensitivities(&file, &ms, &cs))
+            .map_err(py_err)?;
+        let (n, m, c) = (travels.len(), ms.len(), cs.len());
+        let mut v = Vec::with_capacity(n * m * c);
+        for j in 0..n {
+            for metric in &ms {
+                for k in 0..c {
+                    v.push(sens.at(j, k)[*metric]);
+                }
+            }
+        }
+        let arr = PyArray1::from_vec(py, v).reshape([n, m, c])?.into_any();
+        let names: Vec<&str> = ms.iter().map(|m| m.header()).collect();
+        let coords: Vec<String> = cs.iter().map(|k| g.coordinate_name(*k)).collect();
+        result(
+            py,
+            "Sensitivity",
+            (arr, PyArray1::from_vec(py, travels), names, coords),
+        )
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Geometry({:?}, {}, {}, {} corner, {} points)",
+            self.file.geometry.name(),
+            self.file.geometry.family().name(),
+            self.file.geometry.frame().name(),
+            self.file.geometry.side().name(),
+            self.file.geometry.points().len()
+        )
+    }
+}
+
+impl PyGeometry {
+    /// The file with its rack sweep set: `rack`/`steps` over the file's
+    /// `[sweep] rack` (±30 mm in 41 steps when it gives none).
+    fn rack_file(&self, rack: Option<(f64, f64)>, steps: Option<i64>) -> PyResult<GeometryFile> {
+        if self.file.geometry.rack().is_none() {
+            return Err(input(format!(
+                "{}: this {} has no [rack]; a steering sweep needs one",
+                self.file.path.display(),
+                self.file.geometry.family().name()
+            )));
+        }
+        let rack = rack.or(match self.file.rack {
+            Some(_) => None,
+            None => Some((-30.0, 30.0)),
+        });
+        with_sweep(&self.file, None, None, rack, steps)
+    }
+}
+
+/// An optimisation run of a study file (`hpopt run`): (summary.json text,
+/// exit code, baseline geometry, candidate geometry, variable names,
+/// baseline x, candidate x, baseline rows, candidate rows as dicts).
+#[pyfunction]
+fn run(py: Python<'_>, path: PathBuf) -> PyResult<Bound<'_, PyDict>> {
+    let (r, summary) = py
+        .detach(|| -> Result<_, hpopt::Error> {
+            let sf = hpopt::load::study(&path)?;
+            let r = analysis::run(&sf, &mut ())?;
+            let files = r.data_files()?;
+            let summary = file_text(&files, "summary.json");
+            Ok(((sf, r), summary))
+        })
+        .map_err(py_err)?;
+    let (sf, r) = r;
+    let d = PyDict::new(py);
+    d.set_item("summary", summary)?;
+    d.set_item("exit_code", r.exit_code())?;
+    // The study's geometry with the study's sweep (what its curves are of).
+    let geo_of = |g: &Geo| PyGeometry {
+        file: GeometryFile {
+            geometry: g.clone(),
+            sweep: r.study.sweep,
+            rack: r.rack,
+            ..sf.geometry_file.clone()
+        },
+    };
+    d.set_item("baseline", geo_of(&r.baseline.geometry))?;
+    d.set_item("candidate", geo_of(&r.candidate.geometry))?;
+    d.set_item(
+        "variables",
+        r.outcome
+            .variables
+            .iter()
+            .map(|v| v.coordinate.clone())
+            .collect::<Vec<_>>(),
+    )?;
+    d.set_item("x0", PyArray1::from_vec(py, r.baseline.x.clone()))?;
+    d.set_item("x", PyArray1::from_vec(py, r.candidate.x.clone()))?;
+    let cols = analysis::sweep::sweep_columns(&r.baseline.geometry);
+    d.set_item("baseline_curves", columns(py, &cols, &r.baseline.rows)?)?;
+    d.set_item("candidate_curves", columns(py, &cols, &r.candidate.rows)?)?;
+    d.set_item("label", r.outcome.label)?;
+    Ok(d)
+}
+
+fn file_text(files: &[(String, Vec<u8>)], name: &str) -> String {
+    files
+        .iter()
+        .find(|(n, _)| n == name)
+        .map(|(_, b)| String::from_utf8_lossy(b).into_owned())
+        .unwrap_or_default()
+}
+
+/// Linear and Monte Carlo tolerance analysis of `geometry` with
+/// `tolerances` (`hpopt tolerance`): summary.json text.
+#[pyfunction]
+#[pyo3(signature = (geometry, tolerances, samples=None, threads=0))]
+fn tolerance(
+    py: Python<'_>,
+    geometry: PathBuf,
+    tolerances: PathBuf,
+    samples: Option<usize>,
+    threads: usize,
+) -> PyResult<String> {
+    py.detach(|| -> Result<String, hpopt::Error> {
+        let (tf, _, _) = analysis::merge::tolerance_inputs(&geometry, &tolerances, samples)?;
+        match analysis::tolerance(
+            &tf,
+            &ToleranceOptions {
+                threads,
+                shard: None,
+            },
+        )? {
+            ToleranceOutput::Whole(r) => Ok(file_text(&r.data_files()?, "summary.json")),
+            ToleranceOutput::Shard(_) => unreachable!("no shard was asked for"),
+        }
+    })
+    .map_err(py_err)
+}
+
+/// One shard of a tolerance analysis's samples (`hpopt tolerance --shard
+/// K/N`, K from 0): (shard, shards, fingerprint, samples, seed,
+/// record_len, sample indices, records of shape (samples held, record_len)).
+#[pyfunction]
+#[pyo3(signature = (geometry, tolerances, shard, shards, samples=None, threads=0))]
+#[allow(clippy::type_complexity)]
+fn tolerance_shard<'py>(
+    py: Python<'py>,
+    geometry: PathBuf,
+    tolerances: PathBuf,
+    shard: usize,
+    shards: usize,
+    samples: Option<usize>,
+    threads: usize,
+) -> PyResult<(
+    usize,
+    usize,
+    String,
+    usize,
+    u64,
+    usize,
+    Bound<'py, PyArray1<u64>>,
+    Bound<'py, PyArray2<f64>>,
+)> {
+    let plan = ShardPlan::new(shard, shards).ok_or_else(|| {
+        input(format!(
+            "shard {shard} of {shards}: expected shards ≥ 1 and 0 ≤ shard < shards"
+        ))
+    })?;
+    let s = py
+        .detach(|| -> Result<_, hpopt::Error> {
+            let (tf, fp, _) = analysis::merge::tolerance_inputs(&geometry, &tolerances, samples)?;
+            match analysis::tolerance(
+                &tf,
+                &ToleranceOptions {
+                    threads,
+                    shard: Some(plan),
+                },
+            )? {
+                ToleranceOutput::Shard(mut s) => {
+                    s.info.fingerprint = fp;
+                    Ok(s)
+                }
+                ToleranceOutput::Whole(_) => unreachable!("a shard was asked for"),
+            }
+        })
+        .map_err(py_err)?;
+    let i = &s.info;
+    let idx: Vec<u64> = s.records.iter().map(|(k, _)| *k).collect();
+    let flat: Vec<f64> = s
+        .records
+        .iter()
+        .flat_map(|(_, r)| r.iter().copied())
+        .collect();
+    let records = PyArray1::from_vec(py, flat).reshape([idx.len(), i.record_len])?;
+    Ok((
+        i.shard,
+        i.shards,
+        i.fingerprint.clone(),
+        i.samples,
+        i.seed,
+        i.record_len,
+        PyArray1::from_vec(py, idx),
+        records,
+    ))
+}
+
+/// Merges tolerance shards (each as [`tolerance_shard`] returns it) into
+/// the result of one process: summary.json text. The shards are checked
+/// as `hpopt merge` checks shard folders (the same inputs, every sample
+/// once, in its own shard, finite).
+#[pyfunction]
+#[pyo3(signature = (geometry, tolerances, shards, samples=None))]
+#[allow(clippy::type_complexity)]
+fn merge_tolerance(
+    py: Python<'_>,
+    geometry: PathBuf,
+    tolerances: PathBuf,
+    shards: Vec<(
+        usize,
+        usize,
+        String,
+        usize,
+        u64,
+        usize,
+        Vec<u64>,
+        Vec<Vec<f64>>,
+    )>,
+    samples: Option<usize>,
+) -> PyResult<String> {
+    let parts: Vec<analysis::shard::ToleranceShard> = shards
+        .into_iter()
+        .map(
+            |(shard, n, fingerprint, samples, seed, record_len, idx, recs)| {
+                analysis::shard::ToleranceShard {
+                    info: ToleranceShardInfo {
+                        geometry: PathBuf::new(),
+                        tolerances: PathBuf::new(),
+                        fingerprint,
+                        samples,
+                        seed,
+                        shard,
+                        shards: n,
+                        record_len,
+                    },
+                    records: idx.into_iter().zip(recs).collect(),
+                }
+            },
+        )
+        .collect();
+    py.detach(|| -> Result<String, hpopt::Error> {
+        let (tf, fp, _) = analysis::merge::tolerance_inputs(&geometry, &tolerances, samples)?;
+        let expected = ToleranceShardInfo {
+            geometry: PathBuf::new(),
+            tolerances: PathBuf::new(),
+            fingerprint: fp,
+            samples: tf.samples,
+            seed: tf.analysis.seed,
+            shard: 0,
+            shards: parts.first().map_or(1, |s| s.info.shards),
+            record_len: tf.analysis.record_len(),
+        };
+        let labels: Vec<String> = parts
+            .iter()
+            .map(|s| format!("shard {} of {}", s.info.shard, s.info.shards))
+            .collect();
+        let records = merge_shards(&expected, &labels, &parts)?;
+        let r = analysis::tolerance::tolerance_result(&tf, &records)?;
+        Ok(file_text(&r.data_files()?, "summary.json"))
+    })
+    .map_err(py_err)
+}
+
+/// The version of the library this extension was built from.
+#[pyfunction]
+fn version() -> &'static str {
+    env!("CARGO_PKG_VERSION")
+}
+
+#[pymodule]
+fn _hpopt(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyGeometry>()?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(tolerance, m)?)?;
+    m.add_function(wrap_pyfunction!(tolerance_shard, m)?)?;
+    m.add_function(wrap_pyfunction!(merge_tolerance, m)?)?;
+    m.add_function(wrap_pyfunction!(version, m)?)?;
+    m.add("HpoptError", m.py().get_type::<HpoptError>())?;
+    m.add("InputError", m.py().get_type::<InputError>())?;
+    m.add("SolveError", m.py().get_type::<SolveError>())?;
+    Ok(())
+}
