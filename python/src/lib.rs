@@ -22,6 +22,9 @@ use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{mpsc, Arc};
+use std::time::Duration;
 
 create_exception!(
     _hpopt,
@@ -45,6 +48,11 @@ create_exception!(
 /// The Python exception of a library error, with the CLI's message.
 fn py_err(e: impl Into<hpopt::Error>) -> PyErr {
     let e: hpopt::Error = e.into();
+    if let hpopt::Error::Analysis(a) = &e {
+        if matches!(**a, AnalysisError::Interrupted) {
+            return pyo3::exceptions::PyKeyboardInterrupt::new_err("interrupted");
+        }
+    }
     let msg = e.to_string();
     let solve = match &e {
         hpopt::Error::Analysis(a) => !matches!(
@@ -57,6 +65,49 @@ fn py_err(e: impl Into<hpopt::Error>) -> PyErr {
         SolveError::new_err(msg)
     } else {
         InputError::new_err(msg)
+    }
+}
+
+/// Runs `f` on a thread of its own with the GIL released, looking for a
+/// Ctrl-C (Python's signal handlers) every 50 ms. On one, `stop` is set
+/// (a tolerance run stops at its next block of samples) and
+/// KeyboardInterrupt is raised at once; an optimisation runs on to its
+/// end in the background and its result is dropped.
+fn interruptible<T: Send + 'static>(
+    py: Python<'_>,
+    f: impl FnOnce(&AtomicBool) -> Result<T, hpopt::Error> + Send + 'static,
+) -> PyResult<T> {
+    let stop = Arc::new(AtomicBool::new(false));
+    let (tx, mut rx) = mpsc::channel();
+    let s = stop.clone();
+    std::thread::Builder::new()
+        .name("hpopt".into())
+        .spawn(move || {
+            let _ = tx.send(f(&s));
+        })
+        .map_err(|e| SolveError::new_err(format!("cannot start a thread: {e}")))?;
+    loop {
+        // The receiver is moved to the GIL-free side and back (it is Send,
+        // not Sync).
+        let (back, got) = py.detach(move || {
+            let got = rx.recv_timeout(Duration::from_millis(50));
+            (rx, got)
+        });
+        rx = back;
+        match got {
+            Ok(r) => return r.map_err(py_err),
+            Err(mpsc::RecvTimeoutError::Timeout) => {
+                if let Err(e) = py.check_signals() {
+                    stop.store(true, Ordering::Relaxed);
+                    return Err(e);
+                }
+            }
+            Err(mpsc::RecvTimeoutError::Disconnected) => {
+                return Err(SolveError::new_err(
+                    "the computation ended without a result (a panic in hpopt: please report it with the input)",
+                ))
+            }
+        }
     }
 }
 
@@ -104,7 +155,12 @@ fn metric_list(geo: &Geo, names: Option<Vec<String>>, all: Vec<Metric>) -> PyRes
     }
     let mut out = Vec::with_capacity(names.len());
     for n in &names {
-        let m = Metric::parse(n).map_err(|e| input(format!("metrics: {e}")))?;
+        // The sweep's own columns (travel and rack included) by header or
+        // key, else the catalogue's names and aliases.
+        let m = match all.iter().find(|m| m.header() == n || m.key() == n) {
+            Some(m) => *m,
+            None => Metric::parse(n).map_err(|e| input(format!("metrics: {e}")))?,
+        };
         if !m.available(geo) {
             return Err(input(format!(
                 "metrics: `{}` is not available for this {}: {}",
@@ -190,7 +246,7 @@ impl PyGeometry {
     #[pyo3(signature = (points, *, frame="iso8855", radius=None, family=None, side=None, unit="mm", camber=None, toe=None))]
     #[allow(clippy::too_many_arguments)]
     fn from_points(
-        points: Vec<(String, (f64, f64, f64))>,
+        points: &Bound<'_, PyDict>,
         frame: &str,
         radius: Option<f64>,
         family: Option<&str>,
@@ -199,8 +255,9 @@ impl PyGeometry {
         camber: Option<f64>,
         toe: Option<f64>,
     ) -> PyResult<PyGeometry> {
+        let unit_name = unit;
         let unit = Unit::parse(unit)
-            .ok_or_else(|| input(format!("unit {unit:?}: expected {}", "mm, cm, m or inch")))?;
+            .ok_or_else(|| input(format!("unit {unit:?}: expected mm, cm, m or inch")))?;
         let frame = frame_of(frame)?;
         let path = PathBuf::from("Geometry.from_points");
         let scale = match unit {
@@ -210,7 +267,18 @@ impl PyGeometry {
             Unit::Inch => 25.4,
         };
         let mut pts: Vec<SourcePoint> = Vec::with_capacity(points.len());
-        for (i, (name, (x, y, z))) in points.iter().enumerate() {
+        for (i, (k, v)) in points.iter().enumerate() {
+            let name: String = k.extract().map_err(|_| {
+                input(format!(
+                    "Geometry.from_points: the key {k} is not a point name (a string)"
+                ))
+            })?;
+            let (x, y, z): (f64, f64, f64) = v.extract().map_err(|_| {
+                input(format!(
+                    "Geometry.from_points: point {name:?}: {v} is not a point; expected (x, y, z) in {unit_name}"
+                ))
+            })?;
+            let name = &name;
             let key = key_of(name);
             if let Some(p) = pts.iter().find(|p| p.key == key) {
                 return Err(input(format!(
@@ -392,8 +460,9 @@ impl PyGeometry {
         let g = &self.file.geometry;
         let file = with_sweep(&self.file, travel, steps, None, None)?;
         let cols = metric_list(g, metrics, analysis::sweep::sweep_columns(g))?;
+        let groups = hpopt::metrics::Groups::of(&cols);
         let rows = py
-            .detach(|| analysis::sweep::bump_rows(&file, rack))
+            .detach(|| analysis::sweep::bump_rows(&file, rack, groups))
             .map_err(py_err)?;
         columns(py, &cols, &rows)
     }
@@ -613,15 +682,13 @@ impl PyGeometry {
 /// baseline x, candidate x, baseline rows, candidate rows as dicts).
 #[pyfunction]
 fn run(py: Python<'_>, path: PathBuf) -> PyResult<Bound<'_, PyDict>> {
-    let (r, summary) = py
-        .detach(|| -> Result<_, hpopt::Error> {
-            let sf = hpopt::load::study(&path)?;
-            let r = analysis::run(&sf, &mut ())?;
-            let files = r.data_files()?;
-            let summary = file_text(&files, "summary.json");
-            Ok(((sf, r), summary))
-        })
-        .map_err(py_err)?;
+    let (r, summary) = interruptible(py, move |_| {
+        let sf = hpopt::load::study(&path)?;
+        let r = analysis::run(&sf, &mut ())?;
+        let files = r.data_files()?;
+        let summary = file_text(&files, "summary.json");
+        Ok(((sf, r), summary))
+    })?;
     let (sf, r) = r;
     let d = PyDict::new(py);
     d.set_item("summary", summary)?;
@@ -673,20 +740,20 @@ fn tolerance(
     samples: Option<usize>,
     threads: usize,
 ) -> PyResult<String> {
-    py.detach(|| -> Result<String, hpopt::Error> {
+    interruptible(py, move |stop| {
         let (tf, _, _) = analysis::merge::tolerance_inputs(&geometry, &tolerances, samples)?;
         match analysis::tolerance(
             &tf,
             &ToleranceOptions {
                 threads,
                 shard: None,
+                stop: Some(stop),
             },
         )? {
             ToleranceOutput::Whole(r) => Ok(file_text(&r.data_files()?, "summary.json")),
             ToleranceOutput::Shard(_) => unreachable!("no shard was asked for"),
         }
     })
-    .map_err(py_err)
 }
 
 /// One shard of a tolerance analysis's samples (`hpopt tolerance --shard
@@ -718,24 +785,23 @@ fn tolerance_shard<'py>(
             "shard {shard} of {shards}: expected shards ≥ 1 and 0 ≤ shard < shards"
         ))
     })?;
-    let s = py
-        .detach(|| -> Result<_, hpopt::Error> {
-            let (tf, fp, _) = analysis::merge::tolerance_inputs(&geometry, &tolerances, samples)?;
-            match analysis::tolerance(
-                &tf,
-                &ToleranceOptions {
-                    threads,
-                    shard: Some(plan),
-                },
-            )? {
-                ToleranceOutput::Shard(mut s) => {
-                    s.info.fingerprint = fp;
-                    Ok(s)
-                }
-                ToleranceOutput::Whole(_) => unreachable!("a shard was asked for"),
+    let s = interruptible(py, move |stop| {
+        let (tf, fp, _) = analysis::merge::tolerance_inputs(&geometry, &tolerances, samples)?;
+        match analysis::tolerance(
+            &tf,
+            &ToleranceOptions {
+                threads,
+                shard: Some(plan),
+                stop: Some(stop),
+            },
+        )? {
+            ToleranceOutput::Shard(mut s) => {
+                s.info.fingerprint = fp;
+                Ok(s)
             }
-        })
-        .map_err(py_err)?;
+            ToleranceOutput::Whole(_) => unreachable!("a shard was asked for"),
+        }
+    })?;
     let i = &s.info;
     let idx: Vec<u64> = s.records.iter().map(|(k, _)| *k).collect();
     let flat: Vec<f64> = s
@@ -799,7 +865,7 @@ fn merge_tolerance(
             },
         )
         .collect();
-    py.detach(|| -> Result<String, hpopt::Error> {
+    py.detach(move || -> Result<String, hpopt::Error> {
         let (tf, fp, _) = analysis::merge::tolerance_inputs(&geometry, &tolerances, samples)?;
         let expected = ToleranceShardInfo {
             geometry: PathBuf::new(),

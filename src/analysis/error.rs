@@ -64,6 +64,9 @@ pub enum AnalysisError {
     /// An option or a value given in code (the message names it).
     #[error("{0}")]
     Input(String),
+    /// The caller asked the run to stop (a Python caller's Ctrl-C).
+    #[error("interrupted")]
+    Interrupted,
 }
 
 impl From<ConfigError> for AnalysisError {

@@ -11,7 +11,10 @@ use crate::geometry::Geometry;
 use crate::kinematics::velocity_method::{self, VelocityStep};
 use crate::kinematics::{GridWorkspace, KinematicState, NewtonSettings, SweepSpec, SweepWorkspace};
 use crate::metrics::axle_steer::{axle_steer, AxleData, AxleSteerRow};
-use crate::metrics::{evaluate_all, evaluate_state, sweep_metrics, velocity, Metric, MetricRow};
+use crate::metrics::{
+    evaluate_all, evaluate_groups, evaluate_state, sweep_metrics, velocity, Groups, Metric,
+    MetricRow,
+};
 use serde::Serialize;
 
 /// Euler steps of the paper's Fig. 10, mm.
@@ -298,20 +301,28 @@ fn summary(r: &SweepResult) -> SweepSummary {
     }
 }
 
-/// The exact bump sweep of `file` (every metric), at rack travel
-/// `rack_mm` held (mm; 0 when `None`): at 0, the rows `sweep.csv` holds for
-/// an exact sweep. The rack is moved to `rack_mm` at design height first
-/// (1 mm steps), then the wheel swept from there.
+/// The exact bump sweep of `file`, the metrics of `groups` evaluated (the
+/// others NaN), at rack travel `rack_mm` held (mm; 0 when `None`): at 0
+/// with every group, the rows `sweep.csv` holds for an exact sweep. The
+/// poses and twists are solved in full whatever the groups, so a metric
+/// has the same value whichever others are asked for. The rack is moved
+/// to `rack_mm` at design height first (1 mm steps), then the wheel swept
+/// from there.
 pub fn bump_rows(
     file: &GeometryFile,
     rack_mm: Option<f64>,
+    groups: Groups,
 ) -> Result<Vec<MetricRow>, AnalysisError> {
     let geo = &file.geometry;
     let s = NewtonSettings::default();
     let path = &file.path;
     let r = rack_mm.unwrap_or(0.0);
+    let mut ws = SweepWorkspace::new();
+    let mut rows = Vec::with_capacity(file.sweep.steps);
     if r == 0.0 {
-        return sweep_metrics(geo, &file.sweep, &s).map_err(solve(path));
+        ws.solve(geo, &file.sweep, &s).map_err(solve(path))?;
+        evaluate_groups(geo, &ws.states, groups, &mut rows);
+        return Ok(rows);
     }
     use crate::config::MAX_RACK_MM;
     if geo.rack().is_none() || !(r.is_finite() && r.abs() <= MAX_RACK_MM) {
@@ -331,7 +342,6 @@ pub fn bump_rows(
         max: r.max(0.0),
         steps: (r.abs().ceil() as usize + 1).max(2),
     };
-    let mut ws = SweepWorkspace::new();
     ws.solve_rack(geo, &to, &s).map_err(solve(path))?;
     let at = if r > 0.0 {
         ws.states.last()
@@ -341,8 +351,7 @@ pub fn bump_rows(
     let start = at.cloned().expect("a rack sweep has at least two steps");
     ws.solve_from(geo, start, &file.sweep, &s)
         .map_err(solve(path))?;
-    let mut rows = Vec::with_capacity(file.sweep.steps);
-    evaluate_all(geo, &ws.states, &mut rows);
+    evaluate_groups(geo, &ws.states, groups, &mut rows);
     Ok(rows)
 }
 

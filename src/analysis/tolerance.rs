@@ -223,12 +223,19 @@ impl Inputs<'_> {
 
 /// How to run a tolerance analysis.
 #[derive(Debug, Clone, Copy, Default)]
-pub struct ToleranceOptions {
+pub struct ToleranceOptions<'a> {
     /// Worker threads (0: one per core).
     pub threads: usize,
     /// Run only this shard of the samples.
     pub shard: Option<ShardPlan>,
+    /// Checked between blocks of [`STOP_BLOCK`] samples: when set, the run
+    /// stops with [`AnalysisError::Interrupted`] (a caller's Ctrl-C). The
+    /// samples do not depend on the blocks: each is drawn from its index.
+    pub stop: Option<&'a std::sync::atomic::AtomicBool>,
 }
+
+/// Samples run between two looks at [`ToleranceOptions::stop`].
+pub const STOP_BLOCK: usize = 1024;
 
 /// What a tolerance run produced: the whole result or one shard's samples.
 #[derive(Debug, Clone)]
@@ -286,7 +293,7 @@ pub fn tolerance_result(
 /// nominal design must sweep before any sample runs.
 pub fn tolerance(
     tf: &ToleranceFile,
-    o: &ToleranceOptions,
+    o: &ToleranceOptions<'_>,
 ) -> Result<ToleranceOutput, AnalysisError> {
     let a = &tf.analysis;
     a.linear().map_err(tolerance_error(tf))?;
@@ -299,7 +306,19 @@ pub fn tolerance(
         .into_iter()
         .map(|i| i as u64)
         .collect();
-    let records = a.run(&indices, o.threads).map_err(tolerance_error(tf))?;
+    let records = match o.stop {
+        None => a.run(&indices, o.threads).map_err(tolerance_error(tf))?,
+        Some(stop) => {
+            let mut records = Vec::with_capacity(indices.len());
+            for block in indices.chunks(STOP_BLOCK) {
+                if stop.load(std::sync::atomic::Ordering::Relaxed) {
+                    return Err(AnalysisError::Interrupted);
+                }
+                records.extend(a.run(block, o.threads).map_err(tolerance_error(tf))?);
+            }
+            records
+        }
+    };
     Ok(match o.shard {
         None => ToleranceOutput::Whole(Box::new(tolerance_result(tf, &records)?)),
         Some(plan) => ToleranceOutput::Shard(ToleranceShard {

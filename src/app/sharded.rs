@@ -127,7 +127,14 @@ pub fn tolerance(
 ) -> Result<u8, Error> {
     let shard = shard_plan(shard)?;
     let (tf, fp, read) = tolerance_inputs(geometry, tolerances, samples)?;
-    let output = analysis::tolerance(&tf, &ToleranceOptions { threads, shard })?;
+    let output = analysis::tolerance(
+        &tf,
+        &ToleranceOptions {
+            threads,
+            shard,
+            stop: None,
+        },
+    )?;
     let inputs: Vec<&Path> = read.iter().map(PathBuf::as_path).collect();
     match output {
         ToleranceOutput::Whole(r) => write_tolerance(&tf, &r, out, &inputs),
