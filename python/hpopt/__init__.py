@@ -23,12 +23,13 @@ import os
 from typing import Iterable, Optional, Sequence, Tuple, Union
 
 from . import results
-from ._hpopt import Geometry, HpoptError, InputError, SolveError, version
+from ._hpopt import Geometry, HpoptError, InputError, SolveError, Study, version
 from .results import Curves, RunResult, Sensitivity, ToleranceResult, ToleranceShard
 from . import _hpopt
 
 __all__ = [
     "Geometry",
+    "Study",
     "HpoptError",
     "InputError",
     "SolveError",
@@ -55,10 +56,11 @@ def load(path: PathLike) -> Geometry:
     return Geometry.load(os.fspath(path))
 
 
-def run(study: PathLike) -> RunResult:
-    """Runs a study file's optimisation (``hpopt run``) and returns its
-    result; ``to_dict()`` is the CLI's ``summary.json``."""
-    d = _hpopt.run(os.fspath(study))
+def run(study: Union[PathLike, Study]) -> RunResult:
+    """Runs a study's optimisation (``hpopt run``): a study file's path or
+    a ``Study`` built in code. ``to_dict()`` of the result is the CLI's
+    ``summary.json``. Ctrl-C interrupts it."""
+    d = _hpopt.run(study if isinstance(study, Study) else os.fspath(study))
     return RunResult(
         summary=results._summary(d["summary"]),
         exit_code=d["exit_code"],

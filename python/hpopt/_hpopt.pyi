@@ -120,7 +120,41 @@ class Geometry:
         """Exact derivatives, shape (steps, metrics, coordinates), in the
         metric's unit per mm."""
 
-def run(path: _Path) -> dict: ...
+class Study:
+    """An optimisation study, validated as a study file is."""
+
+    def __init__(
+        self,
+        geometry: Geometry,
+        *,
+        name: str,
+        objective: Mapping[str, object],
+        variables: Optional[Sequence[Mapping[str, object]]] = None,
+        constraints: Optional[Sequence[Mapping[str, object]]] = None,
+        sweep: Optional[Mapping[str, object]] = None,
+        solver: Optional[Mapping[str, object]] = None,
+        pareto: Optional[Mapping[str, object]] = None,
+        robust: Optional[Mapping[str, object]] = None,
+    ) -> None:
+        """Every keyword is the study file's table of the same name
+        (``[objective]``, ``[[variables]]``, ``[[constraints]]``,
+        ``[sweep]``, ``[solver]``, ``[pareto]``, ``robust``)."""
+    @staticmethod
+    def load(path: _Path) -> "Study":
+        """Reads a study file."""
+    @property
+    def name(self) -> str: ...
+    @property
+    def geometry(self) -> Geometry:
+        """The geometry it moves, with the study's sweep."""
+    @property
+    def variables(self) -> List[str]:
+        """The coordinates it moves (``NAME.axis``), in variable order."""
+    @property
+    def x0(self) -> npt.NDArray[np.float64]:
+        """The variables' baseline values, mm."""
+
+def run(study: Union[_Path, Study]) -> dict: ...
 def tolerance(
     geometry: _Path, tolerances: _Path, samples: Optional[int] = None, threads: int = 0
 ) -> str: ...

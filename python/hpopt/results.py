@@ -152,3 +152,40 @@ class ToleranceShard:
 
 def _summary(text: str) -> Dict[str, Any]:
     return json.loads(text)
+
+
+def _plain(v):
+    """JSON for numpy scalars and arrays given as study tables."""
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    if isinstance(v, np.generic):
+        return v.item()
+    raise TypeError(f"{v!r} ({type(v).__name__}) is not a number, string, list or dict")
+
+
+def _non_finite(v, key):
+    """The key path of the first non-finite number in `v`, if any."""
+    if isinstance(v, (float, np.floating)) and not np.isfinite(v):
+        return key
+    if isinstance(v, dict):
+        for k, x in v.items():
+            found = _non_finite(x, f"{key}.{k}" if key else str(k))
+            if found:
+                return found
+    if isinstance(v, (list, tuple, np.ndarray)):
+        for i, x in enumerate(v):
+            found = _non_finite(x, f"{key}[{i}]")
+            if found:
+                return found
+    return None
+
+
+def _json(tables) -> str:
+    """The study tables as JSON for the extension (numbers as Python
+    writes them: the shortest form that reads back as the same f64)."""
+    bad = _non_finite(tables, "")
+    if bad:
+        from ._hpopt import InputError
+
+        raise InputError(f"Study: {bad}: not a finite number; expected a finite value")
+    return json.dumps(tables, default=_plain, allow_nan=False)

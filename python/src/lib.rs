@@ -677,13 +677,174 @@ impl PyGeometry {
     }
 }
 
-/// An optimisation run of a study file (`hpopt run`): (summary.json text,
-/// exit code, baseline geometry, candidate geometry, variable names,
-/// baseline x, candidate x, baseline rows, candidate rows as dicts).
+/// An optimisation study: a geometry, an objective, variables,
+/// constraints and solver settings, validated as a study file is.
+#[pyclass(name = "Study", module = "hpopt._hpopt", frozen)]
+#[derive(Clone)]
+pub struct PyStudy {
+    pub file: hpopt::config::StudyFile,
+}
+
+#[pymethods]
+impl PyStudy {
+    /// A study built in code: every keyword is the study file's table of
+    /// the same name (README, "The study file"), as dicts and lists, and
+    /// is validated as the file's is; `geometry` is the corner it moves.
+    #[new]
+    #[pyo3(signature = (geometry, *, name, objective, variables=None, constraints=None, sweep=None, solver=None, pareto=None, robust=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        geometry: &PyGeometry,
+        name: &str,
+        objective: &Bound<'_, PyAny>,
+        variables: Option<&Bound<'_, PyAny>>,
+        constraints: Option<&Bound<'_, PyAny>>,
+        sweep: Option<&Bound<'_, PyAny>>,
+        solver: Option<&Bound<'_, PyAny>>,
+        pareto: Option<&Bound<'_, PyAny>>,
+        robust: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<PyStudy> {
+        let tables = PyDict::new(py);
+        tables.set_item("geometry", geometry.file.path.display().to_string())?;
+        tables.set_item("name", name)?;
+        tables.set_item("objective", objective)?;
+        for (k, v) in [
+            ("variables", variables),
+            ("constraints", constraints),
+            ("sweep", sweep),
+            ("solver", solver),
+            ("pareto", pareto),
+            ("robust", robust),
+        ] {
+            if let Some(v) = v {
+                tables.set_item(k, v)?;
+            }
+        }
+        // Through JSON (numbers as Python writes them) into the study
+        // file's own types, so every key is checked as a file's is.
+        let text: String = py
+            .import("hpopt.results")?
+            .getattr("_json")?
+            .call1((tables,))?
+            .extract()?;
+        let path = PathBuf::from(format!("Study({name:?})"));
+        let value: serde_json::Value =
+            serde_json::from_str(&text).map_err(|e| input(format!("{}: {e}", path.display())))?;
+        let raw: hpopt::config::RawStudy = serde_json::from_value(value.clone())
+            .map_err(|e| input(format!("{}: {}", path.display(), table_error(&value, e))))?;
+        let file =
+            hpopt::config::study_from_parts(raw, &path, geometry.file.clone()).map_err(py_err)?;
+        Ok(PyStudy { file })
+    }
+
+    /// Reads a study file (`hpopt run`'s input).
+    #[staticmethod]
+    fn load(py: Python<'_>, path: PathBuf) -> PyResult<PyStudy> {
+        let file = py.detach(|| hpopt::load::study(&path)).map_err(py_err)?;
+        Ok(PyStudy { file })
+    }
+
+    #[getter]
+    fn name(&self) -> String {
+        self.file.study.name.clone()
+    }
+
+    /// The geometry it moves, with the study's sweep.
+    #[getter]
+    fn geometry(&self) -> PyGeometry {
+        PyGeometry {
+            file: GeometryFile {
+                sweep: self.file.study.sweep,
+                ..self.file.geometry_file.clone()
+            },
+        }
+    }
+
+    /// The coordinates it moves (`NAME.axis`), in variable order.
+    #[getter]
+    fn variables(&self) -> Vec<String> {
+        let g = &self.file.study.geometry;
+        self.file
+            .study
+            .variables
+            .iter()
+            .map(|v| g.coordinate_name(v.coordinate))
+            .collect()
+    }
+
+    /// The variables' baseline values, mm.
+    #[getter]
+    fn x0<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(py, self.file.study.baseline())
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Study({:?}, {} variable(s), geometry {:?})",
+            self.file.study.name,
+            self.file.study.baseline().len(),
+            self.file.geometry_file.geometry.name()
+        )
+    }
+}
+
+/// Which table of a study given in code a deserialisation error is in:
+/// `objective: unknown field ...`, `variables[2]: missing field ...`.
+fn table_error(v: &serde_json::Value, whole: serde_json::Error) -> String {
+    use hpopt::config::{
+        raw::RawSweep, RawConstraint, RawObjective, RawPareto, RawSolver, RawVariable,
+    };
+    use serde::de::DeserializeOwned;
+    fn one<T: DeserializeOwned>(key: &str, v: &serde_json::Value) -> Option<String> {
+        serde_json::from_value::<T>(v.clone())
+            .err()
+            .map(|e| format!("{key}: {e}"))
+    }
+    fn each<T: DeserializeOwned>(key: &str, v: &serde_json::Value) -> Option<String> {
+        match v.as_array() {
+            Some(items) => items
+                .iter()
+                .enumerate()
+                .find_map(|(i, x)| one::<T>(&format!("{key}[{i}]"), x)),
+            None => Some(format!("{key}: expected a list of tables (dicts)")),
+        }
+    }
+    let table = |k: &str| v.get(k);
+    let found = [
+        table("sweep").and_then(|x| one::<RawSweep>("sweep", x)),
+        table("objective").and_then(|x| one::<RawObjective>("objective", x)),
+        table("variables").and_then(|x| each::<RawVariable>("variables", x)),
+        table("constraints").and_then(|x| each::<RawConstraint>("constraints", x)),
+        table("solver").and_then(|x| one::<RawSolver>("solver", x)),
+        table("pareto").and_then(|x| one::<RawPareto>("pareto", x)),
+    ];
+    found
+        .into_iter()
+        .flatten()
+        .next()
+        .unwrap_or_else(|| whole.to_string())
+}
+
+/// An optimisation run (`hpopt run`) of a study file or a [`PyStudy`]:
+/// (summary.json text, exit code, baseline geometry, candidate geometry,
+/// variable names, baseline x, candidate x, baseline rows, candidate rows
+/// as dicts).
 #[pyfunction]
-fn run(py: Python<'_>, path: PathBuf) -> PyResult<Bound<'_, PyDict>> {
+fn run<'py>(py: Python<'py>, study: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+    let given = match study.cast::<PyStudy>() {
+        Ok(s) => Ok(s.get().file.clone()),
+        Err(_) => Err(study.extract::<PathBuf>().map_err(|_| {
+            input(format!(
+                "run: {study} is neither a study file's path nor an hpopt.Study"
+            ))
+        })?),
+    };
     let (r, summary) = interruptible(py, move |_| {
-        let sf = hpopt::load::study(&path)?;
+        let sf = match given {
+            Ok(sf) => sf,
+            Err(path) => hpopt::load::study(&path)?,
+        };
         let r = analysis::run(&sf, &mut ())?;
         let files = r.data_files()?;
         let summary = file_text(&files, "summary.json");
@@ -897,6 +1058,7 @@ fn version() -> &'static str {
 #[pymodule]
 fn _hpopt(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyGeometry>()?;
+    m.add_class::<PyStudy>()?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(tolerance, m)?)?;
     m.add_function(wrap_pyfunction!(tolerance_shard, m)?)?;

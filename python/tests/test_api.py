@@ -199,3 +199,50 @@ def test_a_metric_is_the_same_whichever_others_are_asked(config):
     full = geo.sweep()
     for m in geo.metrics:
         np.testing.assert_array_equal(geo.sweep(metrics=[m])[m], full[m], err_msg=m)
+
+
+def test_a_study_built_in_code_is_the_study_file():
+    # configs/a5_b5_relocation.toml, table for table, in code.
+    geo = hpopt.load(FIVE)
+    study = hpopt.Study(
+        geo,
+        name="a5_b5_relocation",
+        sweep={"travel": [-100.0, 100.0], "steps": 41},
+        objective={"metric": "camber", "measure": "rms"},
+        variables=[{"point": "A5.z", "bounds": [-5.0, 5.0]}, {"point": "B5.z", "bounds": np.array([-5.0, 5.0])}],
+        solver={"method": "lbfgs"},
+    )
+    assert study.variables == ["A5.z", "B5.z"] and study.name == "a5_b5_relocation"
+    np.testing.assert_array_equal(study.x0, [1054.5, 1065.326])
+    assert study.geometry.travel == (-100.0, 100.0, 41)
+    in_code = hpopt.run(study)
+    from_file = hpopt.run("configs/a5_b5_relocation.toml")
+    assert in_code.to_dict()["objective"] == from_file.to_dict()["objective"]
+    assert in_code.to_dict()["variables"] == from_file.to_dict()["variables"]
+    np.testing.assert_array_equal(in_code.x, from_file.x)
+    loaded = hpopt.Study.load("configs/a5_b5_relocation.toml")
+    assert loaded.variables == study.variables
+    np.testing.assert_array_equal(hpopt.run(loaded).x, from_file.x)
+
+
+@pytest.mark.parametrize(
+    "tables, words",
+    [
+        (dict(objective={"metric": "camber", "measure": "rms"}, variables=[{"point": "Q9.z", "bounds": [-1, 1]}]), ["Q9"]),
+        (dict(objective={"metric": "nope", "measure": "rms"}, variables=[{"point": "A5.z", "bounds": [-1, 1]}]), ["nope"]),
+        (dict(objective={"metric": "camber", "measure": "rms", "extra": 1}, variables=[]), ["objective: unknown field `extra`"]),
+        (dict(objective={"metric": "camber", "measure": "rms"}, variables=[{"point": "A5.z", "bounds": [-1, 1]}, {"pont": "B5.z", "bounds": [-1, 1]}]), ["variables[1]: unknown field `pont`"]),
+        (dict(objective={"metric": "camber", "measure": "rms"}, variables=[{"point": "A5.z", "bounds": [1.0, float("nan")]}]), ["variables[0].bounds[1]", "finite"]),
+        (dict(objective={"metric": "camber", "measure": "rms"}, variables=[{"point": "A5.z", "bounds": [5, -5]}]), ["bounds"]),
+    ],
+)
+def test_a_bad_study_is_refused_by_name(tables, words):
+    with pytest.raises(hpopt.InputError) as e:
+        hpopt.Study(hpopt.load(FIVE), name="bad", **tables)
+    for w in words:
+        assert w in str(e.value), (w, str(e.value))
+
+
+def test_run_refuses_what_is_not_a_study():
+    with pytest.raises(hpopt.InputError, match="study file"):
+        hpopt.run(FIVE)
