@@ -629,11 +629,10 @@ impl PyGeometry {
             .map_err(py_err)?;
         let (n, m, c) = (travels.len(), ms.len(), cs.len());
         let mut v = Vec::with_capacity(n * m * c);
-        for j in 0..n {
-            for metric in &ms {
-                for k in 0..c {
-                    v.push(sens.at(j, k)[*metric]);
-                }
+        let index: Vec<usize> = ms.iter().map(|m| m.index()).collect();
+        for step in sens.values.chunks_exact(c.max(1)).take(n) {
+            for &i in &index {
+                v.extend(step.iter().map(|row| row.0[i]));
             }
         }
         let arr = PyArray1::from_vec(py, v).reshape([n, m, c])?.into_any();

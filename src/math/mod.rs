@@ -18,4 +18,4 @@ mod real;
 
 pub use dir::Dir;
 pub use dual::Dual;
-pub use real::{cross, dot, norm, normalize, Real};
+pub use real::{cross, dot, mul3, norm, normalize, Real};

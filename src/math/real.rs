@@ -4,7 +4,7 @@
 //! with derivatives). It carries exactly the operations the kinematic
 //! formulas use; comparisons and branches use [`Real::re`], the value.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 use std::fmt::Debug;
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
@@ -98,6 +98,19 @@ impl Real for f64 {
 #[inline(always)]
 pub fn dot<S: Real>(a: &Vector3<S>, b: &Vector3<S>) -> S {
     a.x * b.x + a.y * b.y + a.z * b.z
+}
+
+/// m·v for a generic 3×3 matrix and 3-vector, written out: nalgebra's
+/// generic product goes through its gemv loop, a call per element for
+/// dual numbers. The sums are in nalgebra's order (column by column), so
+/// the values are the same bits.
+#[inline(always)]
+pub fn mul3<S: Real>(m: &Matrix3<S>, v: &Vector3<S>) -> Vector3<S> {
+    Vector3::new(
+        m[(0, 0)] * v.x + m[(0, 1)] * v.y + m[(0, 2)] * v.z,
+        m[(1, 0)] * v.x + m[(1, 1)] * v.y + m[(1, 2)] * v.z,
+        m[(2, 0)] * v.x + m[(2, 1)] * v.y + m[(2, 2)] * v.z,
+    )
 }
 
 /// a × b for generic 3-vectors.

@@ -15,7 +15,7 @@
 //! derivatives.
 
 use super::{Design, Mechanism, PointId, Pose, Role, Side, Twist};
-use crate::math::{cross, dot, Real};
+use crate::math::{cross, dot, mul3, Real};
 use nalgebra::Vector3;
 
 /// Body poses with what is needed to place points: the mechanism, its
@@ -109,8 +109,10 @@ impl<S: Real> Placement<'_, S> {
     pub fn point_rel(&self, id: PointId, body: usize) -> (Vector3<S>, Option<Vector3<S>>) {
         if self.mech.roles[id.index()].free_body() == Some(body) {
             let pose = &self.poses[body];
-            let rel =
-                pose.rot * (self.design.points[id.index()] - self.design.origins[body].map(S::cst));
+            let rel = mul3(
+                &pose.rot,
+                &(self.design.points[id.index()] - self.design.origins[body].map(S::cst)),
+            );
             (pose.centre + rel, Some(rel))
         } else {
             (self.point(id), None)
@@ -129,7 +131,7 @@ impl<S: Real> Placement<'_, S> {
         match side {
             Side::Body(b) if b == body => {
                 let pose = &self.poses[b];
-                let rel = pose.rot * (p0 - self.design.origins[b].map(S::cst));
+                let rel = mul3(&pose.rot, &(p0 - self.design.origins[b].map(S::cst)));
                 (pose.centre + rel, Some(rel))
             }
             _ => (self.on_side(side, p0), None),
@@ -163,7 +165,7 @@ impl<S: Real> Placement<'_, S> {
             End::Rack { p } => (self.rack_point(p), None),
             End::Body { b, rel } => {
                 let pose = &self.poses[*b];
-                let r = pose.rot * rel;
+                let r = mul3(&pose.rot, rel);
                 (pose.centre + r, (*b == body).then_some(r))
             }
             End::Arm { k, p } => (self.arm_point_outlined(*k, p), None),
@@ -178,7 +180,7 @@ impl<S: Real> Placement<'_, S> {
             End::Rack { p } => (self.rack_point(p), self.input_rate(true, m.rack_rate)),
             End::Body { b, rel } => {
                 let pose = &self.poses[*b];
-                let q = pose.centre + pose.rot * rel;
+                let q = pose.centre + mul3(&pose.rot, rel);
                 (q, m.twists[*b].velocity_of(&q, &pose.centre))
             }
             End::Arm { k, p } => self.arm_point_and_velocity(*k, p, m),

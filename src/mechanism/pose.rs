@@ -13,7 +13,7 @@
 //! trigonometric maps. For derivatives the pose is lifted to dual numbers:
 //! c + ε·δc, (I + ε·\[δθ\]×)·R.
 
-use crate::math::{Dual, Real};
+use crate::math::{cross, mul3, Dual, Real};
 use nalgebra::{Matrix3, Vector3, Vector6};
 
 /// Pose of a free body relative to its design pose.
@@ -43,13 +43,13 @@ impl<S: Real> Pose<S> {
     /// Where the knuckle point with design position `p0` is now.
     #[inline(always)]
     pub fn point(&self, r0: &Vector3<f64>, p0: &Vector3<S>) -> Vector3<S> {
-        self.centre + self.rot * (p0 - r0.map(S::cst))
+        self.centre + mul3(&self.rot, &(p0 - r0.map(S::cst)))
     }
 
     /// Where a knuckle-fixed direction (design `d0`) points now.
     #[inline(always)]
     pub fn direction(&self, d0: &Vector3<S>) -> Vector3<S> {
-        self.rot * d0
+        mul3(&self.rot, d0)
     }
 }
 
@@ -109,14 +109,27 @@ impl Pose<f64> {
             for i in 0..3 {
                 centre[i].eps[k] = d[i];
             }
-            let w = Vector3::new(d[3], d[4], d[5]).cross_matrix() * self.rot;
-            for i in 0..3 {
-                for j in 0..3 {
-                    rot[(i, j)].eps[k] = w[(i, j)];
+            // [δθ]×·R column by column: δθ × R_j (the product's sums,
+            // written out).
+            let w = Vector3::new(d[3], d[4], d[5]);
+            for j in 0..3 {
+                let r = Vector3::new(self.rot[(0, j)], self.rot[(1, j)], self.rot[(2, j)]);
+                let c = cross(&w, &r);
+                for i in 0..3 {
+                    rot[(i, j)].eps[k] = c[i];
                 }
             }
         }
         Pose { centre, rot }
+    }
+
+    /// The pose as a dual number with no derivative in any lane.
+    #[inline]
+    pub fn constant<const L: usize>(&self) -> Pose<Dual<L>> {
+        Pose {
+            centre: self.centre.map(Dual::<L>::cst),
+            rot: self.rot.map(Dual::<L>::cst),
+        }
     }
 }
 

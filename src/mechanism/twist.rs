@@ -66,6 +66,15 @@ impl Twist<f64> {
     }
 
     /// The twist as a dual number with lane k moved by `deltas[k]`.
+    /// The twist as a dual number with no derivative in any lane.
+    #[inline]
+    pub fn constant<const L: usize>(&self) -> Twist<crate::math::Dual<L>> {
+        Twist {
+            linear: self.linear.map(crate::math::Dual::<L>::cst),
+            angular: self.angular.map(crate::math::Dual::<L>::cst),
+        }
+    }
+
     pub fn lift<const L: usize>(&self, deltas: &[Vector6<f64>; L]) -> Twist<crate::math::Dual<L>> {
         use crate::math::Dual;
         let mut linear = self.linear.map(Dual::<L>::cst);

@@ -142,26 +142,49 @@ impl TangentWorkspace {
                 Err(_) => regular = false,
             }
         }
-        let zero = [Vector6::zeros(); LANES];
+        // The metrics of `groups`: the only ones `evaluate` writes.
+        let mut wanted = [0usize; COUNT];
+        let mut count = 0;
+        for m in crate::metrics::Metric::ALL {
+            if groups.has(m.info().group) {
+                wanted[count] = m.index();
+                count += 1;
+            }
+        }
+        let wanted = &wanted[..count];
         let mut base = 0;
         for ch in &self.chunks {
             let travel = D::new(st.travel, ch.travel);
             let rack = D::new(st.rack, ch.rack);
             // Poses, stage by stage: δx_k = −J_kk⁻¹·ε(Φ_k), the earlier
             // bodies already lifted.
-            let mut poses: [Pose<D>; MAX_BODIES] = std::array::from_fn(|b| st.poses[b].lift(&zero));
+            let mut poses: [Pose<D>; MAX_BODIES] = std::array::from_fn(|b| st.poses[b].constant());
             for k in 0..n {
                 let mut r = [D::cst(0.0); STAGE_ROWS];
                 mech.stage_residual(k, &ch.design, &poses, rack, travel, &mut r);
                 poses[k] = st.poses[k].lift(&solve_lanes(&lus[k], &r, ch.len));
             }
-            let bumps = lift_twists(
-                geo, &lus, n, &ch.design, &poses, rack, &st.bumps, 0.0, 1.0, ch.len,
-            );
-            let steers = st.steer().map(|_| {
+            // The twists' derivatives only for metrics of the twists (the
+            // pose metrics read none).
+            let rates = groups.needs_rates();
+            let constant = |t: &[Twist<f64>; MAX_BODIES]| -> [Twist<D>; MAX_BODIES] {
+                std::array::from_fn(|b| t[b].constant())
+            };
+            let bumps = if rates {
                 lift_twists(
-                    geo, &lus, n, &ch.design, &poses, rack, &st.steers, 1.0, 0.0, ch.len,
+                    geo, &lus, n, &ch.design, &poses, rack, &st.bumps, 0.0, 1.0, ch.len,
                 )
+            } else {
+                constant(&st.bumps)
+            };
+            let steers = st.steer().map(|_| {
+                if rates {
+                    lift_twists(
+                        geo, &lus, n, &ch.design, &poses, rack, &st.steers, 1.0, 0.0, ch.len,
+                    )
+                } else {
+                    constant(&st.steers)
+                }
             });
             let inp = StepInput {
                 geo,
@@ -177,7 +200,8 @@ impl TangentWorkspace {
             evaluate(&inp, groups, &mut vals);
             for k in 0..ch.len {
                 let row = &mut out[base + k];
-                for (m, v) in vals.iter().enumerate() {
+                for &m in wanted {
+                    let v = &vals[m];
                     // Untouched entries keep their NaN sentinel in every lane;
                     // a computed NaN value (an instant centre at infinity) has
                     // no derivative.
