@@ -13,3 +13,4 @@ python3 -m venv "$venv"
 HPOPT_CLI="$PWD/target/release/hpopt" "$venv/bin/python" -m pytest -q python/tests
 out="$(mktemp -d)"
 "$venv/bin/python" examples/python/five_link.py "$out"
+"$venv/bin/python" examples/python/dask_tolerance.py local 400 3

@@ -80,6 +80,13 @@ class Geometry:
     def with_points(self, moves: Mapping[str, Union[float, _Point]]) -> "Geometry":
         """A moved copy: ``{"A5": (x, y, z)}`` or ``{"A5.z": 1059.5}`` (mm);
         link lengths follow, static camber and toe are kept."""
+    def to_toml(self) -> str:
+        """Its geometry file (TOML: points, elements, sweeps), as hpopt
+        writes one; ``from_toml`` reads it back to the same bits."""
+    @staticmethod
+    def from_toml(text: str, path: Optional[_Path] = None) -> "Geometry":
+        """A geometry from a geometry file's text (``path`` names it in
+        messages). Geometries pickle through this pair."""
     def sweep(
         self,
         travel: Optional[Tuple[float, float]] = None,

@@ -645,6 +645,38 @@ impl PyGeometry {
         )
     }
 
+    /// The geometry file of this geometry (TOML, as hpopt writes one: its
+    /// points, elements and sweeps); `Geometry.from_toml` reads it back.
+    fn to_toml(&self) -> PyResult<String> {
+        let f = &self.file;
+        let raw = hpopt::config::write::geometry_to_raw(
+            &f.geometry,
+            &f.sweep,
+            f.rack.as_ref(),
+            Some(&f.roll),
+        );
+        hpopt::config::write::toml_text(&raw, "An hpopt geometry (Geometry.to_toml).").map_err(
+            |e| SolveError::new_err(format!("the geometry cannot be written as TOML: {e}")),
+        )
+    }
+
+    /// A geometry from the text of a geometry file; `path` names it in
+    /// messages (and where relative names resolve from).
+    #[staticmethod]
+    #[pyo3(signature = (text, path=None))]
+    fn from_toml(text: &str, path: Option<PathBuf>) -> PyResult<PyGeometry> {
+        let path = path.unwrap_or_else(|| PathBuf::from("Geometry.from_toml"));
+        let file = hpopt::config::parse_geometry(text, &path).map_err(py_err)?;
+        Ok(PyGeometry { file })
+    }
+
+    /// Pickles as its geometry file's text (so geometries and results
+    /// holding them travel to worker processes: Dask, multiprocessing).
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (String, PathBuf))> {
+        let f = py.get_type::<PyGeometry>().getattr("from_toml")?;
+        Ok((f, (self.to_toml()?, self.file.path.clone())))
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "Geometry({:?}, {}, {}, {} corner, {} points)",

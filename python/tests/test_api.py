@@ -246,3 +246,37 @@ def test_a_bad_study_is_refused_by_name(tables, words):
 def test_run_refuses_what_is_not_a_study():
     with pytest.raises(hpopt.InputError, match="study file"):
         hpopt.run(FIVE)
+
+
+GEOMETRIES = [c for c in sorted(p.relative_to(ROOT).as_posix() for p in (ROOT / "configs").glob("*.toml"))
+              if c not in ("configs/bound_study.toml", "configs/hmmwv_kc.toml", "configs/hmmwv_kc_study.toml",
+                           "configs/tolerances.toml")]
+
+
+@pytest.mark.parametrize("config", GEOMETRIES)
+def test_a_geometry_pickles_and_round_trips_its_file_bit_for_bit(config):
+    import pickle
+
+    geo = hpopt.load(config)
+    back = pickle.loads(pickle.dumps(geo))
+    text = hpopt.Geometry.from_toml(geo.to_toml())
+    for g in (back, text):
+        assert g.points == geo.points and g.travel == geo.travel and g.family == geo.family
+        a, b = geo.sweep(), g.sweep()
+        assert list(a) == list(b)
+        for k in a:
+            np.testing.assert_array_equal(a[k], b[k], err_msg=f"{config} {k}")
+
+
+def test_a_run_result_pickles():
+    import pickle
+
+    r = hpopt.run("configs/a5_b5_relocation.toml")
+    back = pickle.loads(pickle.dumps(r))
+    assert back.to_dict() == r.to_dict()
+    np.testing.assert_array_equal(back.candidate.sweep()["camber_deg"], r.candidate.sweep()["camber_deg"])
+
+
+def test_from_toml_refuses_bad_text():
+    with pytest.raises(hpopt.InputError, match="mine.toml"):
+        hpopt.Geometry.from_toml("[wheel]\nradius = 'x'\n", "mine.toml")

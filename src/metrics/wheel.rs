@@ -96,7 +96,7 @@ pub fn angle_changes<S: Real>(ax: &CornerAxes, a: &Vector3<S>, da: &Vector3<S>) 
 pub fn knuckle_pitch<S: Real>(ax: &CornerAxes, pose: &Pose<S>, a0: &Vector3<S>) -> S {
     let up = ax.up.map(S::cst);
     let in_plane = |a: &Vector3<S>| normalize(&(up - a * dot(a, &up)));
-    let a = crate::math::mul3(&pose.rot, &a0);
+    let a = crate::math::mul3(&pose.rot, a0);
     let turned = crate::math::mul3(&pose.rot, &in_plane(a0));
     let now = in_plane(&a);
     let design = a0.map(|v| v.re());
