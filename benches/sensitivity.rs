@@ -1,6 +1,7 @@
 //! Criterion benches of the exact sensitivities: every metric × every joint
 //! coordinate × every step of the reference five-link's sweep (201 × 30),
-//! and the same with the sweep.
+//! the same for camber alone (a pose metric: no twist derivatives), and
+//! the whole catalogue with the sweep.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use hpopt::config::load_geometry;
@@ -29,6 +30,15 @@ fn bench(c: &mut Criterion) {
             })
         },
     );
+    // The pose metrics alone (what hpopt.Geometry.sensitivity(metrics=
+    // ["camber_deg"]) asks): the twists' derivatives are skipped.
+    let camber = Groups::of(&[hpopt::metrics::Metric::Camber]);
+    c.bench_function("curve_sensitivities_201_steps_30_coordinates_camber", |b| {
+        b.iter(|| {
+            sens.compute_with(black_box(&geo), &ws.states, &coords, &tangents, camber);
+            black_box(sens.values.len())
+        })
+    });
     c.bench_function("sweep_plus_sensitivities_201x30", |b| {
         b.iter(|| {
             ws.solve(black_box(&geo), &file.sweep, &NewtonSettings::default())
