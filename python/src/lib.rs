@@ -13,7 +13,7 @@ use hpopt::analysis::{self, AnalysisError, ToleranceOptions, ToleranceOutput};
 use hpopt::config::raw::RawSweep;
 use hpopt::config::GeometryFile;
 use hpopt::geometry::{Axis, Coordinate, Geometry as Geo};
-use hpopt::import::source::{key_of, Format, Source, SourcePoint, Unit, VehicleHints};
+use hpopt::import::source::{key_of, Format, Source, SourcePoint, Unit};
 use hpopt::import::{ImportOptions, OptionText};
 use hpopt::metrics::{Metric, MetricRow};
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
@@ -200,6 +200,22 @@ fn columns<'py>(
     result(py, "Curves", (d,))
 }
 
+/// The columns of a sweep over the file's rack sweep (set by
+/// `PyGeometry::rack_file`): the steering sweep or the grid.
+fn rack_columns<'py>(
+    py: Python<'py>,
+    file: &GeometryFile,
+    cols: Vec<Metric>,
+    rows_of: fn(
+        &GeometryFile,
+        &hpopt::kinematics::SweepSpec,
+    ) -> Result<Vec<MetricRow>, AnalysisError>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let spec = file.rack.expect("rack_file sets the rack sweep");
+    let rows = py.detach(|| rows_of(file, &spec)).map_err(py_err)?;
+    columns(py, &cols, &rows)
+}
+
 /// `name.axis` coordinates, or the geometry's joint coordinates.
 fn coordinate_list(geo: &Geo, names: Option<Vec<String>>) -> PyResult<Vec<Coordinate>> {
     match names {
@@ -296,19 +312,7 @@ impl PyGeometry {
                 symmetric: false,
             });
         }
-        let source = Source {
-            format: Format::Csv,
-            path,
-            text: String::new(),
-            points: pts,
-            unit,
-            frame,
-            camber_deg: None,
-            toe_deg: None,
-            radius_mm: None,
-            vehicle: VehicleHints::default(),
-            template: None,
-        };
+        let source = Source::of_points(Format::Csv, path, String::new(), pts, unit, frame);
         let key = |k: &str| k.to_string();
         let opts = ImportOptions::from_text(
             OptionText {
@@ -481,12 +485,12 @@ impl PyGeometry {
         let file = self.rack_file(rack, steps)?;
         let mut all = vec![Metric::Rack];
         all.extend(analysis::sweep::sweep_columns(g));
-        let cols = metric_list(g, metrics, all)?;
-        let spec = file.rack.expect("rack_file sets the rack sweep");
-        let rows = py
-            .detach(|| analysis::sweep::steer_rows(&file, &spec))
-            .map_err(py_err)?;
-        columns(py, &cols, &rows)
+        rack_columns(
+            py,
+            &file,
+            metric_list(g, metrics, all)?,
+            analysis::sweep::steer_rows,
+        )
     }
 
     /// The bump × rack grid (`hpopt sweep`'s grid.csv as arrays: rack step
@@ -510,12 +514,12 @@ impl PyGeometry {
                 .into_iter()
                 .filter(|m| *m != Metric::Travel),
         );
-        let cols = metric_list(g, metrics, all)?;
-        let spec = file.rack.expect("rack_file sets the rack sweep");
-        let rows = py
-            .detach(|| analysis::sweep::grid_rows(&file, &spec))
-            .map_err(py_err)?;
-        columns(py, &cols, &rows)
+        rack_columns(
+            py,
+            &file,
+            metric_list(g, metrics, all)?,
+            analysis::sweep::grid_rows,
+        )
     }
 
     /// The axle (this corner and its mirror) rolled about its roll centre:

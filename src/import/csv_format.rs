@@ -7,7 +7,7 @@
 //! kept for a byte-exact write-back.
 
 use super::error::ImportError;
-use super::source::{key_of, Format, Source, SourcePoint, Unit, VehicleHints};
+use super::source::{key_of, Format, Source, SourcePoint, Unit};
 use crate::conventions::Frame;
 use nalgebra::Vector3;
 use std::ops::Range;
@@ -155,17 +155,12 @@ pub fn parse(path: &Path, text: &str, default_unit: Unit) -> Result<Source, Impo
             "rows in different units: give every row the same unit (a write-back keeps each file's unit)",
         ));
     }
-    Ok(Source {
-        format: Format::Csv,
-        path: path.to_path_buf(),
-        text: text.to_string(),
+    Ok(Source::of_points(
+        Format::Csv,
+        path.to_path_buf(),
+        text.to_string(),
         points,
-        unit: units_seen.first().copied().unwrap_or(default_unit),
+        units_seen.first().copied().unwrap_or(default_unit),
         frame,
-        camber_deg: None,
-        toe_deg: None,
-        radius_mm: None,
-        vehicle: VehicleHints::default(),
-        template: None,
-    })
+    ))
 }

@@ -206,6 +206,31 @@ pub struct Source {
 }
 
 impl Source {
+    /// A source of plain points (no angles, radius, vehicle data or
+    /// template): a CSV table's, or points given in code.
+    pub fn of_points(
+        format: Format,
+        path: PathBuf,
+        text: String,
+        points: Vec<SourcePoint>,
+        unit: Unit,
+        frame: Frame,
+    ) -> Source {
+        Source {
+            format,
+            path,
+            text,
+            points,
+            unit,
+            frame,
+            camber_deg: None,
+            toe_deg: None,
+            radius_mm: None,
+            vehicle: VehicleHints::default(),
+            template: None,
+        }
+    }
+
     /// The point whose key is `key`.
     pub fn find(&self, key: &str) -> Option<&SourcePoint> {
         self.points.iter().find(|p| p.key == key)
