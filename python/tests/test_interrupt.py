@@ -24,7 +24,7 @@ def sigint_after(seconds):
 
 def test_ctrl_c_interrupts_a_tolerance_run():
     # 10^6 samples take minutes; the interrupt comes after 0.3 s and must
-    # be raised within 1.5 s of it (50 ms polls, one block of 1024 samples).
+    # be raised within 1.5 s of it (50 ms polls, one block of 8192 samples).
     sigint_after(0.3)
     t0 = time.perf_counter()
     with pytest.raises(KeyboardInterrupt):

@@ -235,7 +235,7 @@ pub struct ToleranceOptions<'a> {
 }
 
 /// Samples run between two looks at [`ToleranceOptions::stop`].
-pub const STOP_BLOCK: usize = 1024;
+pub const STOP_BLOCK: usize = 8192;
 
 /// What a tolerance run produced: the whole result or one shard's samples.
 #[derive(Debug, Clone)]

@@ -6,7 +6,7 @@ against the CLI running the same analysis (target: no more than 10 %
 slower).
 
 Run from the repository root after `pip install .` and `cargo build
---release`:  python python/bench.py [SAMPLES]
+--release`:  python benches/python_bench.py [SAMPLES]
 """
 
 import os
