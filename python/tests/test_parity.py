@@ -83,12 +83,15 @@ def test_roll_matches_the_cli(cli, config):
     compare_csv(out / "roll.csv", hpopt.load(config).roll())
 
 
-@pytest.mark.parametrize(
-    "config", ["configs/five_link.toml", "configs/double_wishbone.toml", "configs/fsae_front.toml"]
-)
+@pytest.mark.parametrize("config", CONFIGS + FOREIGN)
 def test_sensitivity_matches_the_cli(cli, config):
     code, err, out = cli("sensitivity", config)
-    assert code == 0, err
+    if code != 0:
+        assert code == 2, err
+        with pytest.raises(hpopt.InputError) as e:
+            hpopt.load(config).sensitivity()
+        assert err.strip() == f"error: {e.value}"
+        return
     s = hpopt.load(config).sensitivity()
     with open(out / "sensitivity.csv", newline="") as f:
         rows = list(csv.DictReader(f))
