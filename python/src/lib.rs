@@ -882,7 +882,7 @@ fn run<'py>(py: Python<'py>, study: &Bound<'py, PyAny>) -> PyResult<Bound<'py, P
         };
         let r = analysis::run(&sf, &mut ())?;
         let files = r.data_files()?;
-        let summary = file_text(&files, "summary.json");
+        let summary = file_text(&files, "summary.json")?;
         Ok(((sf, r), summary))
     })?;
     let (sf, r) = r;
@@ -917,12 +917,13 @@ fn run<'py>(py: Python<'py>, study: &Bound<'py, PyAny>) -> PyResult<Bound<'py, P
     Ok(d)
 }
 
-fn file_text(files: &[(String, Vec<u8>)], name: &str) -> String {
+/// The text of the report file `name` (summary.json) among `files`.
+fn file_text(files: &[(String, Vec<u8>)], name: &str) -> Result<String, hpopt::Error> {
     files
         .iter()
         .find(|(n, _)| n == name)
         .map(|(_, b)| String::from_utf8_lossy(b).into_owned())
-        .unwrap_or_default()
+        .ok_or_else(|| hpopt::Error::Usage(format!("the analysis wrote no {name}")))
 }
 
 /// Linear and Monte Carlo tolerance analysis of `geometry` with
@@ -946,18 +947,24 @@ fn tolerance(
                 stop: Some(stop),
             },
         )? {
-            ToleranceOutput::Whole(r) => Ok(file_text(&r.data_files()?, "summary.json")),
+            ToleranceOutput::Whole(r) => file_text(&r.data_files()?, "summary.json"),
             ToleranceOutput::Shard(_) => unreachable!("no shard was asked for"),
         }
     })
 }
+
+/// A tolerance shard as Python holds it (`hpopt.ToleranceShard`'s
+/// fields): shard, shards, fingerprint, samples, seed, record length,
+/// sample indices, records.
+type Shard<I, R> = (usize, usize, String, usize, u64, usize, I, R);
+type ShardOut<'py> = Shard<Bound<'py, PyArray1<u64>>, Bound<'py, PyArray2<f64>>>;
+type ShardIn = Shard<Vec<u64>, Vec<Vec<f64>>>;
 
 /// One shard of a tolerance analysis's samples (`hpopt tolerance --shard
 /// K/N`, K from 0): (shard, shards, fingerprint, samples, seed,
 /// record_len, sample indices, records of shape (samples held, record_len)).
 #[pyfunction]
 #[pyo3(signature = (geometry, tolerances, shard, shards, samples=None, threads=0))]
-#[allow(clippy::type_complexity)]
 fn tolerance_shard<'py>(
     py: Python<'py>,
     geometry: PathBuf,
@@ -966,16 +973,7 @@ fn tolerance_shard<'py>(
     shards: usize,
     samples: Option<usize>,
     threads: usize,
-) -> PyResult<(
-    usize,
-    usize,
-    String,
-    usize,
-    u64,
-    usize,
-    Bound<'py, PyArray1<u64>>,
-    Bound<'py, PyArray2<f64>>,
-)> {
+) -> PyResult<ShardOut<'py>> {
     let plan = ShardPlan::new(shard, shards).ok_or_else(|| {
         input(format!(
             "shard {shard} of {shards}: expected shards ≥ 1 and 0 ≤ shard < shards"
@@ -1024,21 +1022,11 @@ fn tolerance_shard<'py>(
 /// once, in its own shard, finite).
 #[pyfunction]
 #[pyo3(signature = (geometry, tolerances, shards, samples=None))]
-#[allow(clippy::type_complexity)]
 fn merge_tolerance(
     py: Python<'_>,
     geometry: PathBuf,
     tolerances: PathBuf,
-    shards: Vec<(
-        usize,
-        usize,
-        String,
-        usize,
-        u64,
-        usize,
-        Vec<u64>,
-        Vec<Vec<f64>>,
-    )>,
+    shards: Vec<ShardIn>,
     samples: Option<usize>,
 ) -> PyResult<String> {
     let parts: Vec<analysis::shard::ToleranceShard> = shards
@@ -1079,7 +1067,7 @@ fn merge_tolerance(
             .collect();
         let records = merge_shards(&expected, &labels, &parts)?;
         let r = analysis::tolerance::tolerance_result(&tf, &records)?;
-        Ok(file_text(&r.data_files()?, "summary.json"))
+        file_text(&r.data_files()?, "summary.json")
     })
     .map_err(py_err)
 }

@@ -189,7 +189,7 @@ def test_from_points_refusals():
     twice = dict(pts, LCA_OUTER=pts["lca_outer"])
     with pytest.raises(hpopt.InputError, match="same point"):
         hpopt.Geometry.from_points(twice, unit="inch", radius=310)
-    with pytest.raises(hpopt.InputError):
+    with pytest.raises(hpopt.InputError, match="cannot tell the layout"):
         hpopt.Geometry.from_points({"a": (0.0, 1.0, 2.0)}, radius=310)
 
 

@@ -32,12 +32,20 @@ def fixed9(v: float) -> str:
     return "0.000000000" if s == "-0.000000000" else s
 
 
-def same_cell(cell: str, v: float, header: str) -> bool:
+def same_cell(cell: str, v: float) -> bool:
     if cell == "":
         return math.isnan(v)
     if "e" in cell or "E" in cell:  # the link-length error: 3 significant decimals
         return float(cell) == float(f"{v:.3e}")
     return cell == fixed9(v)
+
+
+def refused_alike(code: int, err: str, call) -> None:
+    """What the CLI refused (exit 2), Python refuses with the same message."""
+    assert code == 2, err
+    with pytest.raises(hpopt.InputError) as e:
+        call()
+    assert err.strip() == f"error: {e.value}"
 
 
 def compare_csv(path: Path, curves: dict):
@@ -48,7 +56,7 @@ def compare_csv(path: Path, curves: dict):
     for j, row in enumerate(body):
         for h, cell in zip(header, row):
             v = float(curves[h][j])
-            assert same_cell(cell, v, h), f"{path.name} row {j} {h}: CLI {cell!r}, Python {v!r}"
+            assert same_cell(cell, v), f"{path.name} row {j} {h}: CLI {cell!r}, Python {v!r}"
     assert all(len(v) == len(body) for v in curves.values())
 
 
@@ -56,12 +64,7 @@ def compare_csv(path: Path, curves: dict):
 def test_sweep_matches_the_cli(cli, config):
     code, err, out = cli("sweep", config)
     if code != 0:
-        # What the CLI refuses, Python refuses with the same message.
-        assert code == 2, err
-        with pytest.raises(hpopt.InputError) as e:
-            hpopt.load(config).sweep()
-        assert err.strip() == f"error: {e.value}"
-        return
+        return refused_alike(code, err, lambda: hpopt.load(config).sweep())
     geo = hpopt.load(config)
     compare_csv(out / "sweep.csv", geo.sweep())
     summary = json.loads((out / "summary.json").read_text())
@@ -87,11 +90,7 @@ def test_roll_matches_the_cli(cli, config):
 def test_sensitivity_matches_the_cli(cli, config):
     code, err, out = cli("sensitivity", config)
     if code != 0:
-        assert code == 2, err
-        with pytest.raises(hpopt.InputError) as e:
-            hpopt.load(config).sensitivity()
-        assert err.strip() == f"error: {e.value}"
-        return
+        return refused_alike(code, err, lambda: hpopt.load(config).sensitivity())
     s = hpopt.load(config).sensitivity()
     with open(out / "sensitivity.csv", newline="") as f:
         rows = list(csv.DictReader(f))
