@@ -242,6 +242,34 @@ pub enum Command {
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
     },
+    /// Design it live in the browser: drag hard points and watch every curve and the gradient.
+    ///
+    /// Serves one page (embedded; no network at run time) on a local web
+    /// server and prints its address. CONFIG is a geometry or a study file
+    /// in any format hpopt reads. The page draws the front, side and top
+    /// views with the hard points as handles, plots chosen metrics against
+    /// travel (the baseline as a ghost), shows at each movable point the
+    /// direction that lowers the target (the study's objective, or camber
+    /// RMS for a geometry), runs the study's optimisation from the current
+    /// design, and saves the design to DIR/geometry.toml (and the study on
+    /// it to DIR/study.toml). Ctrl-C stops the server.
+    Serve {
+        /// Geometry or study file, e.g. configs/min_camber.toml.
+        config: PathBuf,
+        /// Port to listen on (0: any free port; the address is printed).
+        #[arg(long, default_value_t = 8642)]
+        port: u16,
+        /// Address to listen on; anything but loopback lets other machines
+        /// reach the server (a warning is printed).
+        #[arg(long, default_value = "127.0.0.1")]
+        host: std::net::IpAddr,
+        /// Open the page in the default browser.
+        #[arg(long)]
+        open: bool,
+        /// Output folder for Save [default: results/<config file stem>_serve/]; replaced whole.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+    },
 }
 
 /// How `hpopt import` reads the foreign file.

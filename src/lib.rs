@@ -177,6 +177,8 @@ pub mod metrics;
 pub mod optimise;
 pub mod report;
 pub mod sensitivity;
+#[cfg(feature = "serve")]
+pub mod serve;
 pub mod study;
 
 pub use error::Error;

@@ -150,3 +150,40 @@ fn kc_study(path: &Path, out: Option<&Path>, dump_qp: Option<&Path>) -> Result<u
     }
     Ok(r.exit_code())
 }
+
+/// `hpopt serve`: opens the design, binds, prints the address, serves
+/// until stopped.
+pub fn serve(
+    config: &Path,
+    host: std::net::IpAddr,
+    port: u16,
+    open: bool,
+    out: Option<&Path>,
+) -> Result<u8, Error> {
+    use super::sayln;
+    let out = output_dir(config, out, "_serve");
+    let session = hpopt::serve::Session::open(config, &out)?;
+    if !host.is_loopback() {
+        eprintln!(
+            "warning: listening on {host}, not loopback: other machines can reach this server and save designs into {}",
+            out.display()
+        );
+    }
+    let addr = std::net::SocketAddr::new(host, port);
+    hpopt::serve::serve(session, addr, super::force(), |local| {
+        let shown = if local.ip().is_unspecified() {
+            std::net::SocketAddr::new(std::net::Ipv4Addr::LOCALHOST.into(), local.port())
+        } else {
+            local
+        };
+        let url = format!("http://{shown}/");
+        sayln!("hpopt serve: {} at {url} (saves go to {}/; Ctrl-C stops)", config.display(), out.display());
+        if open {
+            let opener = if cfg!(target_os = "macos") { "open" } else { "xdg-open" };
+            if let Err(e) = std::process::Command::new(opener).arg(&url).spawn() {
+                eprintln!("warning: cannot open a browser ({opener}: {e}); open {url} yourself");
+            }
+        }
+    })?;
+    Ok(0)
+}

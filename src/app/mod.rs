@@ -81,6 +81,13 @@ pub fn run(cli: Cli) -> Result<u8, Error> {
             out.as_deref(),
         ),
         Command::Merge { shards, out } => sharded::merge(&shards, out.as_deref()),
+        Command::Serve {
+            config,
+            port,
+            host,
+            open,
+            out,
+        } => analyses::serve(&config, host, port, open, out.as_deref()),
     }
 }
 

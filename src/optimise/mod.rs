@@ -111,7 +111,14 @@ pub fn optimise_from(
     let method = study.method();
     let result = match method {
         SolverMethod::Qp => sqp::solve(p, x0, &study.solver, observer),
-        _ => augmented_lagrangian::solve(p, x0, None, &study.solver),
+        _ => {
+            let watched = Watched {
+                inner: p,
+                observer: std::cell::RefCell::new(observer),
+                best: std::cell::Cell::new(f64::INFINITY),
+            };
+            augmented_lagrangian::solve(&watched, x0, None, &study.solver)
+        }
     }
     .map_err(OptimiseError::Baseline)?;
     let optimum = p
@@ -123,4 +130,39 @@ pub fn optimise_from(
         baseline,
         optimum,
     })
+}
+
+/// A problem whose evaluations are shown to an observer: each evaluated
+/// point that lowers the objective below every earlier one is an iterate
+/// ([`Observer::iterate`]) of the augmented-Lagrangian L-BFGS path, which
+/// has no iterate hook of its own. The numbers are the inner problem's.
+struct Watched<'a, 'o, P: Problem> {
+    inner: &'a P,
+    observer: std::cell::RefCell<&'o mut dyn Observer>,
+    best: std::cell::Cell<f64>,
+}
+
+impl<P: Problem> Problem for Watched<'_, '_, P> {
+    type Rejection = P::Rejection;
+    fn bounds(&self) -> (&[f64], &[f64]) {
+        self.inner.bounds()
+    }
+    fn limits(&self) -> &[Limits] {
+        self.inner.limits()
+    }
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, Self::Rejection> {
+        let e = self.inner.evaluate(x)?;
+        let f = e.objective.value;
+        if f < self.best.get() {
+            self.best.set(f);
+            self.observer.borrow_mut().iterate(x, f);
+        }
+        Ok(e)
+    }
+    fn describe(&self, x: &[f64]) -> String {
+        self.inner.describe(x)
+    }
+    fn is_smooth(&self, eval: &Evaluation) -> bool {
+        self.inner.is_smooth(eval)
+    }
 }

@@ -63,6 +63,46 @@ impl Style {
     fn dashed(self) -> bool {
         matches!(self, Style::Spring | Style::Construction | Style::Axis)
     }
+    /// The element kind's name in [`WireSegment::kind`].
+    fn name(self) -> &'static str {
+        match self {
+            Style::Link => "link",
+            Style::Arm => "arm",
+            Style::Strut => "strut",
+            Style::Rack => "rack",
+            Style::Knuckle => "knuckle",
+            Style::Spring => "spring",
+            Style::Wheel => "wheel",
+            Style::Road => "road",
+            Style::Construction => "construction",
+            Style::Axis => "axis",
+        }
+    }
+}
+
+/// One segment of the drawn mechanism, in the geometry's frame (mm), with
+/// the kind of element it belongs to (`link`, `arm`, `strut`, `rack`,
+/// `knuckle`, `spring`, `wheel`, `axis`): what the reports' views draw,
+/// for a client that draws them itself (`hpopt serve`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct WireSegment {
+    pub a: [f64; 3],
+    pub b: [f64; 3],
+    pub kind: &'static str,
+}
+
+/// The segments every view of the reports draws of `posed` (the front and
+/// side views' construction lines left out).
+pub fn wireframe(posed: &Posed) -> Vec<WireSegment> {
+    picture(posed)
+        .segs
+        .iter()
+        .map(|s| WireSegment {
+            a: [s.a.x, s.a.y, s.a.z],
+            b: [s.b.x, s.b.y, s.b.z],
+            kind: s.style.name(),
+        })
+        .collect()
 }
 
 /// A segment in 3-D, with its style.
