@@ -4,6 +4,10 @@
 //! * `GET /` — the page; `GET /api/model` — the opened design ([`Model`]);
 //! * `POST /api/evaluate` — curves of a moved design, the target's value
 //!   and gradient by point, the mechanism to draw ([`Evaluated`]);
+//! * `GET /api/ws` — a WebSocket for the drag path: each text message is
+//!   an evaluate request with an `id`, each answer `{"id", "ok"}` or
+//!   `{"id", "error", "status"}` (a browser's fetch costs milliseconds a
+//!   message does not);
 //! * `POST /api/optimise` — the opened study run from the page's design,
 //!   with its iterates ([`Optimised`]);
 //! * `POST /api/save` — the design written to the output folder ([`Saved`]).
@@ -24,6 +28,7 @@ use std::net::SocketAddr;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
+use axum::extract::ws::{Message, WebSocket, WebSocketUpgrade};
 use axum::extract::{DefaultBodyLimit, Request, State};
 use axum::http::{header, StatusCode};
 use axum::middleware::{self, Next};
@@ -110,6 +115,55 @@ async fn evaluate(State(app): State<Shared>, bytes: axum::body::Bytes) -> Respon
     blocking(move || app.session.evaluate(&r)).await
 }
 
+async fn ws(State(app): State<Shared>, upgrade: WebSocketUpgrade) -> Response {
+    upgrade
+        .max_message_size(MAX_BODY_BYTES)
+        .on_upgrade(move |socket| socket_session(app, socket))
+}
+
+/// `{"id": n, "points": …, "metrics": …}`: an evaluate request by socket.
+#[derive(serde::Deserialize)]
+struct SocketRequest {
+    id: u64,
+    #[serde(flatten)]
+    request: serde_json::Value,
+}
+
+/// Answers each evaluate request on the socket in turn (the page sends the
+/// next only when the last is answered, so none goes stale).
+async fn socket_session(app: Shared, mut socket: WebSocket) {
+    while let Some(Ok(msg)) = socket.recv().await {
+        let text = match msg {
+            Message::Text(t) => t,
+            Message::Close(_) => break,
+            _ => continue,
+        };
+        let answer = match serde_json::from_str::<SocketRequest>(&text) {
+            Err(e) => serde_json::json!({ "id": null, "status": 400, "error": format!("the message: {e}") }),
+            Ok(SocketRequest { id, request }) => match serde_json::from_value::<EvaluateRequest>(request) {
+                Err(e) => serde_json::json!({ "id": id, "status": 400, "error": format!("the message: {e}") }),
+                Ok(r) => {
+                    let a = app.clone();
+                    match tokio::task::spawn_blocking(move || a.session.evaluate(&r)).await {
+                        Ok(Ok(v)) => serde_json::json!({ "id": id, "ok": v }),
+                        Ok(Err(e)) => {
+                            let status = match e {
+                                RequestError::Input(_) => 400,
+                                RequestError::Unsolvable(_) => 422,
+                            };
+                            serde_json::json!({ "id": id, "status": status, "error": e.to_string() })
+                        }
+                        Err(e) => serde_json::json!({ "id": id, "status": 500, "error": format!("the computation failed: {e}") }),
+                    }
+                }
+            },
+        };
+        if socket.send(Message::Text(answer.to_string().into())).await.is_err() {
+            break;
+        }
+    }
+}
+
 async fn optimise(State(app): State<Shared>, bytes: axum::body::Bytes) -> Response {
     let d: Design = match body(&bytes) {
         Ok(r) => r,
@@ -155,6 +209,7 @@ pub fn router(session: Session, allowed: Allowed, force: bool) -> Router {
         .route("/", get(page))
         .route("/api/model", get(model))
         .route("/api/evaluate", post(evaluate))
+        .route("/api/ws", get(ws))
         .route("/api/optimise", post(optimise))
         .route("/api/save", post(save))
         .layer(middleware::from_fn_with_state(app.clone(), check))
@@ -185,6 +240,10 @@ pub fn serve(
             .map_err(|e| crate::Error::Usage(format!("cannot listen on {addr}: {e}")))?;
         let app = router(session, Allowed::for_address(local), force);
         bound(local);
+        // Each response goes out at once (no Nagle wait for an ACK).
+        let listener = axum::serve::ListenerExt::tap_io(listener, |s| {
+            let _ = s.set_nodelay(true);
+        });
         axum::serve(listener, app)
             .await
             .map_err(|e| crate::Error::Usage(format!("the server stopped: {e}")))
