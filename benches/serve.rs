@@ -22,19 +22,32 @@ fn request() -> EvaluateRequest {
 
 fn bench(c: &mut Criterion) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let s = Session::open(&root.join("configs/min_camber.toml"), Path::new("/nonexistent")).unwrap();
+    let s = Session::open(
+        &root.join("configs/min_camber.toml"),
+        Path::new("/nonexistent"),
+    )
+    .unwrap();
     let r = request();
     c.bench_function("serve_drag_update_five_link_min_camber", |b| {
         b.iter(|| serde_json::to_vec(&s.evaluate(black_box(&r)).unwrap()).unwrap())
     });
+    c.bench_function("serve_drag_curves_first_message_min_camber", |b| {
+        b.iter(|| serde_json::to_vec(&s.curves(black_box(&r)).unwrap().0).unwrap())
+    });
     let g = s.moved(&r.points).unwrap();
-    c.bench_function("serve_target_gradient_min_camber_41_steps_12_variables", |b| {
-        b.iter(|| s.target(black_box(&g)).unwrap())
-    });
-    let five = Session::open(&root.join("configs/five_link.toml"), Path::new("/nonexistent")).unwrap();
-    c.bench_function("serve_drag_update_five_link_camber_rms_201_steps_30_coordinates", |b| {
-        b.iter(|| serde_json::to_vec(&five.evaluate(black_box(&r)).unwrap()).unwrap())
-    });
+    c.bench_function(
+        "serve_target_gradient_min_camber_41_steps_12_variables",
+        |b| b.iter(|| s.target(black_box(&g)).unwrap()),
+    );
+    let five = Session::open(
+        &root.join("configs/five_link.toml"),
+        Path::new("/nonexistent"),
+    )
+    .unwrap();
+    c.bench_function(
+        "serve_drag_update_five_link_camber_rms_201_steps_30_coordinates",
+        |b| b.iter(|| serde_json::to_vec(&five.evaluate(black_box(&r)).unwrap()).unwrap()),
+    );
 }
 
 criterion_group! {

@@ -177,9 +177,17 @@ pub fn serve(
             local
         };
         let url = format!("http://{shown}/");
-        sayln!("hpopt serve: {} at {url} (saves go to {}/; Ctrl-C stops)", config.display(), out.display());
+        sayln!(
+            "hpopt serve: {} at {url} (saves go to {}/; Ctrl-C stops)",
+            config.display(),
+            out.display()
+        );
         if open {
-            let opener = if cfg!(target_os = "macos") { "open" } else { "xdg-open" };
+            let opener = if cfg!(target_os = "macos") {
+                "open"
+            } else {
+                "xdg-open"
+            };
             if let Err(e) = std::process::Command::new(opener).arg(&url).spawn() {
                 eprintln!("warning: cannot open a browser ({opener}: {e}); open {url} yourself");
             }

@@ -120,7 +120,12 @@ mod tests {
         assert!(a.check(&h).is_ok());
         h.insert(header::ORIGIN, "http://127.0.0.1:8642".parse().unwrap());
         assert!(a.check(&h).is_ok());
-        for bad in ["http://evil.example", "null", "https://127.0.0.1:8642", "http://127.0.0.1:1"] {
+        for bad in [
+            "http://evil.example",
+            "null",
+            "https://127.0.0.1:8642",
+            "http://127.0.0.1:1",
+        ] {
             h.insert(header::ORIGIN, bad.parse().unwrap());
             let e = a.check(&h).unwrap_err();
             assert!(e.contains("another origin") && e.contains(bad), "{e}");

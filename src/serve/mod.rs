@@ -38,8 +38,8 @@ use axum::{Json, Router};
 
 pub use guard::Allowed;
 pub use session::{
-    Design, EvaluateRequest, Evaluated, Iterate, Model, Optimised, PointInfo, RequestError,
-    Saved, Session, Target, MAX_METRICS, MAX_PAGE_STEPS,
+    Design, EvaluateRequest, Evaluated, Iterate, Model, Optimised, PointInfo, RequestError, Saved,
+    Session, Target, MAX_METRICS, MAX_PAGE_STEPS,
 };
 
 /// Largest request body, bytes.
@@ -129,8 +129,31 @@ struct SocketRequest {
     request: serde_json::Value,
 }
 
-/// Answers each evaluate request on the socket in turn (the page sends the
-/// next only when the last is answered, so none goes stale).
+/// The JSON of a refused request on the socket.
+fn refusal(id: Option<u64>, e: &RequestError) -> serde_json::Value {
+    let status = match e {
+        RequestError::Input(_) => 400,
+        RequestError::Unsolvable(_) => 422,
+    };
+    serde_json::json!({ "id": id, "status": status, "error": e.to_string() })
+}
+
+/// Runs `f` off the async threads; a panic is a refusal, not a dead socket.
+async fn off<T: Send + 'static>(
+    f: impl FnOnce() -> Result<T, RequestError> + Send + 'static,
+) -> Result<T, RequestError> {
+    tokio::task::spawn_blocking(f).await.unwrap_or_else(|e| {
+        Err(RequestError::Unsolvable(format!(
+            "the computation failed: {e}"
+        )))
+    })
+}
+
+/// Answers each evaluate request on the socket in turn, in two messages:
+/// the curves and the drawing first (`{"id", "ok"}`), then the target and
+/// its gradient (`{"id", "target"}`); a refusal is `{"id", "status",
+/// "error"}`. The page sends the next request only when the last is
+/// answered whole, so no work goes stale.
 async fn socket_session(app: Shared, mut socket: WebSocket) {
     while let Some(Ok(msg)) = socket.recv().await {
         let text = match msg {
@@ -138,27 +161,50 @@ async fn socket_session(app: Shared, mut socket: WebSocket) {
             Message::Close(_) => break,
             _ => continue,
         };
-        let answer = match serde_json::from_str::<SocketRequest>(&text) {
-            Err(e) => serde_json::json!({ "id": null, "status": 400, "error": format!("the message: {e}") }),
-            Ok(SocketRequest { id, request }) => match serde_json::from_value::<EvaluateRequest>(request) {
-                Err(e) => serde_json::json!({ "id": id, "status": 400, "error": format!("the message: {e}") }),
-                Ok(r) => {
-                    let a = app.clone();
-                    match tokio::task::spawn_blocking(move || a.session.evaluate(&r)).await {
-                        Ok(Ok(v)) => serde_json::json!({ "id": id, "ok": v }),
-                        Ok(Err(e)) => {
-                            let status = match e {
-                                RequestError::Input(_) => 400,
-                                RequestError::Unsolvable(_) => 422,
-                            };
-                            serde_json::json!({ "id": id, "status": status, "error": e.to_string() })
-                        }
-                        Err(e) => serde_json::json!({ "id": id, "status": 500, "error": format!("the computation failed: {e}") }),
-                    }
+        let parsed = serde_json::from_str::<SocketRequest>(&text)
+            .map_err(|e| (None, e))
+            .and_then(|SocketRequest { id, request }| {
+                serde_json::from_value::<EvaluateRequest>(request)
+                    .map(|r| (id, r))
+                    .map_err(|e| (Some(id), e))
+            });
+        let (id, r) = match parsed {
+            Ok(v) => v,
+            Err((id, e)) => {
+                let bad = RequestError::Input(format!("the message: {e}"));
+                if socket
+                    .send(Message::Text(refusal(id, &bad).to_string().into()))
+                    .await
+                    .is_err()
+                {
+                    break;
                 }
-            },
+                continue;
+            }
         };
-        if socket.send(Message::Text(answer.to_string().into())).await.is_err() {
+        let a = app.clone();
+        let (answer, geo) = match off(move || a.session.curves(&r)).await {
+            Ok((e, geo)) => (serde_json::json!({ "id": id, "ok": e }), Some(geo)),
+            Err(e) => (refusal(Some(id), &e), None),
+        };
+        if socket
+            .send(Message::Text(answer.to_string().into()))
+            .await
+            .is_err()
+        {
+            break;
+        }
+        let Some(geo) = geo else { continue };
+        let a = app.clone();
+        let answer = match off(move || a.session.target(&geo)).await {
+            Ok(t) => serde_json::json!({ "id": id, "target": t }),
+            Err(e) => refusal(Some(id), &e),
+        };
+        if socket
+            .send(Message::Text(answer.to_string().into()))
+            .await
+            .is_err()
+        {
             break;
         }
     }

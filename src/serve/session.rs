@@ -22,7 +22,12 @@ pub const MAX_METRICS: usize = 64;
 /// start).
 pub const MAX_PAGE_STEPS: usize = 5001;
 /// The metrics the page shows first.
-const SHOWN: [&str; 4] = ["camber_deg", "toe_deg", "caster_deg", "roll_centre_height_mm"];
+const SHOWN: [&str; 4] = [
+    "camber_deg",
+    "toe_deg",
+    "caster_deg",
+    "roll_centre_height_mm",
+];
 /// The gradient target of a geometry without a study.
 const CAMBER_RMS: &str = "camber RMS over the sweep (deg)";
 
@@ -100,12 +105,14 @@ pub struct Target {
     pub gradient: BTreeMap<String, [f64; 3]>,
 }
 
-/// The answer to `POST /api/evaluate`.
+/// The answer to `POST /api/evaluate` (by WebSocket, the target comes in
+/// a second message, after the curves).
 #[derive(Debug, Clone, Serialize)]
 pub struct Evaluated {
     pub travel: Vec<f64>,
     pub curves: BTreeMap<String, Vec<f64>>,
-    pub target: Target,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target: Option<Target>,
     pub wire: Vec<WireSegment>,
     pub points: BTreeMap<String, [f64; 3]>,
 }
@@ -174,7 +181,10 @@ impl Session {
         let (target, target_name) = match &study {
             Some(sf) => {
                 let (m, measure) = &sf.study.objective.written;
-                (sf.study.clone(), format!("{} ({m} {measure})", sf.study.name))
+                (
+                    sf.study.clone(),
+                    format!("{} ({m} {measure})", sf.study.name),
+                )
             }
             None => {
                 let mut s = analysis::relocation_study(&base)?;
@@ -287,7 +297,9 @@ impl Session {
         for n in names {
             let m = match all.iter().find(|m| m.header() == n || m.key() == n) {
                 Some(m) => *m,
-                None => Metric::parse(n).map_err(|e| RequestError::Input(format!("metrics: {e}")))?,
+                None => {
+                    Metric::parse(n).map_err(|e| RequestError::Input(format!("metrics: {e}")))?
+                }
             };
             if !all.contains(&m) {
                 return Err(RequestError::Input(format!(
@@ -337,6 +349,14 @@ impl Session {
     /// The curves of the moved design over the file's sweep, the target
     /// and its gradient there, and the mechanism drawn at design.
     pub fn evaluate(&self, r: &EvaluateRequest) -> Result<Evaluated, RequestError> {
+        let (mut e, geo) = self.curves(r)?;
+        e.target = Some(self.target(&geo)?);
+        Ok(e)
+    }
+
+    /// As [`Session::evaluate`] without the target (`None`), and the moved
+    /// geometry to compute it on.
+    pub fn curves(&self, r: &EvaluateRequest) -> Result<(Evaluated, Geometry), RequestError> {
         let mut metrics = self.metrics(&r.metrics)?;
         let geo = self.moved(&r.points)?;
         if !metrics.contains(&Metric::Travel) {
@@ -346,8 +366,8 @@ impl Session {
             geometry: geo.clone(),
             ..self.base.clone()
         };
-        let rows = analysis::sweep::bump_rows(&file, None, Groups::of(&metrics))
-            .map_err(unsolvable)?;
+        let rows =
+            analysis::sweep::bump_rows(&file, None, Groups::of(&metrics)).map_err(unsolvable)?;
         let mut curves = BTreeMap::new();
         for m in &metrics {
             if *m != Metric::Travel {
@@ -355,13 +375,14 @@ impl Session {
             }
         }
         let posed = Posed::design("current", &geo).map_err(unsolvable)?;
-        Ok(Evaluated {
+        let e = Evaluated {
             travel: rows.iter().map(|r| r[Metric::Travel]).collect(),
             curves,
-            target: self.target(&geo)?,
+            target: None,
             wire: wireframe(&posed),
             points: point_map(&geo),
-        })
+        };
+        Ok((e, geo))
     }
 
     /// The opened study run from the page's design, every iterate kept.
@@ -421,14 +442,16 @@ impl Session {
     pub fn save(&self, d: &Design, force: bool) -> Result<Saved, RequestError> {
         let geo = self.moved(&d.points)?;
         let f = &self.base;
-        let raw = crate::config::write::geometry_to_raw(&geo, &f.sweep, f.rack.as_ref(), Some(&f.roll));
+        let raw =
+            crate::config::write::geometry_to_raw(&geo, &f.sweep, f.rack.as_ref(), Some(&f.roll));
         let comment = format!(
             "{} as moved in hpopt serve (from {}).",
             geo.name(),
             self.config.display()
         );
-        let text = crate::config::write::toml_text(&raw, &comment)
-            .map_err(|e| RequestError::Unsolvable(format!("the design cannot be written as TOML: {e}")))?;
+        let text = crate::config::write::toml_text(&raw, &comment).map_err(|e| {
+            RequestError::Unsolvable(format!("the design cannot be written as TOML: {e}"))
+        })?;
         let mut files = vec![("geometry.toml".to_string(), text.into_bytes())];
         if let Some(sf) = &self.study {
             let mut rs = sf.raw.clone();
@@ -441,9 +464,14 @@ impl Session {
             }
             let text = crate::config::write::toml_text(
                 &rs,
-                &format!("{} on the design saved beside it by hpopt serve.", sf.study.name),
+                &format!(
+                    "{} on the design saved beside it by hpopt serve.",
+                    sf.study.name
+                ),
             )
-            .map_err(|e| RequestError::Unsolvable(format!("the study cannot be written as TOML: {e}")))?;
+            .map_err(|e| {
+                RequestError::Unsolvable(format!("the study cannot be written as TOML: {e}"))
+            })?;
             files.push(("study.toml".to_string(), text.into_bytes()));
         }
         let inputs: Vec<&Path> = self.inputs.iter().map(|p| p.as_path()).collect();
@@ -466,7 +494,10 @@ fn at(study: &Study, x: &[f64]) -> Result<Geometry, crate::geometry::GeometryErr
         .collect();
     for t in &study.ties {
         let v = &study.variables[t.variable];
-        set.push((t.coordinate, t.baseline + t.factor * (x[t.variable] - v.baseline)));
+        set.push((
+            t.coordinate,
+            t.baseline + t.factor * (x[t.variable] - v.baseline),
+        ));
     }
     study.geometry.with_coordinates(&set)
 }
