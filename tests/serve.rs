@@ -396,3 +396,61 @@ async fn save_writes_through_the_atomic_writer_and_never_over_a_users_folder() {
     .await;
     assert_eq!(st, StatusCode::BAD_REQUEST, "{text}");
 }
+
+/// `hpopt serve` as a process: prints its address, answers on a real
+/// socket, refuses a foreign Origin there too; a bad config is exit 2.
+#[test]
+fn the_binary_serves_on_loopback_and_refuses_bad_configs() {
+    use std::io::{BufRead, Read, Write};
+    use std::process::{Command, Stdio};
+    let bin = env!("CARGO_BIN_EXE_hpopt");
+    let bad = Command::new(bin)
+        .args(["serve", "configs/no_such_file.toml", "--port", "0"])
+        .current_dir(root())
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(err.contains("no_such_file.toml"), "{err}");
+
+    let tmp = tempfile::tempdir().unwrap();
+    let mut child = Command::new(bin)
+        .args(["serve", "configs/min_camber.toml", "--port", "0", "--out"])
+        .arg(tmp.path().join("out"))
+        .current_dir(root())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    std::io::BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    let url = line
+        .split_whitespace()
+        .find(|w| w.starts_with("http://127.0.0.1:"))
+        .unwrap_or_else(|| panic!("no address in {line:?}"))
+        .to_string();
+    let host = url
+        .trim_start_matches("http://")
+        .trim_end_matches('/')
+        .to_string();
+    let ask = |extra: &str| {
+        let mut s = std::net::TcpStream::connect(&host).unwrap();
+        write!(
+            s,
+            "GET /api/model HTTP/1.1\r\nHost: {host}\r\n{extra}Connection: close\r\n\r\n"
+        )
+        .unwrap();
+        let mut text = String::new();
+        s.read_to_string(&mut text).unwrap();
+        text
+    };
+    let ok = ask("");
+    assert!(ok.starts_with("HTTP/1.1 200"), "{ok}");
+    assert!(ok.contains("\"study\":\"min_camber\""));
+    let refused = ask("Origin: http://evil.example\r\n");
+    assert!(refused.starts_with("HTTP/1.1 403"), "{refused}");
+    let _ = child.kill();
+    let _ = child.wait();
+}

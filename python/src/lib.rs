@@ -153,27 +153,9 @@ fn metric_list(geo: &Geo, names: Option<Vec<String>>, all: Vec<Metric>) -> PyRes
                 .into(),
         ));
     }
-    let mut out = Vec::with_capacity(names.len());
-    for n in &names {
-        // The sweep's own columns (travel and rack included) by header or
-        // key, else the catalogue's names and aliases.
-        let m = match all.iter().find(|m| m.header() == n || m.key() == n) {
-            Some(m) => *m,
-            None => Metric::parse(n).map_err(|e| input(format!("metrics: {e}")))?,
-        };
-        if !m.available(geo) {
-            return Err(input(format!(
-                "metrics: `{}` is not available for this {}: {}",
-                m.header(),
-                geo.family().name(),
-                m.unavailable_reason()
-            )));
-        }
-        if !out.contains(&m) {
-            out.push(m);
-        }
-    }
-    Ok(out)
+    // The sweep's own columns (travel and rack included) by header or key,
+    // else the catalogue's names and aliases.
+    analysis::sweep::metrics_named(geo, &names, &all).map_err(|e| input(format!("metrics: {e}")))
 }
 
 /// An instance of a class of the Python package's `hpopt.results`.

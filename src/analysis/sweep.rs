@@ -168,6 +168,36 @@ pub fn sweep_columns(geo: &Geometry) -> Vec<Metric> {
         .collect()
 }
 
+/// The metrics `names` name, each once, in order: a column of `columns`
+/// by header or key (`camber_deg`, `camber`), else a catalogue name or
+/// alias. Refused (the message names the culprit): a name the catalogue
+/// does not know, a metric `geo` lacks (with why).
+pub fn metrics_named(
+    geo: &Geometry,
+    names: &[String],
+    columns: &[Metric],
+) -> Result<Vec<Metric>, String> {
+    let mut out = Vec::with_capacity(names.len());
+    for n in names {
+        let m = match columns.iter().find(|m| m.header() == n || m.key() == n) {
+            Some(m) => *m,
+            None => Metric::parse(n)?,
+        };
+        if !m.available(geo) {
+            return Err(format!(
+                "`{}` is not available for this {}: {}",
+                m.header(),
+                geo.family().name(),
+                m.unavailable_reason()
+            ));
+        }
+        if !out.contains(&m) {
+            out.push(m);
+        }
+    }
+    Ok(out)
+}
+
 /// The metrics a summary lists: camber, toe, roll centre, motion ratio when
 /// available, then the steering axis.
 pub const HEADLINE: [Metric; 8] = [

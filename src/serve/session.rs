@@ -293,27 +293,8 @@ impl Session {
             )));
         }
         let all = analysis::sweep::sweep_columns(g);
-        let mut out = Vec::with_capacity(names.len());
-        for n in names {
-            let m = match all.iter().find(|m| m.header() == n || m.key() == n) {
-                Some(m) => *m,
-                None => {
-                    Metric::parse(n).map_err(|e| RequestError::Input(format!("metrics: {e}")))?
-                }
-            };
-            if !all.contains(&m) {
-                return Err(RequestError::Input(format!(
-                    "metrics: `{}` is not in this {}'s bump sweep: {}",
-                    m.header(),
-                    g.family().name(),
-                    m.unavailable_reason()
-                )));
-            }
-            if !out.contains(&m) {
-                out.push(m);
-            }
-        }
-        Ok(out)
+        analysis::sweep::metrics_named(g, names, &all)
+            .map_err(|e| RequestError::Input(format!("metrics: {e}")))
     }
 
     /// The target's value and gradient at `geo`: the target study moved to
