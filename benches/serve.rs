@@ -17,6 +17,7 @@ fn request() -> EvaluateRequest {
         metrics: ["camber_deg", "toe_deg", "roll_centre_height_mm"]
             .map(String::from)
             .to_vec(),
+        rack: false,
     }
 }
 

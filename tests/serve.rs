@@ -71,6 +71,7 @@ fn evaluate_gives_the_library_sweep_of_the_moved_geometry_bit_for_bit() {
         .evaluate(&EvaluateRequest {
             points: points.clone(),
             metrics: vec!["camber_deg".into(), "toe".into()],
+            rack: false,
         })
         .unwrap();
     // The library's own sweep of the same moved geometry.
@@ -453,4 +454,55 @@ fn the_binary_serves_on_loopback_and_refuses_bad_configs() {
     assert!(refused.starts_with("HTTP/1.1 403"), "{refused}");
     let _ = child.kill();
     let _ = child.wait();
+}
+
+#[test]
+fn curves_against_rack_travel_are_the_librarys_steering_sweep() {
+    let s = session("configs/double_wishbone.toml", Path::new("/nonexistent"));
+    assert!(s.model().rack.is_some());
+    let e = s
+        .evaluate(&EvaluateRequest {
+            points: BTreeMap::new(),
+            metrics: vec!["toe_deg".into(), "caster".into()],
+            rack: true,
+        })
+        .unwrap();
+    let file = hpopt::load::geometry(&root().join("configs/double_wishbone.toml")).unwrap();
+    let rows = hpopt::analysis::sweep::steer_rows(&file, &file.rack.unwrap()).unwrap();
+    use hpopt::metrics::Metric;
+    let rack = e.rack.as_ref().unwrap();
+    let rc = e.rack_curves.as_ref().unwrap();
+    assert_eq!(rack.len(), rows.len());
+    for (i, r) in rows.iter().enumerate() {
+        assert_eq!(rack[i].to_bits(), r[Metric::Rack].to_bits());
+        assert_eq!(
+            rc["toe_deg"][i].to_bits(),
+            r[Metric::Toe].to_bits(),
+            "step {i}"
+        );
+        assert_eq!(
+            rc["caster_deg"][i].to_bits(),
+            r[Metric::Caster].to_bits(),
+            "step {i}"
+        );
+    }
+    // Toe moves with the rack: the curve is not flat.
+    let (lo, hi) = rc["toe_deg"]
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
+    assert!(
+        hi - lo > 1.0,
+        "toe over the rack travel spans {} deg",
+        hi - lo
+    );
+    // A file without a steering sweep says what to add.
+    let five = session("configs/five_link.toml", Path::new("/nonexistent"));
+    let err = five
+        .evaluate(&EvaluateRequest {
+            points: BTreeMap::new(),
+            metrics: vec!["toe_deg".into()],
+            rack: true,
+        })
+        .unwrap_err();
+    assert!(err.to_string().contains("[sweep] rack"), "{err}");
 }

@@ -68,6 +68,10 @@ pub struct EvaluateRequest {
     #[serde(default)]
     pub points: BTreeMap<String, [f64; 3]>,
     pub metrics: Vec<String>,
+    /// Also the curves against rack travel at design height (the file's
+    /// `[sweep] rack`; refused when it has none).
+    #[serde(default)]
+    pub rack: bool,
 }
 
 /// A point of the design with whether it can be dragged.
@@ -90,6 +94,8 @@ pub struct Model {
     pub metrics: Vec<&'static str>,
     pub shown: Vec<&'static str>,
     pub sweep: [f64; 3],
+    /// The file's steering sweep (min, max, steps), when it has one.
+    pub rack: Option<[f64; 3]>,
     pub target: String,
     /// The study's name, when a study was opened (Optimise needs one).
     pub study: Option<String>,
@@ -111,6 +117,12 @@ pub struct Target {
 pub struct Evaluated {
     pub travel: Vec<f64>,
     pub curves: BTreeMap<String, Vec<f64>>,
+    /// With `rack`: the rack travel of the steering sweep and each metric
+    /// against it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rack: Option<Vec<f64>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rack_curves: Option<BTreeMap<String, Vec<f64>>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub target: Option<Target>,
     pub wire: Vec<WireSegment>,
@@ -211,6 +223,7 @@ impl Session {
             .evaluate(&EvaluateRequest {
                 points: BTreeMap::new(),
                 metrics: vec!["camber_deg".into()],
+                rack: session.base.rack.is_some(),
             })
             .map_err(|e| crate::Error::Usage(format!("{}: {e}", config.display())))?;
         Ok(session)
@@ -253,6 +266,7 @@ impl Session {
                 .collect(),
             metrics,
             sweep: [s.min, s.max, s.steps as f64],
+            rack: self.base.rack.map(|r| [r.min, r.max, r.steps as f64]),
             target: self.target_name.clone(),
             study: self.study.as_ref().map(|s| s.study.name.clone()),
             out: self.out.display().to_string(),
@@ -355,10 +369,31 @@ impl Session {
                 curves.insert(m.header().to_string(), rows.iter().map(|r| r[*m]).collect());
             }
         }
+        let (rack, rack_curves) = match (r.rack, self.base.rack) {
+            (false, _) => (None, None),
+            (true, None) => {
+                return Err(RequestError::Input(format!(
+                    "rack: {} has no steering sweep; add `[sweep] rack = [min, max]` to plot against rack travel",
+                    self.config.display()
+                )))
+            }
+            (true, Some(spec)) => {
+                let rows = analysis::sweep::steer_rows(&file, &spec).map_err(unsolvable)?;
+                let mut c = BTreeMap::new();
+                for m in &metrics {
+                    if *m != Metric::Travel {
+                        c.insert(m.header().to_string(), rows.iter().map(|r| r[*m]).collect());
+                    }
+                }
+                (Some(rows.iter().map(|r| r[Metric::Rack]).collect()), Some(c))
+            }
+        };
         let posed = Posed::design("current", &geo).map_err(unsolvable)?;
         let e = Evaluated {
             travel: rows.iter().map(|r| r[Metric::Travel]).collect(),
             curves,
+            rack,
+            rack_curves,
             target: None,
             wire: wireframe(&posed),
             points: point_map(&geo),
