@@ -17,6 +17,7 @@ fn request() -> EvaluateRequest {
         metrics: ["camber_deg", "toe_deg", "roll_centre_height_mm"]
             .map(String::from)
             .to_vec(),
+        target: 0,
         rack: false,
     }
 }
@@ -38,7 +39,7 @@ fn bench(c: &mut Criterion) {
     let g = s.moved(&r.points).unwrap();
     c.bench_function(
         "serve_target_gradient_min_camber_41_steps_12_variables",
-        |b| b.iter(|| s.target(black_box(&g)).unwrap()),
+        |b| b.iter(|| s.target(black_box(&g), 0).unwrap()),
     );
     let five = Session::open(
         &root.join("configs/five_link.toml"),

@@ -71,6 +71,7 @@ fn evaluate_gives_the_library_sweep_of_the_moved_geometry_bit_for_bit() {
         .evaluate(&EvaluateRequest {
             points: points.clone(),
             metrics: vec!["camber_deg".into(), "toe".into()],
+            target: 0,
             rack: false,
         })
         .unwrap();
@@ -132,7 +133,7 @@ fn the_target_gradient_is_its_finite_difference() {
     // truncation and rounding at this step).
     let s = session("configs/min_camber.toml", Path::new("/nonexistent"));
     let base = s.moved(&moved_a5(2.0)).unwrap();
-    let t = s.target(&base).unwrap();
+    let t = s.target(&base, 0).unwrap();
     assert!(t.name.contains("min_camber"), "{}", t.name);
     let h = 1e-4;
     let mut checked = 0;
@@ -148,7 +149,7 @@ fn the_target_gradient_is_its_finite_difference() {
                 let mut xyz = [v.x, v.y, v.z];
                 xyz[axis] += d;
                 p.insert(name.clone(), xyz);
-                s.target(&s.moved(&p).unwrap()).unwrap().value
+                s.target(&s.moved(&p).unwrap(), 0).unwrap().value
             };
             let fd = (at(h) - at(-h)) / (2.0 * h);
             assert!(
@@ -162,10 +163,21 @@ fn the_target_gradient_is_its_finite_difference() {
     // A geometry's target: camber RMS over its own sweep, every movable
     // coordinate (the five-link's 30 joint coordinates and the spring's).
     let g = session("configs/five_link.toml", Path::new("/nonexistent"));
-    let t = g.target(&g.base().geometry).unwrap();
+    let t = g.target(&g.base().geometry, 0).unwrap();
     assert!(t.name.starts_with("camber RMS"));
     assert_eq!(t.gradient.len(), 12);
     assert!(t.gradient["A5"][2] != 0.0);
+    // A study offers both: its objective first, then the geometry's camber
+    // RMS — the very numbers the geometry alone gives.
+    assert_eq!(s.model().targets.len(), 2);
+    let t1 = s.target(&s.base().geometry, 1).unwrap();
+    assert_eq!(t1.value.to_bits(), t.value.to_bits());
+    assert_eq!(t1.gradient, t.gradient);
+    let err = s.target(&base, 2).unwrap_err().to_string();
+    assert!(
+        err.contains("target: 2 is not a target") && err.contains("1 = camber RMS"),
+        "{err}"
+    );
 }
 
 #[tokio::test]
@@ -464,6 +476,7 @@ fn curves_against_rack_travel_are_the_librarys_steering_sweep() {
         .evaluate(&EvaluateRequest {
             points: BTreeMap::new(),
             metrics: vec!["toe_deg".into(), "caster".into()],
+            target: 0,
             rack: true,
         })
         .unwrap();
@@ -501,6 +514,7 @@ fn curves_against_rack_travel_are_the_librarys_steering_sweep() {
         .evaluate(&EvaluateRequest {
             points: BTreeMap::new(),
             metrics: vec!["toe_deg".into()],
+            target: 0,
             rack: true,
         })
         .unwrap_err();

@@ -183,6 +183,7 @@ async fn socket_session(app: Shared, mut socket: WebSocket) {
             }
         };
         let a = app.clone();
+        let k = r.target;
         let (answer, geo) = match off(move || a.session.curves(&r)).await {
             Ok((e, geo)) => (serde_json::json!({ "id": id, "ok": e }), Some(geo)),
             Err(e) => (refusal(Some(id), &e), None),
@@ -196,7 +197,7 @@ async fn socket_session(app: Shared, mut socket: WebSocket) {
         }
         let Some(geo) = geo else { continue };
         let a = app.clone();
-        let answer = match off(move || a.session.target(&geo)).await {
+        let answer = match off(move || a.session.target(&geo, k)).await {
             Ok(t) => serde_json::json!({ "id": id, "target": t }),
             Err(e) => refusal(Some(id), &e),
         };

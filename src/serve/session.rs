@@ -46,9 +46,11 @@ pub struct Session {
     config: PathBuf,
     base: GeometryFile,
     study: Option<StudyFile>,
-    /// The study whose objective the gradient arrows show, on the baseline.
-    target: Study,
-    target_name: String,
+    /// The targets the gradient arrows may show (name, the study whose
+    /// objective it is, on the baseline): a study's objective first, then
+    /// camber RMS over the geometry file's sweep with every movable
+    /// coordinate a variable.
+    targets: Vec<(String, Study)>,
     out: PathBuf,
     inputs: Vec<PathBuf>,
 }
@@ -68,6 +70,9 @@ pub struct EvaluateRequest {
     #[serde(default)]
     pub points: BTreeMap<String, [f64; 3]>,
     pub metrics: Vec<String>,
+    /// Which of [`Model::targets`] the gradient is of (default the first).
+    #[serde(default)]
+    pub target: usize,
     /// Also the curves against rack travel at design height (the file's
     /// `[sweep] rack`; refused when it has none).
     #[serde(default)]
@@ -96,7 +101,8 @@ pub struct Model {
     pub sweep: [f64; 3],
     /// The file's steering sweep (min, max, steps), when it has one.
     pub rack: Option<[f64; 3]>,
-    pub target: String,
+    /// The targets the page may choose (the first is the default).
+    pub targets: Vec<String>,
     /// The study's name, when a study was opened (Optimise needs one).
     pub study: Option<String>,
     pub out: String,
@@ -190,31 +196,27 @@ impl Session {
                 base.sweep.steps
             )));
         }
-        let (target, target_name) = match &study {
-            Some(sf) => {
-                let (m, measure) = &sf.study.objective.written;
-                (
-                    sf.study.clone(),
-                    format!("{} ({m} {measure})", sf.study.name),
-                )
-            }
-            None => {
-                let mut s = analysis::relocation_study(&base)?;
-                let g = &s.geometry;
-                s.variables = g
-                    .movable_coordinates()
-                    .into_iter()
-                    .map(|c| Variable::relative(g, c, -10.0, 10.0))
-                    .collect();
-                (s, CAMBER_RMS.to_string())
-            }
-        };
+        let mut targets = Vec::with_capacity(2);
+        if let Some(sf) = &study {
+            let (m, measure) = &sf.study.objective.written;
+            targets.push((
+                format!("{} ({m} {measure})", sf.study.name),
+                sf.study.clone(),
+            ));
+        }
+        let mut s = analysis::relocation_study(&base)?;
+        let g = &s.geometry;
+        s.variables = g
+            .movable_coordinates()
+            .into_iter()
+            .map(|c| Variable::relative(g, c, -10.0, 10.0))
+            .collect();
+        targets.push((CAMBER_RMS.to_string(), s));
         let session = Session {
             config: config.to_path_buf(),
             base,
             study,
-            target,
-            target_name,
+            targets,
             out: out.to_path_buf(),
             inputs,
         };
@@ -223,6 +225,7 @@ impl Session {
             .evaluate(&EvaluateRequest {
                 points: BTreeMap::new(),
                 metrics: vec!["camber_deg".into()],
+                target: 0,
                 rack: session.base.rack.is_some(),
             })
             .map_err(|e| crate::Error::Usage(format!("{}: {e}", config.display())))?;
@@ -267,7 +270,7 @@ impl Session {
             metrics,
             sweep: [s.min, s.max, s.steps as f64],
             rack: self.base.rack.map(|r| [r.min, r.max, r.steps as f64]),
-            target: self.target_name.clone(),
+            targets: self.targets.iter().map(|t| t.0.clone()).collect(),
             study: self.study.as_ref().map(|s| s.study.name.clone()),
             out: self.out.display().to_string(),
         }
@@ -311,10 +314,22 @@ impl Session {
             .map_err(|e| RequestError::Input(format!("metrics: {e}")))
     }
 
-    /// The target's value and gradient at `geo`: the target study moved to
-    /// `geo` (each variable's baseline and bounds shifted with it).
-    pub fn target(&self, geo: &Geometry) -> Result<Target, RequestError> {
-        let mut study = self.target.clone();
+    /// Target `k`'s value and gradient at `geo`: its study moved to `geo`
+    /// (each variable's baseline and bounds shifted with it).
+    pub fn target(&self, geo: &Geometry, k: usize) -> Result<Target, RequestError> {
+        let (name, base) = self.targets.get(k).ok_or_else(|| {
+            let names: Vec<String> = self
+                .targets
+                .iter()
+                .enumerate()
+                .map(|(i, t)| format!("{i} = {}", t.0))
+                .collect();
+            RequestError::Input(format!(
+                "target: {k} is not a target; expected {}",
+                names.join(", ")
+            ))
+        })?;
+        let mut study = base.clone();
         study.geometry = geo.clone();
         for v in &mut study.variables {
             let d = geo.coordinate(v.coordinate) - v.baseline;
@@ -335,7 +350,7 @@ impl Session {
             e[v.coordinate.axis.index()] = *g;
         }
         Ok(Target {
-            name: self.target_name.clone(),
+            name: name.clone(),
             value: value.value,
             gradient,
         })
@@ -345,13 +360,17 @@ impl Session {
     /// and its gradient there, and the mechanism drawn at design.
     pub fn evaluate(&self, r: &EvaluateRequest) -> Result<Evaluated, RequestError> {
         let (mut e, geo) = self.curves(r)?;
-        e.target = Some(self.target(&geo)?);
+        e.target = Some(self.target(&geo, r.target)?);
         Ok(e)
     }
 
     /// As [`Session::evaluate`] without the target (`None`), and the moved
     /// geometry to compute it on.
     pub fn curves(&self, r: &EvaluateRequest) -> Result<(Evaluated, Geometry), RequestError> {
+        if r.target >= self.targets.len() {
+            // Refused before any work (the target is computed after).
+            self.target(&self.base.geometry, r.target)?;
+        }
         let mut metrics = self.metrics(&r.metrics)?;
         let geo = self.moved(&r.points)?;
         if !metrics.contains(&Metric::Travel) {

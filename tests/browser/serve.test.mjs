@@ -138,6 +138,17 @@ test("drag A5 up 5 mm: the page's camber curve is the library's sweep of the mov
   // The saved geometry's A5 is the dragged one.
   assert.match(readFileSync(saved, "utf8"), new RegExp(`A5[^\\n]*${a5[2]}`));
 
+  // The other target: camber RMS over the geometry's sweep, as `hpopt
+  // relocate` of the five-link evaluates the same move.
+  await page.selectOption("#targetChoice", "1");
+  await page.waitForFunction(() => window.hpopt.current.target && window.hpopt.current.target.name.startsWith("camber RMS"));
+  const rms = await page.textContent("#targetValue");
+  const relocated = join(TMP, "relocated");
+  execFileSync(CLI, ["relocate", "configs/five_link.toml", "--move", `A5.z=+${a5[2] - z0}`, "--out", relocated], { cwd: ROOT });
+  const rs = JSON.parse(readFileSync(join(relocated, "summary.json"), "utf8"));
+  const cand = rs.objective.relocated ?? rs.objective.optimum;
+  assert.equal(rms, cand.toFixed(DIGITS), "camber RMS of the moved five-link");
+
   // Latency: pointer event to redrawn curves, every update of the drag.
   const lat = await page.evaluate(() => window.hpopt.latencies);
   assert.ok(lat.length >= 5, `the drag redrew ${lat.length} times`);
