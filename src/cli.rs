@@ -249,8 +249,8 @@ pub enum Command {
     /// in any format hpopt reads. The page draws the front, side and top
     /// views with the hard points as handles, plots chosen metrics against
     /// travel (the baseline as a ghost), shows at each movable point the
-    /// direction that lowers the target (the study's objective, or camber
-    /// RMS for a geometry), runs the study's optimisation from the current
+    /// direction that lowers the target (chosen on the page: the study's
+    /// objective, or camber RMS over the sweep), runs the study's optimisation from the current
     /// design, and saves the design to DIR/geometry.toml (and the study on
     /// it to DIR/study.toml). Ctrl-C stops the server.
     Serve {

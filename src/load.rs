@@ -356,6 +356,19 @@ pub fn study_or_geometry(path: &Path) -> Result<StudyOrGeometry, LoadError> {
     }
 }
 
+/// As [`study_or_geometry`], with every file reading it read (the inputs
+/// no output may replace): a study's [`StudyFile::inputs`], else the file.
+pub fn study_or_geometry_and_inputs(
+    path: &Path,
+) -> Result<(StudyOrGeometry, Vec<PathBuf>), LoadError> {
+    let found = study_or_geometry(path)?;
+    let inputs = match &found {
+        StudyOrGeometry::Study(sf) => sf.inputs(),
+        StudyOrGeometry::Geometry(_) => vec![path.to_path_buf()],
+    };
+    Ok((found, inputs))
+}
+
 /// A bound-study file and the study it repeats (whose geometry may be foreign).
 pub fn bound_study(path: &Path) -> Result<BoundStudyFile, LoadError> {
     match kind(path)? {

@@ -179,15 +179,10 @@ impl Session {
     /// Opens `config` (a geometry or study file of any format hpopt reads);
     /// saved designs go to `out`.
     pub fn open(config: &Path, out: &Path) -> Result<Session, crate::Error> {
-        let (base, study, inputs) = match load::study_or_geometry(config)? {
-            StudyOrGeometry::Study(sf) => {
-                let inputs = sf.inputs();
-                (sf.geometry_file.clone(), Some(*sf), inputs)
-            }
-            StudyOrGeometry::Geometry(g) => {
-                let (_, inputs) = load::geometry_and_inputs(config)?;
-                (*g, None, inputs)
-            }
+        let (found, inputs) = load::study_or_geometry_and_inputs(config)?;
+        let (base, study) = match found {
+            StudyOrGeometry::Study(sf) => (sf.geometry_file.clone(), Some(*sf)),
+            StudyOrGeometry::Geometry(g) => (*g, None),
         };
         if base.sweep.steps > MAX_PAGE_STEPS {
             return Err(crate::Error::Usage(format!(
@@ -314,10 +309,9 @@ impl Session {
             .map_err(|e| RequestError::Input(format!("metrics: {e}")))
     }
 
-    /// Target `k`'s value and gradient at `geo`: its study moved to `geo`
-    /// (each variable's baseline and bounds shifted with it).
-    pub fn target(&self, geo: &Geometry, k: usize) -> Result<Target, RequestError> {
-        let (name, base) = self.targets.get(k).ok_or_else(|| {
+    /// Target `k` (its name and study), or the refusal naming the targets.
+    fn target_study(&self, k: usize) -> Result<&(String, Study), RequestError> {
+        self.targets.get(k).ok_or_else(|| {
             let names: Vec<String> = self
                 .targets
                 .iter()
@@ -328,7 +322,13 @@ impl Session {
                 "target: {k} is not a target; expected {}",
                 names.join(", ")
             ))
-        })?;
+        })
+    }
+
+    /// Target `k`'s value and gradient at `geo`: its study moved to `geo`
+    /// (each variable's baseline and bounds shifted with it).
+    pub fn target(&self, geo: &Geometry, k: usize) -> Result<Target, RequestError> {
+        let (name, base) = self.target_study(k)?;
         let mut study = base.clone();
         study.geometry = geo.clone();
         for v in &mut study.variables {
@@ -367,10 +367,8 @@ impl Session {
     /// As [`Session::evaluate`] without the target (`None`), and the moved
     /// geometry to compute it on.
     pub fn curves(&self, r: &EvaluateRequest) -> Result<(Evaluated, Geometry), RequestError> {
-        if r.target >= self.targets.len() {
-            // Refused before any work (the target is computed after).
-            self.target(&self.base.geometry, r.target)?;
-        }
+        // Refused before any work (the target is computed after).
+        self.target_study(r.target)?;
         let mut metrics = self.metrics(&r.metrics)?;
         let geo = self.moved(&r.points)?;
         if !metrics.contains(&Metric::Travel) {
