@@ -197,6 +197,30 @@ async fn the_page_and_the_model_are_served() {
     assert_eq!(m["study"], "min_camber");
     assert_eq!(m["points"].as_array().unwrap().len(), 12);
     assert_eq!(m["sweep"], serde_json::json!([-100.0, 100.0, 201.0]));
+    // The five-link is in the Adams frame (x rearward, y right): its front
+    // view (y across, z up) is seen from behind, its side view from the left.
+    assert_eq!(m["frame"], "adams");
+    assert_eq!(
+        m["viewpoints"],
+        serde_json::json!([
+            "from behind, looking forward",
+            "from the left, front to the left",
+            "from above"
+        ])
+    );
+    // In ISO 8855 (x forward, y left) the same views are seen from ahead
+    // and from the right.
+    let (_, body) = send("configs/double_wishbone.toml", out, get("/api/model")).await;
+    let m: serde_json::Value = serde_json::from_str(&body).unwrap();
+    assert_eq!(m["frame"], "iso8855");
+    assert_eq!(
+        m["viewpoints"],
+        serde_json::json!([
+            "from ahead, looking rearward",
+            "from the right, front to the right",
+            "from above"
+        ])
+    );
 }
 
 #[tokio::test]

@@ -105,6 +105,12 @@ pub fn wireframe(posed: &Posed) -> Vec<WireSegment> {
         .collect()
 }
 
+/// Where the front (y across, z up), side (x, z) and top (x, y) views are
+/// seen from in `frame`, as the reports' view titles say it.
+pub fn viewpoints(frame: crate::conventions::Frame) -> [&'static str; 3] {
+    [View::Front, View::Side, View::Top].map(|v| v.seen_from(frame))
+}
+
 /// A segment in 3-D, with its style.
 struct Seg {
     a: Vector3<f64>,
@@ -371,20 +377,25 @@ impl View {
             View::Top => Vector2::new(p.x, p.y),
         }
     }
-    /// The view's title with where it is seen from: the picture's
-    /// horizontal axis is the frame's y (front), x (side) or x (top), so
-    /// the viewpoint follows from the frame's forward and left.
+    /// The view's title with where it is seen from.
     fn title(self, frame: crate::conventions::Frame) -> String {
+        let name = match self {
+            View::Front => "Front",
+            View::Side => "Side",
+            View::Top => "Top",
+        };
+        format!("{name} view (design), {}", self.seen_from(frame))
+    }
+    /// Where the view is seen from: the picture's horizontal axis is the
+    /// frame's y (front), x (side) or x (top), up is z (front, side) or y
+    /// (top), so the viewpoint follows from the frame's forward and left.
+    fn seen_from(self, frame: crate::conventions::Frame) -> &'static str {
         match self {
-            View::Front if frame.left().y > 0.0 => {
-                "Front view (design), from ahead, looking rearward".into()
-            }
-            View::Front => "Front view (design), from behind, looking forward".into(),
-            View::Side if frame.forward().x > 0.0 => {
-                "Side view (design), from the right, front to the right".into()
-            }
-            View::Side => "Side view (design), from the left, front to the left".into(),
-            View::Top => "Top view (design), from above".into(),
+            View::Front if frame.left().y > 0.0 => "from ahead, looking rearward",
+            View::Front => "from behind, looking forward",
+            View::Side if frame.forward().x > 0.0 => "from the right, front to the right",
+            View::Side => "from the left, front to the left",
+            View::Top => "from above",
         }
     }
     fn file(self) -> &'static str {

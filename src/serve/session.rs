@@ -14,7 +14,7 @@ use crate::geometry::{Axis, Coordinate, Geometry, PointId};
 use crate::load::{self, StudyOrGeometry};
 use crate::metrics::{Groups, Metric};
 use crate::optimise::{evaluate_baseline, Observer, Study, Variable};
-use crate::report::drawing::{wireframe, WireSegment};
+use crate::report::drawing::{viewpoints, wireframe, WireSegment};
 
 /// Most metrics one request may ask for.
 pub const MAX_METRICS: usize = 64;
@@ -94,6 +94,8 @@ pub struct Model {
     pub name: String,
     pub family: &'static str,
     pub frame: String,
+    /// Where the front, side and top views are seen from in that frame.
+    pub viewpoints: [&'static str; 3],
     pub points: Vec<PointInfo>,
     /// Every metric the bump sweep has, by catalogue name.
     pub metrics: Vec<&'static str>,
@@ -244,6 +246,7 @@ impl Session {
             name: g.name().to_string(),
             family: g.family().name(),
             frame: format!("{:?}", g.frame()).to_lowercase(),
+            viewpoints: viewpoints(g.frame()),
             points: g
                 .points()
                 .iter()

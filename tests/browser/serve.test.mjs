@@ -83,6 +83,8 @@ test("drag A5 up 5 mm: the page's camber curve is the library's sweep of the mov
   const url = await serve("configs/min_camber.toml", out);
   const { page, errors } = await open(url);
   assert.match(await page.textContent("#title"), /five-link/);
+  // The five-link is in the Adams frame (x rearward): its front view is seen from behind.
+  assert.match(await page.textContent("figure:has(#view-front) figcaption"), /Front view, from behind, looking forward/);
   // Every movable point is a handle in each of the three views.
   const movable = await page.evaluate(() => window.hpopt.model.points.filter(p => p.movable).length);
   assert.equal(movable, 12);
