@@ -70,9 +70,8 @@ fn py_err(e: impl Into<hpopt::Error>) -> PyErr {
 
 /// Runs `f` on a thread of its own with the GIL released, looking for a
 /// Ctrl-C (Python's signal handlers) every 50 ms. On one, `stop` is set
-/// (a tolerance run stops at its next block of samples) and
-/// KeyboardInterrupt is raised at once; an optimisation runs on to its
-/// end in the background and its result is dropped.
+/// (a tolerance run stops at its next block of samples, an optimisation
+/// before its next iteration) and KeyboardInterrupt is raised at once.
 fn interruptible<T: Send + 'static>(
     py: Python<'_>,
     f: impl FnOnce(&AtomicBool) -> Result<T, hpopt::Error> + Send + 'static,
@@ -857,12 +856,13 @@ fn run<'py>(py: Python<'py>, study: &Bound<'py, PyAny>) -> PyResult<Bound<'py, P
             ))
         })?),
     };
-    let (r, summary) = interruptible(py, move |_| {
+    let (r, summary) = interruptible(py, move |stop| {
         let sf = match given {
             Ok(sf) => sf,
             Err(path) => hpopt::load::study(&path)?,
         };
-        let r = analysis::run(&sf, &mut ())?;
+        // A Ctrl-C sets `stop`; the solver ends before its next iteration.
+        let r = analysis::run(&sf, &mut { stop })?;
         let files = r.data_files()?;
         let summary = file_text(&files, "summary.json")?;
         Ok(((sf, r), summary))

@@ -178,6 +178,9 @@ pub fn kc_study(
     let path = &inputs.file.path;
     let run = optimise_kc(study, observer)
         .map_err(|e| AnalysisError::Input(format!("{}: {e}", path.display())))?;
+    if run.result.status == crate::optimise::Status::Interrupted {
+        return Err(AnalysisError::Interrupted);
+    }
     let (b, o) = (&run.baseline, &run.optimum);
     let r = &run.result;
     let np = study.points();

@@ -115,11 +115,16 @@ fn add_axle_side_effects(
     Ok(())
 }
 
-/// Optimises a study file's study, shown to `observer` as it runs.
+/// Optimises a study file's study, shown to `observer` as it runs; when
+/// the observer stops it ([`Observer::stopped`]),
+/// [`AnalysisError::Interrupted`] (no Pareto front is begun).
 pub fn run(sf: &StudyFile, observer: &mut dyn Observer) -> Result<RunResult, AnalysisError> {
     let study = &sf.study;
     let path = &sf.path;
     let run = optimise_observed(study, observer).map_err(optimise_error(path))?;
+    if run.result.status == crate::optimise::Status::Interrupted || observer.stopped() {
+        return Err(AnalysisError::Interrupted);
+    }
     let mut outcome = run.outcome(study);
     add_axle_side_effects(
         &mut outcome,

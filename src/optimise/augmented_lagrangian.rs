@@ -47,6 +47,9 @@ impl<P: Problem> BoxProblem for AlProblem<'_, P> {
     fn upper(&self) -> &[f64] {
         &self.upper
     }
+    fn stopped(&self) -> bool {
+        self.problem.stopped()
+    }
     fn value_gradient(&self, x: &DVector<f64>) -> Result<(f64, DVector<f64>), String> {
         self.evaluations.set(self.evaluations.get() + 1);
         let e = self.problem.evaluate(x.as_slice()).map_err(|e| {
@@ -67,6 +70,9 @@ impl<P: Problem> BoxProblem for AlProblem<'_, P> {
         Ok((value, grad))
     }
 }
+
+/// Why a run ended when its caller stopped it.
+const STOPPED: &str = "stopped by the caller";
 
 /// Runs the method from `x0` (projected onto the box) with starting
 /// inequality multipliers `lambda0` (zero when `None`). `Err` only when the
@@ -98,6 +104,11 @@ pub fn solve<P: Problem>(
     let mut outer = 0;
     let mut solver = ProjectedLbfgs::new(settings.kkt_tolerance);
     while outer < settings.max_outer_iterations.max(1) {
+        if problem.stopped() {
+            log.push(format!("outer iteration {}: {STOPPED}", outer + 1));
+            status = Status::Interrupted;
+            break;
+        }
         outer += 1;
         let inner_tol = if ineqs.is_empty() {
             settings.kkt_tolerance
@@ -122,7 +133,11 @@ pub fn solve<P: Problem>(
                 log.push(format!(
                     "outer iteration {outer}: the inner solver stopped: {e}"
                 ));
-                status = Status::Stalled;
+                status = if problem.stopped() {
+                    Status::Interrupted
+                } else {
+                    Status::Stalled
+                };
                 break;
             }
         };
@@ -131,6 +146,12 @@ pub fn solve<P: Problem>(
         solver = res.solver;
         let reason = res.state.get_termination_reason().cloned();
         x = res.state.get_param().cloned().unwrap_or(x);
+        if problem.stopped() {
+            // The last evaluated outer point is reported.
+            log.push(format!("outer iteration {outer}: {STOPPED}"));
+            status = Status::Interrupted;
+            break;
+        }
         evaluations.set(evaluations.get() + 1);
         let e = match problem.evaluate(x.as_slice()) {
             Ok(e) => e,

@@ -573,7 +573,12 @@ pub fn optimise_kc(study: &KcStudy, observer: &mut dyn Observer) -> Result<KcRun
     let method = study.method();
     let result = match method {
         SolverMethod::Qp => super::sqp::solve(&p, &x0, &study.solver, observer),
-        _ => super::augmented_lagrangian::solve(&p, &x0, None, &study.solver),
+        _ => super::augmented_lagrangian::solve(
+            &super::Watched::new(&p, observer),
+            &x0,
+            None,
+            &study.solver,
+        ),
     }
     .map_err(|e| KcStudyError::Baseline(format!("the baseline: {e}")))?;
     let optimum = p

@@ -22,6 +22,11 @@ pub trait BoxProblem {
     fn upper(&self) -> &[f64];
     /// f(x) and ∇f(x), or why x is rejected.
     fn value_gradient(&self, x: &DVector<f64>) -> Result<(f64, DVector<f64>), String>;
+    /// Whether the caller asked the run to stop: the solver ends before its
+    /// next iteration.
+    fn stopped(&self) -> bool {
+        false
+    }
 }
 
 pub type LbfgsState = IterState<DVector<f64>, DVector<f64>, (), (), (), f64>;
@@ -160,6 +165,18 @@ impl<O: BoxProblem> Solver<O, LbfgsState> for ProjectedLbfgs {
             .take_gradient()
             .ok_or_else(|| argmin::core::Error::msg("no gradient"))?;
         let f = state.get_cost();
+        if problem.problem("stopped", |o| Ok(o.stopped()))? {
+            return Ok((
+                state
+                    .param(x)
+                    .cost(f)
+                    .gradient(g)
+                    .terminate_with(TerminationReason::SolverExit(
+                        "stopped by the caller".into(),
+                    )),
+                None,
+            ));
+        }
         if projected_gradient_norm(&x, &g, &l, &u) <= self.tolerance {
             return Ok((
                 state

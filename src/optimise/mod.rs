@@ -111,14 +111,7 @@ pub fn optimise_from(
     let method = study.method();
     let result = match method {
         SolverMethod::Qp => sqp::solve(p, x0, &study.solver, observer),
-        _ => {
-            let watched = Watched {
-                inner: p,
-                observer: std::cell::RefCell::new(observer),
-                best: std::cell::Cell::new(f64::INFINITY),
-            };
-            augmented_lagrangian::solve(&watched, x0, None, &study.solver)
-        }
+        _ => augmented_lagrangian::solve(&Watched::new(p, observer), x0, None, &study.solver),
     }
     .map_err(OptimiseError::Baseline)?;
     let optimum = p
@@ -135,11 +128,23 @@ pub fn optimise_from(
 /// A problem whose evaluations are shown to an observer: each evaluated
 /// point that lowers the objective below every earlier one is an iterate
 /// ([`Observer::iterate`]) of the augmented-Lagrangian L-BFGS path, which
-/// has no iterate hook of its own. The numbers are the inner problem's.
+/// has no iterate hook of its own, and the observer's
+/// [`Observer::stopped`] is the problem's. The numbers are the inner
+/// problem's.
 struct Watched<'a, 'o, P: Problem> {
     inner: &'a P,
     observer: std::cell::RefCell<&'o mut dyn Observer>,
     best: std::cell::Cell<f64>,
+}
+
+impl<'a, 'o, P: Problem> Watched<'a, 'o, P> {
+    fn new(inner: &'a P, observer: &'o mut dyn Observer) -> Self {
+        Watched {
+            inner,
+            observer: std::cell::RefCell::new(observer),
+            best: std::cell::Cell::new(f64::INFINITY),
+        }
+    }
 }
 
 impl<P: Problem> Problem for Watched<'_, '_, P> {
@@ -164,5 +169,8 @@ impl<P: Problem> Problem for Watched<'_, '_, P> {
     }
     fn is_smooth(&self, eval: &Evaluation) -> bool {
         self.inner.is_smooth(eval)
+    }
+    fn stopped(&self) -> bool {
+        self.observer.borrow().stopped()
     }
 }

@@ -25,10 +25,30 @@ pub trait Observer {
     fn qp(&mut self, _dump: QpDump) {}
     /// An accepted iterate: the variables and the objective there.
     fn iterate(&mut self, _x: &[f64], _objective: f64) {}
+    /// Whether the run should stop now (a caller's Ctrl-C): the solvers
+    /// look before every iteration and every evaluation of the L-BFGS
+    /// path, and end with [`crate::optimise::Status::Interrupted`].
+    fn stopped(&self) -> bool {
+        false
+    }
 }
 
 /// Watches nothing.
 impl Observer for () {}
+
+/// Watches nothing; stops once its flag is set (from another thread).
+impl Observer for std::sync::atomic::AtomicBool {
+    fn stopped(&self) -> bool {
+        self.load(std::sync::atomic::Ordering::Relaxed)
+    }
+}
+
+/// As the flag itself, for a flag shared with the thread that sets it.
+impl Observer for &std::sync::atomic::AtomicBool {
+    fn stopped(&self) -> bool {
+        self.load(std::sync::atomic::Ordering::Relaxed)
+    }
+}
 
 /// Keeps every QP (for writing them out afterwards).
 #[derive(Debug, Default)]

@@ -103,6 +103,12 @@ pub trait Problem {
             .join(", ")
     }
 
+    /// Whether the caller asked the run to stop (see
+    /// [`crate::optimise::Observer::stopped`]).
+    fn stopped(&self) -> bool {
+        false
+    }
+
     /// The number of variables.
     fn dimension(&self) -> usize {
         self.bounds().0.len()

@@ -19,6 +19,9 @@ pub enum Status {
     Stalled,
     /// The QP solver refused or failed on a step it could not recover from.
     NumericalFailure,
+    /// The caller asked the run to stop ([`crate::optimise::Observer::stopped`],
+    /// a Ctrl-C from Python) before it ended on its own.
+    Interrupted,
 }
 
 impl Status {
@@ -30,6 +33,7 @@ impl Status {
             Status::Infeasible => "infeasible",
             Status::Stalled => "stalled",
             Status::NumericalFailure => "numerical_failure",
+            Status::Interrupted => "interrupted",
         }
     }
 
@@ -51,6 +55,7 @@ impl Status {
             Status::Infeasible => "no point meets the constraints to tolerance; the least-violating point found is reported",
             Status::Stalled => "no further progress was possible short of the tolerances (the model is no better than the solves' rounding); the best point found is reported",
             Status::NumericalFailure => "the QP solver failed on a step; the best point found is reported",
+            Status::Interrupted => "the run was stopped by its caller before it ended; the best point found so far is reported",
         }
     }
 }

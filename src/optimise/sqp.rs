@@ -562,6 +562,7 @@ impl<P: Problem> Sqp<'_, P> {
                 }
                 self.x = a.x;
                 self.e = a.e;
+                self.observer.iterate(&self.x, self.e.objective.value);
                 if self.calm >= STATIONARY_ITERATIONS {
                     self.converged_by = Some(Convergence::Stationary);
                     return Some(Status::Converged);
@@ -631,6 +632,14 @@ pub fn solve<P: Problem>(
     };
     let mut status = Status::Unsolved;
     while m.iterations < settings.max_iterations {
+        if m.observer.stopped() {
+            m.log.push(format!(
+                "iteration {}: stopped by the caller",
+                m.iterations + 1
+            ));
+            status = Status::Interrupted;
+            break;
+        }
         m.iterations += 1;
         if let Some(s) = m.iterate() {
             status = s;
@@ -661,8 +670,10 @@ pub fn solve<P: Problem>(
             return Ok(polished);
         }
     }
-    if !matches!(status, Status::Converged | Status::MaxIterations)
-        && viol > settings.feasibility_tolerance
+    if !matches!(
+        status,
+        Status::Converged | Status::MaxIterations | Status::Interrupted
+    ) && viol > settings.feasibility_tolerance
     {
         status = Status::Infeasible;
     }
