@@ -482,6 +482,12 @@ fn malformed_files_are_refused_with_the_line_and_what_was_expected() {
             format!("line {}: unit `furlong`: expected", line_of(&csv, "lca_front")),
         ),
         (
+            "m.csv",
+            "name,x,y,z\nXX,0,0,0\n".into(),
+            vec!["--radius", "310"],
+            "cannot tell the layout from the point names (no top mount, no upper arm, no arm_inner/arm_outer, no A1…B5); give --family: double_wishbone, macpherson".into(),
+        ),
+        (
             "m.json",
             json.replacen("\"Template\": \"MacPhersonStrut\",", "\"Template\": \"MacPhersonStrut\"", 1),
             vec!["--radius", "300"],

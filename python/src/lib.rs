@@ -110,6 +110,18 @@ fn interruptible<T: Send + 'static>(
     }
 }
 
+/// Three finite numbers from a tuple, a list or a 1-D array (ints too).
+fn xyz(v: &Bound<'_, PyAny>) -> Option<[f64; 3]> {
+    if v.is_instance_of::<pyo3::types::PyString>() {
+        return None;
+    }
+    let items: Vec<f64> = v.extract().ok()?;
+    match items[..] {
+        [x, y, z] if items.iter().all(|c| c.is_finite()) => Some([x, y, z]),
+        _ => None,
+    }
+}
+
 fn input(msg: String) -> PyErr {
     InputError::new_err(msg)
 }
@@ -270,9 +282,9 @@ impl PyGeometry {
                     "Geometry.from_points: the key {k} is not a point name (a string)"
                 ))
             })?;
-            let (x, y, z): (f64, f64, f64) = v.extract().map_err(|_| {
+            let [x, y, z] = xyz(&v).ok_or_else(|| {
                 input(format!(
-                    "Geometry.from_points: point {name:?}: {v} is not a point; expected (x, y, z) in {unit_name}"
+                    "Geometry.from_points: point {name:?}: {v} is not a point; expected (x, y, z) in {unit_name}: three finite numbers (a tuple, a list or an array)"
                 ))
             })?;
             let name = &name;
@@ -398,9 +410,9 @@ impl PyGeometry {
                 .extract()
                 .map_err(|_| input(format!("with_points: the key {k} is not a string")))?;
             if let Some(id) = g.point_id(&key) {
-                let (x, y, z): (f64, f64, f64) = v.extract().map_err(|_| {
+                let [x, y, z] = xyz(&v).ok_or_else(|| {
                     input(format!(
-                        "with_points: {key:?}: {v} is not a point; expected (x, y, z) in mm"
+                        "with_points: {key:?}: {v} is not a point; expected (x, y, z) in mm: three finite numbers (a tuple, a list or an array)"
                     ))
                 })?;
                 for (axis, value) in [Axis::X, Axis::Y, Axis::Z].into_iter().zip([x, y, z]) {

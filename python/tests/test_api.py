@@ -57,6 +57,13 @@ def test_points_round_trip_and_with_points():
     c0, c1 = geo.sweep()["camber_deg"], moved.sweep()["camber_deg"]
     assert abs(c1[100] - c0[100]) < 1e-9  # static camber is kept
     assert np.max(np.abs(c1 - c0)) > 0.1  # the camber curve moved
+    # A point may be a tuple, a list or an array, of floats or ints: the same geometry.
+    b5 = (4365.008, -715.386, 1060.326)
+    for given in (list(b5), np.array(b5), [4365.008, -715.386, 1060.326]):
+        again = geo.with_points({"A5.z": 1059.5, "B5": given})
+        np.testing.assert_array_equal(again.sweep()["camber_deg"], c1)
+    ints = geo.with_points({"A5": [4313, -428, 1060]})
+    assert ints.points["A5"] == (4313.0, -428.0, 1060.0)
 
 
 @pytest.mark.parametrize("config", [FIVE, FSAE, "configs/macpherson.toml"])
@@ -141,6 +148,10 @@ def test_metric_names_and_aliases():
         (lambda g: g.steer(), ["no [rack]"]),
         (lambda g: g.with_points({"Q9.z": 1.0}), ["with_points", "Q9"]),
         (lambda g: g.with_points({"A5": (1.0, 2.0)}), ["with_points", "A5", "(x, y, z)"]),
+        (lambda g: g.with_points({"A5": [1.0, 2.0, float("inf")]}), ["with_points", "A5", "three finite numbers"]),
+        (lambda g: g.with_points({"A5": "abc"}), ["with_points", "A5", "(x, y, z)"]),
+        (lambda g: hpopt.Geometry.from_points({"XX": [0, 0, 0]}), ["cannot tell the layout", "give family: ", "five_link"]),
+        (lambda g: hpopt.Geometry.from_points({"A1": [0, 0]}), ["from_points", "A1", "(x, y, z)"]),
         (lambda g: g.with_points({"A5.z": float("nan")}), ["with_points", "A5"]),
         (lambda g: g.with_points({"A5.z": 1e308}), ["with_points", "A5"]),
         (lambda g: g.sensitivity(coordinates=["A5.w"]), ["coordinates", "A5.w"]),

@@ -349,7 +349,11 @@ pub fn resolve<'a>(
 /// The family of a source when none is given: Chrono's `Template`, else
 /// the points present (a top mount: MacPherson; upper-arm points: double
 /// wishbone; `A1`…`B5`: five-link). Returns the family and how it was told.
-pub fn infer_family(source: &Source) -> Result<(ImportFamily, String), ImportError> {
+/// `family_key` names the option that would say it (`--family`).
+pub fn infer_family(
+    source: &Source,
+    family_key: &str,
+) -> Result<(ImportFamily, String), ImportError> {
     if let Some(t) = &source.template {
         let f = match t.as_str() {
             "DoubleWishbone" | "DoubleWishboneReduced" => ImportFamily::DoubleWishbone,
@@ -399,8 +403,8 @@ pub fn infer_family(source: &Source) -> Result<(ImportFamily, String), ImportErr
     Err(ImportError::file(
         &source.path,
         format!(
-            "cannot tell the layout from the point names (no top mount, no upper arm, no arm_inner/arm_outer, no A1…B5); give --family {}",
-            ImportFamily::NAMES.replace(", ", " | ").replace(" or ", " | ")
+            "cannot tell the layout from the point names (no top mount, no upper arm, no arm_inner/arm_outer, no A1…B5); give {family_key}: {}",
+            ImportFamily::NAMES
         ),
     ))
 }

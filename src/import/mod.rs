@@ -47,9 +47,12 @@ pub struct ImportOptions {
     pub map: Option<PathBuf>,
     pub side: Option<Side>,
     pub radius_mm: Option<f64>,
-    /// How the radius option is named in messages (`--radius`, or
-    /// `import.radius` in a study).
+    /// How the radius, family and map options are named in messages
+    /// (`--radius`, `import.radius` in a study, `radius=` from Python);
+    /// empty: the command line's flags.
     pub radius_key: String,
+    pub family_key: String,
+    pub map_key: String,
     /// Unit of CSV rows without one.
     pub units: Option<Unit>,
     pub camber_deg: Option<f64>,
@@ -70,6 +73,22 @@ pub struct OptionText<'a> {
 }
 
 impl ImportOptions {
+    /// How the option named `flag` on the command line (`--radius`,
+    /// `--family`, `--map`) is named for this caller.
+    pub fn key(&self, flag: &str) -> String {
+        let given = match flag {
+            "--radius" => &self.radius_key,
+            "--family" => &self.family_key,
+            "--map" => &self.map_key,
+            _ => return flag.to_string(),
+        };
+        if given.is_empty() {
+            flag.to_string()
+        } else {
+            given.clone()
+        }
+    }
+
     /// Validates options given as text; `key` names an option in messages
     /// (`--side`, or `import.side` in a study).
     pub fn from_text(
@@ -114,6 +133,8 @@ impl ImportOptions {
             side,
             radius_mm: t.radius,
             radius_key: key("radius"),
+            family_key: key("family"),
+            map_key: key("map"),
             units,
             camber_deg: t.camber,
             toe_deg: t.toe,
@@ -269,9 +290,9 @@ pub fn import_source(
         None => MapFile::default(),
     };
     let (family, family_how) = match (opts.family, map.family) {
-        (Some(f), _) => (f, "as --family says".to_string()),
-        (None, Some(f)) => (f, "as the --map file says".to_string()),
-        (None, None) => mapping::infer_family(&source)?,
+        (Some(f), _) => (f, format!("as {} says", opts.key("--family"))),
+        (None, Some(f)) => (f, format!("as the {} file says", opts.key("--map"))),
+        (None, None) => mapping::infer_family(&source, &opts.key("--family"))?,
     };
     let points = mapping::resolve(&source, family, &map, opts.map.as_deref())?;
     let wc = points
@@ -307,11 +328,7 @@ pub fn import_source(
         );
         return Err(match opts.radius_mm {
             Some(_) => ImportError::Option {
-                option: if opts.radius_key.is_empty() {
-                    "--radius".to_string()
-                } else {
-                    opts.radius_key.clone()
-                },
+                option: opts.key("--radius"),
                 message,
             },
             None => ImportError::file(path, format!("its wheel radius {message}")),
@@ -347,7 +364,11 @@ pub fn import_source(
         if got != key && !hinged {
             return Err(ImportError::file(
                 path,
-                format!("the mapped points make a {got}, not the {key} the mapping is for; check the mapping (--map) or give --family"),
+                format!(
+                    "the mapped points make a {got}, not the {key} the mapping is for; check the mapping ({}) or give {}",
+                    opts.key("--map"),
+                    opts.key("--family")
+                ),
             ));
         }
     }
