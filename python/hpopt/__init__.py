@@ -91,7 +91,8 @@ def tolerance(
     one process."""
     g, t = os.fspath(geometry), os.fspath(tolerances)
     if shard is None:
-        return ToleranceResult(results._summary(_hpopt.tolerance(g, t, samples, threads)))
+        text, envelopes = _hpopt.tolerance(g, t, samples, threads)
+        return ToleranceResult(results._summary(text), results._envelopes(envelopes))
     k, n = shard
     parts = _hpopt.tolerance_shard(g, t, int(k), int(n), samples, threads)
     return ToleranceShard(*parts)
@@ -107,5 +108,5 @@ def merge_tolerance(
     ``hpopt merge`` checks shard folders: the same input files (as they are
     now), every sample once and in its own shard, every value finite."""
     parts = [s._parts() for s in shards]
-    text = _hpopt.merge_tolerance(os.fspath(geometry), os.fspath(tolerances), parts, samples)
-    return ToleranceResult(results._summary(text))
+    text, envelopes = _hpopt.merge_tolerance(os.fspath(geometry), os.fspath(tolerances), parts, samples)
+    return ToleranceResult(results._summary(text), results._envelopes(envelopes))

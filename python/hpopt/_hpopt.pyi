@@ -164,7 +164,8 @@ class Study:
 def run(study: Union[_Path, Study]) -> dict: ...
 def tolerance(
     geometry: _Path, tolerances: _Path, samples: Optional[int] = None, threads: int = 0
-) -> str: ...
+) -> Tuple[str, Dict[str, Dict[str, npt.NDArray[np.float64]]]]:
+    """(summary.json text, {curve: {tolerance.csv column: array}})."""
 def tolerance_shard(
     geometry: _Path,
     tolerances: _Path,
@@ -175,6 +176,7 @@ def tolerance_shard(
 ) -> Tuple[int, int, str, int, int, int, npt.NDArray[np.uint64], npt.NDArray[np.float64]]: ...
 def merge_tolerance(
     geometry: _Path, tolerances: _Path, shards: Sequence[tuple], samples: Optional[int] = None
-) -> str: ...
+) -> Tuple[str, Dict[str, Dict[str, npt.NDArray[np.float64]]]]:
+    """(summary.json text, {curve: {tolerance.csv column: array}})."""
 def version() -> str:
     """The version of the library the extension was built from."""

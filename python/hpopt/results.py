@@ -105,9 +105,15 @@ class RunResult:
 @dataclass(frozen=True)
 class ToleranceResult:
     """A tolerance analysis (linear and Monte Carlo), as ``hpopt
-    tolerance`` writes it: ``summary`` is its ``summary.json``."""
+    tolerance`` writes it: ``summary`` is its ``summary.json``;
+    ``envelopes`` holds, for each Monte Carlo curve by catalogue name
+    (``camber_deg``, …), the columns of its ``tolerance.csv`` as arrays
+    over the sweep's steps: ``travel_mm``, ``nominal``, ``linear_sigma``,
+    ``mc_mean``, ``mc_sigma``, ``mc_q0.135``, ``mc_q99.865`` (the same
+    numbers unrounded; NaN where a step has no value)."""
 
     summary: Dict[str, Any]
+    envelopes: Dict[str, Curves] = field(default_factory=dict, repr=False)
 
     @property
     def pass_rate(self) -> float:
@@ -148,6 +154,10 @@ class ToleranceShard:
             [int(i) for i in self.indices],
             [list(map(float, r)) for r in self.records],
         )
+
+
+def _envelopes(raw) -> Dict[str, Curves]:
+    return {name: Curves(cols) for name, cols in raw.items()}
 
 
 def _summary(text: str) -> Dict[str, Any]:

@@ -921,7 +921,7 @@ fn file_text(files: &[(String, Vec<u8>)], name: &str) -> Result<String, hpopt::E
 }
 
 /// Linear and Monte Carlo tolerance analysis of `geometry` with
-/// `tolerances` (`hpopt tolerance`): summary.json text.
+/// `tolerances` (`hpopt tolerance`): (summary.json text, each Monte Carlo curve's envelope).
 #[pyfunction]
 #[pyo3(signature = (geometry, tolerances, samples=None, threads=0))]
 fn tolerance(
@@ -930,8 +930,8 @@ fn tolerance(
     tolerances: PathBuf,
     samples: Option<usize>,
     threads: usize,
-) -> PyResult<String> {
-    interruptible(py, move |stop| {
+) -> PyResult<(String, Bound<'_, PyDict>)> {
+    let (summary, e) = interruptible(py, move |stop| {
         let (tf, _, _) = analysis::merge::tolerance_inputs(&geometry, &tolerances, samples)?;
         match analysis::tolerance(
             &tf,
@@ -941,10 +941,67 @@ fn tolerance(
                 stop: Some(stop),
             },
         )? {
-            ToleranceOutput::Whole(r) => file_text(&r.data_files()?, "summary.json"),
+            ToleranceOutput::Whole(r) => {
+                Ok((file_text(&r.data_files()?, "summary.json")?, envelopes(&r)))
+            }
             ToleranceOutput::Shard(_) => unreachable!("no shard was asked for"),
         }
-    })
+    })?;
+    Ok((summary, envelope_dict(py, e)?))
+}
+
+/// The columns of `tolerance.csv`, in its order, for each Monte Carlo
+/// curve (the same f64s, unrounded; NaN where a step has no value).
+const ENVELOPE_COLUMNS: [&str; 7] = [
+    "travel_mm",
+    "nominal",
+    "linear_sigma",
+    "mc_mean",
+    "mc_sigma",
+    "mc_q0.135",
+    "mc_q99.865",
+];
+
+/// Each Monte Carlo curve's envelope: (catalogue name, the columns of
+/// [`ENVELOPE_COLUMNS`] over the sweep's steps).
+type Envelopes = Vec<(&'static str, [Vec<f64>; 7])>;
+
+fn envelopes(r: &analysis::tolerance::ToleranceResult) -> Envelopes {
+    let lin = &r.linear;
+    r.analysis
+        .curves
+        .iter()
+        .zip(&r.curve_stats)
+        .map(|(&m, stats)| {
+            let col =
+                |f: &dyn Fn(usize) -> f64| (0..lin.nominal.len()).map(f).collect::<Vec<f64>>();
+            (
+                m.header(),
+                [
+                    col(&|j| lin.nominal[j][Metric::Travel]),
+                    col(&|j| lin.nominal[j][m]),
+                    col(&|j| lin.sigma[j][m]),
+                    col(&|j| stats[j].mean),
+                    col(&|j| stats[j].sigma),
+                    col(&|j| stats[j].q_low),
+                    col(&|j| stats[j].q_high),
+                ],
+            )
+        })
+        .collect()
+}
+
+/// `{catalogue name: {column: array}}` of [`envelopes`].
+fn envelope_dict<'py>(py: Python<'py>, e: Envelopes) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (name, cols) in e {
+        let c = PyDict::new(py);
+        for (k, v) in ENVELOPE_COLUMNS.iter().zip(cols) {
+            c.set_item(*k, PyArray1::from_vec(py, v))?;
+        }
+        d.set_item(name, c)?;
+    }
+    Ok(d)
 }
 
 /// A tolerance shard as Python holds it (`hpopt.ToleranceShard`'s
@@ -1011,7 +1068,7 @@ fn tolerance_shard<'py>(
 }
 
 /// Merges tolerance shards (each as [`tolerance_shard`] returns it) into
-/// the result of one process: summary.json text. The shards are checked
+/// the result of one process: (summary.json text, the envelopes). The shards are checked
 /// as `hpopt merge` checks shard folders (the same inputs, every sample
 /// once, in its own shard, finite).
 #[pyfunction]
@@ -1022,7 +1079,7 @@ fn merge_tolerance(
     tolerances: PathBuf,
     shards: Vec<ShardIn>,
     samples: Option<usize>,
-) -> PyResult<String> {
+) -> PyResult<(String, Bound<'_, PyDict>)> {
     let parts: Vec<analysis::shard::ToleranceShard> = shards
         .into_iter()
         .map(
@@ -1043,27 +1100,29 @@ fn merge_tolerance(
             },
         )
         .collect();
-    py.detach(move || -> Result<String, hpopt::Error> {
-        let (tf, fp, _) = analysis::merge::tolerance_inputs(&geometry, &tolerances, samples)?;
-        let expected = ToleranceShardInfo {
-            geometry: PathBuf::new(),
-            tolerances: PathBuf::new(),
-            fingerprint: fp,
-            samples: tf.samples,
-            seed: tf.analysis.seed,
-            shard: 0,
-            shards: parts.first().map_or(1, |s| s.info.shards),
-            record_len: tf.analysis.record_len(),
-        };
-        let labels: Vec<String> = parts
-            .iter()
-            .map(|s| format!("shard {} of {}", s.info.shard, s.info.shards))
-            .collect();
-        let records = merge_shards(&expected, &labels, &parts)?;
-        let r = analysis::tolerance::tolerance_result(&tf, &records)?;
-        file_text(&r.data_files()?, "summary.json")
-    })
-    .map_err(py_err)
+    let (summary, e) = py
+        .detach(move || -> Result<(String, Envelopes), hpopt::Error> {
+            let (tf, fp, _) = analysis::merge::tolerance_inputs(&geometry, &tolerances, samples)?;
+            let expected = ToleranceShardInfo {
+                geometry: PathBuf::new(),
+                tolerances: PathBuf::new(),
+                fingerprint: fp,
+                samples: tf.samples,
+                seed: tf.analysis.seed,
+                shard: 0,
+                shards: parts.first().map_or(1, |s| s.info.shards),
+                record_len: tf.analysis.record_len(),
+            };
+            let labels: Vec<String> = parts
+                .iter()
+                .map(|s| format!("shard {} of {}", s.info.shard, s.info.shards))
+                .collect();
+            let records = merge_shards(&expected, &labels, &parts)?;
+            let r = analysis::tolerance::tolerance_result(&tf, &records)?;
+            Ok((file_text(&r.data_files()?, "summary.json")?, envelopes(&r)))
+        })
+        .map_err(py_err)?;
+    Ok((summary, envelope_dict(py, e)?))
 }
 
 /// The version of the library this extension was built from.

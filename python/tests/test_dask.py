@@ -32,6 +32,11 @@ def test_shards_over_dask_merge_into_one_process(cli):
     merged = hpopt.merge_tolerance(G, T, shards, samples=N)
     whole = hpopt.tolerance(G, T, samples=N)
     assert merged.to_dict() == whole.to_dict()
+    # The envelopes too, the same f64s (NaN where a step has none).
+    assert merged.envelopes.keys() == whole.envelopes.keys() and merged.envelopes
+    for name, env in whole.envelopes.items():
+        for col, v in env.items():
+            np.testing.assert_array_equal(merged.envelopes[name][col], v, err_msg=f"{name} {col}")
     # ... and the CLI's summary of the same run.
     code, err, out = cli("tolerance", G, "--tolerances", T, "--samples", N)
     assert code == 0, err

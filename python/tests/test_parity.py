@@ -145,3 +145,17 @@ def test_tolerance_matches_the_cli(cli):
     r = hpopt.tolerance("configs/five_link.toml", "configs/tolerances.toml", samples=400)
     assert r.to_dict() == json.loads((out / "summary.json").read_text())
     assert r.samples == 400
+    # Every Monte Carlo curve's envelope is tolerance.csv's rows of it, cell for cell.
+    with open(out / "tolerance.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert set(r.envelopes) == {"camber_deg", "toe_deg", "roll_centre_height_mm"}
+    for name, env in r.envelopes.items():
+        key = name.rsplit("_", 1)[0]
+        mine = [row for row in rows if row["metric"] == key]
+        finite = np.isfinite(env["nominal"])
+        assert len(mine) == finite.sum() > 0, name
+        for row, j in zip(mine, np.flatnonzero(finite)):
+            assert row["travel_mm"] == f"{env['travel_mm'][j]:.6f}"
+            for col in ("nominal", "linear_sigma", "mc_mean", "mc_sigma", "mc_q0.135", "mc_q99.865"):
+                assert same_cell(row[col], env[col][j]), (name, col, j, row[col], env[col][j])
+        assert env.to_pandas().shape == (len(env["travel_mm"]), 7)
