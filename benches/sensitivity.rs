@@ -1,7 +1,7 @@
 //! Criterion benches of the exact sensitivities: every metric × every joint
 //! coordinate × every step of the reference five-link's sweep (201 × 30),
-//! the same for camber alone (a pose metric: no twist derivatives), and
-//! the whole catalogue with the sweep.
+//! on one thread and on every core's, the same for camber alone (a pose
+//! metric: no twist derivatives), and the whole catalogue with the sweep.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use hpopt::config::load_geometry;
@@ -26,6 +26,17 @@ fn bench(c: &mut Criterion) {
         |b| {
             b.iter(|| {
                 sens.compute_with(black_box(&geo), &ws.states, &coords, &tangents, Groups::ALL);
+                black_box(sens.values.len())
+            })
+        },
+    );
+    // The same, the steps shared among every core's thread (what `hpopt
+    // sensitivity` and hpopt.Geometry.sensitivity run).
+    c.bench_function(
+        "curve_sensitivities_201_steps_30_coordinates_all_metrics_threads",
+        |b| {
+            b.iter(|| {
+                sens.compute_parallel(black_box(&geo), &ws.states, &coords, Groups::ALL);
                 black_box(sens.values.len())
             })
         },

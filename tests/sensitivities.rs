@@ -145,3 +145,31 @@ fn every_metric_matches_central_differences_on_every_family_and_20_perturbations
     }
     assert!(total > 100_000, "{total} comparisons");
 }
+
+/// The steps shared among threads give the very f64s of one thread, on
+/// every family (each step's derivatives depend only on its own state).
+#[test]
+fn threads_give_the_same_sensitivities_bit_for_bit() {
+    for name in common::FAMILIES {
+        let file = common::load(name);
+        let g = &file.geometry;
+        let coords = g.movable_coordinates();
+        let mut ws = SweepWorkspace::new();
+        ws.solve(g, &file.sweep, &NewtonSettings::default())
+            .expect("solves");
+        let (mut one, mut many) = (CurveSensitivities::default(), CurveSensitivities::default());
+        one.compute(g, &ws.states, &coords, Groups::ALL);
+        many.compute_parallel(g, &ws.states, &coords, Groups::ALL);
+        assert_eq!(one.steps, many.steps);
+        assert_eq!(one.coordinates, many.coordinates);
+        assert_eq!(one.values.len(), ws.states.len() * coords.len(), "{name}");
+        for (i, (a, b)) in one.values.iter().zip(&many.values).enumerate() {
+            for (x, y) in a.0.iter().zip(b.0.iter()) {
+                assert!(
+                    x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()),
+                    "{name}: value {i}: {x} against {y}"
+                );
+            }
+        }
+    }
+}

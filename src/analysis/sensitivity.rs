@@ -135,7 +135,7 @@ pub fn curve_sensitivities(
     ws.solve(&file.geometry, &file.sweep, &s)
         .map_err(solve(&file.path))?;
     let mut sens = CurveSensitivities::default();
-    sens.compute(&file.geometry, &ws.states, coordinates, Groups::of(metrics));
+    sens.compute_parallel(&file.geometry, &ws.states, coordinates, Groups::of(metrics));
     Ok((ws.states.iter().map(|st| st.travel).collect(), sens))
 }
 
@@ -155,7 +155,7 @@ pub fn sensitivity(
     let mut ws = SweepWorkspace::new();
     ws.solve(geo, &file.sweep, &s).map_err(solve(path))?;
     let mut sens = CurveSensitivities::default();
-    sens.compute(geo, &ws.states, &coords, Groups::ALL);
+    sens.compute_parallel(geo, &ws.states, &coords, Groups::ALL);
     let (table, validation) = if geo.family() == Family::FiveLink {
         let t = table1(geo).map_err(|source| AnalysisError::VelocityMethod {
             context: ctx(path),

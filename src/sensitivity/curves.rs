@@ -57,4 +57,44 @@ impl CurveSensitivities {
             ws.step(geo, st, groups, &mut self.values[j * n..(j + 1) * n]);
         }
     }
+
+    /// As [`CurveSensitivities::compute`], the steps shared among rayon's
+    /// threads with the `parallel` feature (in order without it): each
+    /// step's derivatives depend only on its solved state, so the values
+    /// are the same f64s either way. For a whole sensitivity analysis, not
+    /// for an optimiser's hot path (which runs on one thread).
+    pub fn compute_parallel(
+        &mut self,
+        geo: &Geometry,
+        states: &[KinematicState],
+        coordinates: &[Coordinate],
+        groups: Groups,
+    ) {
+        let dirs: Vec<Direction> = coordinates
+            .iter()
+            .map(|c| Direction::Coordinate(*c))
+            .collect();
+        let ws = TangentWorkspace::new(geo, &dirs);
+        self.coordinates.clear();
+        self.coordinates.extend_from_slice(coordinates);
+        self.steps = states.len();
+        let n = coordinates.len();
+        self.values.clear();
+        self.values.resize(states.len() * n, MetricRow::nan());
+        if n == 0 {
+            return;
+        }
+        #[cfg(feature = "parallel")]
+        {
+            use rayon::prelude::*;
+            self.values
+                .par_chunks_mut(n)
+                .zip(states.par_iter())
+                .for_each(|(out, st)| ws.step(geo, st, groups, out));
+        }
+        #[cfg(not(feature = "parallel"))]
+        for (out, st) in self.values.chunks_mut(n).zip(states) {
+            ws.step(geo, st, groups, out);
+        }
+    }
 }
