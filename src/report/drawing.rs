@@ -504,6 +504,7 @@ fn draw_view(
     sets: &[(String, Picture)],
     moves: &[(Vector3<f64>, String)],
     joints: &[(Vector3<f64>, String)],
+    packaging: &[PackagingMark],
 ) -> Result<String, PlotError> {
     let file = view.file();
     let e = |m: String| PlotError {
@@ -605,6 +606,31 @@ fn draw_view(
         let mut off_view = Vec::new();
         // (point in pixels, text, font size, colour) of every label.
         let mut labels: Vec<((i32, i32), String, u32, RGBColor)> = Vec::new();
+        // Packaging limits, each labelled at the far end of its first line.
+        let vi = VIEWS
+            .iter()
+            .position(|v| v.file() == view.file())
+            .unwrap_or(0);
+        let mut packaged = Vec::new();
+        for m in packaging {
+            for (a, b) in &m.segs[vi] {
+                line(a, b, PACKAGING, Style::Construction)?;
+            }
+            if let Some((_, b)) = m.segs[vi].first() {
+                packaged.push((view.project(b), &m.label));
+            }
+        }
+        // On the plot a short tag (P1, P2, …), the limit itself in the legend.
+        for (i, (q, _)) in packaged.iter().enumerate() {
+            if q.x >= xr.0 && q.x <= xr.1 && q.y >= yr.0 && q.y <= yr.1 {
+                labels.push((
+                    chart.backend_coord(&(q.x, q.y)),
+                    format!("P{}", i + 1),
+                    11,
+                    PACKAGING,
+                ));
+            }
+        }
         for (i, (label, p)) in sets.iter().enumerate() {
             let c = COLOURS[i % COLOURS.len()];
             let marks = match view {
@@ -719,6 +745,14 @@ fn draw_view(
             text("● joint (design), named".to_string(), BLACK, y)?;
             y += 20;
         }
+        if !packaged.is_empty() {
+            text("magenta dashed: packaging limit".to_string(), PACKAGING, y)?;
+            y += 20;
+            for (i, (_, label)) in packaged.iter().enumerate() {
+                text(format!("  P{}: {label}", i + 1), PACKAGING, y)?;
+                y += 20;
+            }
+        }
         match view {
             View::Front => {
                 text("IC: front-view instant centre".into(), BLACK, y)?;
@@ -824,9 +858,201 @@ fn place_label(
     }
 }
 
+/// Half the length of a drawn packaging limit line, mm.
+const PACKAGING_SPAN_MM: f64 = 60.0;
+/// A drawn articulation cone's length: this fraction of its link.
+const CONE_FRACTION: f64 = 0.5;
+/// Chords of a drawn articulation cone's rim.
+const CONE_RIM_CHORDS: usize = 32;
+/// Packaging limits' colour (magenta, apart from the designs' colours).
+const PACKAGING: RGBColor = RGBColor(200, 0, 160);
+
+/// A study's packaging limit as the views draw it: the 3-D segments it
+/// draws in the front, side and top views, and its label (the constraint's
+/// name and limit, as the summaries write them).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PackagingMark {
+    pub label: String,
+    /// Per view (front, side, top): segments (a, b), mm.
+    pub segs: [Vec<(Vector3<f64>, Vector3<f64>)>; 3],
+}
+
+const VIEWS: [View; 3] = [View::Front, View::Side, View::Top];
+
+impl View {
+    /// The frame axes across and up, and the depth axis.
+    fn axis_indices(self) -> (usize, usize, usize) {
+        match self {
+            View::Front => (1, 2, 0),
+            View::Side => (0, 2, 1),
+            View::Top => (0, 1, 2),
+        }
+    }
+}
+
+/// The packaging limits of `constraints` about `geo` (the design the
+/// views draw last):
+/// * a point's coordinate limit (`point`): a line at the limit through the
+///   point, in the two views that show that axis;
+/// * a plane limit (`plane`, n·(p − q) ≥ min or ≤ max): the trace of the
+///   limit plane at the point's depth, in every view it is not face-on to;
+/// * an articulation limit (`articulation`, ≤ max): the cone of half-angle
+///   max about the stud axis at the joint, drawn by its axis, its rim (the
+///   generators CONE_FRACTION of the link long) and its two outline
+///   generators (those whose tangent plane contains the view direction:
+///   exact in orthographic projection; none when the view looks into the
+///   cone, whose outline is then the rim).
+pub fn packaging_marks(
+    constraints: &[crate::optimise::Constraint],
+    geo: &Geometry,
+) -> Vec<PackagingMark> {
+    use crate::optimise::measures::StudyMetric;
+    let mut out = Vec::new();
+    let limits = |c: &crate::optimise::Constraint| {
+        [(c.min, "≥"), (c.max, "≤")]
+            .into_iter()
+            .filter_map(|(v, op)| v.filter(|v| v.is_finite()).map(|v| (v, op)))
+            .collect::<Vec<_>>()
+    };
+    for c in constraints {
+        let name = c.metric.name();
+        match &c.metric {
+            StudyMetric::Point { coordinate, .. } => {
+                let p = geo.point(coordinate.point);
+                let k = coordinate.axis.index();
+                for (v, op) in limits(c) {
+                    let segs = VIEWS.map(|view| {
+                        let (i, j, _) = view.axis_indices();
+                        let along = match (i == k, j == k) {
+                            (true, _) => j,
+                            (_, true) => i,
+                            _ => return Vec::new(),
+                        };
+                        let mut a = p;
+                        a[k] = v;
+                        let mut b = a;
+                        a[along] -= PACKAGING_SPAN_MM;
+                        b[along] += PACKAGING_SPAN_MM;
+                        vec![(a, b)]
+                    });
+                    out.push(PackagingMark {
+                        label: format!("{name} {op} {} mm", crate::conventions::short(v)),
+                        segs,
+                    });
+                }
+            }
+            StudyMetric::Plane {
+                point,
+                normal,
+                through,
+                ..
+            } => {
+                let p = geo.point(*point);
+                let n = Vector3::from(*normal);
+                let q = Vector3::from(*through);
+                for (v, op) in limits(c) {
+                    // The limit plane: n·x = n·q + v (n is a unit vector).
+                    let level = n.dot(&q) + v;
+                    let segs = VIEWS.map(|view| {
+                        let (i, j, k) = view.axis_indices();
+                        let (ni, nj) = (n[i], n[j]);
+                        let len = ni.hypot(nj);
+                        if len < 1e-9 {
+                            return Vec::new();
+                        }
+                        // In the view plane at the point's depth: ni·x + nj·y = c.
+                        let c2 = level - n[k] * p[k];
+                        let off = (ni * p[i] + nj * p[j] - c2) / len;
+                        let mut foot = p;
+                        foot[i] -= off * ni / len;
+                        foot[j] -= off * nj / len;
+                        let mut t = Vector3::zeros();
+                        t[i] = -nj / len;
+                        t[j] = ni / len;
+                        vec![(foot - PACKAGING_SPAN_MM * t, foot + PACKAGING_SPAN_MM * t)]
+                    });
+                    out.push(PackagingMark {
+                        label: format!("{name} {op} {} mm", crate::conventions::short(v)),
+                        segs,
+                    });
+                }
+            }
+            StudyMetric::Articulation {
+                rod,
+                knuckle_end,
+                axis,
+                ..
+            } => {
+                let Some(r) = geo.rods().get(*rod) else {
+                    continue;
+                };
+                let Some(max) = c.max.filter(|m| m.is_finite() && *m > 0.0 && *m < 90.0) else {
+                    continue;
+                };
+                let (pa, pb) = (geo.point(r.chassis), geo.point(r.knuckle));
+                let apex = if *knuckle_end { pb } else { pa };
+                let a = Vector3::from(*axis);
+                let Some(a) = a.try_normalize(1e-12) else {
+                    continue;
+                };
+                let h = CONE_FRACTION * (pa - pb).norm();
+                let alpha = max.to_radians();
+                let segs = VIEWS.map(|view| {
+                    let (_, _, k) = view.axis_indices();
+                    let mut d = Vector3::zeros();
+                    d[k] = 1.0;
+                    let mut segs = vec![(apex, apex + h * a)];
+                    // u: the view direction's part across the axis (any
+                    // direction across it when the view looks along it).
+                    let across = d - a * a.dot(&d);
+                    let s = across.norm();
+                    let u = if s < 1e-12 {
+                        a.cross(&Vector3::new(a.z, a.x, a.y)).normalize()
+                    } else {
+                        across / s
+                    };
+                    let w = a.cross(&u);
+                    let generator = |cos_phi: f64, sin_phi: f64| {
+                        apex + h * (alpha.cos() * a + alpha.sin() * (cos_phi * u + sin_phi * w))
+                    };
+                    // The rim, where the generators end.
+                    let rim: Vec<Vector3<f64>> = (0..=CONE_RIM_CHORDS)
+                        .map(|i| {
+                            let phi = std::f64::consts::TAU * i as f64 / CONE_RIM_CHORDS as f64;
+                            generator(phi.cos(), phi.sin())
+                        })
+                        .collect();
+                    segs.extend(rim.windows(2).map(|p| (p[0], p[1])));
+                    // The outline generators; none when the view looks into
+                    // the cone (its outline is then the rim).
+                    if s >= 1e-12 {
+                        let cos_phi = alpha.tan() * a.dot(&d) / s;
+                        if cos_phi.abs() <= 1.0 {
+                            let sin_phi = (1.0 - cos_phi * cos_phi).sqrt();
+                            for sign in [1.0, -1.0] {
+                                segs.push((apex, generator(cos_phi, sign * sin_phi)));
+                            }
+                        }
+                    }
+                    segs
+                });
+                out.push(PackagingMark {
+                    label: format!("{name} ≤ {}°", crate::conventions::short(max)),
+                    segs,
+                });
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
 /// The three views of the designs (the first is the baseline; joints moved
 /// by the last are marked): (file, SVG).
-pub fn mechanism_views(sets: &[&Posed]) -> Result<Vec<(String, String)>, ReportError> {
+pub fn mechanism_views(
+    sets: &[&Posed],
+    packaging: &[PackagingMark],
+) -> Result<Vec<(String, String)>, ReportError> {
     let pics: Vec<(String, Picture)> = sets.iter().map(|d| (d.label.clone(), picture(d))).collect();
     let moves = match sets {
         [first, .., last] => moved(&first.geometry, &last.geometry),
@@ -850,8 +1076,11 @@ pub fn mechanism_views(sets: &[&Posed]) -> Result<Vec<(String, String)>, ReportE
         })
         .unwrap_or_default();
     // The three views are independent: drawn on threads, kept in order.
-    crate::study::parallel::map_ordered(&[View::Front, View::Side, View::Top], |&v| {
-        Ok((v.file().to_string(), draw_view(v, &pics, &moves, &joints)?))
+    crate::study::parallel::map_ordered(&VIEWS, |&v| {
+        Ok((
+            v.file().to_string(),
+            draw_view(v, &pics, &moves, &joints, packaging)?,
+        ))
     })
     .into_iter()
     .collect()
@@ -910,5 +1139,118 @@ mod tests {
         let (p, q) = clip(a, b, (0.0, 1.0), (0.0, 1.0)).expect("crosses the view");
         assert!((p.x - 0.0).abs() <= TOL && (q.x - 1.0).abs() <= TOL);
         assert!(clip(a, b, (0.0, 1.0), (2.0, 3.0)).is_none());
+    }
+
+    /// The shipped packaging study's limits: each drawn line lies on its
+    /// limit (the coordinate at its bound, the limit plane), in the views
+    /// that show it; the cone's outline generators are at the limit angle
+    /// to the stud axis with the view direction in their tangent plane.
+    #[test]
+    fn packaging_limits_are_drawn_where_they_are() {
+        const TOL: f64 = 1e-9;
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/packaging.toml");
+        let sf = crate::load::study(&path).expect("the shipped packaging study loads");
+        let geo = &sf.study.geometry;
+        let marks = packaging_marks(&sf.study.constraints, geo);
+        let find = |start: &str| {
+            marks
+                .iter()
+                .find(|m| m.label.starts_with(start))
+                .unwrap_or_else(|| {
+                    panic!(
+                        "{start}: {:?}",
+                        marks.iter().map(|m| &m.label).collect::<Vec<_>>()
+                    )
+                })
+        };
+        // B5.z ≥ 1061.326: a line at z = 1061.326 through B5 in the front
+        // (along y) and side (along x) views; the top view has no z.
+        let b5 = geo.point(geo.point_id("B5").expect("B5"));
+        let m = find("point[B5.z] ≥ 1061.326 mm");
+        assert!(m.segs[2].is_empty());
+        for (v, along) in [(0, 1), (1, 0)] {
+            let (a, b) = m.segs[v][0];
+            assert_eq!((a.z, b.z), (1061.326, 1061.326));
+            assert!((b[along] - a[along] - 2.0 * PACKAGING_SPAN_MM).abs() < TOL);
+            assert!(((a[along] + b[along]) / 2.0 - b5[along]).abs() < TOL);
+        }
+        // A5 below z = 1058 (normal (0, 0, −1), min 0): the plane z = 1058,
+        // edge-on in the front and side views, face-on (not drawn) from above.
+        let m = find("plane[A5] ≥ 0.0 mm");
+        assert!(m.segs[2].is_empty());
+        for v in [0, 1] {
+            for p in [m.segs[v][0].0, m.segs[v][0].1] {
+                assert!((p.z - 1058.0).abs() < TOL, "{p:?}");
+            }
+        }
+        // The articulation cone at the upper front link's knuckle end.
+        let m = find("articulation[upper front, knuckle end] ≤ 17.0°");
+        let Some(crate::optimise::Constraint {
+            metric: crate::optimise::measures::StudyMetric::Articulation { rod, axis, .. },
+            ..
+        }) = sf.study.constraints.iter().find(|c| {
+            matches!(
+                c.metric,
+                crate::optimise::measures::StudyMetric::Articulation { .. }
+            )
+        })
+        else {
+            panic!("an articulation limit")
+        };
+        let a = Vector3::from(*axis).normalize();
+        let apex = geo.point(geo.rods()[*rod].knuckle);
+        let alpha = 17.0_f64.to_radians();
+        for (v, view) in VIEWS.iter().enumerate() {
+            let (_, _, k) = view.axis_indices();
+            let mut d = Vector3::zeros();
+            d[k] = 1.0;
+            let (p0, q0) = m.segs[v][0];
+            assert_eq!(p0, apex);
+            let h = (q0 - p0).norm();
+            let on_cone = |q: &Vector3<f64>| {
+                let g = q - apex;
+                (g.norm() - h).abs() < 1e-9 * h && (g.normalize().dot(&a) - alpha.cos()).abs() < TOL
+            };
+            let mut generators = 0;
+            for (p, q) in &m.segs[v][1..] {
+                assert!(on_cone(q), "{v}: {q:?} on the cone's rim");
+                if *p == apex {
+                    generators += 1;
+                    // The tangent plane along g (its normal ⟂ g, in the
+                    // plane of a and g) contains the view direction.
+                    let g = (q - p).normalize();
+                    let n = (a - g * g.dot(&a)).normalize();
+                    assert!(n.dot(&d).abs() < TOL, "{v}: an outline generator");
+                } else {
+                    assert!(on_cone(p), "{v}: a rim chord");
+                }
+            }
+            assert_eq!(m.segs[v].len(), 1 + CONE_RIM_CHORDS + generators);
+            // The side view (along y) looks into the cone about a stud axis
+            // 10° off y: no outline generators; the others show two.
+            assert_eq!(generators, if v == 1 { 0 } else { 2 }, "view {v}");
+        }
+        // The drawn views carry the limits' labels where they are drawn.
+        let posed = Posed::design("optimum", geo).expect("poses");
+        let views = mechanism_views(&[&posed], &marks).expect("drawn");
+        for (file, svg) in &views {
+            assert!(
+                svg.contains("articulation[upper front, knuckle end] ≤ 17.0°"),
+                "{file}"
+            );
+            assert!(svg.contains("packaging limit"), "{file}: legend");
+            assert_eq!(
+                svg.contains("point[B5.z] ≥ 1061.326 mm"),
+                file != "top_view.svg",
+                "{file}"
+            );
+            assert_eq!(
+                svg.contains("plane[A5] ≥ 0.0 mm"),
+                file != "top_view.svg",
+                "{file}"
+            );
+        }
+        let (_, plain) = &mechanism_views(&[&posed], &[]).expect("drawn")[0];
+        assert!(!plain.contains("packaging limit"));
     }
 }

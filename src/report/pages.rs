@@ -3,7 +3,7 @@
 //! [`super::sensitivity_report`] and [`super::bound_study_report`].
 
 use super::curves::{curve_plots, CurveSet};
-use super::drawing::mechanism_views;
+use super::drawing::{mechanism_views, packaging_marks};
 use super::error::ReportError;
 use super::format::fixed;
 use super::html::{esc, links, page, para, table};
@@ -23,7 +23,7 @@ type Files = Vec<(String, Vec<u8>)>;
 
 /// The front, side and top views of these designs, pushed as files.
 fn views(files: &mut Files, sets: &[&Posed]) -> Result<Vec<String>, ReportError> {
-    Ok(push_svgs(files, mechanism_views(sets)?))
+    Ok(push_svgs(files, mechanism_views(sets, &[])?))
 }
 
 fn push_svgs(files: &mut Files, svgs: Vec<(String, String)>) -> Vec<String> {
@@ -329,7 +329,12 @@ pub fn run_pages(d: &RunResult, files: &mut Files) -> Result<(), ReportError> {
         },
     ];
     let mut plots = push_svgs(files, curve_plots(&d.study.geometry, &sets, &limits)?);
-    plots.extend(views(files, &[&d.pictures[0], &d.pictures[1]])?);
+    // The study's packaging limits drawn about the design drawn last.
+    let marks = packaging_marks(&d.study.constraints, &d.pictures[1].geometry);
+    plots.extend(push_svgs(
+        files,
+        mechanism_views(&[&d.pictures[0], &d.pictures[1]], &marks)?,
+    ));
     let num = |v: f64| fixed(v, 6);
     let mut sections = vec![(
         "Status".to_string(),
