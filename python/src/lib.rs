@@ -950,44 +950,14 @@ fn tolerance(
     Ok((summary, envelope_dict(py, e)?))
 }
 
-/// The columns of `tolerance.csv`, in its order, for each Monte Carlo
-/// curve (the same f64s, unrounded; NaN where a step has no value).
-const ENVELOPE_COLUMNS: [&str; 7] = [
-    "travel_mm",
-    "nominal",
-    "linear_sigma",
-    "mc_mean",
-    "mc_sigma",
-    "mc_q0.135",
-    "mc_q99.865",
-];
-
-/// Each Monte Carlo curve's envelope: (catalogue name, the columns of
-/// [`ENVELOPE_COLUMNS`] over the sweep's steps).
+/// Each Monte Carlo curve's envelope by catalogue name
+/// ([`analysis::tolerance::ToleranceResult::envelopes`]).
 type Envelopes = Vec<(&'static str, [Vec<f64>; 7])>;
 
 fn envelopes(r: &analysis::tolerance::ToleranceResult) -> Envelopes {
-    let lin = &r.linear;
-    r.analysis
-        .curves
-        .iter()
-        .zip(&r.curve_stats)
-        .map(|(&m, stats)| {
-            let col =
-                |f: &dyn Fn(usize) -> f64| (0..lin.nominal.len()).map(f).collect::<Vec<f64>>();
-            (
-                m.header(),
-                [
-                    col(&|j| lin.nominal[j][Metric::Travel]),
-                    col(&|j| lin.nominal[j][m]),
-                    col(&|j| lin.sigma[j][m]),
-                    col(&|j| stats[j].mean),
-                    col(&|j| stats[j].sigma),
-                    col(&|j| stats[j].q_low),
-                    col(&|j| stats[j].q_high),
-                ],
-            )
-        })
+    r.envelopes()
+        .into_iter()
+        .map(|(m, cols)| (m.header(), cols))
         .collect()
 }
 
@@ -996,7 +966,7 @@ fn envelope_dict<'py>(py: Python<'py>, e: Envelopes) -> PyResult<Bound<'py, PyDi
     let d = PyDict::new(py);
     for (name, cols) in e {
         let c = PyDict::new(py);
-        for (k, v) in ENVELOPE_COLUMNS.iter().zip(cols) {
+        for (k, v) in analysis::tolerance::ENVELOPE_COLUMNS.iter().zip(cols) {
             c.set_item(*k, PyArray1::from_vec(py, v))?;
         }
         d.set_item(name, c)?;

@@ -85,6 +85,48 @@ pub struct ToleranceResult {
     pub summary: ToleranceSummary,
 }
 
+/// The columns of a curve's envelope over the sweep, as `tolerance.csv`
+/// has them after its metric and unit.
+pub const ENVELOPE_COLUMNS: [&str; 7] = [
+    "travel_mm",
+    "nominal",
+    "linear_sigma",
+    "mc_mean",
+    "mc_sigma",
+    "mc_q0.135",
+    "mc_q99.865",
+];
+
+impl ToleranceResult {
+    /// Each Monte Carlo curve's envelope: the columns of
+    /// [`ENVELOPE_COLUMNS`] over every step of the sweep (the numbers
+    /// `tolerance.csv` rounds; NaN where a step has no value).
+    pub fn envelopes(&self) -> Vec<(Metric, [Vec<f64>; 7])> {
+        let lin = &self.linear;
+        let steps = lin.nominal.len();
+        self.analysis
+            .curves
+            .iter()
+            .zip(&self.curve_stats)
+            .map(|(&m, stats)| {
+                let col = |f: &dyn Fn(usize) -> f64| (0..steps).map(f).collect::<Vec<f64>>();
+                (
+                    m,
+                    [
+                        col(&|j| lin.nominal[j][Metric::Travel]),
+                        col(&|j| lin.nominal[j][m]),
+                        col(&|j| lin.sigma[j][m]),
+                        col(&|j| stats[j].mean),
+                        col(&|j| stats[j].sigma),
+                        col(&|j| stats[j].q_low),
+                        col(&|j| stats[j].q_high),
+                    ],
+                )
+            })
+            .collect()
+    }
+}
+
 impl Serialize for ToleranceResult {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         self.summary.serialize(s)

@@ -19,20 +19,11 @@ impl ToleranceResult {
     /// `tolerance.csv`.
     pub fn tolerance_csv(&self) -> Vec<u8> {
         let a = &self.analysis;
-        let header: Vec<String> = [
-            "metric",
-            "unit",
-            "travel_mm",
-            "nominal",
-            "linear_sigma",
-            "mc_mean",
-            "mc_sigma",
-            "mc_q0.135",
-            "mc_q99.865",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+        let header: Vec<String> = ["metric", "unit"]
+            .iter()
+            .chain(&crate::analysis::tolerance::ENVELOPE_COLUMNS)
+            .map(|s| s.to_string())
+            .collect();
         let mut rows = Vec::new();
         let mc: Vec<(Metric, &Vec<Stats>)> = a
             .curves

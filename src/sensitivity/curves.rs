@@ -29,11 +29,7 @@ impl CurveSensitivities {
         coordinates: &[Coordinate],
         groups: Groups,
     ) {
-        let dirs: Vec<Direction> = coordinates
-            .iter()
-            .map(|c| Direction::Coordinate(*c))
-            .collect();
-        let ws = TangentWorkspace::new(geo, &dirs);
+        let ws = workspace(geo, coordinates);
         self.compute_with(geo, states, coordinates, &ws, groups);
     }
 
@@ -47,14 +43,9 @@ impl CurveSensitivities {
         ws: &TangentWorkspace,
         groups: Groups,
     ) {
-        self.coordinates.clear();
-        self.coordinates.extend_from_slice(coordinates);
-        self.steps = states.len();
-        let n = coordinates.len();
-        self.values.clear();
-        self.values.resize(states.len() * n, MetricRow::nan());
-        for (j, st) in states.iter().enumerate() {
-            ws.step(geo, st, groups, &mut self.values[j * n..(j + 1) * n]);
+        let n = self.reset(states.len(), coordinates);
+        for (out, st) in self.values.chunks_mut(n.max(1)).zip(states) {
+            ws.step(geo, st, groups, out);
         }
     }
 
@@ -70,31 +61,40 @@ impl CurveSensitivities {
         coordinates: &[Coordinate],
         groups: Groups,
     ) {
-        let dirs: Vec<Direction> = coordinates
-            .iter()
-            .map(|c| Direction::Coordinate(*c))
-            .collect();
-        let ws = TangentWorkspace::new(geo, &dirs);
-        self.coordinates.clear();
-        self.coordinates.extend_from_slice(coordinates);
-        self.steps = states.len();
-        let n = coordinates.len();
-        self.values.clear();
-        self.values.resize(states.len() * n, MetricRow::nan());
-        if n == 0 {
-            return;
-        }
         #[cfg(feature = "parallel")]
         {
             use rayon::prelude::*;
-            self.values
-                .par_chunks_mut(n)
-                .zip(states.par_iter())
-                .for_each(|(out, st)| ws.step(geo, st, groups, out));
+            let ws = workspace(geo, coordinates);
+            let n = self.reset(states.len(), coordinates);
+            if n > 0 {
+                self.values
+                    .par_chunks_mut(n)
+                    .zip(states.par_iter())
+                    .for_each(|(out, st)| ws.step(geo, st, groups, out));
+            }
         }
         #[cfg(not(feature = "parallel"))]
-        for (out, st) in self.values.chunks_mut(n).zip(states) {
-            ws.step(geo, st, groups, out);
-        }
+        self.compute(geo, states, coordinates, groups);
     }
+
+    /// Sized for `steps` × `coordinates`, every value NaN; returns the
+    /// number of coordinates.
+    fn reset(&mut self, steps: usize, coordinates: &[Coordinate]) -> usize {
+        self.coordinates.clear();
+        self.coordinates.extend_from_slice(coordinates);
+        self.steps = steps;
+        self.values.clear();
+        self.values
+            .resize(steps * coordinates.len(), MetricRow::nan());
+        coordinates.len()
+    }
+}
+
+/// The tangent workspace along each of `coordinates`.
+fn workspace(geo: &Geometry, coordinates: &[Coordinate]) -> TangentWorkspace {
+    let dirs: Vec<Direction> = coordinates
+        .iter()
+        .map(|c| Direction::Coordinate(*c))
+        .collect();
+    TangentWorkspace::new(geo, &dirs)
 }
