@@ -762,3 +762,150 @@ fn the_roll_centre_migration_marks_design_and_both_roll_angles() {
     }
     assert_eq!(svg.circles, 3);
 }
+
+/// plotters writes a font of size s as an SVG `font-size` of s / 1.24; the
+/// placer's label box is 0.6 em of that per character, size + 2 px high.
+const SVG_FONT_SCALE: f64 = 1.24;
+/// A label may have a link (an arm, strut, rack or link: stroke width ≥ 2)
+/// cross it, not run along it: the length of links inside its box at most
+/// this fraction of its width. (Before the placer kept off the lines the
+/// shipped views reached 2.85; after it 0.48.)
+const LINK_ALONG_LABEL_MAX: f64 = 0.5;
+
+/// A text of a view: its box as the placer sizes it, and its string.
+struct Placed {
+    rect: (f64, f64, f64, f64),
+    text: String,
+}
+
+/// A drawn line's two ends, pixels.
+type Segment = ((f64, f64), (f64, f64));
+
+/// The labels (texts anchored at their start) and the drawn lines of at
+/// least `min_width` px of an SVG, leader lines (grey 150) and the grid
+/// (light grey, black axes) left out.
+fn labels_and_links(path: &Path, min_width: f64) -> (Vec<Placed>, Vec<Segment>) {
+    let text = std::fs::read_to_string(path).expect("svg");
+    let doc = roxmltree::Document::parse(&text).expect("xml");
+    let num = |n: &roxmltree::Node, a: &str| -> f64 {
+        n.attribute(a)
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(f64::NAN)
+    };
+    let labels = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text") && n.attribute("text-anchor") == Some("start"))
+        .map(|n| {
+            let fs = num(&n, "font-size");
+            let t = n.text().unwrap_or("").trim().to_string();
+            let (x, y) = (num(&n, "x"), num(&n, "y"));
+            let w = (0.6 * fs * t.chars().count() as f64).ceil();
+            let h = (fs * SVG_FONT_SCALE).round() + 2.0;
+            Placed {
+                rect: (x, y, x + w, y + h),
+                text: t,
+            }
+        })
+        .collect();
+    let mut links = Vec::new();
+    for n in doc.descendants().filter(|n| n.has_tag_name("polyline")) {
+        let stroke = n.attribute("stroke").unwrap_or("").to_ascii_uppercase();
+        if num(&n, "stroke-width") < min_width
+            || ["#969696", "#000000", "#F0F0F0"].contains(&stroke.as_str())
+        {
+            continue;
+        }
+        let pts: Vec<(f64, f64)> = n
+            .attribute("points")
+            .unwrap_or("")
+            .split_whitespace()
+            .filter_map(|p| p.split_once(','))
+            .map(|(x, y)| (x.parse().expect("x"), y.parse().expect("y")))
+            .collect();
+        links.extend(pts.windows(2).map(|w| (w[0], w[1])));
+    }
+    (labels, links)
+}
+
+/// The length of the segment a–b inside the box r (Liang–Barsky).
+fn length_inside(a: (f64, f64), b: (f64, f64), r: (f64, f64, f64, f64)) -> f64 {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+    for (p, q) in [
+        (-dx, a.0 - r.0),
+        (dx, r.2 - a.0),
+        (-dy, a.1 - r.1),
+        (dy, r.3 - a.1),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return 0.0;
+            }
+        } else if p < 0.0 {
+            t0 = t0.max(q / p);
+        } else {
+            t1 = t1.min(q / p);
+        }
+    }
+    if t0 <= t1 {
+        (t1 - t0) * dx.hypot(dy)
+    } else {
+        0.0
+    }
+}
+
+/// Issue 19 item 24: in the crowded views (the Formula Student corner with
+/// its rocker, pushrod and anti-roll bar; the bump-steer optimum's two
+/// moved tie-rod joints) every label on the plot is inside the plot, no two
+/// labels overlap, no link runs along a label, and every legend line ends
+/// inside the picture (long entries wrap).
+#[test]
+fn item_24_labels_stay_apart_off_the_links_and_inside_the_picture() {
+    // The plot is the picture less the 270 px legend; the picture is 1000 px.
+    const PLOT_RIGHT: f64 = 730.0;
+    const PICTURE: (f64, f64) = (1000.0, 640.0);
+    let dir = tempfile::tempdir().expect("temp dir");
+    for (cmd, cfg, out) in [
+        ("sweep", "fsae_front_arb.toml", "arb"),
+        ("run", "dw_bump_steer.toml", "bump"),
+    ] {
+        let c = common::config_path(cfg);
+        let o = common::hpopt(dir.path(), &[cmd, c.to_str().expect("utf8"), "--out", out]);
+        assert_eq!(o.status.code(), Some(0), "{cfg}: {}", common::stderr(&o));
+        for view in ["front_view.svg", "side_view.svg", "top_view.svg"] {
+            let path = dir.path().join(out).join(view);
+            let (labels, links) = labels_and_links(&path, 2.0);
+            let (plot, legend): (Vec<&Placed>, Vec<&Placed>) =
+                labels.iter().partition(|l| l.rect.0 < PLOT_RIGHT);
+            assert!(plot.len() >= 6, "{out}/{view}: {} labels", plot.len());
+            for (i, a) in plot.iter().enumerate() {
+                let r = a.rect;
+                assert!(
+                    r.0 >= 0.0 && r.1 >= 0.0 && r.2 <= PLOT_RIGHT && r.3 <= PICTURE.1,
+                    "{out}/{view}: {:?} at {r:?} leaves the plot",
+                    a.text
+                );
+                for b in &plot[i + 1..] {
+                    let s = b.rect;
+                    let apart = r.2 <= s.0 || s.2 <= r.0 || r.3 <= s.1 || s.3 <= r.1;
+                    assert!(apart, "{out}/{view}: {:?} overlaps {:?}", a.text, b.text);
+                }
+                let along: f64 = links.iter().map(|(p, q)| length_inside(*p, *q, r)).sum();
+                assert!(
+                    along <= LINK_ALONG_LABEL_MAX * (r.2 - r.0),
+                    "{out}/{view}: {along:.0} px of links inside {:?} ({:.0} px wide)",
+                    a.text,
+                    r.2 - r.0
+                );
+            }
+            assert!(legend.len() >= 8, "{out}/{view}: legend");
+            for l in &legend {
+                assert!(
+                    l.rect.2 <= PICTURE.0,
+                    "{out}/{view}: legend {:?} runs past",
+                    l.text
+                );
+            }
+        }
+    }
+}

@@ -551,6 +551,8 @@ fn draw_view(
             .light_line_style(RGBColor(240, 240, 240))
             .draw()
             .map_err(|x| e(x.to_string()))?;
+        // Every drawn line in pixels, for the label placer to keep off.
+        let mut drawn: Vec<PixelSeg> = Vec::new();
         let mut line = |a: &Vector3<f64>,
                         b: &Vector3<f64>,
                         colour: RGBColor,
@@ -559,6 +561,11 @@ fn draw_view(
             let Some((p, q)) = clip(view.project(a), view.project(b), xr, yr) else {
                 return Ok(());
             };
+            drawn.push((
+                chart.backend_coord(&(p.x, p.y)),
+                chart.backend_coord(&(q.x, q.y)),
+                style.width(),
+            ));
             let st = colour.stroke_width(style.width());
             let pts = vec![(p.x, p.y), (q.x, q.y)];
             if style.dashed() {
@@ -686,16 +693,18 @@ fn draw_view(
                 .map_err(|x| e(x.to_string()))?;
             labels.push((chart.backend_coord(&(q.x, q.y)), name.clone(), 11, dark));
         }
-        // Every label where it overlaps no other label and no marked point
-        // and stays inside the plot; a label moved off its first place gets
-        // a leader line to its point.
+        // Every label where it overlaps no other label and no marked point,
+        // crosses as few drawn lines as it can and stays inside the plot; a
+        // label moved off its first place gets a leader line to its point
+        // (which the labels placed after it keep off too).
         let (fx, fy) = chart.plotting_area().get_pixel_range();
         let frame = (fx.start, fy.start, fx.end, fy.end);
         let anchors: Vec<(i32, i32)> = labels.iter().map(|l| l.0).collect();
         let mut placed = Vec::new();
         for ((x, y), text, size, colour) in &labels {
-            let p = place_label((*x, *y), text, *size, frame, &anchors, &placed);
+            let p = place_label((*x, *y), text, *size, frame, &anchors, &placed, &drawn);
             if p.leader {
+                drawn.push(((*x, *y), p.leader_to, 1));
                 root.draw(&PathElement::new(
                     vec![(*x, *y), (p.leader_to.0, p.leader_to.1)],
                     RGBColor(150, 150, 150).stroke_width(1),
@@ -710,22 +719,26 @@ fn draw_view(
             .map_err(|x| e(x.to_string()))?;
             placed.push(p.rect);
         }
-        // Legend.
+        // Legend: each entry wrapped to the legend's width, 20 px a line.
         let mut y = 36;
-        let text = |s: String, col: RGBColor, y: i32| -> Result<(), PlotError> {
-            side.draw(&Text::new(
-                s,
-                (38, y - 7),
-                ("sans-serif", 13).into_font().color(&col),
-            ))
-            .map_err(|x| e(x.to_string()))
+        let text = |s: String, col: RGBColor, y: &mut i32| -> Result<(), PlotError> {
+            for l in wrap(&s, LEGEND_FONT, LEGEND_PX as i32 - LEGEND_TEXT_X - 4) {
+                side.draw(&Text::new(
+                    l,
+                    (LEGEND_TEXT_X, *y - 7),
+                    ("sans-serif", LEGEND_FONT).into_font().color(&col),
+                ))
+                .map_err(|x| e(x.to_string()))?;
+                *y += 20;
+            }
+            Ok(())
         };
         for (i, (label, _)) in sets.iter().enumerate() {
             let c = COLOURS[i % COLOURS.len()];
             side.draw(&PathElement::new(vec![(8, y), (32, y)], c.stroke_width(3)))
                 .map_err(|x| e(x.to_string()))?;
-            text(label.clone(), BLACK, y)?;
-            y += 22;
+            text(label.clone(), BLACK, &mut y)?;
+            y += 2;
         }
         for s in [
             "thick: arm, rocker, strut, rack",
@@ -734,42 +747,38 @@ fn draw_view(
             "  steering axis, spring",
             "grey: road",
         ] {
-            text(s.to_string(), BLACK, y)?;
-            y += 20;
+            text(s.to_string(), BLACK, &mut y)?;
         }
         if !moves.is_empty() {
-            text("○ moved joint (move in mm)".to_string(), BLACK, y)?;
-            y += 20;
+            text("○ moved joint (move in mm)".to_string(), BLACK, &mut y)?;
         }
         if !joints.is_empty() {
-            text("● joint (design), named".to_string(), BLACK, y)?;
-            y += 20;
+            text("● joint (design), named".to_string(), BLACK, &mut y)?;
         }
         if !packaged.is_empty() {
-            text("magenta dashed: packaging limit".to_string(), PACKAGING, y)?;
-            y += 20;
+            text(
+                "magenta dashed: packaging limit".to_string(),
+                PACKAGING,
+                &mut y,
+            )?;
             for (i, (_, label)) in packaged.iter().enumerate() {
-                text(format!("  P{}: {label}", i + 1), PACKAGING, y)?;
-                y += 20;
+                text(format!("  P{}: {label}", i + 1), PACKAGING, &mut y)?;
             }
         }
-        match view {
-            View::Front => {
-                text("IC: front-view instant centre".into(), BLACK, y)?;
-                text("RC: roll centre (Eq. 18)".into(), BLACK, y + 20)?;
-                y += 40;
-            }
-            View::Side => {
-                text("SVIC: side-view instant centre".into(), BLACK, y)?;
-                text("dashed from the contact point:".into(), BLACK, y + 20)?;
-                text("  anti-geometry reaction line".into(), BLACK, y + 40)?;
-                y += 60;
-            }
-            View::Top => {}
+        let construction: &[&str] = match view {
+            View::Front => &["IC: front-view instant centre", "RC: roll centre (Eq. 18)"],
+            View::Side => &[
+                "SVIC: side-view instant centre",
+                "dashed from the contact point:",
+                "  anti-geometry reaction line",
+            ],
+            View::Top => &[],
+        };
+        for s in construction {
+            text(s.to_string(), BLACK, &mut y)?;
         }
         let scale = (xr.1 - xr.0) / px.0.max(1) as f64;
-        text(format!("scale {scale:.2} mm/px, both axes"), grey, y)?;
-        y += 20;
+        text(format!("scale {scale:.2} mm/px, both axes"), grey, &mut y)?;
         let notes: Vec<&String> = match view {
             View::Front | View::Side => sets.iter().flat_map(|(_, p)| p.notes.iter()).collect(),
             View::Top => Vec::new(),
@@ -778,12 +787,46 @@ fn draw_view(
             off_view.insert(0, "outside the view:".to_string());
         }
         for n in notes.into_iter().chain(off_view.iter()) {
-            text(n.clone(), grey, y)?;
-            y += 20;
+            text(n.clone(), grey, &mut y)?;
         }
         root.present().map_err(|x| e(x.to_string()))?;
     }
     Ok(svg)
+}
+
+/// The legend's font size and where its text starts (pixels from the
+/// legend's left edge; the swatch of a design's colour is left of it).
+const LEGEND_FONT: u32 = 13;
+const LEGEND_TEXT_X: i32 = 38;
+
+/// `text` broken at spaces into lines no wider than `width` px at `size`
+/// ([`label_size`]); a word wider than a line is broken where it must.
+/// Continuation lines are indented two spaces more than the first.
+fn wrap(text: &str, size: u32, width: i32) -> Vec<String> {
+    let lead = text.len() - text.trim_start().len();
+    let indent = " ".repeat(lead + 2);
+    let fits = |s: &str| label_size(s, size).0 <= width;
+    let mut lines = Vec::new();
+    let mut line = text[..lead].to_string();
+    let mut empty = true; // nothing but indentation on the line yet
+    for word in text[lead..].split(' ') {
+        if !empty && !fits(&format!("{line} {word}")) {
+            lines.push(std::mem::replace(&mut line, indent.clone()));
+            empty = true;
+        }
+        if !empty {
+            line.push(' ');
+        }
+        for c in word.chars() {
+            if !fits(&format!("{line}{c}")) && !line.trim().is_empty() {
+                lines.push(std::mem::replace(&mut line, indent.clone()));
+            }
+            line.push(c);
+        }
+        empty = false;
+    }
+    lines.push(line);
+    lines
 }
 
 /// A label's place: its box (left, top, right, bottom, pixels) and whether
@@ -795,21 +838,56 @@ struct Placed {
     leader_to: (i32, i32),
 }
 
-/// The box a label of `text` at `size` px takes.
+/// plotters writes a font of size s as an SVG `font-size` of s / 1.24.
+const SVG_FONT_SCALE: f64 = 1.24;
+
+/// The box a label of `text` at `size` px takes: 0.6 em per character of
+/// the font the SVG is given (wide enough for DejaVu Sans, the widest
+/// common sans-serif), one `size` and 2 px high. A box much wider than the
+/// text would put a label left of its point far from it.
 fn label_size(text: &str, size: u32) -> (i32, i32) {
-    (super::plots::text_width(text, size) as i32, size as i32 + 2)
+    let em = f64::from(size) / SVG_FONT_SCALE;
+    let w = (0.6 * em * text.chars().count() as f64).ceil() as i32;
+    (w, size as i32 + 2)
 }
 
 fn overlaps(a: (i32, i32, i32, i32), b: (i32, i32, i32, i32)) -> bool {
     a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3
 }
 
-/// Places a label near its point `at`: the first of a ring of places
-/// (below right, above right, below left, above left, above, below, then
-/// twice as far, three times) whose box overlaps no placed label and no marked
-/// point (a 16 px square about each) and lies inside `frame`; if none
-/// does, the first place inside the frame. The first place needs no
-/// leader line; any other gets one.
+/// A drawn line in pixels: its two ends and its stroke width.
+type PixelSeg = ((i32, i32), (i32, i32), u32);
+
+/// How much of `lines` runs through the box `r` (left, top, right,
+/// bottom): the summed length of their parts inside it times their stroke
+/// width, whole pixels. A label laid along a link covers more of it than
+/// one a link crosses, and a thick arm more than a thin link.
+fn covered(r: (i32, i32, i32, i32), lines: &[PixelSeg]) -> i64 {
+    let f = |p: (i32, i32)| Vector2::new(f64::from(p.0), f64::from(p.1));
+    let (x, y) = (
+        (f64::from(r.0), f64::from(r.2)),
+        (f64::from(r.1), f64::from(r.3)),
+    );
+    let ink: f64 = lines
+        .iter()
+        .filter_map(|(a, b, w)| clip(f(*a), f(*b), x, y).map(|s| (s, *w)))
+        .map(|((p, q), w)| (q - p).norm() * f64::from(w))
+        .sum();
+    ink.round() as i64
+}
+
+/// Rings of places a label is tried at about its point, 10 px apart.
+const RINGS: i32 = 8;
+
+/// Places a label near its point `at`. The places tried, in order: below
+/// right, above right, below left, above left, above, below, right and left
+/// of the point, above and below ending at it and starting at it; then the
+/// same twice, three times … [`RINGS`] times as far.
+/// The place taken is the first that lies inside `frame`, overlaps no placed
+/// label and no marked point (a 16 px square about each) and covers the
+/// least of the drawn `lines` ([`covered`]); where no place is free, the
+/// first inside the frame covering the least. The first place needs no leader line; any
+/// other gets one.
 fn place_label(
     at: (i32, i32),
     text: &str,
@@ -817,10 +895,11 @@ fn place_label(
     frame: (i32, i32, i32, i32),
     points: &[(i32, i32)],
     placed: &[(i32, i32, i32, i32)],
+    lines: &[PixelSeg],
 ) -> Placed {
     let (w, h) = label_size(text, size);
     let mut candidates = Vec::new();
-    for k in 1..=3 {
+    for k in 1..=RINGS {
         let d = 10 * k;
         for (dx, dy) in [
             (d, 4),
@@ -829,6 +908,12 @@ fn place_label(
             (-w - d, -h - 4),
             (-w / 2, -h - d),
             (-w / 2, d),
+            (d + 4, -h / 2),
+            (-w - d - 4, -h / 2),
+            (-w + 8, -h - d),
+            (-w + 8, d),
+            (-8, -h - d),
+            (-8, d),
         ] {
             candidates.push((at.0 + dx, at.1 + dy));
         }
@@ -843,11 +928,15 @@ fn place_label(
                 .iter()
                 .all(|p| !overlaps(r, (p.0 - 8, p.1 - 8, p.0 + 8, p.1 + 8)))
     };
+    // Lexicographic: outside the frame, not free, line covered, order.
     let chosen = candidates
         .iter()
-        .position(|c| inside(rect(*c)) && free(rect(*c)))
-        .or_else(|| candidates.iter().position(|c| inside(rect(*c))))
-        .unwrap_or(0);
+        .enumerate()
+        .min_by_key(|(i, c)| {
+            let r = rect(**c);
+            (!inside(r), !free(r), covered(r, lines), *i)
+        })
+        .map_or(0, |(i, _)| i);
     let r = rect(candidates[chosen]);
     // The leader ends at the box's nearest point.
     let to = (at.0.clamp(r.0, r.2), at.1.clamp(r.1, r.3));
@@ -1115,7 +1204,7 @@ mod tests {
         let mut leaders = 0;
         for (k, p) in points.iter().enumerate() {
             let t = format!("tierod_{k}: x +10.00, y +10.00, z -8.88 mm");
-            let l = place_label(*p, &t, 12, frame, &points, &placed);
+            let l = place_label(*p, &t, 12, frame, &points, &placed, &[]);
             assert!(l.rect.0 >= 0 && l.rect.1 >= 0 && l.rect.2 <= 600 && l.rect.3 <= 400);
             for q in &placed {
                 assert!(!overlaps(l.rect, *q), "{:?} overlaps {q:?}", l.rect);
@@ -1128,8 +1217,79 @@ mod tests {
         }
         assert!(leaders >= 1, "at least one label moved off its first place");
         // At the frame's right edge the label goes to the left.
-        let l = place_label((590, 200), "RC", 14, frame, &[(590, 200)], &[]);
+        let l = place_label((590, 200), "RC", 14, frame, &[(590, 200)], &[], &[]);
         assert!(l.rect.2 <= 590, "left of its point: {:?}", l.rect);
+    }
+
+    /// A label keeps off the drawn lines when a place nearby is clear of
+    /// them: here lines run through the first places (right of the point,
+    /// below it and above it), and the label goes where it crosses none,
+    /// with a leader line. Where every place is crossed, it takes one that
+    /// covers the least line, not one a link runs along.
+    #[test]
+    fn labels_keep_off_the_drawn_lines() {
+        let frame = (0, 0, 600, 400);
+        let at = (300, 200);
+        let lines = [
+            ((305, 150), (305, 250), 1), // just right of the point, vertical
+            ((250, 185), (400, 185), 1), // above, horizontal
+            ((250, 214), (400, 214), 3), // below, horizontal, thick
+        ];
+        let l = place_label(at, "upper_rear_chassis", 11, frame, &[at], &[], &lines);
+        assert_eq!(covered(l.rect, &lines), 0, "{:?}", l.rect);
+        assert!(l.leader);
+        let first = place_label(at, "upper_rear_chassis", 11, frame, &[at], &[], &[]);
+        assert!(
+            covered(first.rect, &lines) > 0,
+            "the first place is crossed"
+        );
+        // Without lines the first place (below right, no leader) is taken.
+        let l0 = place_label(at, "upper_rear_chassis", 11, frame, &[at], &[], &[]);
+        assert!(!l0.leader);
+        assert_eq!((l0.rect.0, l0.rect.1), (at.0 + 10, at.1 + 4));
+        // Upright lines every 6 px cross every place about alike; a place
+        // a link runs along (y = 210, through the first place) covers more
+        // and is not taken.
+        let along = ((0, 210), (600, 210), 1);
+        let dense: Vec<PixelSeg> = (0..100)
+            .map(|i| ((i * 6 + 1, 0), (i * 6 + 1, 400), 1))
+            .chain(std::iter::once(along))
+            .collect();
+        let g = place_label(at, "upper_rear_chassis", 11, frame, &[at], &[], &dense);
+        assert!(covered(g.rect, &dense) > 0);
+        assert_eq!(covered(g.rect, &[along]), 0, "{:?}", g.rect);
+        assert!(
+            covered(l0.rect, &[along]) > 0,
+            "the link runs through the first place"
+        );
+    }
+
+    /// Legend entries wrap at spaces to the legend's width, continuation
+    /// lines indented, no character lost; a word wider than a line is
+    /// broken; what fits stays one line.
+    #[test]
+    fn legend_entries_wrap_to_the_legend() {
+        let width = LEGEND_PX as i32 - LEGEND_TEXT_X - 4;
+        let title = "OptimumG generic Formula Student, front left, with a U-bar anti-roll bar";
+        let lines = wrap(title, LEGEND_FONT, width);
+        assert!(lines.len() >= 2, "{lines:?}");
+        for l in &lines {
+            assert!(label_size(l, LEGEND_FONT).0 <= width, "{l:?} is too wide");
+        }
+        assert!(lines[1..]
+            .iter()
+            .all(|l| l.starts_with("  ") && !l.starts_with("   ")));
+        let words: Vec<&str> = lines.iter().flat_map(|l| l.split_whitespace()).collect();
+        assert_eq!(words.join(" "), title);
+        assert_eq!(
+            wrap("  steering axis, spring", LEGEND_FONT, width),
+            ["  steering axis, spring"]
+        );
+        let long = "x".repeat(100);
+        let broken = wrap(&long, LEGEND_FONT, width);
+        assert!(broken.len() >= 2);
+        assert_eq!(broken.concat().replace(' ', ""), long);
+        assert!(broken.iter().all(|l| label_size(l, LEGEND_FONT).0 <= width));
     }
 
     #[test]
@@ -1233,7 +1393,18 @@ mod tests {
         // The drawn views carry the limits' labels where they are drawn.
         let posed = Posed::design("optimum", geo).expect("poses");
         let views = mechanism_views(&[&posed], &marks).expect("drawn");
+        // The texts of an SVG joined, the legend's wrapped lines rejoined.
+        let texts = |svg: &str| -> String {
+            let words: Vec<&str> = svg
+                .split("<text")
+                .skip(1)
+                .filter_map(|t| t.split_once('>').and_then(|(_, r)| r.split_once("</text>")))
+                .flat_map(|(t, _)| t.split_whitespace())
+                .collect();
+            words.join(" ")
+        };
         for (file, svg) in &views {
+            let svg = &texts(svg);
             assert!(
                 svg.contains("articulation[upper front, knuckle end] ≤ 17.0°"),
                 "{file}"
