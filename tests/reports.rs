@@ -97,7 +97,7 @@ fn run_min_camber(dir: &Path) -> std::path::PathBuf {
 }
 
 #[test]
-fn comparison_plots_have_two_series_axis_labels_design_points_limits_and_the_csv_data() {
+fn item_26_comparison_plots_have_two_series_axis_labels_design_points_limits_and_the_csv_data() {
     let dir = tempfile::tempdir().expect("temp dir");
     let res = run_min_camber(dir.path());
     let (h, rows) = common::read_csv(&res.join("curves.csv"));
@@ -264,7 +264,7 @@ fn report_html_references_only_existing_files_and_shows_every_table() {
 }
 
 #[test]
-fn sweep_and_sensitivity_write_plots_and_reports() {
+fn item_25_sweep_and_sensitivity_write_plots_and_reports_with_whole_bar_labels() {
     let dir = tempfile::tempdir().expect("temp dir");
     let cfg = common::reference_path();
     let out = common::hpopt(
@@ -596,7 +596,7 @@ fn mechanism_views_are_to_equal_scale_and_label_the_moved_joints() {
 /// symmetric: their pixel midpoint is the zero line), labelled with the
 /// absolute limits rounded to 4 decimals.
 #[test]
-fn tolerance_envelopes_pair_their_colours_and_draw_the_specs() {
+fn item_27_tolerance_envelopes_pair_their_colours_and_draw_the_specs() {
     let dir = tempfile::tempdir().expect("temp dir");
     let cfg = common::config_path("five_link.toml");
     let tol = common::config_path("tolerances.toml");
@@ -696,7 +696,7 @@ fn tolerance_envelopes_pair_their_colours_and_draw_the_specs() {
 /// travel at five rack positions (ends, quarters, middle), each curve the
 /// grid.csv rows at its rack.
 #[test]
-fn the_grid_is_plotted_as_bump_steer_at_five_rack_positions() {
+fn item_27_the_grid_is_plotted_as_bump_steer_at_five_rack_positions() {
     let dir = tempfile::tempdir().expect("temp dir");
     let cfg = common::config_path("double_wishbone.toml");
     let out = common::hpopt(
@@ -744,7 +744,7 @@ fn the_grid_is_plotted_as_bump_steer_at_five_rack_positions() {
 /// design position (roll 0) and both ends of the roll sweep with their
 /// roll angles, at the written roll centre's y and height.
 #[test]
-fn the_roll_centre_migration_marks_design_and_both_roll_angles() {
+fn item_27_the_roll_centre_migration_marks_design_and_both_roll_angles() {
     let dir = tempfile::tempdir().expect("temp dir");
     let cfg = common::config_path("five_link.toml");
     let out = common::hpopt(
