@@ -20,6 +20,14 @@
 use nalgebra::Vector3;
 use std::fmt;
 
+/// The mirror image in the vehicle's centre plane, y → −y (the same plane
+/// in both frames: y is lateral in `iso8855` and `adams`): the axle's other
+/// corner, the far end of a heave spring.
+#[inline]
+pub fn mirror<S: crate::math::Real>(v: &Vector3<S>) -> Vector3<S> {
+    Vector3::new(v.x, -v.y, v.z)
+}
+
 /// Millimetres per metre is not needed: everything is in mm. Degrees per radian.
 pub const DEG_PER_RAD: f64 = 180.0 / std::f64::consts::PI;
 
@@ -240,6 +248,18 @@ pub fn push_fixed(out: &mut String, v: f64, decimals: usize) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The mirror negates y only, bit for bit, and is its own inverse; a
+    /// point on the centre plane is its own image.
+    #[test]
+    fn the_mirror_negates_y_and_undoes_itself() {
+        let v = Vector3::new(1.25, -780.5, 310.0);
+        let m = mirror(&v);
+        assert_eq!((m.x, m.y, m.z), (1.25, 780.5, 310.0));
+        assert_eq!(mirror(&m), v);
+        let c = Vector3::new(3.0, 0.0, -2.0);
+        assert_eq!(mirror(&c), c);
+    }
 
     /// The fast path of `fixed` gives exactly the formatter's characters:
     /// random values over 40 decades, every decimal count, exact ties

@@ -122,6 +122,9 @@ pub fn run(sf: &StudyFile, observer: &mut dyn Observer) -> Result<RunResult, Ana
     let study = &sf.study;
     let path = &sf.path;
     let run = optimise_observed(study, observer).map_err(optimise_error(path))?;
+    // Stopped is stopped: a solve that converged in the very iteration the
+    // caller asked to stop is dropped too, so a stop never depends on when
+    // the solver last looked at the flag.
     if run.result.status == crate::optimise::Status::Interrupted || observer.stopped() {
         return Err(AnalysisError::Interrupted);
     }

@@ -777,7 +777,7 @@ fn heave_spring(
     let point = end("point", &h.point)?;
     let other = end("other", &h.other)?;
     let (p, q) = (b.pos(point), b.pos(other));
-    let mirrored = Vector3::new(q.x, -q.y, q.z);
+    let mirrored = crate::conventions::mirror(&q);
     if (p - mirrored).norm() < MIN_DISTANCE_MM {
         return Err(GeometryError::HeaveSpringLength(arr(&p)));
     }

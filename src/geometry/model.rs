@@ -566,7 +566,7 @@ impl Geometry {
     /// The mirror-image corner on the other side (lateral coordinate
     /// negated); the rack direction is mirrored likewise.
     pub fn mirrored(&self) -> Result<Geometry, GeometryError> {
-        let m = |p: Vector3<f64>| Vector3::new(p.x, -p.y, p.z);
+        let m = |p: Vector3<f64>| crate::conventions::mirror(&p);
         self.mapped(self.s.frame, m, m)
     }
 }

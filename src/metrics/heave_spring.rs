@@ -29,10 +29,6 @@ pub struct HeaveSpringValues<S> {
     pub wheel_rate: Option<S>,
 }
 
-fn mirror<S: Real>(v: &Vector3<S>) -> Vector3<S> {
-    Vector3::new(v.x, -v.y, v.z)
-}
-
 /// From P and Q (this corner's rocker points) and their velocities per mm
 /// of travel, `rate` the spring's (N/mm).
 #[inline]
@@ -43,9 +39,9 @@ pub fn values<S: Real>(
     v_q: &Vector3<S>,
     rate: Option<f64>,
 ) -> HeaveSpringValues<S> {
-    let d = p - mirror(q);
+    let d = p - crate::conventions::mirror(q);
     let length = norm(&d);
-    let mv = mirror(v_q);
+    let mv = crate::conventions::mirror(v_q);
     let heave_ratio = -dot(&d, &(v_p - mv)) / length;
     let roll_ratio = -dot(&d, &(v_p + mv)) / length;
     HeaveSpringValues {

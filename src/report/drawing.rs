@@ -213,7 +213,7 @@ fn picture(posed: &Posed) -> Picture {
         // This corner's half of the third spring: to its middle, between
         // this rocker's point and the mirror image of the other.
         let (p, q) = (pl.point(h.point), pl.point(h.other));
-        let mq = Vector3::new(q.x, -q.y, q.z);
+        let mq = crate::conventions::mirror(&q);
         segs.push(seg(p, (p + mq) * 0.5, Style::Spring));
     }
     if let Some(d) = geo.driveshaft() {
@@ -614,10 +614,7 @@ fn draw_view(
         // (point in pixels, text, font size, colour) of every label.
         let mut labels: Vec<((i32, i32), String, u32, RGBColor)> = Vec::new();
         // Packaging limits, each labelled at the far end of its first line.
-        let vi = VIEWS
-            .iter()
-            .position(|v| v.file() == view.file())
-            .unwrap_or(0);
+        let vi = view.index();
         let mut packaged = Vec::new();
         for m in packaging {
             for (a, b) in &m.segs[vi] {
@@ -969,6 +966,15 @@ pub struct PackagingMark {
 const VIEWS: [View; 3] = [View::Front, View::Side, View::Top];
 
 impl View {
+    /// Its place in [`VIEWS`] (and in a packaging mark's `segs`).
+    fn index(self) -> usize {
+        match self {
+            View::Front => 0,
+            View::Side => 1,
+            View::Top => 2,
+        }
+    }
+
     /// The frame axes across and up, and the depth axis.
     fn axis_indices(self) -> (usize, usize, usize) {
         match self {
@@ -1290,6 +1296,13 @@ mod tests {
         assert!(broken.len() >= 2);
         assert_eq!(broken.concat().replace(' ', ""), long);
         assert!(broken.iter().all(|l| label_size(l, LEGEND_FONT).0 <= width));
+    }
+
+    #[test]
+    fn a_views_index_is_its_place_in_views() {
+        for (i, v) in VIEWS.iter().enumerate() {
+            assert_eq!(v.index(), i, "{}", v.file());
+        }
     }
 
     #[test]
