@@ -610,9 +610,8 @@ fn draw_view(
                 line(&s.a, &s.b, c, s.style)?;
             }
         }
-        let mut off_view = Vec::new();
         // (point in pixels, text, font size, colour) of every label.
-        let mut labels: Vec<((i32, i32), String, u32, RGBColor)> = Vec::new();
+        let mut labels: Vec<Label> = Vec::new();
         // Packaging limits, each labelled at the far end of its first line.
         let vi = view.index();
         let mut packaged = Vec::new();
@@ -635,160 +634,222 @@ fn draw_view(
                 ));
             }
         }
-        for (i, (label, p)) in sets.iter().enumerate() {
-            let c = COLOURS[i % COLOURS.len()];
-            let marks = match view {
-                View::Front => &p.front_marks,
-                View::Side => &p.side_marks,
-                View::Top => &p.side_marks[..0],
-            };
-            for m in marks {
-                let q = view.project(&m.p);
-                if q.x < xr.0 || q.x > xr.1 || q.y < yr.0 || q.y > yr.1 {
-                    let (a, b) = view.axes();
-                    let who = if sets.len() > 1 {
-                        format!("{label}: ")
-                    } else {
-                        String::new()
-                    };
-                    off_view.push(format!(
-                        "  {who}{}: {} {:.0}, {} {:.0}",
-                        m.label,
-                        &a[..1],
-                        q.x,
-                        &b[..1],
-                        q.y
-                    ));
-                    continue;
-                }
-                chart
-                    .draw_series(std::iter::once(
-                        EmptyElement::at((q.x, q.y)) + Cross::new((0, 0), 6, c.stroke_width(2)),
-                    ))
-                    .map_err(|x| e(x.to_string()))?;
-                labels.push((chart.backend_coord(&(q.x, q.y)), m.label.clone(), 14, c));
-            }
-        }
-        let last = COLOURS[(sets.len().max(1) - 1) % COLOURS.len()];
-        for (p, label) in moves {
-            let q = view.project(p);
-            chart
-                .draw_series(std::iter::once(
-                    EmptyElement::at((q.x, q.y)) + Circle::new((0, 0), 7, last.stroke_width(2)),
-                ))
-                .map_err(|x| e(x.to_string()))?;
-            labels.push((chart.backend_coord(&(q.x, q.y)), label.clone(), 12, BLACK));
-        }
-        let dark = RGBColor(80, 80, 80);
-        for (p, name) in joints {
-            let q = view.project(p);
-            if q.x < xr.0 || q.x > xr.1 || q.y < yr.0 || q.y > yr.1 {
-                continue;
-            }
-            chart
-                .draw_series(std::iter::once(Circle::new((q.x, q.y), 3, dark.filled())))
-                .map_err(|x| e(x.to_string()))?;
-            labels.push((chart.backend_coord(&(q.x, q.y)), name.clone(), 11, dark));
-        }
-        // Every label where it overlaps no other label and no marked point,
-        // crosses as few drawn lines as it can and stays inside the plot; a
-        // label moved off its first place gets a leader line to its point
-        // (which the labels placed after it keep off too).
+        let off_view = draw_points(&mut chart, view, sets, moves, joints, (xr, yr), &mut labels)
+            .map_err(|x| e(x.to_string()))?;
         let (fx, fy) = chart.plotting_area().get_pixel_range();
         let frame = (fx.start, fy.start, fx.end, fy.end);
-        let anchors: Vec<(i32, i32)> = labels.iter().map(|l| l.0).collect();
-        let mut placed = Vec::new();
-        for ((x, y), text, size, colour) in &labels {
-            let p = place_label((*x, *y), text, *size, frame, &anchors, &placed, &drawn);
-            if p.leader {
-                drawn.push(((*x, *y), p.leader_to, 1));
-                root.draw(&PathElement::new(
-                    vec![(*x, *y), (p.leader_to.0, p.leader_to.1)],
-                    RGBColor(150, 150, 150).stroke_width(1),
-                ))
-                .map_err(|x| e(x.to_string()))?;
-            }
-            root.draw(&Text::new(
-                text.clone(),
-                (p.rect.0, p.rect.1),
-                ("sans-serif", *size).into_font().color(colour),
-            ))
-            .map_err(|x| e(x.to_string()))?;
-            placed.push(p.rect);
-        }
-        // Legend: each entry wrapped to the legend's width, 20 px a line.
-        let mut y = 36;
-        let text = |s: String, col: RGBColor, y: &mut i32| -> Result<(), PlotError> {
-            for l in wrap(&s, LEGEND_FONT, LEGEND_PX as i32 - LEGEND_TEXT_X - 4) {
-                side.draw(&Text::new(
-                    l,
-                    (LEGEND_TEXT_X, *y - 7),
-                    ("sans-serif", LEGEND_FONT).into_font().color(&col),
-                ))
-                .map_err(|x| e(x.to_string()))?;
-                *y += 20;
-            }
-            Ok(())
-        };
-        for (i, (label, _)) in sets.iter().enumerate() {
-            let c = COLOURS[i % COLOURS.len()];
-            side.draw(&PathElement::new(vec![(8, y), (32, y)], c.stroke_width(3)))
-                .map_err(|x| e(x.to_string()))?;
-            text(label.clone(), BLACK, &mut y)?;
-            y += 2;
-        }
-        for s in [
-            "thick: arm, rocker, strut, rack",
-            "thin: link, knuckle, wheel",
-            "dashed: construction,",
-            "  steering axis, spring",
-            "grey: road",
-        ] {
-            text(s.to_string(), BLACK, &mut y)?;
-        }
-        if !moves.is_empty() {
-            text("○ moved joint (move in mm)".to_string(), BLACK, &mut y)?;
-        }
-        if !joints.is_empty() {
-            text("● joint (design), named".to_string(), BLACK, &mut y)?;
-        }
-        if !packaged.is_empty() {
-            text(
-                "magenta dashed: packaging limit".to_string(),
-                PACKAGING,
-                &mut y,
-            )?;
-            for (i, (_, label)) in packaged.iter().enumerate() {
-                text(format!("  P{}: {label}", i + 1), PACKAGING, &mut y)?;
-            }
-        }
-        let construction: &[&str] = match view {
-            View::Front => &["IC: front-view instant centre", "RC: roll centre (Eq. 18)"],
-            View::Side => &[
-                "SVIC: side-view instant centre",
-                "dashed from the contact point:",
-                "  anti-geometry reaction line",
-            ],
-            View::Top => &[],
-        };
-        for s in construction {
-            text(s.to_string(), BLACK, &mut y)?;
-        }
+        draw_labels(&root, &labels, frame, drawn).map_err(|x| e(x.to_string()))?;
         let scale = (xr.1 - xr.0) / px.0.max(1) as f64;
-        text(format!("scale {scale:.2} mm/px, both axes"), grey, &mut y)?;
-        let notes: Vec<&String> = match view {
-            View::Front | View::Side => sets.iter().flat_map(|(_, p)| p.notes.iter()).collect(),
-            View::Top => Vec::new(),
+        let shown = Shown {
+            moves: !moves.is_empty(),
+            joints: !joints.is_empty(),
+            packaged: packaged.iter().map(|(_, l)| l.as_str()).collect(),
+            scale,
+            off_view,
         };
-        if !off_view.is_empty() {
-            off_view.insert(0, "outside the view:".to_string());
-        }
-        for n in notes.into_iter().chain(off_view.iter()) {
-            text(n.clone(), grey, &mut y)?;
-        }
+        draw_legend(&side, view, sets, &shown).map_err(|x| e(x.to_string()))?;
         root.present().map_err(|x| e(x.to_string()))?;
     }
     Ok(svg)
+}
+
+/// A view's label: its point in pixels, text, font size and colour.
+type Label = ((i32, i32), String, u32, RGBColor);
+
+/// Draws each design's construction marks (IC, RC, SVIC: a cross; a mark
+/// outside the view is not drawn but returned, with where it is), the
+/// moved joints (a circle) and every joint (a dot), and collects their
+/// labels.
+fn draw_points(
+    chart: &mut Chart2,
+    view: View,
+    sets: &[(String, Picture)],
+    moves: &[(Vector3<f64>, String)],
+    joints: &[(Vector3<f64>, String)],
+    (xr, yr): ((f64, f64), (f64, f64)),
+    labels: &mut Vec<Label>,
+) -> Result<Vec<String>, DrawingAreaErrorKind<std::io::Error>> {
+    let mut off_view = Vec::new();
+    for (i, (label, p)) in sets.iter().enumerate() {
+        let c = COLOURS[i % COLOURS.len()];
+        let marks = match view {
+            View::Front => &p.front_marks,
+            View::Side => &p.side_marks,
+            View::Top => &p.side_marks[..0],
+        };
+        for m in marks {
+            let q = view.project(&m.p);
+            if q.x < xr.0 || q.x > xr.1 || q.y < yr.0 || q.y > yr.1 {
+                let (a, b) = view.axes();
+                let who = if sets.len() > 1 {
+                    format!("{label}: ")
+                } else {
+                    String::new()
+                };
+                off_view.push(format!(
+                    "  {who}{}: {} {:.0}, {} {:.0}",
+                    m.label,
+                    &a[..1],
+                    q.x,
+                    &b[..1],
+                    q.y
+                ));
+                continue;
+            }
+            chart.draw_series(std::iter::once(
+                EmptyElement::at((q.x, q.y)) + Cross::new((0, 0), 6, c.stroke_width(2)),
+            ))?;
+            labels.push((chart.backend_coord(&(q.x, q.y)), m.label.clone(), 14, c));
+        }
+    }
+    let last = COLOURS[(sets.len().max(1) - 1) % COLOURS.len()];
+    for (p, label) in moves {
+        let q = view.project(p);
+        chart.draw_series(std::iter::once(
+            EmptyElement::at((q.x, q.y)) + Circle::new((0, 0), 7, last.stroke_width(2)),
+        ))?;
+        labels.push((chart.backend_coord(&(q.x, q.y)), label.clone(), 12, BLACK));
+    }
+    let dark = RGBColor(80, 80, 80);
+    for (p, name) in joints {
+        let q = view.project(p);
+        if q.x < xr.0 || q.x > xr.1 || q.y < yr.0 || q.y > yr.1 {
+            continue;
+        }
+        chart.draw_series(std::iter::once(Circle::new((q.x, q.y), 3, dark.filled())))?;
+        labels.push((chart.backend_coord(&(q.x, q.y)), name.clone(), 11, dark));
+    }
+    Ok(off_view)
+}
+
+/// The drawing area of one view's picture or its legend.
+type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
+
+/// Draws every label (pixel point, text, font size, colour) where it
+/// overlaps no other label and no marked point, covers as little of the
+/// `drawn` lines as it can and stays inside `frame` ([`place_label`]); a
+/// label moved off its first place gets a grey leader line to its point,
+/// which the labels placed after it keep off too.
+fn draw_labels(
+    root: &Area,
+    labels: &[Label],
+    frame: (i32, i32, i32, i32),
+    mut drawn: Vec<PixelSeg>,
+) -> Result<(), DrawingAreaErrorKind<std::io::Error>> {
+    let anchors: Vec<(i32, i32)> = labels.iter().map(|l| l.0).collect();
+    let mut placed = Vec::new();
+    for ((x, y), text, size, colour) in labels {
+        let p = place_label((*x, *y), text, *size, frame, &anchors, &placed, &drawn);
+        if p.leader {
+            drawn.push(((*x, *y), p.leader_to, 1));
+            root.draw(&PathElement::new(
+                vec![(*x, *y), (p.leader_to.0, p.leader_to.1)],
+                RGBColor(150, 150, 150).stroke_width(1),
+            ))?;
+        }
+        root.draw(&Text::new(
+            text.clone(),
+            (p.rect.0, p.rect.1),
+            ("sans-serif", *size).into_font().color(colour),
+        ))?;
+        placed.push(p.rect);
+    }
+    Ok(())
+}
+
+/// What a view's legend lists beyond its designs and the line key.
+struct Shown<'a> {
+    /// Moved joints are circled; joints are marked and named.
+    moves: bool,
+    joints: bool,
+    /// The packaging limits, tagged P1, P2, … on the plot.
+    packaged: Vec<&'a str>,
+    /// mm per pixel, both axes.
+    scale: f64,
+    /// Marks outside the view, with where they are.
+    off_view: Vec<String>,
+}
+
+/// Draws a view's legend: each design's colour, the line key, the marks
+/// and limits shown, the scale and the notes; each entry wrapped to the
+/// legend's width, 20 px a line.
+fn draw_legend(
+    side: &Area,
+    view: View,
+    sets: &[(String, Picture)],
+    shown: &Shown,
+) -> Result<(), DrawingAreaErrorKind<std::io::Error>> {
+    let grey = RGBColor(120, 120, 120);
+    let mut y = 36;
+    let text = |s: &str, col: RGBColor, y: &mut i32| {
+        for l in wrap(s, LEGEND_FONT, LEGEND_PX as i32 - LEGEND_TEXT_X - 4) {
+            side.draw(&Text::new(
+                l,
+                (LEGEND_TEXT_X, *y - 7),
+                ("sans-serif", LEGEND_FONT).into_font().color(&col),
+            ))?;
+            *y += 20;
+        }
+        Ok(())
+    };
+    for (i, (label, _)) in sets.iter().enumerate() {
+        let c = COLOURS[i % COLOURS.len()];
+        side.draw(&PathElement::new(vec![(8, y), (32, y)], c.stroke_width(3)))?;
+        text(label, BLACK, &mut y)?;
+        y += 2;
+    }
+    for s in [
+        "thick: arm, rocker, strut, rack",
+        "thin: link, knuckle, wheel",
+        "dashed: construction,",
+        "  steering axis, spring",
+        "grey: road",
+    ] {
+        text(s, BLACK, &mut y)?;
+    }
+    if shown.moves {
+        text("○ moved joint (move in mm)", BLACK, &mut y)?;
+    }
+    if shown.joints {
+        text("● joint (design), named", BLACK, &mut y)?;
+    }
+    if !shown.packaged.is_empty() {
+        text("magenta dashed: packaging limit", PACKAGING, &mut y)?;
+        for (i, label) in shown.packaged.iter().enumerate() {
+            text(&format!("  P{}: {label}", i + 1), PACKAGING, &mut y)?;
+        }
+    }
+    let construction: &[&str] = match view {
+        View::Front => &["IC: front-view instant centre", "RC: roll centre (Eq. 18)"],
+        View::Side => &[
+            "SVIC: side-view instant centre",
+            "dashed from the contact point:",
+            "  anti-geometry reaction line",
+        ],
+        View::Top => &[],
+    };
+    for s in construction {
+        text(s, BLACK, &mut y)?;
+    }
+    text(
+        &format!("scale {:.2} mm/px, both axes", shown.scale),
+        grey,
+        &mut y,
+    )?;
+    let notes: Vec<&String> = match view {
+        View::Front | View::Side => sets.iter().flat_map(|(_, p)| p.notes.iter()).collect(),
+        View::Top => Vec::new(),
+    };
+    let off = (!shown.off_view.is_empty()).then_some("outside the view:");
+    for n in notes
+        .into_iter()
+        .map(String::as_str)
+        .chain(off)
+        .chain(shown.off_view.iter().map(String::as_str))
+    {
+        text(n, grey, &mut y)?;
+    }
+    Ok(())
 }
 
 /// The legend's font size and where its text starts (pixels from the
