@@ -154,6 +154,52 @@ pub fn tolerances_from_raw(
     check_name(path, &raw.name)?;
     let sw =
         super::study_file::exact_sweep(path, raw.sweep.as_ref(), gfile, "a tolerance analysis")?;
+    let (samples, seed) = samples_and_seed(&raw, path)?;
+    let geo = &gfile.geometry;
+    let mut analysis = ToleranceAnalysis {
+        geometry: geo.clone(),
+        sweep: sw.sweep,
+        bands: bands_from_raw(&raw.bands, path, gfile)?,
+        specs: Vec::new(),
+        curves: curves_from_raw(raw.curves.as_deref(), path, geo)?,
+        seed,
+    };
+    if raw.specs.len() > 100 {
+        return Err(ConfigError::invalid(
+            path,
+            "specs",
+            raw.specs.len(),
+            "at most 100 specs",
+        ));
+    }
+    // Specs given as a change from nominal: (index, lower, upper).
+    let mut relative = Vec::new();
+    for (i, s) in raw.specs.iter().enumerate() {
+        let (spec, change) = spec_from_raw(i, s, path, geo)?;
+        if let Some((lo, hi)) = change {
+            relative.push((i, lo, hi));
+        }
+        analysis.specs.push(spec);
+    }
+    if !relative.is_empty() {
+        resolve_changes(&mut analysis, &relative, path)?;
+    }
+    analysis
+        .check()
+        .map_err(|e| ConfigError::invalid(path, "specs", "", e.to_string()))?;
+    Ok(ToleranceFile {
+        path: path.to_path_buf(),
+        name: raw.name.clone(),
+        samples,
+        spec_names: raw.specs.iter().map(|s| s.metric.clone()).collect(),
+        analysis,
+        raw,
+    })
+}
+
+/// `samples` (default [`DEFAULT_SAMPLES`], 2 to [`MAX_SAMPLES`]) and
+/// `seed` (default 1, ≥ 0).
+fn samples_and_seed(raw: &RawTolerances, path: &Path) -> Result<(usize, u64), ConfigError> {
     let samples = match raw.samples {
         None => DEFAULT_SAMPLES,
         Some(n) if n >= 2 && n as u64 <= MAX_SAMPLES as u64 => n as usize,
@@ -178,17 +224,26 @@ pub fn tolerances_from_raw(
             ))
         }
     };
-    let geo = &gfile.geometry;
-    if raw.bands.is_empty() || raw.bands.len() > 1000 {
+    Ok((samples, seed))
+}
+
+/// One band per toleranced coordinate: a later `[[bands]]` entry naming a
+/// coordinate again replaces the earlier one.
+fn bands_from_raw(
+    raw: &[RawBand],
+    path: &Path,
+    gfile: &GeometryFile,
+) -> Result<Vec<Band>, ConfigError> {
+    if raw.is_empty() || raw.len() > 1000 {
         return Err(ConfigError::invalid(
             path,
             "bands",
-            raw.bands.len(),
+            raw.len(),
             "expected 1 to 1000 [[bands]] tables (points = [\"*\"], band = 0.5)",
         ));
     }
     let mut bands: Vec<Band> = Vec::new();
-    for (i, b) in raw.bands.iter().enumerate() {
+    for (i, b) in raw.iter().enumerate() {
         let bkey = format!("bands[{i}].band");
         if !(b.band.is_finite() && b.band > 0.0 && b.band <= 100.0) {
             return Err(ConfigError::invalid(
@@ -229,20 +284,32 @@ pub fn tolerances_from_raw(
             }
         }
     }
-    let curve_names = raw
-        .curves
-        .clone()
-        .unwrap_or_else(|| vec!["camber".into(), "toe".into(), "roll_centre_height".into()]);
-    if curve_names.len() > 50 {
+    Ok(bands)
+}
+
+/// The curves whose envelopes are reported (default camber, toe and
+/// roll-centre height), each once, each one the geometry gives.
+fn curves_from_raw(
+    raw: Option<&[String]>,
+    path: &Path,
+    geo: &crate::geometry::Geometry,
+) -> Result<Vec<Metric>, ConfigError> {
+    let default = [
+        "camber".to_string(),
+        "toe".into(),
+        "roll_centre_height".into(),
+    ];
+    let names = raw.unwrap_or(&default);
+    if names.len() > 50 {
         return Err(ConfigError::invalid(
             path,
             "curves",
-            curve_names.len(),
+            names.len(),
             "at most 50 curves",
         ));
     }
     let mut curves = Vec::new();
-    for (i, c) in curve_names.iter().enumerate() {
+    for (i, c) in names.iter().enumerate() {
         let m = Metric::parse(c)
             .map_err(|e| ConfigError::invalid(path, format!("curves[{i}]"), c, e))?;
         if !m.available(geo) {
@@ -257,129 +324,120 @@ pub fn tolerances_from_raw(
             curves.push(m);
         }
     }
-    let mut analysis = ToleranceAnalysis {
-        geometry: geo.clone(),
-        sweep: sw.sweep,
-        bands,
-        specs: Vec::new(),
-        curves,
-        seed,
-    };
-    if raw.specs.len() > 100 {
+    Ok(curves)
+}
+
+/// Spec `i`: its metric and absolute limits, or with `change = [lower,
+/// upper]` no limits yet and the change (resolved by [`resolve_changes`]).
+fn spec_from_raw(
+    i: usize,
+    s: &RawSpec,
+    path: &Path,
+    geo: &crate::geometry::Geometry,
+) -> Result<(Spec, Option<(f64, f64)>), ConfigError> {
+    let metric = StudyMetric::parse(&s.metric)
+        .map_err(|e| ConfigError::invalid(path, format!("specs[{i}].metric"), &s.metric, e))?;
+    if !matches!(metric, StudyMetric::Curve { .. }) {
         return Err(ConfigError::invalid(
             path,
-            "specs",
-            raw.specs.len(),
-            "at most 100 specs",
+            format!("specs[{i}].metric"),
+            &s.metric,
+            "a spec is a catalogue metric at design or its _rms, _range or _abs (ride_height_change is not sampled)",
         ));
     }
-    let mut relative = Vec::new();
-    for (i, s) in raw.specs.iter().enumerate() {
-        let metric = StudyMetric::parse(&s.metric)
-            .map_err(|e| ConfigError::invalid(path, format!("specs[{i}].metric"), &s.metric, e))?;
-        if !matches!(metric, StudyMetric::Curve { .. }) {
-            return Err(ConfigError::invalid(
-                path,
-                format!("specs[{i}].metric"),
-                &s.metric,
-                "a spec is a catalogue metric at design or its _rms, _range or _abs (ride_height_change is not sampled)",
-            ));
-        }
-        if let Some(why) = crate::optimise::study::unavailable(geo, &metric) {
-            return Err(ConfigError::invalid(
-                path,
-                format!("specs[{i}].metric"),
-                &s.metric,
-                why,
-            ));
-        }
-        let finite = |v: Option<f64>| v.is_none_or(|x| x.is_finite() && x.abs() <= 1e9);
-        if !finite(s.min) || !finite(s.max) {
-            return Err(ConfigError::invalid(
-                path,
-                format!("specs[{i}]"),
-                (s.min, s.max),
-                "limits are finite numbers within ±1e9",
-            ));
-        }
-        match (&s.change, s.min, s.max) {
-            (Some(ch), None, None) => {
-                if ch.len() != 2 || !ch.iter().all(|x| x.is_finite()) || ch[0] > 0.0 || ch[1] < 0.0
-                {
-                    return Err(ConfigError::invalid(
-                        path,
-                        format!("specs[{i}].change"),
-                        ch,
-                        "expected [lower, upper] change from the nominal value, finite, lower ≤ 0 ≤ upper",
-                    ));
-                }
-                relative.push((i, ch[0], ch[1]));
-            }
-            (Some(ch), _, _) => {
+    if let Some(why) = crate::optimise::study::unavailable(geo, &metric) {
+        return Err(ConfigError::invalid(
+            path,
+            format!("specs[{i}].metric"),
+            &s.metric,
+            why,
+        ));
+    }
+    let finite = |v: Option<f64>| v.is_none_or(|x| x.is_finite() && x.abs() <= 1e9);
+    if !finite(s.min) || !finite(s.max) {
+        return Err(ConfigError::invalid(
+            path,
+            format!("specs[{i}]"),
+            (s.min, s.max),
+            "limits are finite numbers within ±1e9",
+        ));
+    }
+    let change = match (&s.change, s.min, s.max) {
+        (Some(ch), None, None) => {
+            if ch.len() != 2 || !ch.iter().all(|x| x.is_finite()) || ch[0] > 0.0 || ch[1] < 0.0 {
                 return Err(ConfigError::invalid(
                     path,
                     format!("specs[{i}].change"),
                     ch,
-                    "give either `change` (relative to nominal) or `min`/`max`, not both",
-                ))
+                    "expected [lower, upper] change from the nominal value, finite, lower ≤ 0 ≤ upper",
+                ));
             }
-            (None, None, None) => {
-                return Err(ConfigError::invalid(
-                    path,
-                    format!("specs[{i}]"),
-                    &s.metric,
-                    "a spec needs `min`, `max` or `change = [lower, upper]`",
-                ))
-            }
-            (None, min, max) => {
-                if let (Some(a), Some(b)) = (min, max) {
-                    if a > b {
-                        return Err(ConfigError::invalid(
-                            path,
-                            format!("specs[{i}]"),
-                            (a, b),
-                            "expected min ≤ max",
-                        ));
-                    }
+            Some((ch[0], ch[1]))
+        }
+        (Some(ch), _, _) => {
+            return Err(ConfigError::invalid(
+                path,
+                format!("specs[{i}].change"),
+                ch,
+                "give either `change` (relative to nominal) or `min`/`max`, not both",
+            ))
+        }
+        (None, None, None) => {
+            return Err(ConfigError::invalid(
+                path,
+                format!("specs[{i}]"),
+                &s.metric,
+                "a spec needs `min`, `max` or `change = [lower, upper]`",
+            ))
+        }
+        (None, min, max) => {
+            if let (Some(a), Some(b)) = (min, max) {
+                if a > b {
+                    return Err(ConfigError::invalid(
+                        path,
+                        format!("specs[{i}]"),
+                        (a, b),
+                        "expected min ≤ max",
+                    ));
                 }
             }
+            None
         }
-        analysis.specs.push(Spec {
-            metric,
-            min: s.min,
-            max: s.max,
-        });
-    }
-    if !relative.is_empty() {
-        let rows = crate::metrics::sweep_metrics(geo, &analysis.sweep, &Default::default())
-            .map_err(|e| {
-                ConfigError::invalid(
-                    path,
-                    "specs",
-                    "change = [...]",
-                    format!("the nominal geometry must sweep to resolve `change` limits: {e}"),
-                )
-            })?;
-        let ds = crate::kinematics::KinematicState::design(geo, &Default::default())
-            .map_err(|e| ConfigError::invalid(path, "specs", "change = [...]", e.to_string()))?;
-        let design = crate::metrics::evaluate_state(geo, &ds);
-        for (i, lo, hi) in relative {
-            if let StudyMetric::Curve { metric, measure } = analysis.specs[i].metric {
-                let v = measure_value(metric, measure, &rows, &design);
-                analysis.specs[i].min = Some(v + lo);
-                analysis.specs[i].max = Some(v + hi);
-            }
+    };
+    let spec = Spec {
+        metric,
+        min: s.min,
+        max: s.max,
+    };
+    Ok((spec, change))
+}
+
+/// The limits of the specs given as a change (index, lower, upper): the
+/// nominal geometry's value plus each, from one sweep of it.
+fn resolve_changes(
+    analysis: &mut ToleranceAnalysis,
+    relative: &[(usize, f64, f64)],
+    path: &Path,
+) -> Result<(), ConfigError> {
+    let geo = &analysis.geometry;
+    let rows =
+        crate::metrics::sweep_metrics(geo, &analysis.sweep, &Default::default()).map_err(|e| {
+            ConfigError::invalid(
+                path,
+                "specs",
+                "change = [...]",
+                format!("the nominal geometry must sweep to resolve `change` limits: {e}"),
+            )
+        })?;
+    let ds = crate::kinematics::KinematicState::design(geo, &Default::default())
+        .map_err(|e| ConfigError::invalid(path, "specs", "change = [...]", e.to_string()))?;
+    let design = crate::metrics::evaluate_state(geo, &ds);
+    for &(i, lo, hi) in relative {
+        if let StudyMetric::Curve { metric, measure } = analysis.specs[i].metric {
+            let v = measure_value(metric, measure, &rows, &design);
+            analysis.specs[i].min = Some(v + lo);
+            analysis.specs[i].max = Some(v + hi);
         }
     }
-    analysis
-        .check()
-        .map_err(|e| ConfigError::invalid(path, "specs", "", e.to_string()))?;
-    Ok(ToleranceFile {
-        path: path.to_path_buf(),
-        name: raw.name.clone(),
-        samples,
-        spec_names: raw.specs.iter().map(|s| s.metric.clone()).collect(),
-        analysis,
-        raw,
-    })
+    Ok(())
 }
