@@ -155,13 +155,9 @@ fn item_11_an_absurd_shard_count_is_refused_without_allocating_it() {
     }
 }
 
+/// A refusal ([`common::refused`]) in a short message.
 fn refusal(dir: &Path, args: &[&str], names: &[&str]) {
-    let o = common::hpopt(dir, args);
-    assert_eq!(o.status.code(), Some(2), "{args:?}: {}", common::stderr(&o));
-    let err = common::stderr(&o);
-    for n in names {
-        assert!(err.contains(n), "should name {n}: {err}");
-    }
+    let err = common::refused(dir, args, names);
     assert!(err.len() < 300, "a short message: {err}");
 }
 

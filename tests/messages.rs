@@ -13,14 +13,9 @@ fn cfg(name: &str) -> String {
         .to_string()
 }
 
-/// Runs hpopt, expects exit 2, every needle on stderr and no output folder.
+/// A refusal ([`common::refused`]) that writes no output folder.
 fn refused(dir: &Path, args: &[&str], needles: &[&str]) {
-    let o = common::hpopt(dir, args);
-    let err = common::stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
-    for n in needles {
-        assert!(err.contains(n), "{args:?}: `{n}` not in {err}");
-    }
+    common::refused(dir, args, needles);
     assert!(!dir.join("out").exists(), "{args:?} wrote its folder");
 }
 

@@ -15,18 +15,13 @@ const MESSAGE_MAX_BYTES: usize = 2000;
 
 fn refused(dir: &Path, args: &[&str], needles: &[&str]) -> String {
     let t0 = Instant::now();
-    let o = common::hpopt(dir, args);
-    let err = common::stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    let err = common::refused(dir, args, needles);
     assert!(t0.elapsed() < PROMPT, "{args:?} took {:?}", t0.elapsed());
     assert!(
         err.len() < MESSAGE_MAX_BYTES,
         "{args:?}: a {}-byte message",
         err.len()
     );
-    for n in needles {
-        assert!(err.contains(n), "{args:?}: `{n}` not in {err}");
-    }
     err
 }
 

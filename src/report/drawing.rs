@@ -782,7 +782,7 @@ fn draw_legend(
     let grey = RGBColor(120, 120, 120);
     let mut y = 36;
     let text = |s: &str, col: RGBColor, y: &mut i32| {
-        for l in wrap(s, LEGEND_FONT, LEGEND_PX as i32 - LEGEND_TEXT_X - 4) {
+        for l in wrap(s, LEGEND_FONT, LEGEND_TEXT_WIDTH) {
             side.draw(&Text::new(
                 l,
                 (LEGEND_TEXT_X, *y - 7),
@@ -856,6 +856,8 @@ fn draw_legend(
 /// legend's left edge; the swatch of a design's colour is left of it).
 const LEGEND_FONT: u32 = 13;
 const LEGEND_TEXT_X: i32 = 38;
+/// The width a legend line may take, pixels (4 px short of the edge).
+const LEGEND_TEXT_WIDTH: i32 = LEGEND_PX as i32 - LEGEND_TEXT_X - 4;
 
 /// `text` broken at spaces into lines no wider than `width` px at `size`
 /// ([`label_size`]); a word wider than a line is broken where it must.
@@ -1336,7 +1338,7 @@ mod tests {
     /// broken; what fits stays one line.
     #[test]
     fn legend_entries_wrap_to_the_legend() {
-        let width = LEGEND_PX as i32 - LEGEND_TEXT_X - 4;
+        let width = LEGEND_TEXT_WIDTH;
         let title = "OptimumG generic Formula Student, front left, with a U-bar anti-roll bar";
         let lines = wrap(title, LEGEND_FONT, width);
         assert!(lines.len() >= 2, "{lines:?}");

@@ -74,6 +74,18 @@ pub fn hpopt(dir: &Path, args: &[&str]) -> std::process::Output {
         .expect("the hpopt binary runs")
 }
 
+/// Runs the binary in `dir` expecting a refusal: exit 2 with every one of
+/// `needles` on stderr, which it returns.
+pub fn refused(dir: &Path, args: &[&str], needles: &[&str]) -> String {
+    let o = hpopt(dir, args);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    for n in needles {
+        assert!(err.contains(n), "{args:?}: `{n}` not in {err}");
+    }
+    err
+}
+
 /// stderr of an output, as text.
 pub fn stderr(o: &std::process::Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
