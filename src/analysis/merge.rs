@@ -6,10 +6,11 @@
 //! precision) and `shard.json`. [`merge`] reads the folders, checks them
 //! against the inputs as they are now and returns the whole run's result.
 
+use super::bound_study::merge_study;
 use super::error::AnalysisError;
 use super::shard::{
-    fingerprint, merge_study, merge_tolerance, parse_samples, samples_csv, StudyShard,
-    StudyShardCase, StudyShardInfo, ToleranceShard, ToleranceShardInfo,
+    fingerprint, merge_tolerance, parse_samples, samples_csv, StudyShard, StudyShardCase,
+    StudyShardInfo, ToleranceShard, ToleranceShardInfo,
 };
 use super::tolerance::tolerance_result;
 use super::{BoundStudyResult, ToleranceResult};

@@ -6,7 +6,7 @@ use super::error::{ctx, optimise as optimise_error, solve, AnalysisError};
 use super::Posed;
 use crate::config::{GeometryFile, StudyFile, SweepMethod};
 use crate::geometry::{Coordinate, Geometry};
-use crate::optimise::measures::StudyMetric;
+use crate::optimise::measures::{AxleMeasure, StudyMetric};
 use crate::optimise::outcome::RunOutcome;
 use crate::optimise::pareto::Front;
 use crate::optimise::{
@@ -98,7 +98,7 @@ fn add_axle_side_effects(
             c.turning_circle_mm,
         ),
     ] {
-        let m = StudyMetric::Axle { rack: s, quantity };
+        let m = StudyMetric::Axle(AxleMeasure { rack: s, quantity });
         if shown.contains(&m.name()) || !(vb.is_finite() && vc.is_finite()) {
             continue;
         }

@@ -82,7 +82,7 @@ pub fn fingerprint(parts: &[&str]) -> String {
 /// Checks that the shards `plans[i]` (named `labels[i]`) of one run are
 /// each of 0..n exactly once.
 /// The plans the shards say they ran: (K, N) each.
-fn plans_of(kn: impl Iterator<Item = (usize, usize)>) -> Vec<ShardPlan> {
+pub(crate) fn plans_of(kn: impl Iterator<Item = (usize, usize)>) -> Vec<ShardPlan> {
     kn.map(|(shard, shards)| ShardPlan { shard, shards })
         .collect()
 }
@@ -224,67 +224,6 @@ impl StudyShard {
         self.info.fingerprint = fingerprint;
         self
     }
-}
-
-/// Puts bound-study shards (`labels[i]` names shard i in messages) back
-/// together into the result of one run; `fingerprint` is that of the
-/// inputs as they are now.
-pub fn merge_study(
-    bs: &BoundStudy,
-    fingerprint: &str,
-    labels: &[String],
-    shards: &[StudyShard],
-) -> Result<super::bound_study::BoundStudyResult, AnalysisError> {
-    let Some(first) = shards.first() else {
-        return Err(AnalysisError::Input(
-            "merge: give the shard folders to merge".into(),
-        ));
-    };
-    let n = first.info.shards;
-    for (label, s) in labels.iter().zip(shards) {
-        if s.info.kind != "study"
-            || s.info.fingerprint != fingerprint
-            || s.info.cases != bs.cases.len()
-        {
-            return Err(AnalysisError::Input(format!(
-                "{label}: this shard belongs to another run (its inputs or case count differ from {}, or the input files changed since)",
-                labels[0]
-            )));
-        }
-    }
-    let plans = plans_of(shards.iter().map(|s| (s.info.shard, s.info.shards)));
-    check_cover(labels, &plans, n)?;
-    let mut outcomes: Vec<Option<CaseOutcome>> = vec![None; bs.cases.len()];
-    for ((label, s), plan) in labels.iter().zip(shards).zip(&plans) {
-        for c in &s.cases {
-            let bad =
-                |why: String| AnalysisError::Input(format!("{label}: case {}: {why}", c.index));
-            if !plan.owns(c.index) {
-                return Err(bad(format!(
-                    "it belongs to shard {} of {n}, not to this shard {} (a shard edited by hand?)",
-                    c.index % n,
-                    plan.shard
-                )));
-            }
-            let o = super::bound_study::case_of(bs, c, &bad)?;
-            let slot = outcomes
-                .get_mut(c.index)
-                .ok_or_else(|| bad("beyond the study's cases".into()))?;
-            if slot.is_some() {
-                return Err(bad("given twice".into()));
-            }
-            *slot = Some(o);
-        }
-    }
-    let outcomes: Option<Vec<CaseOutcome>> = outcomes.into_iter().collect();
-    let outcomes = outcomes.ok_or_else(|| {
-        AnalysisError::Input("merge: some cases are missing from the shards' cases".into())
-    })?;
-    let wall: f64 = shards.iter().map(|s| s.info.wall_time_s).sum();
-    let threads = shards.iter().map(|s| s.info.threads).max().unwrap_or(0);
-    Ok(super::bound_study::BoundStudyResult::new(
-        bs, outcomes, wall, threads,
-    ))
 }
 
 /// `shard.json` of a tolerance shard.

@@ -16,9 +16,11 @@ use super::geometry_file::{sweep_spec, GeometryFile, Sweeps};
 use super::raw::RawSweep;
 use super::text::{check_name, parse_toml, read_text};
 use super::{load_geometry, ConfigError, SweepMethod};
-use crate::optimise::measures::StudyMetric;
+use crate::optimise::measures::{
+    Articulation, AxleMeasure, LinkLength, PlaneDistance, PointCoordinate, StudyMetric,
+    TargetCurve, TargetShape, Term, WeightedSum,
+};
 use crate::optimise::pareto::ParetoSpec;
-use crate::optimise::target::{TargetCurve, TargetShape, Term, WeightedSum};
 use crate::optimise::{
     Constraint, Objective, SolverMethod, SolverSettings, Study, StudyError, Variable,
 };
@@ -389,7 +391,7 @@ pub fn study_from_parts(
             .unwrap_or(tpath)
             .display()
             .to_string();
-        metric = StudyMetric::Robust(Arc::new(crate::optimise::robust::Robust {
+        metric = StudyMetric::Robust(Arc::new(crate::optimise::measures::Robust {
             base: metric,
             k: rr.k,
             tolerances: tf
@@ -614,7 +616,7 @@ fn packaging_metric(
                     ))
                 }
             };
-            return Ok(StudyMetric::Axle { rack, quantity });
+            return Ok(StudyMetric::Axle(AxleMeasure { rack, quantity }));
         }
     }
     match c.metric.as_str() {
@@ -647,21 +649,21 @@ fn packaging_metric(
                     "the axis must not be zero",
                 ));
             }
-            Ok(StudyMetric::Articulation {
+            Ok(StudyMetric::Articulation(Articulation {
                 rod,
                 knuckle_end,
                 axis: [a[0] / len, a[1] / len, a[2] / len],
                 name: name.to_string(),
-            })
+            }))
         }
         "link_length" => {
             extra("point", c.point.is_some())?;
             extra("normal", c.normal.is_some() || c.through.is_some())?;
             let (rod, name) = rod_named(path, &key("link"), c.link.as_deref(), geo)?;
-            Ok(StudyMetric::LinkLength {
+            Ok(StudyMetric::LinkLength(LinkLength {
                 rod,
                 name: name.to_string(),
-            })
+            }))
         }
         "point" => {
             extra("link", c.link.is_some())?;
@@ -670,10 +672,10 @@ fn packaging_metric(
             let coordinate = geo
                 .parse_coordinate(name)
                 .map_err(|e| ConfigError::invalid(path, key("point"), name, e))?;
-            Ok(StudyMetric::Point {
+            Ok(StudyMetric::Point(PointCoordinate {
                 coordinate,
                 name: name.to_string(),
-            })
+            }))
         }
         "plane" => {
             extra("link", c.link.is_some())?;
@@ -711,12 +713,12 @@ fn packaging_metric(
                     "the normal must not be zero",
                 ));
             }
-            Ok(StudyMetric::Plane {
+            Ok(StudyMetric::Plane(PlaneDistance {
                 point,
                 normal: [n[0] / len, n[1] / len, n[2] / len],
                 through: vec3("through", &c.through)?,
                 name: name.to_string(),
-            })
+            }))
         }
         _ => {
             extra("link", c.link.is_some())?;

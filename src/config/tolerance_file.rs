@@ -26,7 +26,7 @@ use super::text::{check_name, parse_toml, read_text};
 use super::ConfigError;
 use crate::geometry::Coordinate;
 use crate::metrics::Metric;
-use crate::optimise::measures::StudyMetric;
+use crate::optimise::measures::{Curve, StudyMetric};
 use crate::study::tolerance::{
     measure_value, Band, Distribution, Spec, ToleranceAnalysis, MAX_SAMPLES,
 };
@@ -433,7 +433,7 @@ fn resolve_changes(
         .map_err(|e| ConfigError::invalid(path, "specs", "change = [...]", e.to_string()))?;
     let design = crate::metrics::evaluate_state(geo, &ds);
     for &(i, lo, hi) in relative {
-        if let StudyMetric::Curve { metric, measure } = analysis.specs[i].metric {
+        if let StudyMetric::Curve(Curve { metric, measure }) = analysis.specs[i].metric {
             let v = measure_value(metric, measure, &rows, &design);
             analysis.specs[i].min = Some(v + lo);
             analysis.specs[i].max = Some(v + hi);

@@ -274,8 +274,7 @@ pub fn study_to_raw(study: &Study, geometry: &str) -> RawStudy {
 /// and a weighted sum's scales as resolved; scales are recomputed from the
 /// baseline when read back).
 fn objective_to_raw(o: &crate::optimise::Objective) -> RawObjective {
-    use crate::optimise::measures::StudyMetric;
-    use crate::optimise::target::TargetShape;
+    use crate::optimise::measures::{StudyMetric, TargetShape};
     let mut r = RawObjective {
         metric: o.written.0.clone(),
         measure: o.written.1.clone(),
@@ -316,7 +315,9 @@ fn objective_to_raw(o: &crate::optimise::Objective) -> RawObjective {
 
 /// A constraint's table (a packaging metric with its keys).
 fn constraint_to_raw(c: &crate::optimise::Constraint, geo: &Geometry) -> RawConstraint {
-    use crate::optimise::measures::StudyMetric;
+    use crate::optimise::measures::{
+        Articulation, AxleMeasure, LinkLength, PlaneDistance, PointCoordinate, StudyMetric,
+    };
     let mut r = RawConstraint {
         metric: c.metric.name(),
         min: c.min,
@@ -331,35 +332,35 @@ fn constraint_to_raw(c: &crate::optimise::Constraint, geo: &Geometry) -> RawCons
         rack: None,
     };
     match &c.metric {
-        StudyMetric::Articulation {
+        StudyMetric::Articulation(Articulation {
             name,
             knuckle_end,
             axis,
             ..
-        } => {
+        }) => {
             r.metric = "articulation".into();
             r.link = Some(name.clone());
             r.end = Some(if *knuckle_end { "knuckle" } else { "chassis" }.into());
             r.axis = Some(axis.to_vec());
         }
-        StudyMetric::Axle { rack, quantity } => {
+        StudyMetric::Axle(AxleMeasure { rack, quantity }) => {
             r.metric = quantity.key().into();
             r.rack = Some(*rack);
         }
-        StudyMetric::LinkLength { name, .. } => {
+        StudyMetric::LinkLength(LinkLength { name, .. }) => {
             r.metric = "link_length".into();
             r.link = Some(name.clone());
         }
-        StudyMetric::Point { coordinate, .. } => {
+        StudyMetric::Point(PointCoordinate { coordinate, .. }) => {
             r.metric = "point".into();
             r.point = Some(geo.coordinate_name(*coordinate));
         }
-        StudyMetric::Plane {
+        StudyMetric::Plane(PlaneDistance {
             name,
             normal,
             through,
             ..
-        } => {
+        }) => {
             r.metric = "plane".into();
             r.point = Some(name.clone());
             r.normal = Some(normal.to_vec());

@@ -6,8 +6,9 @@
 //! design.
 
 use super::error::{
-    CG_HEIGHT_RANGE_MM, C_FACTOR_RANGE_MM, MAX_BAR_RATE_NM_PER_DEG, MAX_COORDINATE_MM, MAX_LOAD_N,
-    MAX_RADIUS_MM, MAX_RATE_N_PER_MM, MAX_STATIC_ANGLE_DEG, MIN_RADIUS_MM, WHEELBASE_RANGE_MM,
+    arr, in_range, CG_HEIGHT_RANGE_MM, C_FACTOR_RANGE_MM, MAX_BAR_RATE_NM_PER_DEG, MAX_LOAD_N,
+    MAX_RADIUS_MM, MAX_RATE_N_PER_MM, MAX_STATIC_ANGLE_DEG, MIN_DISTANCE_MM, MIN_RADIUS_MM,
+    WHEELBASE_RANGE_MM,
 };
 use super::family::shared_joints;
 use super::model::Structure;
@@ -24,18 +25,6 @@ use crate::mechanism::{
 };
 use nalgebra::Vector3;
 use std::sync::Arc;
-
-/// Smallest distance between two points that must differ, mm.
-pub(crate) const MIN_DISTANCE_MM: f64 = 1e-6;
-
-pub(crate) fn in_range(p: &Vector3<f64>) -> bool {
-    p.iter()
-        .all(|v| v.is_finite() && v.abs() <= MAX_COORDINATE_MM)
-}
-
-pub(crate) fn arr(p: &Vector3<f64>) -> [f64; 3] {
-    [p.x, p.y, p.z]
-}
 
 /// Point-name resolution and role bookkeeping during construction.
 struct Builder<'a> {

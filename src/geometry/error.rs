@@ -4,6 +4,20 @@
 
 /// Largest |coordinate| accepted, mm: 100 m, far beyond any vehicle.
 pub const MAX_COORDINATE_MM: f64 = 1e5;
+/// Smallest distance between two points that must differ, mm.
+pub(crate) const MIN_DISTANCE_MM: f64 = 1e-6;
+
+/// Whether every coordinate of `p` is finite and within ±[`MAX_COORDINATE_MM`].
+pub(crate) fn in_range(p: &nalgebra::Vector3<f64>) -> bool {
+    p.iter()
+        .all(|v| v.is_finite() && v.abs() <= MAX_COORDINATE_MM)
+}
+
+/// A point as the array an error message carries.
+pub(crate) fn arr(p: &nalgebra::Vector3<f64>) -> [f64; 3] {
+    [p.x, p.y, p.z]
+}
+
 /// Smallest wheel radius accepted, mm (a kart's wheel is ~130 mm), besides
 /// exactly 0 (a tyre of zero diameter: the contact point is the wheel
 /// centre, as OptimumKinematics' case studies draw it).

@@ -6,7 +6,7 @@
 //! is cheap. The knuckle's pose reference point r0 is the design wheel
 //! centre.
 
-use super::build::{arr, in_range, MIN_DISTANCE_MM};
+use super::error::{arr, in_range, MIN_DISTANCE_MM};
 use super::spec::{AxisSpec, GeometrySpec, HingeSpec, MountSpec, RackSpec, RodSpec};
 use super::{
     Arm, Coordinate, Design, Family, GeometryError, HardPoint, Hinge, PointId, Pushrod, Rocker,

@@ -14,8 +14,9 @@
 //! the exact tangents of its pose. The values at +s and at −s are the same
 //! numbers (the axle is symmetric), so s is taken as |s|.
 
-use super::evaluator::Rejection;
-use super::measures::StudyMetric;
+pub use super::measures::axle::{unavailable, AxleMeasure, AxleQuantity, AXLE_METRICS};
+use super::measures::Kind;
+use super::solved::Rejection;
 use crate::geometry::Geometry;
 use crate::kinematics::{NewtonSettings, SweepSpec, SweepWorkspace};
 use crate::math::{Dual, Real};
@@ -25,45 +26,6 @@ use crate::sensitivity::TangentWorkspace;
 
 /// The largest rack step (mm) of the march from design to ±s.
 pub const RACK_STEP_MM: f64 = 2.5;
-
-/// What an axle metric gives.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum AxleQuantity {
-    /// Ackermann percentage, %.
-    AckermannPct,
-    /// Ackermann error δi − δi*, deg.
-    AckermannError,
-    /// Kerb-to-kerb turning circle, mm.
-    TurningCircle,
-}
-
-impl AxleQuantity {
-    /// The constraint metric names.
-    pub const NAMES: &'static str = "\"ackermann\", \"ackermann_error\" or \"turning_circle\"";
-
-    pub fn parse(name: &str) -> Option<AxleQuantity> {
-        match name {
-            "ackermann" => Some(AxleQuantity::AckermannPct),
-            "ackermann_error" => Some(AxleQuantity::AckermannError),
-            "turning_circle" => Some(AxleQuantity::TurningCircle),
-            _ => None,
-        }
-    }
-    pub fn key(self) -> &'static str {
-        match self {
-            AxleQuantity::AckermannPct => "ackermann",
-            AxleQuantity::AckermannError => "ackermann_error",
-            AxleQuantity::TurningCircle => "turning_circle",
-        }
-    }
-    pub fn unit(self) -> &'static str {
-        match self {
-            AxleQuantity::AckermannPct => "%",
-            AxleQuantity::AckermannError => "deg",
-            AxleQuantity::TurningCircle => "mm",
-        }
-    }
-}
 
 /// The rack march from −|s| to +|s| through the centre, in steps of at
 /// most [`RACK_STEP_MM`] (its first and last states are the two locks).
@@ -77,39 +39,7 @@ fn rack_both_ways(s: f64) -> SweepSpec {
     }
 }
 
-/// The catalogue metrics an axle metric reads (their derivatives too).
-pub const AXLE_METRICS: [Metric; 7] = [
-    Metric::SteerAngle,
-    Metric::ContactPointX,
-    Metric::ContactPointY,
-    Metric::ContactPointZ,
-    Metric::WheelCentreX,
-    Metric::WheelCentreY,
-    Metric::WheelCentreZ,
-];
-
-/// Why a geometry has no axle metric, if it has none.
-pub fn unavailable(geo: &Geometry) -> Option<String> {
-    if geo.rack().is_none() {
-        return Some(
-            "Ackermann and the turning circle need a [rack] (both wheels steered by one rack)"
-                .into(),
-        );
-    }
-    match geo.vehicle() {
-        Some(v) if v.axle == crate::geometry::Axle::Front => None,
-        Some(_) => Some(
-            "Ackermann and the turning circle need a front axle: [vehicle] axle = \"front\""
-                .into(),
-        ),
-        None => Some(
-            "Ackermann and the turning circle need the wheelbase: [vehicle] wheelbase (a front axle)"
-                .into(),
-        ),
-    }
-}
-
-/// Every axle metric among `metrics` with its value and gradient in the
+/// Every axle metric of `metrics` by its name, with its value and gradient in the
 /// `n` directions of `tangents` (the study's coordinates, ties not yet
 /// folded): `design` and `design_tangents` are the design pose's metrics
 /// and their derivatives (with [`AXLE_METRICS`] among them).
@@ -122,8 +52,8 @@ pub fn axle_values(
     groups: Groups,
     design: &MetricRow,
     design_tangents: &[MetricRow],
-    metrics: &[StudyMetric],
-) -> Result<Vec<(StudyMetric, f64, Vec<f64>)>, Rejection> {
+    metrics: &[AxleMeasure],
+) -> Result<Vec<(String, f64, Vec<f64>)>, Rejection> {
     let mut out = Vec::new();
     let n = design_tangents.len();
     let data = AxleData::of(geo, design);
@@ -155,9 +85,7 @@ pub fn axle_values(
         1.0
     };
     for m in metrics {
-        let StudyMetric::Axle { rack, quantity } = m else {
-            continue;
-        };
+        let (rack, quantity) = (&m.rack, &m.quantity);
         let Some(wheelbase) = data.wheelbase else {
             continue;
         };
@@ -217,7 +145,7 @@ pub fn axle_values(
                     + v.eps[6] * centre(dt).dot(&fwd)
             })
             .collect();
-        out.push((m.clone(), v.re(), gradient));
+        out.push((m.name(), v.re(), gradient));
     }
     Ok(out)
 }

@@ -2,374 +2,17 @@
 //! its exact sweep, the sensitivities of the metrics the study needs, and
 //! every study metric with its gradient and structure.
 
-use super::measures::{Measure, StudyMetric};
-use super::problem::{Evaluation, Limits, Problem, Structure, Value};
-use super::ride_height::{ride_height_change, RideHeightError, SpringPreload};
+use super::measures::{Articulation, AxleMeasure, Kind, Robust, StudyMetric};
+use super::problem::{Evaluation, Limits, Problem};
+use super::ride_height::{ride_height_change, SpringPreload};
 use super::study::Study;
-use crate::geometry::{Coordinate, Geometry, GeometryError};
-use crate::kinematics::{KinematicState, NewtonSettings, SolveError, SweepWorkspace};
-use crate::metrics::{evaluate_all, evaluate_groups, evaluate_state, Groups, Metric, MetricRow};
+use crate::geometry::Coordinate;
+use crate::kinematics::{KinematicState, NewtonSettings, SweepWorkspace};
+use crate::metrics::{evaluate_groups, Groups, MetricRow};
 use crate::sensitivity::{CurveSensitivities, Direction, TangentWorkspace};
 use std::cell::RefCell;
 
-/// Why a candidate could not be evaluated: its geometry does not assemble.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum Rejection {
-    #[error("invalid geometry: {0}")]
-    Geometry(#[from] GeometryError),
-    #[error("{0}")]
-    Solve(#[from] SolveError),
-    #[error("{0}")]
-    RideHeight(#[from] RideHeightError),
-}
-
-/// A solved candidate: everything needed to compute any study metric.
-#[derive(Debug, Clone)]
-pub struct Solved {
-    pub x: Vec<f64>,
-    /// The coordinate each variable moves.
-    pub coordinates: Vec<Coordinate>,
-    /// Coordinates tied to variables: (variable, coordinate, factor).
-    pub ties: Vec<(usize, Coordinate, f64)>,
-    pub geometry: Geometry,
-    /// Every metric at every sweep step.
-    pub rows: Vec<MetricRow>,
-    /// Every metric at design (travel 0).
-    pub design: MetricRow,
-    /// d(design metrics)/d(variable k) (the needed metrics only).
-    pub design_tangents: Vec<MetricRow>,
-    /// d(metrics at step j)/d(variable k) (the needed metrics only).
-    pub sens: CurveSensitivities,
-    pub ride_height: Option<(f64, Vec<f64>)>,
-    /// A robust objective's σ and its (central-difference) gradient.
-    pub robust: Option<(f64, Vec<f64>)>,
-    /// Each articulation metric of the study with its value and
-    /// (central-difference) gradient.
-    pub articulation: Vec<(StudyMetric, f64, Vec<f64>)>,
-    /// Each axle metric of the study ([`super::axle`]) with its value and
-    /// exact gradient.
-    pub axle: Vec<(StudyMetric, f64, Vec<f64>)>,
-}
-
-impl Solved {
-    /// The sweep of `geo` with its derivatives in `coordinates` of the
-    /// mechanism as built ([`Geometry::as_built`], [`TangentWorkspace::as_built`]):
-    /// every study metric of [`Solved::value`] then gives its as-built
-    /// gradient, the linear tolerance analysis' input.
-    pub fn as_built(
-        geometry: Geometry,
-        sweep: &crate::kinematics::SweepSpec,
-        settings: &NewtonSettings,
-        coordinates: &[Coordinate],
-        groups: Groups,
-    ) -> Result<Solved, Rejection> {
-        let geo = &geometry;
-        let mut ws = SweepWorkspace::new();
-        ws.solve(geo, sweep, settings)?;
-        let tangents = TangentWorkspace::as_built(geo, coordinates);
-        let mut sens = CurveSensitivities::default();
-        sens.compute_with(geo, &ws.states, coordinates, &tangents, groups);
-        let mut rows = Vec::new();
-        evaluate_all(geo, &ws.states, &mut rows);
-        let dstate = KinematicState::design(geo, settings)?;
-        let design = evaluate_state(geo, &dstate);
-        let mut design_tangents = vec![MetricRow::nan(); coordinates.len()];
-        tangents.step(geo, &dstate, groups, &mut design_tangents);
-        Ok(Solved {
-            x: coordinates.iter().map(|c| geo.coordinate(*c)).collect(),
-            coordinates: coordinates.to_vec(),
-            ties: Vec::new(),
-            geometry,
-            rows,
-            design,
-            design_tangents,
-            sens,
-            ride_height: None,
-            robust: None,
-            articulation: Vec::new(),
-            axle: Vec::new(),
-        })
-    }
-
-    /// A study metric with its gradient and structure.
-    pub fn value(&self, m: &StudyMetric) -> Value {
-        let n = self.x.len();
-        match m {
-            StudyMetric::Target(t) => self.target_value(t),
-            StudyMetric::Axle { .. } => match self.axle.iter().find(|a| &a.0 == m) {
-                Some((_, v, g)) => Value::smooth(*v, g.clone()),
-                None => Value::smooth(f64::NAN, vec![f64::NAN; n]),
-            },
-            StudyMetric::Articulation { .. } => {
-                match self.articulation.iter().find(|a| &a.0 == m) {
-                    Some((_, v, g)) => Value::smooth(*v, g.clone()),
-                    None => Value::smooth(f64::NAN, vec![f64::NAN; n]),
-                }
-            }
-            StudyMetric::Robust(r) => {
-                let v = self.value(&r.base);
-                let (sigma, gs) = self.robust.clone().unwrap_or((f64::NAN, vec![f64::NAN; n]));
-                let gradient = v
-                    .gradient
-                    .iter()
-                    .zip(&gs)
-                    .map(|(g, s)| g + r.k * s)
-                    .collect();
-                Value::smooth(v.value + r.k * sigma, gradient)
-            }
-            StudyMetric::LinkLength { rod, .. } => {
-                let g = &self.geometry;
-                let r = &g.rods()[*rod];
-                let d = g.point(r.knuckle) - g.point(r.chassis);
-                let len = d.norm();
-                let gradient = self.coordinate_gradient(|c| {
-                    let u = d[c.axis.index()] / len;
-                    if c.point == r.knuckle {
-                        u
-                    } else if c.point == r.chassis {
-                        -u
-                    } else {
-                        0.0
-                    }
-                });
-                Value::smooth(len, gradient)
-            }
-            StudyMetric::Point { coordinate, .. } => {
-                let gradient =
-                    self.coordinate_gradient(|c| if c == *coordinate { 1.0 } else { 0.0 });
-                Value::smooth(self.geometry.coordinate(*coordinate), gradient)
-            }
-            StudyMetric::Plane {
-                point,
-                normal,
-                through,
-                ..
-            } => {
-                let p = self.geometry.point(*point);
-                let v: f64 = (0..3).map(|i| normal[i] * (p[i] - through[i])).sum();
-                let gradient = self.coordinate_gradient(|c| {
-                    if c.point == *point {
-                        normal[c.axis.index()]
-                    } else {
-                        0.0
-                    }
-                });
-                Value::smooth(v, gradient)
-            }
-            StudyMetric::Weighted(w) => {
-                let mut value = 0.0;
-                let mut gradient = vec![0.0; n];
-                for term in &w.terms {
-                    let v = self.value(&term.metric);
-                    let f = term.weight / term.scale;
-                    value += f * v.value;
-                    for (g, d) in gradient.iter_mut().zip(&v.gradient) {
-                        *g += f * d;
-                    }
-                }
-                Value::smooth(value, gradient)
-            }
-            StudyMetric::RideHeightChange => {
-                let (v, g) = self
-                    .ride_height
-                    .clone()
-                    .unwrap_or((f64::NAN, vec![f64::NAN; n]));
-                Value::smooth(v, g)
-            }
-            &StudyMetric::Curve { metric, measure } => {
-                let design_grad: Vec<f64> =
-                    self.design_tangents.iter().map(|t| t[metric]).collect();
-                let m0 = self.design[metric];
-                match measure {
-                    Measure::AtDesign => Value::smooth(m0, design_grad),
-                    Measure::AbsAtDesign => {
-                        let s = if m0 < 0.0 { -1.0 } else { 1.0 };
-                        Value {
-                            value: m0.abs(),
-                            gradient: design_grad.iter().map(|g| s * g).collect(),
-                            structure: Structure::Abs {
-                                inner: m0,
-                                gradient: design_grad,
-                            },
-                        }
-                    }
-                    Measure::Range => {
-                        let (mut jmin, mut jmax) = (0, 0);
-                        for (j, r) in self.rows.iter().enumerate() {
-                            if r[metric] < self.rows[jmin][metric] {
-                                jmin = j;
-                            }
-                            if r[metric] > self.rows[jmax][metric] {
-                                jmax = j;
-                            }
-                        }
-                        let (residuals, jacobian) = self.residuals(metric);
-                        Value {
-                            value: self.rows[jmax][metric] - self.rows[jmin][metric],
-                            gradient: (0..n)
-                                .map(|k| {
-                                    self.sens.at(jmax, k)[metric] - self.sens.at(jmin, k)[metric]
-                                })
-                                .collect(),
-                            structure: Structure::Range {
-                                residuals,
-                                jacobian,
-                            },
-                        }
-                    }
-                    Measure::Max | Measure::Min => {
-                        let largest = measure == Measure::Max;
-                        let mut jx = 0;
-                        for (j, r) in self.rows.iter().enumerate() {
-                            let (v, best) = (r[metric], self.rows[jx][metric]);
-                            if (largest && v > best) || (!largest && v < best) {
-                                jx = j;
-                            }
-                        }
-                        let jacobian = (0..self.rows.len())
-                            .map(|j| (0..n).map(|k| self.sens.at(j, k)[metric]).collect())
-                            .collect();
-                        Value {
-                            value: self.rows[jx][metric],
-                            gradient: (0..n).map(|k| self.sens.at(jx, k)[metric]).collect(),
-                            structure: Structure::Extreme {
-                                values: self.rows.iter().map(|r| r[metric]).collect(),
-                                jacobian,
-                                largest,
-                            },
-                        }
-                    }
-                    Measure::Rms => {
-                        let count = self.rows.len() as f64;
-                        let ss: f64 = self.rows.iter().map(|r| (r[metric] - m0).powi(2)).sum();
-                        let rms = (ss / count).sqrt();
-                        let gradient = (0..n)
-                            .map(|k| {
-                                if rms == 0.0 {
-                                    return 0.0;
-                                }
-                                let g0 = design_grad[k];
-                                self.rows
-                                    .iter()
-                                    .enumerate()
-                                    .map(|(j, r)| {
-                                        (r[metric] - m0) * (self.sens.at(j, k)[metric] - g0)
-                                    })
-                                    .sum::<f64>()
-                                    / (count * rms)
-                            })
-                            .collect();
-                        let (residuals, jacobian) = self.residuals(metric);
-                        Value {
-                            value: rms,
-                            gradient,
-                            structure: Structure::Rms {
-                                residuals,
-                                jacobian,
-                            },
-                        }
-                    }
-                }
-            }
-        }
-    }
-
-    /// d/d(variable k) of a function of the points whose partial in
-    /// coordinate c is `partial(c)`: the variable's own coordinate plus
-    /// every coordinate tied to it, times its factor.
-    fn coordinate_gradient(&self, partial: impl Fn(Coordinate) -> f64) -> Vec<f64> {
-        let mut g: Vec<f64> = self.coordinates.iter().map(|c| partial(*c)).collect();
-        for &(k, c, f) in &self.ties {
-            g[k] += f * partial(c);
-        }
-        g
-    }
-
-    /// The target-curve objective of [`super::target`]: weighted mean
-    /// square of r_j = m_j − τ(t_j), with its least-squares structure.
-    fn target_value(&self, t: &super::target::TargetCurve) -> Value {
-        let n = self.x.len();
-        let m = t.metric;
-        let (mut r, mut w, mut jac) = (Vec::new(), Vec::new(), Vec::new());
-        for (j, row) in self.rows.iter().enumerate() {
-            // The study checked that the sweep lies within the target.
-            let (tau, wj) = t.at(row[Metric::Travel]).unwrap_or((f64::NAN, 0.0));
-            r.push(row[m] - tau);
-            w.push(wj);
-            jac.push((0..n).map(|k| self.sens.at(j, k)[m]).collect::<Vec<f64>>());
-        }
-        let total: f64 = w.iter().sum();
-        let weights: Vec<f64> = w.iter().map(|x| x / total).collect();
-        let value = r.iter().zip(&weights).map(|(r, w)| w * r * r).sum();
-        let gradient = (0..n)
-            .map(|k| {
-                (0..r.len())
-                    .map(|j| 2.0 * weights[j] * r[j] * jac[j][k])
-                    .sum()
-            })
-            .collect();
-        Value {
-            value,
-            gradient,
-            structure: Structure::LeastSquares {
-                residuals: r,
-                jacobian: jac,
-                weights,
-            },
-        }
-    }
-
-    /// The per-step residuals r_j = m_j − m_0 of a curve and their
-    /// gradients (rows of the Jacobian).
-    pub fn residuals(&self, metric: Metric) -> (Vec<f64>, Vec<Vec<f64>>) {
-        let m0 = self.design[metric];
-        let n = self.x.len();
-        let r = self.rows.iter().map(|r| r[metric] - m0).collect();
-        let jac = (0..self.rows.len())
-            .map(|j| {
-                (0..n)
-                    .map(|k| self.sens.at(j, k)[metric] - self.design_tangents[k][metric])
-                    .collect()
-            })
-            .collect();
-        (r, jac)
-    }
-}
-
-/// Central-difference step of the articulation gradients, mm.
-pub const ARTICULATION_STEP_MM: f64 = 1e-3;
-
-/// The largest angle over the states between a rod and its joint's stud
-/// axis (the [`StudyMetric::Articulation`] it names), deg. At the chassis
-/// end the rod points to the knuckle end and the axis is fixed in the body;
-/// at the knuckle end the rod points to the chassis end and the axis turns
-/// with the knuckle (R·a).
-pub fn articulation_angle(geo: &Geometry, states: &[KinematicState], m: &StudyMetric) -> f64 {
-    let StudyMetric::Articulation {
-        rod,
-        knuckle_end,
-        axis,
-        ..
-    } = m
-    else {
-        return f64::NAN;
-    };
-    let r = &geo.rods()[*rod];
-    let a = nalgebra::Vector3::new(axis[0], axis[1], axis[2]);
-    states
-        .iter()
-        .map(|st| {
-            let pl = st.placement(geo);
-            let (pa, pb) = (pl.point(r.chassis), pl.point(r.knuckle));
-            let (u, ax) = if *knuckle_end {
-                ((pa - pb).normalize(), st.pose().rot * a)
-            } else {
-                ((pb - pa).normalize(), a)
-            };
-            u.dot(&ax).clamp(-1.0, 1.0).acos().to_degrees()
-        })
-        .fold(f64::NEG_INFINITY, f64::max)
-}
+pub use super::solved::{Rejection, Solved};
 
 /// Evaluates candidates of one study; the workspace is reused.
 pub struct StudyProblem<'a> {
@@ -481,12 +124,15 @@ impl<'a> StudyProblem<'a> {
         let states_angles: Vec<f64> = self
             .articulations()
             .iter()
-            .map(|m| articulation_angle(&geo, &ws.states, m))
+            .map(|a| a.angle(&geo, &ws.states))
             .collect();
-        let axle_metrics: Vec<StudyMetric> = study
+        let axle_metrics: Vec<AxleMeasure> = study
             .metrics()
             .into_iter()
-            .filter(|m| matches!(m, StudyMetric::Axle { .. }))
+            .filter_map(|m| match m {
+                StudyMetric::Axle(a) => Some(a),
+                _ => None,
+            })
             .collect();
         let axle = if axle_metrics.is_empty() {
             Vec::new()
@@ -517,7 +163,7 @@ impl<'a> StudyProblem<'a> {
                 let sigma = self.robust_sigma(r, x)?;
                 let mut grad = Vec::with_capacity(x.len());
                 for i in 0..x.len() {
-                    let h = super::robust::SIGMA_STEP_MM;
+                    let h = super::measures::robust::SIGMA_STEP_MM;
                     let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
                     xp[i] += h;
                     xm[i] -= h;
@@ -597,11 +243,13 @@ impl<'a> StudyProblem<'a> {
     }
 
     /// The study's articulation metrics, each once.
-    fn articulations(&self) -> Vec<StudyMetric> {
-        let mut v: Vec<StudyMetric> = Vec::new();
+    fn articulations(&self) -> Vec<Articulation> {
+        let mut v: Vec<Articulation> = Vec::new();
         for m in self.study.metrics() {
-            if matches!(m, StudyMetric::Articulation { .. }) && !v.contains(&m) {
-                v.push(m);
+            if let StudyMetric::Articulation(a) = m {
+                if !v.contains(&a) {
+                    v.push(a);
+                }
             }
         }
         v
@@ -609,31 +257,28 @@ impl<'a> StudyProblem<'a> {
 
     /// The articulation metrics at `x` (their values `at_x` from the
     /// candidate's own sweep) with gradients by central differences of
-    /// whole sweeps (h = [`ARTICULATION_STEP_MM`]): the largest angle over
+    /// whole sweeps (h = [`super::measures::articulation::ARTICULATION_STEP_MM`]): the largest angle over
     /// the travel is a maximum of smooth functions, differentiated at its
     /// current argmax.
     fn articulation(
         &self,
         x: &[f64],
         at_x: &[f64],
-    ) -> Result<Vec<(StudyMetric, f64, Vec<f64>)>, Rejection> {
+    ) -> Result<Vec<(String, f64, Vec<f64>)>, Rejection> {
         let ms = self.articulations();
         if ms.is_empty() {
             return Ok(Vec::new());
         }
         let mut grads = vec![vec![0.0; x.len()]; ms.len()];
         let mut ws = SweepWorkspace::new();
-        let h = ARTICULATION_STEP_MM;
+        let h = super::measures::articulation::ARTICULATION_STEP_MM;
         for i in 0..x.len() {
             let mut side = |d: f64| -> Result<Vec<f64>, Rejection> {
                 let mut xs = x.to_vec();
                 xs[i] += d;
                 let geo = self.study.geometry_at(&xs)?;
                 ws.solve(&geo, &self.study.sweep, &self.settings)?;
-                Ok(ms
-                    .iter()
-                    .map(|m| articulation_angle(&geo, &ws.states, m))
-                    .collect())
+                Ok(ms.iter().map(|a| a.angle(&geo, &ws.states)).collect())
             };
             let (p, q) = (side(h)?, side(-h)?);
             for (g, (a, b)) in grads.iter_mut().zip(p.iter().zip(&q)) {
@@ -644,13 +289,13 @@ impl<'a> StudyProblem<'a> {
             .into_iter()
             .zip(at_x)
             .zip(grads)
-            .map(|((m, v), g)| (m, *v, g))
+            .map(|((m, v), g)| (m.name(), *v, g))
             .collect())
     }
 
     /// σ of a robust objective's measure at `x`: the linear σ over the
-    /// tolerances of the mechanism as built ([`super::robust`]).
-    pub fn robust_sigma(&self, r: &super::robust::Robust, x: &[f64]) -> Result<f64, Rejection> {
+    /// tolerances of the mechanism as built ([`super::measures::robust`]).
+    pub fn robust_sigma(&self, r: &Robust, x: &[f64]) -> Result<f64, Rejection> {
         let geo = self.study.geometry_at(x)?;
         let coords: Vec<Coordinate> = r.tolerances.iter().map(|t| t.0).collect();
         let groups = Groups::of(&r.base.metrics());

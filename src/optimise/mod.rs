@@ -12,8 +12,10 @@
 //! * [`sqp`] over its QP subproblem: a trust-region sequential-QP method on Clarabel.
 //! * [`kkt`]: the KKT measure ‖P(x − ∇L) − x‖∞ (P the projection onto the
 //!   box) both report, the inequalities, the multipliers.
-//! * [`study`], [`measures`], [`evaluator`], [`ride_height`], [`axle`]: a
-//!   suspension study as a problem; [`outcome`]: its typed result.
+//! * [`study`], [`measures`] (one file per kind of objective or
+//!   constraint), [`solved`] (a solved candidate), [`evaluator`],
+//!   [`ride_height`], [`axle`]: a suspension study as a problem;
+//!   [`outcome`]: its typed result.
 
 pub mod augmented_lagrangian;
 pub mod axle;
@@ -30,11 +32,10 @@ pub mod problem;
 pub(crate) mod qp;
 pub mod result;
 pub mod ride_height;
-pub mod robust;
 pub mod settings;
+pub mod solved;
 pub mod sqp;
 pub mod study;
-pub mod target;
 
 pub use builder::StudyBuilder;
 pub use evaluator::{Rejection, Solved, StudyProblem};

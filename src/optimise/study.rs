@@ -87,52 +87,7 @@ pub enum StudyError {
 
 /// Why a study metric cannot be evaluated on a geometry, if it cannot.
 pub fn unavailable(geo: &Geometry, m: &StudyMetric) -> Option<String> {
-    match m {
-        StudyMetric::RideHeightChange
-            if geo
-                .spring()
-                .is_none_or(|s| s.rate.is_none() || s.corner_load.is_none()) =>
-        {
-            Some("the ride-height change needs a [spring] with its `rate` and `corner_load`".into())
-        }
-        StudyMetric::RideHeightChange => None,
-        StudyMetric::Curve { metric, .. } => (!metric.available(geo)).then(|| {
-            format!(
-                "`{}` is not available: {}",
-                metric.key(),
-                metric.unavailable_reason()
-            )
-        }),
-        StudyMetric::Target(t) => unavailable(
-            geo,
-            &StudyMetric::Curve {
-                metric: t.metric,
-                measure: super::measures::Measure::AtDesign,
-            },
-        ),
-        StudyMetric::Weighted(w) => w.terms.iter().find_map(|t| unavailable(geo, &t.metric)),
-        StudyMetric::Robust(r) => unavailable(geo, &r.base),
-        StudyMetric::Articulation { rod, .. } => {
-            (*rod >= geo.rods().len()).then(|| format!("no link number {rod}"))
-        }
-        StudyMetric::LinkLength { rod, .. } => {
-            (*rod >= geo.rods().len()).then(|| format!("no link number {rod}"))
-        }
-        StudyMetric::Axle { rack, .. } => super::axle::unavailable(geo).or_else(|| {
-            (!(rack.is_finite() && rack.abs() > 0.0 && rack.abs() <= 1000.0)).then(|| {
-                format!(
-                    "rack = {}: expected a rack travel with 0 < |rack| <= 1000 mm",
-                    crate::conventions::short(*rack)
-                )
-            })
-        }),
-        StudyMetric::Point { coordinate: c, .. } => {
-            (c.point.index() >= geo.points().len()).then(|| "no such point".to_string())
-        }
-        StudyMetric::Plane { point, .. } => {
-            (point.index() >= geo.points().len()).then(|| "no such point".to_string())
-        }
-    }
+    m.unavailable(geo)
 }
 
 /// A validated study.

@@ -1064,7 +1064,7 @@ pub fn packaging_marks(
     constraints: &[crate::optimise::Constraint],
     geo: &Geometry,
 ) -> Vec<PackagingMark> {
-    use crate::optimise::measures::StudyMetric;
+    use crate::optimise::measures::{Articulation, PlaneDistance, PointCoordinate, StudyMetric};
     let mut out = Vec::new();
     let limits = |c: &crate::optimise::Constraint| {
         [(c.min, "≥"), (c.max, "≤")]
@@ -1075,7 +1075,7 @@ pub fn packaging_marks(
     for c in constraints {
         let name = c.metric.name();
         match &c.metric {
-            StudyMetric::Point { coordinate, .. } => {
+            StudyMetric::Point(PointCoordinate { coordinate, .. }) => {
                 let p = geo.point(coordinate.point);
                 let k = coordinate.axis.index();
                 for (v, op) in limits(c) {
@@ -1099,12 +1099,12 @@ pub fn packaging_marks(
                     });
                 }
             }
-            StudyMetric::Plane {
+            StudyMetric::Plane(PlaneDistance {
                 point,
                 normal,
                 through,
                 ..
-            } => {
+            }) => {
                 let p = geo.point(*point);
                 let n = Vector3::from(*normal);
                 let q = Vector3::from(*through);
@@ -1135,12 +1135,12 @@ pub fn packaging_marks(
                     });
                 }
             }
-            StudyMetric::Articulation {
+            StudyMetric::Articulation(Articulation {
                 rod,
                 knuckle_end,
                 axis,
                 ..
-            } => {
+            }) => {
                 let Some(r) = geo.rods().get(*rod) else {
                     continue;
                 };
@@ -1422,7 +1422,10 @@ mod tests {
         // The articulation cone at the upper front link's knuckle end.
         let m = find("articulation[upper front, knuckle end] ≤ 17.0°");
         let Some(crate::optimise::Constraint {
-            metric: crate::optimise::measures::StudyMetric::Articulation { rod, axis, .. },
+            metric:
+                crate::optimise::measures::StudyMetric::Articulation(
+                    crate::optimise::measures::Articulation { rod, axis, .. },
+                ),
             ..
         }) = sf.study.constraints.iter().find(|c| {
             matches!(

@@ -17,7 +17,7 @@ use crate::analysis::{BoundStudyResult, ToleranceResult};
 use crate::analysis::{Posed, SweepResult};
 use crate::metrics::roll::RollStep;
 use crate::metrics::{Metric, MetricRow};
-use crate::optimise::measures::{Measure, StudyMetric};
+use crate::optimise::measures::{Curve, Measure, StudyMetric};
 
 type Files = Vec<(String, Vec<u8>)>;
 
@@ -290,7 +290,7 @@ pub fn run_pages(d: &RunResult, files: &mut Files) -> Result<(), ReportError> {
     let limits = |m: Metric| -> Vec<Limit> {
         let mut out = Vec::new();
         for c in &d.study.constraints {
-            let StudyMetric::Curve { metric, measure } = &c.metric else {
+            let StudyMetric::Curve(Curve { metric, measure }) = &c.metric else {
                 continue;
             };
             if *metric != m {
@@ -766,10 +766,10 @@ pub fn roll_pages(d: &RollResult, files: &mut Files) -> Result<(), ReportError> 
 fn spec_limits(d: &ToleranceResult, m: Metric) -> Vec<Limit> {
     let mut out = Vec::new();
     for (spec, sp) in d.analysis.specs.iter().zip(&d.summary.specs) {
-        let StudyMetric::Curve {
+        let StudyMetric::Curve(Curve {
             metric,
             measure: Measure::AtDesign,
-        } = &spec.metric
+        }) = &spec.metric
         else {
             continue;
         };

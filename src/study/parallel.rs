@@ -2,10 +2,17 @@
 //! feature is on (rayon) and in order otherwise; the results are in the
 //! items' order and do not depend on the thread count either way.
 
-use super::runner::RunError;
-
 /// The most threads a run may ask for.
 pub const MAX_THREADS: usize = 256;
+
+/// Why cases cannot run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RunError {
+    #[error("--threads {0}: expected 0 (one per core) up to {MAX_THREADS}")]
+    Threads(usize),
+    #[error("cannot start {0} worker threads: {1}")]
+    Pool(usize, String),
+}
 
 /// The number of threads `threads` stands for (0: one per core).
 pub fn threads_used(threads: usize) -> usize {

@@ -5,7 +5,7 @@ use super::cases::{case_study, BoundStudy, CaseKind};
 use crate::geometry::Coordinate;
 use crate::optimise::{optimise, OptimiseError, Status, Study};
 
-pub use super::parallel::MAX_THREADS;
+pub use super::parallel::{RunError, MAX_THREADS};
 
 /// How a case ended.
 #[derive(Debug, Clone, PartialEq)]
@@ -49,15 +49,6 @@ pub struct CaseOutcome {
     pub evaluations: usize,
     /// The optimum's coordinates (empty when the case could not run).
     pub optimum: Vec<(Coordinate, f64)>,
-}
-
-/// Why cases cannot run.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum RunError {
-    #[error("--threads {0}: expected 0 (one per core) up to {MAX_THREADS}")]
-    Threads(usize),
-    #[error("cannot start {0} worker threads: {1}")]
-    Pool(usize, String),
 }
 
 impl CaseOutcome {

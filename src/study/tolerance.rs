@@ -34,7 +34,7 @@
 use crate::geometry::{Coordinate, Geometry};
 use crate::kinematics::{KinematicState, NewtonSettings, SweepSpec, SweepWorkspace};
 use crate::metrics::{evaluate, Groups, Metric, MetricRow, StepInput};
-use crate::optimise::measures::{Measure, StudyMetric};
+use crate::optimise::measures::{Curve, Measure, StudyMetric};
 use crate::optimise::Solved;
 use serde::Serialize;
 
@@ -361,7 +361,7 @@ impl ToleranceAnalysis {
         }
         let base = self.curves.len() * steps;
         for (k, spec) in self.specs.iter().enumerate() {
-            if let StudyMetric::Curve { metric, measure } = spec.metric {
+            if let StudyMetric::Curve(Curve { metric, measure }) = spec.metric {
                 out[base + k] = measure_value(metric, measure, &ws.rows, &drow);
             }
         }

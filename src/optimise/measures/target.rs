@@ -1,7 +1,5 @@
-//! Target-curve and weighted-sum objectives.
-//!
-//! **Target curve.** A metric's curve against a target τ(t): given as
-//! points (t_i, τ_i[, w_i]) joined linearly (the sweep must lie within
+//! A target-curve objective: a metric's curve against a target τ(t), given
+//! as points (t_i, τ_i[, w_i]) joined linearly (the sweep must lie within
 //! them), or as a design value and a gain, τ(t) = τ_0 + g·t. With the
 //! sweep's steps t_j, residuals r_j = m_j − τ(t_j) and weights w_j (the
 //! interpolated point weights, or 1), the objective is the weighted mean
@@ -11,15 +9,12 @@
 //!
 //! in the metric's unit squared, a least-squares structure the SQP method
 //! uses (its Gauss–Newton curvature).
-//!
-//! **Weighted sum.** Σ_i w_i·f_i(x)/|f_i(x_0)| over study metrics f_i, each
-//! normalised by its baseline value (so weights compare dimensionless
-//! terms; a term whose baseline is 0 is normalised by 1, said so in the
-//! report). Terms that are ranges or absolute values enter by their
-//! subgradients.
 
-use super::measures::StudyMetric;
+use super::Kind;
+use crate::geometry::Geometry;
 use crate::metrics::Metric;
+use crate::optimise::problem::{Structure, Value};
+use crate::optimise::solved::Solved;
 
 /// How the target is given.
 #[derive(Debug, Clone, PartialEq)]
@@ -68,21 +63,69 @@ impl TargetCurve {
     }
 }
 
-/// One term of a weighted sum.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Term {
-    pub metric: StudyMetric,
-    pub weight: f64,
-    /// |f_i(x_0)|, or 1 where that is 0.
-    pub scale: f64,
-    /// As written in the file: (metric, measure).
-    pub written: (String, String),
-}
+impl Kind for TargetCurve {
+    fn name(&self) -> String {
+        format!("{}_target", self.metric.key())
+    }
 
-/// A weighted sum of normalised study metrics.
-#[derive(Debug, Clone, PartialEq)]
-pub struct WeightedSum {
-    pub terms: Vec<Term>,
+    fn unit(&self) -> &'static str {
+        match self.metric.unit() {
+            "deg" => "deg²",
+            "mm" => "mm²",
+            "deg/mm" => "(deg/mm)²",
+            "deg/deg" => "(deg/deg)²",
+            "%" => "%²",
+            "N/mm" => "(N/mm)²",
+            "mm/rad" => "(mm/rad)²",
+            _ => "-",
+        }
+    }
+
+    fn metric(&self) -> Option<Metric> {
+        Some(self.metric)
+    }
+
+    fn unavailable(&self, geo: &Geometry) -> Option<String> {
+        super::Curve {
+            metric: self.metric,
+            measure: super::Measure::AtDesign,
+        }
+        .unavailable(geo)
+    }
+
+    /// The weighted mean square of r_j = m_j − τ(t_j), with its
+    /// least-squares structure.
+    fn value(&self, s: &Solved) -> Value {
+        let n = s.x.len();
+        let m = self.metric;
+        let (mut r, mut w, mut jac) = (Vec::new(), Vec::new(), Vec::new());
+        for (j, row) in s.rows.iter().enumerate() {
+            // The study checked that the sweep lies within the target.
+            let (tau, wj) = self.at(row[Metric::Travel]).unwrap_or((f64::NAN, 0.0));
+            r.push(row[m] - tau);
+            w.push(wj);
+            jac.push((0..n).map(|k| s.sens.at(j, k)[m]).collect::<Vec<f64>>());
+        }
+        let total: f64 = w.iter().sum();
+        let weights: Vec<f64> = w.iter().map(|x| x / total).collect();
+        let value = r.iter().zip(&weights).map(|(r, w)| w * r * r).sum();
+        let gradient = (0..n)
+            .map(|k| {
+                (0..r.len())
+                    .map(|j| 2.0 * weights[j] * r[j] * jac[j][k])
+                    .sum()
+            })
+            .collect();
+        Value {
+            value,
+            gradient,
+            structure: Structure::LeastSquares {
+                residuals: r,
+                jacobian: jac,
+                weights,
+            },
+        }
+    }
 }
 
 #[cfg(test)]

@@ -14,8 +14,11 @@
 //! the solves: about 1e-9 of σ per mm, below the KKT tolerance; the tests
 //! check the approximation against differences of the whole objective.
 
-use super::measures::StudyMetric;
-use crate::geometry::Coordinate;
+use super::{Kind, StudyMetric};
+use crate::geometry::{Coordinate, Geometry};
+use crate::metrics::Metric;
+use crate::optimise::problem::Value;
+use crate::optimise::solved::Solved;
 
 /// Central-difference step of ∇σ, mm.
 pub const SIGMA_STEP_MM: f64 = 1e-3;
@@ -34,4 +37,44 @@ pub struct Robust {
     /// That file's text, as read: a result folder holds a copy
     /// (`tolerances.toml`) so its resolved study reruns anywhere.
     pub text: String,
+}
+
+impl Kind for Robust {
+    fn name(&self) -> String {
+        format!("{}_plus_{}_sigma", self.base.name(), self.k)
+    }
+
+    fn unit(&self) -> &'static str {
+        self.base.unit()
+    }
+
+    fn metrics(&self) -> Vec<Metric> {
+        self.base.metrics()
+    }
+
+    fn needs_ride_height(&self) -> bool {
+        self.base.needs_ride_height()
+    }
+
+    fn is_smooth(&self) -> bool {
+        self.base.is_smooth()
+    }
+
+    fn unavailable(&self, geo: &Geometry) -> Option<String> {
+        self.base.unavailable(geo)
+    }
+
+    /// f + k·σ_f: σ_f and its gradient come with the candidate's solve.
+    fn value(&self, s: &Solved) -> Value {
+        let v = s.value(&self.base);
+        let n = s.x.len();
+        let (sigma, gs) = s.robust.clone().unwrap_or((f64::NAN, vec![f64::NAN; n]));
+        let gradient = v
+            .gradient
+            .iter()
+            .zip(&gs)
+            .map(|(g, d)| g + self.k * d)
+            .collect();
+        Value::smooth(v.value + self.k * sigma, gradient)
+    }
 }
