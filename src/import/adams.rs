@@ -88,15 +88,50 @@ fn key_value(line: &str) -> Option<(String, String)> {
 
 /// Parses a TeimOrbit file.
 pub fn parse(path: &Path, text: &str) -> Result<Source, ImportError> {
+    let s = scan(path, text)?;
+    let points = hard_points(path, s.unit, s.rows)?;
+    let p = parameters(path, s.unit, s.radians, s.front, &s.params)?;
+    Ok(Source {
+        format: Format::Adams,
+        path: path.to_path_buf(),
+        text: text.to_string(),
+        points,
+        unit: s.unit,
+        frame: Frame::Adams,
+        camber_deg: p.camber,
+        toe_deg: p.toe,
+        radius_mm: p.radius,
+        vehicle: p.vehicle,
+        template: None,
+    })
+}
+
+/// A [HARDPOINT] row: its line, the header's columns, its fields.
+type Row = (usize, Vec<String>, Vec<Token>);
+
+/// What the blocks of a file give, before the rows are read.
+struct Scanned {
+    unit: Unit,
+    radians: bool,
+    /// `MINOR_ROLE` of `[SUBSYSTEM_HEADER]`: front, rear or not said.
+    front: Option<bool>,
+    rows: Vec<Row>,
+    /// (name, value, line) of each `[PARAMETER]` row.
+    params: Vec<(String, String, usize)>,
+}
+
+/// The file's blocks line by line: units, the role, the hard-point rows
+/// (checked against their header) and the parameter rows.
+fn scan(path: &Path, text: &str) -> Result<Scanned, ImportError> {
+    let mut s = Scanned {
+        unit: Unit::Mm,
+        radians: false,
+        front: None,
+        rows: Vec::new(),
+        params: Vec::new(),
+    };
     let mut block = String::new();
-    let mut unit = Unit::Mm;
-    let mut unit_line = None;
-    let mut radians = false;
-    let mut hp_cols: Option<Vec<String>> = None;
-    let mut par_cols: Option<Vec<String>> = None;
-    let mut rows = Vec::new();
-    let mut params: Vec<(String, String, usize)> = Vec::new();
-    let mut front = None;
+    let (mut hp_cols, mut par_cols): (Option<Vec<String>>, Option<Vec<String>>) = (None, None);
     let mut saw_hardpoints = false;
     let mut offset = 0;
     for (n, raw) in text.split_inclusive('\n').enumerate() {
@@ -115,39 +150,11 @@ pub fn parse(path: &Path, text: &str) -> Result<Source, ImportError> {
         }
         let bad = |m: String| ImportError::line(path, line_no, m);
         match block.as_str() {
-            "UNITS" => {
-                if let Some((k, v)) = key_value(t) {
-                    match k.as_str() {
-                        "LENGTH" => {
-                            unit = Unit::parse(&v).ok_or_else(|| {
-                                bad(format!(
-                                    "LENGTH = '{}': unknown unit; expected {}",
-                                    crate::conventions::clip(&v),
-                                    Unit::NAMES
-                                ))
-                            })?;
-                            unit_line = Some(line_no);
-                        }
-                        "ANGLE" => {
-                            radians = match v.to_ascii_lowercase().as_str() {
-                                "deg" | "degree" | "degrees" => false,
-                                "rad" | "radian" | "radians" => true,
-                                other => {
-                                    return Err(bad(format!(
-                                    "ANGLE = '{}': unknown unit; expected 'degrees' or 'radians'",
-                                    crate::conventions::clip(other)
-                                )))
-                                }
-                            }
-                        }
-                        _ => {}
-                    }
-                }
-            }
+            "UNITS" => units_line(t, &mut s).map_err(bad)?,
             "SUBSYSTEM_HEADER" => {
                 if let Some((k, v)) = key_value(t) {
                     if k == "MINOR_ROLE" {
-                        front = match v.to_ascii_lowercase().as_str() {
+                        s.front = match v.to_ascii_lowercase().as_str() {
                             "front" => Some(true),
                             "rear" => Some(false),
                             _ => None,
@@ -155,25 +162,8 @@ pub fn parse(path: &Path, text: &str) -> Result<Source, ImportError> {
                     }
                 }
             }
+            "HARDPOINT" if t.starts_with('{') => hp_cols = Some(hardpoint_header(t).map_err(bad)?),
             "HARDPOINT" => {
-                if t.starts_with('{') {
-                    let cols = header(t);
-                    for need in [
-                        "hardpoint_name",
-                        "symmetry",
-                        "x_value",
-                        "y_value",
-                        "z_value",
-                    ] {
-                        if !cols.iter().any(|c| c == need) {
-                            return Err(bad(format!(
-                                "the [HARDPOINT] header lacks `{need}`; expected {{hardpoint_name symmetry x_value y_value z_value}}"
-                            )));
-                        }
-                    }
-                    hp_cols = Some(cols);
-                    continue;
-                }
                 let cols = hp_cols.as_ref().ok_or_else(|| {
                     bad("a [HARDPOINT] row before its header; expected {hardpoint_name symmetry x_value y_value z_value} first".into())
                 })?;
@@ -187,13 +177,10 @@ pub fn parse(path: &Path, text: &str) -> Result<Source, ImportError> {
                         crate::conventions::clip(t)
                     )));
                 }
-                rows.push((line_no, cols.clone(), tk));
+                s.rows.push((line_no, cols.clone(), tk));
             }
+            "PARAMETER" if t.starts_with('{') => par_cols = Some(header(t)),
             "PARAMETER" => {
-                if t.starts_with('{') {
-                    par_cols = Some(header(t));
-                    continue;
-                }
                 let cols = par_cols.clone().unwrap_or_else(|| {
                     ["parameter_name", "symmetry", "type", "value"]
                         .map(String::from)
@@ -203,7 +190,8 @@ pub fn parse(path: &Path, text: &str) -> Result<Source, ImportError> {
                 let idx = |c: &str| cols.iter().position(|x| x == c);
                 if let (Some(ni), Some(vi)) = (idx("parameter_name"), idx("value")) {
                     if let (Some(name), Some(value)) = (tk.get(ni), tk.get(vi)) {
-                        params.push((name.0.to_ascii_lowercase(), value.0.clone(), line_no));
+                        s.params
+                            .push((name.0.to_ascii_lowercase(), value.0.clone(), line_no));
                     }
                 }
             }
@@ -216,23 +204,83 @@ pub fn parse(path: &Path, text: &str) -> Result<Source, ImportError> {
             "no [HARDPOINT] block: expected an Adams/Car property file with [HARDPOINT] rows `'name' 'left/right' x y z`",
         ));
     }
-    let _ = unit_line;
+    Ok(s)
+}
+
+/// A `[UNITS]` line: LENGTH and ANGLE.
+fn units_line(t: &str, s: &mut Scanned) -> Result<(), String> {
+    let Some((k, v)) = key_value(t) else {
+        return Ok(());
+    };
+    match k.as_str() {
+        "LENGTH" => {
+            s.unit = Unit::parse(&v).ok_or_else(|| {
+                format!(
+                    "LENGTH = '{}': unknown unit; expected {}",
+                    crate::conventions::clip(&v),
+                    Unit::NAMES
+                )
+            })?;
+        }
+        "ANGLE" => {
+            s.radians = match v.to_ascii_lowercase().as_str() {
+                "deg" | "degree" | "degrees" => false,
+                "rad" | "radian" | "radians" => true,
+                other => {
+                    return Err(format!(
+                        "ANGLE = '{}': unknown unit; expected 'degrees' or 'radians'",
+                        crate::conventions::clip(other)
+                    ))
+                }
+            }
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+/// The `[HARDPOINT]` header's columns, each one a row needs present.
+fn hardpoint_header(t: &str) -> Result<Vec<String>, String> {
+    let cols = header(t);
+    for need in HARDPOINT_COLUMNS {
+        if !cols.iter().any(|c| c == need) {
+            return Err(format!(
+                "the [HARDPOINT] header lacks `{need}`; expected {{hardpoint_name symmetry x_value y_value z_value}}"
+            ));
+        }
+    }
+    Ok(cols)
+}
+
+/// The columns a `[HARDPOINT]` header must have.
+const HARDPOINT_COLUMNS: [&str; 5] = [
+    "hardpoint_name",
+    "symmetry",
+    "x_value",
+    "y_value",
+    "z_value",
+];
+
+/// The hard points of the rows, in mm, each name once.
+fn hard_points(path: &Path, unit: Unit, rows: Vec<Row>) -> Result<Vec<SourcePoint>, ImportError> {
     let mut points: Vec<SourcePoint> = Vec::new();
     // Each key's first line: a duplicate is found in O(1), so a large file
     // imports in linear time.
     let mut first_line: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
     for (line_no, cols, tk) in rows {
         let bad = |m: String| ImportError::line(path, line_no, m);
-        let col = |c: &str| {
+        // The header was checked to hold every column ([`hardpoint_header`]).
+        let field = |c: &str| {
             cols.iter()
                 .position(|x| x == c)
-                .expect("checked in the header")
+                .and_then(|i| tk.get(i))
+                .ok_or_else(|| bad(format!("no `{c}` field")))
         };
-        let name = tk[col("hardpoint_name")].0.clone();
+        let name = field("hardpoint_name")?.0.clone();
         if name.is_empty() {
             return Err(bad("an empty hardpoint name".into()));
         }
-        let sym = tk[col("symmetry")].0.to_ascii_lowercase();
+        let sym = field("symmetry")?.0.to_ascii_lowercase();
         let symmetric = match sym.as_str() {
             "left/right" => true,
             "single" => false,
@@ -247,7 +295,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Source, ImportError> {
         let mut spans: [Range<usize>; 3] = [0..0, 0..0, 0..0];
         let mut texts: [String; 3] = Default::default();
         for (k, c) in ["x_value", "y_value", "z_value"].iter().enumerate() {
-            let (s, r) = &tk[col(c)];
+            let (s, r) = field(c)?;
             xyz[k] = unit.to_mm(s).ok_or_else(|| {
                 bad(format!(
                     "{c} of '{name}': expected a number, found `{}`",
@@ -275,12 +323,38 @@ pub fn parse(path: &Path, text: &str) -> Result<Source, ImportError> {
             symmetric,
         });
     }
-    let mut v = VehicleHints {
-        front,
-        ..VehicleHints::default()
+    Ok(points)
+}
+
+/// What the `[PARAMETER]` rows give: the static camber and toe (deg), the
+/// wheel radius (mm) and the vehicle.
+struct Parameters {
+    camber: Option<f64>,
+    toe: Option<f64>,
+    radius: Option<f64>,
+    vehicle: VehicleHints,
+}
+
+/// The parameters hpopt reads, converted: lengths to mm, angles to deg,
+/// the axle shares to fractions.
+fn parameters(
+    path: &Path,
+    unit: Unit,
+    radians: bool,
+    front: Option<bool>,
+    params: &[(String, String, usize)],
+) -> Result<Parameters, ImportError> {
+    let mut p = Parameters {
+        camber: None,
+        toe: None,
+        radius: None,
+        vehicle: VehicleHints {
+            front,
+            ..VehicleHints::default()
+        },
     };
-    let (mut camber, mut toe, mut radius) = (None, None, None);
-    for (name, value, line_no) in &params {
+    let v = &mut p.vehicle;
+    for (name, value, line_no) in params {
         let bad = |m: String| ImportError::line(path, *line_no, m);
         let num = || -> Result<f64, ImportError> {
             value
@@ -318,29 +392,17 @@ pub fn parse(path: &Path, text: &str) -> Result<Source, ImportError> {
             }
         };
         match name.as_str() {
-            "camber_angle" => camber = Some(angle(num()?)),
-            "toe_angle" => toe = Some(angle(num()?)),
+            "camber_angle" => p.camber = Some(angle(num()?)),
+            "toe_angle" => p.toe = Some(angle(num()?)),
             "wheelbase" => v.wheelbase_mm = Some(length()?),
             "cg_height" => v.cg_height_mm = Some(length()?),
             "brake_ratio" => v.brake_front_share = Some(share(num()?)?),
             "drive_ratio" => v.drive_front_share = Some(share(num()?)?),
             "wheel_radius" | "tire_radius" | "loaded_radius" | "tire_loaded_radius" => {
-                radius = Some(length()?)
+                p.radius = Some(length()?)
             }
             _ => {}
         }
     }
-    Ok(Source {
-        format: Format::Adams,
-        path: path.to_path_buf(),
-        text: text.to_string(),
-        points,
-        unit,
-        frame: Frame::Adams,
-        camber_deg: camber,
-        toe_deg: toe,
-        radius_mm: radius,
-        vehicle: v,
-        template: None,
-    })
+    Ok(p)
 }
