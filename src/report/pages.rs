@@ -18,6 +18,7 @@ use crate::analysis::{Posed, SweepResult};
 use crate::metrics::roll::RollStep;
 use crate::metrics::{Metric, MetricRow};
 use crate::optimise::measures::{Curve, Measure, StudyMetric};
+use crate::optimise::outcome::RunOutcome;
 
 type Files = Vec<(String, Vec<u8>)>;
 
@@ -285,39 +286,7 @@ pub fn sensitivity_pages(d: &SensitivityResult, files: &mut Files) -> Result<(),
 /// The plots and report of a run or relocation.
 pub fn run_pages(d: &RunResult, files: &mut Files) -> Result<(), ReportError> {
     let o = &d.outcome;
-    // A constraint on a curve's design value is marked at travel 0; one on
-    // its largest (smallest) value holds at every step: a line across.
-    let limits = |m: Metric| -> Vec<Limit> {
-        let mut out = Vec::new();
-        for c in &d.study.constraints {
-            let StudyMetric::Curve(Curve { metric, measure }) = &c.metric else {
-                continue;
-            };
-            if *metric != m {
-                continue;
-            }
-            let design = |side: &str, v: f64| Limit {
-                label: format!("{side} {} (at design)", legend_number(v)),
-                y: v,
-                span: Span::Design,
-            };
-            let every = |side: &str, v: f64| Limit {
-                label: format!("{side} {} (every step)", legend_number(v)),
-                y: v,
-                span: Span::Travel,
-            };
-            match measure {
-                Measure::AtDesign => {
-                    out.extend(c.min.map(|v| design("min", v)));
-                    out.extend(c.max.map(|v| design("max", v)));
-                }
-                Measure::Max => out.extend(c.max.map(|v| every("max", v))),
-                Measure::Min => out.extend(c.min.map(|v| every("min", v))),
-                _ => {}
-            }
-        }
-        out
-    };
+    let limits = |m: Metric| constraint_limits(d, m);
     let sets = [
         CurveSet {
             label: "baseline".into(),
@@ -354,98 +323,12 @@ pub fn run_pages(d: &RunResult, files: &mut Files) -> Result<(), ReportError> {
             ]],
         ),
     ));
-    let joints: Vec<Vec<String>> = o
-        .joints
-        .iter()
-        .map(|j| {
-            let mut r = vec![j.point.clone()];
-            r.extend((0..3).map(|k| fixed(j.baseline[k], 6)));
-            r.extend((0..3).map(|k| fixed(j.candidate[k], 6)));
-            r.extend((0..3).map(|k| fixed(j.candidate[k] - j.baseline[k], 6)));
-            r
-        })
-        .collect();
-    let jh: Vec<String> = ["joint", "baseline x", "baseline y", "baseline z"]
-        .iter()
-        .map(|s| s.to_string())
-        .chain(["x", "y", "z"].iter().map(|a| format!("{} {a}", o.label)))
-        .chain(["Δx", "Δy", "Δz"].iter().map(|s| s.to_string()))
-        .collect();
-    let jh: Vec<&str> = jh.iter().map(String::as_str).collect();
-    sections.push(("Moved joints (mm)".to_string(), table(&jh, &joints)));
-    let vars: Vec<Vec<String>> = o
-        .variables
-        .iter()
-        .map(|v| {
-            vec![
-                v.coordinate.clone(),
-                num(v.baseline),
-                num(v.candidate),
-                format!("{:+.6}", v.candidate - v.baseline),
-                num(v.lower),
-                num(v.upper),
-                variable_note(o, v),
-            ]
-        })
-        .collect();
-    sections.push((
-        "Variables (mm)".to_string(),
-        table(
-            &[
-                "coordinate",
-                "baseline",
-                o.label,
-                "change",
-                "lower",
-                "upper",
-                "note",
-            ],
-            &vars,
-        ),
-    ));
+    sections.push(("Moved joints (mm)".to_string(), joints_table(o)));
+    sections.push(("Variables (mm)".to_string(), variables_table(o)));
     if !o.constraints.is_empty() {
-        let cons: Vec<Vec<String>> = o
-            .constraints
-            .iter()
-            .map(|c| {
-                let lim = |v: Option<f64>| v.map(|v| format!("{v}")).unwrap_or_else(|| "-".into());
-                vec![
-                    c.metric.clone(),
-                    c.unit.into(),
-                    num(c.baseline),
-                    num(c.candidate),
-                    lim(c.min),
-                    lim(c.max),
-                    verdict(c),
-                ]
-            })
-            .collect();
-        sections.push((
-            "Constraints".to_string(),
-            table(
-                &[
-                    "metric", "unit", "baseline", o.label, "min", "max", "verdict",
-                ],
-                &cons,
-            ),
-        ));
+        sections.push(("Constraints".to_string(), constraints_table(o)));
     }
-    let mets: Vec<Vec<String>> = o
-        .metrics
-        .iter()
-        .map(|m| {
-            vec![
-                m.name.clone(),
-                m.unit.into(),
-                num(m.baseline),
-                num(m.candidate),
-            ]
-        })
-        .collect();
-    sections.push((
-        "Kinematic metrics".to_string(),
-        table(&["metric", "unit", "baseline", o.label], &mets),
-    ));
+    sections.push(("Kinematic metrics".to_string(), metrics_table(o)));
     if let Some(p) = d.pareto() {
         files.push(("pareto.svg".into(), p.svg()?.into_bytes()));
         plots.insert(0, "pareto.svg".into());
@@ -485,6 +368,141 @@ pub fn run_pages(d: &RunResult, files: &mut Files) -> Result<(), ReportError> {
         page(&format!("hpopt {kind}: {}", o.study), &sections, &plots),
     ));
     Ok(())
+}
+
+/// The study's limits on metric `m` drawn on its curve: a constraint on
+/// a curve's design value is marked at travel 0; one on its largest
+/// (smallest) value holds at every step, a line across.
+fn constraint_limits(d: &RunResult, m: Metric) -> Vec<Limit> {
+    let mut out = Vec::new();
+    for c in &d.study.constraints {
+        let StudyMetric::Curve(Curve { metric, measure }) = &c.metric else {
+            continue;
+        };
+        if *metric != m {
+            continue;
+        }
+        let design = |side: &str, v: f64| Limit {
+            label: format!("{side} {} (at design)", legend_number(v)),
+            y: v,
+            span: Span::Design,
+        };
+        let every = |side: &str, v: f64| Limit {
+            label: format!("{side} {} (every step)", legend_number(v)),
+            y: v,
+            span: Span::Travel,
+        };
+        match measure {
+            Measure::AtDesign => {
+                out.extend(c.min.map(|v| design("min", v)));
+                out.extend(c.max.map(|v| design("max", v)));
+            }
+            Measure::Max => out.extend(c.max.map(|v| every("max", v))),
+            Measure::Min => out.extend(c.min.map(|v| every("min", v))),
+            _ => {}
+        }
+    }
+    out
+}
+
+/// The moved joints: baseline, candidate and change, mm.
+fn joints_table(o: &RunOutcome) -> String {
+    let joints: Vec<Vec<String>> = o
+        .joints
+        .iter()
+        .map(|j| {
+            let mut r = vec![j.point.clone()];
+            r.extend((0..3).map(|k| fixed(j.baseline[k], 6)));
+            r.extend((0..3).map(|k| fixed(j.candidate[k], 6)));
+            r.extend((0..3).map(|k| fixed(j.candidate[k] - j.baseline[k], 6)));
+            r
+        })
+        .collect();
+    let jh: Vec<String> = ["joint", "baseline x", "baseline y", "baseline z"]
+        .iter()
+        .map(|s| s.to_string())
+        .chain(["x", "y", "z"].iter().map(|a| format!("{} {a}", o.label)))
+        .chain(["Δx", "Δy", "Δz"].iter().map(|s| s.to_string()))
+        .collect();
+    let jh: Vec<&str> = jh.iter().map(String::as_str).collect();
+    table(&jh, &joints)
+}
+
+/// The variables: baseline, candidate, change, bounds and a note, mm.
+fn variables_table(o: &RunOutcome) -> String {
+    let num = |v: f64| fixed(v, 6);
+    let vars: Vec<Vec<String>> = o
+        .variables
+        .iter()
+        .map(|v| {
+            vec![
+                v.coordinate.clone(),
+                num(v.baseline),
+                num(v.candidate),
+                format!("{:+.6}", v.candidate - v.baseline),
+                num(v.lower),
+                num(v.upper),
+                variable_note(o, v),
+            ]
+        })
+        .collect();
+    table(
+        &[
+            "coordinate",
+            "baseline",
+            o.label,
+            "change",
+            "lower",
+            "upper",
+            "note",
+        ],
+        &vars,
+    )
+}
+
+/// The constraints: baseline, candidate, limits and verdict.
+fn constraints_table(o: &RunOutcome) -> String {
+    let num = |v: f64| fixed(v, 6);
+    let cons: Vec<Vec<String>> = o
+        .constraints
+        .iter()
+        .map(|c| {
+            let lim = |v: Option<f64>| v.map(|v| format!("{v}")).unwrap_or_else(|| "-".into());
+            vec![
+                c.metric.clone(),
+                c.unit.into(),
+                num(c.baseline),
+                num(c.candidate),
+                lim(c.min),
+                lim(c.max),
+                verdict(c),
+            ]
+        })
+        .collect();
+    table(
+        &[
+            "metric", "unit", "baseline", o.label, "min", "max", "verdict",
+        ],
+        &cons,
+    )
+}
+
+/// Every summary metric, baseline and candidate.
+fn metrics_table(o: &RunOutcome) -> String {
+    let num = |v: f64| fixed(v, 6);
+    let mets: Vec<Vec<String>> = o
+        .metrics
+        .iter()
+        .map(|m| {
+            vec![
+                m.name.clone(),
+                m.unit.into(),
+                num(m.baseline),
+                num(m.candidate),
+            ]
+        })
+        .collect();
+    table(&["metric", "unit", "baseline", o.label], &mets)
 }
 
 /// Subsets shown in the bar chart at most.
