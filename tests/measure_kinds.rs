@@ -10,7 +10,7 @@ mod common;
 
 use hpopt::config::parse_study;
 use hpopt::metrics::Metric;
-use hpopt::optimise::measures::{Kind, Measure, StudyMetric, Term, WeightedSum};
+use hpopt::optimise::measures::{Measure, StudyMetric, Term, WeightedSum};
 use hpopt::optimise::{evaluate_baseline, Solved};
 use std::path::Path;
 use std::sync::Arc;
