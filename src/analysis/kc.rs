@@ -91,6 +91,9 @@ pub struct KcResult {
     pub corner_load_n: f64,
     pub design_spring_force_n: f64,
     pub tyre_vertical_rate_n_per_mm: Option<f64>,
+    /// The geometry's anti-roll bar in the roll rate ([`crate::compliance::bar`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub anti_roll_bar: Option<BarRow>,
     pub bushings: Vec<BushingRow>,
     /// Wheel free, then patch held.
     pub compliances: Vec<Compliances>,
@@ -99,6 +102,18 @@ pub struct KcResult {
     /// point's coordinates and every stiffness, both rigs.
     pub derivatives: Vec<KcDerivative>,
 }
+
+/// An anti-roll bar as the roll rate takes it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BarRow {
+    /// K_bar at design (the catalogue's `arb_roll_stiffness`), N·m/deg;
+    /// none for a bar without its rate (the roll rates are then not known).
+    pub roll_stiffness_nm_per_deg: Option<f64>,
+    pub note: &'static str,
+}
+
+/// How the roll rate takes an anti-roll bar.
+pub const BAR_NOTE: &str = "in the roll rate: the springs and the bar in parallel, the tyres in series (K = ½t²k_w + K_bar; with tyres K·K_t/(K + K_t), K_t = ½t²k_t); the single-corner lateral, longitudinal and aligning tests do not load the bar";
 
 /// The bushing law in words (the README and every summary state it).
 pub const LAW: &str = "bushing deflection = the arm's translation u at the bushing and its rotation vector θ relative to design, both in the bushing's frame fixed to the body; energy ½uᵀK_t u + ½θᵀK_r θ plus the preload term that makes the design an equilibrium under the corner load; a stiffness of 0 leaves that axis free";
@@ -327,6 +342,10 @@ pub fn kc(inputs: &KcInputs) -> Result<KcResult, AnalysisError> {
         corner_load_n: m.corner_load,
         design_spring_force_n: design.spring_force,
         tyre_vertical_rate_n_per_mm: m.tyre_vertical_rate,
+        anti_roll_bar: m.bar.as_ref().map(|b| BarRow {
+            roll_stiffness_nm_per_deg: b.roll_stiffness(),
+            note: BAR_NOTE,
+        }),
         bushings,
         compliances,
         tests,

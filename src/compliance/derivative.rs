@@ -43,7 +43,12 @@ impl Compliant {
     pub fn moved(&self, p: Parameter, delta: f64) -> Result<Compliant, ComplianceError> {
         let mut m = self.clone();
         match p {
-            Parameter::Coordinate { point, axis } => m.values.points[point][axis] += delta,
+            Parameter::Coordinate { point, axis } => {
+                m.values.points[point][axis] += delta;
+                if let Some(b) = &m.bar {
+                    m.bar = Some(b.moved(point, axis, m.values.points[point][axis])?);
+                }
+            }
             Parameter::Rate(k) => m.values.rates[k] += delta,
         }
         let sys = m.preload_system()?;

@@ -213,10 +213,10 @@ impl Compliant {
             (Some(w), Some(t)) => Some(w * t / (w + t)),
             _ => None,
         };
-        let roll = |k: Option<f64>| k.map(|k| 0.5 * self.track().powi(2) * k * NM_DEG);
+        let (roll_rate, roll_rate_with_tyres) = self.roll_rates(wheel_rate, ride_rate);
         Compliances {
-            roll_rate: roll(wheel_rate),
-            roll_rate_with_tyres: roll(ride_rate),
+            roll_rate,
+            roll_rate_with_tyres,
             rig,
             lateral_toe: deg_per_kn(d[0][0]),
             lateral_camber: deg_per_kn(d[0][1]),
@@ -270,9 +270,33 @@ impl Compliant {
         };
         let roll =
             |k: Option<f64>, kd: Option<f64>| Some((0.5 * t * t * kd? + t * td * k?) * NM_DEG);
+        let (roll_rate, roll_rate_with_tyres) = match &self.bar {
+            None => (
+                roll(value.wheel_rate, wheel_rate),
+                roll(value.ride_rate, ride_rate),
+            ),
+            Some(bar) => {
+                let bd = match p {
+                    super::Parameter::Coordinate { point, axis } => bar.derivative(point, axis),
+                    super::Parameter::Rate(_) => 0.0,
+                };
+                // K_φs = ½t²k_w + K_bar; K_φt = ½t²k_t; K_φ = K_φs·K_φt/(K_φs + K_φt).
+                let springs = roll(value.wheel_rate, wheel_rate).map(|d| d + bd);
+                let tyres = self
+                    .tyre_vertical_rate
+                    .map(|k| (0.5 * t * t * k * NM_DEG, t * td * k * NM_DEG));
+                let with_tyres = match (value.roll_rate, springs, tyres) {
+                    (Some(s), Some(sd), Some((kt, ktd))) => {
+                        Some((sd * kt * kt + ktd * s * s) / ((s + kt) * (s + kt)))
+                    }
+                    _ => None,
+                };
+                (springs, with_tyres)
+            }
+        };
         Compliances {
-            roll_rate: roll(value.wheel_rate, wheel_rate),
-            roll_rate_with_tyres: roll(value.ride_rate, ride_rate),
+            roll_rate,
+            roll_rate_with_tyres,
             wheel_centre_rate: [
                 rate_d(4, &Vector3::x()),
                 rate_d(5, &Vector3::y()),
@@ -311,6 +335,21 @@ impl Compliances {
 const NM_DEG: f64 = std::f64::consts::PI / 180.0 / 1e3;
 
 impl Compliant {
+    /// The axle's roll rates, N·m/deg, from this corner's wheel and ride
+    /// rates (N/mm), without and with the tyres: ½·t²·k, and with an
+    /// anti-roll bar the springs and the bar in parallel, the tyres in
+    /// series ([`super::bar`]).
+    fn roll_rates(&self, wheel: Option<f64>, ride: Option<f64>) -> (Option<f64>, Option<f64>) {
+        let roll = |k: f64| 0.5 * self.track().powi(2) * k * NM_DEG;
+        let Some(bar) = &self.bar else {
+            return (wheel.map(roll), ride.map(roll));
+        };
+        let springs = wheel.zip(bar.roll_stiffness()).map(|(k, b)| roll(k) + b);
+        let tyres = self.tyre_vertical_rate.map(roll);
+        let with_tyres = springs.zip(tyres).map(|(s, t)| s * t / (s + t));
+        (springs, with_tyres)
+    }
+
     /// The lateral coordinate of the contact patch at design, mm.
     fn patch_y(&self) -> f64 {
         (self.values.points[self.at.centre] + self.at.patch_offset()).y

@@ -22,6 +22,7 @@
 //! forces along the geometry frame's axes.
 
 pub mod ball;
+pub mod bar;
 pub mod bushing;
 pub mod coil;
 pub mod data;

@@ -145,6 +145,8 @@ pub struct Compliant {
     /// N, the vertical force at the patch the design stands under.
     pub corner_load: f64,
     pub tyre_vertical_rate: Option<f64>,
+    /// The geometry's anti-roll bar, in the roll rate ([`super::bar`]).
+    pub bar: Option<super::bar::Bar>,
     /// The rack's unit direction, if the corner has a rack.
     pub rack_direction: Option<Vector3<f64>>,
     /// Hard points (the geometry's table), stiffnesses and preloads.
@@ -354,6 +356,7 @@ impl Compliant {
             spin_axis: geo.spin_axis(),
             corner_load,
             tyre_vertical_rate: spec.tyre_vertical_rate,
+            bar: super::bar::Bar::of(geo)?,
             rack_direction: geo.rack().filter(|r| r.is_rack()).map(|r| r.direction),
             values,
             rate_names,

@@ -99,6 +99,9 @@ impl KcResult {
                 top.join(", ")
             );
         }
+        if let Some(b) = &self.anti_roll_bar {
+            let _ = writeln!(t, "{}", bar_line(b));
+        }
         for b in &self.bushings {
             let _ = writeln!(
                 t,
@@ -115,6 +118,9 @@ impl KcResult {
     pub fn markdown(&self) -> String {
         let mut m = format!("# hpopt kc: {}\n\n", self.name);
         let _ = writeln!(m, "Law: {}.\n", self.law);
+        if let Some(b) = &self.anti_roll_bar {
+            let _ = writeln!(m, "{}.\n", bar_line(b));
+        }
         m.push_str("| output | unit | wheel free | patch held |\n|---|---|---:|---:|\n");
         for (name, unit, v) in lines(&self.compliances) {
             let _ = writeln!(
@@ -233,5 +239,17 @@ impl KcResult {
             ("summary.json".into(), json("summary.json", self)?),
             ("summary.md".into(), self.markdown().into_bytes()),
         ])
+    }
+}
+
+/// The anti-roll bar's line of the summaries.
+fn bar_line(b: &crate::analysis::kc::BarRow) -> String {
+    match b.roll_stiffness_nm_per_deg {
+        Some(k) => format!(
+            "anti-roll bar: roll stiffness {} N·m/deg (arb_roll_stiffness at design, links rigid) {}",
+            fixed(k, 3),
+            b.note
+        ),
+        None => "anti-roll bar without its `rate`: the roll rates are not known (give [anti_roll_bar] rate in N·m/deg)".to_string(),
     }
 }
