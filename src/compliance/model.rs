@@ -160,40 +160,7 @@ pub struct Compliant {
 impl Compliant {
     /// The model of `geo` with `spec`'s bushings, preloaded.
     pub fn new(geo: &Geometry, spec: &ComplianceSpec) -> Result<Compliant, ComplianceError> {
-        let unsupported = |what: &str| ComplianceError::Unsupported(what.to_string());
-        if geo.strut().is_some() {
-            return Err(unsupported("a MacPherson strut"));
-        }
-        if !geo.hinges().is_empty() {
-            return Err(unsupported("a trailing-arm hinge"));
-        }
-        if !geo.rockers().is_empty() || !geo.pushrods().is_empty() {
-            return Err(unsupported("a rocker or pushrod"));
-        }
-        if geo.arms().len() + 1 > MAX_BODIES {
-            return Err(unsupported("more than five arms"));
-        }
-        let roles = &geo.mechanism().roles;
-        let on_of = |id: PointId| -> Result<On, ComplianceError> {
-            match roles[id.index()] {
-                Role::Body => Ok(On::Chassis),
-                Role::Rack => Ok(On::Rack),
-                Role::Knuckle => Ok(On::Body(0)),
-                Role::Arm(k) => Ok(On::Body(k + 1)),
-                _ => Err(unsupported(&format!(
-                    "point `{}` on a moving part",
-                    geo.point_name(id)
-                ))),
-            }
-        };
-        let up = geo.axes().up;
-        let centre = geo.wheel_centre();
-        let wc = geo.wheel().centre.index();
-        let at = LoadPoints {
-            centre: wc,
-            radius: geo.wheel().radius,
-            up,
-        };
+        supported(geo)?;
         let mut values = Values {
             points: (0..geo.points().len())
                 .map(|i| geo.point(PointId(i)))
@@ -201,143 +168,8 @@ impl Compliant {
             rates: Vec::new(),
             preloads: Vec::new(),
         };
-        let mut bodies = vec![CompliantBody {
-            name: "knuckle".into(),
-            origin: centre,
-        }];
-        let mut parts = Vec::new();
-        let mut in_arm = vec![false; geo.rods().len()];
-        for (k, arm) in geo.arms().iter().enumerate() {
-            let b = k + 1;
-            let mut pts = vec![
-                geo.point(arm.pivots[0]),
-                geo.point(arm.pivots[1]),
-                geo.point(arm.outer),
-            ];
-            pts.extend(arm.points.iter().map(|&p| geo.point(p)));
-            let origin = pts.iter().sum::<Vector3<f64>>() / pts.len() as f64;
-            bodies.push(CompliantBody {
-                name: arm.name.clone(),
-                origin,
-            });
-            for r in arm.rods {
-                in_arm[r] = true;
-            }
-            parts.push(Part::Ball(Ball {
-                name: format!("{} ball joint", arm.name),
-                point: arm.outer.index(),
-                sides: [On::Body(b), On::Body(0)],
-            }));
-            let mine: Vec<&BushingSpec> =
-                spec.bushings.iter().filter(|s| s.arm == arm.name).collect();
-            if mine.is_empty() {
-                parts.push(Part::Hinge(Hinge::new(
-                    &format!("{} hinge", arm.name),
-                    b,
-                    [arm.pivots[0].index(), arm.pivots[1].index()],
-                    geo.point(arm.pivots[0]),
-                    geo.point(arm.pivots[1]),
-                )));
-            }
-            for s in mine {
-                parts.push(Part::Bushing(bushing_of(geo, arm, b, s, &mut values)?));
-            }
-        }
-        for s in &spec.bushings {
-            if !geo.arms().iter().any(|a| a.name == s.arm) {
-                let names: Vec<&str> = geo.arms().iter().map(|a| a.name.as_str()).collect();
-                return Err(ComplianceError::Input(format!(
-                    "bushing on arm `{}`: the geometry has no such arm; its arms: {}",
-                    s.arm,
-                    if names.is_empty() {
-                        "none".to_string()
-                    } else {
-                        names.join(", ")
-                    }
-                )));
-            }
-        }
-        for (r, rod) in geo.rods().iter().enumerate() {
-            if !in_arm[r] {
-                parts.push(Part::Rod(Rod {
-                    name: rod.name.clone(),
-                    ends: [
-                        (on_of(rod.chassis)?, rod.chassis.index()),
-                        (on_of(rod.knuckle)?, rod.knuckle.index()),
-                    ],
-                }));
-            }
-        }
-        let spring = geo.spring().ok_or_else(|| {
-            ComplianceError::Input("the geometry has no [spring] table; K&C needs the spring (point, body, rate, corner_load)".into())
-        })?;
-        let (point, seat) = match spring.mount {
-            SpringMount::Point { point, seat } => (point, seat),
-            _ => return Err(unsupported("a spring on a rod fraction or the strut (give it on a point of an arm or the knuckle)")),
-        };
-        let rate = spring.rate.ok_or_else(|| {
-            ComplianceError::Input(
-                "[spring] rate is missing: K&C needs the spring rate in N/mm".into(),
-            )
-        })?;
-        let corner_load = spring.corner_load.ok_or_else(|| {
-            ComplianceError::Input(
-                "[spring] corner_load is missing: K&C needs the wheel load at design, N".into(),
-            )
-        })?;
-        if !(rate > 0.0 && rate.is_finite()) {
-            return Err(ComplianceError::Input(format!(
-                "[spring] rate = {rate}: expected a positive finite N/mm"
-            )));
-        }
-        parts.push(Part::Coil(Coil {
-            name: "spring".into(),
-            ends: [(on_of(point)?, point.index()), (on_of(seat)?, seat.index())],
-            rate: values.rates.len(),
-        }));
-        values.rates.push(rate);
-        values.preloads.push(0.0);
-        for s in &spec.stops {
-            let name = if s.rebound {
-                "rebound stop"
-            } else {
-                "bump stop"
-            };
-            let mut prev = 0.0;
-            let curve_ok = !s.curve.is_empty()
-                && s.curve.iter().all(|p| {
-                    let ok = p[0].is_finite()
-                        && p[0] > prev
-                        && p[0] <= 1e4
-                        && p[1].is_finite()
-                        && p[1] >= 0.0
-                        && p[1] <= 1e9;
-                    prev = p[0];
-                    ok
-                });
-            if !(s.gap.is_finite() && s.gap >= 0.0 && s.gap <= 1e4 && curve_ok) {
-                return Err(ComplianceError::Input(format!(
-                    "{name}: gap {} mm, curve {:?}: expected a gap of 0 to 1e4 mm and at least one [engagement mm, force N] with engagements increasing from > 0 and forces finite and >= 0",
-                    s.gap, s.curve
-                )));
-            }
-            parts.push(Part::Stop(super::Stop {
-                name: name.into(),
-                ends: [(on_of(point)?, point.index()), (on_of(seat)?, seat.index())],
-                rebound: s.rebound,
-                gap: s.gap,
-                curve: s.curve.clone(),
-            }));
-        }
-        let mut rate_names = Vec::new();
-        for p in &parts {
-            if let Part::Bushing(b) = p {
-                for k in BUSHING_RATES {
-                    rate_names.push(format!("{}.{k}", b.name));
-                }
-            }
-        }
-        rate_names.push("spring.rate".to_string());
+        let (bodies, mut parts) = arms(geo, spec, &mut values)?;
+        let corner_load = spring_parts(geo, spec, &mut values, &mut parts)?;
         if let Some(t) = spec.tyre_vertical_rate {
             if !(t > 0.0 && t.is_finite()) {
                 return Err(ComplianceError::Input(format!(
@@ -345,13 +177,18 @@ impl Compliant {
                 )));
             }
         }
+        let rate_names = rate_names(&parts);
         let rows = parts.iter().map(Part::rows).sum();
         let origins = bodies.iter().map(|b| b.origin).collect();
         let mut m = Compliant {
             bodies,
             parts,
             rows,
-            at,
+            at: LoadPoints {
+                centre: geo.wheel().centre.index(),
+                radius: geo.wheel().radius,
+                up: geo.axes().up,
+            },
             axes: *geo.axes(),
             spin_axis: geo.spin_axis(),
             corner_load,
@@ -499,6 +336,209 @@ impl Compliant {
         out.truncate(6 * nb);
         out
     }
+}
+
+fn unsupported(what: &str) -> ComplianceError {
+    ComplianceError::Unsupported(what.to_string())
+}
+
+/// Refuses the layouts K&C does not model yet.
+fn supported(geo: &Geometry) -> Result<(), ComplianceError> {
+    if geo.strut().is_some() {
+        return Err(unsupported("a MacPherson strut"));
+    }
+    if !geo.hinges().is_empty() {
+        return Err(unsupported("a trailing-arm hinge"));
+    }
+    if !geo.rockers().is_empty() || !geo.pushrods().is_empty() {
+        return Err(unsupported("a rocker or pushrod"));
+    }
+    if geo.arms().len() + 1 > MAX_BODIES {
+        return Err(unsupported("more than five arms"));
+    }
+    Ok(())
+}
+
+/// The body a point belongs to.
+fn on_of(geo: &Geometry, id: PointId) -> Result<On, ComplianceError> {
+    match geo.mechanism().roles[id.index()] {
+        Role::Body => Ok(On::Chassis),
+        Role::Rack => Ok(On::Rack),
+        Role::Knuckle => Ok(On::Body(0)),
+        Role::Arm(k) => Ok(On::Body(k + 1)),
+        _ => Err(unsupported(&format!(
+            "point `{}` on a moving part",
+            geo.point_name(id)
+        ))),
+    }
+}
+
+/// The knuckle and one body per arm, each arm on its ball joint and its
+/// hinge or its bushings, and the rods that are not an arm's.
+fn arms(
+    geo: &Geometry,
+    spec: &ComplianceSpec,
+    values: &mut Values,
+) -> Result<(Vec<CompliantBody>, Vec<Part>), ComplianceError> {
+    let mut bodies = vec![CompliantBody {
+        name: "knuckle".into(),
+        origin: geo.wheel_centre(),
+    }];
+    let mut parts = Vec::new();
+    let mut in_arm = vec![false; geo.rods().len()];
+    for (k, arm) in geo.arms().iter().enumerate() {
+        let b = k + 1;
+        let mut pts = vec![
+            geo.point(arm.pivots[0]),
+            geo.point(arm.pivots[1]),
+            geo.point(arm.outer),
+        ];
+        pts.extend(arm.points.iter().map(|&p| geo.point(p)));
+        let origin = pts.iter().sum::<Vector3<f64>>() / pts.len() as f64;
+        bodies.push(CompliantBody {
+            name: arm.name.clone(),
+            origin,
+        });
+        for r in arm.rods {
+            in_arm[r] = true;
+        }
+        parts.push(Part::Ball(Ball {
+            name: format!("{} ball joint", arm.name),
+            point: arm.outer.index(),
+            sides: [On::Body(b), On::Body(0)],
+        }));
+        let mine: Vec<&BushingSpec> = spec.bushings.iter().filter(|s| s.arm == arm.name).collect();
+        if mine.is_empty() {
+            parts.push(Part::Hinge(Hinge::new(
+                &format!("{} hinge", arm.name),
+                b,
+                [arm.pivots[0].index(), arm.pivots[1].index()],
+                geo.point(arm.pivots[0]),
+                geo.point(arm.pivots[1]),
+            )));
+        }
+        for s in mine {
+            parts.push(Part::Bushing(bushing_of(geo, arm, b, s, values)?));
+        }
+    }
+    for s in &spec.bushings {
+        if !geo.arms().iter().any(|a| a.name == s.arm) {
+            let names: Vec<&str> = geo.arms().iter().map(|a| a.name.as_str()).collect();
+            return Err(ComplianceError::Input(format!(
+                "bushing on arm `{}`: the geometry has no such arm; its arms: {}",
+                s.arm,
+                if names.is_empty() {
+                    "none".to_string()
+                } else {
+                    names.join(", ")
+                }
+            )));
+        }
+    }
+    for (r, rod) in geo.rods().iter().enumerate() {
+        if !in_arm[r] {
+            parts.push(Part::Rod(Rod {
+                name: rod.name.clone(),
+                ends: [
+                    (on_of(geo, rod.chassis)?, rod.chassis.index()),
+                    (on_of(geo, rod.knuckle)?, rod.knuckle.index()),
+                ],
+            }));
+        }
+    }
+    Ok((bodies, parts))
+}
+
+/// The spring (and its stops) on their point and seat, its rate the last
+/// stiffness; the corner load, N.
+fn spring_parts(
+    geo: &Geometry,
+    spec: &ComplianceSpec,
+    values: &mut Values,
+    parts: &mut Vec<Part>,
+) -> Result<f64, ComplianceError> {
+    let spring = geo.spring().ok_or_else(|| {
+        ComplianceError::Input("the geometry has no [spring] table; K&C needs the spring (point, body, rate, corner_load)".into())
+    })?;
+    let (point, seat) = match spring.mount {
+        SpringMount::Point { point, seat } => (point, seat),
+        _ => return Err(unsupported(
+            "a spring on a rod fraction or the strut (give it on a point of an arm or the knuckle)",
+        )),
+    };
+    let rate = spring.rate.ok_or_else(|| {
+        ComplianceError::Input("[spring] rate is missing: K&C needs the spring rate in N/mm".into())
+    })?;
+    let corner_load = spring.corner_load.ok_or_else(|| {
+        ComplianceError::Input(
+            "[spring] corner_load is missing: K&C needs the wheel load at design, N".into(),
+        )
+    })?;
+    if !(rate > 0.0 && rate.is_finite()) {
+        return Err(ComplianceError::Input(format!(
+            "[spring] rate = {rate}: expected a positive finite N/mm"
+        )));
+    }
+    parts.push(Part::Coil(Coil {
+        name: "spring".into(),
+        ends: [
+            (on_of(geo, point)?, point.index()),
+            (on_of(geo, seat)?, seat.index()),
+        ],
+        rate: values.rates.len(),
+    }));
+    values.rates.push(rate);
+    values.preloads.push(0.0);
+    for s in &spec.stops {
+        let name = if s.rebound {
+            "rebound stop"
+        } else {
+            "bump stop"
+        };
+        let mut prev = 0.0;
+        let curve_ok = !s.curve.is_empty()
+            && s.curve.iter().all(|p| {
+                let ok = p[0].is_finite()
+                    && p[0] > prev
+                    && p[0] <= 1e4
+                    && p[1].is_finite()
+                    && p[1] >= 0.0
+                    && p[1] <= 1e9;
+                prev = p[0];
+                ok
+            });
+        if !(s.gap.is_finite() && s.gap >= 0.0 && s.gap <= 1e4 && curve_ok) {
+            return Err(ComplianceError::Input(format!(
+                "{name}: gap {} mm, curve {:?}: expected a gap of 0 to 1e4 mm and at least one [engagement mm, force N] with engagements increasing from > 0 and forces finite and >= 0",
+                s.gap, s.curve
+            )));
+        }
+        parts.push(Part::Stop(super::Stop {
+            name: name.into(),
+            ends: [
+                (on_of(geo, point)?, point.index()),
+                (on_of(geo, seat)?, seat.index()),
+            ],
+            rebound: s.rebound,
+            gap: s.gap,
+            curve: s.curve.clone(),
+        }));
+    }
+    Ok(corner_load)
+}
+
+/// Each stiffness's name: the bushings' six, then the spring's rate.
+fn rate_names(parts: &[Part]) -> Vec<String> {
+    let mut rate_names = Vec::new();
+    for p in parts {
+        if let Part::Bushing(b) = p {
+            for k in BUSHING_RATES {
+                rate_names.push(format!("{}.{k}", b.name));
+            }
+        }
+    }
+    rate_names.push("spring.rate".to_string());
+    rate_names
 }
 
 fn bushing_of(
