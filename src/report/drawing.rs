@@ -26,7 +26,8 @@ use super::error::ReportError;
 use super::plots::{PlotError, COLOURS};
 use crate::analysis::Posed;
 use crate::geometry::{Geometry, Mounting, Role};
-use crate::metrics::Metric;
+use crate::mechanism::Placement;
+use crate::metrics::{Metric, MetricRow};
 use nalgebra::{Vector2, Vector3};
 use plotters::prelude::*;
 
@@ -157,6 +158,49 @@ fn picture(posed: &Posed) -> Picture {
     let (geo, st, row) = (&posed.geometry, &posed.state, &posed.row);
     let pl = st.placement(geo);
     let ax = geo.axes();
+    let w = pl.wheel_centre();
+    let mut segs = mechanism_segments(geo, &pl, row);
+    segs.extend(wheel_rim(
+        geo,
+        st.pose().direction(&geo.design().spin_axis),
+        w,
+    ));
+    let n = Vector3::new(
+        row[Metric::ContactPointX],
+        row[Metric::ContactPointY],
+        row[Metric::ContactPointZ],
+    );
+    let mut extent: Vec<Vector3<f64>> = segs.iter().flat_map(|s| [s.a, s.b]).collect();
+    // The front view reaches the centre plane, where the roll centre is.
+    let l = geo.frame().left();
+    let rc = n - l * n.dot(&l) + ax.up * row[Metric::RollCentreHeight];
+    extent.push(rc);
+    let mut notes = Vec::new();
+    let (front, front_marks) = front_view(geo, &pl, row, n, rc, &mut notes);
+    // Side view.
+    if let Some([lo, hi]) = geo.steering_axis() {
+        let (p, q) = (pl.point(lo), pl.point(hi));
+        let k = (q - p).normalize();
+        let t_road = (n - p).dot(&ax.up) / k.dot(&ax.up);
+        segs.push(seg(p + k * t_road, q + k * 40.0, Style::Axis));
+    }
+    let (side, side_marks) = side_view(geo, row, n, w, &mut notes);
+    Picture {
+        frame: geo.frame(),
+        segs,
+        front,
+        side,
+        front_marks,
+        side_marks,
+        extent,
+        notes,
+    }
+}
+
+/// The mechanism's lines at a pose: links and arms, the knuckle, the
+/// strut, rockers, pushrods, the anti-roll bar, the heave spring, the
+/// half-shaft, the rack and the spring.
+fn mechanism_segments(geo: &Geometry, pl: &Placement<f64>, row: &MetricRow) -> Vec<Seg> {
     let mut segs = Vec::new();
     let arm_rods: Vec<usize> = geo.arms().iter().flat_map(|a| a.rods).collect();
     for (i, r) in geo.rods().iter().enumerate() {
@@ -237,7 +281,13 @@ fn picture(posed: &Posed) -> Picture {
             segs.push(seg(lower, pl.point(seat), Style::Spring));
         }
     }
-    let a = st.pose().direction(&geo.design().spin_axis);
+    segs
+}
+
+/// The wheel's rim: a circle of the wheel radius about the wheel centre
+/// `w`, normal to the spin axis `a` at the pose.
+fn wheel_rim(geo: &Geometry, a: Vector3<f64>, w: Vector3<f64>) -> Vec<Seg> {
+    let ax = geo.axes();
     let r = geo.wheel().radius;
     let (e1, e2) = {
         let t = if a.dot(&ax.up).abs() < 0.9 {
@@ -254,23 +304,23 @@ fn picture(posed: &Posed) -> Picture {
             w + (e1 * t.cos() + e2 * t.sin()) * r
         })
         .collect();
-    for k in 0..72 {
-        segs.push(seg(rim[k], rim[k + 1], Style::Wheel));
-    }
-    let n = Vector3::new(
-        row[Metric::ContactPointX],
-        row[Metric::ContactPointY],
-        row[Metric::ContactPointZ],
-    );
-    let mut extent: Vec<Vector3<f64>> = segs.iter().flat_map(|s| [s.a, s.b]).collect();
-    // The front view reaches the centre plane, where the roll centre is.
-    let l = geo.frame().left();
-    let rc = n - l * n.dot(&l) + ax.up * row[Metric::RollCentreHeight];
-    extent.push(rc);
-    let mut notes = Vec::new();
-    let (mut front, mut side) = (Vec::new(), Vec::new());
-    let (mut front_marks, mut side_marks) = (Vec::new(), Vec::new());
-    // Front view.
+    (0..72)
+        .map(|k| seg(rim[k], rim[k + 1], Style::Wheel))
+        .collect()
+}
+
+/// The front view's constructions: the roll centre's line from the contact
+/// point `n` to `rc`, the instant centre and the arms' lines to it.
+fn front_view(
+    geo: &Geometry,
+    pl: &Placement<f64>,
+    row: &MetricRow,
+    n: Vector3<f64>,
+    rc: Vector3<f64>,
+    notes: &mut Vec<String>,
+) -> (Vec<Seg>, Vec<Mark>) {
+    let ax = geo.axes();
+    let (mut front, mut front_marks) = (Vec::new(), Vec::new());
     let fvic = (!row[Metric::FvicY].is_nan()).then(|| {
         // The centre lies in the front-view plane through the contact point.
         let mut p = n;
@@ -314,13 +364,21 @@ fn picture(posed: &Posed) -> Picture {
             None => ray(top, None, -normal * normal.dot(&ax.outward).signum()),
         });
     }
-    // Side view.
-    if let Some([lo, hi]) = geo.steering_axis() {
-        let (p, q) = (pl.point(lo), pl.point(hi));
-        let k = (q - p).normalize();
-        let t_road = (n - p).dot(&ax.up) / k.dot(&ax.up);
-        segs.push(seg(p + k * t_road, q + k * 40.0, Style::Axis));
-    }
+    (front, front_marks)
+}
+
+/// The side view's constructions: the side-view instant centre and the
+/// anti line from the brake's reaction point (the contact point `n` or
+/// the wheel centre `w`) through it.
+fn side_view(
+    geo: &Geometry,
+    row: &MetricRow,
+    n: Vector3<f64>,
+    w: Vector3<f64>,
+    notes: &mut Vec<String>,
+) -> (Vec<Seg>, Vec<Mark>) {
+    let ax = geo.axes();
+    let (mut side, mut side_marks) = (Vec::new(), Vec::new());
     let svic = (!row[Metric::SvicX].is_nan()).then(|| {
         let mut p = n;
         p[0] = row[Metric::SvicX];
@@ -343,16 +401,7 @@ fn picture(posed: &Posed) -> Picture {
         let dir = ax.forward + ax.up * slope;
         side.push(ray(from, svic, dir));
     }
-    Picture {
-        frame: geo.frame(),
-        segs,
-        front,
-        side,
-        front_marks,
-        side_marks,
-        extent,
-        notes,
-    }
+    (side, side_marks)
 }
 
 /// `c` blended 40 % toward white.
