@@ -8,11 +8,9 @@
 
 mod common;
 
-use hpopt::config::parse_study;
 use hpopt::metrics::Metric;
 use hpopt::optimise::measures::{Measure, StudyMetric, Term, WeightedSum};
 use hpopt::optimise::{evaluate_baseline, Solved};
-use std::path::Path;
 use std::sync::Arc;
 
 /// The measures and the hand values are the same arithmetic on the same
@@ -20,22 +18,9 @@ use std::sync::Arc;
 const SAME_NUMBERS: f64 = 1e-9;
 
 fn candidate() -> (hpopt::config::StudyFile, Solved) {
-    let text = common::text("packaging.toml").replace(
-        "geometry = \"five_link.toml\"",
-        &format!(
-            "geometry = {:?}",
-            common::config_path("five_link.toml").display().to_string()
-        ),
-    );
-    let sf = parse_study(&text, Path::new("measure_kinds_test.toml")).expect("parses");
+    let sf = common::packaging_study();
     let (p, _) = evaluate_baseline(&sf.study).expect("baseline");
-    let x: Vec<f64> = sf
-        .study
-        .baseline()
-        .iter()
-        .zip([1.0, -2.0, 0.5, 3.0, -1.0, 2.0])
-        .map(|(b, d)| b + d)
-        .collect();
+    let x = common::packaging_candidate(&sf);
     let s = p.solve_with(&x, true).expect("the candidate solves");
     (sf, s)
 }

@@ -4,10 +4,9 @@
 
 mod common;
 
-use hpopt::config::{load_geometry, parse_study};
+use hpopt::config::load_geometry;
 use hpopt::optimise::measures::StudyMetric;
 use hpopt::optimise::{evaluate_baseline, Problem};
-use std::path::Path;
 
 /// The optimiser's feasibility tolerance (1e-7) plus the file's rounding.
 const LIMIT_TOL_MM: f64 = 1e-6;
@@ -17,22 +16,9 @@ const FD_STEP_MM: f64 = 1e-3;
 
 #[test]
 fn packaging_constraints_have_exact_gradients() {
-    let text = common::text("packaging.toml").replace(
-        "geometry = \"five_link.toml\"",
-        &format!(
-            "geometry = {:?}",
-            common::config_path("five_link.toml").display().to_string()
-        ),
-    );
-    let sf = parse_study(&text, Path::new("packaging_test.toml")).expect("parses");
+    let sf = common::packaging_study();
     let (p, _) = evaluate_baseline(&sf.study).expect("baseline");
-    let x: Vec<f64> = sf
-        .study
-        .baseline()
-        .iter()
-        .zip([1.0, -2.0, 0.5, 3.0, -1.0, 2.0])
-        .map(|(b, d)| b + d)
-        .collect();
+    let x = common::packaging_candidate(&sf);
     let e = p.evaluate(&x).expect("evaluates");
     let packaging: Vec<usize> = sf
         .study

@@ -273,3 +273,27 @@ pub fn round_trip(f: &GeometryFile, tables: &[&str]) -> GeometryFile {
     }
     parse(&text).expect("reads back")
 }
+
+/// The shipped packaging study (configs/packaging.toml) with its geometry
+/// named by absolute path, parsed from memory.
+pub fn packaging_study() -> hpopt::config::StudyFile {
+    let text = text("packaging.toml").replace(
+        "geometry = \"five_link.toml\"",
+        &format!(
+            "geometry = {:?}",
+            config_path("five_link.toml").display().to_string()
+        ),
+    );
+    hpopt::config::parse_study(&text, Path::new("packaging_test.toml")).expect("parses")
+}
+
+/// A candidate of the packaging study off its baseline: its six variables
+/// moved by 1, −2, 0.5, 3, −1 and 2 mm.
+pub fn packaging_candidate(sf: &hpopt::config::StudyFile) -> Vec<f64> {
+    sf.study
+        .baseline()
+        .iter()
+        .zip([1.0, -2.0, 0.5, 3.0, -1.0, 2.0])
+        .map(|(b, d)| b + d)
+        .collect()
+}
