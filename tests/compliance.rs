@@ -32,6 +32,7 @@ fn hmmwv(scale: f64) -> ComplianceSpec {
         bushings: vec![b("lower arm"), b("upper arm")],
         tyre_vertical_rate: Some(411.121),
         stops: Vec::new(),
+        corner_load: None,
     }
 }
 

@@ -155,7 +155,17 @@ fn bad_kc_input_exits_2_naming_it() {
             ),
             "kc.lateral",
         ),
-        (format!("{head}[kc]\n"), "bushings"),
+        (format!("{head}[kc]\ncorner_load = -1.0\n"), "kc.corner_load"),
+        (format!("{head}[kc]\ncorner_load = 1e308\n"), "kc.corner_load"),
+        // A geometry whose rocker carries a heave spring to the other
+        // corner's: K&C models one corner, so it refuses by name.
+        (
+            format!(
+                "geometry = {:?}\nname = \"x\"\n[kc]\ncorner_load = 700.0\n",
+                config_path("fsae_front_arb.toml").display().to_string()
+            ),
+            "heave spring",
+        ),
         (
             format!(
                 "{head}[kc]\n{}[[stops]]\nkind = \"bumper\"\ngap = 20.0\ncurve = [[5.0, 1000.0]]\n",

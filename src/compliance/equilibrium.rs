@@ -39,7 +39,7 @@ use crate::mechanism::pose::cayley;
 use nalgebra::{SMatrix, SVector, Vector3};
 
 /// The most unknowns (six per body and one per row).
-pub const LANES: usize = 40;
+pub const LANES: usize = 56;
 
 /// How the rig holds the wheel.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]

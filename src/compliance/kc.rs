@@ -17,7 +17,8 @@
 //! * `longitudinal_compliance` (mm/kN): the wheel centre's forward motion
 //!   per kN forward at the wheel centre;
 //! * `wheel_centre_rate` (N/mm, frame x, y, z): the force at the wheel
-//!   centre along an axis per mm of the wheel centre along it;
+//!   centre along an axis per mm of the wheel centre along it (none where
+//!   the rig or rigid joints hold that motion: [`RIGID_MM_PER_N`]);
 //! * `wheel_rate` (N/mm, wheel free): the vertical force at the patch per
 //!   mm of vertical wheel-centre motion; `ride_rate`: that in series with
 //!   the tyre's vertical rate, k_w·k_t/(k_w + k_t).
@@ -31,6 +32,12 @@ use super::Compliant;
 use crate::math::{Dual, Real};
 use crate::metrics::wheel;
 use nalgebra::{SVector, Vector3};
+
+/// A compliance below this, mm/N, is rounding: the motion is held by rigid
+/// joints (a rate above 1e13 N/mm; the stiffest bushing hpopt accepts in
+/// practice, Chrono's ×10⁶ in the rigid-limit tests, is 7e10 N/mm), so its
+/// rate is not a number but "held" (`None`, as where the rig holds it).
+pub const RIGID_MM_PER_N: f64 = 1e-13;
 
 /// The readout's derivatives per unit load, one per load: d(toe, camber
 /// rad; wheel centre x, y, z mm)/dF.
@@ -203,7 +210,7 @@ impl Compliant {
         let deg_per_kn = |v: f64| v.to_degrees() * 1e3;
         let rate = |d: &[f64; 5], v: &Vector3<f64>| {
             let x = along(d, v);
-            (x.abs() > 1e-300).then(|| 1.0 / x)
+            (x.abs() > RIGID_MM_PER_N).then(|| 1.0 / x)
         };
         let wheel_rate = match rig {
             Rig::WheelFree => rate(&d[7], &z),
@@ -249,7 +256,7 @@ impl Compliant {
         let (z, value) = (self.axes.up, self.assemble(rig, d, 0));
         let rate_d = |i: usize, v: &Vector3<f64>| {
             let (x, xd) = (along(&d[i], v), along(&dd[i], v));
-            (x.abs() > 1e-300).then(|| -xd / (x * x))
+            (x.abs() > RIGID_MM_PER_N).then(|| -xd / (x * x))
         };
         let wheel_rate = match rig {
             Rig::WheelFree => rate_d(7, &z),
@@ -383,7 +390,8 @@ pub struct Compliances {
     pub traction_toe: f64,
     /// mm/kN.
     pub longitudinal_compliance: f64,
-    /// N/mm along x, y, z (none where the rig holds that motion).
+    /// N/mm along x, y, z (none where the rig or rigid joints hold that
+    /// motion: [`RIGID_MM_PER_N`]).
     pub wheel_centre_rate: [Option<f64>; 3],
     /// N/mm (wheel free).
     pub wheel_rate: Option<f64>,

@@ -2,11 +2,14 @@
 //! geometry and the compliance data, with the preloads that hold the
 //! design under the corner load.
 //!
-//! Bodies: the knuckle (0) and one body per arm of the geometry. Elements:
-//! a ball joint at each arm's outer joint; at each arm's chassis side the
-//! bushings given for it, or a rigid hinge on its two pivots when none is;
-//! every other link a rigid rod (the rack at its design position); the
-//! spring between its point (on an arm or the knuckle) and its seat.
+//! Bodies: the knuckle (0), one body per arm of the geometry, then one per
+//! rocker. Elements: a ball joint at each arm's outer joint; at each arm's
+//! chassis side the bushings given for it, or a rigid hinge on its two
+//! pivots when none is; each rocker on a rigid hinge about its chassis
+//! axis, worked by its pushrod or pullrod (a rigid rod); a knuckle hinge
+//! (trailing and semi-trailing arms) rigid; every other link a rigid rod
+//! (the rack at its design position); the spring between its point (on an
+//! arm, a rocker or the knuckle) and its seat.
 //!
 //! Preloads: the design is an equilibrium under the corner load (the
 //! vertical force at the contact patch). Of every set of element forces
@@ -97,6 +100,10 @@ pub struct ComplianceSpec {
     pub tyre_vertical_rate: Option<f64>,
     /// Bump and rebound stops on the spring's axis.
     pub stops: Vec<StopSpec>,
+    /// The wheel load at design, N, in place of the geometry's `[spring]
+    /// corner_load` (given where the geometry has none, or for another
+    /// load case of the same corner).
+    pub corner_load: Option<f64>,
 }
 
 /// A bump or rebound stop, as given ([`super::stop`]).
@@ -347,14 +354,18 @@ fn supported(geo: &Geometry) -> Result<(), ComplianceError> {
     if geo.strut().is_some() {
         return Err(unsupported("a MacPherson strut"));
     }
-    if !geo.hinges().is_empty() {
-        return Err(unsupported("a trailing-arm hinge"));
+    if geo.heave_spring().is_some() {
+        return Err(unsupported(
+            "a heave spring (it couples the two corners; K&C models one)",
+        ));
     }
-    if !geo.rockers().is_empty() || !geo.pushrods().is_empty() {
-        return Err(unsupported("a rocker or pushrod"));
-    }
-    if geo.arms().len() + 1 > MAX_BODIES {
-        return Err(unsupported("more than five arms"));
+    let bodies = 1 + geo.arms().len() + geo.rockers().len();
+    if bodies > MAX_BODIES {
+        return Err(unsupported(&format!(
+            "{bodies} bodies (the knuckle, {} arms and {} rockers; at most {MAX_BODIES})",
+            geo.arms().len(),
+            geo.rockers().len()
+        )));
     }
     Ok(())
 }
@@ -366,6 +377,13 @@ fn on_of(geo: &Geometry, id: PointId) -> Result<On, ComplianceError> {
         Role::Rack => Ok(On::Rack),
         Role::Knuckle => Ok(On::Body(0)),
         Role::Arm(k) => Ok(On::Body(k + 1)),
+        Role::Part(b) => match geo.rockers().iter().position(|r| r.body == b) {
+            Some(k) => Ok(On::Body(1 + geo.arms().len() + k)),
+            None => Err(unsupported(&format!(
+                "point `{}` on the anti-roll bar (the bar enters the roll rate only)",
+                geo.point_name(id)
+            ))),
+        },
         _ => Err(unsupported(&format!(
             "point `{}` on a moving part",
             geo.point_name(id)
@@ -418,14 +436,25 @@ fn arms(
             )));
         }
         for s in mine {
-            parts.push(Part::Bushing(bushing_of(geo, arm, b, s, values)?));
+            let on = Pivots {
+                name: &arm.name,
+                pivots: arm.pivots,
+                outer: arm.outer,
+            };
+            parts.push(Part::Bushing(bushing_of(geo, &on, b, s, values)?));
         }
     }
+    knuckle_hinges(geo, spec, values, &mut parts)?;
     for s in &spec.bushings {
-        if !geo.arms().iter().any(|a| a.name == s.arm) {
-            let names: Vec<&str> = geo.arms().iter().map(|a| a.name.as_str()).collect();
+        let names: Vec<&str> = geo
+            .arms()
+            .iter()
+            .map(|a| a.name.as_str())
+            .chain(geo.hinges().iter().map(|h| h.name.as_str()))
+            .collect();
+        if !names.contains(&s.arm.as_str()) {
             return Err(ComplianceError::Input(format!(
-                "bushing on arm `{}`: the geometry has no such arm; its arms: {}",
+                "bushing on arm `{}`: the geometry has no such arm or hinge; its arms and hinges: {}",
                 s.arm,
                 if names.is_empty() {
                     "none".to_string()
@@ -435,6 +464,7 @@ fn arms(
             )));
         }
     }
+    rockers(geo, &mut bodies, &mut parts)?;
     for (r, rod) in geo.rods().iter().enumerate() {
         if !in_arm[r] {
             parts.push(Part::Rod(Rod {
@@ -447,6 +477,80 @@ fn arms(
         }
     }
     Ok((bodies, parts))
+}
+
+/// Each rocker a body on a rigid hinge about its chassis axis, worked by
+/// its pushrod or pullrod (a rigid rod, ball joints at both ends); each
+/// hinge of the knuckle (a trailing or semi-trailing arm) a rigid hinge of
+/// body 0.
+fn rockers(
+    geo: &Geometry,
+    bodies: &mut Vec<CompliantBody>,
+    parts: &mut Vec<Part>,
+) -> Result<(), ComplianceError> {
+    for rocker in geo.rockers() {
+        let b = bodies.len();
+        let pts: Vec<Vector3<f64>> = rocker
+            .axis
+            .iter()
+            .chain(&rocker.points)
+            .map(|&p| geo.point(p))
+            .collect();
+        bodies.push(CompliantBody {
+            name: rocker.name.clone(),
+            origin: pts.iter().sum::<Vector3<f64>>() / pts.len() as f64,
+        });
+        let [a, c] = rocker.axis;
+        parts.push(Part::Hinge(Hinge::new(
+            &format!("{} hinge", rocker.name),
+            b,
+            [a.index(), c.index()],
+            geo.point(a),
+            geo.point(c),
+        )));
+    }
+    for rod in geo.pushrods() {
+        parts.push(Part::Rod(Rod {
+            name: rod.name.clone(),
+            ends: [
+                (on_of(geo, rod.outer)?, rod.outer.index()),
+                (on_of(geo, rod.rocker)?, rod.rocker.index()),
+            ],
+        }));
+    }
+    Ok(())
+}
+
+/// Each hinge of the knuckle (a trailing or semi-trailing arm): the
+/// bushings given for it (by the hinge's name), or a rigid hinge.
+fn knuckle_hinges(
+    geo: &Geometry,
+    spec: &ComplianceSpec,
+    values: &mut Values,
+    parts: &mut Vec<Part>,
+) -> Result<(), ComplianceError> {
+    for h in geo.hinges() {
+        let mine: Vec<&BushingSpec> = spec.bushings.iter().filter(|s| s.arm == h.name).collect();
+        let [a, c] = h.points;
+        if mine.is_empty() {
+            parts.push(Part::Hinge(Hinge::new(
+                &format!("{} hinge", h.name),
+                0,
+                [a.index(), c.index()],
+                geo.point(a),
+                geo.point(c),
+            )));
+        }
+        let on = Pivots {
+            name: &h.name,
+            pivots: h.points,
+            outer: geo.wheel().centre,
+        };
+        for s in mine {
+            parts.push(Part::Bushing(bushing_of(geo, &on, 0, s, values)?));
+        }
+    }
+    Ok(())
 }
 
 /// The spring (and its stops) on their point and seat, its rate the last
@@ -469,11 +573,17 @@ fn spring_parts(
     let rate = spring.rate.ok_or_else(|| {
         ComplianceError::Input("[spring] rate is missing: K&C needs the spring rate in N/mm".into())
     })?;
-    let corner_load = spring.corner_load.ok_or_else(|| {
+    let corner_load = spec.corner_load.or(spring.corner_load).ok_or_else(|| {
         ComplianceError::Input(
-            "[spring] corner_load is missing: K&C needs the wheel load at design, N".into(),
+            "[spring] corner_load is missing: K&C needs the wheel load at design, N (in the geometry's [spring], or the K&C file's [kc] corner_load)".into(),
         )
     })?;
+    if !(corner_load > 0.0 && corner_load <= crate::geometry::MAX_LOAD_N) {
+        return Err(ComplianceError::Input(format!(
+            "corner load {corner_load} N: expected a finite load in (0, {:e}] N",
+            crate::geometry::MAX_LOAD_N
+        )));
+    }
     if !(rate > 0.0 && rate.is_finite()) {
         return Err(ComplianceError::Input(format!(
             "[spring] rate = {rate}: expected a positive finite N/mm"
@@ -541,9 +651,17 @@ fn rate_names(parts: &[Part]) -> Vec<String> {
     rate_names
 }
 
+/// What a bushing sits on: an arm's chassis pivots, or a knuckle hinge's
+/// (its `outer` the wheel centre: the plane of Chrono's frame).
+struct Pivots<'a> {
+    name: &'a str,
+    pivots: [PointId; 2],
+    outer: PointId,
+}
+
 fn bushing_of(
     geo: &Geometry,
-    arm: &crate::mechanism::Arm,
+    arm: &Pivots,
     body: usize,
     s: &BushingSpec,
     values: &mut Values,

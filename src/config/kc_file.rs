@@ -80,6 +80,8 @@ pub struct RawKc {
     pub travel: Option<Vec<f64>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub travel_steps: Option<i64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub corner_load: Option<f64>,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -134,6 +136,8 @@ pub struct KcFile {
     pub bushings: Vec<BushingSpec>,
     pub tyre_vertical_rate: Option<f64>,
     pub stops: Vec<StopSpec>,
+    /// N: `[kc] corner_load`, in place of the geometry's.
+    pub corner_load: Option<f64>,
     pub rig: KcRig,
     pub raw: RawKcFile,
 }
@@ -220,14 +224,10 @@ fn kc_from_raw(raw: RawKcFile, path: &Path) -> Result<KcFile, ConfigError> {
     for (i, b) in raw.bushings.iter().enumerate() {
         bushings.push(bushing_of(path, i, b)?);
     }
-    if bushings.is_empty() && k.bushings_from.is_none() {
-        return Err(ConfigError::invalid(
-            path,
-            "bushings",
-            "none",
-            "give [[bushings]] tables or kc.bushings_from = a Chrono suspension JSON with \"Bushing Data\" (without bushings every joint is rigid: use `hpopt sweep`)",
-        ));
-    }
+    let corner_load = k
+        .corner_load
+        .map(|v| positive("kc.corner_load", Some(v), v))
+        .transpose()?;
     let mut stops = Vec::new();
     for (i, s) in raw.stops.iter().enumerate() {
         let key = |k: &str| format!("stops[{i}].{k}");
@@ -281,6 +281,7 @@ fn kc_from_raw(raw: RawKcFile, path: &Path) -> Result<KcFile, ConfigError> {
         bushings_from: k.bushings_from.as_deref().map(|f| geometry_path(path, f)),
         bushings,
         tyre_vertical_rate,
+        corner_load,
         rig,
         raw,
     })

@@ -34,7 +34,7 @@ pub use crate::mechanism::{
     disc_down, Arm, ArmAxis, Axis, Coordinate, Design, PointId, Role, Steering, SteeringKind,
 };
 pub use element::{Driveshaft, HeaveSpring, Hinge, Pushrod, Rocker, Rod, Strut};
-pub use error::{GeometryError, MAX_COORDINATE_MM, MAX_RADIUS_MM, MIN_RADIUS_MM};
+pub use error::{GeometryError, MAX_COORDINATE_MM, MAX_LOAD_N, MAX_RADIUS_MM, MIN_RADIUS_MM};
 pub use family::{Family, TRAILING_AXIS_DEG};
 pub use model::Geometry;
 pub use point::HardPoint;
