@@ -5,7 +5,10 @@
 //! and one evaluation of the shipped K&C study (`hmmwv_kc_study.toml`: 5
 //! hard points and 3 bushing rates; its kinematic sweep and sensitivities,
 //! the compliant model rebuilt, both rigs' outputs with their exact
-//! derivatives along all 8 variables).
+//! derivatives along all 8 variables); and the Formula Student corner of
+//! `fsae_kc.toml` (four bodies: the knuckle, two wishbones on rigid
+//! hinges and the rocker worked by its pullrod): one load case and the
+//! whole sequence.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use hpopt::compliance::{Compliant, Load, Rig, Setup};
@@ -50,6 +53,29 @@ fn bench_kc(c: &mut Criterion) {
     let x = study.file.study.baseline();
     g.bench_function("kc_study_evaluation_hmmwv", |b| {
         b.iter(|| black_box(p.evaluate(black_box(&x)).expect("evaluates")))
+    });
+    let fpath = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/fsae_kc.toml");
+    let fsae = hpopt::load::kc(&fpath).expect("the shipped Formula Student K&C file loads");
+    let fm = Compliant::new(&fsae.geometry.geometry, &fsae.spec).expect("the model builds");
+    let fsetup = Setup::new(&fm, Rig::WheelFree, None);
+    let fbase = fm.corner();
+    let fstart = fm.start(&fsetup, &fbase);
+    let fload = fbase.plus(&Load {
+        patch: Vector3::new(-500.0, 1000.0, 0.0),
+        ..Load::default()
+    });
+    g.sample_size(100);
+    g.bench_function("one_load_case_fsae", |b| {
+        b.iter(|| {
+            black_box(
+                fm.solve(&fsetup, black_box(&fload), &fstart)
+                    .expect("solves"),
+            )
+        })
+    });
+    g.sample_size(20);
+    g.bench_function("kc_sequence_fsae", |b| {
+        b.iter(|| black_box(hpopt::analysis::kc(&fsae).expect("the sequence runs")))
     });
     g.finish();
 }

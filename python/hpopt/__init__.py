@@ -24,7 +24,7 @@ from typing import Iterable, Optional, Sequence, Tuple, Union
 
 from . import results
 from ._hpopt import Geometry, HpoptError, InputError, SolveError, Study, version
-from .results import Curves, RunResult, Sensitivity, ToleranceResult, ToleranceShard
+from .results import Curves, KcResult, RunResult, Sensitivity, ToleranceResult, ToleranceShard
 from . import _hpopt
 
 __all__ = [
@@ -38,7 +38,9 @@ __all__ = [
     "RunResult",
     "ToleranceResult",
     "ToleranceShard",
+    "KcResult",
     "load",
+    "kc",
     "run",
     "tolerance",
     "merge_tolerance",
@@ -96,6 +98,17 @@ def tolerance(
     k, n = shard
     parts = _hpopt.tolerance_shard(g, t, int(k), int(n), samples, threads)
     return ToleranceShard(*parts)
+
+
+def kc(path: PathLike) -> KcResult:
+    """Kinematics and compliance of a K&C file (``hpopt kc``): the corner on
+    its bushings, spring and tyre under the rig's loads, both rig
+    conditions (wheel free, patch held), the compliances at the loaded
+    design and their exact derivatives. Raises ``InputError`` naming the
+    file, key and value for bad input, ``SolveError`` for a load the
+    corner cannot stand."""
+    text, tests = _hpopt.kc(os.fspath(path))
+    return KcResult(results._summary(text), {k: Curves(v) for k, v in tests.items()})
 
 
 def merge_tolerance(

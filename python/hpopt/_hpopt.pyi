@@ -178,5 +178,7 @@ def merge_tolerance(
     geometry: _Path, tolerances: _Path, shards: Sequence[tuple], samples: Optional[int] = None
 ) -> Tuple[str, Dict[str, Dict[str, npt.NDArray[np.float64]]]]:
     """(summary.json text, {curve: {tolerance.csv column: array}})."""
+def kc(path: _Path) -> Tuple[str, Dict[str, Dict[str, npt.NDArray[np.float64]]]]:
+    """(summary.json text, {"test/rig": {kc.csv column: array}})."""
 def version() -> str:
     """The version of the library the extension was built from."""

@@ -20,6 +20,7 @@ __all__ = [
     "RunResult",
     "ToleranceResult",
     "ToleranceShard",
+    "KcResult",
 ]
 
 
@@ -199,3 +200,32 @@ def _json(tables) -> str:
 
         raise InputError(f"Study: {bad}: not a finite number; expected a finite value")
     return json.dumps(tables, default=_plain, allow_nan=False)
+
+
+@dataclass(frozen=True)
+class KcResult:
+    """A K&C sequence (``hpopt kc``), as the command writes it: ``summary``
+    is its ``summary.json``; ``tests`` holds each test by ``"test/rig"``
+    (``"vertical/wheel_free"``, ``"lateral/patch_held"``, …) as the
+    columns of its ``kc.csv`` rows, unrounded: the input (``travel_mm``,
+    ``lateral_force_n``, ``braking_force_n``, ``traction_force_n``,
+    ``aligning_torque_nm``, ``rack_mm``), ``toe_deg``, ``camber_deg``,
+    ``wheel_centre_x_mm`` … ``_z_mm``, ``spring_force_n``,
+    ``stop_force_n``, ``vertical_force_n``, ``kinematic_toe_deg`` and
+    ``kinematic_camber_deg`` (NaN but in the vertical and steer tests).
+    Signs ISO 8855: toe + toe-in, camber + top outboard."""
+
+    summary: Dict[str, Any]
+    tests: Dict[str, Curves] = field(default_factory=dict, repr=False)
+
+    @property
+    def compliances(self) -> Dict[str, Dict[str, Any]]:
+        """The K&C outputs at the loaded design by rig (``wheel_free``,
+        ``patch_held``): ``lateral_toe`` (deg/kN), ``wheel_rate`` (N/mm), …
+        as ``summary.json`` has them; ``None`` where the rig or rigid joints
+        hold the motion."""
+        return {c["rig"]: c for c in self.summary["compliances"]}
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The same JSON as the CLI's ``summary.json``."""
+        return self.summary

@@ -1096,6 +1096,60 @@ fn merge_tolerance(
 }
 
 /// The version of the library this extension was built from.
+/// A K&C test's rows as columns: the input (named as kc.csv names it:
+/// `travel_mm`, `lateral_force_n`, …) and each readout; NaN where a row has
+/// no kinematic value (every test but the vertical one).
+type KcColumns = Vec<(String, Vec<(String, Vec<f64>)>)>;
+
+fn kc_columns(r: &analysis::KcResult) -> KcColumns {
+    r.tests
+        .iter()
+        .map(|t| {
+            let col = |f: &dyn Fn(&analysis::kc::KcRow) -> f64| t.rows.iter().map(f).collect();
+            let cols = vec![
+                (t.input.to_string(), col(&|r| r.input)),
+                ("toe_deg".into(), col(&|r| r.toe_deg)),
+                ("camber_deg".into(), col(&|r| r.camber_deg)),
+                ("wheel_centre_x_mm".into(), col(&|r| r.wheel_centre_mm[0])),
+                ("wheel_centre_y_mm".into(), col(&|r| r.wheel_centre_mm[1])),
+                ("wheel_centre_z_mm".into(), col(&|r| r.wheel_centre_mm[2])),
+                ("spring_force_n".into(), col(&|r| r.spring_force_n)),
+                ("stop_force_n".into(), col(&|r| r.stop_force_n)),
+                ("vertical_force_n".into(), col(&|r| r.vertical_force_n)),
+                (
+                    "kinematic_toe_deg".into(),
+                    col(&|r| r.kinematic_toe_deg.unwrap_or(f64::NAN)),
+                ),
+                (
+                    "kinematic_camber_deg".into(),
+                    col(&|r| r.kinematic_camber_deg.unwrap_or(f64::NAN)),
+                ),
+            ];
+            (format!("{}/{}", t.test, t.rig.name()), cols)
+        })
+        .collect()
+}
+
+/// K&C of a K&C file (`hpopt kc`): (summary.json text, {"test/rig":
+/// {kc.csv column: array}}).
+#[pyfunction]
+fn kc<'py>(py: Python<'py>, path: PathBuf) -> PyResult<(String, Bound<'py, PyDict>)> {
+    let (summary, tests) = interruptible(py, move |_| {
+        let inputs = hpopt::load::kc(&path)?;
+        let r = analysis::kc(&inputs)?;
+        Ok((file_text(&r.data_files()?, "summary.json")?, kc_columns(&r)))
+    })?;
+    let d = PyDict::new(py);
+    for (name, cols) in tests {
+        let c = PyDict::new(py);
+        for (k, v) in cols {
+            c.set_item(k, PyArray1::from_vec(py, v))?;
+        }
+        d.set_item(name, c)?;
+    }
+    Ok((summary, d))
+}
+
 #[pyfunction]
 fn version() -> &'static str {
     env!("CARGO_PKG_VERSION")
@@ -1109,6 +1163,7 @@ fn _hpopt(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(tolerance, m)?)?;
     m.add_function(wrap_pyfunction!(tolerance_shard, m)?)?;
     m.add_function(wrap_pyfunction!(merge_tolerance, m)?)?;
+    m.add_function(wrap_pyfunction!(kc, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
     m.add("HpoptError", m.py().get_type::<HpoptError>())?;
     m.add("InputError", m.py().get_type::<InputError>())?;

@@ -261,6 +261,7 @@ def test_run_refuses_what_is_not_a_study():
 
 GEOMETRIES = [c for c in sorted(p.relative_to(ROOT).as_posix() for p in (ROOT / "configs").glob("*.toml"))
               if c not in ("configs/bound_study.toml", "configs/hmmwv_kc.toml", "configs/hmmwv_kc_study.toml",
+                           "configs/fsae_kc.toml",
                            "configs/tolerances.toml")]
 
 
@@ -291,3 +292,13 @@ def test_a_run_result_pickles():
 def test_from_toml_refuses_bad_text():
     with pytest.raises(hpopt.InputError, match="mine.toml"):
         hpopt.Geometry.from_toml("[wheel]\nradius = 'x'\n", "mine.toml")
+
+
+def test_kc_refuses_bad_input_by_name(tmp_path):
+    # A geometry is not a K&C file; a K&C file whose corner load is negative.
+    with pytest.raises(hpopt.InputError, match="not a K&C file"):
+        hpopt.kc("configs/fsae_front.toml")
+    bad = tmp_path / "bad_kc.toml"
+    bad.write_text(f'geometry = "{ROOT / "configs" / "fsae_front.toml"}"\nname = "x"\n[kc]\ncorner_load = -5.0\n')
+    with pytest.raises(hpopt.InputError, match=r"bad_kc\.toml.*kc\.corner_load|kc\.corner_load.*bad_kc\.toml"):
+        hpopt.kc(bad)

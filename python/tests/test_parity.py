@@ -159,3 +159,31 @@ def test_tolerance_matches_the_cli(cli):
             for col in ("nominal", "linear_sigma", "mc_mean", "mc_sigma", "mc_q0.135", "mc_q99.865"):
                 assert same_cell(row[col], env[col][j]), (name, col, j, row[col], env[col][j])
         assert env.to_pandas().shape == (len(env["travel_mm"]), 7)
+
+
+@pytest.mark.parametrize("config", ["configs/hmmwv_kc.toml", "configs/fsae_kc.toml"])
+def test_kc_matches_the_cli(cli, config):
+    """``hpopt.kc`` is ``hpopt kc``: summary.json the same f64s, every test's
+    columns kc.csv's rows cell for cell (9 decimals), the compliances by rig."""
+    code, err, out = cli("kc", config)
+    assert code == 0, err
+    r = hpopt.kc(config)
+    assert r.to_dict() == json.loads((out / "summary.json").read_text())
+    with open(out / "kc.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    seen = 0
+    for name, cols in r.tests.items():
+        test, rig = name.split("/")
+        mine = [row for row in rows if row["test"] == test and row["rig"] == rig]
+        assert len(mine) == len(cols["toe_deg"]) > 0, name
+        input_name = mine[0]["input"]
+        for j, row in enumerate(mine):
+            assert row["value"] == f"{cols[input_name][j]:.6f}", (name, j)
+            for col in ("toe_deg", "camber_deg", "wheel_centre_x_mm", "wheel_centre_z_mm",
+                        "kinematic_toe_deg", "kinematic_camber_deg"):
+                assert same_cell(row[col], cols[col][j]), (name, col, j, row[col], cols[col][j])
+            seen += 1
+    assert seen == len(rows)
+    c = r.compliances
+    assert set(c) == {"wheel_free", "patch_held"}
+    assert c["wheel_free"]["wheel_rate"] > 0 and c["patch_held"]["wheel_rate"] is None
