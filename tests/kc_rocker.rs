@@ -415,3 +415,75 @@ fn the_shipped_fsae_kc_file_runs_with_its_own_corner_load() {
     // Rigid joints and the patch held: nothing moves (rounding only).
     assert!(held["lateral_toe"].as_f64().unwrap().abs() < 1e-9, "{held}");
 }
+
+/// A bushing at the rocker's pivot (by the rocker's name) in place of its
+/// rigid hinge: the wheel rate falls (the bushing is in series with the
+/// spring through the pullrod), the bushing ×10⁶ gives back the rigid
+/// rocker's wheel rate (to 1e-5 relative: the deflection scales as
+/// 1/stiffness), and the wheel rate's exact derivatives in the bushing's
+/// rates and the pivot match central differences.
+#[test]
+fn a_bushing_on_the_rocker_pivot() {
+    let geo = fsae();
+    let spec = |scale: f64| ComplianceSpec {
+        bushings: vec![BushingSpec {
+            arm: "rocker".into(),
+            at: BushingAt::Pivot("rocker_pivot".into()),
+            frame: BushingFrame::Chrono,
+            translational: [2e3 * scale; 3],
+            rotational: [5e5 * scale, 5e5 * scale, 0.0],
+        }],
+        ..ComplianceSpec::default()
+    };
+    let rigid = Compliant::new(&geo, &rigid())
+        .unwrap()
+        .compliances(Rig::WheelFree)
+        .unwrap()
+        .wheel_rate
+        .unwrap();
+    let m = Compliant::new(&geo, &spec(1.0)).unwrap();
+    assert_eq!(
+        m.rate_names[0],
+        "rocker bushing at rocker_pivot.translational_x"
+    );
+    let soft = m.compliances(Rig::WheelFree).unwrap().wheel_rate.unwrap();
+    assert!(soft < rigid - 0.1, "{soft} vs rigid {rigid}");
+    let stiff = Compliant::new(&geo, &spec(1e6))
+        .unwrap()
+        .compliances(Rig::WheelFree)
+        .unwrap()
+        .wheel_rate
+        .unwrap();
+    assert!((stiff - rigid).abs() < 1e-5 * rigid, "{stiff} vs {rigid}");
+    let params = [
+        (Parameter::Rate(0), 2.0),
+        (Parameter::Rate(2), 2.0),
+        (Parameter::Rate(4), 500.0),
+        (
+            Parameter::Coordinate {
+                point: geo.point_id("rocker_pivot").unwrap().index(),
+                axis: 2,
+            },
+            0.002,
+        ),
+    ];
+    let ps: Vec<Parameter> = params.iter().map(|p| p.0).collect();
+    let (_, exact) = m.compliance_derivatives(Rig::WheelFree, &ps).unwrap();
+    for ((p, h), e) in params.iter().zip(&exact) {
+        let w = |d: f64| {
+            m.moved(*p, d)
+                .unwrap()
+                .compliances(Rig::WheelFree)
+                .unwrap()
+                .wheel_rate
+                .unwrap()
+        };
+        let fd = (w(*h) - w(-*h)) / (2.0 * h);
+        let ex = e.wheel_rate.unwrap();
+        assert!(
+            (ex - fd).abs() <= 1e-5 * fd.abs() + 1e-11 * soft / h,
+            "{p:?}: {ex} vs {fd}"
+        );
+        assert!(fd.abs() > 1e-9, "{p:?} moves the wheel rate: {fd}");
+    }
+}

@@ -3,11 +3,10 @@
 //! design under the corner load.
 //!
 //! Bodies: the knuckle (0), one body per arm of the geometry, then one per
-//! rocker. Elements: a ball joint at each arm's outer joint; at each arm's
-//! chassis side the bushings given for it, or a rigid hinge on its two
-//! pivots when none is; each rocker on a rigid hinge about its chassis
-//! axis, worked by its pushrod or pullrod (a rigid rod); a knuckle hinge
-//! (trailing and semi-trailing arms) rigid; every other link a rigid rod
+//! rocker. Elements: a ball joint at each arm's outer joint; at each arm's,
+//! rocker's or knuckle hinge's chassis side the bushings given for it (by
+//! its name), or a rigid hinge on its two pivots when none is; each rocker
+//! worked by its pushrod or pullrod (a rigid rod); every other link a rigid rod
 //! (the rack at its design position); the spring between its point (on an
 //! arm, a rocker or the knuckle) and its seat.
 //!
@@ -451,10 +450,11 @@ fn arms(
             .iter()
             .map(|a| a.name.as_str())
             .chain(geo.hinges().iter().map(|h| h.name.as_str()))
+            .chain(geo.rockers().iter().map(|r| r.name.as_str()))
             .collect();
         if !names.contains(&s.arm.as_str()) {
             return Err(ComplianceError::Input(format!(
-                "bushing on arm `{}`: the geometry has no such arm or hinge; its arms and hinges: {}",
+                "bushing on arm `{}`: the geometry has no such arm, hinge or rocker; its arms, hinges and rockers: {}",
                 s.arm,
                 if names.is_empty() {
                     "none".to_string()
@@ -464,7 +464,7 @@ fn arms(
             )));
         }
     }
-    rockers(geo, &mut bodies, &mut parts)?;
+    rockers(geo, spec, values, &mut bodies, &mut parts)?;
     for (r, rod) in geo.rods().iter().enumerate() {
         if !in_arm[r] {
             parts.push(Part::Rod(Rod {
@@ -479,12 +479,13 @@ fn arms(
     Ok((bodies, parts))
 }
 
-/// Each rocker a body on a rigid hinge about its chassis axis, worked by
-/// its pushrod or pullrod (a rigid rod, ball joints at both ends); each
-/// hinge of the knuckle (a trailing or semi-trailing arm) a rigid hinge of
-/// body 0.
+/// Each rocker a body on its chassis axis — the bushings given for it (by
+/// the rocker's name), or a rigid hinge — worked by its pushrod or pullrod
+/// (a rigid rod, ball joints at both ends).
 fn rockers(
     geo: &Geometry,
+    spec: &ComplianceSpec,
+    values: &mut Values,
     bodies: &mut Vec<CompliantBody>,
     parts: &mut Vec<Part>,
 ) -> Result<(), ComplianceError> {
@@ -501,13 +502,36 @@ fn rockers(
             origin: pts.iter().sum::<Vector3<f64>>() / pts.len() as f64,
         });
         let [a, c] = rocker.axis;
-        parts.push(Part::Hinge(Hinge::new(
-            &format!("{} hinge", rocker.name),
-            b,
-            [a.index(), c.index()],
-            geo.point(a),
-            geo.point(c),
-        )));
+        let mine: Vec<&BushingSpec> = spec
+            .bushings
+            .iter()
+            .filter(|s| s.arm == rocker.name)
+            .collect();
+        if mine.is_empty() {
+            parts.push(Part::Hinge(Hinge::new(
+                &format!("{} hinge", rocker.name),
+                b,
+                [a.index(), c.index()],
+                geo.point(a),
+                geo.point(c),
+            )));
+        }
+        // Chrono's frame takes the plane of the axis and the rocker's
+        // first point (its pushrod end).
+        let Some(&outer) = rocker.points.first() else {
+            return Err(unsupported(&format!(
+                "rocker `{}` without points",
+                rocker.name
+            )));
+        };
+        let on = Pivots {
+            name: &rocker.name,
+            pivots: rocker.axis,
+            outer,
+        };
+        for s in mine {
+            parts.push(Part::Bushing(bushing_of(geo, &on, b, s, values)?));
+        }
     }
     for rod in geo.pushrods() {
         parts.push(Part::Rod(Rod {
