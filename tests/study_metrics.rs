@@ -64,9 +64,7 @@ fn check(geometry: &str, body: &str, extra: &[&str], offsets: &[f64]) {
     let mut body = body.to_string();
     for n in &names {
         let m = StudyMetric::parse(n).expect("known metric");
-        if hpopt::optimise::study::unavailable(&g, &m).is_none()
-            && m != StudyMetric::RideHeightChange
-        {
+        if m.unavailable(&g).is_none() && m != StudyMetric::RideHeightChange {
             body += &format!("[[constraints]]\nmetric = \"{n}\"\nmax = 1e6\n");
         }
     }
@@ -85,7 +83,7 @@ fn check(geometry: &str, body: &str, extra: &[&str], offsets: &[f64]) {
         let s = pr.solve_with(&x, true).expect("solves");
         for name in &names {
             let m = StudyMetric::parse(name).expect("known metric");
-            if hpopt::optimise::study::unavailable(&study.geometry, &m).is_some() {
+            if m.unavailable(&study.geometry).is_some() {
                 continue;
             }
             let g = s.value(&m).gradient;

@@ -772,7 +772,7 @@ fn pareto_spec(path: &Path, rp: &RawPareto, study: &Study) -> Result<ParetoSpec,
             "the second measure must differ from the objective",
         ));
     }
-    if let Some(why) = crate::optimise::study::unavailable(&study.geometry, &against) {
+    if let Some(why) = against.unavailable(&study.geometry) {
         return Err(ConfigError::invalid(
             path,
             "pareto.against",

@@ -345,7 +345,7 @@ fn spec_from_raw(
             "a spec is a catalogue metric at design or its _rms, _range or _abs (ride_height_change is not sampled)",
         ));
     }
-    if let Some(why) = crate::optimise::study::unavailable(geo, &metric) {
+    if let Some(why) = metric.unavailable(geo) {
         return Err(ConfigError::invalid(
             path,
             format!("specs[{i}].metric"),

@@ -11,7 +11,7 @@ use super::evaluator::Solved;
 use super::measures::{StudyMetric, SUMMARY_METRICS};
 use super::result::{OptimisationResult, Status};
 use super::settings::SolverMethod;
-use super::study::{unavailable, Study};
+use super::study::Study;
 use serde::ser::{SerializeStruct, Serializer};
 use serde::Serialize;
 
@@ -173,7 +173,7 @@ impl RunOutcome {
             .iter()
             .filter_map(|name| {
                 let m = StudyMetric::parse(name).ok()?;
-                if unavailable(geo, &m).is_some() {
+                if m.unavailable(geo).is_some() {
                     return None;
                 }
                 let (b, c) = (summary_value(baseline, &m)?, summary_value(candidate, &m)?);

@@ -85,11 +85,6 @@ pub enum StudyError {
     Settings(#[from] SettingsError),
 }
 
-/// Why a study metric cannot be evaluated on a geometry, if it cannot.
-pub fn unavailable(geo: &Geometry, m: &StudyMetric) -> Option<String> {
-    m.unavailable(geo)
-}
-
 /// A validated study.
 #[derive(Debug, Clone)]
 pub struct Study {
@@ -221,7 +216,7 @@ impl Study {
                 )));
             }
         }
-        if let Some(why) = unavailable(&geometry, &objective.metric) {
+        if let Some(why) = objective.metric.unavailable(&geometry) {
             return Err(StudyError::Objective {
                 name: objective.metric.name(),
                 why,
@@ -233,7 +228,7 @@ impl Study {
                 name: c.metric.name(),
                 why,
             };
-            if let Some(why) = unavailable(&geometry, &c.metric) {
+            if let Some(why) = c.metric.unavailable(&geometry) {
                 return Err(bad(why));
             }
             for v in [c.min, c.max].into_iter().flatten() {
