@@ -2,6 +2,8 @@
 //! stands, the rigid limit reproduces the kinematics, the derivatives
 //! match differences of Newton solves, bad data is refused.
 
+mod common;
+
 use hpopt::compliance::{
     BushingAt, BushingFrame, BushingSpec, ComplianceError, ComplianceSpec, Compliant, Load, Rig,
     Setup,
@@ -329,7 +331,6 @@ fn bad_compliance_data_is_refused_by_name() {
 /// difference plus that floor, both rigs.
 #[test]
 fn compliance_derivatives_match_differences_of_moved_models() {
-    use hpopt::compliance::kc::Compliances;
     use hpopt::compliance::Parameter;
     let geo = geometry();
     let m = Compliant::new(&geo, &hmmwv(1.0)).unwrap();
@@ -351,38 +352,7 @@ fn compliance_derivatives_match_differences_of_moved_models() {
     ];
     // Every output the rig defines (the roll rates' track moves with the
     // wheel centre's y).
-    let fields = |c: &Compliances| -> Vec<f64> {
-        hpopt::compliance::kc::Output::ALL
-            .iter()
-            .filter_map(|o| o.of(c))
-            .collect()
-    };
-    let ps: Vec<Parameter> = params.iter().map(|p| p.0).collect();
-    let mut moved_any = 0;
-    for rig in Rig::ALL {
-        let (value, exact) = m.compliance_derivatives(rig, &ps).unwrap();
-        let base = fields(&value);
-        // The value beside the derivatives is the compliance itself (the
-        // Dir evaluation's inner lanes; 1e-10 relative: two eliminations).
-        for (a, b) in base.iter().zip(&fields(&m.compliances(rig).unwrap())) {
-            assert!((a - b).abs() <= 1e-10 * b.abs().max(1.0), "{a} vs {b}");
-        }
-        for ((p, h), e) in params.iter().zip(&exact) {
-            let plus = fields(&m.moved(*p, *h).unwrap().compliances(rig).unwrap());
-            let minus = fields(&m.moved(*p, -*h).unwrap().compliances(rig).unwrap());
-            for (k, (ex, (a, b))) in fields(e).iter().zip(plus.iter().zip(&minus)).enumerate() {
-                let fd = (a - b) / (2.0 * h);
-                let tol = 1e-5 * fd.abs() + 1e-11 * base[k].abs() / h + 1e-15;
-                assert!(
-                    (ex - fd).abs() <= tol,
-                    "{rig:?} {p:?} output {k}: {ex} vs {fd}"
-                );
-                if fd.abs() > 1e-6 * base[k].abs() {
-                    moved_any += 1;
-                }
-            }
-        }
-    }
+    let moved_any = common::check_compliance_derivatives(&m, &params);
     assert!(
         moved_any > 50,
         "the parameters move the outputs: {moved_any}"

@@ -9,6 +9,8 @@
 //! one; the derivatives in the rocker's points match differences of moved
 //! models.
 
+mod common;
+
 use hpopt::compliance::{
     BushingAt, BushingFrame, BushingSpec, ComplianceSpec, Compliant, Parameter, Rig, Setup,
 };
@@ -205,34 +207,11 @@ fn rocker_compliance_derivatives_match_differences_of_moved_models() {
         (Parameter::Rate(12), 0.0525),
     ];
     assert_eq!(m.rate_names[12], "spring.rate");
-    let fields = |c: &hpopt::compliance::kc::Compliances| -> Vec<f64> {
-        hpopt::compliance::kc::Output::ALL
-            .iter()
-            .filter_map(|o| o.of(c))
-            .collect()
-    };
-    let ps: Vec<Parameter> = params.iter().map(|p| p.0).collect();
-    let mut moved_any = 0;
     for rig in Rig::ALL {
-        let (value, exact) = m.compliance_derivatives(rig, &ps).unwrap();
-        let base = fields(&value);
-        assert!(value.lateral_toe.abs() > 1e-4, "{value:?}");
-        for ((p, h), e) in params.iter().zip(&exact) {
-            let plus = fields(&m.moved(*p, *h).unwrap().compliances(rig).unwrap());
-            let minus = fields(&m.moved(*p, -*h).unwrap().compliances(rig).unwrap());
-            for (k, (ex, (a, b))) in fields(e).iter().zip(plus.iter().zip(&minus)).enumerate() {
-                let fd = (a - b) / (2.0 * h);
-                let tol = 1e-5 * fd.abs() + 1e-11 * base[k].abs() / h + 1e-15;
-                assert!(
-                    (ex - fd).abs() <= tol,
-                    "{rig:?} {p:?} output {k}: {ex} vs {fd}"
-                );
-                if fd.abs() > 1e-6 * base[k].abs() {
-                    moved_any += 1;
-                }
-            }
-        }
+        let c = m.compliances(rig).unwrap();
+        assert!(c.lateral_toe.abs() > 1e-4, "{c:?}");
     }
+    let moved_any = common::check_compliance_derivatives(&m, &params);
     assert!(
         moved_any > 40,
         "the parameters move the outputs: {moved_any}"

@@ -297,3 +297,46 @@ pub fn packaging_candidate(sf: &hpopt::config::StudyFile) -> Vec<f64> {
         .map(|(b, d)| b + d)
         .collect()
 }
+
+/// Every K&C output's exact derivative (`Compliant::compliance_derivatives`)
+/// along each `(parameter, h)` against central differences of models moved
+/// by ±h and solved again, in both rigs: within 1e-5 of the difference plus
+/// the rounding floor 1e-11·|C|/h (each compliance carries ~1e-12 relative
+/// of two eliminations). Returns how many (parameter, output) pairs the
+/// parameters move by more than 1e-6 relative, so a caller can assert the
+/// check is not vacuous.
+pub fn check_compliance_derivatives(
+    m: &hpopt::compliance::Compliant,
+    params: &[(hpopt::compliance::Parameter, f64)],
+) -> usize {
+    use hpopt::compliance::kc::{Compliances, Output};
+    use hpopt::compliance::Rig;
+    let fields =
+        |c: &Compliances| -> Vec<f64> { Output::ALL.iter().filter_map(|o| o.of(c)).collect() };
+    let ps: Vec<_> = params.iter().map(|p| p.0).collect();
+    let mut moved = 0;
+    for rig in Rig::ALL {
+        let (value, exact) = m.compliance_derivatives(rig, &ps).unwrap();
+        let base = fields(&value);
+        // The value beside the derivatives is the compliance itself.
+        for (a, b) in base.iter().zip(&fields(&m.compliances(rig).unwrap())) {
+            assert!((a - b).abs() <= 1e-10 * b.abs().max(1.0), "{a} vs {b}");
+        }
+        for ((p, h), e) in params.iter().zip(&exact) {
+            let plus = fields(&m.moved(*p, *h).unwrap().compliances(rig).unwrap());
+            let minus = fields(&m.moved(*p, -*h).unwrap().compliances(rig).unwrap());
+            for (k, (ex, (a, b))) in fields(e).iter().zip(plus.iter().zip(&minus)).enumerate() {
+                let fd = (a - b) / (2.0 * h);
+                let tol = 1e-5 * fd.abs() + 1e-11 * base[k].abs() / h + 1e-15;
+                assert!(
+                    (ex - fd).abs() <= tol,
+                    "{rig:?} {p:?} output {k}: {ex} vs {fd}"
+                );
+                if fd.abs() > 1e-6 * base[k].abs() {
+                    moved += 1;
+                }
+            }
+        }
+    }
+    moved
+}
