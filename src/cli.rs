@@ -56,27 +56,7 @@ pub enum Command {
     /// the paper's way by moving joints. Writes d(parameter)/d(coordinate)
     /// at every travel step to DIR/sensitivity.csv (long form) and ranks the
     /// coordinates by their influence on --metric over the sweep.
-    Sensitivity {
-        /// Geometry file (TOML).
-        config: PathBuf,
-        /// Output folder [default: results/<config file stem>_sensitivity/]; replaced whole.
-        #[arg(long, value_name = "DIR")]
-        out: Option<PathBuf>,
-        /// Parameter to rank the coordinates for [default: camber]: a sweep.csv
-        /// column (camber_deg, toe_deg, ...), the unit suffix optional.
-        #[arg(long, value_name = "NAME")]
-        metric: Option<String>,
-        /// Restrict to these coordinates (repeatable), like A5.z or lca_outer.z
-        /// [default: every coordinate of every joint].
-        #[arg(long = "coordinate", value_name = "POINT.AXIS")]
-        coordinates: Vec<String>,
-        /// How many ranked coordinates to print.
-        #[arg(long, default_value_t = 10)]
-        top: usize,
-        /// Move for the validation of Table 1, mm.
-        #[arg(long, default_value_t = 5.0, value_name = "MM")]
-        validate_mm: f64,
-    },
+    Sensitivity(SensitivityArgs),
     /// Roll the axle made of the corner and its mirror (opposite wheel travel).
     ///
     /// For each roll angle of the file's `[roll] angle = [-3.0, 3.0], steps = 61`
@@ -135,18 +115,7 @@ pub enum Command {
     /// For Adams and CSV the output is a copy of the original in which only
     /// the moved hard points' numbers change (so a diff shows exactly the
     /// moves); for Chrono the JSON with the moved locations, key order kept.
-    Export {
-        /// The result folder of `hpopt run` or `hpopt relocate`.
-        result: PathBuf,
-        /// The original file the geometry was imported from.
-        #[arg(long, value_name = "ORIGINAL")]
-        like: PathBuf,
-        /// The file to write [default: RESULT/<original file name>].
-        #[arg(long, value_name = "FILE")]
-        out: Option<PathBuf>,
-        #[command(flatten)]
-        flags: ExportFlags,
-    },
+    Export(ExportArgs),
     /// Optimise hard points as a study file says (objective, variables, constraints).
     ///
     /// Writes results/<study name>/ (or DIR): summary.json and summary.md
@@ -214,25 +183,7 @@ pub enum Command {
     /// summary.json, summary.md, envelope_<metric>.svg, report.html. With
     /// --shard K/N only the samples i with i mod N = K run, into a shard
     /// folder for `hpopt merge`.
-    Tolerance {
-        /// Geometry file (TOML), e.g. configs/five_link.toml.
-        geometry: PathBuf,
-        /// Tolerance file (TOML), e.g. configs/tolerances.toml.
-        #[arg(long, value_name = "FILE")]
-        tolerances: PathBuf,
-        /// Monte Carlo samples [default: the file's `samples`, else 10000].
-        #[arg(long, value_name = "N")]
-        samples: Option<usize>,
-        /// Worker threads (0 or absent: one per core; at most 256); results do not depend on it.
-        #[arg(long, default_value_t = 0, hide_default_value = true, value_name = "N")]
-        threads: usize,
-        /// Run shard K of N (0 ≤ K < N): the samples i with i mod N = K.
-        #[arg(long, value_name = "K/N")]
-        shard: Option<String>,
-        /// Output folder [default: results/<name>/, or results/<name>_shard_K_of_N/]; replaced whole.
-        #[arg(long, value_name = "DIR")]
-        out: Option<PathBuf>,
-    },
+    Tolerance(ToleranceArgs),
     /// Merge the shard folders of `hpopt tolerance --shard` or `hpopt study --shard` into the whole run's results.
     Merge {
         /// The shard folders (every shard of one run, once each).
@@ -253,23 +204,88 @@ pub enum Command {
     /// objective, or camber RMS over the sweep), runs the study's optimisation from the current
     /// design, and saves the design to DIR/geometry.toml (and the study on
     /// it to DIR/study.toml). Ctrl-C stops the server.
-    Serve {
-        /// Geometry or study file, e.g. configs/min_camber.toml.
-        config: PathBuf,
-        /// Port to listen on (0: any free port; the address is printed).
-        #[arg(long, default_value_t = 8642)]
-        port: u16,
-        /// Address to listen on; anything but loopback lets other machines
-        /// reach the server (a warning is printed).
-        #[arg(long, default_value = "127.0.0.1")]
-        host: std::net::IpAddr,
-        /// Open the page in the default browser.
-        #[arg(long)]
-        open: bool,
-        /// Output folder for Save [default: results/<config file stem>_serve/]; replaced whole.
-        #[arg(long, value_name = "DIR")]
-        out: Option<PathBuf>,
-    },
+    Serve(ServeArgs),
+}
+
+// The arguments of `hpopt export`.
+#[derive(Debug, clap::Args)]
+pub struct ExportArgs {
+    /// The result folder of `hpopt run` or `hpopt relocate`.
+    pub result: PathBuf,
+    /// The original file the geometry was imported from.
+    #[arg(long, value_name = "ORIGINAL")]
+    pub like: PathBuf,
+    /// The file to write [default: RESULT/<original file name>].
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub flags: ExportFlags,
+}
+
+// The arguments of `hpopt sensitivity`.
+#[derive(Debug, clap::Args)]
+pub struct SensitivityArgs {
+    /// Geometry file (TOML).
+    pub config: PathBuf,
+    /// Output folder [default: results/<config file stem>_sensitivity/]; replaced whole.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Parameter to rank the coordinates for [default: camber]: a sweep.csv
+    /// column (camber_deg, toe_deg, ...), the unit suffix optional.
+    #[arg(long, value_name = "NAME")]
+    pub metric: Option<String>,
+    /// Restrict to these coordinates (repeatable), like A5.z or lca_outer.z
+    /// [default: every coordinate of every joint].
+    #[arg(long = "coordinate", value_name = "POINT.AXIS")]
+    pub coordinates: Vec<String>,
+    /// How many ranked coordinates to print.
+    #[arg(long, default_value_t = 10)]
+    pub top: usize,
+    /// Move for the validation of Table 1, mm.
+    #[arg(long, default_value_t = 5.0, value_name = "MM")]
+    pub validate_mm: f64,
+}
+
+// The arguments of `hpopt tolerance`.
+#[derive(Debug, clap::Args)]
+pub struct ToleranceArgs {
+    /// Geometry file (TOML), e.g. configs/five_link.toml.
+    pub geometry: PathBuf,
+    /// Tolerance file (TOML), e.g. configs/tolerances.toml.
+    #[arg(long, value_name = "FILE")]
+    pub tolerances: PathBuf,
+    /// Monte Carlo samples [default: the file's `samples`, else 10000].
+    #[arg(long, value_name = "N")]
+    pub samples: Option<usize>,
+    /// Worker threads (0 or absent: one per core; at most 256); results do not depend on it.
+    #[arg(long, default_value_t = 0, hide_default_value = true, value_name = "N")]
+    pub threads: usize,
+    /// Run shard K of N (0 ≤ K < N): the samples i with i mod N = K.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Output folder [default: results/<name>/, or results/<name>_shard_K_of_N/]; replaced whole.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+// The arguments of `hpopt serve`.
+#[derive(Debug, clap::Args)]
+pub struct ServeArgs {
+    /// Geometry or study file, e.g. configs/min_camber.toml.
+    pub config: PathBuf,
+    /// Port to listen on (0: any free port; the address is printed).
+    #[arg(long, default_value_t = 8642)]
+    pub port: u16,
+    /// Address to listen on; anything but loopback lets other machines
+    /// reach the server (a warning is printed).
+    #[arg(long, default_value = "127.0.0.1")]
+    pub host: std::net::IpAddr,
+    /// Open the page in the default browser.
+    #[arg(long)]
+    pub open: bool,
+    /// Output folder for Save [default: results/<config file stem>_serve/]; replaced whole.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
 }
 
 /// How `hpopt import` reads the foreign file.

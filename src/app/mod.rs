@@ -20,37 +20,13 @@ pub fn run(cli: Cli) -> Result<u8, Error> {
             out,
             compare,
         } => analyses::sweep(&config, out.as_deref(), compare),
-        Command::Sensitivity {
-            config,
-            out,
-            metric,
-            coordinates,
-            top,
-            validate_mm,
-        } => analyses::sensitivity(
-            &config,
-            out.as_deref(),
-            metric.as_deref(),
-            &coordinates,
-            top,
-            validate_mm,
-        ),
+        Command::Sensitivity(a) => analyses::sensitivity(&a),
         Command::Roll { config, out } => analyses::roll(&config, out.as_deref()),
         Command::Kc { config, out } => analyses::kc(&config, out.as_deref()),
         Command::Import { file, out, flags } => {
             interop::import(&file, &out, &interop::options(flags.text())?)
         }
-        Command::Export {
-            result,
-            like,
-            out,
-            flags,
-        } => interop::export(
-            &result,
-            &like,
-            out.as_deref(),
-            &interop::options(flags.text())?,
-        ),
+        Command::Export(a) => interop::export(&a),
         Command::Run {
             study,
             out,
@@ -65,29 +41,9 @@ pub fn run(cli: Cli) -> Result<u8, Error> {
             threads,
             shard,
         } => sharded::study(&file, out.as_deref(), threads, shard.as_deref()),
-        Command::Tolerance {
-            geometry,
-            tolerances,
-            samples,
-            threads,
-            shard,
-            out,
-        } => sharded::tolerance(
-            &geometry,
-            &tolerances,
-            samples,
-            threads,
-            shard.as_deref(),
-            out.as_deref(),
-        ),
+        Command::Tolerance(a) => sharded::tolerance(&a),
         Command::Merge { shards, out } => sharded::merge(&shards, out.as_deref()),
-        Command::Serve {
-            config,
-            port,
-            host,
-            open,
-            out,
-        } => analyses::serve(&config, host, port, open, out.as_deref()),
+        Command::Serve(a) => analyses::serve(&a),
     }
 }
 
@@ -106,7 +62,12 @@ macro_rules! say {
         let _ = write!(std::io::stdout().lock(), $($arg)*);
     }};
 }
-pub(crate) use sayln;
+pub(crate) use {say, sayln};
+
+/// The files a command read, as the writer takes them.
+pub(crate) fn paths(read: &[PathBuf]) -> Vec<&Path> {
+    read.iter().map(PathBuf::as_path).collect()
+}
 
 /// `results/<stem of path><suffix>/` unless `out` is given.
 pub(crate) fn output_dir(path: &Path, out: Option<&Path>, suffix: &str) -> PathBuf {

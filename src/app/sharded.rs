@@ -2,7 +2,8 @@
 //! shard folders and their merge are the library's
 //! ([`hpopt::analysis::merge`]).
 
-use super::{sayln, write};
+use super::{paths, sayln, write};
+use crate::cli::ToleranceArgs;
 use hpopt::analysis::merge::{study_fingerprint, tolerance_inputs, Files};
 use hpopt::analysis::shard::ShardPlan;
 use hpopt::analysis::{
@@ -83,7 +84,7 @@ pub fn study(
     pb.finish_and_clear();
     let mut read = bf.study_file.inputs();
     read.push(file.to_path_buf());
-    let inputs: Vec<&Path> = read.iter().map(PathBuf::as_path).collect();
+    let inputs = paths(&read);
     match output {
         BoundStudyOutput::Whole(r) => {
             let mut files = r.data_files()?;
@@ -117,15 +118,10 @@ fn write_tolerance(
     Ok(0)
 }
 
-pub fn tolerance(
-    geometry: &Path,
-    tolerances: &Path,
-    samples: Option<usize>,
-    threads: usize,
-    shard: Option<&str>,
-    out: Option<&Path>,
-) -> Result<u8, Error> {
-    let shard = shard_plan(shard)?;
+pub fn tolerance(a: &ToleranceArgs) -> Result<u8, Error> {
+    let (geometry, tolerances, samples) = (a.geometry.as_path(), a.tolerances.as_path(), a.samples);
+    let (threads, out) = (a.threads, a.out.as_deref());
+    let shard = shard_plan(a.shard.as_deref())?;
     let (tf, fp, read) = tolerance_inputs(geometry, tolerances, samples)?;
     let output = analysis::tolerance(
         &tf,
@@ -135,7 +131,7 @@ pub fn tolerance(
             stop: None,
         },
     )?;
-    let inputs: Vec<&Path> = read.iter().map(PathBuf::as_path).collect();
+    let inputs = paths(&read);
     match output {
         ToleranceOutput::Whole(r) => write_tolerance(&tf, &r, out, &inputs),
         ToleranceOutput::Shard(mut s) => {
@@ -160,7 +156,7 @@ pub fn merge(dirs: &[PathBuf], out: Option<&Path>) -> Result<u8, Error> {
             let mut read = file.study_file.inputs();
             read.push(file.path.clone());
             read.extend(dirs.iter().cloned());
-            let inputs: Vec<&Path> = read.iter().map(PathBuf::as_path).collect();
+            let inputs = paths(&read);
             write(&dir, &files, "merge", &inputs, &result.answer())?;
             Ok(result.exit_code())
         }
@@ -169,7 +165,7 @@ pub fn merge(dirs: &[PathBuf], out: Option<&Path>) -> Result<u8, Error> {
             result,
             inputs,
         } => {
-            let mut read: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+            let mut read = paths(&inputs);
             read.extend(dirs.iter().map(PathBuf::as_path));
             write_tolerance(&file, &result, out, &read)
         }

@@ -41,6 +41,46 @@ pub struct Exported {
     pub moves: Vec<Move>,
 }
 
+/// The geometry files of a result folder an export may read.
+pub const RESULT_GEOMETRIES: [&str; 3] = [
+    "geometry.toml",
+    "optimum_geometry.toml",
+    "relocated_geometry.toml",
+];
+
+/// Every file `export(result_dir, like, …)` reads: the result's geometry
+/// files, the map file (if any) and `like`. The writer refuses to replace
+/// any of them.
+pub fn inputs_of(result_dir: &Path, like: &Path, map: Option<&Path>) -> Vec<std::path::PathBuf> {
+    RESULT_GEOMETRIES
+        .iter()
+        .map(|n| result_dir.join(n))
+        .chain(map.map(Path::to_path_buf))
+        .chain([like.to_path_buf()])
+        .collect()
+}
+
+impl Exported {
+    /// What `hpopt export` prints: the file written and each point moved.
+    pub fn report(&self, result_dir: &Path, target: &Path) -> String {
+        let mut s = format!(
+            "exported {} ({} format) -> {}: {} point(s) moved\n",
+            result_dir.display(),
+            self.format.name(),
+            target.display(),
+            self.moves.len()
+        );
+        for m in &self.moves {
+            let d = m.to_mm - m.from_mm;
+            s.push_str(&format!(
+                "  {} ('{}', line {}): moved by ({:+.6}, {:+.6}, {:+.6}) mm\n",
+                m.point, m.source_name, m.line, d.x, d.y, d.z
+            ));
+        }
+        s
+    }
+}
+
 fn family_of(g: &Geometry) -> ImportFamily {
     match g.family() {
         Family::DoubleWishbone => ImportFamily::DoubleWishbone,

@@ -156,6 +156,20 @@ pub fn is_foreign(path: &Path) -> bool {
 pub const IMPORT_COMMENT: &str = "An hpopt geometry imported from another tool's hard points\n(`hpopt import`; where from and how: the [provenance] table at the end).";
 
 impl Imported {
+    /// What `hpopt import` prints after writing `out`.
+    pub fn report(&self, out: &Path) -> String {
+        let mut s = format!(
+            "imported {} -> {}\n",
+            self.source.path.display(),
+            out.display()
+        );
+        for n in &self.notes {
+            s.push_str(&format!("  {n}\n"));
+        }
+        s.push_str(&format!("  sweep it with: hpopt sweep {}\n", out.display()));
+        s
+    }
+
     /// The geometry file `hpopt import` writes: the spec through the
     /// config types' `Serialize`, with its provenance.
     pub fn text(&self) -> Result<String, ImportError> {

@@ -220,6 +220,12 @@ impl SensitivityResult {
             t.push('\n');
             t.push_str(&self.validation_text());
         }
+        if self.table.is_none() {
+            t.push_str(&format!(
+                "(the paper's Table 1 and its validation are for five-link layouts; this is a {})\n",
+                self.geometry.family().name()
+            ));
+        }
         t
     }
 

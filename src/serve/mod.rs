@@ -266,6 +266,44 @@ pub fn router(session: Session, allowed: Allowed, force: bool) -> Router {
 
 /// Binds `addr` (port 0: any free port), tells `bound` the address, and
 /// serves `session` until the process is stopped.
+/// The address to show for a bound listener: `http://ADDR/`, the loopback
+/// address in place of an unspecified one (0.0.0.0 listens everywhere,
+/// but a browser opens the local machine).
+pub fn url_of(local: SocketAddr) -> String {
+    let shown = if local.ip().is_unspecified() {
+        SocketAddr::new(std::net::Ipv4Addr::LOCALHOST.into(), local.port())
+    } else {
+        local
+    };
+    format!("http://{shown}/")
+}
+
+/// Opens `url` in the default browser (`open` on macOS, `xdg-open`
+/// elsewhere); the warning to print when it cannot.
+pub fn open_in_browser(url: &str) -> Result<(), String> {
+    let opener = if cfg!(target_os = "macos") {
+        "open"
+    } else {
+        "xdg-open"
+    };
+    match std::process::Command::new(opener).arg(url).spawn() {
+        Ok(_) => Ok(()),
+        Err(e) => Err(format!(
+            "cannot open a browser ({opener}: {e}); open {url} yourself"
+        )),
+    }
+}
+
+/// The warning for a host other machines can reach, if it is one.
+pub fn exposure_warning(host: std::net::IpAddr, out: &std::path::Path) -> Option<String> {
+    (!host.is_loopback()).then(|| {
+        format!(
+            "warning: listening on {host}, not loopback: other machines can reach this server and save designs into {}",
+            out.display()
+        )
+    })
+}
+
 pub fn serve(
     session: Session,
     addr: SocketAddr,
