@@ -512,6 +512,7 @@ pub fn kc(path: &Path) -> Result<KcInputs, LoadError> {
         bushings,
         tyre_vertical_rate: file.tyre_vertical_rate,
         stops: file.stops.clone(),
+        links: file.links.clone(),
         corner_load: file.corner_load,
     };
     Ok(KcInputs {

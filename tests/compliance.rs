@@ -34,6 +34,7 @@ fn hmmwv(scale: f64) -> ComplianceSpec {
         bushings: vec![b("lower arm"), b("upper arm")],
         tyre_vertical_rate: Some(411.121),
         stops: Vec::new(),
+        links: Vec::new(),
         corner_load: None,
     }
 }
@@ -352,7 +353,7 @@ fn compliance_derivatives_match_differences_of_moved_models() {
     ];
     // Every output the rig defines (the roll rates' track moves with the
     // wheel centre's y).
-    let moved_any = common::check_compliance_derivatives(&m, &params);
+    let moved_any = common::check_compliance_derivatives(&m, &params, 1e-11);
     assert!(
         moved_any > 50,
         "the parameters move the outputs: {moved_any}"

@@ -63,6 +63,7 @@ fn spec() -> ComplianceSpec {
         bushings: vec![b("lower arm"), b("upper arm")],
         tyre_vertical_rate: Some(411.121),
         stops: Vec::new(),
+        links: Vec::new(),
         corner_load: None,
     }
 }

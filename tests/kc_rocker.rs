@@ -189,6 +189,7 @@ fn rocker_compliance_derivatives_match_differences_of_moved_models() {
         bushings: vec![b("lower wishbone"), b("upper wishbone")],
         tyre_vertical_rate: Some(100.0),
         stops: Vec::new(),
+        links: Vec::new(),
         corner_load: None,
     };
     let m = Compliant::new(&geo, &spec).unwrap();
@@ -211,7 +212,7 @@ fn rocker_compliance_derivatives_match_differences_of_moved_models() {
         let c = m.compliances(rig).unwrap();
         assert!(c.lateral_toe.abs() > 1e-4, "{c:?}");
     }
-    let moved_any = common::check_compliance_derivatives(&m, &params);
+    let moved_any = common::check_compliance_derivatives(&m, &params, 1e-11);
     assert!(
         moved_any > 40,
         "the parameters move the outputs: {moved_any}"
@@ -287,6 +288,7 @@ fn bushings_on_a_trailing_arm_hinge() {
         bushings: vec![b("pivot_inner"), b("pivot_outer")],
         tyre_vertical_rate: None,
         stops: Vec::new(),
+        links: Vec::new(),
         corner_load: None,
     };
     let m = Compliant::new(&geo, &spec).unwrap();

@@ -69,6 +69,15 @@ pub struct BushingRow {
     pub preload_nm: [f64; 3],
 }
 
+/// A link compliant along its length: its axial rate and the force it
+/// carries at design (compression positive).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LinkRow {
+    pub name: String,
+    pub rate_n_per_mm: f64,
+    pub preload_n: f64,
+}
+
 /// The derivatives of every K&C output with respect to one parameter.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct KcDerivative {
@@ -95,6 +104,9 @@ pub struct KcResult {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub anti_roll_bar: Option<BarRow>,
     pub bushings: Vec<BushingRow>,
+    /// The links compliant along their length (`[[compliant_links]]`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub compliant_links: Vec<LinkRow>,
     /// Wheel free, then patch held.
     pub compliances: Vec<Compliances>,
     pub tests: Vec<KcTest>,
@@ -329,6 +341,18 @@ pub fn kc(inputs: &KcInputs) -> Result<KcResult, AnalysisError> {
             _ => None,
         })
         .collect();
+    let compliant_links = m
+        .parts
+        .iter()
+        .filter_map(|p| match p {
+            Part::Coil(c) if c.name != "spring" => Some(LinkRow {
+                name: c.name.trim_end_matches(".axial").to_string(),
+                rate_n_per_mm: m.values.rates[c.rate],
+                preload_n: m.values.preloads[c.rate],
+            }),
+            _ => None,
+        })
+        .collect();
     let derivatives = derivatives_of(&m, geo).map_err(&e)?;
     let design = {
         let s = Setup::new(&m, Rig::WheelFree, None);
@@ -347,6 +371,7 @@ pub fn kc(inputs: &KcInputs) -> Result<KcResult, AnalysisError> {
             note: BAR_NOTE,
         }),
         bushings,
+        compliant_links,
         compliances,
         tests,
         derivatives,

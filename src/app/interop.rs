@@ -6,7 +6,7 @@ use hpopt::import::export::{export as write_back, inputs_of};
 use hpopt::import::{import_file, written_by_import, ImportOptions, OptionText};
 use hpopt::report::{write_export, write_file_atomic};
 use hpopt::Error;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Validates the typed options.
 pub fn options(t: OptionText) -> Result<ImportOptions, Error> {

@@ -51,7 +51,9 @@ pub use error::ComplianceError;
 pub use height::Height;
 pub use hinge::Hinge;
 pub use load::Load;
-pub use model::{BushingAt, BushingFrame, BushingSpec, ComplianceSpec, Compliant, StopSpec};
+pub use model::{
+    BushingAt, BushingFrame, BushingSpec, ComplianceSpec, Compliant, LinkRate, StopSpec,
+};
 pub use part::Part;
 pub use rod::Rod;
 pub use stop::Stop;

@@ -99,10 +99,25 @@ pub struct ComplianceSpec {
     pub tyre_vertical_rate: Option<f64>,
     /// Bump and rebound stops on the spring's axis.
     pub stops: Vec<StopSpec>,
+    /// Links (and pushrods) compliant along their length: each an axial
+    /// spring between its two points in place of the rigid rod.
+    pub links: Vec<LinkRate>,
     /// The wheel load at design, N, in place of the geometry's `[spring]
     /// corner_load` (given where the geometry has none, or for another
     /// load case of the same corner).
     pub corner_load: Option<f64>,
+}
+
+/// A link compliant along its length ([`ComplianceSpec::links`]): its rod
+/// ends' bushings (or its own stretch) as one axial spring, N/mm, the
+/// bushings in series giving 1/k = Σ 1/k_i. Its rate is named
+/// `<link>.axial_rate`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct LinkRate {
+    /// A `[[links]]` entry (not an arm's rod) or a pushrod of the geometry.
+    pub link: String,
+    /// N/mm along the link.
+    pub rate: f64,
 }
 
 /// A bump or rebound stop, as given ([`super::stop`]).
@@ -158,7 +173,7 @@ pub struct Compliant {
     /// Hard points (the geometry's table), stiffnesses and preloads.
     pub values: Values,
     /// Each stiffness's name: `<bushing>.translational_x` … `.rotational_z`,
-    /// `spring.rate`.
+    /// `<link>.axial_rate`, `spring.rate`.
     pub rate_names: Vec<String>,
     pub(crate) origins: Vec<Vector3<f64>>,
 }
@@ -467,16 +482,69 @@ fn arms(
     rockers(geo, spec, values, &mut bodies, &mut parts)?;
     for (r, rod) in geo.rods().iter().enumerate() {
         if !in_arm[r] {
-            parts.push(Part::Rod(Rod {
-                name: rod.name.clone(),
-                ends: [
-                    (on_of(geo, rod.chassis)?, rod.chassis.index()),
-                    (on_of(geo, rod.knuckle)?, rod.knuckle.index()),
-                ],
-            }));
+            let ends = [
+                (on_of(geo, rod.chassis)?, rod.chassis.index()),
+                (on_of(geo, rod.knuckle)?, rod.knuckle.index()),
+            ];
+            parts.push(link_part(&rod.name, ends, spec, values)?);
         }
     }
+    let links: Vec<&str> = geo
+        .rods()
+        .iter()
+        .enumerate()
+        .filter(|(r, _)| !in_arm[*r])
+        .map(|(_, rod)| rod.name.as_str())
+        .chain(geo.pushrods().iter().map(|p| p.name.as_str()))
+        .collect();
+    if let Some(l) = spec
+        .links
+        .iter()
+        .find(|l| !links.contains(&l.link.as_str()))
+    {
+        return Err(ComplianceError::Input(format!(
+            "compliant link `{}`: the geometry has no such link or pushrod (an arm's rods are its bushings' to give); its links and pushrods: {}",
+            l.link,
+            if links.is_empty() { "none".to_string() } else { links.join(", ") }
+        )));
+    }
     Ok((bodies, parts))
+}
+
+/// A rigid rod, or the axial spring `spec` gives for it (its rate the next
+/// stiffness).
+fn link_part(
+    name: &str,
+    ends: [(On, usize); 2],
+    spec: &ComplianceSpec,
+    values: &mut Values,
+) -> Result<Part, ComplianceError> {
+    let given: Vec<&LinkRate> = spec.links.iter().filter(|l| l.link == name).collect();
+    match given[..] {
+        [] => Ok(Part::Rod(Rod {
+            name: name.to_string(),
+            ends,
+        })),
+        [l] => {
+            if !(l.rate.is_finite() && l.rate > 0.0 && l.rate <= 1e12) {
+                return Err(ComplianceError::Input(format!(
+                    "compliant link `{name}`: rate = {}: expected a finite rate in (0, 1e12] N/mm",
+                    l.rate
+                )));
+            }
+            let rate = values.rates.len();
+            values.rates.push(l.rate);
+            values.preloads.push(0.0);
+            Ok(Part::Coil(Coil {
+                name: format!("{name}.axial"),
+                ends,
+                rate,
+            }))
+        }
+        _ => Err(ComplianceError::Input(format!(
+            "compliant link `{name}` is given twice; give it once"
+        ))),
+    }
 }
 
 /// Each rocker a body on its chassis axis — the bushings given for it (by
@@ -534,13 +602,11 @@ fn rockers(
         }
     }
     for rod in geo.pushrods() {
-        parts.push(Part::Rod(Rod {
-            name: rod.name.clone(),
-            ends: [
-                (on_of(geo, rod.outer)?, rod.outer.index()),
-                (on_of(geo, rod.rocker)?, rod.rocker.index()),
-            ],
-        }));
+        let ends = [
+            (on_of(geo, rod.outer)?, rod.outer.index()),
+            (on_of(geo, rod.rocker)?, rod.rocker.index()),
+        ];
+        parts.push(link_part(&rod.name, ends, spec, values)?);
     }
     Ok(())
 }
@@ -661,18 +727,25 @@ fn spring_parts(
     Ok(corner_load)
 }
 
-/// Each stiffness's name: the bushings' six, then the spring's rate.
+/// Each stiffness's name, in the order of the design data's stiffnesses:
+/// a bushing's six, a compliant link's axial rate, the spring's rate.
 fn rate_names(parts: &[Part]) -> Vec<String> {
-    let mut rate_names = Vec::new();
+    let mut named: Vec<(usize, String)> = Vec::new();
     for p in parts {
-        if let Part::Bushing(b) = p {
-            for k in BUSHING_RATES {
-                rate_names.push(format!("{}.{k}", b.name));
+        match p {
+            Part::Bushing(b) => {
+                for (k, r) in BUSHING_RATES.iter().enumerate() {
+                    named.push((b.rates + k, format!("{}.{r}", b.name)));
+                }
             }
+            Part::Coil(c) if c.name == "spring" => named.push((c.rate, "spring.rate".into())),
+            // A compliant link's, `<link>.axial_rate`.
+            Part::Coil(c) => named.push((c.rate, format!("{}_rate", c.name))),
+            _ => {}
         }
     }
-    rate_names.push("spring.rate".to_string());
-    rate_names
+    named.sort();
+    named.into_iter().map(|(_, n)| n).collect()
 }
 
 /// What a bushing sits on: an arm's chassis pivots, or a knuckle hinge's

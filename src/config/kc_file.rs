@@ -49,6 +49,18 @@ pub struct RawKcFile {
     pub bushings: Vec<RawBushing>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub stops: Vec<RawStop>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub compliant_links: Vec<RawLinkRate>,
+}
+
+/// One `[[compliant_links]]` table: a link's axial rate.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawLinkRate {
+    /// A `[[links]]` entry or a pushrod of the geometry.
+    pub link: String,
+    /// N/mm along the link.
+    pub rate: f64,
 }
 
 /// One `[[stops]]` table: a bump or rebound stop on the spring's axis.
@@ -138,6 +150,8 @@ pub struct KcFile {
     pub stops: Vec<StopSpec>,
     /// N: `[kc] corner_load`, in place of the geometry's.
     pub corner_load: Option<f64>,
+    /// `[[compliant_links]]`.
+    pub links: Vec<crate::compliance::LinkRate>,
     pub rig: KcRig,
     pub raw: RawKcFile,
 }
@@ -273,7 +287,22 @@ fn kc_from_raw(raw: RawKcFile, path: &Path) -> Result<KcFile, ConfigError> {
             curve,
         });
     }
+    let mut links = Vec::with_capacity(raw.compliant_links.len());
+    for (i, l) in raw.compliant_links.iter().enumerate() {
+        if !(l.rate.is_finite() && l.rate > 0.0 && l.rate <= 1e12) {
+            return Err(bad(
+                &format!("compliant_links[{i}].rate"),
+                &l.rate,
+                "expected a finite rate in (0, 1e12] N/mm along the link",
+            ));
+        }
+        links.push(crate::compliance::LinkRate {
+            link: l.link.clone(),
+            rate: l.rate,
+        });
+    }
     Ok(KcFile {
+        links,
         stops,
         path: path.to_path_buf(),
         name: raw.name.clone(),

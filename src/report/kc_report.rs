@@ -111,6 +111,15 @@ impl KcResult {
                 b.preload_nm.map(|v| fixed(v, 3)).join(" ")
             );
         }
+        for l in &self.compliant_links {
+            let _ = writeln!(
+                t,
+                "{}: compliant along its length, {} N/mm, {} N at design (compression +)",
+                l.name,
+                fixed(l.rate_n_per_mm, 1),
+                fixed(l.preload_n, 2)
+            );
+        }
         t
     }
 

@@ -301,13 +301,15 @@ pub fn packaging_candidate(sf: &hpopt::config::StudyFile) -> Vec<f64> {
 /// Every K&C output's exact derivative (`Compliant::compliance_derivatives`)
 /// along each `(parameter, h)` against central differences of models moved
 /// by ±h and solved again, in both rigs: within 1e-5 of the difference plus
-/// the rounding floor 1e-11·|C|/h (each compliance carries ~1e-12 relative
-/// of two eliminations). Returns how many (parameter, output) pairs the
+/// the rounding floor `rounding`·|C|/h (`rounding` the relative rounding of
+/// a compliance: ~1e-12 for two eliminations on the HMMWV, 1e-11 given;
+/// the caller states its own). Returns how many (parameter, output) pairs the
 /// parameters move by more than 1e-6 relative, so a caller can assert the
 /// check is not vacuous.
 pub fn check_compliance_derivatives(
     m: &hpopt::compliance::Compliant,
     params: &[(hpopt::compliance::Parameter, f64)],
+    rounding: f64,
 ) -> usize {
     use hpopt::compliance::kc::{Compliances, Output};
     use hpopt::compliance::Rig;
@@ -327,7 +329,7 @@ pub fn check_compliance_derivatives(
             let minus = fields(&m.moved(*p, -*h).unwrap().compliances(rig).unwrap());
             for (k, (ex, (a, b))) in fields(e).iter().zip(plus.iter().zip(&minus)).enumerate() {
                 let fd = (a - b) / (2.0 * h);
-                let tol = 1e-5 * fd.abs() + 1e-11 * base[k].abs() / h + 1e-15;
+                let tol = 1e-5 * fd.abs() + rounding * base[k].abs() / h + 1e-15;
                 assert!(
                     (ex - fd).abs() <= tol,
                     "{rig:?} {p:?} output {k}: {ex} vs {fd}"
