@@ -439,24 +439,12 @@ fn arms(
             point: arm.outer.index(),
             sides: [On::Body(b), On::Body(0)],
         }));
-        let mine: Vec<&BushingSpec> = spec.bushings.iter().filter(|s| s.arm == arm.name).collect();
-        if mine.is_empty() {
-            parts.push(Part::Hinge(Hinge::new(
-                &format!("{} hinge", arm.name),
-                b,
-                [arm.pivots[0].index(), arm.pivots[1].index()],
-                geo.point(arm.pivots[0]),
-                geo.point(arm.pivots[1]),
-            )));
-        }
-        for s in mine {
-            let on = Pivots {
-                name: &arm.name,
-                pivots: arm.pivots,
-                outer: arm.outer,
-            };
-            parts.push(Part::Bushing(bushing_of(geo, &on, b, s, values)?));
-        }
+        let on = Pivots {
+            name: &arm.name,
+            pivots: arm.pivots,
+            outer: arm.outer,
+        };
+        pivot_parts(geo, &on, b, spec, values, &mut parts)?;
     }
     knuckle_hinges(geo, spec, values, &mut parts)?;
     for s in &spec.bushings {
@@ -569,21 +557,6 @@ fn rockers(
             name: rocker.name.clone(),
             origin: pts.iter().sum::<Vector3<f64>>() / pts.len() as f64,
         });
-        let [a, c] = rocker.axis;
-        let mine: Vec<&BushingSpec> = spec
-            .bushings
-            .iter()
-            .filter(|s| s.arm == rocker.name)
-            .collect();
-        if mine.is_empty() {
-            parts.push(Part::Hinge(Hinge::new(
-                &format!("{} hinge", rocker.name),
-                b,
-                [a.index(), c.index()],
-                geo.point(a),
-                geo.point(c),
-            )));
-        }
         // Chrono's frame takes the plane of the axis and the rocker's
         // first point (its pushrod end).
         let Some(&outer) = rocker.points.first() else {
@@ -597,9 +570,7 @@ fn rockers(
             pivots: rocker.axis,
             outer,
         };
-        for s in mine {
-            parts.push(Part::Bushing(bushing_of(geo, &on, b, s, values)?));
-        }
+        pivot_parts(geo, &on, b, spec, values, parts)?;
     }
     for rod in geo.pushrods() {
         let ends = [
@@ -620,25 +591,40 @@ fn knuckle_hinges(
     parts: &mut Vec<Part>,
 ) -> Result<(), ComplianceError> {
     for h in geo.hinges() {
-        let mine: Vec<&BushingSpec> = spec.bushings.iter().filter(|s| s.arm == h.name).collect();
-        let [a, c] = h.points;
-        if mine.is_empty() {
-            parts.push(Part::Hinge(Hinge::new(
-                &format!("{} hinge", h.name),
-                0,
-                [a.index(), c.index()],
-                geo.point(a),
-                geo.point(c),
-            )));
-        }
         let on = Pivots {
             name: &h.name,
             pivots: h.points,
             outer: geo.wheel().centre,
         };
-        for s in mine {
-            parts.push(Part::Bushing(bushing_of(geo, &on, 0, s, values)?));
-        }
+        pivot_parts(geo, &on, 0, spec, values, parts)?;
+    }
+    Ok(())
+}
+
+/// The chassis side of a body that turns about two pivots (an arm, a
+/// rocker, a knuckle on its hinge): the bushings `spec` gives under its
+/// name, or a rigid hinge on the pivots when it gives none.
+fn pivot_parts(
+    geo: &Geometry,
+    on: &Pivots,
+    body: usize,
+    spec: &ComplianceSpec,
+    values: &mut Values,
+    parts: &mut Vec<Part>,
+) -> Result<(), ComplianceError> {
+    let mine: Vec<&BushingSpec> = spec.bushings.iter().filter(|s| s.arm == on.name).collect();
+    if mine.is_empty() {
+        let [a, c] = on.pivots;
+        parts.push(Part::Hinge(Hinge::new(
+            &format!("{} hinge", on.name),
+            body,
+            [a.index(), c.index()],
+            geo.point(a),
+            geo.point(c),
+        )));
+    }
+    for s in mine {
+        parts.push(Part::Bushing(bushing_of(geo, on, body, s, values)?));
     }
     Ok(())
 }
