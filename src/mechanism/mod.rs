@@ -13,7 +13,7 @@
 //! * [`stage`]: the solve body by body (a block-triangular Jacobian of 6×6
 //!   blocks), the row counts and the rank checks that name the joints at
 //!   fault.
-//! * [`pose`], [`twist`], [`placement`], [`design`], [`lu`]: a body's pose
+//! * [`pose`], [`twist`], [`placement`], [`design`], `lu`: a body's pose
 //!   and twist, where points are and how fast they move, the design
 //!   quantities derived from the hard points, and the 6×6 factors.
 //!
@@ -30,7 +30,7 @@ pub mod distance;
 mod error;
 pub mod height;
 pub mod joint;
-pub mod lu;
+pub(crate) mod lu;
 pub mod placement;
 pub mod point_on_line;
 pub mod pose;
@@ -45,7 +45,7 @@ pub use design::{disc_down, ArmAxis, Design};
 pub use distance::{Distance, DistanceDesign};
 pub use error::MechanismError;
 pub use joint::{Joint, JointDesign, JointKind};
-pub use lu::{Lu6, Singular};
+pub(crate) use lu::{Lu6, Singular};
 pub use placement::{Motion, Placement};
 pub use point_on_line::{LineDesign, PointOnLine};
 pub use pose::Pose;

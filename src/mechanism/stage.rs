@@ -9,7 +9,7 @@
 //! and the pushrod from the knuckle or an arm (one). The Jacobian of the
 //! whole mechanism is block lower-triangular in this order, so the stages
 //! are solved, and their twists and sensitivities found, one after the
-//! other with 6×6 factors ([`super::Lu6`]); the right-hand side of a later
+//! other with 6×6 factors (`Lu6`, crate-internal); the right-hand side of a later
 //! stage carries the earlier bodies' motion through the joints' rates.
 //!
 //! At design each stage's constraint rows must be independent (else the

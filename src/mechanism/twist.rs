@@ -12,7 +12,6 @@
 //! body's twist solves its own stage with the earlier bodies' twists on the
 //! right-hand side.
 
-use super::lu::Lu6;
 use crate::math::{cross, Real};
 use nalgebra::{Vector3, Vector6};
 
@@ -39,12 +38,6 @@ impl Twist<f64> {
             linear: Vector3::zeros(),
             angular: Vector3::zeros(),
         }
-    }
-
-    /// Solves J·(v, ω) = e6 (the knuckle's bump twist, the height row
-    /// last) with the factorised Jacobian.
-    pub fn bump(lu: &Lu6) -> Twist<f64> {
-        Twist::from_vector(&lu.solve(&Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 1.0)))
     }
 
     pub fn from_vector(x: &Vector6<f64>) -> Twist<f64> {
