@@ -75,9 +75,13 @@ pub enum Command {
     },
     /// Kinematics and compliance: the corner on its bushings under loads, like a K&C rig.
     ///
-    /// Reads a K&C file (`geometry = …` and a [kc] table: bushings as
-    /// [[bushings]] or from Chrono's "Bushing Data", the tyre's vertical
-    /// rate, the load ranges; see configs/hmmwv_kc.toml), solves the
+    /// Reads a K&C file (`geometry = …` and a [kc] table: the load ranges
+    /// and optionally corner_load, N; bushings as [[bushings]] or from
+    /// Chrono's "Bushing Data"; links compliant along their length as
+    /// [[compliant_links]] link, rate; bump and rebound [[stops]]; the
+    /// tyre's vertical rate; see configs/hmmwv_kc.toml and
+    /// configs/macpherson_kc.toml; the arms, rockers, trailing-arm hinges
+    /// and strut the geometry has, rigid where no bushing is given), solves the
     /// quasi-static equilibrium exactly (Newton, exact tangent) and writes
     /// DIR/kc.csv (bump and steer sweeps under load beside the rigid
     /// mechanism's curves; lateral, braking, traction and aligning tests,

@@ -193,6 +193,88 @@ factor = [0.5, 2.0]
     assert!(opt < s["objective"]["baseline"].as_f64().unwrap() - 0.01);
 }
 
+/// A compliant link's axial rate is a rate variable like a bushing's: on
+/// the HMMWV corner with its tie rod compliant along it (6 kN/mm), the
+/// lateral-force toe compliance's gradient in the link's and a bushing's
+/// factors matches central differences of rebuilt models (1e-5 of the
+/// gradient's scale), the link's factor moves it, and the run writes the
+/// optimum rate to `optimum_kc.toml`'s `[[compliant_links]]`, whose `hpopt
+/// kc` gives the optimum's value to 1e-9.
+#[test]
+fn a_compliant_link_rate_is_a_study_variable() {
+    let dir = tempfile::tempdir().unwrap();
+    let abs = |name: &str| config_path(name).display().to_string();
+    let kc_text = std::fs::read_to_string(config_path("hmmwv_kc.toml"))
+        .unwrap()
+        .replace(
+            "geometry = \"hmmwv_front.toml\"",
+            &format!("geometry = {:?}", abs("hmmwv_front.toml")),
+        )
+        .replace(
+            "bushings_from = \"import/",
+            &format!("bushings_from = \"{}/", abs("import")),
+        )
+        + "\n[[compliant_links]]\nlink = \"tie rod\"\nrate = 6000.0\n";
+    let kc = dir.path().join("kc.toml");
+    std::fs::write(&kc, kc_text).unwrap();
+    let p = dir.path().join("study.toml");
+    std::fs::write(
+        &p,
+        format!(
+            "kc = {:?}\nname = \"t\"\n[objective]\ncompliance = \"lateral_toe\"\nrig = \"patch_held\"\nsense = \"max\"\n[[rates]]\nname = \"tie rod.axial_rate\"\nfactor = [0.25, 4.0]\n[[rates]]\nname = \"lower arm bushing.rotational_y\"\nfactor = [0.5, 2.0]\n",
+            kc.display().to_string()
+        ),
+    )
+    .unwrap();
+    let inputs = hpopt::load::kc_study(&p).unwrap();
+    let problem = KcProblem::new(&inputs.file.study).unwrap();
+    let x = [1.3, 0.8];
+    let e = problem.evaluate(&x).unwrap();
+    let g = &e.objective.gradient;
+    let scale = g.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    for j in 0..2 {
+        let h = 1e-5;
+        let at = |v: f64| {
+            let mut y = x;
+            y[j] = v;
+            problem.evaluate(&y).unwrap().objective.value
+        };
+        let fd = (at(x[j] + h) - at(x[j] - h)) / (2.0 * h);
+        assert!(
+            (fd - g[j]).abs() <= 1e-5 * scale,
+            "variable {j}: exact {:e}, differences {fd:e}",
+            g[j]
+        );
+    }
+    assert!(
+        g[0].abs() > 1e-2 * scale,
+        "the link's rate moves the toe: {g:?}"
+    );
+    let out = dir.path().join("out");
+    let o = hpopt(
+        &repo(),
+        &["run", p.to_str().unwrap(), "--out", out.to_str().unwrap()],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = read_json(&out.join("summary.json"));
+    let v = &s["variables"][0];
+    assert_eq!(v["name"], "tie rod.axial_rate");
+    let factor = v["optimum"].as_f64().unwrap();
+    let rate = v["rate"][1].as_f64().unwrap();
+    assert!((rate - 6000.0 * factor).abs() < 1e-9 * rate, "{v}");
+    assert!((factor - 1.0).abs() > 1e-3, "the link's factor moved: {v}");
+    let written = std::fs::read_to_string(out.join("optimum_kc.toml")).unwrap();
+    let t: toml::Value = toml::from_str(&written).unwrap();
+    let links = t["compliant_links"].as_array().unwrap();
+    assert_eq!(links.len(), 1);
+    assert_eq!(links[0]["link"].as_str(), Some("tie rod"));
+    assert_eq!(links[0]["rate"].as_float(), Some(rate));
+    let k = kc_of_optimum(dir.path(), &out);
+    let toe = k["compliances"][1]["lateral_toe"].as_f64().unwrap();
+    let opt = s["objective"]["optimum"].as_f64().unwrap();
+    assert!((toe - opt).abs() <= 1e-9 * opt.abs(), "{toe} vs {opt}");
+}
+
 /// The shipped study: converged, every constraint met, the lateral-force
 /// toe compliance (patch held, maximised) up by more than 0.03 deg/kN with
 /// the fore-aft compliance at its floor (what the lower-arm bushing's
@@ -272,7 +354,7 @@ fn bad_k_and_c_studies_are_refused_naming_the_key() {
     let cases: [(&str, &[&str]); 7] = [
         (
             "[objective]\ncompliance = \"lateral_toe\"\nrig = \"patch_held\"\n[[rates]]\nname = \"lower arm bushing.rotational_w\"\nfactor = [0.5, 2.0]\n",
-            &["rates[0]", "no such bushing rate", "lower arm bushing.rotational_y"],
+            &["rates[0]", "no such bushing or link rate", "lower arm bushing.rotational_y"],
         ),
         (
             "[objective]\ncompliance = \"lateral_toe\"\nrig = \"patch_held\"\n[[rates]]\nname = \"lower arm bushing.rotational_z\"\nfactor = [0.5, 2.0]\n",

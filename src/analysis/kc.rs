@@ -17,7 +17,9 @@
 
 use super::error::AnalysisError;
 use crate::compliance::kc::Compliances;
-use crate::compliance::{ComplianceError, Compliant, Equilibrium, Load, Part, Rig, Setup};
+use crate::compliance::{
+    CoilKind, ComplianceError, Compliant, Equilibrium, Load, Part, Rig, Setup,
+};
 use crate::kinematics::{NewtonSettings, SweepSpec};
 use crate::load::KcInputs;
 use crate::metrics::evaluate::sweep_metrics;
@@ -113,6 +115,9 @@ pub struct KcResult {
     /// Every output's exact derivative with respect to every movable hard
     /// point's coordinates and every stiffness, both rigs.
     pub derivatives: Vec<KcDerivative>,
+    /// The outputs' spread from the file's `[[rate_bands]]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rate_tolerance: Option<super::kc_tolerance::RateTolerance>,
 }
 
 /// An anti-roll bar as the roll rate takes it.
@@ -345,8 +350,8 @@ pub fn kc(inputs: &KcInputs) -> Result<KcResult, AnalysisError> {
         .parts
         .iter()
         .filter_map(|p| match p {
-            Part::Coil(c) if c.name != "spring" => Some(LinkRow {
-                name: c.name.trim_end_matches(".axial").to_string(),
+            Part::Coil(c) if c.kind == CoilKind::Link => Some(LinkRow {
+                name: c.name.clone(),
                 rate_n_per_mm: m.values.rates[c.rate],
                 preload_n: m.values.preloads[c.rate],
             }),
@@ -354,6 +359,14 @@ pub fn kc(inputs: &KcInputs) -> Result<KcResult, AnalysisError> {
         })
         .collect();
     let derivatives = derivatives_of(&m, geo).map_err(&e)?;
+    let rate_tolerance = super::kc_tolerance::rate_tolerance(
+        &inputs.file.path,
+        &m,
+        &compliances,
+        &derivatives,
+        &inputs.file.rate_bands,
+    )
+    .map_err(|c| AnalysisError::Load(crate::load::LoadError::Config(c)))?;
     let design = {
         let s = Setup::new(&m, Rig::WheelFree, None);
         m.readout(&m.start(&s, &corner))
@@ -375,6 +388,7 @@ pub fn kc(inputs: &KcInputs) -> Result<KcResult, AnalysisError> {
         compliances,
         tests,
         derivatives,
+        rate_tolerance,
     })
 }
 

@@ -12,7 +12,8 @@
 //!   hand relocation.
 //! * [`bound_study()`]: an optimisation over boxes and subsets, sharded.
 //! * [`tolerance()`]: linear and Monte Carlo tolerance analysis, sharded.
-//! * [`kc()`]: a K&C sequence on a compliant corner and its compliances;
+//! * [`kc()`]: a K&C sequence on a compliant corner and its compliances,
+//!   and their spread from rate tolerances ([`kc_tolerance`]);
 //!   [`kc_study()`]: hard points and bushing rates optimised for K&C targets.
 //! * [`shard`]: shard planning and the merge of shards' contents;
 //!   [`merge()`] reads shard folders and merges them.
@@ -21,6 +22,7 @@ pub mod bound_study;
 mod error;
 pub mod kc;
 pub mod kc_study;
+pub mod kc_tolerance;
 pub mod merge;
 mod posed;
 pub mod roll;

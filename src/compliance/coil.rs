@@ -9,21 +9,44 @@
 //! * energy E = −f0·(L − L0) + ½k(L − L0)².
 //!
 //! k and f0 are entry `rate` of the design data's stiffnesses and preloads.
+//! The same element is the corner's spring and a link compliant along its
+//! length ([`CoilKind`]).
 
 use super::data::Data;
 use super::placed::{On, Placed, Wrenches};
 use crate::math::{norm, Real};
 use nalgebra::Vector3;
 
+/// What a coil is in the corner.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CoilKind {
+    /// The corner's spring (`spring.rate`).
+    Spring,
+    /// A link compliant along its length in place of its rigid rod
+    /// (`<link>.axial_rate`), named by the link.
+    Link,
+}
+
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Coil {
+    /// `spring`, or the link's name.
     pub name: String,
+    pub kind: CoilKind,
     pub ends: [(On, usize); 2],
     /// Index of its rate (and preload) in the design data.
     pub rate: usize,
 }
 
 impl Coil {
+    /// Its rate's name: `spring.rate`, `<link>.axial_rate`.
+    pub fn rate_name(&self) -> String {
+        match self.kind {
+            CoilKind::Spring => "spring.rate".into(),
+            CoilKind::Link => format!("{}.axial_rate", self.name),
+        }
+    }
+
     /// (P_a, P_b, L, L0).
     fn placed<S: Real>(&self, pl: &Placed<S>, d: &impl Data<S>) -> (Vector3<S>, Vector3<S>, S, S) {
         let (a0, b0) = (d.point(self.ends[0].1), d.point(self.ends[1].1));
@@ -67,6 +90,7 @@ mod tests {
         for b in [(On::Chassis, 7), (On::Body(0), 2)] {
             let c = Coil {
                 name: "spring".into(),
+                kind: CoilKind::Spring,
                 ends: [(On::Body(1), 3), b],
                 rate: 0,
             };

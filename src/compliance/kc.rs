@@ -77,7 +77,9 @@ impl Compliant {
             .parts
             .iter()
             .find_map(|p| match p {
-                super::Part::Coil(c) if c.name == "spring" => Some(c.force(&pl, &self.values)),
+                super::Part::Coil(c) if c.kind == super::coil::CoilKind::Spring => {
+                    Some(c.force(&pl, &self.values))
+                }
                 _ => None,
             })
             .unwrap_or(0.0);

@@ -5,7 +5,7 @@
 //!   [`rotation`]: rotation vectors and J_l⁻¹.
 //! * one file per element kind, each with its test against central
 //!   differences: the rigid joints [`ball`], [`rod`], [`hinge`],
-//!   [`height`] (rows and reactions); the compliant [`bushing`] (the law),
+//!   [`strut`], [`height`] (rows and reactions); the compliant [`bushing`] (the law),
 //!   [`coil`] (the spring) and [`stop`] (its bump and rebound stops);
 //!   [`part`] dispatches over them.
 //! * [`data`]: the design data (hard points, stiffnesses, preloads) the
@@ -39,12 +39,13 @@ pub mod placed;
 pub mod rod;
 pub mod rotation;
 pub mod stop;
+pub mod strut;
 #[cfg(test)]
 mod testing;
 
 pub use ball::Ball;
 pub use bushing::Bushing;
-pub use coil::Coil;
+pub use coil::{Coil, CoilKind};
 pub use derivative::Parameter;
 pub use equilibrium::{Equilibrium, Rig, Setup};
 pub use error::ComplianceError;
@@ -57,3 +58,4 @@ pub use model::{
 pub use part::Part;
 pub use rod::Rod;
 pub use stop::Stop;
+pub use strut::Strut;

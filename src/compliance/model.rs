@@ -7,8 +7,10 @@
 //! rocker's or knuckle hinge's chassis side the bushings given for it (by
 //! its name), or a rigid hinge on its two pivots when none is; each rocker
 //! worked by its pushrod or pullrod (a rigid rod); every other link a rigid rod
-//! (the rack at its design position); the spring between its point (on an
-//! arm, a rocker or the knuckle) and its seat.
+//! (the rack at its design position); a MacPherson strut's top mount on the
+//! knuckle's strut axis (a rigid point-on-line joint, [`super::strut`]); the
+//! spring between its point (on an arm, a rocker or the knuckle) and its
+//! seat, or on the strut from its bottom to its top mount.
 //!
 //! Preloads: the design is an equilibrium under the corner load (the
 //! vertical force at the contact patch). Of every set of element forces
@@ -18,11 +20,12 @@
 //! HMMWV's: 18 equations, 1 spring + 10 bushing axes + 7 joint rows).
 
 use super::bushing::Axes;
+use super::coil::CoilKind;
 use super::data::Values;
 use super::error::ComplianceError;
 use super::load::{Load, LoadPoints};
 use super::placed::{BodyPose, On, MAX_BODIES};
-use super::{Ball, Bushing, Coil, Hinge, Part, Rod};
+use super::{Ball, Bushing, Coil, Hinge, Part, Rod, Strut};
 use crate::conventions::CornerAxes;
 use crate::geometry::{Geometry, SpringMount};
 use crate::mechanism::{PointId, Role};
@@ -118,6 +121,17 @@ pub struct LinkRate {
     pub link: String,
     /// N/mm along the link.
     pub rate: f64,
+}
+
+impl LinkRate {
+    /// The largest axial rate accepted, N/mm (beyond it the link is a
+    /// rigid rod in all but rounding).
+    pub const MAX: f64 = 1e12;
+
+    /// Whether `rate` is a link rate: finite, in (0, [`LinkRate::MAX`]].
+    pub fn valid(rate: f64) -> bool {
+        rate.is_finite() && rate > 0.0 && rate <= LinkRate::MAX
+    }
 }
 
 /// A bump or rebound stop, as given ([`super::stop`]).
@@ -365,9 +379,6 @@ fn unsupported(what: &str) -> ComplianceError {
 
 /// Refuses the layouts K&C does not model yet.
 fn supported(geo: &Geometry) -> Result<(), ComplianceError> {
-    if geo.strut().is_some() {
-        return Err(unsupported("a MacPherson strut"));
-    }
     if geo.heave_spring().is_some() {
         return Err(unsupported(
             "a heave spring (it couples the two corners; K&C models one)",
@@ -447,6 +458,15 @@ fn arms(
         pivot_parts(geo, &on, b, spec, values, &mut parts)?;
     }
     knuckle_hinges(geo, spec, values, &mut parts)?;
+    if let Some(st) = geo.strut() {
+        // The top mount on the body slides on the knuckle's strut axis.
+        parts.push(Part::Strut(Strut::new(
+            "strut",
+            (on_of(geo, st.top)?, st.top.index()),
+            (on_of(geo, st.bottom)?, st.bottom.index()),
+            geo.point(st.top) - geo.point(st.bottom),
+        )));
+    }
     for s in &spec.bushings {
         let names: Vec<&str> = geo
             .arms()
@@ -514,17 +534,19 @@ fn link_part(
             ends,
         })),
         [l] => {
-            if !(l.rate.is_finite() && l.rate > 0.0 && l.rate <= 1e12) {
+            if !LinkRate::valid(l.rate) {
                 return Err(ComplianceError::Input(format!(
-                    "compliant link `{name}`: rate = {}: expected a finite rate in (0, 1e12] N/mm",
-                    l.rate
+                    "compliant link `{name}`: rate = {}: expected a finite rate in (0, {:e}] N/mm",
+                    l.rate,
+                    LinkRate::MAX
                 )));
             }
             let rate = values.rates.len();
             values.rates.push(l.rate);
             values.preloads.push(0.0);
             Ok(Part::Coil(Coil {
-                name: format!("{name}.axial"),
+                name: name.to_string(),
+                kind: CoilKind::Link,
                 ends,
                 rate,
             }))
@@ -640,11 +662,16 @@ fn spring_parts(
     let spring = geo.spring().ok_or_else(|| {
         ComplianceError::Input("the geometry has no [spring] table; K&C needs the spring (point, body, rate, corner_load)".into())
     })?;
-    let (point, seat) = match spring.mount {
-        SpringMount::Point { point, seat } => (point, seat),
-        _ => return Err(unsupported(
-            "a spring on a rod fraction or the strut (give it on a point of an arm or the knuckle)",
-        )),
+    let (point, seat) = match (spring.mount, geo.strut()) {
+        (SpringMount::Point { point, seat }, _) => (point, seat),
+        // On the strut: from its bottom to the top mount, along the axis
+        // (its length the strut length; the offset only shifts it).
+        (SpringMount::Strut { .. }, Some(st)) => (st.bottom, st.top),
+        _ => {
+            return Err(unsupported(
+                "a spring on a rod fraction (give it on a point of an arm or the knuckle)",
+            ))
+        }
     };
     let rate = spring.rate.ok_or_else(|| {
         ComplianceError::Input("[spring] rate is missing: K&C needs the spring rate in N/mm".into())
@@ -667,6 +694,7 @@ fn spring_parts(
     }
     parts.push(Part::Coil(Coil {
         name: "spring".into(),
+        kind: CoilKind::Spring,
         ends: [
             (on_of(geo, point)?, point.index()),
             (on_of(geo, seat)?, seat.index()),
@@ -724,9 +752,7 @@ fn rate_names(parts: &[Part]) -> Vec<String> {
                     named.push((b.rates + k, format!("{}.{r}", b.name)));
                 }
             }
-            Part::Coil(c) if c.name == "spring" => named.push((c.rate, "spring.rate".into())),
-            // A compliant link's, `<link>.axial_rate`.
-            Part::Coil(c) => named.push((c.rate, format!("{}_rate", c.name))),
+            Part::Coil(c) => named.push((c.rate, c.rate_name())),
             _ => {}
         }
     }

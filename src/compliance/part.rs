@@ -1,11 +1,11 @@
 //! Every element kind of a compliant model, dispatched in one place: the
-//! rigid joints ([`Ball`], [`Rod`], [`Hinge`], [`Height`]) with their
+//! rigid joints ([`Ball`], [`Rod`], [`Hinge`], [`Strut`], [`Height`]) with their
 //! constraint rows and reactions, and the compliant elements ([`Bushing`],
 //! [`Coil`], [`Stop`]) with their wrenches and energy.
 
 use super::data::Data;
 use super::placed::{Placed, Wrenches};
-use super::{Ball, Bushing, Coil, Height, Hinge, Rod, Stop};
+use super::{Ball, Bushing, Coil, Height, Hinge, Rod, Stop, Strut};
 use crate::math::Real;
 
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -14,6 +14,7 @@ pub enum Part {
     Ball(Ball),
     Rod(Rod),
     Hinge(Hinge),
+    Strut(Strut),
     Height(Height),
     Bushing(Bushing),
     Coil(Coil),
@@ -27,6 +28,7 @@ impl Part {
             Part::Ball(_) => Ball::ROWS,
             Part::Rod(_) => Rod::ROWS,
             Part::Hinge(_) => Hinge::ROWS,
+            Part::Strut(_) => Strut::ROWS,
             Part::Height(_) => Height::ROWS,
             Part::Bushing(_) | Part::Coil(_) | Part::Stop(_) => 0,
         }
@@ -37,6 +39,7 @@ impl Part {
             Part::Ball(p) => &p.name,
             Part::Rod(p) => &p.name,
             Part::Hinge(p) => &p.name,
+            Part::Strut(p) => &p.name,
             Part::Height(p) => &p.name,
             Part::Bushing(p) => &p.name,
             Part::Coil(p) => &p.name,
@@ -59,6 +62,7 @@ impl Part {
             Part::Ball(p) => p.add(pl, d, lam, w, rows),
             Part::Rod(p) => p.add(pl, d, lam, w, rows),
             Part::Hinge(p) => p.add(pl, d, lam, w, rows),
+            Part::Strut(p) => p.add(pl, d, lam, w, rows),
             Part::Height(p) => p.add(pl, d, lam, w, rows),
             Part::Bushing(p) => p.add(pl, d, w),
             Part::Coil(p) => p.add(pl, d, w),

@@ -24,6 +24,10 @@
 //! kind = "bump"                   # or "rebound"
 //! gap = 40.0                      # mm of spring travel from design before it engages
 //! curve = [[5.0, 500.0], [15.0, 6000.0]]  # [engagement mm, force N] after (0, 0)
+//! [[rate_bands]]                  # optional: rate tolerances (linear, kc_tolerance.csv)
+//! rates = ["lower arm bushing.*"] # stiffness names of kc_sensitivity.csv; `prefix*`, `*`
+//! band_percent = 15.0             # ± % of each rate
+//! distribution = "normal"         # 3σ = band (default), or "uniform" (σ = band/√3)
 //! ```
 //!
 //! A bushing named in `[[bushings]]` for an arm replaces the one
@@ -51,6 +55,44 @@ pub struct RawKcFile {
     pub stops: Vec<RawStop>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub compliant_links: Vec<RawLinkRate>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub rate_bands: Vec<RawRateBand>,
+}
+
+/// One `[[rate_bands]]` table: a tolerance band on stiffnesses.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawRateBand {
+    /// Stiffness names (`lower arm bushing.translational_x`, `spring.rate`,
+    /// `tie rod.axial_rate`), a `prefix*` or `*`.
+    pub rates: Vec<String>,
+    /// ± percent of each rate.
+    pub band_percent: f64,
+    /// "normal" (3σ = band, the default) or "uniform".
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub distribution: Option<String>,
+}
+
+/// A validated `[[rate_bands]]` entry; its names are matched against the
+/// model's stiffnesses by the K&C analysis.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RateBand {
+    pub rates: Vec<String>,
+    pub band_percent: f64,
+    /// Normal (3σ = band) or uniform (σ = band/√3).
+    pub normal: bool,
+}
+
+impl RateBand {
+    /// σ as a fraction of the rate.
+    pub fn sigma_fraction(&self) -> f64 {
+        let half = self.band_percent / 100.0;
+        if self.normal {
+            half / 3.0
+        } else {
+            half / 3f64.sqrt()
+        }
+    }
 }
 
 /// One `[[compliant_links]]` table: a link's axial rate.
@@ -152,6 +194,8 @@ pub struct KcFile {
     pub corner_load: Option<f64>,
     /// `[[compliant_links]]`.
     pub links: Vec<crate::compliance::LinkRate>,
+    /// `[[rate_bands]]`.
+    pub rate_bands: Vec<RateBand>,
     pub rig: KcRig,
     pub raw: RawKcFile,
 }
@@ -289,11 +333,14 @@ fn kc_from_raw(raw: RawKcFile, path: &Path) -> Result<KcFile, ConfigError> {
     }
     let mut links = Vec::with_capacity(raw.compliant_links.len());
     for (i, l) in raw.compliant_links.iter().enumerate() {
-        if !(l.rate.is_finite() && l.rate > 0.0 && l.rate <= 1e12) {
+        if !crate::compliance::LinkRate::valid(l.rate) {
             return Err(bad(
                 &format!("compliant_links[{i}].rate"),
                 &l.rate,
-                "expected a finite rate in (0, 1e12] N/mm along the link",
+                &format!(
+                    "expected a finite rate in (0, {:e}] N/mm along the link",
+                    crate::compliance::LinkRate::MAX
+                ),
             ));
         }
         links.push(crate::compliance::LinkRate {
@@ -301,8 +348,42 @@ fn kc_from_raw(raw: RawKcFile, path: &Path) -> Result<KcFile, ConfigError> {
             rate: l.rate,
         });
     }
+    let mut rate_bands = Vec::with_capacity(raw.rate_bands.len());
+    for (i, b) in raw.rate_bands.iter().enumerate() {
+        if !(b.band_percent.is_finite() && b.band_percent > 0.0 && b.band_percent < 100.0) {
+            return Err(bad(
+                &format!("rate_bands[{i}].band_percent"),
+                &b.band_percent,
+                "expected a band of more than 0 and less than 100 % of the rate",
+            ));
+        }
+        if b.rates.is_empty() {
+            return Err(bad(
+                &format!("rate_bands[{i}].rates"),
+                &b.rates,
+                "expected at least one stiffness name (as in kc_sensitivity.csv), a `prefix*` or `*`",
+            ));
+        }
+        let normal = match b.distribution.as_deref() {
+            None | Some("normal") => true,
+            Some("uniform") => false,
+            Some(d) => {
+                return Err(bad(
+                    &format!("rate_bands[{i}].distribution"),
+                    &d,
+                    "expected \"normal\" (3σ = band) or \"uniform\"",
+                ))
+            }
+        };
+        rate_bands.push(RateBand {
+            rates: b.rates.clone(),
+            band_percent: b.band_percent,
+            normal,
+        });
+    }
     Ok(KcFile {
         links,
+        rate_bands,
         stops,
         path: path.to_path_buf(),
         name: raw.name.clone(),

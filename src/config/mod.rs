@@ -23,7 +23,10 @@ pub use geometry_file::{
     from_spec, load_geometry, parse_geometry, GeometryFile, SweepMethod, DEFAULT_ROLL,
     DEFAULT_SWEEP, MAX_RACK_MM, MAX_ROLL_DEG, MAX_STEPS, MAX_TRAVEL_MM,
 };
-pub use kc_file::{load_kc, KcFile, KcRig, RawBushing, RawKc, RawKcFile, RawTyre, NM_PER_DEG};
+pub use kc_file::{
+    load_kc, KcFile, KcRig, RateBand, RawBushing, RawKc, RawKcFile, RawLinkRate, RawRateBand,
+    RawTyre, NM_PER_DEG,
+};
 pub use kc_study_file::{
     kc_path, kc_study_from_parts, read_raw_kc_study, KcStudyFile, RawKcConstraint, RawKcObjective,
     RawKcStudy, RawRate,

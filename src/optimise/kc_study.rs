@@ -55,18 +55,29 @@ fn rig_index(r: Rig) -> usize {
     }
 }
 
-/// A bushing rate as a variable: its factor on the baseline rate.
+/// Where a rate variable's stiffness is in the compliance data.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RateOf {
+    /// Bushing `bushing`'s stiffness `axis`
+    /// ([`crate::compliance::model::BUSHING_RATES`]).
+    Bushing { bushing: usize, axis: usize },
+    /// Compliant link `link`'s axial rate.
+    Link(usize),
+}
+
+/// A bushing's or a compliant link's rate as a variable: its factor on the
+/// baseline rate.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct RateVariable {
-    /// As in `kc_sensitivity.csv`: `lower arm bushing.rotational_y`.
+    /// As in `kc_sensitivity.csv`: `lower arm bushing.rotational_y`,
+    /// `tie rod.axial_rate`.
     pub name: String,
     /// Its index among the compliant model's rates.
     #[serde(skip)]
     pub rate: usize,
-    /// The bushing of the compliance data and its stiffness
-    /// ([`crate::compliance::model::BUSHING_RATES`]).
+    /// Its stiffness in the compliance data.
     #[serde(skip)]
-    pub bushing: (usize, usize),
+    pub of: RateOf,
     /// The baseline rate (N/mm, or N·mm/rad inside).
     pub baseline_rate: f64,
     /// Bounds of the factor (the baseline is 1).
@@ -175,7 +186,7 @@ impl KcStudy {
                     .map(String::as_str)
                     .collect();
                 return Err(bad(format!(
-                    "no such bushing rate; expected one of {}",
+                    "no such bushing or link rate; expected one of {}",
                     names.join(", ")
                 )));
             };
@@ -203,21 +214,25 @@ impl KcStudy {
             if out.iter().any(|r: &RateVariable| r.rate == k) {
                 return Err(bad("given twice".into()));
             }
-            let bushing = spec
-                .bushings
-                .iter()
-                .enumerate()
-                .find_map(|(i, b)| {
-                    BUSHING_RATES
-                        .iter()
-                        .position(|r| format!("{}.{r}", b.name()) == *n)
-                        .map(|a| (i, a))
-                })
-                .ok_or_else(|| bad("not a rate of the K&C file's bushings".into()))?;
+            let bushing = spec.bushings.iter().enumerate().find_map(|(i, b)| {
+                BUSHING_RATES
+                    .iter()
+                    .position(|r| format!("{}.{r}", b.name()) == *n)
+                    .map(|axis| RateOf::Bushing { bushing: i, axis })
+            });
+            let link = || {
+                spec.links
+                    .iter()
+                    .position(|l| format!("{}.axial_rate", l.link) == *n)
+                    .map(RateOf::Link)
+            };
+            let of = bushing.or_else(link).ok_or_else(|| {
+                bad("not a rate of the K&C file's bushings or compliant links".into())
+            })?;
             out.push(RateVariable {
                 name: n.clone(),
                 rate: k,
-                bushing,
+                of,
                 baseline_rate: b,
                 lower: *lo,
                 upper: *hi,
@@ -312,7 +327,11 @@ impl KcStudy {
     pub fn spec_at(&self, x: &[f64]) -> ComplianceSpec {
         let mut spec = self.spec.clone();
         for (r, f) in self.rates.iter().zip(&x[self.points()..]) {
-            *spec.bushings[r.bushing.0].rate(r.bushing.1) = r.baseline_rate * f;
+            let at = match r.of {
+                RateOf::Bushing { bushing, axis } => spec.bushings[bushing].rate(axis),
+                RateOf::Link(l) => &mut spec.links[l].rate,
+            };
+            *at = r.baseline_rate * f;
         }
         spec
     }

@@ -120,6 +120,39 @@ impl KcResult {
                 fixed(l.preload_n, 2)
             );
         }
+        if let Some(r) = &self.rate_tolerance {
+            let _ = writeln!(
+                t,
+                "rate tolerances ({} rates, linear; kc_tolerance.csv): patch held, ±3σ:",
+                r.rates.len()
+            );
+            for o in r.outputs.iter().filter(|o| {
+                o.rig == crate::compliance::Rig::PatchHeld
+                    && [
+                        "lateral_toe",
+                        "lateral_camber",
+                        "aligning_torque_toe",
+                        "braking_toe",
+                    ]
+                    .contains(&o.output)
+            }) {
+                let _ = writeln!(
+                    t,
+                    "  {} {} ± {} {}{}",
+                    o.output,
+                    fixed(o.nominal, 6),
+                    fixed(3.0 * o.sigma, 6),
+                    o.unit,
+                    o.largest
+                        .as_ref()
+                        .map(|n| format!(
+                            " (largest share: {n}, {} %)",
+                            fixed(o.largest_share_percent, 1)
+                        ))
+                        .unwrap_or_default()
+                );
+            }
+        }
         t
     }
 
@@ -141,7 +174,7 @@ impl KcResult {
         }
         m.push_str("\n```\n");
         m.push_str(&self.text());
-        m.push_str("```\n\nFiles: kc.csv, kc_sensitivity.csv (every output's exact derivative to every movable hard-point coordinate and every stiffness, per mm, N/mm or N·m/deg), summary.json; kc_<test>_toe.svg, kc_<test>_camber.svg (and for the vertical and steer sweeps kc_<test>_<toe|camber>_compliant_minus_kinematic.svg), report.html.\n");
+        m.push_str("```\n\nFiles: kc.csv, kc_sensitivity.csv (every output's exact derivative to every movable hard-point coordinate and every stiffness, per mm, N/mm or N·m/deg), kc_tolerance.csv (with [[rate_bands]]: every output's linear σ from the rate tolerances), summary.json; kc_<test>_toe.svg, kc_<test>_camber.svg (and for the vertical and steer sweeps kc_<test>_<toe|camber>_compliant_minus_kinematic.svg), report.html.\n");
         m
     }
 
@@ -230,6 +263,44 @@ impl KcResult {
         Ok(csv(&header, rows))
     }
 
+    /// `kc_tolerance.csv`: every output's linear σ from the rate bands.
+    fn tolerance_csv(
+        &self,
+        r: &crate::analysis::kc_tolerance::RateTolerance,
+    ) -> Result<Vec<u8>, ReportError> {
+        let header = [
+            "output",
+            "rig",
+            "unit",
+            "nominal",
+            "linear_sigma",
+            "minus_3sigma",
+            "plus_3sigma",
+            "largest_contributor",
+            "largest_share_percent",
+        ]
+        .map(String::from);
+        let mut rows = Vec::new();
+        for o in &r.outputs {
+            check_numbers(
+                "kc_tolerance.csv",
+                &[(format!("{} ({}) sigma", o.output, o.rig.name()), o.sigma)],
+            )?;
+            rows.push(vec![
+                o.output.to_string(),
+                o.rig.name().to_string(),
+                o.unit.to_string(),
+                format!("{:.9e}", o.nominal),
+                format!("{:.9e}", o.sigma),
+                format!("{:.9e}", o.nominal - 3.0 * o.sigma),
+                format!("{:.9e}", o.nominal + 3.0 * o.sigma),
+                o.largest.clone().unwrap_or_default(),
+                fixed(o.largest_share_percent, 3),
+            ]);
+        }
+        Ok(csv(&header, rows))
+    }
+
     /// Every data file (no plots).
     pub fn data_files(&self) -> Result<Vec<(String, Vec<u8>)>, ReportError> {
         let mut numbers = vec![(
@@ -242,12 +313,16 @@ impl KcResult {
             }
         }
         check_numbers("summary.json", &numbers)?;
-        Ok(vec![
+        let mut files = vec![
             ("kc.csv".into(), self.kc_csv()?),
             ("kc_sensitivity.csv".into(), self.sensitivity_csv()?),
             ("summary.json".into(), json("summary.json", self)?),
             ("summary.md".into(), self.markdown().into_bytes()),
-        ])
+        ];
+        if let Some(r) = &self.rate_tolerance {
+            files.push(("kc_tolerance.csv".into(), self.tolerance_csv(r)?));
+        }
+        Ok(files)
     }
 }
 

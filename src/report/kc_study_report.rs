@@ -10,7 +10,7 @@ use super::format::{check_numbers, csv};
 use crate::analysis::kc_study::{file_rates, ConstraintChange, KcStudyOutcome, KcStudyResult};
 use crate::compliance::{BushingAt, BushingFrame, ComplianceSpec};
 use crate::config::write::{geometry_to_raw, toml_text};
-use crate::config::{RawBushing, RawKcFile};
+use crate::config::{RawBushing, RawKcFile, RawLinkRate};
 use crate::geometry::Geometry;
 use crate::optimise::outcome::Bound;
 use std::fmt::Write;
@@ -235,6 +235,14 @@ fn kc_file(like: &RawKcFile, name: String, geometry: &str, spec: &ComplianceSpec
                 translational: t.to_vec(),
                 rotational: r.to_vec(),
             }
+        })
+        .collect();
+    raw.compliant_links = spec
+        .links
+        .iter()
+        .map(|l| RawLinkRate {
+            link: l.link.clone(),
+            rate: l.rate,
         })
         .collect();
     raw

@@ -1,0 +1,179 @@
+//! Rate tolerances of a K&C file (`[[rate_bands]]`): the spread of every
+//! K&C output from the spread of the stiffnesses, linearly.
+//!
+//! Each rate k_i of a band has σ_i = band · k_i / 3 (normal, 3σ = band) or
+//! band · k_i / √3 (uniform), the rates independent; every output C of
+//! both rigs then has σ_C² = Σ_i (∂C/∂k_i)² σ_i² with the exact
+//! derivatives of `kc_sensitivity.csv` (implicit function theorem on the
+//! equilibrium), and each rate's share of the variance,
+//! (∂C/∂k_i)² σ_i² / σ_C², summing to 100 %. Linear: a first-order
+//! spread, exact as the bands shrink (tested against central differences
+//! of rebuilt models).
+
+use super::kc::KcDerivative;
+use crate::compliance::kc::Output;
+use crate::compliance::{Compliant, Rig};
+use crate::config::{ConfigError, RateBand};
+use serde::Serialize;
+use std::path::Path;
+
+/// A rate in a band.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RateSigma {
+    /// As in `kc_sensitivity.csv`.
+    pub name: String,
+    /// N/mm or N·m/deg.
+    pub unit: &'static str,
+    pub nominal: f64,
+    pub sigma: f64,
+}
+
+/// One output's spread in one rig.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OutputSigma {
+    pub output: &'static str,
+    pub rig: Rig,
+    pub unit: &'static str,
+    pub nominal: f64,
+    pub sigma: f64,
+    /// The rate with the largest share of the variance (none when σ = 0).
+    pub largest: Option<String>,
+    /// Its share, %.
+    pub largest_share_percent: f64,
+}
+
+/// What `[[rate_bands]]` gives.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RateTolerance {
+    pub rates: Vec<RateSigma>,
+    /// Every output defined in its rig, wheel free then patch held.
+    pub outputs: Vec<OutputSigma>,
+}
+
+/// The stiffness indices a band's names select: an exact name (its axis
+/// must not be free), `prefix*` (the prefix's rates that are not free) or
+/// `*`; a name that selects nothing or a rate in two bands is refused,
+/// naming the key.
+fn selected(
+    path: &Path,
+    m: &Compliant,
+    bands: &[RateBand],
+) -> Result<Vec<(usize, usize)>, Box<ConfigError>> {
+    let bad =
+        |key: String, v: &str, what: String| Box::new(ConfigError::invalid(path, &key, &v, &what));
+    let mut out: Vec<(usize, usize)> = Vec::new();
+    for (b, band) in bands.iter().enumerate() {
+        for (j, pattern) in band.rates.iter().enumerate() {
+            let key = format!("rate_bands[{b}].rates[{j}]");
+            let hits: Vec<usize> = match pattern.strip_suffix('*') {
+                Some(prefix) => (0..m.rate_names.len())
+                    .filter(|&k| m.rate_names[k].starts_with(prefix) && m.values.rates[k] > 0.0)
+                    .collect(),
+                None => match m.rate_names.iter().position(|n| n == pattern) {
+                    Some(k) if m.values.rates[k] > 0.0 => vec![k],
+                    Some(_) => {
+                        return Err(bad(
+                            key,
+                            pattern,
+                            "that axis is free (stiffness 0): it has no rate to spread".into(),
+                        ))
+                    }
+                    None => Vec::new(),
+                },
+            };
+            if hits.is_empty() {
+                return Err(bad(
+                    key,
+                    pattern,
+                    format!(
+                        "no stiffness of the model by that name; expected one of {} (or a `prefix*`, `*`)",
+                        m.rate_names.join(", ")
+                    ),
+                ));
+            }
+            for k in hits {
+                if let Some(&(_, other)) = out.iter().find(|(i, _)| *i == k) {
+                    if other != b {
+                        return Err(bad(
+                            key,
+                            pattern,
+                            format!(
+                                "`{}` is in rate_bands[{other}] too; give each rate one band",
+                                m.rate_names[k]
+                            ),
+                        ));
+                    }
+                } else {
+                    out.push((k, b));
+                }
+            }
+        }
+    }
+    out.sort();
+    Ok(out)
+}
+
+/// The rate tolerance of `bands` (none without bands), from the model and
+/// its derivatives (every stiffness, both rigs, per file unit).
+pub fn rate_tolerance(
+    path: &Path,
+    m: &Compliant,
+    compliances: &[crate::compliance::kc::Compliances],
+    derivatives: &[KcDerivative],
+    bands: &[RateBand],
+) -> Result<Option<RateTolerance>, Box<ConfigError>> {
+    if bands.is_empty() {
+        return Ok(None);
+    }
+    let chosen = selected(path, m, bands)?;
+    let rates: Vec<RateSigma> = chosen
+        .iter()
+        .map(|&(k, b)| {
+            let name = m.rate_names[k].clone();
+            let rotational = name.contains(".rotational_");
+            let nominal = if rotational {
+                m.values.rates[k] / crate::config::NM_PER_DEG
+            } else {
+                m.values.rates[k]
+            };
+            RateSigma {
+                unit: if rotational { "N·m/deg" } else { "N/mm" },
+                sigma: nominal * bands[b].sigma_fraction(),
+                nominal,
+                name,
+            }
+        })
+        .collect();
+    let mut outputs = Vec::new();
+    for (c, rig) in compliances.iter().zip(Rig::ALL) {
+        for o in Output::ALL {
+            let Some(nominal) = o.of(c) else { continue };
+            let terms: Vec<(f64, &str)> = rates
+                .iter()
+                .map(|r| {
+                    let d = derivatives
+                        .iter()
+                        .find(|d| d.rig == rig && d.parameter == r.name)
+                        .and_then(|d| o.of(&d.outputs))
+                        .unwrap_or(0.0);
+                    ((d * r.sigma).powi(2), r.name.as_str())
+                })
+                .collect();
+            let var: f64 = terms.iter().map(|t| t.0).sum();
+            let top = terms
+                .iter()
+                .filter(|t| t.0 > 0.0)
+                .max_by(|a, b| a.0.total_cmp(&b.0));
+            outputs.push(OutputSigma {
+                output: o.name(),
+                rig,
+                unit: o.unit(),
+                nominal,
+                sigma: var.sqrt(),
+                largest: top.map(|t| t.1.to_string()),
+                largest_share_percent: top.map_or(0.0, |t| 100.0 * t.0 / var),
+            });
+        }
+    }
+    Ok(Some(RateTolerance { rates, outputs }))
+}
