@@ -11,6 +11,7 @@ $hp sweep configs/macpherson.toml
 $hp sweep configs/trailing_arm.toml
 $hp sweep configs/semi_trailing.toml
 $hp sweep configs/semi_trailing_driven.toml
+$hp sweep configs/three_link_irs.toml
 $hp sweep configs/fsae_front.toml
 $hp sweep configs/fsae_front_arb.toml
 for g in five_link double_wishbone macpherson fsae_front; do

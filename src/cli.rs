@@ -298,7 +298,7 @@ pub struct ImportFlags {
     /// adams, chrono or csv [default: from the extension, else the content].
     #[arg(long)]
     pub format: Option<String>,
-    /// double_wishbone, macpherson, multilink, five_link or semi_trailing_arm [default: from the file].
+    /// double_wishbone, macpherson, multilink, five_link, semi_trailing_arm or three_link_irs [default: from the file].
     #[arg(long)]
     pub family: Option<String>,
     /// A mapping file: `[points] hpopt_name = "source name"` (and optionally `family`).

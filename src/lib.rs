@@ -136,6 +136,7 @@
 //!     arms: vec![],
 //!     strut: None,
 //!     hinges: vec![],
+//!     ball_joints: vec![],
 //!     rockers: vec![],
 //!     pushrods: vec![],
 //!     anti_roll_bar: None,

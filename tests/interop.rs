@@ -805,7 +805,7 @@ fn a_chrono_semi_trailing_arm_imports_as_a_hinge_and_exports_its_moves() {
 /// Without a Template the arm's two pivots tell the layout; a three-link
 /// IRS is refused with the reason.
 #[test]
-fn a_semi_trailing_arm_is_told_by_its_pivots_and_a_three_link_irs_is_refused() {
+fn a_semi_trailing_arm_is_told_by_its_pivots_and_a_three_link_irs_needs_its_points() {
     let dir = tempfile::tempdir().expect("temp dir");
     let text = std::fs::read_to_string(example("semi_trailing.json")).expect("readable");
     let untemplated = text.replace("\"Template\": \"SemiTrailingArm\",", "");
@@ -823,11 +823,14 @@ fn a_semi_trailing_arm_is_told_by_its_pivots_and_a_three_link_irs_is_refused() {
     let irs = text.replace("\"SemiTrailingArm\"", "\"ThreeLinkIRS\"");
     let q = dir.path().join("irs.json");
     std::fs::write(&q, &irs).expect("written");
+    // A ThreeLinkIRS template without its arm's chassis ball joint: the
+    // missing point is named with the names looked for.
     let e = import_file(&q, &opts(265.0))
         .expect_err("refused")
         .to_string();
     assert!(
-        e.contains("\"ThreeLinkIRS\" is not a layout hpopt imports") && e.contains("ball joint"),
+        e.contains("`ta_chassis` (three_link_irs)")
+            && e.contains("'trailing arm/location chassis'"),
         "{e}"
     );
 }

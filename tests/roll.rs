@@ -46,14 +46,16 @@ fn the_roll_centre_at_design_is_the_papers_eq18_for_every_family() {
         let at0 = &steps[1];
         assert_eq!(at0.roll_deg, 0.0);
         assert_eq!(at0.left_travel, 0.0);
-        if design_row(&g)[Metric::FvicY].is_nan() {
-            // A front-view instant centre at infinity (a trailing arm: the
-            // contact point moves vertically in the front view): the two
-            // lines do not cross, and the roll centre is reported absent.
-            assert!(at0.roll_centre.is_none(), "{name}");
+        let Some(rc) = at0.roll_centre else {
+            // Absent only with the front-view instant centre at infinity
+            // (a trailing arm: the contact point moves vertically in the
+            // front view, the two lines do not cross). At infinity along an
+            // inclined direction — the three-link IRS's parallel links —
+            // the mirrored lines still cross on the centre plane, and the
+            // roll centre is found (and checked below).
+            assert!(design_row(&g)[Metric::FvicY].is_nan(), "{name}");
             continue;
-        }
-        let rc = at0.roll_centre.expect("a finite roll centre");
+        };
         let eq18 = design_row(&g)[Metric::RollCentreHeight];
         let h = at0.roll_centre_height.expect("a height");
         assert!(

@@ -60,7 +60,7 @@ fn selected(
     bands: &[RateBand],
 ) -> Result<Vec<(usize, usize)>, Box<ConfigError>> {
     let bad =
-        |key: String, v: &str, what: String| Box::new(ConfigError::invalid(path, &key, &v, &what));
+        |key: String, v: &str, what: String| Box::new(ConfigError::invalid(path, &key, v, &what));
     let mut out: Vec<(usize, usize)> = Vec::new();
     for (b, band) in bands.iter().enumerate() {
         for (j, pattern) in band.rates.iter().enumerate() {

@@ -8,7 +8,8 @@
 //! its name), or a rigid hinge on its two pivots when none is; each rocker
 //! worked by its pushrod or pullrod (a rigid rod); every other link a rigid rod
 //! (the rack at its design position); a MacPherson strut's top mount on the
-//! knuckle's strut axis (a rigid point-on-line joint, [`super::strut`]); the
+//! knuckle's strut axis (a rigid point-on-line joint, [`super::strut`]); a
+//! knuckle's ball joint on the chassis (a three-link IRS) rigid; the
 //! spring between its point (on an arm, a rocker or the knuckle) and its
 //! seat, or on the strut from its bottom to its top mount.
 //!
@@ -466,6 +467,14 @@ fn arms(
             (on_of(geo, st.bottom)?, st.bottom.index()),
             geo.point(st.top) - geo.point(st.bottom),
         )));
+    }
+    for b in geo.ball_joints() {
+        // The knuckle on a ball joint to the chassis (a three-link IRS).
+        parts.push(Part::Ball(Ball {
+            name: format!("{} ball joint", b.name),
+            point: b.point.index(),
+            sides: [On::Chassis, On::Body(0)],
+        }));
     }
     for s in &spec.bushings {
         let names: Vec<&str> = geo

@@ -16,9 +16,9 @@ use super::text::{parse_toml, read_text, vec3, vec3_value, Raw};
 use super::ConfigError;
 use crate::conventions::Frame;
 use crate::geometry::{
-    AntiRollBarSpec, ArmSpec, AxisSpec, Axle, DriveshaftSpec, Geometry, GeometrySpec,
-    HeaveSpringSpec, HingeSpec, MountSpec, Mounting, PushrodSpec, RackSpec, RockerSpec, RodSpec,
-    SpringSpec, StrutSpec, Vehicle, WheelSpec,
+    AntiRollBarSpec, ArmSpec, AxisSpec, Axle, BallJointSpec, DriveshaftSpec, Geometry,
+    GeometrySpec, HeaveSpringSpec, HingeSpec, MountSpec, Mounting, PushrodSpec, RackSpec,
+    RockerSpec, RodSpec, SpringSpec, StrutSpec, Vehicle, WheelSpec,
 };
 use crate::kinematics::SweepSpec;
 use nalgebra::Vector3;
@@ -313,6 +313,7 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
     let wheel = wheel_of(&raw.wheel, &mut pts)?;
     let strut = strut_of(raw, &mut pts)?;
     let hinges = hinges_of(raw, &mut pts)?;
+    let ball_joints = ball_joints_of(raw, &mut pts)?;
     let (rockers, pushrods) = rockers_of(raw, &mut pts)?;
     let driveshaft = driveshaft_of(raw, &mut pts)?;
     let anti_roll_bar = anti_roll_bar_of(raw, &mut pts)?;
@@ -329,6 +330,7 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
         arms,
         strut,
         hinges,
+        ball_joints,
         rockers,
         pushrods,
         anti_roll_bar,
@@ -527,6 +529,32 @@ fn strut_of(raw: &RawGeometryFile, pts: &mut Points) -> Result<Option<StrutSpec>
             bottom: pts.resolve("strut.bottom", &s.bottom, "strut_bottom")?,
         }),
     })
+}
+
+/// Ball joints of the knuckle on the body (`[[ball_joints]]`), one point
+/// each.
+fn ball_joints_of(
+    raw: &RawGeometryFile,
+    pts: &mut Points,
+) -> Result<Vec<BallJointSpec>, ConfigError> {
+    if raw.ball_joints.len() > 1 {
+        return Err(ConfigError::invalid(
+            pts.path,
+            "ball_joints",
+            raw.ball_joints.len(),
+            "at most one [[ball_joints]] entry (three of the knuckle's five equations)",
+        ));
+    }
+    let mut out = Vec::new();
+    for (k, b) in raw.ball_joints.iter().enumerate() {
+        let key = format!("ball_joints[{k}].point");
+        let point = pts.resolve(&key, &b.point, &key)?;
+        out.push(BallJointSpec {
+            name: b.name.clone(),
+            point,
+        });
+    }
+    Ok(out)
 }
 
 /// Chassis hinge axes (`[[hinges]]`), two points each.

@@ -25,6 +25,8 @@ pub struct RawGeometryFile {
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub hinges: Vec<RawHinge>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub ball_joints: Vec<RawBallJoint>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub rockers: Vec<RawRocker>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub pushrods: Vec<RawPushrod>,
@@ -134,6 +136,15 @@ pub struct RawHinge {
     pub name: String,
     /// Two chassis points on the hinge axis (the arm's pivots).
     pub points: Vec<RawPoint>,
+}
+
+/// A ball joint of the knuckle on the body.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawBallJoint {
+    pub name: String,
+    /// Its centre, a knuckle point.
+    pub point: RawPoint,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]

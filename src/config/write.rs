@@ -3,9 +3,9 @@
 //! point by name in `[points]`, full precision) and the same study.
 
 use super::raw::{
-    RawAntiRollBar, RawArm, RawDriveshaft, RawGeometryFile, RawHeaveSpring, RawHinge, RawLink,
-    RawPoint, RawPushrod, RawRack, RawRocker, RawRoll, RawSpring, RawSteering, RawSteeringAxis,
-    RawStrut, RawSuspension, RawSweep, RawVehicle, RawWheel,
+    RawAntiRollBar, RawArm, RawBallJoint, RawDriveshaft, RawGeometryFile, RawHeaveSpring, RawHinge,
+    RawLink, RawPoint, RawPushrod, RawRack, RawRocker, RawRoll, RawSpring, RawSteering,
+    RawSteeringAxis, RawStrut, RawSuspension, RawSweep, RawVehicle, RawWheel,
 };
 use super::study_file::{RawConstraint, RawObjective, RawSolver, RawStudy, RawTerm, RawVariable};
 use crate::geometry::{AxisSpec, Axle, Geometry, MountSpec, Mounting};
@@ -100,6 +100,14 @@ pub fn geometry_to_raw(
             .map(|h| RawHinge {
                 name: h.name.clone(),
                 points: h.points.iter().map(|p| name(p)).collect(),
+            })
+            .collect(),
+        ball_joints: spec
+            .ball_joints
+            .iter()
+            .map(|b| RawBallJoint {
+                name: b.name.clone(),
+                point: name(&b.point),
             })
             .collect(),
         rockers: spec

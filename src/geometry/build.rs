@@ -14,13 +14,13 @@ use super::family::shared_joints;
 use super::model::Structure;
 use super::spec::{AxisSpec, GeometrySpec, MountSpec, PushrodSpec, RockerSpec, RodSpec};
 use super::{
-    Family, Geometry, GeometryError, HardPoint, Hinge, PointId, Pushrod, Rocker, Rod, Spring,
-    SpringMount, Strut, Vehicle, Wheel, WheelAxis,
+    BallJoint, Family, Geometry, GeometryError, HardPoint, Hinge, PointId, Pushrod, Rocker, Rod,
+    Spring, SpringMount, Strut, Vehicle, Wheel, WheelAxis,
 };
 use crate::conventions::{CornerAxes, Side as CornerSide, DEG_PER_RAD};
 use crate::mechanism::joint::least_aligned_axis;
 use crate::mechanism::{
-    Arm, Body, Distance, Joint, Mechanism, PointOnLine, Revolute, Role, Side, Steering,
+    Arm, Body, Distance, Joint, Mechanism, PointOnLine, Revolute, Role, Side, Spherical, Steering,
     SteeringKind, WheelFrame, MAX_BODIES,
 };
 use nalgebra::Vector3;
@@ -122,6 +122,7 @@ struct Elements {
     arms: Vec<Arm>,
     strut: Option<(PointId, PointId)>,
     hinges: Vec<Hinge>,
+    balls: Vec<BallJoint>,
 }
 
 /// The point table is finite, in range and has unique names.
@@ -252,6 +253,22 @@ fn elements(b: &mut Builder, spec: &GeometrySpec) -> Result<Elements, GeometryEr
             joint: first_hinge + k,
         });
     }
+    let first_ball = first_hinge + hinges.len();
+    let mut balls = Vec::new();
+    for (k, s) in spec.ball_joints.iter().enumerate() {
+        let id = b.id(&format!("ball_joints[{k}].point"), &s.point)?;
+        b.assign(
+            id,
+            Role::Knuckle,
+            format!("the centre of ball joint \"{}\" (a knuckle point)", s.name),
+        )?;
+        b.joint[id.0] = true;
+        balls.push(BallJoint {
+            name: s.name.clone(),
+            point: id,
+            joint: first_ball + k,
+        });
+    }
     let el = Elements {
         rack,
         rods,
@@ -259,6 +276,7 @@ fn elements(b: &mut Builder, spec: &GeometrySpec) -> Result<Elements, GeometryEr
         arms,
         strut,
         hinges,
+        balls,
     };
     knuckle_equations(&el)?;
     for id in &el.rack {
@@ -490,7 +508,10 @@ fn describe(kind: &str, name: &str) -> String {
 
 /// The knuckle's five equations, counted with the elements named.
 fn knuckle_equations(el: &Elements) -> Result<(), GeometryError> {
-    let equations = el.rods.len() + 2 * usize::from(el.strut.is_some()) + 5 * el.hinges.len();
+    let equations = el.rods.len()
+        + 2 * usize::from(el.strut.is_some())
+        + 5 * el.hinges.len()
+        + 3 * el.balls.len();
     if equations == 5 {
         return Ok(());
     }
@@ -508,6 +529,9 @@ fn knuckle_equations(el: &Elements) -> Result<(), GeometryError> {
     }
     if !el.hinges.is_empty() {
         detail.push_str(&format!(" and {} hinge(s) (5 each)", el.hinges.len()));
+    }
+    if !el.balls.is_empty() {
+        detail.push_str(&format!(" and {} ball joint(s) (3 each)", el.balls.len()));
     }
     Err(GeometryError::ConstraintCount {
         found: equations,
@@ -904,8 +928,8 @@ fn check_vehicle(v: &Vehicle) -> Result<(), GeometryError> {
     Ok(())
 }
 
-/// The joints of the elements: rods, the strut, hinges, the rockers'
-/// hinges, the pushrods (in that order).
+/// The joints of the elements: rods, the strut, hinges, ball joints, the
+/// rockers' hinges, the pushrods (in that order).
 fn joints(
     spec: &GeometrySpec,
     el: &Elements,
@@ -945,6 +969,13 @@ fn joints(
             hint: least_aligned_axis(&d),
         }));
     }
+    for s in &el.balls {
+        v.push(Joint::Spherical(Spherical {
+            name: s.name.clone(),
+            point: s.point,
+            sides: [Side::Chassis, Side::Body(0)],
+        }));
+    }
     for r in rockers {
         let [p, q] = r.axis;
         let d = (spec.points[q.0].1 - spec.points[p.0].1).normalize();
@@ -979,7 +1010,8 @@ impl Geometry {
             movable: vec![true; n],
         };
         let el = elements(&mut b, &spec)?;
-        let first_joint = el.rods.len() + usize::from(el.strut.is_some()) + el.hinges.len();
+        let first_joint =
+            el.rods.len() + usize::from(el.strut.is_some()) + el.hinges.len() + el.balls.len();
         let (rockers, pushrods) = rockers(&mut b, &spec, &el, first_joint)?;
         let w = wheel(&mut b, &spec)?;
         let spring = spring(&mut b, &spec, el.links, el.strut.is_some())?;
@@ -1070,6 +1102,7 @@ impl Geometry {
             links: el.links,
             strut,
             hinges: el.hinges,
+            balls: el.balls,
             rockers,
             pushrods,
             wheel: w.wheel,
@@ -1080,6 +1113,7 @@ impl Geometry {
             vehicle: spec.vehicle,
             arm_specs: spec.arms.clone(),
             hinge_specs: spec.hinges.clone(),
+            ball_specs: spec.ball_joints.clone(),
             rocker_specs: spec.rockers.clone(),
             bar_spec: spec.anti_roll_bar.clone(),
             driveshaft,

@@ -12,6 +12,9 @@
 //!   semi-trailing arm, the knuckle rigid with the arm): five equations
 //!   (a revolute joint).
 //!
+//! * [`BallJoint`]: the knuckle on a ball joint to the chassis (a
+//!   three-link IRS's trailing arm): three equations (a spherical joint).
+//!
 //! * [`Rocker`]: a rocker (bellcrank) on a chassis hinge axis, a free
 //!   body of its own (five equations, a revolute joint), turned by its
 //!   [`Pushrod`] (one equation, a distance joint from a knuckle or arm
@@ -19,7 +22,7 @@
 //!
 //! Each element's index into [`crate::mechanism::Mechanism::joints`] is
 //! kept with it: rods first (rod i is joint i), then the strut, then hinges,
-//! then each rocker's hinge, then the pushrods.
+//! then ball joints, then each rocker's hinge, then the pushrods.
 
 use super::PointId;
 
@@ -47,6 +50,16 @@ pub struct Strut {
 pub struct Hinge {
     pub name: String,
     pub points: [PointId; 2],
+    /// Its joint.
+    pub joint: usize,
+}
+
+/// A ball joint of the knuckle on the chassis: the point stays at its
+/// design place (three equations, a spherical joint).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct BallJoint {
+    pub name: String,
+    pub point: PointId,
     /// Its joint.
     pub joint: usize,
 }

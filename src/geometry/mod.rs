@@ -33,14 +33,15 @@ mod wheel;
 pub use crate::mechanism::{
     disc_down, Arm, ArmAxis, Axis, Coordinate, Design, PointId, Role, Steering, SteeringKind,
 };
-pub use element::{Driveshaft, HeaveSpring, Hinge, Pushrod, Rocker, Rod, Strut};
+pub use element::{BallJoint, Driveshaft, HeaveSpring, Hinge, Pushrod, Rocker, Rod, Strut};
 pub use error::{GeometryError, MAX_COORDINATE_MM, MAX_LOAD_N, MAX_RADIUS_MM, MIN_RADIUS_MM};
 pub use family::{Family, TRAILING_AXIS_DEG};
 pub use model::Geometry;
 pub use point::HardPoint;
 pub use spec::{
-    AntiRollBarSpec, ArmSpec, AxisSpec, DriveshaftSpec, GeometrySpec, HeaveSpringSpec, HingeSpec,
-    MountSpec, PushrodSpec, RackSpec, RockerSpec, RodSpec, SpringSpec, StrutSpec, WheelSpec,
+    AntiRollBarSpec, ArmSpec, AxisSpec, BallJointSpec, DriveshaftSpec, GeometrySpec,
+    HeaveSpringSpec, HingeSpec, MountSpec, PushrodSpec, RackSpec, RockerSpec, RodSpec, SpringSpec,
+    StrutSpec, WheelSpec,
 };
 pub use spring::{Spring, SpringMount};
 pub use vehicle::{Axle, Mounting, Vehicle};

@@ -32,6 +32,7 @@ pub(crate) struct Structure {
     pub links: usize,
     pub strut: Option<Strut>,
     pub hinges: Vec<Hinge>,
+    pub balls: Vec<super::BallJoint>,
     pub rockers: Vec<Rocker>,
     pub pushrods: Vec<Pushrod>,
     pub wheel: Wheel,
@@ -43,6 +44,7 @@ pub(crate) struct Structure {
     pub vehicle: Option<Vehicle>,
     pub arm_specs: Vec<super::ArmSpec>,
     pub hinge_specs: Vec<HingeSpec>,
+    pub ball_specs: Vec<super::BallJointSpec>,
     pub rocker_specs: Vec<super::RockerSpec>,
     pub bar_spec: Option<super::AntiRollBarSpec>,
     pub driveshaft: Option<super::Driveshaft>,
@@ -219,6 +221,10 @@ impl Geometry {
     }
     pub fn hinges(&self) -> &[Hinge] {
         &self.s.hinges
+    }
+    /// The knuckle's ball joints on the chassis.
+    pub fn ball_joints(&self) -> &[super::BallJoint] {
+        &self.s.balls
     }
     pub fn arms(&self) -> &[Arm] {
         &self.s.mech.arms
@@ -471,6 +477,7 @@ impl Geometry {
                 bottom: name_of(st.bottom),
             }),
             hinges: s.hinge_specs.clone(),
+            ball_joints: s.ball_specs.clone(),
             rockers: s.rocker_specs.clone(),
             pushrods: s.pushrod_specs.clone(),
             anti_roll_bar: s.bar_spec.clone(),

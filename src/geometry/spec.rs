@@ -39,6 +39,16 @@ pub struct HingeSpec {
     pub points: [String; 2],
 }
 
+/// A ball joint of the knuckle on the body (a Chrono ThreeLinkIRS's
+/// trailing arm on the chassis): the point stays where it is at design
+/// (three equations).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BallJointSpec {
+    pub name: String,
+    /// The joint's centre: a knuckle point held at its design place.
+    pub point: String,
+}
+
 /// A rocker (bellcrank): a body turning on a chassis hinge axis, driven by
 /// a pushrod or pullrod ([`PushrodSpec`]); it may carry the spring's end.
 #[derive(Debug, Clone, PartialEq)]
@@ -170,6 +180,8 @@ pub struct GeometrySpec {
     pub strut: Option<StrutSpec>,
     /// Hinges of the knuckle on the chassis (`[[hinges]]`).
     pub hinges: Vec<HingeSpec>,
+    /// Ball joints of the knuckle on the chassis (`[[ball_joints]]`).
+    pub ball_joints: Vec<BallJointSpec>,
     /// Rockers (`[[rockers]]`), each a free body after the knuckle.
     pub rockers: Vec<RockerSpec>,
     /// Pushrods and pullrods (`[[pushrods]]`), one per rocker.

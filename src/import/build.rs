@@ -60,7 +60,7 @@ fn is_rear(b: &BuildInput) -> bool {
     b.source.vehicle.front == Some(false)
         || matches!(
             b.family,
-            ImportFamily::MultiLink | ImportFamily::SemiTrailingArm
+            ImportFamily::MultiLink | ImportFamily::SemiTrailingArm | ImportFamily::ThreeLinkIrs
         )
 }
 
@@ -166,6 +166,22 @@ pub fn geometry_spec(b: &BuildInput) -> GeometrySpec {
             None,
         ),
         ImportFamily::SemiTrailingArm => (Vec::new(), Vec::new(), None),
+        ImportFamily::ThreeLinkIrs => (
+            vec![
+                link("upper link", "ul_chassis", "ul_arm"),
+                link("lower link", "ll_chassis", "ll_arm"),
+            ],
+            Vec::new(),
+            None,
+        ),
+    };
+    let ball_joints = match b.family {
+        // Chrono's spherical joint of the trailing arm on the chassis.
+        ImportFamily::ThreeLinkIrs => vec![crate::geometry::BallJointSpec {
+            name: "trailing arm".into(),
+            point: "ta_chassis".into(),
+        }],
+        _ => Vec::new(),
     };
     // A front axle steers by a rack; a rear one's tie rod is a toe link.
     let rack = (!rear && b.family != ImportFamily::FiveLink).then(|| RackSpec {
@@ -184,6 +200,7 @@ pub fn geometry_spec(b: &BuildInput) -> GeometrySpec {
         arms,
         strut,
         hinges,
+        ball_joints,
         rockers: Vec::new(),
         pushrods: Vec::new(),
         anti_roll_bar: None,
@@ -257,7 +274,7 @@ impl ImportFamily {
             ImportFamily::MacPherson => Some("macpherson"),
             ImportFamily::FiveLink => Some("five_link"),
             ImportFamily::SemiTrailingArm => Some("semi_trailing_arm"),
-            ImportFamily::MultiLink => None,
+            ImportFamily::MultiLink | ImportFamily::ThreeLinkIrs => None,
         }
     }
 }

@@ -87,6 +87,7 @@ fn family_of(g: &Geometry) -> ImportFamily {
         Family::MacPherson => ImportFamily::MacPherson,
         Family::FiveLink => ImportFamily::FiveLink,
         Family::TrailingArm | Family::SemiTrailingArm => ImportFamily::SemiTrailingArm,
+        Family::Multilink if !g.ball_joints().is_empty() => ImportFamily::ThreeLinkIrs,
         Family::Multilink => ImportFamily::MultiLink,
     }
 }

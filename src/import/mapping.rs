@@ -10,7 +10,10 @@
 //! `trailing_inner`–`trailing_outer` and the tie rod. A five-link uses the
 //! paper's `A1`…`A5`, `B1`…`B5`; a semi-trailing arm `arm_inner`,
 //! `arm_outer` (its hinge's two chassis pivots; Chrono's `Trailing
-//! Arm/Location Chassis Inner|Outer`).
+//! Arm/Location Chassis Inner|Outer`); a three-link IRS (Chrono's
+//! `ThreeLinkIRS`: the knuckle rigid with a trailing arm on a ball joint to
+//! the chassis, and two links) `ta_chassis` (the ball joint), `ul_chassis`,
+//! `ul_arm`, `ll_chassis`, `ll_arm`.
 //!
 //! Built-in source names, matched without case and without an
 //! `hpl_`/`hpr_`/`hps_` prefix: Adams/Car's template names (`lca_front`,
@@ -40,11 +43,14 @@ pub enum ImportFamily {
     FiveLink,
     /// A semi-trailing (or trailing) arm: the knuckle on one chassis hinge.
     SemiTrailingArm,
+    /// A three-link IRS: the knuckle on a ball joint to the chassis and two
+    /// links.
+    ThreeLinkIrs,
 }
 
 impl ImportFamily {
     pub const NAMES: &'static str =
-        "double_wishbone, macpherson, multilink, five_link or semi_trailing_arm";
+        "double_wishbone, macpherson, multilink, five_link, semi_trailing_arm or three_link_irs";
 
     pub fn parse(s: &str) -> Option<ImportFamily> {
         match s {
@@ -53,6 +59,7 @@ impl ImportFamily {
             "multilink" => Some(ImportFamily::MultiLink),
             "five_link" => Some(ImportFamily::FiveLink),
             "semi_trailing_arm" => Some(ImportFamily::SemiTrailingArm),
+            "three_link_irs" => Some(ImportFamily::ThreeLinkIrs),
             _ => None,
         }
     }
@@ -63,6 +70,7 @@ impl ImportFamily {
             ImportFamily::MultiLink => "multilink",
             ImportFamily::FiveLink => "five_link",
             ImportFamily::SemiTrailingArm => "semi_trailing_arm",
+            ImportFamily::ThreeLinkIrs => "three_link_irs",
         }
     }
 
@@ -120,6 +128,15 @@ impl ImportFamily {
             ImportFamily::SemiTrailingArm => vec![
                 ("arm_inner", true),
                 ("arm_outer", true),
+                ("spring_lower", false),
+                ("spring_top", false),
+            ],
+            ImportFamily::ThreeLinkIrs => vec![
+                ("ta_chassis", true),
+                ("ul_chassis", true),
+                ("ul_arm", true),
+                ("ll_chassis", true),
+                ("ll_arm", true),
                 ("spring_lower", false),
                 ("spring_top", false),
             ],
@@ -224,6 +241,11 @@ pub fn aliases(family: ImportFamily, role: &str) -> Vec<String> {
             "arm_outer".into(),
             "trailing arm/location chassis outer".into(),
         ],
+        "ta_chassis" => vec!["ta_chassis".into(), "trailing arm/location chassis".into()],
+        "ul_chassis" => vec!["ul_chassis".into(), "upper link/location chassis".into()],
+        "ul_arm" => vec!["ul_arm".into(), "upper link/location arm".into()],
+        "ll_chassis" => vec!["ll_chassis".into(), "lower link/location chassis".into()],
+        "ll_arm" => vec!["ll_arm".into(), "lower link/location arm".into()],
         "lateral_inner" => vec!["lateral_inner".into(), "lateral/location chassis".into()],
         "lateral_outer" => vec!["lateral_outer".into(), "lateral/location upright".into()],
         "trailing_inner" => vec![
@@ -360,16 +382,12 @@ pub fn infer_family(
             "MacPhersonStrut" => ImportFamily::MacPherson,
             "MultiLink" => ImportFamily::MultiLink,
             "SemiTrailingArm" => ImportFamily::SemiTrailingArm,
+            "ThreeLinkIRS" => ImportFamily::ThreeLinkIrs,
             other => {
                 return Err(ImportError::file(
                     &source.path,
                     format!(
-                        "\"Template\": {other:?} is not a layout hpopt imports; expected \"DoubleWishbone\", \"DoubleWishboneReduced\", \"MacPhersonStrut\", \"MultiLink\" or \"SemiTrailingArm\"{}",
-                        if other == "ThreeLinkIRS" {
-                            " (a three-link IRS holds its arm on the chassis by a ball joint, a joint hpopt's knuckle does not take yet)"
-                        } else {
-                            ""
-                        }
+                        "\"Template\": {other:?} is not a layout hpopt imports; expected \"DoubleWishbone\", \"DoubleWishboneReduced\", \"MacPhersonStrut\", \"MultiLink\", \"SemiTrailingArm\" or \"ThreeLinkIRS\""
                     ),
                 ))
             }

@@ -29,8 +29,9 @@ pub fn reference() -> GeometryFile {
 /// The shipped geometry of every family and layout (the last two: a double
 /// wishbone whose coil-over a pullrod and a rocker work, and the same with
 /// a U-shaped anti-roll bar on the rockers; the measured semi-trailing arm
-/// with a half-shaft).
-pub const FAMILIES: [&str; 8] = [
+/// with a half-shaft; Chrono's three-link IRS, its knuckle on a ball
+/// joint to the chassis).
+pub const FAMILIES: [&str; 9] = [
     "five_link.toml",
     "double_wishbone.toml",
     "macpherson.toml",
@@ -39,6 +40,7 @@ pub const FAMILIES: [&str; 8] = [
     "fsae_front.toml",
     "fsae_front_arb.toml",
     "semi_trailing_driven.toml",
+    "three_link_irs.toml",
 ];
 
 pub fn text(name: &str) -> String {

@@ -1,0 +1,207 @@
+//! The knuckle on a ball joint to the chassis (`[[ball_joints]]`, three of
+//! its five equations): Chrono's generic three-link IRS
+//! (`configs/three_link_irs.toml`, imported from Chrono's JSON). The ball
+//! joint's centre stays where it is and the links keep their lengths over
+//! the sweep; the same corner with the ball joint built instead from three
+//! rods that meet at its centre (a point held by three distances is held)
+//! sweeps identically; the geometry file round-trips; K&C holds it as a
+//! rigid joint; bad ball joints exit 2 naming the key.
+
+mod common;
+
+use common::{config_path, hpopt, repo, stderr};
+use hpopt::compliance::{ComplianceSpec, Compliant, Rig, Setup};
+use hpopt::kinematics::SweepSpec;
+use hpopt::metrics::Metric;
+use nalgebra::Vector3;
+
+fn spec() -> SweepSpec {
+    SweepSpec {
+        min: -100.0,
+        max: 100.0,
+        steps: 21,
+    }
+}
+
+#[test]
+fn the_ball_joint_holds_its_centre_and_the_links_their_lengths() {
+    let g = common::load("three_link_irs.toml").geometry;
+    assert_eq!(g.family().name(), "multilink");
+    assert_eq!(g.ball_joints().len(), 1);
+    let (ws, rows) = common::sweep(&g, &spec());
+    let id = |n: &str| g.point_id(n).unwrap();
+    let ball = g.point(id("ta_chassis"));
+    let length = |a: &str, b: &str| (g.point(id(a)) - g.point(id(b))).norm();
+    let (lu, ll) = (
+        length("ul_chassis", "ul_arm"),
+        length("ll_chassis", "ll_arm"),
+    );
+    let centre0 = g.point(g.wheel().centre);
+    let mut toe_span = (f64::INFINITY, f64::NEG_INFINITY);
+    for (st, row) in ws.states.iter().zip(&rows) {
+        let p = &st.poses[0];
+        let on = |x: Vector3<f64>| p.centre + p.rot * (x - centre0);
+        assert!(
+            (on(ball) - ball).norm() < 1e-9,
+            "ball moved at {}",
+            st.travel
+        );
+        let ul = (on(g.point(id("ul_arm"))) - g.point(id("ul_chassis"))).norm();
+        let lo = (on(g.point(id("ll_arm"))) - g.point(id("ll_chassis"))).norm();
+        assert!((ul - lu).abs() < 1e-9 && (lo - ll).abs() < 1e-9);
+        toe_span = (
+            toe_span.0.min(row[Metric::Toe]),
+            toe_span.1.max(row[Metric::Toe]),
+        );
+    }
+    // The generic layout steers with travel: the test sees a mechanism
+    // that moves.
+    assert!(toe_span.1 - toe_span.0 > 1.0, "{toe_span:?}");
+}
+
+/// Three rods from three chassis points to the ball joint's centre hold
+/// that point as the ball joint does: every metric of the two corners
+/// agrees over the sweep to 1e-9 (deg, mm).
+#[test]
+fn three_rods_meeting_at_the_centre_sweep_as_the_ball_joint() {
+    let text = common::text("three_link_irs.toml");
+    let rods = text
+        .replace(
+            "[[ball_joints]]\nname = \"trailing arm\"\npoint = \"ta_chassis\"\n",
+            "[[links]]\nname = \"r1\"\nchassis = \"q1\"\nknuckle = \"ta_chassis\"\n\
+             [[links]]\nname = \"r2\"\nchassis = \"q2\"\nknuckle = \"ta_chassis\"\n\
+             [[links]]\nname = \"r3\"\nchassis = \"q3\"\nknuckle = \"ta_chassis\"\n",
+        )
+        .replace(
+            "wheel_centre = [0.0, 1100.0, 0.0]\n",
+            "wheel_centre = [0.0, 1100.0, 0.0]\nq1 = [900.0, 500.0, 50.0]\nq2 = [1000.0, 950.0, 300.0]\nq3 = [1050.0, 1000.0, -250.0]\n",
+        );
+    assert_ne!(rods, text);
+    let a = common::load("three_link_irs.toml").geometry;
+    let b = common::parse(&rods).unwrap().geometry;
+    assert!(b.ball_joints().is_empty());
+    let (_, ra) = common::sweep(&a, &spec());
+    let (_, rb) = common::sweep(&b, &spec());
+    let mut n = 0;
+    for (x, y) in ra.iter().zip(&rb) {
+        for m in [
+            Metric::Toe,
+            Metric::Camber,
+            Metric::HalfTrackChange,
+            Metric::WheelCentreX,
+            Metric::RollCentreHeight,
+            Metric::SpringLength,
+        ] {
+            if x[m].is_finite() || y[m].is_finite() {
+                assert!(
+                    (x[m] - y[m]).abs() < 1e-9,
+                    "{}: {} vs {}",
+                    m.header(),
+                    x[m],
+                    y[m]
+                );
+                n += 1;
+            }
+        }
+    }
+    assert!(n > 100, "{n}");
+}
+
+#[test]
+fn the_geometry_file_round_trips_its_ball_joint() {
+    let f = common::load("three_link_irs.toml");
+    let back = common::round_trip(&f, &["[[ball_joints]]", "point = \"ta_chassis\""]);
+    assert_eq!(back.geometry.spec(), f.geometry.spec());
+}
+
+/// K&C holds the ball joint rigid: with the file's spring (100 N/mm,
+/// Chrono's coefficient) and an assumed 3000 N corner load the corner stands with
+/// no Newton step, and its compliant bump sweep is the kinematic one.
+#[test]
+fn kc_holds_the_ball_joint_as_a_rigid_joint() {
+    let text = common::text("three_link_irs.toml").replacen(
+        "rate = 100.0\n",
+        "rate = 100.0\ncorner_load = 3000.0\n",
+        1,
+    );
+    let g = common::parse(&text).unwrap().geometry;
+    let m = Compliant::new(&g, &ComplianceSpec::default()).unwrap();
+    let setup = Setup::new(&m, Rig::WheelFree, None);
+    let eq = m
+        .solve(&setup, &m.corner(), &m.start(&setup, &m.corner()))
+        .unwrap();
+    assert_eq!(eq.iterations, 0, "residual {}", eq.residual);
+    let (_, kin) = common::sweep(&g, &spec());
+    let load = m.corner();
+    let mut eq = m.start(&Setup::new(&m, Rig::WheelFree, Some(0.0)), &load);
+    for (j, row) in kin.iter().enumerate() {
+        let s = Setup::new(&m, Rig::WheelFree, Some(spec().value(j)));
+        eq = m.solve(&s, &load, &eq).unwrap();
+        let r = m.readout(&eq);
+        assert!(
+            (r.toe - row[Metric::Toe]).abs() < 1e-9
+                && (r.camber - row[Metric::Camber]).abs() < 1e-9,
+            "travel {}: {r:?}",
+            spec().value(j)
+        );
+    }
+    assert!(m.compliances(Rig::WheelFree).unwrap().wheel_rate.unwrap() > 0.0);
+}
+
+#[test]
+fn bad_ball_joints_are_refused_naming_the_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = common::text("three_link_irs.toml");
+    let cases: [(&str, &str, &[&str]); 3] = [
+        (
+            "point = \"ta_chassis\"",
+            "point = \"ta_chasis\"",
+            &["ball_joints[0].point", "ta_chasis"],
+        ),
+        (
+            "[[ball_joints]]\nname = \"trailing arm\"\npoint = \"ta_chassis\"\n",
+            "[[ball_joints]]\nname = \"trailing arm\"\npoint = \"ta_chassis\"\n[[ball_joints]]\nname = \"second\"\npoint = \"ll_arm\"\n",
+            &["ball_joints", "at most one"],
+        ),
+        (
+            "[[links]]\nname = \"lower link\"",
+            "[[links]]\nname = \"spare\"\nchassis = \"spring_top\"\nknuckle = \"spring_lower\"\n\n[[links]]\nname = \"lower link\"",
+            &["6", "ball joint(s) (3 each)"],
+        ),
+    ];
+    for (from, to, needles) in cases {
+        assert!(text.contains(from), "{from}");
+        let p = dir.path().join("bad.toml");
+        std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
+        let out = dir.path().join("o");
+        let o = hpopt(
+            &repo(),
+            &["sweep", p.to_str().unwrap(), "--out", out.to_str().unwrap()],
+        );
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{to}: {e}");
+        assert!(e.contains("bad.toml"), "{e}");
+        for n in needles {
+            assert!(e.contains(n), "{n:?} not in: {e}");
+        }
+        assert!(!out.exists());
+    }
+    // Chrono's ThreeLinkIRS imports to the shipped file's points.
+    let out = dir.path().join("imported.toml");
+    let o = hpopt(
+        &repo(),
+        &[
+            "import",
+            config_path("import/three_link_irs.json").to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--radius",
+            "300",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let a = common::load("three_link_irs.toml").geometry;
+    let b = hpopt::config::load_geometry(&out).unwrap().geometry;
+    assert_eq!(a.spec().points, b.spec().points);
+    assert_eq!(b.ball_joints()[0].name, "trailing arm");
+}
