@@ -205,3 +205,106 @@ fn bad_ball_joints_are_refused_naming_the_key() {
     assert_eq!(a.spec().points, b.spec().points);
     assert_eq!(b.ball_joints()[0].name, "trailing arm");
 }
+
+/// The ball joint on a bushing (at its centre, given axes; every rotation
+/// free, as the ball is): the trailing arm's fore-aft compliance, the
+/// longitudinal compliance, grows; bushings ×10⁶ give the rigid joint's
+/// compliances back; the derivatives in the joint's centre, a link's end
+/// and the bushing's rates match differences of moved models; Chrono's
+/// frame and a bushing off the centre are refused by name.
+#[test]
+fn the_ball_joint_on_a_bushing() {
+    use hpopt::compliance::{BushingAt, BushingFrame, BushingSpec, Parameter};
+    // The links made non-parallel (the upper one's arm end 15 mm higher):
+    // the generic layout's camber is stationary at design, where its
+    // camber compliances vanish identically and their differences are
+    // rounding.
+    let text = common::text("three_link_irs.toml")
+        .replacen("rate = 100.0\n", "rate = 100.0\ncorner_load = 3000.0\n", 1)
+        .replacen(
+            "ul_arm = [-100.0, 900.0, 100.0]",
+            "ul_arm = [-100.0, 900.0, 115.0]",
+            1,
+        );
+    assert!(text.contains("900.0, 115.0]"));
+    let g = common::parse(&text).unwrap().geometry;
+    let bushing = |scale: f64, frame: BushingFrame, at: BushingAt| ComplianceSpec {
+        bushings: vec![BushingSpec {
+            arm: "trailing arm".into(),
+            at,
+            frame,
+            translational: [800.0 * scale, 3000.0 * scale, 2000.0 * scale],
+            rotational: [0.0; 3],
+        }],
+        ..ComplianceSpec::default()
+    };
+    // Axes turned off the frame's.
+    let axes = || BushingFrame::Axes {
+        z: Vector3::new(0.2, 0.1, 1.0),
+        y: Vector3::new(0.0, 1.0, 0.3),
+    };
+    let soft = Compliant::new(&g, &bushing(1.0, axes(), BushingAt::Midpoint)).unwrap();
+    assert_eq!(soft.rate_names[0], "trailing arm bushing.translational_x");
+    let stiff = Compliant::new(
+        &g,
+        &bushing(1e6, axes(), BushingAt::Pivot("ta_chassis".into())),
+    )
+    .unwrap();
+    let rigid = Compliant::new(&g, &ComplianceSpec::default()).unwrap();
+    for rig in Rig::ALL {
+        let (s, h, r) = (
+            soft.compliances(rig).unwrap(),
+            stiff.compliances(rig).unwrap(),
+            rigid.compliances(rig).unwrap(),
+        );
+        assert!(
+            s.longitudinal_compliance > r.longitudinal_compliance + 0.1,
+            "{rig:?}: {} vs rigid {}",
+            s.longitudinal_compliance,
+            r.longitudinal_compliance
+        );
+        for (a, b, what) in [
+            (h.lateral_toe, r.lateral_toe, "lateral toe"),
+            (h.braking_toe, r.braking_toe, "brake steer"),
+            (
+                h.longitudinal_compliance,
+                r.longitudinal_compliance,
+                "longitudinal",
+            ),
+        ] {
+            assert!((a - b).abs() < 1e-5, "{rig:?} {what}: {a} vs rigid {b}");
+        }
+    }
+    let pt = |name: &str, axis: usize| Parameter::Coordinate {
+        point: g.point_id(name).unwrap().index(),
+        axis,
+    };
+    let params = [
+        (pt("ta_chassis", 0), 0.005),
+        (pt("ta_chassis", 2), 0.005),
+        (pt("ul_arm", 1), 0.005),
+        (Parameter::Rate(0), 1.0),
+        (Parameter::Rate(2), 2.0),
+    ];
+    // The patch-held camber compliance is tiny (−4.5e-5 deg/kN, 1e-4 of
+    // the toe's): its differences at h = 0.005 mm carry the solves'
+    // rounding at 1e-9 of it per mm of h, the floor given here.
+    let moved = common::check_compliance_derivatives(&soft, &params, 1e-9);
+    assert!(moved > 20, "{moved}");
+    for (spec, needle) in [
+        (
+            bushing(1.0, BushingFrame::Chrono, BushingAt::Midpoint),
+            "no arm plane for Chrono's frame",
+        ),
+        (
+            bushing(1.0, axes(), BushingAt::Pivot("ul_arm".into())),
+            "sits at its centre, `ta_chassis`",
+        ),
+    ] {
+        let e = Compliant::new(&g, &spec).unwrap_err().to_string();
+        assert!(
+            e.contains("trailing arm bushing") && e.contains(needle),
+            "{e}"
+        );
+    }
+}

@@ -469,12 +469,7 @@ fn arms(
         )));
     }
     for b in geo.ball_joints() {
-        // The knuckle on a ball joint to the chassis (a three-link IRS).
-        parts.push(Part::Ball(Ball {
-            name: format!("{} ball joint", b.name),
-            point: b.point.index(),
-            sides: [On::Chassis, On::Body(0)],
-        }));
+        ball_parts(geo, b, spec, values, &mut parts)?;
     }
     for s in &spec.bushings {
         let names: Vec<&str> = geo
@@ -483,10 +478,11 @@ fn arms(
             .map(|a| a.name.as_str())
             .chain(geo.hinges().iter().map(|h| h.name.as_str()))
             .chain(geo.rockers().iter().map(|r| r.name.as_str()))
+            .chain(geo.ball_joints().iter().map(|b| b.name.as_str()))
             .collect();
         if !names.contains(&s.arm.as_str()) {
             return Err(ComplianceError::Input(format!(
-                "bushing on arm `{}`: the geometry has no such arm, hinge or rocker; its arms, hinges and rockers: {}",
+                "bushing on arm `{}`: the geometry has no such arm, hinge, rocker or ball joint; its arms, hinges, rockers and ball joints: {}",
                 s.arm,
                 if names.is_empty() {
                     "none".to_string()
@@ -628,6 +624,62 @@ fn knuckle_hinges(
             outer: geo.wheel().centre,
         };
         pivot_parts(geo, &on, 0, spec, values, parts)?;
+    }
+    Ok(())
+}
+
+/// A knuckle's ball joint on the chassis (a three-link IRS's trailing
+/// arm): rigid, or the bushings `spec` gives under its name — at its
+/// centre, in the axes given (a point has no arm plane for Chrono's
+/// frame); a rotational stiffness of 0 leaves that rotation free, as the
+/// ball joint does.
+fn ball_parts(
+    geo: &Geometry,
+    ball: &crate::geometry::BallJoint,
+    spec: &ComplianceSpec,
+    values: &mut Values,
+    parts: &mut Vec<Part>,
+) -> Result<(), ComplianceError> {
+    let mine: Vec<&BushingSpec> = spec
+        .bushings
+        .iter()
+        .filter(|s| s.arm == ball.name)
+        .collect();
+    if mine.is_empty() {
+        parts.push(Part::Ball(Ball {
+            name: format!("{} ball joint", ball.name),
+            point: ball.point.index(),
+            sides: [On::Chassis, On::Body(0)],
+        }));
+    }
+    if mine.len() > 1 {
+        return Err(ComplianceError::Input(format!(
+            "{} bushings on ball joint `{}`: give it one (at its centre)",
+            mine.len(),
+            ball.name
+        )));
+    }
+    let centre = geo.point_name(ball.point);
+    for s in mine {
+        let name = s.name();
+        if s.frame == BushingFrame::Chrono {
+            return Err(ComplianceError::Input(format!(
+                "{name}: a ball joint has no arm plane for Chrono's frame; give its axes (z = [..], y = [..] in the geometry's frame)"
+            )));
+        }
+        if let BushingAt::Pivot(p) = &s.at {
+            if p != centre {
+                return Err(ComplianceError::Input(format!(
+                    "{name}: at = `{p}`: a ball joint's bushing sits at its centre, `{centre}` (or give at = \"midpoint\")"
+                )));
+            }
+        }
+        let on = Pivots {
+            name: &ball.name,
+            pivots: [ball.point, ball.point],
+            outer: ball.point,
+        };
+        parts.push(Part::Bushing(bushing_of(geo, &on, 0, s, values)?));
     }
     Ok(())
 }
