@@ -131,20 +131,7 @@ fn kc_holds_the_ball_joint_as_a_rigid_joint() {
         .solve(&setup, &m.corner(), &m.start(&setup, &m.corner()))
         .unwrap();
     assert_eq!(eq.iterations, 0, "residual {}", eq.residual);
-    let (_, kin) = common::sweep(&g, &spec());
-    let load = m.corner();
-    let mut eq = m.start(&Setup::new(&m, Rig::WheelFree, Some(0.0)), &load);
-    for (j, row) in kin.iter().enumerate() {
-        let s = Setup::new(&m, Rig::WheelFree, Some(spec().value(j)));
-        eq = m.solve(&s, &load, &eq).unwrap();
-        let r = m.readout(&eq);
-        assert!(
-            (r.toe - row[Metric::Toe]).abs() < 1e-9
-                && (r.camber - row[Metric::Camber]).abs() < 1e-9,
-            "travel {}: {r:?}",
-            spec().value(j)
-        );
-    }
+    common::check_rigid_bump_sweep(&m, &g, &spec());
     assert!(m.compliances(Rig::WheelFree).unwrap().wheel_rate.unwrap() > 0.0);
 }
 

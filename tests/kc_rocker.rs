@@ -148,22 +148,7 @@ fn the_rigid_rocker_corner_sweeps_as_the_kinematics() {
         max: 30.0,
         steps: 13,
     };
-    let kin = sweep_metrics(&geo, &spec, &NewtonSettings::default()).unwrap();
-    let load = m.corner();
-    let mut eq = m.start(&Setup::new(&m, Rig::WheelFree, Some(0.0)), &load);
-    for (j, row) in kin.iter().enumerate() {
-        let setup = Setup::new(&m, Rig::WheelFree, Some(spec.value(j)));
-        eq = m.solve(&setup, &load, &eq).unwrap();
-        let r = m.readout(&eq);
-        assert!(
-            (r.toe - row[Metric::Toe]).abs() < 1e-9
-                && (r.camber - row[Metric::Camber]).abs() < 1e-9,
-            "travel {}: {r:?} vs toe {} camber {}",
-            spec.value(j),
-            row[Metric::Toe],
-            row[Metric::Camber]
-        );
-    }
+    common::check_rigid_bump_sweep(&m, &geo, &spec);
 }
 
 /// Bushings on both wishbones (Chrono's frame, 5 kN/mm, 1e6 N·mm/rad, the

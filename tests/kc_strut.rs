@@ -154,22 +154,7 @@ fn the_rigid_strut_corner_sweeps_as_the_kinematics() {
         max: 60.0,
         steps: 13,
     };
-    let kin = sweep_metrics(&geo, &spec, &NewtonSettings::default()).unwrap();
-    let load = m.corner();
-    let mut eq = m.start(&Setup::new(&m, Rig::WheelFree, Some(0.0)), &load);
-    for (j, row) in kin.iter().enumerate() {
-        let setup = Setup::new(&m, Rig::WheelFree, Some(spec.value(j)));
-        eq = m.solve(&setup, &load, &eq).unwrap();
-        let r = m.readout(&eq);
-        assert!(
-            (r.toe - row[Metric::Toe]).abs() < 1e-9
-                && (r.camber - row[Metric::Camber]).abs() < 1e-9,
-            "travel {}: {r:?} vs toe {} camber {}",
-            spec.value(j),
-            row[Metric::Toe],
-            row[Metric::Camber]
-        );
-    }
+    let kin = common::check_rigid_bump_sweep(&m, &geo, &spec);
     // The sweep moves toe and camber: the test can fail.
     let span = |m: Metric| (kin[0][m] - kin[12][m]).abs();
     assert!(span(Metric::Toe) > 0.1 && span(Metric::Camber) > 0.5);

@@ -344,3 +344,38 @@ pub fn check_compliance_derivatives(
     }
     moved
 }
+
+/// A rigid corner's compliant bump sweep (wheel-centre height driven over
+/// `spec`, the corner load on the patch) against the kinematic sweep of
+/// `geo`: toe and camber agree to 1e-9° at every step (the same
+/// constraints, solved by another method). Returns the kinematic rows.
+pub fn check_rigid_bump_sweep(
+    m: &hpopt::compliance::Compliant,
+    geo: &Geometry,
+    spec: &hpopt::kinematics::SweepSpec,
+) -> Vec<hpopt::metrics::MetricRow> {
+    use hpopt::compliance::{Rig, Setup};
+    use hpopt::metrics::Metric;
+    let kin = hpopt::metrics::evaluate::sweep_metrics(
+        geo,
+        spec,
+        &hpopt::kinematics::NewtonSettings::default(),
+    )
+    .unwrap();
+    let load = m.corner();
+    let mut eq = m.start(&Setup::new(m, Rig::WheelFree, Some(0.0)), &load);
+    for (j, row) in kin.iter().enumerate() {
+        let setup = Setup::new(m, Rig::WheelFree, Some(spec.value(j)));
+        eq = m.solve(&setup, &load, &eq).unwrap();
+        let r = m.readout(&eq);
+        assert!(
+            (r.toe - row[Metric::Toe]).abs() < 1e-9
+                && (r.camber - row[Metric::Camber]).abs() < 1e-9,
+            "travel {}: {r:?} vs toe {} camber {}",
+            spec.value(j),
+            row[Metric::Toe],
+            row[Metric::Camber]
+        );
+    }
+    kin
+}
