@@ -363,7 +363,12 @@ pub fn kc(inputs: &KcInputs) -> Result<KcResult, AnalysisError> {
         &inputs.file.path,
         &m,
         &compliances,
-        &derivatives,
+        &|rig, name| {
+            derivatives
+                .iter()
+                .find(|d| d.rig == rig && d.parameter == name)
+                .map(|d| &d.outputs)
+        },
         &inputs.file.rate_bands,
     )
     .map_err(|c| AnalysisError::Load(crate::load::LoadError::Config(c)))?;

@@ -10,8 +10,7 @@
 //! spread, exact as the bands shrink (tested against central differences
 //! of rebuilt models).
 
-use super::kc::KcDerivative;
-use crate::compliance::kc::Output;
+use crate::compliance::kc::{Compliances, Output};
 use crate::compliance::{Compliant, Rig};
 use crate::config::{ConfigError, RateBand};
 use serde::Serialize;
@@ -113,13 +112,15 @@ fn selected(
     Ok(out)
 }
 
-/// The rate tolerance of `bands` (none without bands), from the model and
-/// its derivatives (every stiffness, both rigs, per file unit).
-pub fn rate_tolerance(
+/// The rate tolerance of `bands` (none without bands), from the model, its
+/// compliances (wheel free, patch held) and `derivative(rig, rate name)`:
+/// the outputs' derivatives in that stiffness per file unit (N/mm,
+/// N·m/deg).
+pub fn rate_tolerance<'a>(
     path: &Path,
     m: &Compliant,
-    compliances: &[crate::compliance::kc::Compliances],
-    derivatives: &[KcDerivative],
+    compliances: &[Compliances],
+    derivative: &dyn Fn(Rig, &str) -> Option<&'a Compliances>,
     bands: &[RateBand],
 ) -> Result<Option<RateTolerance>, Box<ConfigError>> {
     if bands.is_empty() {
@@ -151,10 +152,8 @@ pub fn rate_tolerance(
             let terms: Vec<(f64, &str)> = rates
                 .iter()
                 .map(|r| {
-                    let d = derivatives
-                        .iter()
-                        .find(|d| d.rig == rig && d.parameter == r.name)
-                        .and_then(|d| o.of(&d.outputs))
+                    let d = derivative(rig, &r.name)
+                        .and_then(|c| o.of(c))
                         .unwrap_or(0.0);
                     ((d * r.sigma).powi(2), r.name.as_str())
                 })
