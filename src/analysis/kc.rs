@@ -472,11 +472,7 @@ fn derivatives_of(
         }
     }
     for (k, name) in m.rate_names.iter().enumerate() {
-        let (per, scale) = if name.contains(".rotational_") {
-            ("N·m/deg", crate::config::NM_PER_DEG)
-        } else {
-            ("N/mm", 1.0)
-        };
+        let (per, scale) = crate::compliance::model::rate_unit(name);
         params.push((Parameter::Rate(k), name.clone(), per, scale));
     }
     let ps: Vec<Parameter> = params.iter().map(|p| p.0).collect();

@@ -131,14 +131,10 @@ pub fn rate_tolerance<'a>(
         .iter()
         .map(|&(k, b)| {
             let name = m.rate_names[k].clone();
-            let rotational = name.contains(".rotational_");
-            let nominal = if rotational {
-                m.values.rates[k] / crate::config::NM_PER_DEG
-            } else {
-                m.values.rates[k]
-            };
+            let (unit, scale) = crate::compliance::model::rate_unit(&name);
+            let nominal = m.values.rates[k] / scale;
             RateSigma {
-                unit: if rotational { "N·m/deg" } else { "N/mm" },
+                unit,
                 sigma: nominal * bands[b].sigma_fraction(),
                 nominal,
                 name,

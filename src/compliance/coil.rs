@@ -43,8 +43,13 @@ impl Coil {
     pub fn rate_name(&self) -> String {
         match self.kind {
             CoilKind::Spring => "spring.rate".into(),
-            CoilKind::Link => format!("{}.axial_rate", self.name),
+            CoilKind::Link => Coil::link_rate_name(&self.name),
         }
+    }
+
+    /// The rate name of link `link` compliant along its length.
+    pub fn link_rate_name(link: &str) -> String {
+        format!("{link}.axial_rate")
     }
 
     /// (P_a, P_b, L, L0).

@@ -124,6 +124,17 @@ pub struct LinkRate {
     pub rate: f64,
 }
 
+/// The unit a stiffness named `name` is given in (files, summaries,
+/// kc_sensitivity.csv) and how many internal units (N/mm, N·mm/rad) one of
+/// it is: a bushing's rotational rates N·m/deg, every other N/mm.
+pub fn rate_unit(name: &str) -> (&'static str, f64) {
+    if name.contains(".rotational_") {
+        ("N·m/deg", crate::config::NM_PER_DEG)
+    } else {
+        ("N/mm", 1.0)
+    }
+}
+
 impl LinkRate {
     /// The largest axial rate accepted, N/mm (beyond it the link is a
     /// rigid rod in all but rounding).

@@ -223,7 +223,7 @@ impl KcStudy {
             let link = || {
                 spec.links
                     .iter()
-                    .position(|l| format!("{}.axial_rate", l.link) == *n)
+                    .position(|l| crate::compliance::Coil::link_rate_name(&l.link) == *n)
                     .map(RateOf::Link)
             };
             let of = bushing.or_else(link).ok_or_else(|| {
