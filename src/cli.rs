@@ -78,10 +78,12 @@ pub enum Command {
     /// Reads a K&C file (`geometry = …` and a [kc] table: the load ranges
     /// and optionally corner_load, N; bushings as [[bushings]] or from
     /// Chrono's "Bushing Data"; links compliant along their length as
-    /// [[compliant_links]] link, rate; bump and rebound [[stops]]; the
-    /// tyre's vertical rate; see configs/hmmwv_kc.toml and
-    /// configs/macpherson_kc.toml; the arms, rockers, trailing-arm hinges
-    /// and strut the geometry has, rigid where no bushing is given), solves the
+    /// [[compliant_links]] link, rate; bump and rebound [[stops]]; rate
+    /// tolerances as [[rate_bands]] (kc_tolerance.csv); the tyre's
+    /// vertical rate; see configs/hmmwv_kc.toml and
+    /// configs/macpherson_kc.toml; the arms, rockers, knuckle hinges, ball
+    /// joints and strut the geometry has, rigid where no bushing is
+    /// given), solves the
     /// quasi-static equilibrium exactly (Newton, exact tangent) and writes
     /// DIR/kc.csv (bump and steer sweeps under load beside the rigid
     /// mechanism's curves; lateral, braking, traction and aligning tests,

@@ -85,7 +85,7 @@ fn selected(
                     key,
                     pattern,
                     format!(
-                        "no stiffness of the model by that name; expected one of {} (or a `prefix*`, `*`)",
+                        "no stiffness of the model by that name or prefix; expected one of {} (or a `prefix*`, `*`)",
                         m.rate_names.join(", ")
                     ),
                 ));
