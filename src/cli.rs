@@ -76,7 +76,8 @@ pub enum Command {
     /// Kinematics and compliance: the corner on its bushings under loads, like a K&C rig.
     ///
     /// Reads a K&C file (`geometry = …` and a [kc] table: the load ranges
-    /// and optionally corner_load, N; bushings as [[bushings]] or from
+    /// and optionally corner_load, N; bushings as [[bushings]] (a 6×6
+    /// stiffness by `coupling = [{ axes = ["x", "ry"], rate }]`) or from
     /// Chrono's "Bushing Data"; links compliant along their length as
     /// [[compliant_links]] link, rate; bump and rebound [[stops]]; rate
     /// tolerances as [[rate_bands]] (kc_tolerance.csv); the tyre's

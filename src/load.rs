@@ -503,6 +503,7 @@ pub fn kc(path: &Path) -> Result<KcInputs, LoadError> {
                 frame: crate::compliance::BushingFrame::Chrono,
                 translational: [b.linear / 1e3; 3],
                 rotational: [r, r, b.dof_rotational * 1e3],
+                coupling: Vec::new(),
             });
         }
         inputs.push(from.clone());

@@ -69,6 +69,18 @@ pub struct BushingRow {
     /// The preload force (N) and moment (N·m) in its frame.
     pub preload_n: [f64; 3],
     pub preload_nm: [f64; 3],
+    /// Its stiffness's off-diagonal entries (none: diagonal).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub coupling: Vec<CouplingRow>,
+}
+
+/// One off-diagonal entry of a bushing's stiffness, in the K&C file's unit.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CouplingRow {
+    /// `coupling_x_ry`.
+    pub name: String,
+    pub rate: f64,
+    pub unit: &'static str,
 }
 
 /// A link compliant along its length: its axial rate and the force it
@@ -341,6 +353,20 @@ pub fn kc(inputs: &KcInputs) -> Result<KcResult, AnalysisError> {
                         .map(|k| k / crate::config::NM_PER_DEG),
                     preload_n: [f(0), f(1), f(2)],
                     preload_nm: [f(3) / 1e3, f(4) / 1e3, f(5) / 1e3],
+                    coupling: b
+                        .coupling
+                        .iter()
+                        .map(|c| {
+                            let name = crate::compliance::coupling_name(c.axes);
+                            let (unit, scale) =
+                                crate::compliance::model::rate_unit(&format!(".{name}"));
+                            CouplingRow {
+                                name,
+                                rate: m.values.rates[c.rate] / scale,
+                                unit,
+                            }
+                        })
+                        .collect(),
                 })
             }
             _ => None,

@@ -66,15 +66,26 @@ fn selected(
             let key = format!("rate_bands[{b}].rates[{j}]");
             let hits: Vec<usize> = match pattern.strip_suffix('*') {
                 Some(prefix) => (0..m.rate_names.len())
-                    .filter(|&k| m.rate_names[k].starts_with(prefix) && m.values.rates[k] > 0.0)
+                    // A prefix takes the axes' and links' rates; a bushing's
+                    // coupling entries only by their own names.
+                    .filter(|&k| {
+                        let n = &m.rate_names[k];
+                        n.starts_with(prefix)
+                            && m.values.rates[k] > 0.0
+                            && !n.contains(".coupling_")
+                    })
                     .collect(),
                 None => match m.rate_names.iter().position(|n| n == pattern) {
-                    Some(k) if m.values.rates[k] > 0.0 => vec![k],
+                    Some(k) if m.values.rates[k] != 0.0 => vec![k],
                     Some(_) => {
                         return Err(bad(
                             key,
                             pattern,
-                            "that axis is free (stiffness 0): it has no rate to spread".into(),
+                            if pattern.contains(".coupling_") {
+                                "that coupling is 0: it has no rate to spread".into()
+                            } else {
+                                "that axis is free (stiffness 0): it has no rate to spread".into()
+                            },
                         ))
                     }
                     None => Vec::new(),
@@ -135,7 +146,7 @@ pub fn rate_tolerance<'a>(
             let nominal = m.values.rates[k] / scale;
             RateSigma {
                 unit,
-                sigma: nominal * bands[b].sigma_fraction(),
+                sigma: nominal.abs() * bands[b].sigma_fraction(),
                 nominal,
                 name,
             }

@@ -20,6 +20,13 @@
 //!
 //! Its six stiffnesses and preloads are entries `rates .. rates + 6` of
 //! the design data (x, y, z translational, then rotational).
+//!
+//! Coupled (the "optional coupling"): with entries K_ab = K_ba of a
+//! symmetric 6×6 stiffness K over x = (u, θ_b), the energy is
+//! E = ½xᵀKx + fᵀx, i.e. the diagonal law above plus Σ K_ab·x_a·x_b,
+//! and the generalised force K·x + f replaces (K_t u + f_t, K_r θ_b +
+//! f_r) in the wrench. Each entry is one more stiffness of the design data
+//! (no preload: the design's x = 0, so coupling adds nothing there).
 
 use super::data::Data;
 use super::placed::{On, Placed, Wrenches};
@@ -51,6 +58,16 @@ pub struct Bushing {
     pub axes: Axes,
     /// Index of its first stiffness (and preload) in the design data.
     pub rates: usize,
+    /// Off-diagonal entries of its stiffness.
+    pub coupling: Vec<Coupled>,
+}
+
+/// One off-diagonal entry K_ab = K_ba: axes a < b of (u_x, u_y, u_z, θ_x,
+/// θ_y, θ_z) and the index of its stiffness in the design data.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Coupled {
+    pub axes: [usize; 2],
+    pub rate: usize,
 }
 
 impl Bushing {
@@ -89,9 +106,9 @@ impl Bushing {
     pub fn add<S: Real>(&self, pl: &Placed<S>, d: &impl Data<S>, w: &mut Wrenches<S>) {
         let (p0, b) = self.frame(d);
         let (p, u, th) = self.deflection(pl, d, &p0, &b);
-        let k = self.rates;
-        let ft = [0, 1, 2].map(|i| u[i] * d.rate(k + i) + d.preload(k + i));
-        let fr = [0, 1, 2].map(|i| th[i] * d.rate(k + 3 + i) + d.preload(k + 3 + i));
+        let g = self.generalised(d, &u, &th);
+        let ft = [g[0], g[1], g[2]];
+        let fr = [g[3], g[4], g[5]];
         let along = |f: [S; 3]| b[0] * f[0] + b[1] * f[1] + b[2] * f[2];
         let on = On::Body(self.body);
         w.force(pl, on, &p, &-along(ft));
@@ -104,12 +121,29 @@ impl Bushing {
         let (p0, b) = self.frame(d);
         let (_, u, th) = self.deflection(pl, d, &p0, &b);
         let k = self.rates;
+        let x = [u[0], u[1], u[2], th[0], th[1], th[2]];
         let mut e = 0.0;
-        for i in 0..3 {
-            e += 0.5 * d.rate(k + i) * u[i] * u[i] + d.preload(k + i) * u[i];
-            e += 0.5 * d.rate(k + 3 + i) * th[i] * th[i] + d.preload(k + 3 + i) * th[i];
+        for (i, xi) in x.iter().enumerate() {
+            e += 0.5 * d.rate(k + i) * xi * xi + d.preload(k + i) * xi;
+        }
+        for c in &self.coupling {
+            e += d.rate(c.rate) * x[c.axes[0]] * x[c.axes[1]];
         }
         e
+    }
+
+    /// K·x + f over x = (u, θ_b): N along x, y, z, then N·mm about them.
+    fn generalised<S: Real>(&self, d: &impl Data<S>, u: &Vector3<S>, th: &Vector3<S>) -> [S; 6] {
+        let k = self.rates;
+        let x = [u[0], u[1], u[2], th[0], th[1], th[2]];
+        let mut g = [0, 1, 2, 3, 4, 5].map(|i| x[i] * d.rate(k + i) + d.preload(k + i));
+        for c in &self.coupling {
+            let [a, b] = c.axes;
+            let r = d.rate(c.rate);
+            g[a] += r * x[b];
+            g[b] += r * x[a];
+        }
+        g
     }
 }
 
@@ -149,6 +183,7 @@ mod tests {
                 outer: 3,
             },
             rates: 0,
+            coupling: Vec::new(),
         };
         let (_, ax) = b.frame::<f64>(&data);
         let m = Matrix3::from_columns(&ax);
@@ -157,5 +192,60 @@ mod tests {
         data.rates = vec![700.0, 1100.0, 300.0, 2.0e6, 5.0e5, 0.0];
         data.preloads = vec![10.0, -20.0, 5.0, 3000.0, -1500.0, 0.0];
         check_compliant(&super::super::Part::Bushing(b), &origins, &poses, &data);
+    }
+
+    /// With coupling (translation–translation, rotation–rotation and
+    /// translation–rotation entries) the wrench is still −∂E/∂q, and the
+    /// energy is ½xᵀKx + fᵀx of the full symmetric K.
+    #[test]
+    fn coupled_wrench_is_minus_the_energy_gradient() {
+        let (origins, poses, mut data) = two_bodies();
+        let b = Bushing {
+            name: "lower arm bushing".into(),
+            body: 1,
+            at: [4, 5],
+            axes: Axes::Chrono {
+                front: 4,
+                back: 5,
+                outer: 3,
+            },
+            rates: 0,
+            coupling: vec![
+                Coupled {
+                    axes: [0, 1],
+                    rate: 6,
+                },
+                Coupled {
+                    axes: [1, 5],
+                    rate: 7,
+                },
+                Coupled {
+                    axes: [3, 4],
+                    rate: 8,
+                },
+            ],
+        };
+        data.rates = vec![
+            700.0, 1100.0, 300.0, 2.0e6, 5.0e5, 9.0e5, -250.0, 4.0e3, 3.0e5,
+        ];
+        data.preloads = vec![10.0, -20.0, 5.0, 3000.0, -1500.0, 200.0, 0.0, 0.0, 0.0];
+        let part = super::super::Part::Bushing(b.clone());
+        check_compliant(&part, &origins, &poses, &data);
+        // The energy is the quadratic form of the full matrix.
+        let pl = super::super::placed::Placed::<f64>::new(&origins, &poses, &[0.0; 12]);
+        let (p0, ax) = b.frame::<f64>(&data);
+        let (_, u, th) = b.deflection(&pl, &data, &p0, &ax);
+        let x = nalgebra::Vector6::new(u[0], u[1], u[2], th[0], th[1], th[2]);
+        let mut k = nalgebra::Matrix6::from_diagonal(&nalgebra::Vector6::from_column_slice(
+            &data.rates[..6],
+        ));
+        for c in &b.coupling {
+            k[(c.axes[0], c.axes[1])] = data.rates[c.rate];
+            k[(c.axes[1], c.axes[0])] = data.rates[c.rate];
+        }
+        let f = nalgebra::Vector6::from_column_slice(&data.preloads[..6]);
+        let want = 0.5 * x.dot(&(k * x)) + f.dot(&x);
+        assert!(x.amax() > 1e-3, "the test pose deflects the bushing");
+        assert!((b.energy(&pl, &data) - want).abs() <= 1e-12 * want.abs().max(1.0));
     }
 }

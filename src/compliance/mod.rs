@@ -53,7 +53,8 @@ pub use height::Height;
 pub use hinge::Hinge;
 pub use load::Load;
 pub use model::{
-    BushingAt, BushingFrame, BushingSpec, ComplianceSpec, Compliant, LinkRate, StopSpec,
+    coupling_name, BushingAt, BushingFrame, BushingSpec, ComplianceSpec, Compliant, CouplingSpec,
+    LinkRate, StopSpec, BUSHING_AXES,
 };
 pub use part::Part;
 pub use rod::Rod;

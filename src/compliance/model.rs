@@ -20,7 +20,7 @@
 //! the only one when the structure is statically determinate (the
 //! HMMWV's: 18 equations, 1 spring + 10 bushing axes + 7 joint rows).
 
-use super::bushing::Axes;
+use super::bushing::{Axes, Coupled};
 use super::coil::CoilKind;
 use super::data::Values;
 use super::error::ComplianceError;
@@ -63,6 +63,31 @@ pub struct BushingSpec {
     pub translational: [f64; 3],
     /// N·mm/rad about x, y, z.
     pub rotational: [f64; 3],
+    /// Off-diagonal entries of its 6×6 stiffness (empty: diagonal).
+    pub coupling: Vec<CouplingSpec>,
+}
+
+/// One off-diagonal entry K_ab = K_ba of a bushing's 6×6 stiffness, axes
+/// a < b of (x, y, z, rx, ry, rz): N/mm between two translations,
+/// N·mm/rad between two rotations, N/rad between a translation and a
+/// rotation (the force along a per radian about b, and by symmetry the
+/// moment about b per mm along a, N·mm/mm). Named
+/// `<bushing>.coupling_<a>_<b>` ([`coupling_name`]).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct CouplingSpec {
+    pub axes: [usize; 2],
+    pub rate: f64,
+}
+
+/// A bushing's six axes as named in coupling entries.
+pub const BUSHING_AXES: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
+
+/// `coupling_x_ry`: the rate name (after `<bushing>.`) of entry a, b.
+pub fn coupling_name(axes: [usize; 2]) -> String {
+    format!(
+        "coupling_{}_{}",
+        BUSHING_AXES[axes[0]], BUSHING_AXES[axes[1]]
+    )
 }
 
 /// The names of a bushing's six stiffnesses, in the order of
@@ -128,6 +153,16 @@ pub struct LinkRate {
 /// kc_sensitivity.csv) and how many internal units (N/mm, N·mm/rad) one of
 /// it is: a bushing's rotational rates N·m/deg, every other N/mm.
 pub fn rate_unit(name: &str) -> (&'static str, f64) {
+    if let Some((_, pair)) = name.rsplit_once(".coupling_") {
+        let rotational = |a: &str| a.starts_with('r');
+        return match pair.split_once('_') {
+            Some((a, b)) if rotational(a) && rotational(b) => {
+                ("N·m/deg", crate::config::NM_PER_DEG)
+            }
+            Some((a, b)) if rotational(a) || rotational(b) => ("N/deg", crate::config::N_PER_DEG),
+            _ => ("N/mm", 1.0),
+        };
+    }
     if name.contains(".rotational_") {
         ("N·m/deg", crate::config::NM_PER_DEG)
     } else {
@@ -295,8 +330,18 @@ impl Compliant {
         let mut probe = self.clone();
         probe.values.preloads.iter_mut().for_each(|f| *f = 0.0);
         let base = probe.wrenches(&vec![0.0; self.rows], &self.corner());
+        // Couplings carry no preload of their own (the design's wrench is
+        // the diagonal axes').
+        let coupled: Vec<usize> = self
+            .parts
+            .iter()
+            .flat_map(|p| match p {
+                Part::Bushing(b) => b.coupling.iter().map(|c| c.rate).collect(),
+                _ => Vec::new(),
+            })
+            .collect();
         let slots: Vec<usize> = (0..self.values.rates.len())
-            .filter(|&i| self.values.rates[i] > 0.0)
+            .filter(|&i| self.values.rates[i] > 0.0 && !coupled.contains(&i))
             .collect();
         let (np, m, ne) = (slots.len(), self.rows, 6 * nb);
         let mut g = DMatrix::zeros(ne, np + m);
@@ -823,6 +868,9 @@ fn rate_names(parts: &[Part]) -> Vec<String> {
                 for (k, r) in BUSHING_RATES.iter().enumerate() {
                     named.push((b.rates + k, format!("{}.{r}", b.name)));
                 }
+                for c in &b.coupling {
+                    named.push((c.rate, format!("{}.{}", b.name, coupling_name(c.axes))));
+                }
             }
             Part::Coil(c) => named.push((c.rate, c.rate_name())),
             _ => {}
@@ -893,16 +941,81 @@ fn bushing_of(
             Axes::Fixed(Matrix3::from_columns(&[y.cross(&z), y, z]))
         }
     };
+    let diagonal: Vec<f64> = s
+        .translational
+        .iter()
+        .chain(&s.rotational)
+        .copied()
+        .collect();
+    check_coupling(&name, &diagonal, &s.coupling)?;
     let rates = values.rates.len();
-    values
-        .rates
-        .extend(s.translational.iter().chain(&s.rotational));
+    values.rates.extend(&diagonal);
     values.preloads.extend([0.0; 6]);
+    let coupling = s
+        .coupling
+        .iter()
+        .map(|c| {
+            values.rates.push(c.rate);
+            values.preloads.push(0.0);
+            Coupled {
+                axes: c.axes,
+                rate: values.rates.len() - 1,
+            }
+        })
+        .collect();
     Ok(Bushing {
         name,
         body,
         at,
         axes,
         rates,
+        coupling,
     })
+}
+
+/// A bushing's coupling entries: each on two distinct axes a < b, both
+/// stiff (a free axis couples to nothing), finite, each pair once, and
+/// the 6×6 stiffness positive semi-definite (it stores energy: the
+/// correlation matrix K_ij/√(K_ii·K_jj) of its stiff axes has no negative
+/// eigenvalue, to 1e-12).
+fn check_coupling(name: &str, k: &[f64], coupling: &[CouplingSpec]) -> Result<(), ComplianceError> {
+    if coupling.is_empty() {
+        return Ok(());
+    }
+    let bad = |why: String| Err(ComplianceError::Input(format!("{name}: {why}")));
+    let mut m = DMatrix::<f64>::identity(6, 6);
+    for (n, c) in coupling.iter().enumerate() {
+        let [a, b] = c.axes;
+        let entry = format!(
+            "coupling {}",
+            coupling_name(c.axes).trim_start_matches("coupling_")
+        );
+        if !(a < b && b < 6) {
+            return bad(format!(
+                "coupling entry {n}: expected two different axes of x, y, z, rx, ry, rz"
+            ));
+        }
+        if !c.rate.is_finite() {
+            return bad(format!("{entry} = {}: expected a finite stiffness", c.rate));
+        }
+        if k[a] == 0.0 || k[b] == 0.0 {
+            let free = BUSHING_AXES[if k[a] == 0.0 { a } else { b }];
+            return bad(format!("{entry}: axis {free} is free (stiffness 0) and couples to nothing; give it a stiffness or drop the entry"));
+        }
+        if coupling[..n].iter().any(|o| o.axes == c.axes) {
+            return bad(format!("{entry} is given twice"));
+        }
+        let r = c.rate / (k[a] * k[b]).sqrt();
+        m[(a, b)] = r;
+        m[(b, a)] = r;
+    }
+    let stiff: Vec<usize> = (0..6).filter(|&i| k[i] > 0.0).collect();
+    let sub = DMatrix::from_fn(stiff.len(), stiff.len(), |i, j| m[(stiff[i], stiff[j])]);
+    let lowest = sub.symmetric_eigenvalues().min();
+    if !(lowest >= -1e-12) {
+        return bad(format!(
+            "its 6×6 stiffness with these couplings is not positive semi-definite (its correlation matrix K_ij/√(K_ii·K_jj) has eigenvalue {lowest:.6}): a deflection would release energy; make the couplings smaller than the geometric mean of their axes' stiffnesses"
+        ));
+    }
+    Ok(())
 }

@@ -20,6 +20,8 @@
 //! # z = [0, -1, 0]  y = [0, 0, 1] # or the frame's axes, in the geometry's frame
 //! translational = [70000.0, 70000.0, 70000.0]  # N/mm along x, y, z
 //! rotational = [1745.33, 1745.33, 0.0]         # N·m/deg about x, y, z (0: free)
+//! coupling = [{ axes = ["x", "ry"], rate = 120.0 }]  # optional off-diagonal K entries:
+//! #   N/mm (two translations), N·m/deg (two rotations), N/deg (one of each)
 //! [[stops]]                       # optional: on the spring's axis
 //! kind = "bump"                   # or "rebound"
 //! gap = 40.0                      # mm of spring travel from design before it engages
@@ -36,7 +38,9 @@
 use super::study_file::geometry_path;
 use super::text::{check_name, parse_toml, read_text};
 use super::ConfigError;
-use crate::compliance::{BushingAt, BushingFrame, BushingSpec, StopSpec};
+use crate::compliance::{
+    BushingAt, BushingFrame, BushingSpec, CouplingSpec, StopSpec, BUSHING_AXES,
+};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -158,6 +162,28 @@ pub struct RawBushing {
     pub y: Option<Vec<f64>>,
     pub translational: Vec<f64>,
     pub rotational: Vec<f64>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub coupling: Vec<RawCoupling>,
+}
+
+/// An off-diagonal entry of a bushing's stiffness, in the file's units:
+/// N/mm between translations, N·m/deg between rotations, N/deg between a
+/// translation and a rotation.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawCoupling {
+    pub axes: Vec<String>,
+    pub rate: f64,
+}
+
+/// Internal units (N/mm, N·mm/rad, N/rad) per file unit of a coupling
+/// entry on `axes` (N/mm, N·m/deg, N/deg).
+pub fn coupling_scale(axes: [usize; 2]) -> f64 {
+    match (axes[0] >= 3, axes[1] >= 3) {
+        (false, false) => 1.0,
+        (true, true) => NM_PER_DEG,
+        _ => N_PER_DEG,
+    }
 }
 
 fn midpoint() -> String {
@@ -202,6 +228,9 @@ pub struct KcFile {
 
 /// N·m/deg → N·mm/rad.
 pub const NM_PER_DEG: f64 = 1e3 * 180.0 / std::f64::consts::PI;
+
+/// N/rad per N/deg (a bushing's translation–rotation coupling).
+pub const N_PER_DEG: f64 = 180.0 / std::f64::consts::PI;
 
 /// Reads a K&C file.
 pub fn load_kc(path: &Path) -> Result<KcFile, ConfigError> {
@@ -435,6 +464,34 @@ fn bushing_of(path: &Path, i: usize, b: &RawBushing) -> Result<BushingSpec, Conf
             ))
         }
     };
+    let mut coupling = Vec::with_capacity(b.coupling.len());
+    for (j, c) in b.coupling.iter().enumerate() {
+        let ck = |k: &str| key(&format!("coupling[{j}].{k}"));
+        let ix: Vec<Option<usize>> = c
+            .axes
+            .iter()
+            .map(|a| BUSHING_AXES.iter().position(|n| n == a))
+            .collect();
+        let axes = match ix.as_slice() {
+            [Some(a), Some(b)] if a != b => [*a.min(b), *a.max(b)],
+            _ => {
+                return Err(ConfigError::invalid(
+                    path,
+                    ck("axes"),
+                    format!("{:?}", c.axes),
+                    "expected two different axes of \"x\", \"y\", \"z\" (translations) and \"rx\", \"ry\", \"rz\" (rotations), e.g. [\"x\", \"ry\"]",
+                ))
+            }
+        };
+        let scale = coupling_scale(axes);
+        if !(c.rate.is_finite() && c.rate.abs() <= 1e15) {
+            return Err(ConfigError::invalid(path, ck("rate"), c.rate, "expected a finite stiffness (N/mm between translations, N·m/deg between rotations, N/deg between a translation and a rotation)"));
+        }
+        coupling.push(CouplingSpec {
+            axes,
+            rate: c.rate * scale,
+        });
+    }
     Ok(BushingSpec {
         arm: b.arm.clone(),
         at: if b.at == "midpoint" {
@@ -445,5 +502,6 @@ fn bushing_of(path: &Path, i: usize, b: &RawBushing) -> Result<BushingSpec, Conf
         frame,
         translational: t,
         rotational: [r[0] * NM_PER_DEG, r[1] * NM_PER_DEG, r[2] * NM_PER_DEG],
+        coupling,
     })
 }

@@ -193,6 +193,9 @@ impl KcStudy {
             if n == "spring.rate" {
                 return Err(bad("the spring rate is not a study variable (the kinematic study's ride height reads it); vary bushing rates".into()));
             }
+            if n.contains(".coupling_") {
+                return Err(bad("a bushing's coupling entry is not a study variable (a factor on it alone can make the bushing's stiffness indefinite); vary the rates of its axes".into()));
+            }
             let b = base.values.rates[k];
             if b <= 0.0 {
                 return Err(bad("that axis is free (stiffness 0): a factor cannot move it; give it a rate in [[bushings]] of the K&C file first".into()));

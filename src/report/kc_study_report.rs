@@ -8,9 +8,9 @@
 use super::error::{json, ReportError};
 use super::format::{check_numbers, csv};
 use crate::analysis::kc_study::{file_rates, ConstraintChange, KcStudyOutcome, KcStudyResult};
-use crate::compliance::{BushingAt, BushingFrame, ComplianceSpec};
+use crate::compliance::{BushingAt, BushingFrame, ComplianceSpec, BUSHING_AXES};
 use crate::config::write::{geometry_to_raw, toml_text};
-use crate::config::{RawBushing, RawKcFile, RawLinkRate};
+use crate::config::{coupling_scale, RawBushing, RawCoupling, RawKcFile, RawLinkRate};
 use crate::geometry::Geometry;
 use crate::optimise::outcome::Bound;
 use std::fmt::Write;
@@ -234,6 +234,14 @@ fn kc_file(like: &RawKcFile, name: String, geometry: &str, spec: &ComplianceSpec
                 y,
                 translational: t.to_vec(),
                 rotational: r.to_vec(),
+                coupling: b
+                    .coupling
+                    .iter()
+                    .map(|c| RawCoupling {
+                        axes: c.axes.map(|a| BUSHING_AXES[a].to_string()).to_vec(),
+                        rate: c.rate / coupling_scale(c.axes),
+                    })
+                    .collect(),
             }
         })
         .collect();
