@@ -504,6 +504,7 @@ pub fn kc(path: &Path) -> Result<KcInputs, LoadError> {
                 translational: [b.linear / 1e3; 3],
                 rotational: [r, r, b.dof_rotational * 1e3],
                 coupling: Vec::new(),
+                curves: Vec::new(),
             });
         }
         inputs.push(from.clone());

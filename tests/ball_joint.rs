@@ -222,6 +222,7 @@ fn the_ball_joint_on_a_bushing() {
             frame,
             translational: [800.0 * scale, 3000.0 * scale, 2000.0 * scale],
             rotational: [0.0; 3],
+            curves: Vec::new(),
             coupling: Vec::new(),
         }],
         ..ComplianceSpec::default()

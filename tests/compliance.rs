@@ -29,6 +29,7 @@ fn hmmwv(scale: f64) -> ComplianceSpec {
         frame: BushingFrame::Chrono,
         translational: [7e4 * scale; 3],
         rotational: [1e8 * scale, 1e8 * scale, 0.0],
+        curves: Vec::new(),
         coupling: Vec::new(),
     };
     ComplianceSpec {

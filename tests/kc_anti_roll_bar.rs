@@ -58,6 +58,7 @@ fn spec() -> ComplianceSpec {
         frame: BushingFrame::Chrono,
         translational: [7e4; 3],
         rotational: [1e8, 1e8, 0.0],
+        curves: Vec::new(),
         coupling: Vec::new(),
     };
     ComplianceSpec {

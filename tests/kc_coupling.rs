@@ -56,6 +56,7 @@ fn turned(phi: f64) -> ComplianceSpec {
         frame: BushingFrame::Axes { z, y: y_turned },
         translational: T,
         rotational: R,
+        curves: Vec::new(),
         coupling: Vec::new(),
     };
     spec(vec![b("lower arm"), b("upper arm")])
@@ -90,6 +91,7 @@ fn coupled(phi: f64) -> ComplianceSpec {
         frame: BushingFrame::Axes { z, y },
         translational: [kt[(0, 0)], kt[(1, 1)], kt[(2, 2)]],
         rotational: [kr[(0, 0)], kr[(1, 1)], kr[(2, 2)]],
+        curves: Vec::new(),
         coupling: vec![
             CouplingSpec {
                 axes: [0, 1],

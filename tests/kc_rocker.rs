@@ -169,6 +169,7 @@ fn rocker_compliance_derivatives_match_differences_of_moved_models() {
         frame: BushingFrame::Chrono,
         translational: [5e3; 3],
         rotational: [1e6, 1e6, 0.0],
+        curves: Vec::new(),
         coupling: Vec::new(),
     };
     let spec = ComplianceSpec {
@@ -269,6 +270,7 @@ fn bushings_on_a_trailing_arm_hinge() {
         frame: BushingFrame::Chrono,
         translational: [3e3, 3e3, 1e3],
         rotational: [2e6, 2e6, 0.0],
+        curves: Vec::new(),
         coupling: Vec::new(),
     };
     let spec = ComplianceSpec {
@@ -400,6 +402,7 @@ fn a_bushing_on_the_rocker_pivot() {
             frame: BushingFrame::Chrono,
             translational: [2e3 * scale; 3],
             rotational: [5e5 * scale, 5e5 * scale, 0.0],
+            curves: Vec::new(),
             coupling: Vec::new(),
         }],
         ..ComplianceSpec::default()

@@ -45,6 +45,7 @@ fn lower_arm_bushings(scale: f64) -> ComplianceSpec {
         frame: BushingFrame::Chrono,
         translational: [4e3 * scale, 4e3 * scale, 1.5e3 * scale],
         rotational: [2e6 * scale, 2e6 * scale, 0.0],
+        curves: Vec::new(),
         coupling: Vec::new(),
     };
     ComplianceSpec {

@@ -72,6 +72,10 @@ pub struct BushingRow {
     /// Its stiffness's off-diagonal entries (none: diagonal).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub coupling: Vec<CouplingRow>,
+    /// Its axes on force–deflection curves, by axis name: [deflection,
+    /// force change from design] as the model uses them (mm, N; deg, N·m).
+    #[serde(skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub curves: std::collections::BTreeMap<String, Vec<[f64; 2]>>,
 }
 
 /// One off-diagonal entry of a bushing's stiffness, in the K&C file's unit.
@@ -365,6 +369,19 @@ pub fn kc(inputs: &KcInputs) -> Result<KcResult, AnalysisError> {
                                 rate: m.values.rates[c.rate] / scale,
                                 unit,
                             }
+                        })
+                        .collect(),
+                    curves: b
+                        .curves
+                        .iter()
+                        .map(|c| {
+                            let s = v(c.axis) / c.curve.design_slope;
+                            let (dx, df) = crate::config::curve_scale(c.axis);
+                            let pts = c.curve.points.iter().map(|p| [p[0] / dx, p[1] * s / df]);
+                            (
+                                crate::compliance::BUSHING_AXES[c.axis].to_string(),
+                                pts.collect(),
+                            )
                         })
                         .collect(),
                 })

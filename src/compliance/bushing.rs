@@ -28,6 +28,7 @@
 //! f_r) in the wrench. Each entry is one more stiffness of the design data
 //! (no preload: the design's x = 0, so coupling adds nothing there).
 
+use super::curve::Curve;
 use super::data::Data;
 use super::placed::{On, Placed, Wrenches};
 use super::rotation::inv_left_jacobian_t_times;
@@ -60,6 +61,15 @@ pub struct Bushing {
     pub rates: usize,
     /// Off-diagonal entries of its stiffness.
     pub coupling: Vec<Coupled>,
+    /// Axes with a force–deflection curve in place of the linear rate.
+    pub curves: Vec<AxisCurve>,
+}
+
+/// Axis `axis` (0–5) of a bushing on a [`Curve`]: its force (k/k̄)·g(x) + f.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct AxisCurve {
+    pub axis: usize,
+    pub curve: Curve,
 }
 
 /// One off-diagonal entry K_ab = K_ba: axes a < b of (u_x, u_y, u_z, θ_x,
@@ -126,10 +136,23 @@ impl Bushing {
         for (i, xi) in x.iter().enumerate() {
             e += 0.5 * d.rate(k + i) * xi * xi + d.preload(k + i) * xi;
         }
+        for c in &self.curves {
+            let (i, xi) = (c.axis, x[c.axis]);
+            e += d.rate(k + i) * (c.curve.energy_of(xi) / c.curve.design_slope - 0.5 * xi * xi);
+        }
         for c in &self.coupling {
             e += d.rate(c.rate) * x[c.axes[0]] * x[c.axes[1]];
         }
         e
+    }
+
+    /// Its deflection x = (u, θ_b) at `pl` (mm, rad) and the generalised
+    /// force it carries there, K·x + f (N along x, y, z; N·mm about them).
+    pub fn carried(&self, pl: &Placed<f64>, d: &impl Data<f64>) -> ([f64; 6], [f64; 6]) {
+        let (p0, b) = self.frame(d);
+        let (_, u, th) = self.deflection(pl, d, &p0, &b);
+        let g = self.generalised(d, &u, &th);
+        ([u[0], u[1], u[2], th[0], th[1], th[2]], g)
     }
 
     /// K·x + f over x = (u, θ_b): N along x, y, z, then N·mm about them.
@@ -137,6 +160,11 @@ impl Bushing {
         let k = self.rates;
         let x = [u[0], u[1], u[2], th[0], th[1], th[2]];
         let mut g = [0, 1, 2, 3, 4, 5].map(|i| x[i] * d.rate(k + i) + d.preload(k + i));
+        for c in &self.curves {
+            let i = c.axis;
+            let scale = d.rate(k + i) * S::cst(1.0 / c.curve.design_slope);
+            g[i] = scale * c.curve.force_of(x[i]) + d.preload(k + i);
+        }
         for c in &self.coupling {
             let [a, b] = c.axes;
             let r = d.rate(c.rate);
@@ -184,6 +212,7 @@ mod tests {
             },
             rates: 0,
             coupling: Vec::new(),
+            curves: Vec::new(),
         };
         let (_, ax) = b.frame::<f64>(&data);
         let m = Matrix3::from_columns(&ax);
@@ -224,6 +253,7 @@ mod tests {
                     rate: 8,
                 },
             ],
+            curves: Vec::new(),
         };
         data.rates = vec![
             700.0, 1100.0, 300.0, 2.0e6, 5.0e5, 9.0e5, -250.0, 4.0e3, 3.0e5,
@@ -247,5 +277,87 @@ mod tests {
         let want = 0.5 * x.dot(&(k * x)) + f.dot(&x);
         assert!(x.amax() > 1e-3, "the test pose deflects the bushing");
         assert!((b.energy(&pl, &data) - want).abs() <= 1e-12 * want.abs().max(1.0));
+    }
+
+    /// With curves on a translation and a rotation (deflections of the test
+    /// pose past the curves' first kinks, inside a segment) the wrench is
+    /// still −∂E/∂q and the tangent exact; at the file's rate (k = k̄) the
+    /// axis's force is the curve's.
+    #[test]
+    fn curved_wrench_is_minus_the_energy_gradient() {
+        let (origins, poses, mut data) = two_bodies();
+        let tz = Curve::new(vec![
+            [-30.0, -9.0e4],
+            [-2.0, -1500.0],
+            [3.0, 2250.0],
+            [40.0, 1.2e5],
+        ])
+        .unwrap();
+        let ry = Curve::new(vec![
+            [-0.2, -2.0e5],
+            [-0.004, -3000.0],
+            [0.006, 4500.0],
+            [0.3, 4.0e5],
+        ])
+        .unwrap();
+        let mut b = Bushing {
+            name: "lower arm bushing".into(),
+            body: 1,
+            at: [4, 5],
+            axes: Axes::Chrono {
+                front: 4,
+                back: 5,
+                outer: 3,
+            },
+            rates: 0,
+            coupling: vec![Coupled {
+                axes: [0, 2],
+                rate: 6,
+            }],
+            curves: vec![
+                AxisCurve {
+                    axis: 2,
+                    curve: tz.clone(),
+                },
+                AxisCurve {
+                    axis: 4,
+                    curve: ry.clone(),
+                },
+            ],
+        };
+        data.rates = vec![
+            700.0,
+            1100.0,
+            tz.design_slope,
+            2.0e6,
+            ry.design_slope * 2.0,
+            9.0e5,
+            150.0,
+        ];
+        data.preloads = vec![10.0, -20.0, 5.0, 3000.0, -1500.0, 200.0, 0.0];
+        let pl = super::super::placed::Placed::<f64>::new(&origins, &poses, &[0.0; 12]);
+        let (p0, ax) = b.frame::<f64>(&data);
+        let (_, u, th) = b.deflection(&pl, &data, &p0, &ax);
+        assert!(
+            u[2].abs() > 3.0 && th[1].abs() > 0.006,
+            "past the first kinks: {u:?} {th:?}"
+        );
+        check_compliant(
+            &super::super::Part::Bushing(b.clone()),
+            &origins,
+            &poses,
+            &data,
+        );
+        // The generalised force on the curved axes: (k/k̄)·g(x) + f, plus
+        // the coupling on z.
+        let g = b.generalised(&data, &u, &th);
+        assert!((g[2] - (tz.force_of(u[2]) + 5.0 + 150.0 * u[0])).abs() < 1e-9 * g[2].abs());
+        assert!((g[4] - (2.0 * ry.force_of(th[1]) - 1500.0)).abs() < 1e-9 * g[4].abs());
+        b.curves.clear();
+        let lin = b.generalised(&data, &u, &th);
+        assert!(
+            (lin[2] - g[2]).abs() > 0.05 * g[2].abs(),
+            "the curve matters here"
+        );
     }
 }

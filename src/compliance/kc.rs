@@ -101,6 +101,24 @@ impl Compliant {
         }
     }
 
+    /// Every bushing's name, deflection from design and the generalised
+    /// force it carries at `eq` ([`super::Bushing::carried`]: mm, rad; N,
+    /// N·mm in its frame).
+    pub fn bushing_states(&self, eq: &Equilibrium) -> Vec<(String, [f64; 6], [f64; 6])> {
+        let dq = vec![0.0; 6 * self.bodies.len()];
+        let pl = Placed::<f64>::new(&self.origins, &eq.poses, &dq);
+        self.parts
+            .iter()
+            .filter_map(|p| match p {
+                super::Part::Bushing(b) => {
+                    let (x, f) = b.carried(&pl, &self.values);
+                    Some((b.name.clone(), x, f))
+                }
+                _ => None,
+            })
+            .collect()
+    }
+
     /// The load the rig starts from: the corner load at the patch with the
     /// wheel free; none with the patch held (its pad carries it).
     pub fn base_load(&self, rig: Rig) -> Load {

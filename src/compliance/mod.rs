@@ -25,6 +25,7 @@ pub mod ball;
 pub mod bar;
 pub mod bushing;
 pub mod coil;
+pub mod curve;
 pub mod data;
 pub mod derivative;
 pub mod equilibrium;
@@ -54,7 +55,7 @@ pub use hinge::Hinge;
 pub use load::Load;
 pub use model::{
     coupling_name, BushingAt, BushingFrame, BushingSpec, ComplianceSpec, Compliant, CouplingSpec,
-    LinkRate, StopSpec, BUSHING_AXES,
+    CurveSpec, LinkRate, StopSpec, BUSHING_AXES,
 };
 pub use part::Part;
 pub use rod::Rod;

@@ -20,8 +20,9 @@
 //! the only one when the structure is statically determinate (the
 //! HMMWV's: 18 equations, 1 spring + 10 bushing axes + 7 joint rows).
 
-use super::bushing::{Axes, Coupled};
+use super::bushing::{Axes, AxisCurve, Coupled};
 use super::coil::CoilKind;
+use super::curve::Curve;
 use super::data::Values;
 use super::error::ComplianceError;
 use super::load::{Load, LoadPoints};
@@ -65,6 +66,18 @@ pub struct BushingSpec {
     pub rotational: [f64; 3],
     /// Off-diagonal entries of its 6×6 stiffness (empty: diagonal).
     pub coupling: Vec<CouplingSpec>,
+    /// Axes on a force–deflection curve ([`super::curve`]; empty: linear).
+    pub curves: Vec<CurveSpec>,
+}
+
+/// Axis `axis` (0–5 of x, y, z, rx, ry, rz) of a bushing on a
+/// piecewise-linear curve: (deflection, force change from design) points
+/// in mm, N (translations) or rad, N·mm (rotations). Its force is
+/// (k/k̄)·g(x) + f, k the axis's rate, k̄ the curve's slope at design.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct CurveSpec {
+    pub axis: usize,
+    pub points: Vec<[f64; 2]>,
 }
 
 /// One off-diagonal entry K_ab = K_ba of a bushing's 6×6 stiffness, axes
@@ -948,6 +961,28 @@ fn bushing_of(
         .copied()
         .collect();
     check_coupling(&name, &diagonal, &s.coupling)?;
+    let mut curves: Vec<AxisCurve> = Vec::with_capacity(s.curves.len());
+    for c in &s.curves {
+        let axis = BUSHING_AXES.get(c.axis).copied().unwrap_or("?");
+        let bad = |why: String| {
+            ComplianceError::Input(format!("{name}: the curve of axis {axis}: {why}"))
+        };
+        if c.axis >= 6 || curves.iter().any(|o| o.axis == c.axis) {
+            return Err(bad(
+                "expected one curve per axis of x, y, z, rx, ry, rz".into()
+            ));
+        }
+        if diagonal[c.axis] == 0.0 {
+            return Err(bad(
+                "that axis is free (rate 0); give it the curve's slope at design as its rate"
+                    .into(),
+            ));
+        }
+        curves.push(AxisCurve {
+            axis: c.axis,
+            curve: Curve::new(c.points.clone()).map_err(bad)?,
+        });
+    }
     let rates = values.rates.len();
     values.rates.extend(&diagonal);
     values.preloads.extend([0.0; 6]);
@@ -970,6 +1005,7 @@ fn bushing_of(
         axes,
         rates,
         coupling,
+        curves,
     })
 }
 

@@ -22,6 +22,10 @@
 //! rotational = [1745.33, 1745.33, 0.0]         # N·m/deg about x, y, z (0: free)
 //! coupling = [{ axes = ["x", "ry"], rate = 120.0 }]  # optional off-diagonal K entries:
 //! #   N/mm (two translations), N·m/deg (two rotations), N/deg (one of each)
+//! [bushings.curves]               # optional: an axis on a piecewise-linear curve
+//! z = [[-6.0, -30000.0], [-2.0, -8000.0], [1.5, 6000.0], [5.0, 24000.0]]
+//! #   [deflection, force change from design]: mm, N (x, y, z); deg, N·m (rx, ry, rz);
+//! #   through (0, 0) inside a segment; the axis's rate = the curve's slope there
 //! [[stops]]                       # optional: on the spring's axis
 //! kind = "bump"                   # or "rebound"
 //! gap = 40.0                      # mm of spring travel from design before it engages
@@ -39,7 +43,7 @@ use super::study_file::geometry_path;
 use super::text::{check_name, parse_toml, read_text};
 use super::ConfigError;
 use crate::compliance::{
-    BushingAt, BushingFrame, BushingSpec, CouplingSpec, StopSpec, BUSHING_AXES,
+    BushingAt, BushingFrame, BushingSpec, CouplingSpec, CurveSpec, StopSpec, BUSHING_AXES,
 };
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -164,6 +168,10 @@ pub struct RawBushing {
     pub rotational: Vec<f64>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub coupling: Vec<RawCoupling>,
+    /// Axis name (`x` … `rz`) → [deflection, force] points: mm, N on a
+    /// translation; deg, N·m on a rotation.
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub curves: std::collections::BTreeMap<String, Vec<Vec<f64>>>,
 }
 
 /// An off-diagonal entry of a bushing's stiffness, in the file's units:
@@ -183,6 +191,16 @@ pub fn coupling_scale(axes: [usize; 2]) -> f64 {
         (false, false) => 1.0,
         (true, true) => NM_PER_DEG,
         _ => N_PER_DEG,
+    }
+}
+
+/// Internal units (mm, N; rad, N·mm) per file unit (mm, N; deg, N·m) of
+/// a curve's deflection and force on axis `axis` (0–5).
+pub fn curve_scale(axis: usize) -> (f64, f64) {
+    if axis < 3 {
+        (1.0, 1.0)
+    } else {
+        (std::f64::consts::PI / 180.0, 1e3)
     }
 }
 
@@ -492,6 +510,57 @@ fn bushing_of(path: &Path, i: usize, b: &RawBushing) -> Result<BushingSpec, Conf
             rate: c.rate * scale,
         });
     }
+    let mut curves = Vec::with_capacity(b.curves.len());
+    for (name, points) in &b.curves {
+        let ck = key(&format!("curves.{name}"));
+        let Some(axis) = BUSHING_AXES.iter().position(|n| n == name) else {
+            return Err(ConfigError::invalid(
+                path,
+                ck,
+                name,
+                "expected a curve per axis named x, y, z (mm, N) or rx, ry, rz (deg, N·m)",
+            ));
+        };
+        // File units → internal (mm, N; rad, N·mm).
+        let (dx, df) = curve_scale(axis);
+        let mut pts = Vec::with_capacity(points.len());
+        for p in points {
+            if p.len() != 2 {
+                return Err(ConfigError::invalid(
+                    path,
+                    &ck,
+                    format!("{p:?}"),
+                    "expected [deflection, force] pairs",
+                ));
+            }
+            pts.push([p[0] * dx, p[1] * df]);
+        }
+        let slope = crate::compliance::curve::check(&pts)
+            .map_err(|why| ConfigError::invalid(path, &ck, format!("{points:?}"), &why))?;
+        // The axis's rate is the curve's slope at design (so a rate named
+        // in kc_sensitivity.csv, a band or a factor scales the curve).
+        let (rate, unit, per) = if axis < 3 {
+            (t[axis], "N/mm", 1.0)
+        } else {
+            (r[axis - 3], "N·m/deg", NM_PER_DEG)
+        };
+        let want = slope / per;
+        if (rate - want).abs() > 1e-6 * want {
+            let (list, i) = if axis < 3 {
+                ("translational", axis)
+            } else {
+                ("rotational", axis - 3)
+            };
+            return Err(ConfigError::invalid(
+                path,
+                key(&format!("{list}[{i}]")),
+                rate,
+                &format!("axis {name} has a curve: its rate must be the curve's slope at design, {want} {unit} (or scale the curve)"),
+            ));
+        }
+        curves.push(CurveSpec { axis, points: pts });
+    }
+    curves.sort_by_key(|c| c.axis);
     Ok(BushingSpec {
         arm: b.arm.clone(),
         at: if b.at == "midpoint" {
@@ -503,5 +572,6 @@ fn bushing_of(path: &Path, i: usize, b: &RawBushing) -> Result<BushingSpec, Conf
         translational: t,
         rotational: [r[0] * NM_PER_DEG, r[1] * NM_PER_DEG, r[2] * NM_PER_DEG],
         coupling,
+        curves,
     })
 }

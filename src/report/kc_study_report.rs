@@ -8,7 +8,9 @@
 use super::error::{json, ReportError};
 use super::format::{check_numbers, csv};
 use crate::analysis::kc_study::{file_rates, ConstraintChange, KcStudyOutcome, KcStudyResult};
-use crate::compliance::{BushingAt, BushingFrame, ComplianceSpec, BUSHING_AXES};
+use crate::compliance::{
+    BushingAt, BushingFrame, BushingSpec, ComplianceSpec, CurveSpec, BUSHING_AXES,
+};
 use crate::config::write::{geometry_to_raw, toml_text};
 use crate::config::{coupling_scale, RawBushing, RawCoupling, RawKcFile, RawLinkRate};
 use crate::geometry::Geometry;
@@ -242,6 +244,7 @@ fn kc_file(like: &RawKcFile, name: String, geometry: &str, spec: &ComplianceSpec
                         rate: c.rate / coupling_scale(c.axes),
                     })
                     .collect(),
+                curves: b.curves.iter().map(|c| file_curve(b, c)).collect(),
             }
         })
         .collect();
@@ -254,6 +257,25 @@ fn kc_file(like: &RawKcFile, name: String, geometry: &str, spec: &ComplianceSpec
         })
         .collect();
     raw
+}
+
+/// A bushing axis's curve in the K&C file's units (mm, N; deg, N·m), its
+/// forces scaled to the axis's rate now (so the file's check, rate = the
+/// curve's slope at design, holds for the written file).
+fn file_curve(b: &BushingSpec, c: &CurveSpec) -> (String, Vec<Vec<f64>>) {
+    let rate = if c.axis < 3 {
+        b.translational[c.axis]
+    } else {
+        b.rotational[c.axis - 3]
+    };
+    let slope = crate::compliance::curve::check(&c.points).unwrap_or(rate);
+    let (dx, df) = crate::config::curve_scale(c.axis);
+    let points = c
+        .points
+        .iter()
+        .map(|p| vec![p[0] / dx, p[1] * rate / slope / df])
+        .collect();
+    (BUSHING_AXES[c.axis].to_string(), points)
 }
 
 impl KcStudyResult {
