@@ -415,3 +415,82 @@ fn bad_k_and_c_studies_are_refused_naming_the_key() {
         );
     }
 }
+
+/// A curved bushing axis as a study variable: its factor scales the whole
+/// curve, and `optimum_kc.toml` writes the curve scaled with the rate (so
+/// the file's check, rate = the curve's slope at design, holds) — `hpopt
+/// kc` on it reproduces the optimum's value to 1e-9.
+#[test]
+fn a_curved_axis_rate_is_a_study_variable_written_with_its_curve() {
+    let dir = tempfile::tempdir().unwrap();
+    let abs = |name: &str| config_path(name).display().to_string();
+    // Chrono's 1e5 N·m/rad about y, on a curve 3× stiffer past ±0.5°.
+    let k = 1e5 * std::f64::consts::PI / 180.0;
+    let curve = format!(
+        "ry = [[-5.0, {}], [-0.5, {}], [0.5, {}], [5.0, {}]]",
+        -0.5 * k - 13.5 * k,
+        -0.5 * k,
+        0.5 * k,
+        0.5 * k + 13.5 * k
+    );
+    let kc_text = std::fs::read_to_string(config_path("hmmwv_kc.toml"))
+        .unwrap()
+        .replace(
+            "geometry = \"hmmwv_front.toml\"",
+            &format!("geometry = {:?}", abs("hmmwv_front.toml")),
+        )
+        .replace(
+            "bushings_from = \"import/",
+            &format!("bushings_from = \"{}/", abs("import")),
+        )
+        + &format!(
+            "\n[[bushings]]\narm = \"lower arm\"\ntranslational = [70000.0, 70000.0, 70000.0]\nrotational = [{k}, {k}, 0.0]\n[bushings.curves]\n{curve}\n"
+        );
+    let kc = dir.path().join("kc.toml");
+    std::fs::write(&kc, kc_text).unwrap();
+    let p = dir.path().join("study.toml");
+    std::fs::write(
+        &p,
+        format!(
+            "kc = {:?}\nname = \"t\"\n[objective]\ncompliance = \"lateral_toe\"\nrig = \"patch_held\"\nsense = \"max\"\n[[rates]]\nname = \"lower arm bushing.rotational_y\"\nfactor = [0.5, 2.0]\n",
+            kc.display().to_string()
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let o = hpopt(
+        &repo(),
+        &["run", p.to_str().unwrap(), "--out", out.to_str().unwrap()],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = read_json(&out.join("summary.json"));
+    let factor = s["variables"][0]["optimum"].as_f64().unwrap();
+    assert!((factor - 1.0).abs() > 1e-3, "the factor moved: {factor}");
+    let written = std::fs::read_to_string(out.join("optimum_kc.toml")).unwrap();
+    let t: toml::Value = toml::from_str(&written).unwrap();
+    let lower = t["bushings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|b| b["arm"].as_str() == Some("lower arm"))
+        .unwrap()
+        .clone();
+    let rate = lower["rotational"][1].as_float().unwrap();
+    assert!(
+        (rate - k * factor).abs() <= 1e-9 * rate,
+        "{rate} vs {}",
+        k * factor
+    );
+    let ry = lower["curves"]["ry"].as_array().unwrap();
+    let last = ry[3].as_array().unwrap();
+    assert_eq!(last[0].as_float(), Some(5.0));
+    let want = (0.5 * k + 13.5 * k) * factor;
+    assert!(
+        (last[1].as_float().unwrap() - want).abs() <= 1e-9 * want,
+        "{ry:?}"
+    );
+    let kc_run = kc_of_optimum(dir.path(), &out);
+    let toe = kc_run["compliances"][1]["lateral_toe"].as_f64().unwrap();
+    let opt = s["objective"]["optimum"].as_f64().unwrap();
+    assert!((toe - opt).abs() <= 1e-9 * opt.abs(), "{toe} vs {opt}");
+}

@@ -555,7 +555,7 @@ fn bushing_of(path: &Path, i: usize, b: &RawBushing) -> Result<BushingSpec, Conf
                 path,
                 key(&format!("{list}[{i}]")),
                 rate,
-                &format!("axis {name} has a curve: its rate must be the curve's slope at design, {want} {unit} (or scale the curve)"),
+                format!("axis {name} has a curve: its rate must be the curve's slope at design, {want} {unit} (or scale the curve)"),
             ));
         }
         curves.push(CurveSpec { axis, points: pts });
