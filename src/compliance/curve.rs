@@ -24,19 +24,33 @@ pub struct Curve {
     pub design_slope: f64,
 }
 
+/// The largest deflection or force accepted (internal units): beyond it a
+/// product of two would leave f64's range.
+pub const LIMIT: f64 = 1e12;
+
 /// Why a curve is refused (the caller names the bushing and axis).
 pub fn check(points: &[[f64; 2]]) -> Result<f64, String> {
     if points.len() < 2 {
         return Err("expected at least two [deflection, force] points".into());
     }
-    if points.iter().flatten().any(|v| !v.is_finite()) {
-        return Err("expected finite numbers".into());
+    if points
+        .iter()
+        .flatten()
+        .any(|v| !(v.is_finite() && v.abs() <= LIMIT))
+    {
+        return Err(format!("expected finite numbers of magnitude ≤ {LIMIT:e}"));
     }
     if points.windows(2).any(|w| w[1][0] <= w[0][0]) {
         return Err("expected the deflections strictly increasing".into());
     }
     if points.windows(2).any(|w| w[1][1] < w[0][1]) {
         return Err("the force falls between two points (a bushing's force must not decrease as it deflects: the equilibrium would not be unique)".into());
+    }
+    if points
+        .windows(2)
+        .any(|w| !((w[1][1] - w[0][1]) / (w[1][0] - w[0][0])).is_finite())
+    {
+        return Err("two points too close for a finite slope between them".into());
     }
     let (first, last) = (points[0][0], points[points.len() - 1][0]);
     if !(first < 0.0 && 0.0 < last) {
@@ -190,5 +204,7 @@ mod tests {
         assert!(e(vec![[-1.0, -1.0], [-2.0, 1.0]]).contains("increasing"));
         assert!(e(vec![[-1.0, 0.0], [1.0, 0.0], [2.0, 5.0]]).contains("slope at the design is 0"));
         assert!(e(vec![[-1.0, f64::NAN], [1.0, 0.0]]).contains("finite"));
+        assert!(e(vec![[-1.0, -1e308], [1.0, 1e308]]).contains("magnitude"));
+        assert!(e(vec![[-1e-300, -1e10], [1e-300, 1e10]]).contains("finite slope"));
     }
 }
