@@ -8,16 +8,13 @@ use hpopt::compliance::{
     BushingAt, BushingFrame, BushingSpec, ComplianceError, ComplianceSpec, Compliant, Load, Rig,
     Setup,
 };
-use hpopt::config::load_geometry;
 use hpopt::kinematics::{NewtonSettings, SweepSpec, SweepWorkspace};
 use hpopt::metrics::evaluate::sweep_metrics;
 use hpopt::metrics::Metric;
 use nalgebra::Vector3;
-use std::path::Path;
 
 fn geometry() -> hpopt::geometry::Geometry {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/hmmwv_front.toml");
-    load_geometry(&p).unwrap().geometry
+    common::hmmwv_front()
 }
 
 /// Chrono's HMMWV bushing data (7e7 N/m, 1e5 N·m/rad, the hinge's own

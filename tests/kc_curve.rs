@@ -20,13 +20,10 @@ use hpopt::compliance::{
     BushingAt, BushingFrame, BushingSpec, ComplianceSpec, Compliant, CurveSpec, Load, Parameter,
     Rig, Setup,
 };
-use hpopt::config::load_geometry;
 use nalgebra::Vector3;
-use std::path::Path;
 
 fn geometry() -> hpopt::geometry::Geometry {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/hmmwv_front.toml");
-    load_geometry(&p).unwrap().geometry
+    common::hmmwv_front()
 }
 
 /// N/mm; N·mm/rad (z free).

@@ -195,13 +195,10 @@ mod tests {
     use super::super::testing::{check_compliant, two_bodies};
     use super::*;
 
-    /// The wrench is −∂E/∂q (central differences of the energy), for an
-    /// anisotropic bushing with a preload on a rotated body; the frame is
-    /// a rotation.
-    #[test]
-    fn wrench_is_minus_the_energy_gradient() {
-        let (origins, poses, mut data) = two_bodies();
-        let b = Bushing {
+    /// The test bushing: body 1 at the midpoint of points 4, 5 in Chrono's
+    /// frame, its rates from index 0.
+    fn lower_arm_bushing(coupling: Vec<Coupled>, curves: Vec<AxisCurve>) -> Bushing {
+        Bushing {
             name: "lower arm bushing".into(),
             body: 1,
             at: [4, 5],
@@ -211,9 +208,18 @@ mod tests {
                 outer: 3,
             },
             rates: 0,
-            coupling: Vec::new(),
-            curves: Vec::new(),
-        };
+            coupling,
+            curves,
+        }
+    }
+
+    /// The wrench is −∂E/∂q (central differences of the energy), for an
+    /// anisotropic bushing with a preload on a rotated body; the frame is
+    /// a rotation.
+    #[test]
+    fn wrench_is_minus_the_energy_gradient() {
+        let (origins, poses, mut data) = two_bodies();
+        let b = lower_arm_bushing(Vec::new(), Vec::new());
         let (_, ax) = b.frame::<f64>(&data);
         let m = Matrix3::from_columns(&ax);
         assert!((m.transpose() * m - Matrix3::identity()).amax() < 1e-15);
@@ -229,17 +235,8 @@ mod tests {
     #[test]
     fn coupled_wrench_is_minus_the_energy_gradient() {
         let (origins, poses, mut data) = two_bodies();
-        let b = Bushing {
-            name: "lower arm bushing".into(),
-            body: 1,
-            at: [4, 5],
-            axes: Axes::Chrono {
-                front: 4,
-                back: 5,
-                outer: 3,
-            },
-            rates: 0,
-            coupling: vec![
+        let b = lower_arm_bushing(
+            vec![
                 Coupled {
                     axes: [0, 1],
                     rate: 6,
@@ -253,8 +250,8 @@ mod tests {
                     rate: 8,
                 },
             ],
-            curves: Vec::new(),
-        };
+            Vec::new(),
+        );
         data.rates = vec![
             700.0, 1100.0, 300.0, 2.0e6, 5.0e5, 9.0e5, -250.0, 4.0e3, 3.0e5,
         ];
@@ -300,21 +297,12 @@ mod tests {
             [0.3, 4.0e5],
         ])
         .unwrap();
-        let mut b = Bushing {
-            name: "lower arm bushing".into(),
-            body: 1,
-            at: [4, 5],
-            axes: Axes::Chrono {
-                front: 4,
-                back: 5,
-                outer: 3,
-            },
-            rates: 0,
-            coupling: vec![Coupled {
+        let mut b = lower_arm_bushing(
+            vec![Coupled {
                 axes: [0, 2],
                 rate: 6,
             }],
-            curves: vec![
+            vec![
                 AxisCurve {
                     axis: 2,
                     curve: tz.clone(),
@@ -324,7 +312,7 @@ mod tests {
                     curve: ry.clone(),
                 },
             ],
-        };
+        );
         data.rates = vec![
             700.0,
             1100.0,

@@ -379,3 +379,11 @@ pub fn check_rigid_bump_sweep(
     }
     kin
 }
+
+/// The shipped HMMWV front corner (`configs/hmmwv_front.toml`, Chrono's
+/// points), the corner of the K&C tests.
+pub fn hmmwv_front() -> hpopt::geometry::Geometry {
+    hpopt::config::load_geometry(&config_path("hmmwv_front.toml"))
+        .unwrap()
+        .geometry
+}
