@@ -363,7 +363,7 @@ pub fn kc(inputs: &KcInputs) -> Result<KcResult, AnalysisError> {
                         .map(|c| {
                             let name = crate::compliance::coupling_name(c.axes);
                             let (unit, scale) =
-                                crate::compliance::model::rate_unit(&format!(".{name}"));
+                                crate::compliance::model::rate_unit(&format!("{}.{name}", b.name));
                             CouplingRow {
                                 name,
                                 rate: m.values.rates[c.rate] / scale,
