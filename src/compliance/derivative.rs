@@ -18,11 +18,12 @@
 //! the inner lanes, p (with f0', λ') along η.
 
 use super::data::Seeded;
-use super::equilibrium::{linearise, residual, solve_block, Equilibrium, Rig, Setup, LANES};
+use super::equilibrium::{linearise, residual, Equilibrium, Rig, Setup, Tangent, Unknowns, LANES};
 use super::error::ComplianceError;
 use super::kc::{read, Compliances, Readouts};
 use super::load::Load;
 use super::placed::{BodyPose, Placed};
+use super::tangent::Lu;
 use super::Compliant;
 use crate::math::{Dir, Dual, Real};
 use nalgebra::{DMatrix, DVector};
@@ -160,26 +161,22 @@ impl Compliant {
 
     /// dλ/dp at the loaded design of `setup` (its reactions `eq.lambda`):
     /// the least-squares solution of Jᵀλ' = −∂r/∂p (with the preloads
-    /// moving at `f0d`).
+    /// moving at `f0d`), by `jt`, the SVD of Jᵀ there.
+    #[allow(clippy::too_many_arguments)]
     fn reaction_derivative(
         &self,
         setup: &Setup,
         eq: &Equilibrium,
         load: &Load,
+        jt: &nalgebra::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>,
         p: Parameter,
         f0d: &[f64],
     ) -> Result<Vec<f64>, ComplianceError> {
-        let nb = self.bodies.len();
-        let np = 6 * nb;
-        let n = self.unknowns(setup.rows());
         let t = self.wrench_rates(&self.seeded(p, f0d), setup, &eq.lambda, load);
-        let (_, a) = linearise(self, setup, &eq.poses, &eq.lambda, load);
-        let jt = DMatrix::from_fn(np, n - np, |i, j| a[(i, np + j)]);
         let b = -DVector::from_vec(t);
-        let sol =
-            jt.clone().svd(true, true).solve(&b, 1e-12).map_err(|e| {
-                ComplianceError::Singular(format!("the reactions' derivative: {e}"))
-            })?;
+        let sol = jt
+            .solve(&b, 1e-12)
+            .map_err(|e| ComplianceError::Singular(format!("the reactions' derivative: {e}")))?;
         Ok(sol.iter().copied().collect())
     }
 
@@ -198,16 +195,33 @@ impl Compliant {
         let sys = self.preload_system()?;
         let singular =
             || ComplianceError::Singular(format!("{} rig at its loaded design", rig.name()));
-        let mut value = self.derivatives(&setup, &load, &eq, units)?;
+        // The tangent at the loaded design, factored once for every unit
+        // load and parameter, and the SVD of its reaction block Jᵀ.
+        let np = 6 * self.bodies.len();
+        let n = self.unknowns(setup.rows());
+        let mut a = Tangent::zeros(n);
+        linearise(
+            self,
+            &setup,
+            &eq.poses,
+            &eq.lambda,
+            &load,
+            &mut Unknowns::zeros(),
+            &mut a,
+        );
+        let jt = DMatrix::from_fn(np, n - np, |i, j| a.get(i, np + j)).svd(true, true);
+        let lu = a.factor().ok_or_else(singular)?;
+        let mut value = self.derivatives_by(&setup, &load, &eq, &lu, units)?;
         let mut out = Vec::with_capacity(params.len());
         for &p in params {
             let f0d = self.preload_derivative_of(&sys, p)?;
-            let lamd = self.reaction_derivative(&setup, &eq, &load, p, &f0d)?;
+            let lamd = self.reaction_derivative(&setup, &eq, &load, &jt, p, &f0d)?;
             let args = (
                 self,
                 &setup,
                 &eq,
                 &load,
+                &lu,
                 p,
                 f0d.as_slice(),
                 lamd.as_slice(),
@@ -253,18 +267,18 @@ type Args<'a> = (
     &'a Setup,
     &'a Equilibrium,
     &'a Load,
+    &'a Lu<'a>,
     Parameter,
     &'a [f64],
     &'a [f64],
     &'a [Load],
 );
 
-/// The second-order evaluation (module docs); `None` when the tangent is
-/// singular.
+/// The second-order evaluation (module docs), with `lu` the factors of
+/// ∂r/∂x at the loaded design; `None` when a solution is not finite.
 fn second<const L: usize>(
-    (m, setup, eq, load, p, f0d, lamd, units): Args,
+    (m, setup, eq, load, lu, p, f0d, lamd, units): Args,
 ) -> Option<(Readouts, Readouts)> {
-    type T = nalgebra::SMatrix<f64, LANES, LANES>;
     let nb = m.bodies.len();
     let np = 6 * nb;
     let n = m.unknowns(setup.rows());
@@ -295,19 +309,15 @@ fn second<const L: usize>(
         out
     };
     let base = eval(load);
-    let mut a = T::identity();
-    let mut ad = T::zeros();
-    for i in 0..n {
+    // (∂r/∂x)' (its λ columns from the rows' own derivatives, as in
+    // [`linearise`]; the rows' λ block is 0).
+    let mut ad = Tangent::zeros(n);
+    for (i, ri) in base.iter().enumerate().take(n) {
         for j in 0..np {
-            a[(i, j)] = base[i].v.eps[j];
-            ad[(i, j)] = base[i].d.eps[j];
-        }
-    }
-    for i in np..n {
-        a[(i, i)] = 0.0;
-        for j in 0..np {
-            a[(j, i)] = base[i].v.eps[j];
-            ad[(j, i)] = base[i].d.eps[j];
+            ad.set(i, j, ri.d.eps[j]);
+            if i >= np {
+                ad.set(j, i, ri.d.eps[j]);
+            }
         }
     }
     let pl = Placed::new(&m.origins, poses, &dq[..np]);
@@ -319,16 +329,16 @@ fn second<const L: usize>(
         // load's own wrench (and its derivative along p).
         let mut w = super::placed::Wrenches::zero();
         u.add(&m.at, &data, &pl, &mut w);
-        let mut b = nalgebra::SVector::<f64, LANES>::zeros();
-        let mut bd = nalgebra::SVector::<f64, LANES>::zeros();
+        let mut b = Unknowns::zeros();
+        let mut bd = Unknowns::zeros();
         for i in 0..np {
             b[i] = -w.w[i / 6][i % 6].v.re;
             bd[i] = -w.w[i / 6][i % 6].d.re;
         }
         // ∂r/∂x·dx = −∂r/∂F = b.
-        let dx = solve_block(&a, &b, n)?;
-        let rhs = bd - ad * dx;
-        let dxd = solve_block(&a, &rhs, n)?;
+        let dx = lu.solve(&b)?;
+        let rhs = bd - ad.mul_vec(&dx);
+        let dxd = lu.solve(&rhs)?;
         let mut v = [0.0; 5];
         let mut vd = [0.0; 5];
         for (i, gi) in g.iter().enumerate() {

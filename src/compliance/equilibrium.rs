@@ -4,9 +4,10 @@
 //! Unknowns x = (δc_k, φ_k for every body; λ for every constraint row).
 //! Residual r(x) = (the wrench sums of every body: element forces, joint
 //! reactions (∂c/∂q)ᵀλ and loads; the constraint rows c). The tangent
-//! ∂r/∂x comes from one evaluation in dual numbers with a lane per unknown
-//! ([`LANES`] at most, the matrix padded with identity rows so nothing
-//! allocates). A Newton step solves ∂r/∂x·δx = −r, applies the increment
+//! ∂r/∂x comes from one evaluation in dual numbers with a lane per pose
+//! unknown (its λ columns from the rows' own derivatives), into an n × n
+//! [`Tangent`] ([`LANES`] unknowns at most, so nothing allocates). A Newton
+//! step solves ∂r/∂x·δx = −r by its LU factors, applies the increment
 //! (the rotation by the Cayley map, which agrees with exp to second order,
 //! so the convergence stays quadratic) and limits a step to 20 mm and
 //! 0.1 rad.
@@ -33,13 +34,11 @@ use super::error::ComplianceError;
 use super::load::Load;
 use super::placed::{BodyPose, On, Placed, Wrenches};
 use super::rotation::log;
+pub use super::tangent::{Tangent, Unknowns, LANES};
 use super::{Compliant, Height, Part};
 use crate::math::{Dual, Real};
 use crate::mechanism::pose::cayley;
-use nalgebra::{SMatrix, SVector, Vector3};
-
-/// The most unknowns (six per body and one per row).
-pub const LANES: usize = 56;
+use nalgebra::{DMatrix, DVector, Vector3};
 
 /// How the rig holds the wheel.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -173,9 +172,8 @@ pub(crate) fn residual<S: Real>(
     }
 }
 
-type Tangent = SMatrix<f64, LANES, LANES>;
-
-/// r and ∂r/∂x at (`poses`, `lam`), padded to [`LANES`] with identity.
+/// r and ∂r/∂x at (`poses`, `lam`) into `r` (its first n entries; the
+/// rest left as they are) and `a` (n × n, every entry written).
 ///
 /// Only the pose increments need dual lanes (six per body): the residual
 /// is linear in λ, and its λ columns are the reactions' directions
@@ -187,27 +185,35 @@ pub(crate) fn linearise(
     poses: &[BodyPose],
     lam: &[f64],
     load: &Load,
-) -> (SVector<f64, LANES>, Tangent) {
+    r: &mut Unknowns,
+    a: &mut Tangent,
+) {
+    let args = (m, setup, poses, lam, load, r, a);
     match m.bodies.len() {
-        1 => linearise_with::<6>(m, setup, poses, lam, load),
-        2 => linearise_with::<12>(m, setup, poses, lam, load),
-        3 => linearise_with::<18>(m, setup, poses, lam, load),
-        4 => linearise_with::<24>(m, setup, poses, lam, load),
-        5 => linearise_with::<30>(m, setup, poses, lam, load),
-        _ => linearise_with::<36>(m, setup, poses, lam, load),
+        1 => linearise_with::<6>(args),
+        2 => linearise_with::<12>(args),
+        3 => linearise_with::<18>(args),
+        4 => linearise_with::<24>(args),
+        5 => linearise_with::<30>(args),
+        _ => linearise_with::<36>(args),
     }
 }
 
-fn linearise_with<const L: usize>(
-    m: &Compliant,
-    setup: &Setup,
-    poses: &[BodyPose],
-    lam: &[f64],
-    load: &Load,
-) -> (SVector<f64, LANES>, Tangent) {
+type LinArgs<'a> = (
+    &'a Compliant,
+    &'a Setup,
+    &'a [BodyPose],
+    &'a [f64],
+    &'a Load,
+    &'a mut Unknowns,
+    &'a mut Tangent,
+);
+
+fn linearise_with<const L: usize>((m, setup, poses, lam, load, r, a): LinArgs) {
     let nb = m.bodies.len();
     let np = 6 * nb;
     let n = m.unknowns(setup.rows());
+    debug_assert_eq!(a.n(), n);
     let zero = Dual::<L>::new(0.0, [0.0; L]);
     let mut dq = [zero; 6 * super::placed::MAX_BODIES];
     for (k, d) in dq.iter_mut().enumerate().take(np) {
@@ -228,71 +234,24 @@ fn linearise_with<const L: usize>(
         load,
         &mut out[..n],
     );
-    let mut r = SVector::<f64, LANES>::zeros();
-    let mut a = Tangent::identity();
-    for i in 0..n {
-        r[i] = out[i].re;
+    for (i, ri) in out.iter().enumerate().take(n) {
+        r[i] = ri.re;
         for j in 0..np {
-            a[(i, j)] = out[i].eps[j];
+            a.set(i, j, ri.eps[j]);
         }
-    }
-    for i in np..n {
-        a[(i, i)] = 0.0;
-        for j in 0..np {
-            a[(j, i)] = out[i].eps[j];
-        }
-    }
-    (r, a)
-}
-
-/// Solves a·x = b for the leading n×n block (the rest of `b` kept):
-/// Gaussian elimination with partial pivoting over n rows only (n³/3
-/// operations, no allocation); `None` when a pivot is zero or not finite.
-pub(crate) fn solve_block(
-    a: &Tangent,
-    b: &SVector<f64, LANES>,
-    n: usize,
-) -> Option<SVector<f64, LANES>> {
-    let mut m = *a;
-    let mut x = *b;
-    for k in 0..n {
-        let (mut p, mut best) = (k, m[(k, k)].abs());
-        for i in k + 1..n {
-            let v = m[(i, k)].abs();
-            if v > best {
-                (p, best) = (i, v);
+        if i >= np {
+            for j in 0..np {
+                a.set(j, i, ri.eps[j]);
             }
-        }
-        if best == 0.0 || !best.is_finite() {
-            return None;
-        }
-        if p != k {
-            m.swap_rows(k, p);
-            x.swap_rows(k, p);
-        }
-        let piv = m[(k, k)];
-        for i in k + 1..n {
-            let f = m[(i, k)] / piv;
-            if f != 0.0 {
-                for j in k + 1..n {
-                    m[(i, j)] -= f * m[(k, j)];
-                }
-                x[i] -= f * x[k];
+            for j in np..n {
+                a.set(i, j, 0.0);
             }
         }
     }
-    for k in (0..n).rev() {
-        let mut v = x[k];
-        for j in k + 1..n {
-            v -= m[(k, j)] * x[j];
-        }
-        x[k] = v / m[(k, k)];
-    }
-    x.iter().all(|v| v.is_finite()).then_some(x)
 }
 
 /// Largest force (N), moment (N·mm) and row residuals.
-fn norms(nb: usize, n: usize, r: &SVector<f64, LANES>) -> (f64, f64, f64) {
+fn norms(nb: usize, n: usize, r: &Unknowns) -> (f64, f64, f64) {
     let (mut f, mut mo, mut c) = (0.0f64, 0.0f64, 0.0f64);
     for i in 0..n {
         let v = r[i].abs();
@@ -320,9 +279,12 @@ impl Compliant {
         // (least squares, exact at the preloaded design).
         let nb = self.bodies.len();
         let n = self.unknowns(setup.rows());
-        let (r, a) = linearise(self, setup, &poses, &lambda, load);
-        let j = a.view((0, 6 * nb), (6 * nb, n - 6 * nb)).clone_owned();
-        let b = -r.rows(0, 6 * nb).clone_owned();
+        let mut r = Unknowns::zeros();
+        let mut a = Tangent::zeros(n);
+        linearise(self, setup, &poses, &lambda, load, &mut r, &mut a);
+        let np = 6 * nb;
+        let j = DMatrix::from_fn(np, n - np, |i, k| a.get(i, np + k));
+        let b = -DVector::from_iterator(np, r.iter().take(np).copied());
         if let Ok(sol) = j.svd(true, true).solve(&b, 1e-12) {
             for (k, v) in sol.iter().enumerate() {
                 lambda[k] = *v;
@@ -347,8 +309,10 @@ impl Compliant {
         let n = self.unknowns(setup.rows());
         let mut eq = from.clone();
         let mut last = f64::INFINITY;
+        let mut r = Unknowns::zeros();
+        let mut a = Tangent::zeros(n);
         for it in 0..50 {
-            let (r, a) = linearise(self, setup, &eq.poses, &eq.lambda, load);
+            linearise(self, setup, &eq.poses, &eq.lambda, load, &mut r, &mut a);
             let (f, mo, c) = norms(nb, n, &r);
             if !(f.is_finite() && mo.is_finite() && c.is_finite()) {
                 break;
@@ -358,7 +322,7 @@ impl Compliant {
                 eq.iterations = it;
                 return Ok(eq);
             }
-            let Some(dx) = solve_block(&a, &-r, n) else {
+            let Some(dx) = a.factor().and_then(|lu| lu.solve(&-r)) else {
                 return Err(ComplianceError::Singular(self.describe(setup, load, &eq)));
             };
             let (mut tmax, mut rmax) = (0.0f64, 0.0f64);

@@ -24,14 +24,15 @@
 //!   the tyre's vertical rate, k_w·k_t/(k_w + k_t).
 
 use super::data::Data;
-use super::equilibrium::{linearise, residual, solve_block, Equilibrium, Rig, Setup, LANES};
+use super::equilibrium::{linearise, residual, Equilibrium, Rig, Setup, Tangent, Unknowns, LANES};
 use super::error::ComplianceError;
 use super::load::Load;
 use super::placed::{On, Placed};
+use super::tangent::Lu;
 use super::Compliant;
 use crate::math::{Dual, Real};
 use crate::metrics::wheel;
-use nalgebra::{SVector, Vector3};
+use nalgebra::Vector3;
 
 /// A compliance below this, mm/N, is rounding: the motion is held by rigid
 /// joints (a rate above 1e13 N/mm; the stiffest bushing hpopt accepts in
@@ -138,9 +139,33 @@ impl Compliant {
         eq: &Equilibrium,
         units: &[Load],
     ) -> Result<Readouts, ComplianceError> {
+        let n = self.unknowns(setup.rows());
+        let mut a = Tangent::zeros(n);
+        linearise(
+            self,
+            setup,
+            &eq.poses,
+            &eq.lambda,
+            load,
+            &mut Unknowns::zeros(),
+            &mut a,
+        );
+        let lu = a.factor().ok_or_else(|| singular(setup))?;
+        self.derivatives_by(setup, load, eq, &lu, units)
+    }
+
+    /// As [`Compliant::derivatives`], with `lu` the factors of the tangent
+    /// at `eq`.
+    pub(crate) fn derivatives_by(
+        &self,
+        setup: &Setup,
+        load: &Load,
+        eq: &Equilibrium,
+        lu: &Lu,
+        units: &[Load],
+    ) -> Result<Readouts, ComplianceError> {
         let nb = self.bodies.len();
         let n = self.unknowns(setup.rows());
-        let (_, a) = linearise(self, setup, &eq.poses, &eq.lambda, load);
         // Readout gradient along the knuckle's six increments.
         let mut dq = vec![Dual::<6>::new(0.0, [0.0; 6]); 6 * nb];
         for (k, d) in dq.iter_mut().enumerate().take(6) {
@@ -152,10 +177,7 @@ impl Compliant {
         let mut out = Vec::with_capacity(units.len());
         for u in units {
             let r = self.residual_of(setup, eq, &load.plus(u), n);
-            let b: SVector<f64, LANES> = base - r;
-            let dx = solve_block(&a, &b, n).ok_or_else(|| {
-                ComplianceError::Singular(format!("{} rig at its loaded design", setup.rig.name()))
-            })?;
+            let dx = lu.solve(&(base - r)).ok_or_else(|| singular(setup))?;
             let mut d = [0.0; 5];
             for (i, gi) in g.iter().enumerate() {
                 d[i] = (0..6).map(|k| gi.eps[k] * dx[k]).sum();
@@ -165,13 +187,7 @@ impl Compliant {
         Ok(out)
     }
 
-    fn residual_of(
-        &self,
-        setup: &Setup,
-        eq: &Equilibrium,
-        load: &Load,
-        n: usize,
-    ) -> SVector<f64, LANES> {
+    fn residual_of(&self, setup: &Setup, eq: &Equilibrium, load: &Load, n: usize) -> Unknowns {
         let mut out = [0.0; LANES];
         let dq = vec![0.0; 6 * self.bodies.len()];
         residual(
@@ -184,7 +200,7 @@ impl Compliant {
             load,
             &mut out[..n],
         );
-        SVector::from(out)
+        Unknowns::from(out)
     }
 
     /// The unit loads of the outputs: a patch force along +y, a couple
@@ -523,4 +539,9 @@ impl Output {
             Output::RollRateWithTyres => c.roll_rate_with_tyres,
         }
     }
+}
+
+/// The tangent at a loaded design is singular (or a solution not finite).
+fn singular(setup: &Setup) -> ComplianceError {
+    ComplianceError::Singular(format!("{} rig at its loaded design", setup.rig.name()))
 }

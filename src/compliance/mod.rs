@@ -41,6 +41,7 @@ pub mod rod;
 pub mod rotation;
 pub mod stop;
 pub mod strut;
+pub mod tangent;
 #[cfg(test)]
 mod testing;
 
