@@ -61,6 +61,11 @@ pub struct KcTest {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BushingRow {
     pub name: String,
+    /// The two bodies it joins when neither is the chassis: [body, the
+    /// parent its frame is fixed to] (an arm's outer joint: the knuckle on
+    /// the arm).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub joins: Option<[String; 2]>,
     pub point_mm: [f64; 3],
     /// Its x, y, z axes in the geometry's frame.
     pub axes: [[f64; 3]; 3],
@@ -350,6 +355,9 @@ pub fn kc(inputs: &KcInputs) -> Result<KcResult, AnalysisError> {
                 let f = |i: usize| m.values.preloads[b.rates + i];
                 Some(BushingRow {
                     name: b.name.clone(),
+                    joins: b
+                        .parent
+                        .map(|j| [m.bodies[b.body].name.clone(), m.bodies[j].name.clone()]),
                     point_mm: centre.into(),
                     axes: axes.map(|a| a.into()),
                     translational_n_per_mm: [v(0), v(1), v(2)],

@@ -27,11 +27,24 @@
 //! and the generalised force K·x + f replaces (K_t u + f_t, K_r θ_b +
 //! f_r) in the wrench. Each entry is one more stiffness of the design data
 //! (no preload: the design's x = 0, so coupling adds nothing there).
+//!
+//! Between two bodies (an arm's outer joint: `parent` the arm, `body` the
+//! knuckle), the frame B is fixed to the parent j (R_j·B now) and the
+//! deflection is the body's relative to it: u = Bᵀ·R_jᵀ·(P_a − P_j), the
+//! bushing's centre as the body and as the parent carry it, and θ_b =
+//! Bᵀ·θ_rel, θ_rel the rotation vector of R_jᵀ·R_a (the body's rotation
+//! relative to the parent's, in the parent's design axes). With the
+//! generalised force g = K·x + f as above, −∂E/∂q is the force
+//! F = −R_j·B·g_t on the body at P_a and −F on the parent at the same
+//! point, and the couples M = −R_j·J_l⁻ᵀ(θ_rel)·B·g_r on the body and −M on
+//! the parent (the variation of R_jᵀ·R_a is \[R_jᵀ(φ_a − φ_j)\]×·R_jᵀR_a).
+//! The energy depends on the two bodies' relative pose only: it is
+//! unchanged when both move together. The chassis law is the case R_j = I.
 
 use super::curve::Curve;
 use super::data::Data;
 use super::placed::{On, Placed, Wrenches};
-use super::rotation::inv_left_jacobian_t_times;
+use super::rotation::{f_mat_vec, inv_left_jacobian, inv_left_jacobian_t_times, log};
 use crate::math::{cross, dot, normalize, Real};
 use nalgebra::{Matrix3, Vector3};
 
@@ -53,6 +66,9 @@ pub enum Axes {
 pub struct Bushing {
     pub name: String,
     pub body: usize,
+    /// The body its frame is fixed to: `None` the chassis, or a model body
+    /// (the bushing then joins `body` to it; module docs).
+    pub parent: Option<usize>,
     /// Its centre: the midpoint of these two points (the same twice for a
     /// bushing at a point).
     pub at: [usize; 2],
@@ -95,41 +111,74 @@ impl Bushing {
         (centre, axes)
     }
 
-    /// (P, u, θ_b): the point now and the deflection in the bushing's frame.
+    /// (P, u, θ_b): the point now (as the body carries it) and the
+    /// deflection in the bushing's frame; with a parent, also the parent's
+    /// rotation R_j and the relative rotation vector θ_rel.
     fn deflection<S: Real>(
         &self,
         pl: &Placed<S>,
         d: &impl Data<S>,
         p0: &Vector3<S>,
         b: &[Vector3<S>; 3],
-    ) -> (Vector3<S>, Vector3<S>, Vector3<S>) {
+    ) -> Deflection<S> {
         // Placing is affine: the midpoint placed is the placed midpoint.
-        let on = On::Body(self.body);
-        let p = (d.placed(pl, on, self.at[0]) + d.placed(pl, on, self.at[1])) * S::cst(0.5);
-        let du = p - p0;
-        let th = pl.bodies[self.body].theta;
-        let u = Vector3::new(dot(&b[0], &du), dot(&b[1], &du), dot(&b[2], &du));
-        let t = Vector3::new(dot(&b[0], &th), dot(&b[1], &th), dot(&b[2], &th));
-        (p, u, t)
+        let mid =
+            |on: On| (d.placed(pl, on, self.at[0]) + d.placed(pl, on, self.at[1])) * S::cst(0.5);
+        let p = mid(On::Body(self.body));
+        let in_frame = |v: &Vector3<S>| Vector3::new(dot(&b[0], v), dot(&b[1], v), dot(&b[2], v));
+        match self.parent {
+            None => {
+                let th = pl.bodies[self.body].theta;
+                Deflection {
+                    p,
+                    u: in_frame(&(p - p0)),
+                    th: in_frame(&th),
+                    parent: None,
+                }
+            }
+            Some(j) => {
+                let rj = pl.bodies[j].rot;
+                let du = rj.transpose() * (p - mid(On::Body(j)));
+                let rel = relative_rotation(&rj, &pl.bodies[self.body].rot);
+                Deflection {
+                    p,
+                    u: in_frame(&du),
+                    th: in_frame(&rel),
+                    parent: Some((j, rj, rel)),
+                }
+            }
+        }
     }
 
     pub fn add<S: Real>(&self, pl: &Placed<S>, d: &impl Data<S>, w: &mut Wrenches<S>) {
         let (p0, b) = self.frame(d);
-        let (p, u, th) = self.deflection(pl, d, &p0, &b);
-        let g = self.generalised(d, &u, &th);
+        let x = self.deflection(pl, d, &p0, &b);
+        let g = self.generalised(d, &x.u, &x.th);
         let ft = [g[0], g[1], g[2]];
         let fr = [g[3], g[4], g[5]];
         let along = |f: [S; 3]| b[0] * f[0] + b[1] * f[1] + b[2] * f[2];
         let on = On::Body(self.body);
-        w.force(pl, on, &p, &-along(ft));
-        let m = inv_left_jacobian_t_times(&pl.bodies[self.body].theta, &along(fr));
-        w.couple(on, &-m);
+        match x.parent {
+            None => {
+                w.force(pl, on, &x.p, &-along(ft));
+                let m = inv_left_jacobian_t_times(&pl.bodies[self.body].theta, &along(fr));
+                w.couple(on, &-m);
+            }
+            Some((j, rj, rel)) => {
+                let f = rj * along(ft);
+                w.force(pl, on, &x.p, &-f);
+                w.force(pl, On::Body(j), &x.p, &f);
+                let m = rj * inv_left_jacobian_t_times(&rel, &along(fr));
+                w.couple(on, &-m);
+                w.couple(On::Body(j), &m);
+            }
+        }
     }
 
     /// E, N·mm (for tests and reports).
     pub fn energy(&self, pl: &Placed<f64>, d: &impl Data<f64>) -> f64 {
         let (p0, b) = self.frame(d);
-        let (_, u, th) = self.deflection(pl, d, &p0, &b);
+        let Deflection { u, th, .. } = self.deflection(pl, d, &p0, &b);
         let k = self.rates;
         let x = [u[0], u[1], u[2], th[0], th[1], th[2]];
         let mut e = 0.0;
@@ -150,7 +199,7 @@ impl Bushing {
     /// force it carries there, K·x + f (N along x, y, z; N·mm about them).
     pub fn carried(&self, pl: &Placed<f64>, d: &impl Data<f64>) -> ([f64; 6], [f64; 6]) {
         let (p0, b) = self.frame(d);
-        let (_, u, th) = self.deflection(pl, d, &p0, &b);
+        let Deflection { u, th, .. } = self.deflection(pl, d, &p0, &b);
         let g = self.generalised(d, &u, &th);
         ([u[0], u[1], u[2], th[0], th[1], th[2]], g)
     }
@@ -175,6 +224,37 @@ impl Bushing {
     }
 }
 
+/// A bushing's state at an evaluation ([`Bushing::deflection`]).
+struct Deflection<S: Real> {
+    p: Vector3<S>,
+    u: Vector3<S>,
+    th: Vector3<S>,
+    /// The parent j, R_j and θ_rel.
+    parent: Option<(usize, nalgebra::Matrix3<S>, Vector3<S>)>,
+}
+
+/// The rotation vector of R_jᵀ·R_a, exact in its value and first order in
+/// the dual lanes: with R₀ its value, R_jᵀR_a = (I + \[ψ\]×)·R₀ to first
+/// order (ψ the skew part of R_jᵀR_a·R₀ᵀ), so θ = log R₀ + J_l⁻¹(log R₀)·ψ
+/// ([`super::rotation`]).
+fn relative_rotation<S: Real>(rj: &Matrix3<S>, ra: &Matrix3<S>) -> Vector3<S> {
+    let rel = rj.transpose() * ra;
+    let r0 = rel.map(|v| v.re());
+    let th0 = log(&r0);
+    let m = rel * r0.transpose().map(S::cst);
+    let half = S::cst(0.5);
+    let skew = |a: S, b: S| {
+        let v = (a - b) * half;
+        v - S::cst(v.re())
+    };
+    let psi = Vector3::new(
+        skew(m[(2, 1)], m[(1, 2)]),
+        skew(m[(0, 2)], m[(2, 0)]),
+        skew(m[(1, 0)], m[(0, 1)]),
+    );
+    th0.map(S::cst) + f_mat_vec(&inv_left_jacobian(&th0), &psi)
+}
+
 /// Chrono's frame of an arm's bushing (as the issue and Chrono's
 /// `ChDoubleWishbone` state it): z along the chassis axis front → back, y
 /// normal to the arm's plane (the plane of that axis and the outer joint,
@@ -194,6 +274,8 @@ pub fn chrono_frame<S: Real>(
 mod tests {
     use super::super::testing::{check_compliant, two_bodies};
     use super::*;
+    use crate::compliance::data::Values;
+    use crate::compliance::placed::BodyPose;
 
     /// The test bushing: body 1 at the midpoint of points 4, 5 in Chrono's
     /// frame, its rates from index 0.
@@ -201,6 +283,7 @@ mod tests {
         Bushing {
             name: "lower arm bushing".into(),
             body: 1,
+            parent: None,
             at: [4, 5],
             axes: Axes::Chrono {
                 front: 4,
@@ -261,7 +344,7 @@ mod tests {
         // The energy is the quadratic form of the full matrix.
         let pl = super::super::placed::Placed::<f64>::new(&origins, &poses, &[0.0; 12]);
         let (p0, ax) = b.frame::<f64>(&data);
-        let (_, u, th) = b.deflection(&pl, &data, &p0, &ax);
+        let Deflection { u, th, .. } = b.deflection(&pl, &data, &p0, &ax);
         let x = nalgebra::Vector6::new(u[0], u[1], u[2], th[0], th[1], th[2]);
         let mut k = nalgebra::Matrix6::from_diagonal(&nalgebra::Vector6::from_column_slice(
             &data.rates[..6],
@@ -325,7 +408,7 @@ mod tests {
         data.preloads = vec![10.0, -20.0, 5.0, 3000.0, -1500.0, 200.0, 0.0];
         let pl = super::super::placed::Placed::<f64>::new(&origins, &poses, &[0.0; 12]);
         let (p0, ax) = b.frame::<f64>(&data);
-        let (_, u, th) = b.deflection(&pl, &data, &p0, &ax);
+        let Deflection { u, th, .. } = b.deflection(&pl, &data, &p0, &ax);
         assert!(
             u[2].abs() > 3.0 && th[1].abs() > 0.006,
             "past the first kinks: {u:?} {th:?}"
@@ -347,5 +430,105 @@ mod tests {
             (lin[2] - g[2]).abs() > 0.05 * g[2].abs(),
             "the curve matters here"
         );
+    }
+
+    /// The knuckle (body 0) on the arm (body 1) by a bushing at their
+    /// ball joint (point 0), its frame the arm's (Chrono's, fixed to the
+    /// arm), with a preload and a coupling.
+    fn outer_bushing() -> (Bushing, Values) {
+        let b = Bushing {
+            name: "lower bushing at the ball joint".into(),
+            body: 0,
+            parent: Some(1),
+            at: [0, 0],
+            axes: Axes::Chrono {
+                front: 4,
+                back: 5,
+                outer: 3,
+            },
+            rates: 0,
+            coupling: vec![Coupled {
+                axes: [1, 3],
+                rate: 6,
+            }],
+            curves: Vec::new(),
+        };
+        let (_, _, mut data) = two_bodies();
+        data.rates = vec![900.0, 1300.0, 400.0, 3.0e6, 7.0e5, 1.1e6, 2.0e4];
+        data.preloads = vec![15.0, -25.0, 8.0, 2500.0, -1200.0, 400.0, 0.0];
+        (b, data)
+    }
+
+    /// Between two turned bodies the wrenches on both are −∂E/∂q and the
+    /// tangent exact.
+    #[test]
+    fn two_body_wrench_is_minus_the_energy_gradient() {
+        let (origins, poses, _) = two_bodies();
+        let (b, data) = outer_bushing();
+        let pl = Placed::<f64>::new(&origins, &poses, &[0.0; 12]);
+        let (x, _) = b.carried(&pl, &data);
+        assert!(
+            x[..3].iter().any(|v| v.abs() > 1.0) && x[3..].iter().any(|v| v.abs() > 0.01),
+            "the test poses deflect it: {x:?}"
+        );
+        check_compliant(&super::super::Part::Bushing(b), &origins, &poses, &data);
+    }
+
+    /// Its energy depends on the relative pose only: both bodies turned
+    /// and moved together by one rigid motion store the same energy.
+    #[test]
+    fn two_body_energy_is_frame_invariant() {
+        let (origins, poses, _) = two_bodies();
+        let (b, data) = outer_bushing();
+        let e = |p: &[BodyPose]| b.energy(&Placed::<f64>::new(&origins, p, &[0.0; 12]), &data);
+        let q = nalgebra::Rotation3::from_scaled_axis(Vector3::new(0.3, -0.2, 0.5)).into_inner();
+        let shift = Vector3::new(40.0, -25.0, 60.0);
+        let moved: Vec<BodyPose> = poses
+            .iter()
+            .map(|p| {
+                let rot = q * p.rot;
+                BodyPose {
+                    centre: q * p.centre + shift,
+                    rot,
+                    theta: super::super::rotation::log(&rot),
+                }
+            })
+            .collect();
+        let (e0, e1) = (e(&poses), e(&moved));
+        assert!(e0.abs() > 1e3, "it stores energy: {e0}");
+        assert!((e0 - e1).abs() <= 1e-10 * e0.abs(), "{e0} vs {e1}");
+        // A chassis bushing (the same data) is not invariant.
+        let mut c = b.clone();
+        c.parent = None;
+        let ec = |p: &[BodyPose]| c.energy(&Placed::<f64>::new(&origins, p, &[0.0; 12]), &data);
+        assert!((ec(&poses) - ec(&moved)).abs() > 1e-3 * ec(&poses).abs());
+    }
+
+    /// With the parent at design the two-body law is the chassis law:
+    /// the same energy and the same wrench on the body.
+    #[test]
+    fn a_parent_at_design_is_the_chassis() {
+        let (origins, mut poses, _) = two_bodies();
+        poses[1] = BodyPose::design(origins[1]);
+        let (b, data) = outer_bushing();
+        let mut c = b.clone();
+        c.parent = None;
+        let pl = Placed::<f64>::new(&origins, &poses, &[0.0; 12]);
+        let (eb, ec) = (b.energy(&pl, &data), c.energy(&pl, &data));
+        assert!(
+            eb.abs() > 1e3 && (eb - ec).abs() <= 1e-12 * eb.abs(),
+            "{eb} vs {ec}"
+        );
+        let (mut wb, mut wc) = (Wrenches::zero(), Wrenches::zero());
+        b.add(&pl, &data, &mut wb);
+        c.add(&pl, &data, &mut wc);
+        for i in 0..6 {
+            let scale = wc.w[0][i].abs().max(1.0);
+            assert!((wb.w[0][i] - wc.w[0][i]).abs() <= 1e-10 * scale, "lane {i}");
+            // Newton's third law: the parent takes the opposite force.
+            if i < 3 {
+                assert!((wb.w[1][i] + wb.w[0][i]).abs() <= 1e-10 * scale);
+            }
+        }
     }
 }

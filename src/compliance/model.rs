@@ -515,16 +515,37 @@ fn arms(
         for r in arm.rods {
             in_arm[r] = true;
         }
-        parts.push(Part::Ball(Ball {
-            name: format!("{} ball joint", arm.name),
-            point: arm.outer.index(),
-            sides: [On::Body(b), On::Body(0)],
-        }));
         let on = Pivots {
             name: &arm.name,
             pivots: arm.pivots,
             outer: arm.outer,
+            outer_joint: true,
         };
+        let outer: Vec<&BushingSpec> = spec
+            .bushings
+            .iter()
+            .filter(|s| on.at_outer(geo, s))
+            .collect();
+        match outer[..] {
+            [] => parts.push(Part::Ball(Ball {
+                name: format!("{} ball joint", arm.name),
+                point: arm.outer.index(),
+                sides: [On::Body(b), On::Body(0)],
+            })),
+            // The knuckle on the arm: the frame fixed to the arm.
+            [s] => parts.push(Part::Bushing(Bushing {
+                parent: Some(b),
+                ..bushing_of(geo, &on, 0, s, values)?
+            })),
+            _ => {
+                return Err(ComplianceError::Input(format!(
+                    "{} bushings at `{}`'s outer joint `{}`: give it one",
+                    outer.len(),
+                    arm.name,
+                    geo.point_name(arm.outer)
+                )))
+            }
+        }
         pivot_parts(geo, &on, b, spec, values, &mut parts)?;
     }
     knuckle_hinges(geo, spec, values, &mut parts)?;
@@ -665,6 +686,7 @@ fn rockers(
             name: &rocker.name,
             pivots: rocker.axis,
             outer,
+            outer_joint: false,
         };
         pivot_parts(geo, &on, b, spec, values, parts)?;
     }
@@ -691,6 +713,7 @@ fn knuckle_hinges(
             name: &h.name,
             pivots: h.points,
             outer: geo.wheel().centre,
+            outer_joint: false,
         };
         pivot_parts(geo, &on, 0, spec, values, parts)?;
     }
@@ -747,6 +770,7 @@ fn ball_parts(
             name: &ball.name,
             pivots: [ball.point, ball.point],
             outer: ball.point,
+            outer_joint: false,
         };
         parts.push(Part::Bushing(bushing_of(geo, &on, 0, s, values)?));
     }
@@ -764,7 +788,11 @@ fn pivot_parts(
     values: &mut Values,
     parts: &mut Vec<Part>,
 ) -> Result<(), ComplianceError> {
-    let mine: Vec<&BushingSpec> = spec.bushings.iter().filter(|s| s.arm == on.name).collect();
+    let mine: Vec<&BushingSpec> = spec
+        .bushings
+        .iter()
+        .filter(|s| s.arm == on.name && !on.at_outer(geo, s))
+        .collect();
     if mine.is_empty() {
         let [a, c] = on.pivots;
         parts.push(Part::Hinge(Hinge::new(
@@ -899,6 +927,18 @@ struct Pivots<'a> {
     name: &'a str,
     pivots: [PointId; 2],
     outer: PointId,
+    /// An arm's: a bushing at `outer` replaces its outer ball joint (the
+    /// knuckle on the arm), not a pivot's.
+    outer_joint: bool,
+}
+
+impl Pivots<'_> {
+    /// Whether `s` is a bushing at this arm's outer joint.
+    fn at_outer(&self, geo: &Geometry, s: &BushingSpec) -> bool {
+        self.outer_joint
+            && s.arm == self.name
+            && matches!(&s.at, BushingAt::Pivot(p) if p == geo.point_name(self.outer))
+    }
 }
 
 fn bushing_of(
@@ -925,13 +965,19 @@ fn bushing_of(
             let id = arm
                 .pivots
                 .iter()
+                .chain(arm.outer_joint.then_some(&arm.outer))
                 .find(|&&id| geo.point_name(id) == p)
                 .ok_or_else(|| {
                     ComplianceError::Input(format!(
-                        "{name}: `{p}` is not a pivot of `{}`; its pivots: {}, {}",
+                        "{name}: `{p}` is not a pivot of `{}`; its pivots: {}, {}{}",
                         arm.name,
                         geo.point_name(arm.pivots[0]),
-                        geo.point_name(arm.pivots[1])
+                        geo.point_name(arm.pivots[1]),
+                        if arm.outer_joint {
+                            format!(" (or its outer joint, {})", geo.point_name(arm.outer))
+                        } else {
+                            String::new()
+                        }
                     ))
                 })?;
             [id.index(), id.index()]
@@ -1001,6 +1047,7 @@ fn bushing_of(
     Ok(Bushing {
         name,
         body,
+        parent: None,
         at,
         axes,
         rates,

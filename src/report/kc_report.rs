@@ -105,8 +105,12 @@ impl KcResult {
         for b in &self.bushings {
             let _ = writeln!(
                 t,
-                "{}: preload {} N, {} N·m (bushing frame)",
+                "{}{}: preload {} N, {} N·m (bushing frame)",
                 b.name,
+                b.joins
+                    .as_ref()
+                    .map(|[a, j]| format!(" (the {a} on the {j}, its frame fixed to the {j})"))
+                    .unwrap_or_default(),
                 b.preload_n.map(|v| fixed(v, 2)).join(" "),
                 b.preload_nm.map(|v| fixed(v, 3)).join(" ")
             );
