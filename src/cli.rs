@@ -78,7 +78,8 @@ pub enum Command {
     /// Reads a K&C file (`geometry = …` and a [kc] table: the load ranges
     /// and optionally corner_load, N; bushings as [[bushings]] (a 6×6
     /// stiffness by `coupling = [{ axes = ["x", "ry"], rate }]`, an axis on
-    /// a force–deflection curve by [bushings.curves] x = [[mm, N], …]) or from
+    /// a force–deflection curve by [bushings.curves] x = [[mm, N], …]; `at`
+    /// an arm's outer point puts one in place of its ball joint) or from
     /// Chrono's "Bushing Data"; links compliant along their length as
     /// [[compliant_links]] link, rate; bump and rebound [[stops]]; rate
     /// tolerances as [[rate_bands]] (kc_tolerance.csv); the tyre's
