@@ -82,7 +82,8 @@ pub enum Command {
     /// an arm's outer point puts one in place of its ball joint) or from
     /// Chrono's "Bushing Data"; links compliant along their length as
     /// [[compliant_links]] link, rate; bump and rebound [[stops]]; rate
-    /// tolerances as [[rate_bands]] (kc_tolerance.csv); the tyre's
+    /// and hard-point tolerances as [[rate_bands]], [[point_bands]]
+    /// (kc_tolerance.csv); the tyre's
     /// vertical rate; see configs/hmmwv_kc.toml and
     /// configs/macpherson_kc.toml; the arms, rockers, knuckle hinges, ball
     /// joints and strut the geometry has, rigid where no bushing is

@@ -136,7 +136,8 @@ pub struct KcResult {
     /// Every output's exact derivative with respect to every movable hard
     /// point's coordinates and every stiffness, both rigs.
     pub derivatives: Vec<KcDerivative>,
-    /// The outputs' spread from the file's `[[rate_bands]]`.
+    /// The outputs' spread from the file's `[[rate_bands]]` and
+    /// `[[point_bands]]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rate_tolerance: Option<super::kc_tolerance::RateTolerance>,
 }
@@ -413,6 +414,7 @@ pub fn kc(inputs: &KcInputs) -> Result<KcResult, AnalysisError> {
     let rate_tolerance = super::kc_tolerance::rate_tolerance(
         &inputs.file.path,
         &m,
+        geo,
         &compliances,
         &|rig, name| {
             derivatives
@@ -421,6 +423,7 @@ pub fn kc(inputs: &KcInputs) -> Result<KcResult, AnalysisError> {
                 .map(|d| &d.outputs)
         },
         &inputs.file.rate_bands,
+        &inputs.file.point_bands,
     )
     .map_err(|c| AnalysisError::Load(crate::load::LoadError::Config(c)))?;
     let design = {

@@ -9,10 +9,18 @@
 //! (∂C/∂k_i)² σ_i² / σ_C², summing to 100 %. Linear: a first-order
 //! spread, exact as the bands shrink (tested against central differences
 //! of rebuilt models).
+//!
+//! Hard-point tolerances (`[[point_bands]]`) add to the same sum: each
+//! banded coordinate x_j of a movable point has σ_j = band/3 (normal) or
+//! band/√3 (uniform) mm, independent of the others and of the rates, and
+//! contributes (∂C/∂x_j)² σ_j² with the exact derivative of
+//! `kc_sensitivity.csv` (the model rebuilt at the moved point, its
+//! preloads solved again: the corner as built).
 
 use crate::compliance::kc::{Compliances, Output};
 use crate::compliance::{Compliant, Rig};
-use crate::config::{ConfigError, RateBand};
+use crate::config::{ConfigError, PointBand, RateBand};
+use crate::geometry::Geometry;
 use serde::Serialize;
 use std::path::Path;
 
@@ -41,10 +49,14 @@ pub struct OutputSigma {
     pub largest_share_percent: f64,
 }
 
-/// What `[[rate_bands]]` gives.
+/// What `[[rate_bands]]` and `[[point_bands]]` give.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RateTolerance {
     pub rates: Vec<RateSigma>,
+    /// The banded hard-point coordinates (`point.axis`, mm; nominal the
+    /// design coordinate).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub points: Vec<RateSigma>,
     /// Every output defined in its rig, wheel free then patch held.
     pub outputs: Vec<OutputSigma>,
 }
@@ -123,21 +135,107 @@ fn selected(
     Ok(out)
 }
 
-/// The rate tolerance of `bands` (none without bands), from the model, its
-/// compliances (wheel free, patch held) and `derivative(rig, rate name)`:
-/// the outputs' derivatives in that stiffness per file unit (N/mm,
-/// N·m/deg).
+/// The banded coordinates of `bands`: (point index, axis, band) of the
+/// geometry's movable points an exact name, a `prefix*` or `*` selects; a
+/// name that selects no movable point or a coordinate in two bands is
+/// refused, naming the key.
+fn selected_points(
+    path: &Path,
+    geo: &Geometry,
+    bands: &[PointBand],
+) -> Result<Vec<(usize, usize, usize)>, Box<ConfigError>> {
+    let bad =
+        |key: String, v: &str, what: String| Box::new(ConfigError::invalid(path, &key, v, &what));
+    let movable: Vec<(usize, &str)> = geo
+        .points()
+        .iter()
+        .enumerate()
+        .filter(|(_, h)| h.movable)
+        .map(|(i, h)| (i, h.name.as_str()))
+        .collect();
+    let mut out: Vec<(usize, usize, usize)> = Vec::new();
+    for (b, band) in bands.iter().enumerate() {
+        for (j, pattern) in band.points.iter().enumerate() {
+            let key = format!("point_bands[{b}].points[{j}]");
+            let hits: Vec<usize> = match pattern.strip_suffix('*') {
+                Some(prefix) => movable
+                    .iter()
+                    .filter(|(_, n)| n.starts_with(prefix))
+                    .map(|(i, _)| *i)
+                    .collect(),
+                None => movable
+                    .iter()
+                    .filter(|(_, n)| n == pattern)
+                    .map(|(i, _)| *i)
+                    .collect(),
+            };
+            if hits.is_empty() {
+                let fixed = geo.points().iter().any(|h| h.name == *pattern);
+                return Err(bad(
+                    key,
+                    pattern,
+                    if fixed {
+                        "that point is fixed in the geometry (movable = false): it has no band to spread".into()
+                    } else {
+                        format!(
+                            "no movable hard point by that name or prefix; expected one of {} (or a `prefix*`, `*`)",
+                            movable.iter().map(|(_, n)| *n).collect::<Vec<_>>().join(", ")
+                        )
+                    },
+                ));
+            }
+            for i in hits {
+                for axis in (0..3).filter(|&a| band.axes[a]) {
+                    match out.iter().find(|(p, a, _)| *p == i && *a == axis) {
+                        Some(&(_, _, other)) if other != b => {
+                            return Err(bad(
+                                key,
+                                pattern,
+                                format!(
+                                    "`{}.{}` is in point_bands[{other}] too; give each coordinate one band",
+                                    geo.points()[i].name,
+                                    ["x", "y", "z"][axis]
+                                ),
+                            ))
+                        }
+                        Some(_) => {}
+                        None => out.push((i, axis, b)),
+                    }
+                }
+            }
+        }
+    }
+    out.sort();
+    Ok(out)
+}
+
+/// The tolerance of `bands` and `point_bands` (none without either), from
+/// the model, its compliances (wheel free, patch held) and
+/// `derivative(rig, parameter)`: the outputs' derivatives in that
+/// stiffness per file unit (N/mm, N·m/deg) or in that coordinate
+/// (`point.axis`, per mm).
 pub fn rate_tolerance<'a>(
     path: &Path,
     m: &Compliant,
+    geo: &Geometry,
     compliances: &[Compliances],
     derivative: &dyn Fn(Rig, &str) -> Option<&'a Compliances>,
     bands: &[RateBand],
+    point_bands: &[PointBand],
 ) -> Result<Option<RateTolerance>, Box<ConfigError>> {
-    if bands.is_empty() {
+    if bands.is_empty() && point_bands.is_empty() {
         return Ok(None);
     }
     let chosen = selected(path, m, bands)?;
+    let points: Vec<RateSigma> = selected_points(path, geo, point_bands)?
+        .into_iter()
+        .map(|(i, axis, b)| RateSigma {
+            name: format!("{}.{}", geo.points()[i].name, ["x", "y", "z"][axis]),
+            unit: "mm",
+            nominal: m.values.points[i][axis],
+            sigma: point_bands[b].sigma_mm(),
+        })
+        .collect();
     let rates: Vec<RateSigma> = chosen
         .iter()
         .map(|&(k, b)| {
@@ -158,6 +256,7 @@ pub fn rate_tolerance<'a>(
             let Some(nominal) = o.of(c) else { continue };
             let terms: Vec<(f64, &str)> = rates
                 .iter()
+                .chain(&points)
                 .map(|r| {
                     let d = derivative(rig, &r.name)
                         .and_then(|c| o.of(c))
@@ -181,5 +280,9 @@ pub fn rate_tolerance<'a>(
             });
         }
     }
-    Ok(Some(RateTolerance { rates, outputs }))
+    Ok(Some(RateTolerance {
+        rates,
+        points,
+        outputs,
+    }))
 }

@@ -34,6 +34,11 @@
 //! rates = ["lower arm bushing.*"] # stiffness names of kc_sensitivity.csv; `prefix*`, `*`
 //! band_percent = 15.0             # ± % of each rate
 //! distribution = "normal"         # 3σ = band (default), or "uniform" (σ = band/√3)
+//! [[point_bands]]                 # optional: hard-point tolerances (linear, kc_tolerance.csv)
+//! points = ["lca_outer", "uca_*"] # hard-point names of the geometry; `prefix*`, `*`
+//! band_mm = 0.5                   # ± mm on each coordinate
+//! axes = ["x", "y", "z"]          # which coordinates (default all three)
+//! distribution = "normal"         # as for rates
 //! ```
 //!
 //! A bushing named in `[[bushings]]` for an arm replaces the one
@@ -65,6 +70,51 @@ pub struct RawKcFile {
     pub compliant_links: Vec<RawLinkRate>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub rate_bands: Vec<RawRateBand>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub point_bands: Vec<RawPointBand>,
+}
+
+/// One `[[point_bands]]` table: a tolerance band on hard-point coordinates.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawPointBand {
+    /// Hard-point names of the geometry, a `prefix*` or `*`.
+    pub points: Vec<String>,
+    /// ± mm on each coordinate.
+    pub band_mm: f64,
+    /// Which coordinates, of "x", "y", "z" (default all three).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axes: Option<Vec<String>>,
+    /// "normal" (3σ = band, the default) or "uniform".
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub distribution: Option<String>,
+}
+
+/// A validated `[[point_bands]]` entry; its names are matched against the
+/// geometry's movable points by the K&C analysis.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PointBand {
+    pub points: Vec<String>,
+    pub band_mm: f64,
+    /// Banded coordinates x, y, z.
+    pub axes: [bool; 3],
+    /// Normal (3σ = band) or uniform (σ = band/√3).
+    pub normal: bool,
+}
+
+impl PointBand {
+    /// The largest band accepted, mm (a linear spread of a hard point
+    /// beyond it means nothing).
+    pub const MAX_MM: f64 = 100.0;
+
+    /// σ of each banded coordinate, mm.
+    pub fn sigma_mm(&self) -> f64 {
+        if self.normal {
+            self.band_mm / 3.0
+        } else {
+            self.band_mm / 3f64.sqrt()
+        }
+    }
 }
 
 /// One `[[rate_bands]]` table: a tolerance band on stiffnesses.
@@ -240,6 +290,8 @@ pub struct KcFile {
     pub links: Vec<crate::compliance::LinkRate>,
     /// `[[rate_bands]]`.
     pub rate_bands: Vec<RateBand>,
+    /// `[[point_bands]]`.
+    pub point_bands: Vec<PointBand>,
     pub rig: KcRig,
     pub raw: RawKcFile,
 }
@@ -428,9 +480,11 @@ fn kc_from_raw(raw: RawKcFile, path: &Path) -> Result<KcFile, ConfigError> {
             normal,
         });
     }
+    let point_bands = point_bands(&raw.point_bands, &bad)?;
     Ok(KcFile {
         links,
         rate_bands,
+        point_bands,
         stops,
         path: path.to_path_buf(),
         name: raw.name.clone(),
@@ -574,4 +628,71 @@ fn bushing_of(path: &Path, i: usize, b: &RawBushing) -> Result<BushingSpec, Conf
         coupling,
         curves,
     })
+}
+
+/// `[[point_bands]]` validated: a band in (0, [`PointBand::MAX_MM`]] mm, at
+/// least one point name, axes of x, y, z each once, a known distribution.
+fn point_bands(
+    raw: &[RawPointBand],
+    bad: &dyn Fn(&str, &dyn std::fmt::Debug, &str) -> ConfigError,
+) -> Result<Vec<PointBand>, ConfigError> {
+    let mut out = Vec::with_capacity(raw.len());
+    for (i, b) in raw.iter().enumerate() {
+        if !(b.band_mm.is_finite() && b.band_mm > 0.0 && b.band_mm <= PointBand::MAX_MM) {
+            return Err(bad(
+                &format!("point_bands[{i}].band_mm"),
+                &b.band_mm,
+                &format!(
+                    "expected a band of more than 0 and at most {} mm",
+                    PointBand::MAX_MM
+                ),
+            ));
+        }
+        if b.points.is_empty() {
+            return Err(bad(
+                &format!("point_bands[{i}].points"),
+                &b.points,
+                "expected at least one hard-point name of the geometry, a `prefix*` or `*`",
+            ));
+        }
+        let mut axes = [b.axes.is_none(); 3];
+        for (j, a) in b.axes.iter().flatten().enumerate() {
+            let k = ["x", "y", "z"].iter().position(|n| n == a);
+            match k {
+                Some(k) if !axes[k] => axes[k] = true,
+                _ => {
+                    return Err(bad(
+                        &format!("point_bands[{i}].axes[{j}]"),
+                        a,
+                        "expected \"x\", \"y\" or \"z\", each once",
+                    ))
+                }
+            }
+        }
+        if !axes.iter().any(|a| *a) {
+            return Err(bad(
+                &format!("point_bands[{i}].axes"),
+                &b.axes,
+                "expected at least one of \"x\", \"y\", \"z\" (or leave it out: all three)",
+            ));
+        }
+        let normal = match b.distribution.as_deref() {
+            None | Some("normal") => true,
+            Some("uniform") => false,
+            Some(d) => {
+                return Err(bad(
+                    &format!("point_bands[{i}].distribution"),
+                    &d,
+                    "expected \"normal\" (3σ = band) or \"uniform\"",
+                ))
+            }
+        };
+        out.push(PointBand {
+            points: b.points.clone(),
+            band_mm: b.band_mm,
+            axes,
+            normal,
+        });
+    }
+    Ok(out)
 }

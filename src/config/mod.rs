@@ -24,8 +24,9 @@ pub use geometry_file::{
     DEFAULT_SWEEP, MAX_RACK_MM, MAX_ROLL_DEG, MAX_STEPS, MAX_TRAVEL_MM,
 };
 pub use kc_file::{
-    coupling_scale, curve_scale, load_kc, KcFile, KcRig, RateBand, RawBushing, RawCoupling, RawKc,
-    RawKcFile, RawLinkRate, RawRateBand, RawTyre, NM_PER_DEG, N_PER_DEG,
+    coupling_scale, curve_scale, load_kc, KcFile, KcRig, PointBand, RateBand, RawBushing,
+    RawCoupling, RawKc, RawKcFile, RawLinkRate, RawPointBand, RawRateBand, RawTyre, NM_PER_DEG,
+    N_PER_DEG,
 };
 pub use kc_study_file::{
     kc_path, kc_study_from_parts, read_raw_kc_study, KcStudyFile, RawKcConstraint, RawKcObjective,

@@ -127,8 +127,13 @@ impl KcResult {
         if let Some(r) = &self.rate_tolerance {
             let _ = writeln!(
                 t,
-                "rate tolerances ({} rates, linear; kc_tolerance.csv): patch held, ±3σ:",
-                r.rates.len()
+                "rate tolerances ({} rates{}, linear; kc_tolerance.csv): patch held, ±3σ:",
+                r.rates.len(),
+                if r.points.is_empty() {
+                    String::new()
+                } else {
+                    format!(" and {} hard-point coordinates", r.points.len())
+                }
             );
             for o in r.outputs.iter().filter(|o| {
                 o.rig == crate::compliance::Rig::PatchHeld
@@ -178,7 +183,7 @@ impl KcResult {
         }
         m.push_str("\n```\n");
         m.push_str(&self.text());
-        m.push_str("```\n\nFiles: kc.csv, kc_sensitivity.csv (every output's exact derivative to every movable hard-point coordinate and every stiffness, per mm, N/mm or N·m/deg), kc_tolerance.csv (with [[rate_bands]]: every output's linear σ from the rate tolerances), summary.json; kc_<test>_toe.svg, kc_<test>_camber.svg (and for the vertical and steer sweeps kc_<test>_<toe|camber>_compliant_minus_kinematic.svg), report.html.\n");
+        m.push_str("```\n\nFiles: kc.csv, kc_sensitivity.csv (every output's exact derivative to every movable hard-point coordinate and every stiffness, per mm, N/mm or N·m/deg), kc_tolerance.csv (with [[rate_bands]] or [[point_bands]]: every output's linear σ from the rate and hard-point tolerances), summary.json; kc_<test>_toe.svg, kc_<test>_camber.svg (and for the vertical and steer sweeps kc_<test>_<toe|camber>_compliant_minus_kinematic.svg), report.html.\n");
         m
     }
 
