@@ -79,7 +79,8 @@ pub enum Command {
     /// and optionally corner_load, N; bushings as [[bushings]] (a 6×6
     /// stiffness by `coupling = [{ axes = ["x", "ry"], rate }]`, an axis on
     /// a force–deflection curve by [bushings.curves] x = [[mm, N], …]; `at`
-    /// an arm's outer point puts one in place of its ball joint) or from
+    /// an arm's outer point puts one in place of its ball joint, `arm =
+    /// "strut"` on a strut's top mount) or from
     /// Chrono's "Bushing Data"; links compliant along their length as
     /// [[compliant_links]] link, rate; bump and rebound [[stops]]; rate
     /// and hard-point tolerances as [[rate_bands]], [[point_bands]]

@@ -5,7 +5,7 @@
 //!   [`rotation`]: rotation vectors and J_l⁻¹.
 //! * one file per element kind, each with its test against central
 //!   differences: the rigid joints [`ball`], [`rod`], [`hinge`],
-//!   [`strut`], [`height`] (rows and reactions); the compliant [`bushing`] (the law),
+//!   [`strut`], [`aligned`], [`height`] (rows and reactions); the compliant [`bushing`] (the law),
 //!   [`coil`] (the spring) and [`stop`] (its bump and rebound stops);
 //!   [`part`] dispatches over them.
 //! * [`data`]: the design data (hard points, stiffnesses, preloads) the
@@ -13,7 +13,7 @@
 //! * [`load`]: a load case (patch force, wheel-centre force, couple).
 //! * [`model`]: a corner's compliant model from a geometry, preloaded.
 //! * [`equilibrium`]: Newton with the exact (dual-number) tangent; the rig
-//!   conditions.
+//!   conditions; [`tangent`]: the tangent's dense matrix and its LU factors.
 //! * [`kc`]: the K&C outputs, as derivatives at the loaded design
 //!   (implicit function theorem) and as rig sequences.
 //!
@@ -21,6 +21,7 @@
 //! outboard (ISO 8855:2011 §7.1.6, §7.1.16, [`crate::metrics::wheel`]);
 //! forces along the geometry frame's axes.
 
+pub mod aligned;
 pub mod ball;
 pub mod bar;
 pub mod bushing;
@@ -45,6 +46,7 @@ pub mod tangent;
 #[cfg(test)]
 mod testing;
 
+pub use aligned::Aligned;
 pub use ball::Ball;
 pub use bushing::Bushing;
 pub use coil::{Coil, CoilKind};

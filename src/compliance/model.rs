@@ -265,6 +265,7 @@ impl Compliant {
         };
         let (bodies, mut parts) = arms(geo, spec, &mut values)?;
         let corner_load = spring_parts(geo, spec, &mut values, &mut parts)?;
+        seat_on_rod(geo, &bodies, &mut parts);
         if let Some(t) = spec.tyre_vertical_rate {
             if !(t > 0.0 && t.is_finite()) {
                 return Err(ComplianceError::Input(format!(
@@ -549,14 +550,17 @@ fn arms(
         pivot_parts(geo, &on, b, spec, values, &mut parts)?;
     }
     knuckle_hinges(geo, spec, values, &mut parts)?;
+    let top_mount: Vec<&BushingSpec> = spec.bushings.iter().filter(|s| s.arm == STRUT).collect();
     if let Some(st) = geo.strut() {
-        // The top mount on the body slides on the knuckle's strut axis.
-        parts.push(Part::Strut(Strut::new(
-            "strut",
-            (on_of(geo, st.top)?, st.top.index()),
-            (on_of(geo, st.bottom)?, st.bottom.index()),
-            geo.point(st.top) - geo.point(st.bottom),
-        )));
+        if top_mount.is_empty() {
+            // The top mount on the body slides on the knuckle's strut axis.
+            parts.push(Part::Strut(Strut::new(
+                "strut",
+                (on_of(geo, st.top)?, st.top.index()),
+                (on_of(geo, st.bottom)?, st.bottom.index()),
+                geo.point(st.top) - geo.point(st.bottom),
+            )));
+        }
     }
     for b in geo.ball_joints() {
         ball_parts(geo, b, spec, values, &mut parts)?;
@@ -569,6 +573,7 @@ fn arms(
             .chain(geo.hinges().iter().map(|h| h.name.as_str()))
             .chain(geo.rockers().iter().map(|r| r.name.as_str()))
             .chain(geo.ball_joints().iter().map(|b| b.name.as_str()))
+            .chain(geo.strut().map(|_| STRUT))
             .collect();
         if !names.contains(&s.arm.as_str()) {
             return Err(ComplianceError::Input(format!(
@@ -583,6 +588,9 @@ fn arms(
         }
     }
     rockers(geo, spec, values, &mut bodies, &mut parts)?;
+    if let (Some(st), false) = (geo.strut(), top_mount.is_empty()) {
+        strut_rod(geo, st, &top_mount, values, &mut bodies, &mut parts)?;
+    }
     for (r, rod) in geo.rods().iter().enumerate() {
         if !in_arm[r] {
             let ends = [
@@ -612,6 +620,102 @@ fn arms(
         )));
     }
     Ok((bodies, parts))
+}
+
+/// The name a K&C file gives a MacPherson strut's top-mount bushing
+/// under (`arm = "strut"`).
+pub const STRUT: &str = "strut";
+
+/// A MacPherson strut on a top-mount bushing: the strut's rod a body of
+/// its own (origin the top mount), sliding in the knuckle's tube without
+/// turning in it (the rigid [`Strut`] line with its top on the rod, and
+/// [`super::Aligned`]), held on the body by the bushing at the top mount
+/// (its frame fixed to the body; give its axes: z along the strut is the
+/// usual choice, rz = 0 the mount's bearing). The spring and its stops
+/// seat on the rod (a single-path mount: the spring's load goes through the
+/// bushing), so their top ends move from the body to the rod.
+fn strut_rod(
+    geo: &Geometry,
+    st: crate::geometry::Strut,
+    given: &[&BushingSpec],
+    values: &mut Values,
+    bodies: &mut Vec<CompliantBody>,
+    parts: &mut Vec<Part>,
+) -> Result<(), ComplianceError> {
+    let [s] = given else {
+        return Err(ComplianceError::Input(format!(
+            "{} bushings on the strut: give its top mount one (at its top, `{}`)",
+            given.len(),
+            geo.point_name(st.top)
+        )));
+    };
+    let top = geo.point_name(st.top);
+    let name = s.name();
+    if s.frame == BushingFrame::Chrono {
+        return Err(ComplianceError::Input(format!(
+            "{name}: a top mount has no arm plane for Chrono's frame; give its axes (z = [..] along the strut, y = [..], in the geometry's frame)"
+        )));
+    }
+    match &s.at {
+        BushingAt::Pivot(p) if p == top => {}
+        BushingAt::Midpoint => {}
+        BushingAt::Pivot(p) => {
+            return Err(ComplianceError::Input(format!(
+                "{name}: at = `{p}`: the top-mount bushing sits at the strut's top, `{top}`"
+            )))
+        }
+    }
+    if on_of(geo, st.top)? != On::Chassis {
+        return Err(unsupported(
+            "a top-mount bushing on a strut whose top is not on the body",
+        ));
+    }
+    let rod = bodies.len();
+    bodies.push(CompliantBody {
+        name: STRUT_ROD.into(),
+        origin: geo.point(st.top),
+    });
+    parts.push(Part::Strut(Strut::new(
+        "strut",
+        (On::Body(rod), st.top.index()),
+        (on_of(geo, st.bottom)?, st.bottom.index()),
+        geo.point(st.top) - geo.point(st.bottom),
+    )));
+    parts.push(Part::Aligned(super::Aligned {
+        name: "strut rod in its tube".into(),
+        sides: [On::Body(rod), on_of(geo, st.bottom)?],
+    }));
+    let on = Pivots {
+        name: STRUT,
+        pivots: [st.top, st.top],
+        outer: st.top,
+        outer_joint: false,
+    };
+    parts.push(Part::Bushing(bushing_of(geo, &on, rod, s, values)?));
+    Ok(())
+}
+
+/// The name of a strut's rod body ([`strut_rod`]).
+const STRUT_ROD: &str = "strut rod";
+
+/// With a strut rod, the spring's and stops' ends at the top mount on the
+/// rod (the body's point moved to the rod: [`strut_rod`]).
+fn seat_on_rod(geo: &Geometry, bodies: &[CompliantBody], parts: &mut [Part]) {
+    let (Some(st), Some(rod)) = (geo.strut(), bodies.iter().position(|b| b.name == STRUT_ROD))
+    else {
+        return;
+    };
+    let seat = (On::Chassis, st.top.index());
+    for p in parts.iter_mut() {
+        let ends = match p {
+            Part::Coil(c) => &mut c.ends,
+            Part::Stop(c) => &mut c.ends,
+            _ => continue,
+        };
+        for e in ends.iter_mut().filter(|e| **e == seat) {
+            e.0 = On::Body(rod);
+        }
+    }
 }
 
 /// A rigid rod, or the axial spring `spec` gives for it (its rate the next

@@ -1,11 +1,11 @@
 //! Every element kind of a compliant model, dispatched in one place: the
-//! rigid joints ([`Ball`], [`Rod`], [`Hinge`], [`Strut`], [`Height`]) with their
+//! rigid joints ([`Ball`], [`Rod`], [`Hinge`], [`Strut`], [`Aligned`], [`Height`]) with their
 //! constraint rows and reactions, and the compliant elements ([`Bushing`],
 //! [`Coil`], [`Stop`]) with their wrenches and energy.
 
 use super::data::Data;
 use super::placed::{Placed, Wrenches};
-use super::{Ball, Bushing, Coil, Height, Hinge, Rod, Stop, Strut};
+use super::{Aligned, Ball, Bushing, Coil, Height, Hinge, Rod, Stop, Strut};
 use crate::math::Real;
 
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -15,6 +15,7 @@ pub enum Part {
     Rod(Rod),
     Hinge(Hinge),
     Strut(Strut),
+    Aligned(Aligned),
     Height(Height),
     Bushing(Bushing),
     Coil(Coil),
@@ -29,6 +30,7 @@ impl Part {
             Part::Rod(_) => Rod::ROWS,
             Part::Hinge(_) => Hinge::ROWS,
             Part::Strut(_) => Strut::ROWS,
+            Part::Aligned(_) => Aligned::ROWS,
             Part::Height(_) => Height::ROWS,
             Part::Bushing(_) | Part::Coil(_) | Part::Stop(_) => 0,
         }
@@ -40,6 +42,7 @@ impl Part {
             Part::Rod(p) => &p.name,
             Part::Hinge(p) => &p.name,
             Part::Strut(p) => &p.name,
+            Part::Aligned(p) => &p.name,
             Part::Height(p) => &p.name,
             Part::Bushing(p) => &p.name,
             Part::Coil(p) => &p.name,
@@ -63,6 +66,7 @@ impl Part {
             Part::Rod(p) => p.add(pl, d, lam, w, rows),
             Part::Hinge(p) => p.add(pl, d, lam, w, rows),
             Part::Strut(p) => p.add(pl, d, lam, w, rows),
+            Part::Aligned(p) => p.add(pl, lam, w, rows),
             Part::Height(p) => p.add(pl, d, lam, w, rows),
             Part::Bushing(p) => p.add(pl, d, w),
             Part::Coil(p) => p.add(pl, d, w),
