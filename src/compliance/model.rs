@@ -263,9 +263,11 @@ impl Compliant {
             rates: Vec::new(),
             preloads: Vec::new(),
         };
-        let (bodies, mut parts) = arms(geo, spec, &mut values)?;
+        let (bodies, mut parts, rod) = arms(geo, spec, &mut values)?;
         let corner_load = spring_parts(geo, spec, &mut values, &mut parts)?;
-        seat_on_rod(geo, &bodies, &mut parts);
+        if let (Some(st), Some(rod)) = (geo.strut(), rod) {
+            seat_on_rod(st, rod, &mut parts);
+        }
         if let Some(t) = spec.tyre_vertical_rate {
             if !(t > 0.0 && t.is_finite()) {
                 return Err(ComplianceError::Input(format!(
@@ -295,10 +297,12 @@ impl Compliant {
             rate_names,
             origins,
         };
-        if m.unknowns(0) > super::equilibrium::LANES {
+        // With the most rig rows a setup adds (the wheel pad and the driven
+        // travel).
+        if m.unknowns(MAX_RIG_ROWS) > super::equilibrium::LANES {
             return Err(unsupported(&format!(
-                "{} unknowns (at most {})",
-                m.unknowns(0),
+                "{} unknowns with the rig's rows (at most {})",
+                m.unknowns(MAX_RIG_ROWS),
                 super::equilibrium::LANES
             )));
         }
@@ -493,7 +497,7 @@ fn arms(
     geo: &Geometry,
     spec: &ComplianceSpec,
     values: &mut Values,
-) -> Result<(Vec<CompliantBody>, Vec<Part>), ComplianceError> {
+) -> Result<Assembled, ComplianceError> {
     let mut bodies = vec![CompliantBody {
         name: "knuckle".into(),
         origin: geo.wheel_centre(),
@@ -588,9 +592,17 @@ fn arms(
         }
     }
     rockers(geo, spec, values, &mut bodies, &mut parts)?;
-    if let (Some(st), false) = (geo.strut(), top_mount.is_empty()) {
-        strut_rod(geo, st, &top_mount, values, &mut bodies, &mut parts)?;
-    }
+    let rod = match (geo.strut(), top_mount.is_empty()) {
+        (Some(st), false) => Some(strut_rod(
+            geo,
+            st,
+            &top_mount,
+            values,
+            &mut bodies,
+            &mut parts,
+        )?),
+        _ => None,
+    };
     for (r, rod) in geo.rods().iter().enumerate() {
         if !in_arm[r] {
             let ends = [
@@ -619,8 +631,16 @@ fn arms(
             if links.is_empty() { "none".to_string() } else { links.join(", ") }
         )));
     }
-    Ok((bodies, parts))
+    Ok((bodies, parts, rod))
 }
+
+/// The bodies, the parts and the strut rod's body (with a top-mount
+/// bushing) [`arms`] builds.
+type Assembled = (Vec<CompliantBody>, Vec<Part>, Option<usize>);
+
+/// The most rows a [`super::Setup`] adds: the wheel pad and the driven
+/// travel.
+const MAX_RIG_ROWS: usize = 2;
 
 /// The name a K&C file gives a MacPherson strut's top-mount bushing
 /// under (`arm = "strut"`).
@@ -641,7 +661,7 @@ fn strut_rod(
     values: &mut Values,
     bodies: &mut Vec<CompliantBody>,
     parts: &mut Vec<Part>,
-) -> Result<(), ComplianceError> {
+) -> Result<usize, ComplianceError> {
     let [s] = given else {
         return Err(ComplianceError::Input(format!(
             "{} bushings on the strut: give its top mount one (at its top, `{}`)",
@@ -672,7 +692,7 @@ fn strut_rod(
     }
     let rod = bodies.len();
     bodies.push(CompliantBody {
-        name: STRUT_ROD.into(),
+        name: "strut rod".into(),
         origin: geo.point(st.top),
     });
     parts.push(Part::Strut(Strut::new(
@@ -692,19 +712,12 @@ fn strut_rod(
         outer_joint: false,
     };
     parts.push(Part::Bushing(bushing_of(geo, &on, rod, s, values)?));
-    Ok(())
+    Ok(rod)
 }
 
-/// The name of a strut's rod body ([`strut_rod`]).
-const STRUT_ROD: &str = "strut rod";
-
-/// With a strut rod, the spring's and stops' ends at the top mount on the
-/// rod (the body's point moved to the rod: [`strut_rod`]).
-fn seat_on_rod(geo: &Geometry, bodies: &[CompliantBody], parts: &mut [Part]) {
-    let (Some(st), Some(rod)) = (geo.strut(), bodies.iter().position(|b| b.name == STRUT_ROD))
-    else {
-        return;
-    };
+/// With a strut rod (body `rod`), the spring's and stops' ends at the top
+/// mount on the rod (the body's point moved to the rod: [`strut_rod`]).
+fn seat_on_rod(st: crate::geometry::Strut, rod: usize, parts: &mut [Part]) {
     let seat = (On::Chassis, st.top.index());
     for p in parts.iter_mut() {
         let ends = match p {

@@ -463,17 +463,8 @@ fn kc_from_raw(raw: RawKcFile, path: &Path) -> Result<KcFile, ConfigError> {
                 "expected at least one stiffness name (as in kc_sensitivity.csv), a `prefix*` or `*`",
             ));
         }
-        let normal = match b.distribution.as_deref() {
-            None | Some("normal") => true,
-            Some("uniform") => false,
-            Some(d) => {
-                return Err(bad(
-                    &format!("rate_bands[{i}].distribution"),
-                    &d,
-                    "expected \"normal\" (3σ = band) or \"uniform\"",
-                ))
-            }
-        };
+        let normal = is_normal(b.distribution.as_deref())
+            .map_err(|d| bad(&format!("rate_bands[{i}].distribution"), &d, DISTRIBUTIONS))?;
         rate_bands.push(RateBand {
             rates: b.rates.clone(),
             band_percent: b.band_percent,
@@ -630,6 +621,19 @@ fn bushing_of(path: &Path, i: usize, b: &RawBushing) -> Result<BushingSpec, Conf
     })
 }
 
+/// What a band's `distribution` may be.
+const DISTRIBUTIONS: &str = "expected \"normal\" (3σ = band) or \"uniform\"";
+
+/// Whether a band's `distribution` is normal (the default) or uniform; the
+/// value given otherwise.
+fn is_normal(d: Option<&str>) -> Result<bool, &str> {
+    match d {
+        None | Some("normal") => Ok(true),
+        Some("uniform") => Ok(false),
+        Some(other) => Err(other),
+    }
+}
+
 /// `[[point_bands]]` validated: a band in (0, [`PointBand::MAX_MM`]] mm, at
 /// least one point name, axes of x, y, z each once, a known distribution.
 fn point_bands(
@@ -676,17 +680,8 @@ fn point_bands(
                 "expected at least one of \"x\", \"y\", \"z\" (or leave it out: all three)",
             ));
         }
-        let normal = match b.distribution.as_deref() {
-            None | Some("normal") => true,
-            Some("uniform") => false,
-            Some(d) => {
-                return Err(bad(
-                    &format!("point_bands[{i}].distribution"),
-                    &d,
-                    "expected \"normal\" (3σ = band) or \"uniform\"",
-                ))
-            }
-        };
+        let normal = is_normal(b.distribution.as_deref())
+            .map_err(|d| bad(&format!("point_bands[{i}].distribution"), &d, DISTRIBUTIONS))?;
         out.push(PointBand {
             points: b.points.clone(),
             band_mm: b.band_mm,
