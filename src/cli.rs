@@ -85,7 +85,8 @@ pub enum Command {
     /// [[compliant_links]] link, rate; bump and rebound [[stops]]; rate
     /// and hard-point tolerances as [[rate_bands]], [[point_bands]]
     /// (kc_tolerance.csv); the tyre's
-    /// vertical rate; see configs/hmmwv_kc.toml and
+    /// vertical and lateral rates ([tyre] vertical_rate, lateral_rate);
+    /// see configs/hmmwv_kc.toml and
     /// configs/macpherson_kc.toml; the arms, rockers, knuckle hinges, ball
     /// joints and strut the geometry has, rigid where no bushing is
     /// given), solves the

@@ -513,6 +513,7 @@ pub fn kc(path: &Path) -> Result<KcInputs, LoadError> {
     let spec = crate::compliance::ComplianceSpec {
         bushings,
         tyre_vertical_rate: file.tyre_vertical_rate,
+        tyre_lateral_rate: file.tyre_lateral_rate,
         stops: file.stops.clone(),
         links: file.links.clone(),
         corner_load: file.corner_load,

@@ -32,6 +32,7 @@ fn hmmwv(scale: f64) -> ComplianceSpec {
     ComplianceSpec {
         bushings: vec![b("lower arm"), b("upper arm")],
         tyre_vertical_rate: Some(411.121),
+        tyre_lateral_rate: None,
         stops: Vec::new(),
         links: Vec::new(),
         corner_load: None,

@@ -209,6 +209,27 @@ fn bad_kc_input_exits_2_naming_it() {
             "tyre.vertical_rate",
         ),
         (
+            format!(
+                "{head}[kc]\n[tyre]\nvertical_rate = 200.0\nlateral_rate = -90.0\n{}",
+                bushing("[1.0, 1.0, 1.0]", "[1.0, 1.0, 0.0]")
+            ),
+            "tyre.lateral_rate",
+        ),
+        (
+            format!(
+                "{head}[kc]\n[tyre]\nlateral_rate = nan\n{}",
+                bushing("[1.0, 1.0, 1.0]", "[1.0, 1.0, 0.0]")
+            ),
+            "tyre.lateral_rate",
+        ),
+        (
+            format!(
+                "{head}[kc]\n[tyre]\n{}",
+                bushing("[1.0, 1.0, 1.0]", "[1.0, 1.0, 0.0]")
+            ),
+            "vertical_rate and/or lateral_rate",
+        ),
+        (
             format!("{head}[kc]\nbushings_form = \"x.json\"\n"),
             "bushings_form",
         ),

@@ -38,6 +38,7 @@ fn spec(bushings: Vec<BushingSpec>) -> ComplianceSpec {
     ComplianceSpec {
         bushings,
         tyre_vertical_rate: Some(411.121),
+        tyre_lateral_rate: None,
         ..ComplianceSpec::default()
     }
 }

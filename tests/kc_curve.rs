@@ -43,6 +43,7 @@ fn spec(lower_curves: Vec<CurveSpec>) -> ComplianceSpec {
     ComplianceSpec {
         bushings: vec![b("lower arm", lower_curves), b("upper arm", Vec::new())],
         tyre_vertical_rate: Some(411.121),
+        tyre_lateral_rate: None,
         ..ComplianceSpec::default()
     }
 }

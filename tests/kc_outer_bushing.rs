@@ -13,9 +13,8 @@
 
 mod common;
 
-use hpopt::compliance::kc::Output;
 use hpopt::compliance::{
-    BushingAt, BushingFrame, BushingSpec, ComplianceSpec, Compliant, Load, Parameter, Rig, Setup,
+    BushingAt, BushingFrame, BushingSpec, ComplianceSpec, Compliant, Parameter,
 };
 use nalgebra::Vector3;
 
@@ -56,23 +55,12 @@ fn spec(extra: Vec<BushingSpec>) -> ComplianceSpec {
     ComplianceSpec {
         bushings,
         tyre_vertical_rate: Some(411.121),
+        tyre_lateral_rate: None,
         ..ComplianceSpec::default()
     }
 }
 
-fn outputs(c: &hpopt::compliance::kc::Compliances) -> Vec<f64> {
-    Output::ALL.iter().filter_map(|o| o.of(c)).collect()
-}
-
 const LOADS: [(f64, f64, f64); 3] = [(0.0, 6000.0, 0.0), (-6000.0, 0.0, 0.0), (0.0, 0.0, 6.0e5)];
-
-fn load((x, y, couple): (f64, f64, f64)) -> Load {
-    Load {
-        patch: Vector3::new(x, y, 0.0),
-        couple,
-        ..Load::default()
-    }
-}
 
 /// Stiff in translation and free in rotation, the outer bushing is the
 /// ball joint: the same equilibria (toe and camber to 1e-5°, wheel centre
@@ -96,51 +84,7 @@ fn a_stiff_outer_bushing_free_in_rotation_is_the_ball_joint() {
         "the bushing replaces the ball joint"
     );
     assert_eq!(stiff.rows + 3, ball.rows, "three rows fewer");
-    let mut moved = 0.0f64;
-    let mut soft_moved = 0.0f64;
-    for rig in Rig::ALL {
-        for extra in LOADS {
-            let solve = |m: &Compliant| {
-                let setup = Setup::new(m, rig, None);
-                let l = m.base_load(rig).plus(&load(extra));
-                let eq = m.solve(&setup, &l, &m.start(&setup, &l)).unwrap();
-                m.readout(&eq)
-            };
-            let (a, b, c) = (solve(&ball), solve(&stiff), solve(&soft));
-            moved = moved.max(a.toe.abs()).max(a.camber.abs());
-            assert!(
-                (a.toe - b.toe).abs() < 1e-5,
-                "{rig:?} {extra:?} toe {} vs {}",
-                a.toe,
-                b.toe
-            );
-            assert!(
-                (a.camber - b.camber).abs() < 1e-5,
-                "{rig:?} {extra:?} camber {} vs {}",
-                a.camber,
-                b.camber
-            );
-            for k in 0..3 {
-                assert!(
-                    (a.centre[k] - b.centre[k]).abs() < 1e-4,
-                    "{rig:?} {extra:?} centre {k}: {} vs {}",
-                    a.centre[k],
-                    b.centre[k]
-                );
-            }
-            soft_moved = soft_moved.max((Vector3::from(a.centre) - Vector3::from(c.centre)).norm());
-        }
-        let (ca, cb) = (
-            ball.compliances(rig).unwrap(),
-            stiff.compliances(rig).unwrap(),
-        );
-        for (i, (x, y)) in outputs(&ca).iter().zip(&outputs(&cb)).enumerate() {
-            assert!(
-                (x - y).abs() <= 1e-4 * x.abs().max(1e-3),
-                "{rig:?} output {i}: {x} vs {y}"
-            );
-        }
-    }
+    let (moved, soft_moved) = common::check_rigid_limit(&ball, &stiff, &soft, &LOADS);
     assert!(moved > 1e-2, "the loads turn the wheel: {moved} deg");
     assert!(
         soft_moved > 0.5,

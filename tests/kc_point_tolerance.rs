@@ -8,7 +8,6 @@
 
 mod common;
 use common::{config_path, hpopt, repo, stderr};
-use hpopt::compliance::kc::Output;
 use hpopt::compliance::{Compliant, Parameter, Rig};
 use std::path::Path;
 
@@ -74,44 +73,15 @@ fn point_sigma_matches_central_differences_of_rebuilt_models() {
         assert!((s.sigma - sigma).abs() <= 1e-15, "{s:?}");
         assert_eq!(s.nominal, m.values.points[point][axis]);
     }
-    let mut checked = 0;
-    for rig in Rig::ALL {
-        let nominal = m.compliances(rig).unwrap();
-        let mut var = vec![0.0; Output::ALL.len()];
-        for s in &tol.points {
+    let params: Vec<_> = tol
+        .points
+        .iter()
+        .map(|s| {
             let (point, axis, sigma) = coordinate(&s.name);
-            let h = 1e-3;
-            let at = |d: f64| {
-                m.moved(Parameter::Coordinate { point, axis }, d)
-                    .unwrap()
-                    .compliances(rig)
-                    .unwrap()
-            };
-            let (a, b) = (at(h), at(-h));
-            for (i, o) in Output::ALL.iter().enumerate() {
-                if let (Some(x), Some(y)) = (o.of(&a), o.of(&b)) {
-                    var[i] += ((x - y) / (2.0 * h) * sigma).powi(2);
-                }
-            }
-        }
-        for (i, o) in Output::ALL.iter().enumerate() {
-            let Some(c) = o.of(&nominal) else { continue };
-            let got = tol
-                .outputs
-                .iter()
-                .find(|x| x.rig == rig && x.output == o.name())
-                .unwrap();
-            let fd = var[i].sqrt();
-            assert!(
-                (got.sigma - fd).abs() <= 1e-5 * fd + 1e-12 * c.abs(),
-                "{rig:?} {}: σ {} vs differences {fd}",
-                o.name(),
-                got.sigma
-            );
-            checked += 1;
-        }
-    }
-    assert_eq!(checked, tol.outputs.len());
+            (Parameter::Coordinate { point, axis }, 1e-3, sigma)
+        })
+        .collect();
+    common::check_sigma_by_differences(&m, &tol.outputs, &params);
     let toe = tol
         .outputs
         .iter()

@@ -175,6 +175,7 @@ fn rocker_compliance_derivatives_match_differences_of_moved_models() {
     let spec = ComplianceSpec {
         bushings: vec![b("lower wishbone"), b("upper wishbone")],
         tyre_vertical_rate: Some(100.0),
+        tyre_lateral_rate: None,
         stops: Vec::new(),
         links: Vec::new(),
         corner_load: None,
@@ -276,6 +277,7 @@ fn bushings_on_a_trailing_arm_hinge() {
     let spec = ComplianceSpec {
         bushings: vec![b("pivot_inner"), b("pivot_outer")],
         tyre_vertical_rate: None,
+        tyre_lateral_rate: None,
         stops: Vec::new(),
         links: Vec::new(),
         corner_load: None,
@@ -357,6 +359,7 @@ fn the_shipped_fsae_kc_file_runs_with_its_own_corner_load() {
         &fsae(),
         &ComplianceSpec {
             tyre_vertical_rate: Some(100.0),
+            tyre_lateral_rate: None,
             ..ComplianceSpec::default()
         },
     )

@@ -51,6 +51,7 @@ fn lower_arm_bushings(scale: f64) -> ComplianceSpec {
     ComplianceSpec {
         bushings: vec![b("lca_front"), b("lca_rear")],
         tyre_vertical_rate: Some(250.0),
+        tyre_lateral_rate: None,
         ..ComplianceSpec::default()
     }
 }

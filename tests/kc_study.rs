@@ -342,9 +342,10 @@ fn the_shipped_study_meets_its_targets_and_its_optimum_reproduces() {
         );
         checked += 1;
     }
-    // 13 outputs wheel free, 8 patch held (no wheel-centre z rate, wheel,
-    // ride or roll rate).
-    assert_eq!(checked, 21);
+    // 14 outputs wheel free, 9 patch held (no wheel-centre z rate, wheel,
+    // ride or roll rate), no lateral rate with the tyre (no tyre lateral
+    // rate given).
+    assert_eq!(checked, 23);
 }
 
 /// Bad input: exit 2 naming the file, the key and what would be valid.

@@ -7,7 +7,6 @@
 
 mod common;
 use common::{config_path, hpopt, repo, stderr};
-use hpopt::compliance::kc::Output;
 use hpopt::compliance::{Compliant, Parameter, Rig};
 
 #[test]
@@ -39,45 +38,15 @@ fn linear_sigma_matches_central_differences_of_rebuilt_models() {
         assert!((s.sigma * scale - sigma).abs() <= 1e-12 * sigma, "{s:?}");
         assert!((s.nominal * scale - m.values.rates[k]).abs() <= 1e-9 * sigma);
     }
-    let mut checked = 0;
-    for rig in Rig::ALL {
-        let nominal = m.compliances(rig).unwrap();
-        let mut var = vec![0.0; Output::ALL.len()];
-        for s in &tol.rates {
+    let params: Vec<_> = tol
+        .rates
+        .iter()
+        .map(|s| {
             let (k, sigma) = sigma_of(&s.name);
-            let h = 1e-4 * m.values.rates[k];
-            let at = |d: f64| {
-                m.moved(Parameter::Rate(k), d)
-                    .unwrap()
-                    .compliances(rig)
-                    .unwrap()
-            };
-            let (a, b) = (at(h), at(-h));
-            for (i, o) in Output::ALL.iter().enumerate() {
-                if let (Some(x), Some(y)) = (o.of(&a), o.of(&b)) {
-                    var[i] += ((x - y) / (2.0 * h) * sigma).powi(2);
-                }
-            }
-        }
-        for (i, o) in Output::ALL.iter().enumerate() {
-            let Some(c) = o.of(&nominal) else { continue };
-            let got = tol
-                .outputs
-                .iter()
-                .find(|x| x.rig == rig && x.output == o.name())
-                .unwrap();
-            assert!((got.nominal - c).abs() <= 1e-12 * c.abs().max(1.0));
-            let fd = var[i].sqrt();
-            assert!(
-                (got.sigma - fd).abs() <= 1e-5 * fd + 1e-12 * c.abs(),
-                "{rig:?} {}: σ {} vs differences {fd}",
-                o.name(),
-                got.sigma
-            );
-            checked += 1;
-        }
-    }
-    assert_eq!(checked, tol.outputs.len());
+            (Parameter::Rate(k), 1e-4 * m.values.rates[k], sigma)
+        })
+        .collect();
+    common::check_sigma_by_differences(&m, &tol.outputs, &params);
     // The bands spread the toe compliance measurably, the front bushing's
     // radial rate or another one leading.
     let toe = tol
@@ -109,8 +78,8 @@ fn the_command_writes_kc_tolerance_and_refuses_bad_bands() {
         lines.next(),
         Some("output,rig,unit,nominal,linear_sigma,minus_3sigma,plus_3sigma,largest_contributor,largest_share_percent")
     );
-    // 13 outputs wheel free, 8 patch held.
-    assert_eq!(lines.count(), 21);
+    // 14 outputs wheel free, 9 patch held (no tyre lateral rate given).
+    assert_eq!(lines.count(), 23);
     // Bad bands: exit 2 naming the key; nothing written.
     let base = std::fs::read_to_string(config_path("macpherson_kc.toml"))
         .unwrap()

@@ -12,9 +12,8 @@
 
 mod common;
 
-use hpopt::compliance::kc::Output;
 use hpopt::compliance::{
-    BushingAt, BushingFrame, BushingSpec, ComplianceSpec, Compliant, Load, Parameter, Rig, Setup,
+    BushingAt, BushingFrame, BushingSpec, ComplianceSpec, Compliant, Parameter,
 };
 use nalgebra::Vector3;
 
@@ -52,10 +51,6 @@ fn with(spec: &ComplianceSpec, b: BushingSpec) -> ComplianceSpec {
     s
 }
 
-fn outputs(c: &hpopt::compliance::kc::Compliances) -> Vec<f64> {
-    Output::ALL.iter().filter_map(|o| o.of(c)).collect()
-}
-
 /// Stiff in translation and free in rotation, the top mount is the rigid
 /// one: the same equilibria under 4 kN lateral, 4 kN braking and 400 N·m
 /// aligning loads (toe and camber to 1e-5°, wheel centre to 1e-4 mm: the
@@ -82,61 +77,12 @@ fn a_stiff_top_mount_free_in_rotation_is_the_rigid_one() {
         .parts
         .iter()
         .any(|p| p.name() == "strut bushing at strut_top"));
-    let (mut moved, mut soft_moved) = (0.0f64, 0.0f64);
-    for rig in Rig::ALL {
-        for (x, y, couple) in [(0.0, 4000.0, 0.0), (-4000.0, 0.0, 0.0), (0.0, 0.0, 4.0e5)] {
-            let extra = Load {
-                patch: Vector3::new(x, y, 0.0),
-                couple,
-                ..Load::default()
-            };
-            let solve = |m: &Compliant| {
-                let setup = Setup::new(m, rig, None);
-                let l = m.base_load(rig).plus(&extra);
-                let eq = m.solve(&setup, &l, &m.start(&setup, &l)).unwrap();
-                m.readout(&eq)
-            };
-            let (a, b, c) = (solve(&rigid), solve(&stiff), solve(&soft));
-            moved = moved.max(a.toe.abs()).max(a.camber.abs());
-            assert!(
-                (a.toe - b.toe).abs() < 1e-5,
-                "{rig:?} toe {} vs {}",
-                a.toe,
-                b.toe
-            );
-            assert!(
-                (a.camber - b.camber).abs() < 1e-5,
-                "{rig:?} camber {} vs {}",
-                a.camber,
-                b.camber
-            );
-            assert!(
-                (a.spring_force - b.spring_force).abs() < 1e-3,
-                "{rig:?} spring {} vs {}",
-                a.spring_force,
-                b.spring_force
-            );
-            for k in 0..3 {
-                assert!(
-                    (a.centre[k] - b.centre[k]).abs() < 1e-4,
-                    "{rig:?} centre {k}: {} vs {}",
-                    a.centre[k],
-                    b.centre[k]
-                );
-            }
-            soft_moved = soft_moved.max((Vector3::from(a.centre) - Vector3::from(c.centre)).norm());
-        }
-        let (ca, cb) = (
-            rigid.compliances(rig).unwrap(),
-            stiff.compliances(rig).unwrap(),
-        );
-        for (i, (x, y)) in outputs(&ca).iter().zip(&outputs(&cb)).enumerate() {
-            assert!(
-                (x - y).abs() <= 1e-4 * x.abs().max(1e-3),
-                "{rig:?} output {i}: {x} vs {y}"
-            );
-        }
-    }
+    let (moved, soft_moved) = common::check_rigid_limit(
+        &rigid,
+        &stiff,
+        &soft,
+        &[(0.0, 4000.0, 0.0), (-4000.0, 0.0, 0.0), (0.0, 0.0, 4.0e5)],
+    );
     assert!(moved > 1e-2, "the loads turn the wheel: {moved} deg");
     assert!(
         soft_moved > 0.1,

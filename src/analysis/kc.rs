@@ -123,6 +123,8 @@ pub struct KcResult {
     pub corner_load_n: f64,
     pub design_spring_force_n: f64,
     pub tyre_vertical_rate_n_per_mm: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tyre_lateral_rate_n_per_mm: Option<f64>,
     /// The geometry's anti-roll bar in the roll rate ([`crate::compliance::bar`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub anti_roll_bar: Option<BarRow>,
@@ -438,6 +440,7 @@ pub fn kc(inputs: &KcInputs) -> Result<KcResult, AnalysisError> {
         corner_load_n: m.corner_load,
         design_spring_force_n: design.spring_force,
         tyre_vertical_rate_n_per_mm: m.tyre_vertical_rate,
+        tyre_lateral_rate_n_per_mm: m.tyre_lateral_rate,
         anti_roll_bar: m.bar.as_ref().map(|b| BarRow {
             roll_stiffness_nm_per_deg: b.roll_stiffness(),
             note: BAR_NOTE,

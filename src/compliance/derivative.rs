@@ -339,8 +339,8 @@ fn second<const L: usize>(
         let dx = lu.solve(&b)?;
         let rhs = bd - ad.mul_vec(&dx);
         let dxd = lu.solve(&rhs)?;
-        let mut v = [0.0; 5];
-        let mut vd = [0.0; 5];
+        let mut v = [0.0; super::kc::READ];
+        let mut vd = [0.0; super::kc::READ];
         for (i, gi) in g.iter().enumerate() {
             for k in 0..6 {
                 v[i] += gi.v.eps[k] * dx[k];

@@ -21,7 +21,14 @@
 //!   the rig or rigid joints hold that motion: [`RIGID_MM_PER_N`]);
 //! * `wheel_rate` (N/mm, wheel free): the vertical force at the patch per
 //!   mm of vertical wheel-centre motion; `ride_rate`: that in series with
-//!   the tyre's vertical rate, k_w·k_t/(k_w + k_t).
+//!   the tyre's vertical rate, k_w·k_t/(k_w + k_t);
+//! * `patch_lateral_rate` (N/mm, both rigs): the lateral force at the patch
+//!   per mm of the patch's own lateral motion (the point of the knuckle the
+//!   force acts at: the suspension's lateral stiffness at the ground, none
+//!   where rigid joints and the rig hold that motion);
+//!   `lateral_rate_with_tyre`: the tyre's lateral rate in series,
+//!   1/(1/k_p + 1/k_ty) — the corner's lateral stiffness seen from the
+//!   road (k_ty itself where the suspension holds the patch rigidly).
 
 use super::data::Data;
 use super::equilibrium::{linearise, residual, Equilibrium, Rig, Setup, Tangent, Unknowns, LANES};
@@ -40,20 +47,28 @@ use nalgebra::Vector3;
 /// rate is not a number but "held" (`None`, as where the rig holds it).
 pub const RIGID_MM_PER_N: f64 = 1e-13;
 
-/// The readout's derivatives per unit load, one per load: d(toe, camber
-/// rad; wheel centre x, y, z mm)/dF.
-pub type Readouts = Vec<[f64; 5]>;
+/// How many numbers [`read`] reads.
+pub const READ: usize = 6;
 
-/// What the knuckle's pose reads: toe and camber (rad), wheel centre (mm).
-pub fn read<S: Real>(m: &Compliant, pl: &Placed<S>, d: &impl Data<S>) -> [S; 5] {
+/// The readout's derivatives per unit load, one per load: d(toe, camber
+/// rad; wheel centre x, y, z mm; patch y mm)/dF.
+pub type Readouts = Vec<[f64; READ]>;
+
+/// What the knuckle's pose reads: toe and camber (rad), wheel centre (mm),
+/// the contact patch's lateral coordinate (mm; the knuckle's point the
+/// patch loads act at, [`super::load`]).
+pub fn read<S: Real>(m: &Compliant, pl: &Placed<S>, d: &impl Data<S>) -> [S; READ] {
     let a = pl.direction_f(On::Body(0), &m.spin_axis);
-    let c = pl.point(On::Body(0), &d.point(m.at.centre));
+    let centre = d.point(m.at.centre);
+    let c = pl.point(On::Body(0), &centre);
+    let p = pl.point(On::Body(0), &(centre + m.at.patch_offset().map(S::cst)));
     [
         wheel::toe(&m.axes, &a),
         wheel::camber(&m.axes, &a),
         c.x,
         c.y,
         c.z,
+        p.y,
     ]
 }
 
@@ -100,6 +115,14 @@ impl Compliant {
             centre: [r[2], r[3], r[4]],
             spring_force,
         }
+    }
+
+    /// The contact patch's point of the knuckle at `eq` (frame axes, mm).
+    pub fn patch_point(&self, eq: &Equilibrium) -> Vector3<f64> {
+        let dq = vec![0.0; 6 * self.bodies.len()];
+        let pl = Placed::<f64>::new(&self.origins, &eq.poses, &dq);
+        let centre = self.values.points[self.at.centre];
+        pl.point(On::Body(0), &(centre + self.at.patch_offset()))
     }
 
     /// Every bushing's name, deflection from design and the generalised
@@ -178,7 +201,7 @@ impl Compliant {
         for u in units {
             let r = self.residual_of(setup, eq, &load.plus(u), n);
             let dx = lu.solve(&(base - r)).ok_or_else(|| singular(setup))?;
-            let mut d = [0.0; 5];
+            let mut d = [0.0; READ];
             for (i, gi) in g.iter().enumerate() {
                 d[i] = (0..6).map(|k| gi.eps[k] * dx[k]).sum();
             }
@@ -241,10 +264,10 @@ impl Compliant {
     }
 
     /// The outputs from the readouts' derivatives `d` per unit load.
-    pub(crate) fn assemble(&self, rig: Rig, d: &[[f64; 5]], iterations: usize) -> Compliances {
+    pub(crate) fn assemble(&self, rig: Rig, d: &[[f64; READ]], iterations: usize) -> Compliances {
         let (f, z) = (self.axes.forward, self.axes.up);
         let deg_per_kn = |v: f64| v.to_degrees() * 1e3;
-        let rate = |d: &[f64; 5], v: &Vector3<f64>| {
+        let rate = |d: &[f64; READ], v: &Vector3<f64>| {
             let x = along(d, v);
             (x.abs() > RIGID_MM_PER_N).then(|| 1.0 / x)
         };
@@ -257,7 +280,12 @@ impl Compliant {
             _ => None,
         };
         let (roll_rate, roll_rate_with_tyres) = self.roll_rates(wheel_rate, ride_rate);
+        // The patch's lateral compliance c (mm/N) under the lateral unit
+        // load; the tyre in series adds 1/k_ty.
+        let c = d[0][5];
         Compliances {
+            patch_lateral_rate: (c.abs() > RIGID_MM_PER_N).then(|| 1.0 / c),
+            lateral_rate_with_tyre: self.tyre_lateral_rate.map(|t| 1.0 / (c + 1.0 / t)),
             roll_rate,
             roll_rate_with_tyres,
             rig,
@@ -280,12 +308,13 @@ impl Compliant {
 
     /// The outputs' derivatives along a parameter from `d` and its
     /// derivative `dd` (a rate 1/x moves at −x'/x²; the ride rate
-    /// w·t/(w + t) at w'·t²/(w + t)²).
+    /// w·t/(w + t) at w'·t²/(w + t)²; the lateral rate with the tyre
+    /// 1/(c + 1/t) at −c'/(c + 1/t)², the tyre's rate not a parameter).
     pub(crate) fn assemble_derivative(
         &self,
         rig: Rig,
-        d: &[[f64; 5]],
-        dd: &[[f64; 5]],
+        d: &[[f64; READ]],
+        dd: &[[f64; READ]],
         p: super::Parameter,
     ) -> Compliances {
         let linear = self.assemble(rig, dd, 0);
@@ -337,7 +366,13 @@ impl Compliant {
                 (springs, with_tyres)
             }
         };
+        let (c, cd) = (d[0][5], dd[0][5]);
         Compliances {
+            patch_lateral_rate: (c.abs() > RIGID_MM_PER_N).then(|| -cd / (c * c)),
+            lateral_rate_with_tyre: self.tyre_lateral_rate.map(|t| {
+                let s = c + 1.0 / t;
+                -cd / (s * s)
+            }),
             roll_rate,
             roll_rate_with_tyres,
             wheel_centre_rate: [
@@ -367,6 +402,8 @@ impl Compliances {
             wheel_centre_rate: self.wheel_centre_rate.map(o),
             wheel_rate: o(self.wheel_rate),
             ride_rate: o(self.ride_rate),
+            patch_lateral_rate: o(self.patch_lateral_rate),
+            lateral_rate_with_tyre: o(self.lateral_rate_with_tyre),
             roll_rate: o(self.roll_rate),
             roll_rate_with_tyres: o(self.roll_rate_with_tyres),
             iterations: self.iterations,
@@ -406,7 +443,7 @@ impl Compliant {
 }
 
 /// The wheel-centre part of a readout derivative along `v`.
-fn along(d: &[f64; 5], v: &Vector3<f64>) -> f64 {
+fn along(d: &[f64; READ], v: &Vector3<f64>) -> f64 {
     d[2] * v.x + d[3] * v.y + d[4] * v.z
 }
 
@@ -433,6 +470,12 @@ pub struct Compliances {
     pub wheel_rate: Option<f64>,
     /// N/mm (wheel free, with a tyre rate).
     pub ride_rate: Option<f64>,
+    /// N/mm: the lateral force at the patch per mm of the patch's lateral
+    /// motion (none where that motion is held).
+    pub patch_lateral_rate: Option<f64>,
+    /// N/mm (with a tyre lateral rate): the patch's rate and the tyre's in
+    /// series.
+    pub lateral_rate_with_tyre: Option<f64>,
     /// N·m/deg (wheel free): the roll stiffness of the axle of this corner
     /// and its mirror, ½·t²·wheel_rate with t = 2|y| of the contact patch
     /// at design (the track; Milliken & Milliken, *Race Car Vehicle
@@ -463,12 +506,14 @@ pub enum Output {
     WheelCentreRateZ,
     WheelRate,
     RideRate,
+    PatchLateralRate,
+    LateralRateWithTyre,
     RollRate,
     RollRateWithTyres,
 }
 
 impl Output {
-    pub const ALL: [Output; 13] = [
+    pub const ALL: [Output; 15] = [
         Output::LateralToe,
         Output::LateralCamber,
         Output::AligningTorqueToe,
@@ -480,6 +525,8 @@ impl Output {
         Output::WheelCentreRateZ,
         Output::WheelRate,
         Output::RideRate,
+        Output::PatchLateralRate,
+        Output::LateralRateWithTyre,
         Output::RollRate,
         Output::RollRateWithTyres,
     ];
@@ -497,6 +544,8 @@ impl Output {
             Output::WheelCentreRateZ => "wheel_centre_rate_z",
             Output::WheelRate => "wheel_rate",
             Output::RideRate => "ride_rate",
+            Output::PatchLateralRate => "patch_lateral_rate",
+            Output::LateralRateWithTyre => "lateral_rate_with_tyre",
             Output::RollRate => "roll_rate",
             Output::RollRateWithTyres => "roll_rate_with_tyres",
         }
@@ -535,6 +584,8 @@ impl Output {
             Output::WheelCentreRateZ => c.wheel_centre_rate[2],
             Output::WheelRate => c.wheel_rate,
             Output::RideRate => c.ride_rate,
+            Output::PatchLateralRate => c.patch_lateral_rate,
+            Output::LateralRateWithTyre => c.lateral_rate_with_tyre,
             Output::RollRate => c.roll_rate,
             Output::RollRateWithTyres => c.roll_rate_with_tyres,
         }

@@ -139,6 +139,8 @@ pub struct ComplianceSpec {
     pub bushings: Vec<BushingSpec>,
     /// Tyre vertical rate, N/mm (for the ride rate).
     pub tyre_vertical_rate: Option<f64>,
+    /// Tyre lateral rate, N/mm (for the lateral rate with the tyre).
+    pub tyre_lateral_rate: Option<f64>,
     /// Bump and rebound stops on the spring's axis.
     pub stops: Vec<StopSpec>,
     /// Links (and pushrods) compliant along their length: each an axial
@@ -240,6 +242,7 @@ pub struct Compliant {
     /// N, the vertical force at the patch the design stands under.
     pub corner_load: f64,
     pub tyre_vertical_rate: Option<f64>,
+    pub tyre_lateral_rate: Option<f64>,
     /// The geometry's anti-roll bar, in the roll rate ([`super::bar`]).
     pub bar: Option<super::bar::Bar>,
     /// The rack's unit direction, if the corner has a rack.
@@ -268,10 +271,13 @@ impl Compliant {
         if let (Some(st), Some(rod)) = (geo.strut(), rod) {
             seat_on_rod(st, rod, &mut parts);
         }
-        if let Some(t) = spec.tyre_vertical_rate {
-            if !(t > 0.0 && t.is_finite()) {
+        for (key, rate) in [
+            ("vertical_rate", spec.tyre_vertical_rate),
+            ("lateral_rate", spec.tyre_lateral_rate),
+        ] {
+            if let Some(t) = rate.filter(|t| !(*t > 0.0 && t.is_finite())) {
                 return Err(ComplianceError::Input(format!(
-                    "[tyre] vertical_rate = {t}: expected a positive finite N/mm"
+                    "[tyre] {key} = {t}: expected a positive finite N/mm"
                 )));
             }
         }
@@ -291,6 +297,7 @@ impl Compliant {
             spin_axis: geo.spin_axis(),
             corner_load,
             tyre_vertical_rate: spec.tyre_vertical_rate,
+            tyre_lateral_rate: spec.tyre_lateral_rate,
             bar: super::bar::Bar::of(geo)?,
             rack_direction: geo.rack().filter(|r| r.is_rack()).map(|r| r.direction),
             values,

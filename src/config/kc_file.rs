@@ -199,7 +199,10 @@ pub struct RawKc {
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawTyre {
-    pub vertical_rate: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertical_rate: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lateral_rate: Option<f64>,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -283,6 +286,8 @@ pub struct KcFile {
     pub bushings_from: Option<PathBuf>,
     pub bushings: Vec<BushingSpec>,
     pub tyre_vertical_rate: Option<f64>,
+    /// N/mm: `[tyre] lateral_rate`.
+    pub tyre_lateral_rate: Option<f64>,
     pub stops: Vec<StopSpec>,
     /// N: `[kc] corner_load`, in place of the geometry's.
     pub corner_load: Option<f64>,
@@ -366,16 +371,30 @@ fn kc_from_raw(raw: RawKcFile, path: &Path) -> Result<KcFile, ConfigError> {
             .map(|s| steps("kc.travel_steps", Some(s), 33))
             .transpose()?,
     };
-    let tyre_vertical_rate = match &raw.tyre {
-        None => None,
-        Some(t) if t.vertical_rate.is_finite() && t.vertical_rate > 0.0 => Some(t.vertical_rate),
-        Some(t) => {
+    let tyre_rate = |key: &str, v: Option<f64>| match v {
+        Some(t) if !(t.is_finite() && t > 0.0) => Err(bad(
+            &format!("tyre.{key}"),
+            &t,
+            "expected a positive finite rate in N/mm",
+        )),
+        v => Ok(v),
+    };
+    let (tyre_vertical_rate, tyre_lateral_rate) = match &raw.tyre {
+        None => (None, None),
+        Some(RawTyre {
+            vertical_rate: None,
+            lateral_rate: None,
+        }) => {
             return Err(bad(
-                "tyre.vertical_rate",
-                &t.vertical_rate,
-                "expected a positive finite rate in N/mm",
+                "tyre",
+                &"an empty table",
+                "expected vertical_rate and/or lateral_rate (N/mm), or no [tyre] table",
             ))
         }
+        Some(t) => (
+            tyre_rate("vertical_rate", t.vertical_rate)?,
+            tyre_rate("lateral_rate", t.lateral_rate)?,
+        ),
     };
     let mut bushings = Vec::new();
     for (i, b) in raw.bushings.iter().enumerate() {
@@ -483,6 +502,7 @@ fn kc_from_raw(raw: RawKcFile, path: &Path) -> Result<KcFile, ConfigError> {
         bushings_from: k.bushings_from.as_deref().map(|f| geometry_path(path, f)),
         bushings,
         tyre_vertical_rate,
+        tyre_lateral_rate,
         corner_load,
         rig,
         raw,

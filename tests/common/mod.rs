@@ -387,3 +387,129 @@ pub fn hmmwv_front() -> hpopt::geometry::Geometry {
         .unwrap()
         .geometry
 }
+
+/// The rigid limit of one compliant joint: `stiff` (the joint's bushing
+/// stiff in translation, free in rotation) gives `rigid`'s equilibria
+/// under each of `loads` (patch x, patch y, couple: N, N, N·mm) on top of
+/// the rig's base load, in both rigs — toe and camber to 1e-5°, wheel
+/// centre to 1e-4 mm (a 1e9 N/mm bushing deflects by load/k ≈ 1e-5 mm),
+/// spring force to 1e-3 N — and the same K&C outputs (1e-4 relative).
+/// Returns the largest toe or camber the loads give (deg) and the largest
+/// wheel-centre distance between `rigid` and `soft` (mm), for the caller
+/// to assert the check is not vacuous.
+pub fn check_rigid_limit(
+    rigid: &hpopt::compliance::Compliant,
+    stiff: &hpopt::compliance::Compliant,
+    soft: &hpopt::compliance::Compliant,
+    loads: &[(f64, f64, f64)],
+) -> (f64, f64) {
+    use hpopt::compliance::kc::{Compliances, Output};
+    use hpopt::compliance::{Compliant, Load, Rig, Setup};
+    use nalgebra::Vector3;
+    let outputs =
+        |c: &Compliances| -> Vec<f64> { Output::ALL.iter().filter_map(|o| o.of(c)).collect() };
+    let (mut moved, mut soft_moved) = (0.0f64, 0.0f64);
+    for rig in Rig::ALL {
+        for &(x, y, couple) in loads {
+            let extra = Load {
+                patch: Vector3::new(x, y, 0.0),
+                couple,
+                ..Load::default()
+            };
+            let solve = |m: &Compliant| {
+                let setup = Setup::new(m, rig, None);
+                let l = m.base_load(rig).plus(&extra);
+                let eq = m.solve(&setup, &l, &m.start(&setup, &l)).unwrap();
+                m.readout(&eq)
+            };
+            let (a, b, c) = (solve(rigid), solve(stiff), solve(soft));
+            moved = moved.max(a.toe.abs()).max(a.camber.abs());
+            let at = format!("{rig:?} under ({x}, {y}, {couple})");
+            assert!(
+                (a.toe - b.toe).abs() < 1e-5,
+                "{at}: toe {} vs {}",
+                a.toe,
+                b.toe
+            );
+            assert!(
+                (a.camber - b.camber).abs() < 1e-5,
+                "{at}: camber {} vs {}",
+                a.camber,
+                b.camber
+            );
+            assert!(
+                (a.spring_force - b.spring_force).abs() < 1e-3,
+                "{at}: spring {} vs {}",
+                a.spring_force,
+                b.spring_force
+            );
+            for k in 0..3 {
+                assert!(
+                    (a.centre[k] - b.centre[k]).abs() < 1e-4,
+                    "{at}: centre {k}: {} vs {}",
+                    a.centre[k],
+                    b.centre[k]
+                );
+            }
+            soft_moved = soft_moved.max((Vector3::from(a.centre) - Vector3::from(c.centre)).norm());
+        }
+        let (ca, cb) = (
+            rigid.compliances(rig).unwrap(),
+            stiff.compliances(rig).unwrap(),
+        );
+        for (i, (x, y)) in outputs(&ca).iter().zip(&outputs(&cb)).enumerate() {
+            assert!(
+                (x - y).abs() <= 1e-4 * x.abs().max(1e-3),
+                "{rig:?} output {i}: {x} vs {y}"
+            );
+        }
+    }
+    (moved, soft_moved)
+}
+
+/// A K&C tolerance's linear σ of every output against the one built from
+/// central differences of rebuilt models: √Σ((C(p+h) − C(p−h))/2h·σ_p)²
+/// over `params` (parameter, step h, its σ), in both rigs, to 1e-5 of it
+/// plus 1e-12 of the output (the differences' rounding); each nominal the
+/// model's own to 1e-12. Returns how many (rig, output) pairs it checked
+/// (every one the tolerance lists).
+pub fn check_sigma_by_differences(
+    m: &hpopt::compliance::Compliant,
+    outputs: &[hpopt::analysis::kc_tolerance::OutputSigma],
+    params: &[(hpopt::compliance::Parameter, f64, f64)],
+) -> usize {
+    use hpopt::compliance::kc::Output;
+    use hpopt::compliance::Rig;
+    let mut checked = 0;
+    for rig in Rig::ALL {
+        let nominal = m.compliances(rig).unwrap();
+        let mut var = vec![0.0; Output::ALL.len()];
+        for &(p, h, sigma) in params {
+            let at = |d: f64| m.moved(p, d).unwrap().compliances(rig).unwrap();
+            let (a, b) = (at(h), at(-h));
+            for (i, o) in Output::ALL.iter().enumerate() {
+                if let (Some(x), Some(y)) = (o.of(&a), o.of(&b)) {
+                    var[i] += ((x - y) / (2.0 * h) * sigma).powi(2);
+                }
+            }
+        }
+        for (i, o) in Output::ALL.iter().enumerate() {
+            let Some(c) = o.of(&nominal) else { continue };
+            let got = outputs
+                .iter()
+                .find(|x| x.rig == rig && x.output == o.name())
+                .unwrap_or_else(|| panic!("{rig:?} {} is listed", o.name()));
+            assert!((got.nominal - c).abs() <= 1e-12 * c.abs().max(1.0));
+            let fd = var[i].sqrt();
+            assert!(
+                (got.sigma - fd).abs() <= 1e-5 * fd + 1e-12 * c.abs(),
+                "{rig:?} {}: σ {} vs differences {fd}",
+                o.name(),
+                got.sigma
+            );
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, outputs.len());
+    checked
+}
