@@ -96,7 +96,7 @@ fn the_tyre_adds_in_series() {
 /// so the wheel centre's lateral motion gives another number (more than
 /// 1 % off): the rate is the patch's. With the patch held the one freedom
 /// is held: no rate, and with a tyre rate the series rate is the tyre's
-/// alone.
+/// alone (exactly, at 1e12 N/mm too: not 1/rounding).
 #[test]
 fn a_rigid_corner_has_the_rank_one_lateral_rate() {
     let geo = common::hmmwv_front();
@@ -136,6 +136,22 @@ fn a_rigid_corner_has_the_rank_one_lateral_rate() {
     assert_eq!(held.patch_lateral_rate, None);
     let t = held.lateral_rate_with_tyre.unwrap();
     assert!((t - 90.0).abs() < 1e-9, "the tyre alone: {t}");
+    // Exactly the tyre's, however stiff: the held motion's rounding (a
+    // c of ~1e-16 mm/N) is not a compliance in series.
+    let stiff = Compliant::new(
+        &geo,
+        &ComplianceSpec {
+            tyre_lateral_rate: Some(1e12),
+            ..ComplianceSpec::default()
+        },
+    )
+    .unwrap();
+    let held = stiff.compliances(Rig::PatchHeld).unwrap();
+    assert_eq!(held.lateral_rate_with_tyre, Some(1e12));
+    let (_, d) = stiff
+        .compliance_derivatives(Rig::PatchHeld, &[Parameter::Rate(0)])
+        .unwrap();
+    assert_eq!(d[0].lateral_rate_with_tyre, Some(0.0));
 }
 
 /// Both new outputs' derivatives in a bushing rate and the hard points

@@ -282,10 +282,18 @@ impl Compliant {
         let (roll_rate, roll_rate_with_tyres) = self.roll_rates(wheel_rate, ride_rate);
         // The patch's lateral compliance c (mm/N) under the lateral unit
         // load; the tyre in series adds 1/k_ty.
+        // A held motion's c is rounding (|c| ≤ RIGID_MM_PER_N): 0, so the
+        // series rate is the tyre's own, never 1/rounding.
         let c = d[0][5];
+        let held = c.abs() <= RIGID_MM_PER_N;
+        let c_held = if held { 0.0 } else { c };
         Compliances {
-            patch_lateral_rate: (c.abs() > RIGID_MM_PER_N).then(|| 1.0 / c),
-            lateral_rate_with_tyre: self.tyre_lateral_rate.map(|t| 1.0 / (c + 1.0 / t)),
+            patch_lateral_rate: (!held).then(|| 1.0 / c),
+            // Infinite only at c = −1/k_ty (an unstable corner): no number.
+            lateral_rate_with_tyre: self
+                .tyre_lateral_rate
+                .map(|t| 1.0 / (c_held + 1.0 / t))
+                .filter(|r| r.is_finite()),
             roll_rate,
             roll_rate_with_tyres,
             rig,
@@ -366,13 +374,21 @@ impl Compliant {
                 (springs, with_tyres)
             }
         };
+        // Held (as in `assemble`), the series rate is the tyre's: constant.
         let (c, cd) = (d[0][5], dd[0][5]);
+        let held = c.abs() <= RIGID_MM_PER_N;
         Compliances {
-            patch_lateral_rate: (c.abs() > RIGID_MM_PER_N).then(|| -cd / (c * c)),
-            lateral_rate_with_tyre: self.tyre_lateral_rate.map(|t| {
-                let s = c + 1.0 / t;
-                -cd / (s * s)
-            }),
+            patch_lateral_rate: (!held).then(|| -cd / (c * c)),
+            lateral_rate_with_tyre: self
+                .tyre_lateral_rate
+                .map(|t| {
+                    if held {
+                        return 0.0;
+                    }
+                    let s = c + 1.0 / t;
+                    -cd / (s * s)
+                })
+                .filter(|r| r.is_finite()),
             roll_rate,
             roll_rate_with_tyres,
             wheel_centre_rate: [
