@@ -13,10 +13,9 @@
 
 mod common;
 
-use hpopt::compliance::kc::Output;
 use hpopt::compliance::{
     BushingAt, BushingFrame, BushingSpec, ComplianceSpec, Compliant, CouplingSpec, Load, Parameter,
-    Rig, Setup,
+    Rig,
 };
 use nalgebra::{Matrix3, Vector3};
 
@@ -104,10 +103,6 @@ fn coupled(phi: f64) -> ComplianceSpec {
     spec(vec![b("lower arm"), b("upper arm")])
 }
 
-fn outputs(c: &hpopt::compliance::kc::Compliances) -> Vec<f64> {
-    Output::ALL.iter().filter_map(|o| o.of(c)).collect()
-}
-
 /// The turned diagonal bushing and the coupled one are the same spring:
 /// equal equilibria under 6 kN lateral, 6 kN braking and 600 N·m aligning
 /// loads (toe, camber, wheel centre) and equal K&C outputs in both rigs.
@@ -143,44 +138,13 @@ fn a_coupled_stiffness_is_a_turned_diagonal_one() {
             ..Load::default()
         },
     ];
-    let mut moved = 0.0f64;
-    for rig in Rig::ALL {
-        for extra in &loads {
-            let solve = |m: &Compliant| {
-                let setup = Setup::new(m, rig, None);
-                let load = m.base_load(rig).plus(extra);
-                let eq = m.solve(&setup, &load, &m.start(&setup, &load)).unwrap();
-                m.readout(&eq)
-            };
-            let (ra, rb) = (solve(&a), solve(&b));
-            moved = moved.max(ra.toe.abs()).max(ra.camber.abs());
-            assert!(
-                (ra.toe - rb.toe).abs() < 1e-9,
-                "{rig:?} toe {} vs {}",
-                ra.toe,
-                rb.toe
-            );
-            assert!(
-                (ra.camber - rb.camber).abs() < 1e-9,
-                "{rig:?} camber {} vs {}",
-                ra.camber,
-                rb.camber
-            );
-            for k in 0..3 {
-                assert!(
-                    (ra.centre[k] - rb.centre[k]).abs() < 1e-7,
-                    "{rig:?} centre {k}"
-                );
-            }
-        }
-        let (ca, cb) = (a.compliances(rig).unwrap(), b.compliances(rig).unwrap());
-        for (i, (x, y)) in outputs(&ca).iter().zip(&outputs(&cb)).enumerate() {
-            assert!(
-                (x - y).abs() <= 1e-8 * x.abs().max(1e-3),
-                "{rig:?} output {i}: {x} vs {y}"
-            );
-        }
-    }
+    let tol = common::Agreement {
+        angle_deg: 1e-9,
+        centre_mm: 1e-7,
+        spring_n: 1e-6,
+        outputs: 1e-8,
+    };
+    let moved = common::check_same_corner(&a, &b, &loads, &tol);
     // The loads moved the wheel (the check is not of a design at rest).
     assert!(moved > 1e-3, "largest toe/camber {moved} deg");
     // And the coupling matters: dropping it changes the lateral toe.

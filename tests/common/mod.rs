@@ -388,13 +388,78 @@ pub fn hmmwv_front() -> hpopt::geometry::Geometry {
         .geometry
 }
 
-/// The rigid limit of one compliant joint: `stiff` (the joint's bushing
-/// stiff in translation, free in rotation) gives `rigid`'s equilibria
-/// under each of `loads` (patch x, patch y, couple: N, N, N·mm) on top of
-/// the rig's base load, in both rigs — toe and camber to 1e-5°, wheel
-/// centre to 1e-4 mm (a 1e9 N/mm bushing deflects by load/k ≈ 1e-5 mm),
-/// spring force to 1e-3 N — and the same K&C outputs (1e-4 relative).
-/// Returns the largest toe or camber the loads give (deg) and the largest
+/// How closely two corners must agree ([`check_same_corner`]): toe and
+/// camber (deg), wheel centre (mm), spring force (N), each K&C output
+/// (relative, of max(|x|, 1e-3)).
+pub struct Agreement {
+    pub angle_deg: f64,
+    pub centre_mm: f64,
+    pub spring_n: f64,
+    pub outputs: f64,
+}
+
+/// Two models of one corner give the same equilibria under each of
+/// `loads` on top of the rig's base load, in both rigs, and the same K&C
+/// outputs, to `tol`. Returns the largest toe or camber the loads give
+/// (deg), for the caller to assert the check is not vacuous.
+pub fn check_same_corner(
+    a: &hpopt::compliance::Compliant,
+    b: &hpopt::compliance::Compliant,
+    loads: &[hpopt::compliance::Load],
+    tol: &Agreement,
+) -> f64 {
+    use hpopt::compliance::kc::{Compliances, Output};
+    use hpopt::compliance::Rig;
+    let outputs =
+        |c: &Compliances| -> Vec<f64> { Output::ALL.iter().filter_map(|o| o.of(c)).collect() };
+    let mut moved = 0.0f64;
+    for rig in Rig::ALL {
+        for (j, extra) in loads.iter().enumerate() {
+            let (ra, rb) = (solved(a, rig, extra), solved(b, rig, extra));
+            moved = moved.max(ra.toe.abs()).max(ra.camber.abs());
+            let at = format!("{rig:?} under load {j}");
+            for (what, x, y, t) in [
+                ("toe", ra.toe, rb.toe, tol.angle_deg),
+                ("camber", ra.camber, rb.camber, tol.angle_deg),
+                ("spring", ra.spring_force, rb.spring_force, tol.spring_n),
+                ("centre x", ra.centre[0], rb.centre[0], tol.centre_mm),
+                ("centre y", ra.centre[1], rb.centre[1], tol.centre_mm),
+                ("centre z", ra.centre[2], rb.centre[2], tol.centre_mm),
+            ] {
+                assert!((x - y).abs() < t, "{at}: {what} {x} vs {y}");
+            }
+        }
+        let (ca, cb) = (a.compliances(rig).unwrap(), b.compliances(rig).unwrap());
+        for (i, (x, y)) in outputs(&ca).iter().zip(&outputs(&cb)).enumerate() {
+            assert!(
+                (x - y).abs() <= tol.outputs * x.abs().max(1e-3),
+                "{rig:?} output {i}: {x} vs {y}"
+            );
+        }
+    }
+    moved
+}
+
+/// The readout at the equilibrium of `m` in `rig` under its base load
+/// plus `extra`, solved from the design.
+pub fn solved(
+    m: &hpopt::compliance::Compliant,
+    rig: hpopt::compliance::Rig,
+    extra: &hpopt::compliance::Load,
+) -> hpopt::compliance::kc::Readout {
+    use hpopt::compliance::Setup;
+    let setup = Setup::new(m, rig, None);
+    let l = m.base_load(rig).plus(extra);
+    let eq = m.solve(&setup, &l, &m.start(&setup, &l)).unwrap();
+    m.readout(&eq)
+}
+
+/// The rigid limit of one compliant joint: `stiff` (its bushing stiff in
+/// translation, free in rotation) is `rigid` ([`check_same_corner`]: toe
+/// and camber to 1e-5°, wheel centre to 1e-4 mm — a 1e9 N/mm bushing
+/// deflects by load/k ≈ 1e-5 mm — spring force to 1e-3 N, outputs to 1e-4)
+/// under each of `loads` (patch x, patch y, couple: N, N, N·mm). Returns
+/// the largest toe or camber the loads give (deg) and the largest
 /// wheel-centre distance between `rigid` and `soft` (mm), for the caller
 /// to assert the check is not vacuous.
 pub fn check_rigid_limit(
@@ -403,65 +468,28 @@ pub fn check_rigid_limit(
     soft: &hpopt::compliance::Compliant,
     loads: &[(f64, f64, f64)],
 ) -> (f64, f64) {
-    use hpopt::compliance::kc::{Compliances, Output};
-    use hpopt::compliance::{Compliant, Load, Rig, Setup};
+    use hpopt::compliance::{Load, Rig};
     use nalgebra::Vector3;
-    let outputs =
-        |c: &Compliances| -> Vec<f64> { Output::ALL.iter().filter_map(|o| o.of(c)).collect() };
-    let (mut moved, mut soft_moved) = (0.0f64, 0.0f64);
+    let loads: Vec<Load> = loads
+        .iter()
+        .map(|&(x, y, couple)| Load {
+            patch: Vector3::new(x, y, 0.0),
+            couple,
+            ..Load::default()
+        })
+        .collect();
+    let tol = Agreement {
+        angle_deg: 1e-5,
+        centre_mm: 1e-4,
+        spring_n: 1e-3,
+        outputs: 1e-4,
+    };
+    let moved = check_same_corner(rigid, stiff, &loads, &tol);
+    let mut soft_moved = 0.0f64;
     for rig in Rig::ALL {
-        for &(x, y, couple) in loads {
-            let extra = Load {
-                patch: Vector3::new(x, y, 0.0),
-                couple,
-                ..Load::default()
-            };
-            let solve = |m: &Compliant| {
-                let setup = Setup::new(m, rig, None);
-                let l = m.base_load(rig).plus(&extra);
-                let eq = m.solve(&setup, &l, &m.start(&setup, &l)).unwrap();
-                m.readout(&eq)
-            };
-            let (a, b, c) = (solve(rigid), solve(stiff), solve(soft));
-            moved = moved.max(a.toe.abs()).max(a.camber.abs());
-            let at = format!("{rig:?} under ({x}, {y}, {couple})");
-            assert!(
-                (a.toe - b.toe).abs() < 1e-5,
-                "{at}: toe {} vs {}",
-                a.toe,
-                b.toe
-            );
-            assert!(
-                (a.camber - b.camber).abs() < 1e-5,
-                "{at}: camber {} vs {}",
-                a.camber,
-                b.camber
-            );
-            assert!(
-                (a.spring_force - b.spring_force).abs() < 1e-3,
-                "{at}: spring {} vs {}",
-                a.spring_force,
-                b.spring_force
-            );
-            for k in 0..3 {
-                assert!(
-                    (a.centre[k] - b.centre[k]).abs() < 1e-4,
-                    "{at}: centre {k}: {} vs {}",
-                    a.centre[k],
-                    b.centre[k]
-                );
-            }
+        for l in &loads {
+            let (a, c) = (solved(rigid, rig, l), solved(soft, rig, l));
             soft_moved = soft_moved.max((Vector3::from(a.centre) - Vector3::from(c.centre)).norm());
-        }
-        let (ca, cb) = (
-            rigid.compliances(rig).unwrap(),
-            stiff.compliances(rig).unwrap(),
-        );
-        for (i, (x, y)) in outputs(&ca).iter().zip(&outputs(&cb)).enumerate() {
-            assert!(
-                (x - y).abs() <= 1e-4 * x.abs().max(1e-3),
-                "{rig:?} output {i}: {x} vs {y}"
-            );
         }
     }
     (moved, soft_moved)
