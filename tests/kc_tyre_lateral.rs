@@ -161,13 +161,17 @@ fn lateral_rate_derivatives_match_differences() {
     let m = hmmwv(Some(180.0));
     let geo = common::hmmwv_front();
     let rate = |n: &str| {
-        let k = m.rate_names.iter().position(|r| r == n).unwrap();
+        let k = m
+            .rate_names
+            .iter()
+            .position(|r| r == n)
+            .unwrap_or_else(|| panic!("{n}: {:?}", m.rate_names));
         (Parameter::Rate(k), 1e-4 * m.values.rates[k].abs())
     };
     let lca = geo.point_id("lca_outer").unwrap().index();
     let tie = geo.point_id("tierod_outer").unwrap().index();
     let params = [
-        rate(&m.rate_names[0].clone()),
+        rate("lower arm bushing.translational_y"),
         (
             Parameter::Coordinate {
                 point: lca,
