@@ -682,8 +682,56 @@ fn anti_roll_bar_of(
                 let key = format!("anti_roll_bar.axis[{j}]");
                 axis[j] = pts.resolve(&key, p, &key)?;
             }
+            let t_bar = match b.kind.as_deref() {
+                None | Some("u_bar") => false,
+                Some("t_bar") => true,
+                Some(other) => {
+                    return Err(ConfigError::invalid(
+                        path,
+                        "anti_roll_bar.kind",
+                        other,
+                        "\"u_bar\" (a bar across the car on its own axis, the default) or \"t_bar\" (a lever on a fore-aft shaft; give `shaft` too)",
+                    ))
+                }
+            };
+            let shaft = match (&b.shaft, t_bar) {
+                (None, false) => None,
+                (Some(_), false) => {
+                    return Err(ConfigError::invalid(
+                        path,
+                        "anti_roll_bar.shaft",
+                        "given",
+                        "a `shaft` belongs to a T-bar: add kind = \"t_bar\", or leave `shaft` out for a U-bar",
+                    ))
+                }
+                (None, true) => {
+                    return Err(ConfigError::invalid(
+                        path,
+                        "anti_roll_bar.shaft",
+                        "missing",
+                        "a T-bar needs its shaft: two points on the shaft's axis in the centre plane, shaft = [\"a\", \"b\"]",
+                    ))
+                }
+                (Some(v), true) => {
+                    if v.len() != 2 {
+                        return Err(ConfigError::invalid(
+                            path,
+                            "anti_roll_bar.shaft",
+                            v.len(),
+                            "the T-bar's shaft is given by two points on its axis [a, b]",
+                        ));
+                    }
+                    let mut shaft = [String::new(), String::new()];
+                    for (j, p) in v.iter().enumerate() {
+                        let key = format!("anti_roll_bar.shaft[{j}]");
+                        shaft[j] = pts.resolve(&key, p, &key)?;
+                    }
+                    Some(shaft)
+                }
+            };
             Some(AntiRollBarSpec {
                 axis,
+                shaft,
                 arm: pts.resolve("anti_roll_bar.arm", &b.arm, "anti_roll_bar.arm")?,
                 link: b.link.clone(),
                 rate: b.rate,

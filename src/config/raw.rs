@@ -182,8 +182,14 @@ pub struct RawDriveshaft {
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawAntiRollBar {
-    /// Two chassis points on the bar's axis.
+    /// "u_bar" (the default) or "t_bar".
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kind: Option<String>,
+    /// Two chassis points on the bar's axis (a T-bar's: on its pivot's axis).
     pub axis: Vec<RawPoint>,
+    /// A T-bar's two points on its shaft's axis.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shaft: Option<Vec<RawPoint>>,
     /// This side's arm end.
     pub arm: RawPoint,
     /// The drop link's other end (a knuckle, arm or rocker point).

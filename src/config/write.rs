@@ -134,7 +134,12 @@ pub fn geometry_to_raw(
             inboard_axis: d.inboard_axis.map(|a| vec![a.x, a.y, a.z]),
         }),
         anti_roll_bar: spec.anti_roll_bar.as_ref().map(|b| RawAntiRollBar {
+            kind: b.shaft.as_ref().map(|_| "t_bar".to_string()),
             axis: b.axis.iter().map(|p| name(p)).collect(),
+            shaft: b
+                .shaft
+                .as_ref()
+                .map(|s| s.iter().map(|p| name(p)).collect()),
             arm: name(&b.arm),
             link: b.link.clone(),
             rate: b.rate,

@@ -6,9 +6,9 @@
 //! design.
 
 use super::error::{
-    arr, in_range, CG_HEIGHT_RANGE_MM, C_FACTOR_RANGE_MM, MAX_BAR_RATE_NM_PER_DEG, MAX_LOAD_N,
-    MAX_RADIUS_MM, MAX_RATE_N_PER_MM, MAX_STATIC_ANGLE_DEG, MIN_DISTANCE_MM, MIN_RADIUS_MM,
-    WHEELBASE_RANGE_MM,
+    arr, in_range, CENTRE_PLANE_TOL_MM, CG_HEIGHT_RANGE_MM, C_FACTOR_RANGE_MM, LATERAL_TOL_RAD,
+    MAX_BAR_RATE_NM_PER_DEG, MAX_LOAD_N, MAX_RADIUS_MM, MAX_RATE_N_PER_MM, MAX_STATIC_ANGLE_DEG,
+    MIN_DISTANCE_MM, MIN_RADIUS_MM, T_BAR_DEAD_POINT, WHEELBASE_RANGE_MM,
 };
 use super::family::shared_joints;
 use super::model::Structure;
@@ -293,9 +293,9 @@ fn elements(b: &mut Builder, spec: &GeometrySpec) -> Result<Elements, GeometryEr
 struct RockerEntry {
     spec: RockerSpec,
     key: String,
-    /// The key of every point (an anti-roll bar's one arm end), else
-    /// `key.points[j]`.
-    points_key: Option<String>,
+    /// The key of each point (an anti-roll bar's arm end and a T-bar's
+    /// shaft points), else `key.points[j]`.
+    point_keys: Option<Vec<String>>,
 }
 
 /// A rod to a rocker to build, with its keys; `on_part`: its outer end may
@@ -316,7 +316,7 @@ fn rocker_entries(spec: &GeometrySpec) -> (Vec<RockerEntry>, Vec<RodEntry>) {
         .map(|(k, r)| RockerEntry {
             spec: r.clone(),
             key: format!("rockers[{k}]"),
-            points_key: None,
+            point_keys: None,
         })
         .collect();
     let mut rods: Vec<RodEntry> = spec
@@ -331,14 +331,24 @@ fn rocker_entries(spec: &GeometrySpec) -> (Vec<RockerEntry>, Vec<RodEntry>) {
         })
         .collect();
     if let Some(bar) = &spec.anti_roll_bar {
+        // A T-bar's shaft points pitch with its lever: those off its pivot
+        // axis are points of the lever's body.
+        let mut points = vec![bar.arm.clone()];
+        let mut keys = vec!["anti_roll_bar.arm".to_string()];
+        for (j, p) in bar.shaft.iter().flatten().enumerate() {
+            if !bar.axis.contains(p) && !points.contains(p) {
+                points.push(p.clone());
+                keys.push(format!("anti_roll_bar.shaft[{j}]"));
+            }
+        }
         rockers.push(RockerEntry {
             spec: RockerSpec {
                 name: ANTI_ROLL_BAR.into(),
                 axis: bar.axis.clone(),
-                points: vec![bar.arm.clone()],
+                points,
             },
             key: "anti_roll_bar".into(),
-            points_key: Some("anti_roll_bar.arm".into()),
+            point_keys: Some(keys),
         });
         rods.push(RodEntry {
             spec: PushrodSpec {
@@ -403,9 +413,9 @@ fn rockers(
         let mut points = Vec::new();
         for (j, name) in r.points.iter().enumerate() {
             let pk = e
-                .points_key
-                .clone()
-                .unwrap_or_else(|| format!("{key}.points[{j}]"));
+                .point_keys
+                .as_ref()
+                .map_or_else(|| format!("{key}.points[{j}]"), |k| k[j].clone());
             let id = b.id(&pk, name)?;
             b.assign(
                 id,
@@ -806,6 +816,68 @@ fn heave_spring(
     }))
 }
 
+/// A T-bar's shaft, checked: the pivot axis
+/// lateral, the shaft in the centre plane, the lever's end off it, the
+/// drop link able to turn the lever about the shaft.
+fn t_bar(
+    b: &Builder,
+    spec: &GeometrySpec,
+    rockers: &[Rocker],
+    pushrods: &[Pushrod],
+) -> Result<Option<super::TBar>, GeometryError> {
+    let Some(shaft) = spec.anti_roll_bar.as_ref().and_then(|b| b.shaft.as_ref()) else {
+        return Ok(None);
+    };
+    let (Some(lever), Some(link)) = (rockers.last(), pushrods.last()) else {
+        return Ok(None);
+    };
+    let u = (b.pos(lever.axis[1]) - b.pos(lever.axis[0])).normalize();
+    if u.x.hypot(u.z) > LATERAL_TOL_RAD {
+        return Err(GeometryError::TBarPivot(arr(&u)));
+    }
+    let mut ids = [PointId(0); 2];
+    for (j, name) in shaft.iter().enumerate() {
+        let key = format!("anti_roll_bar.shaft[{j}]");
+        let id = b.id(&key, name)?;
+        let p = b.pos(id);
+        if p.y.abs() > CENTRE_PLANE_TOL_MM {
+            return Err(GeometryError::TBarOffCentre {
+                key,
+                name: crate::conventions::clip(name),
+                point: arr(&p),
+            });
+        }
+        ids[j] = id;
+    }
+    let (s0, s1) = (b.pos(ids[0]), b.pos(ids[1]));
+    if (s1 - s0).norm() < MIN_DISTANCE_MM {
+        return Err(GeometryError::HingeDegenerate {
+            key: "anti_roll_bar.shaft".into(),
+            hinge: "the T-bar's shaft".into(),
+            point: arr(&s0),
+        });
+    }
+    let q = b.pos(link.rocker);
+    if q.y.abs() < MIN_DISTANCE_MM {
+        return Err(GeometryError::TBarOneLink(arr(&q)));
+    }
+    let axis = (s1 - s0).normalize();
+    let r = q - s0;
+    let d = b.pos(link.outer) - q;
+    let leverage = axis.dot(&r.cross(&d)) / (r.norm() * d.norm());
+    if !(leverage.abs() >= T_BAR_DEAD_POINT) {
+        return Err(GeometryError::TBarDeadPoint {
+            link: arr(&b.pos(link.outer)),
+            end: arr(&q),
+        });
+    }
+    // The sense is set with the rockers' ([`Geometry::with_rocker_senses`]).
+    Ok(Some(super::TBar {
+        shaft: ids,
+        sense: 1.0,
+    }))
+}
+
 /// The physical steering axis, when the file names one.
 fn given_steering_axis(
     b: &mut Builder,
@@ -1018,6 +1090,7 @@ impl Geometry {
         let given_axis = given_steering_axis(&mut b, &spec)?;
         let driveshaft = driveshaft(&mut b, &spec, &w.axes)?;
         let heave_spring = heave_spring(&b, &spec)?;
+        let t_bar = t_bar(&b, &spec, &rockers, &pushrods)?;
         // Roles are final: build the point table.
         let points: Vec<HardPoint> = spec
             .points
@@ -1116,6 +1189,7 @@ impl Geometry {
             ball_specs: spec.ball_joints.clone(),
             rocker_specs: spec.rockers.clone(),
             bar_spec: spec.anti_roll_bar.clone(),
+            t_bar,
             driveshaft,
             driveshaft_spec: spec.driveshaft.clone(),
             heave_spring,

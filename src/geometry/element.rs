@@ -25,6 +25,8 @@
 //! then ball joints, then each rocker's hinge, then the pushrods.
 
 use super::PointId;
+use crate::math::{cross, dot, normalize, Real};
+use crate::mechanism::{Motion, Placement};
 
 /// A rod (link) between a chassis point and a knuckle point.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -81,6 +83,54 @@ pub struct HeaveSpring {
     pub other: PointId,
     /// N/mm.
     pub rate: Option<f64>,
+}
+
+/// A T-bar's shaft: two points on its axis (design positions, fixed to
+/// the lever, which pitches about the pivot), and the sense of its twist.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct TBar {
+    pub shaft: [PointId; 2],
+    /// +1 or −1: the twist is read about ±(shaft\[1\] − shaft\[0\]), in
+    /// the sense bump travel of this wheel in roll turns the lever at
+    /// design (so that it reads alike on either side of the car).
+    pub sense: f64,
+}
+
+impl TBar {
+    /// The twist per mm of this wheel's travel in roll, rad/mm, at the
+    /// heave position of `pl`, `m` the bump motion, `lever` the bar's
+    /// lever body and `link` its drop link.
+    ///
+    /// The lever (a body on the pivot's lateral axis e through P₀, pitched
+    /// to this heave position by the drop link) turns with ω = θ̇·e + ψ̇·b,
+    /// b the shaft's unit axis through S₀, both fixed to the lever; ψ̇ is
+    /// the twist. A drop link from P (velocity ṗ) to the lever end Q keeps
+    /// its length, d = P − Q: d·ṗ = θ̇·e·((Q − P₀) × d) + ψ̇·b·((Q − S₀) × d).
+    /// The other side's link is the mirror image M of this one, moving as
+    /// M·ṗ in heave and −M·ṗ in roll; with M·e = −e, M·b = b, M(P₀) = P₀,
+    /// M(S₀) = S₀ and M x × M y = −M(x × y), its equation has the same e
+    /// term and the b term negated. In roll (this wheel +1 mm, the other
+    /// −1 mm) the two equations give θ̇ = 0 and
+    ///
+    /// ψ̇ = d·ṗ / (b·((Q − S₀) × d)),
+    ///
+    /// in heave ψ̇ = 0: a T-bar does not twist when both wheels move
+    /// together. Signed by [`TBar::sense`].
+    pub fn twist_rate<S: Real>(
+        &self,
+        pl: &Placement<S>,
+        m: &Motion<S>,
+        lever: &Rocker,
+        link: &Pushrod,
+    ) -> S {
+        let on = |k: usize| pl.on_body(lever.body, &pl.design.points[self.shaft[k].index()]);
+        let s0 = on(0);
+        let b = normalize(&(on(1) - s0)) * S::cst(self.sense);
+        let q = pl.point(link.rocker);
+        let (p, v) = pl.point_and_velocity(link.outer, m);
+        let d = p - q;
+        dot(&d, &v) / dot(&b, &cross(&(q - s0), &d))
+    }
 }
 
 /// A rocker: a free body on a chassis hinge axis.

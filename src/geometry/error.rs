@@ -34,6 +34,13 @@ pub const C_FACTOR_RANGE_MM: (f64, f64) = (5.0, 500.0);
 /// Largest anti-roll-bar torsional rate accepted, N·m/deg (a truck's bar
 /// is ~100).
 pub const MAX_BAR_RATE_NM_PER_DEG: f64 = 1e5;
+/// A T-bar's shaft points lie within this of the centre plane, mm.
+pub const CENTRE_PLANE_TOL_MM: f64 = 1e-6;
+/// A T-bar's pivot axis is lateral to within this, rad.
+pub const LATERAL_TOL_RAD: f64 = 1e-6;
+/// A drop link is at a dead point on its T-bar's lever when its leverage
+/// about the shaft, |b·((Q − S₀) × d)| / (|Q − S₀|·|d|), is below this.
+pub const T_BAR_DEAD_POINT: f64 = 1e-6;
 /// Largest spring rate accepted, N/mm.
 pub const MAX_RATE_N_PER_MM: f64 = 1e6;
 /// Largest corner load accepted, N.
@@ -168,6 +175,18 @@ pub enum GeometryError {
         name: String,
         role: String,
     },
+    #[error("`anti_roll_bar.axis`: a T-bar's pivot axis runs along {0:?}; it must be lateral (both points at the same x and z, the lever pitching fore-aft) so that the two sides' drop links move the one lever alike")]
+    TBarPivot([f64; 3]),
+    #[error("`{key}` = \"{name}\" at {point:?}: a T-bar's shaft lies in the car's centre plane (lateral coordinate 0, to {CENTRE_PLANE_TOL_MM:e} mm); move the point there")]
+    TBarOffCentre {
+        key: String,
+        name: String,
+        point: [f64; 3],
+    },
+    #[error("`anti_roll_bar.arm` at {0:?}: a T-bar's lever end lies on the centre plane, where the other side's end would meet it (a bar with one drop link); put this side's end off the centre plane")]
+    TBarOneLink([f64; 3]),
+    #[error("`anti_roll_bar.link`: the T-bar's drop link from {link:?} to its lever end {end:?} cannot turn the lever about its shaft (it lies in a plane through the shaft: a dead point); move either end")]
+    TBarDeadPoint { link: [f64; 3], end: [f64; 3] },
     #[error("`heave_spring`: its two ends meet at {0:?} (a point on the centre plane mirrored onto itself); the spring needs a non-zero length across the car")]
     HeaveSpringLength([f64; 3]),
     #[error(

@@ -33,7 +33,7 @@ mod wheel;
 pub use crate::mechanism::{
     disc_down, Arm, ArmAxis, Axis, Coordinate, Design, PointId, Role, Steering, SteeringKind,
 };
-pub use element::{BallJoint, Driveshaft, HeaveSpring, Hinge, Pushrod, Rocker, Rod, Strut};
+pub use element::{BallJoint, Driveshaft, HeaveSpring, Hinge, Pushrod, Rocker, Rod, Strut, TBar};
 pub use error::{GeometryError, MAX_COORDINATE_MM, MAX_LOAD_N, MAX_RADIUS_MM, MIN_RADIUS_MM};
 pub use family::{Family, TRAILING_AXIS_DEG};
 pub use model::Geometry;

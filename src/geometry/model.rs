@@ -13,7 +13,7 @@ use super::{
     Rod, Role, Spring, SpringMount, Steering, SteeringKind, Strut, Vehicle, Wheel, WheelAxis,
 };
 use crate::conventions::{CornerAxes, Frame, Side};
-use crate::mechanism::{JointDesign, Mechanism};
+use crate::mechanism::{JointDesign, Mechanism, Motion, Placement, Pose};
 use nalgebra::Vector3;
 use std::sync::Arc;
 
@@ -47,6 +47,8 @@ pub(crate) struct Structure {
     pub ball_specs: Vec<super::BallJointSpec>,
     pub rocker_specs: Vec<super::RockerSpec>,
     pub bar_spec: Option<super::AntiRollBarSpec>,
+    /// A T-bar's shaft (the bar's arm then its lever).
+    pub t_bar: Option<super::TBar>,
     pub driveshaft: Option<super::Driveshaft>,
     pub driveshaft_spec: Option<super::DriveshaftSpec>,
     pub heave_spring: Option<super::HeaveSpring>,
@@ -152,6 +154,32 @@ impl Geometry {
         for (r, k) in Arc::make_mut(&mut self.s).rockers.iter_mut().zip(senses) {
             r.sense = k;
         }
+        // A T-bar's twist: + as this wheel's bump in roll turns it at design.
+        if let (Some(t), Some((lever, link, _))) = (self.t_bar(), self.anti_roll_bar()) {
+            let poses: Vec<Pose<f64>> = self
+                .design
+                .origins
+                .iter()
+                .map(|o| Pose::design(*o))
+                .collect();
+            let pl = Placement {
+                mech: &self.s.mech,
+                design: &self.design,
+                poses: &poses,
+                rack: 0.0,
+            };
+            let m = Motion {
+                twists: &bumps[..poses.len()],
+                rack_rate: 0.0,
+                travel_rate: 1.0,
+            };
+            let twist = t.twist_rate(&pl, &m, lever, link);
+            if twist < 0.0 {
+                if let Some(t) = &mut Arc::make_mut(&mut self.s).t_bar {
+                    t.sense = -1.0;
+                }
+            }
+        }
         Ok(self)
     }
 
@@ -181,11 +209,17 @@ impl Geometry {
         let n = self.s.pushrods.len() - usize::from(self.s.bar_spec.is_some());
         &self.s.pushrods[..n]
     }
-    /// A U-bar: this side's arm (a body on the bar's axis, the last), its
-    /// drop link and its torsional rate (N·m/deg), when there is one.
+    /// An anti-roll bar: this side's arm (a body on the bar's axis, the
+    /// last; a T-bar's lever on its pivot's axis), its drop link and its
+    /// torsional rate (N·m/deg), when there is one.
     pub fn anti_roll_bar(&self) -> Option<(&Rocker, &Pushrod, Option<f64>)> {
         let spec = self.s.bar_spec.as_ref()?;
         Some((self.s.rockers.last()?, self.s.pushrods.last()?, spec.rate))
+    }
+    /// A T-bar's shaft, when the anti-roll bar is one (its lever is then
+    /// [`Geometry::anti_roll_bar`]'s arm, a body on the pivot's axis).
+    pub fn t_bar(&self) -> Option<&super::TBar> {
+        self.s.t_bar.as_ref()
     }
     /// The bodies and joints.
     pub fn mechanism(&self) -> &Mechanism {

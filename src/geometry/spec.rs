@@ -72,15 +72,32 @@ pub struct PushrodSpec {
     pub rocker: String,
 }
 
-/// A U-shaped anti-roll bar: a torsion bar on a chassis axis running
-/// across the car, an arm at each end and a drop link from each arm to the
-/// suspension. Given for this corner (the other side is its mirror image):
-/// the bar's axis, this side's arm end and the drop link's other end.
+/// An anti-roll bar, given for this corner (the other side is its mirror
+/// image).
+///
+/// * A **U-bar** (`shaft` not given): a torsion bar on a chassis axis
+///   running across the car, an arm at each end and a drop link from each
+///   arm to the suspension: `axis` the bar's axis, `arm` this side's arm
+///   end.
+/// * A **T-bar** (`shaft` given): a lever across the car on a fore-aft
+///   shaft in the car's centre plane, the shaft pivoting in a chassis
+///   pivot about a lateral axis (so both ends rise together in heave
+///   without twisting it), a drop link from each end of the lever to the
+///   suspension; roll turns the lever about the shaft and twists the
+///   torsion element. `axis` the pivot's lateral axis, `shaft` two points
+///   on the shaft's axis (both in the centre plane; they pitch with the
+///   lever), `arm` this side's end of the lever.
+///
+/// `link` is the drop link's other end either way.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AntiRollBarSpec {
-    /// Two chassis points on the bar's axis (its bearing on this side first).
+    /// Two chassis points on the bar's axis (its bearing on this side
+    /// first); a T-bar's: on its pivot's lateral axis.
     pub axis: [String; 2],
-    /// The end of this side's arm (the drop link's bar end).
+    /// A T-bar's two points on its shaft's axis (`None`: a U-bar).
+    pub shaft: Option<[String; 2]>,
+    /// The end of this side's arm (a T-bar's: of its lever), the drop
+    /// link's bar end.
     pub arm: String,
     /// The drop link's other end: a knuckle, arm or rocker point.
     pub link: String,
@@ -188,7 +205,8 @@ pub struct GeometrySpec {
     pub pushrods: Vec<PushrodSpec>,
     /// A half-shaft (`[driveshaft]`).
     pub driveshaft: Option<DriveshaftSpec>,
-    /// A U-bar (`[anti_roll_bar]`): its arm is one more moving body, last.
+    /// A U- or T-bar (`[anti_roll_bar]`): its arm (a T-bar's lever) is one
+    /// more moving body, last.
     pub anti_roll_bar: Option<AntiRollBarSpec>,
     /// A third (heave) spring between the two rockers (`[heave_spring]`).
     pub heave_spring: Option<HeaveSpringSpec>,

@@ -504,12 +504,18 @@ impl<'a, S: Real> Step<'a, S> {
             o,
             up,
             a_dot,
+            pl,
+            motion,
             ..
         } = *self;
-        if let Some((arm, _, rate)) = geo.anti_roll_bar() {
+        if let Some((arm, link, rate)) = geo.anti_roll_bar() {
             let ang = rocker::angle(inp, arm);
             out.set(Metric::ArbArmAngle, deg(ang));
-            let twist = deg(rocker::angle_rate(inp, arm)) * S::cst(2.0);
+            let twist = match geo.t_bar() {
+                Some(t) => deg(t.twist_rate(&pl, &motion, arm, link)),
+                // A U-bar: this arm's angle less the mirror image's.
+                None => deg(rocker::angle_rate(inp, arm)) * S::cst(2.0),
+            };
             out.set(Metric::ArbRollTwist, twist);
             if let Some(k) = rate {
                 // Travel per radian of roll at this heave position, ds/dφ =
