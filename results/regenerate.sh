@@ -14,6 +14,7 @@ $hp sweep configs/semi_trailing_driven.toml
 $hp sweep configs/three_link_irs.toml
 $hp sweep configs/fsae_front.toml
 $hp sweep configs/fsae_front_arb.toml
+$hp sweep configs/fsae_front_tbar.toml
 for g in five_link double_wishbone macpherson fsae_front; do
   $hp roll configs/$g.toml
 done

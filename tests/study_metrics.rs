@@ -197,6 +197,31 @@ fn race_layout_metric_gradients_match_central_differences() {
     );
 }
 
+/// The T-bar: its lever's pitch, twist, roll stiffness and share, with
+/// the lever end, the shaft's hub and the drop link's rocker end moved
+/// (the hub along the shaft's plane: a T-bar's shaft stays in the centre
+/// plane).
+#[test]
+fn t_bar_metric_gradients_match_central_differences() {
+    let body = "[sweep]\ntravel = [-25.0, 25.0]\nsteps = 9\n[objective]\nmetric = \"camber\"\nmeasure = \"rms\"\n".to_string()
+        + &["tbar_end.x", "tbar_end.z", "tbar_hub.x", "rocker_arb.y", "lower_upright.z"]
+            .iter()
+            .map(|p| format!("[[variables]]\npoint = \"{p}\"\nbounds = [-10.0, 10.0]\n"))
+            .collect::<String>();
+    check(
+        "fsae_front_tbar.toml",
+        &body,
+        &[
+            "arb_arm_angle_max",
+            "arb_roll_twist",
+            "arb_roll_stiffness",
+            "arb_roll_share",
+            "arb_roll_stiffness_range",
+        ],
+        &[2.0, -3.0, 4.0, 2.5, -4.0],
+    );
+}
+
 /// The ride-height change is zero for the baseline and, at z*, the wheel
 /// load of the candidate's spring equals the corner load.
 #[test]

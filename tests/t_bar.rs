@@ -191,7 +191,7 @@ fn the_twist_and_the_roll_stiffness_are_those_of_the_rolled_axle() {
         (twist - per_mm).abs() <= ROLL_REL_TOL * twist,
         "{twist} against {per_mm}"
     );
-    // Committed figures: 0.1118 deg/mm, 136.4 N·m/deg, 30.9 % of the axle's.
+    // Committed figures: 0.1118 deg/mm, 136.4 N·m/deg.
     assert!((twist - 0.111791414).abs() < PRINTED);
     assert!((got - 136.40604).abs() < PRINTED, "{got}");
 }
@@ -213,6 +213,13 @@ fn at_design_the_twist_is_the_hand_calculation_from_the_u_bar_on_the_same_drop_l
     let (tk, uk) = (t[Metric::ArbRollStiffness], u[Metric::ArbRollStiffness]);
     let want = uk / 20.0 * ratio * ratio * RATE_NM_PER_DEG;
     assert!((tk - want).abs() <= HAND_REL_TOL * tk, "{tk} {want}");
+    // The share: the same springs, whose roll stiffness the U-bar's share
+    // gives, K_springs = K_U·(100/share_U − 1).
+    let springs = uk * (100.0 / u[Metric::ArbRollShare] - 1.0);
+    let share = 100.0 * tk / (tk + springs);
+    let got = t[Metric::ArbRollShare];
+    assert!((got - share).abs() <= HAND_REL_TOL * share, "{got} {share}");
+    assert!((got - 30.78355).abs() < PRINTED, "{got}");
 }
 
 #[test]
@@ -326,4 +333,35 @@ fn a_t_bar_the_file_gets_wrong_is_refused_by_name() {
         common::at(&back.geometry, 0.0)[Metric::ArbRollStiffness],
         common::at(&f.geometry, 0.0)[Metric::ArbRollStiffness]
     );
+}
+
+#[test]
+fn the_committed_sweep_is_the_librarys() {
+    // results/fsae_front_tbar_sweep/ (results/regenerate.sh): the bar's
+    // columns as the library computes them, to the file's 9 decimals.
+    let g = geometry();
+    let spec = SweepSpec {
+        min: -30.0,
+        max: 30.0,
+        steps: 61,
+    };
+    let (_, rows) = common::sweep(&g, &spec);
+    let (h, file) =
+        common::read_csv(&common::repo().join("results/fsae_front_tbar_sweep/sweep.csv"));
+    assert_eq!(file.len(), rows.len());
+    for metric in [
+        Metric::Travel,
+        Metric::ArbArmAngle,
+        Metric::ArbRollTwist,
+        Metric::ArbRollStiffness,
+        Metric::ArbRollShare,
+    ] {
+        let col = common::column(&h, &file, metric.info().header);
+        for (v, r) in col.iter().zip(&rows) {
+            assert!(
+                (v - r[metric]).abs() <= 1e-9 * r[metric].abs().max(1.0),
+                "{metric:?}"
+            );
+        }
+    }
 }

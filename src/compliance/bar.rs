@@ -1,6 +1,6 @@
 //! An anti-roll bar in the K&C roll rate.
 //!
-//! A U-bar does not twist when both wheels move together, so it carries
+//! A U- or T-bar does not twist when both wheels move together, so it carries
 //! nothing in the vertical (parallel-travel) test and leaves the wheel and
 //! ride rates as they are; it resists roll. Its roll stiffness K_bar
 //! (N·m/deg) is the catalogue's `arb_roll_stiffness` at design: rate ×

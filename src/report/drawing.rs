@@ -244,7 +244,23 @@ fn mechanism_segments(geo: &Geometry, pl: &Placement<f64>, row: &MetricRow) -> V
     {
         segs.push(seg(pl.point(p.outer), pl.point(p.rocker), Style::Link));
     }
-    if let Some((arm, _, _)) = geo.anti_roll_bar() {
+    if let (Some((lever, _, _)), Some(t)) = (geo.anti_roll_bar(), geo.t_bar()) {
+        // A T-bar: its shaft (pitched with the lever), and the lever from
+        // the shaft to this side's end.
+        let on = |id: crate::geometry::PointId| lever_point(&pl, lever.body, id);
+        let (s0, s1) = (on(t.shaft[0]), on(t.shaft[1]));
+        segs.push(seg(s0, s1, Style::Rack));
+        segs.push(seg(
+            pl.point(lever.axis[0]),
+            pl.point(lever.axis[1]),
+            Style::Construction,
+        ));
+        let b = (s1 - s0).normalize();
+        for p in lever.points.iter().filter(|p| !t.shaft.contains(p)) {
+            let q = pl.point(*p);
+            segs.push(seg(s0 + b * b.dot(&(q - s0)), q, Style::Arm));
+        }
+    } else if let Some((arm, _, _)) = geo.anti_roll_bar() {
         // The bar's arm, and the bar along its axis to the centre plane.
         let bearing = pl.point(arm.axis[0]);
         for p in &arm.points {
@@ -282,6 +298,15 @@ fn mechanism_segments(geo: &Geometry, pl: &Placement<f64>, row: &MetricRow) -> V
         }
     }
     segs
+}
+
+/// Where the point `id` (design position) is on body `body`'s pose.
+fn lever_point(
+    pl: &crate::mechanism::Placement<f64>,
+    body: usize,
+    id: crate::geometry::PointId,
+) -> Vector3<f64> {
+    pl.on_body(body, &pl.design.points[id.index()])
 }
 
 /// The wheel's rim: a circle of the wheel radius about the wheel centre
