@@ -484,6 +484,34 @@ impl Geometry {
         Ok(g)
     }
 
+    /// The distance joint of a length adjuster by its element's name: a
+    /// `[[links]]` rod (a toe link, a tie rod), a pushrod or pullrod, or
+    /// the anti-roll bar's "drop link".
+    pub fn length_adjuster(&self, name: &str) -> Option<usize> {
+        self.s.rods[..self.s.links]
+            .iter()
+            .position(|r| r.name == name)
+            .or_else(|| self.s.pushrods.iter().find(|p| p.name == name).map(|p| p.joint))
+    }
+
+    /// The names [`Geometry::length_adjuster`] knows.
+    pub fn length_adjusters(&self) -> Vec<&str> {
+        self.s.rods[..self.s.links]
+            .iter()
+            .map(|r| r.name.as_str())
+            .chain(self.s.pushrods.iter().map(|p| p.name.as_str()))
+            .collect()
+    }
+
+    /// A copy whose distance joint `joint` is `length` mm long, its points
+    /// where they are: a part adjusted, the design pose no longer closed
+    /// until it is solved again ([`crate::kinematics::adjust`]).
+    pub fn with_part_length(&self, joint: usize, length: f64) -> Geometry {
+        let mut g = self.clone();
+        g.design = g.design.with_length(joint, length);
+        g
+    }
+
     /// The spec this geometry was built from, at its current points.
     pub fn spec(&self) -> GeometrySpec {
         let s = &self.s;

@@ -14,6 +14,7 @@
 //! * [`velocity_method`]: the paper's velocity-vector method (Eqs. 9–11),
 //!   kept for comparison (five-link only).
 
+pub mod adjust;
 mod poses;
 pub mod position;
 mod settings;

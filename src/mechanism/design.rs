@@ -112,6 +112,17 @@ impl<S: Real> Design<S> {
         self.resync();
     }
 
+    /// A copy with distance joint `joint`'s length set to `length`, mm
+    /// (its end points where they are).
+    pub fn with_length(&self, joint: usize, length: f64) -> Design<S> {
+        let mut d = self.clone();
+        if let Some(JointDesign::Distance(j)) = d.joints.get_mut(joint) {
+            j.length = S::cst(length);
+        }
+        d.resync();
+        d
+    }
+
     /// Copies the rods' design data into the stages' layout after a change.
     fn resync(&mut self) {
         for stage in &mut self.stage_rods {
@@ -226,6 +237,51 @@ impl<const L: usize> Design<Dual<L>> {
             points[c.point.index()][c.axis.index()].eps[lane] = 1.0;
         }
         Design::build(mech, points)
+    }
+
+    /// The design of `design`'s points with derivative lane k seeded along
+    /// `seeds[k]` (at most `L`): every point p moving as p + ε·v_p and the
+    /// spin axis as a + ε·ȧ (`seeds[k] = (v, ȧ)`, v one velocity per
+    /// point). Every derived quantity (rod lengths, arm axes, the contact
+    /// point) follows, as for a geometry whose points and wheel axis are
+    /// those moved: the derivative of [`crate::geometry::Geometry`] along a
+    /// rigid re-placement of its bodies (an adjuster's re-solved design).
+    pub fn seeded_along(
+        mech: &Mechanism,
+        design: &Design<f64>,
+        seeds: &[(&[Vector3<f64>], Vector3<f64>)],
+    ) -> Design<Dual<L>> {
+        let mut points: Vec<Vector3<Dual<L>>> =
+            design.points.iter().map(|p| p.map(Dual::cst)).collect();
+        let mut axis = design.spin_axis.map(Dual::<L>::cst);
+        for (lane, (v, a)) in seeds.iter().enumerate().take(L) {
+            for (p, vp) in points.iter_mut().zip(v.iter()) {
+                for i in 0..3 {
+                    p[i].eps[lane] = vp[i];
+                }
+            }
+            for i in 0..3 {
+                axis[i].eps[lane] = a[i];
+            }
+        }
+        let mut d = Design::build(mech, points);
+        // The contact point N0 = B0 + r·d̂(a) with the turned axis.
+        let w = &mech.wheel;
+        let up = w.up.map(Dual::<L>::cst);
+        let down = -up + axis * crate::math::dot(&axis, &up);
+        let offset = down * (Dual::cst(w.radius) / crate::math::norm(&down));
+        d.contact = d.points[w.centre.index()] + offset;
+        d.spin_axis = axis;
+        d
+    }
+
+    /// Lane `k` of the length of distance joint `joint` set to 1: the part
+    /// lengthened, its end points where they are.
+    pub fn seed_length(&mut self, joint: usize, k: usize) {
+        if let Some(JointDesign::Distance(d)) = self.joints.get_mut(joint) {
+            d.length.eps[k] = 1.0;
+        }
+        self.resync();
     }
 
     /// Clears derivative lane `k` everywhere (a direction that is not a

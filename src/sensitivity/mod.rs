@@ -11,6 +11,7 @@
 //! * [`ranking`]: influence of each coordinate on one metric over travel.
 //! * [`validation`]: the paper's check of Table 1 by moving joints.
 
+pub mod adjust;
 pub mod curves;
 pub mod paper_table;
 pub mod ranking;

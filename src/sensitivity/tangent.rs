@@ -20,7 +20,7 @@ use crate::kinematics::KinematicState;
 use crate::math::{Dual, Real};
 use crate::mechanism::{Lu6, Motion, Pose, StageRows, Twist, MAX_BODIES, STAGE_ROWS};
 use crate::metrics::{evaluate, Groups, MetricRow, StepInput, COUNT};
-use nalgebra::Vector6;
+use nalgebra::{Vector3, Vector6};
 
 /// Directions carried per evaluation.
 pub const LANES: usize = 8;
@@ -128,20 +128,10 @@ impl TangentWorkspace {
     /// direction: `out[k]` for direction k (metrics outside `groups` are
     /// left as they are). `out.len()` must be the number of directions.
     pub fn step(&self, geo: &Geometry, st: &KinematicState, groups: Groups, out: &mut [MetricRow]) {
-        let mech = geo.mechanism();
         let n = st.body_count();
         // Each stage's factors at the state: the same matrices the solve
         // factorised at its converged pose.
-        let mut lus = [Lu6::identity(); MAX_BODIES];
-        let mut rows = StageRows::default();
-        let mut regular = true;
-        for (k, lu) in lus.iter_mut().enumerate().take(n) {
-            mech.linearise_stage(k, geo.design(), &st.poses, st.rack, st.travel, &mut rows);
-            match Lu6::factor(&rows.jac) {
-                Ok(f) => *lu = f,
-                Err(_) => regular = false,
-            }
-        }
+        let (lus, regular) = stage_factors(geo, st);
         // The metrics of `groups`: the only ones `evaluate` writes.
         let mut wanted = [0usize; COUNT];
         let mut count = 0;
@@ -158,12 +148,7 @@ impl TangentWorkspace {
             let rack = D::new(st.rack, ch.rack);
             // Poses, stage by stage: δx_k = −J_kk⁻¹·ε(Φ_k), the earlier
             // bodies already lifted.
-            let mut poses: [Pose<D>; MAX_BODIES] = std::array::from_fn(|b| st.poses[b].constant());
-            for k in 0..n {
-                let mut r = [D::cst(0.0); STAGE_ROWS];
-                mech.stage_residual(k, &ch.design, &poses, rack, travel, &mut r);
-                poses[k] = st.poses[k].lift(&solve_lanes(&lus[k], &r, ch.len));
-            }
+            let poses = lift_poses(geo, st, &lus, &ch.design, rack, travel, ch.len);
             // The twists' derivatives only for metrics of the twists (the
             // pose metrics read none).
             let rates = groups.needs_rates();
@@ -216,6 +201,105 @@ impl TangentWorkspace {
                 }
             }
             base += ch.len;
+        }
+    }
+}
+
+/// Each stage's factors at the state `st`: the same matrices the solve
+/// factorised at its converged pose; `false` when one is singular.
+fn stage_factors(geo: &Geometry, st: &KinematicState) -> ([Lu6; MAX_BODIES], bool) {
+    let mut lus = [Lu6::identity(); MAX_BODIES];
+    let mut rows = StageRows::default();
+    let mut regular = true;
+    for (k, lu) in lus.iter_mut().enumerate().take(st.body_count()) {
+        geo.mechanism()
+            .linearise_stage(k, geo.design(), &st.poses, st.rack, st.travel, &mut rows);
+        match Lu6::factor(&rows.jac) {
+            Ok(f) => *lu = f,
+            Err(_) => regular = false,
+        }
+    }
+    (lus, regular)
+}
+
+/// Every body's pose at `st` lifted along every lane of `design`, stage by
+/// stage: δx_k = −J_kk⁻¹·ε(Φ_k), the earlier bodies already lifted.
+fn lift_poses(
+    geo: &Geometry,
+    st: &KinematicState,
+    lus: &[Lu6; MAX_BODIES],
+    design: &Design<D>,
+    rack: D,
+    travel: D,
+    len: usize,
+) -> [Pose<D>; MAX_BODIES] {
+    let mut poses: [Pose<D>; MAX_BODIES] = std::array::from_fn(|b| st.poses[b].constant());
+    for k in 0..st.body_count() {
+        let mut r = [D::cst(0.0); STAGE_ROWS];
+        geo.mechanism()
+            .stage_residual(k, design, &poses, rack, travel, &mut r);
+        poses[k] = st.poses[k].lift(&solve_lanes(&lus[k], &r, len));
+    }
+    poses
+}
+
+/// Each body's motion (δc, δθ) along every lane of `design` at the design
+/// state `st` (poses at design): what a change of the design data that
+/// `design` carries (a part's length, an as-built point) does to the pose
+/// at travel 0. `None` when a stage is singular there.
+pub(crate) fn design_motions(
+    geo: &Geometry,
+    st: &KinematicState,
+    design: &Design<D>,
+    len: usize,
+) -> Option<Vec<Vec<Twist<f64>>>> {
+    let (lus, regular) = stage_factors(geo, st);
+    if !regular {
+        return None;
+    }
+    let zero = D::cst(0.0);
+    let poses = lift_poses(geo, st, &lus, design, zero, zero, len);
+    let n = st.body_count();
+    Some(
+        (0..len)
+            .map(|k| {
+                (0..n)
+                    .map(|b| {
+                        let p = &poses[b];
+                        // (I + ε[δθ]×)·R at R = I: ε part [δθ]×.
+                        let m = p.rot.map(|d| d.eps[k]);
+                        Twist {
+                            linear: p.centre.map(|d| d.eps[k]),
+                            angular: Vector3::new(m[(2, 1)], m[(0, 2)], m[(1, 0)]),
+                        }
+                    })
+                    .collect()
+            })
+            .collect(),
+    )
+}
+
+impl TangentWorkspace {
+    /// The directions of `seeds`: lane k moves every point p of the table
+    /// as p + ε·v_p and the spin axis as a + ε·ȧ (`seeds[k] = (v, ȧ)`),
+    /// everything derived following ([`Design::seeded_along`]).
+    pub(crate) fn along(geo: &Geometry, seeds: &[(Vec<Vector3<f64>>, Vector3<f64>)]) -> Self {
+        let chunks = seeds
+            .chunks(LANES)
+            .map(|c| {
+                let refs: Vec<(&[Vector3<f64>], Vector3<f64>)> =
+                    c.iter().map(|(v, a)| (v.as_slice(), *a)).collect();
+                Chunk {
+                    design: Design::<D>::seeded_along(geo.mechanism(), geo.design(), &refs),
+                    travel: [0.0; LANES],
+                    rack: [0.0; LANES],
+                    len: c.len(),
+                }
+            })
+            .collect();
+        TangentWorkspace {
+            chunks,
+            count: seeds.len(),
         }
     }
 }

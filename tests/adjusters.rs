@@ -1,0 +1,239 @@
+//! Adjusters (`hpopt::kinematics::adjust`): a part's length (a turnbuckle)
+//! and a shim, with the design pose solved again and the moving points
+//! re-placed. The adjusted corner keeps what it must (body points, the
+//! other parts' lengths, the wheel centre's height), changes what it
+//! should (the adjusted part's length, toe, camber), sweeps like the
+//! modified mechanism it re-places, undoes exactly and reads back from its
+//! file; the exact derivative of every metric along every adjuster matches
+//! central differences of adjusted corners on five layouts.
+
+mod common;
+
+use hpopt::geometry::Geometry;
+use hpopt::kinematics::adjust::{adjusted, Adjuster};
+use hpopt::kinematics::{NewtonSettings, SweepSpec};
+use hpopt::mechanism::Role;
+use hpopt::metrics::{Groups, Metric, MetricRow};
+use nalgebra::Vector3;
+
+/// A re-placed point, a part's length, a metric that must not change, mm
+/// or deg: the solve's closure.
+const KEEP_TOL: f64 = 1e-9;
+/// Central-difference step, mm of adjustment.
+const H_MM: f64 = 1e-3;
+/// Central differences at 1e-3 mm: truncation ~h²·f‴/6, rounding
+/// ~1e-16·|m|/h.
+const REL_TOL: f64 = 1e-5;
+const ABS_FLOOR: f64 = 2e-7;
+
+fn settings() -> NewtonSettings {
+    NewtonSettings::default()
+}
+
+fn sweep_spec() -> SweepSpec {
+    SweepSpec {
+        min: -20.0,
+        max: 20.0,
+        steps: 5,
+    }
+}
+
+#[test]
+fn a_tie_rod_turnbuckle_lengthens_its_rod_turns_the_wheel_and_keeps_the_rest() {
+    let g = common::load("double_wishbone.toml").geometry;
+    let a = Adjuster::length(&g, "tie rod").expect("an adjuster");
+    let Adjuster::Length { joint, .. } = a else {
+        panic!("a length")
+    };
+    let b = adjusted(&g, &[(a.clone(), 1.0)], &settings()).expect("adjusts");
+    assert!((b.rod_length(joint) - g.rod_length(joint) - 1.0).abs() < KEEP_TOL);
+    for j in 0..g.rods().len() {
+        if j != joint {
+            assert!((b.rod_length(j) - g.rod_length(j)).abs() < KEEP_TOL, "rod {j}");
+        }
+    }
+    for p in g.points() {
+        let id = g.point_id(&p.name).expect("a point");
+        if g.mechanism().roles[id.index()] == Role::Body {
+            assert_eq!(b.point(id), g.point(id), "body point {}", p.name);
+        }
+    }
+    let (d0, d1) = (common::at(&g, 0.0), common::at(&b, 0.0));
+    assert!((d1[Metric::WheelCentreZ] - d0[Metric::WheelCentreZ]).abs() < KEEP_TOL);
+    let dtoe = d1[Metric::Toe] - d0[Metric::Toe];
+    assert!(dtoe.abs() > 0.05, "toe moved {dtoe}");
+    // The static angles written back are the adjusted design's.
+    match b.spec().wheel.axis {
+        hpopt::geometry::AxisSpec::Angles {
+            camber_deg,
+            toe_deg,
+        } => {
+            assert!((camber_deg - d1[Metric::Camber]).abs() < KEEP_TOL);
+            assert!((toe_deg - d1[Metric::Toe]).abs() < KEEP_TOL);
+        }
+        other => panic!("angles kept as angles, got {other:?}"),
+    }
+    // The adjusted corner sweeps as the mechanism with the longer part,
+    // unplaced (the same world positions; only the design it is measured
+    // from differs).
+    let m = g.with_part_length(joint, g.rod_length(joint) + 1.0);
+    let (_, rb) = common::sweep(&b, &sweep_spec());
+    let (_, rm) = common::sweep(&m, &sweep_spec());
+    for (x, y) in rb.iter().zip(&rm) {
+        for metric in [
+            Metric::Camber,
+            Metric::Toe,
+            Metric::WheelCentreX,
+            Metric::WheelCentreY,
+            Metric::Caster,
+            Metric::SpringLength,
+        ] {
+            assert!(
+                (x[metric] - y[metric]).abs() < 1e-8,
+                "{metric:?}: {} against {}",
+                x[metric],
+                y[metric]
+            );
+        }
+    }
+    // Undone, the corner is the original to the solve's closure.
+    let back = adjusted(&b, &[(Adjuster::length(&b, "tie rod").unwrap(), -1.0)], &settings())
+        .expect("adjusts back");
+    for p in g.points() {
+        let id = g.point_id(&p.name).expect("a point");
+        let d = (back.point(id) - g.point(id)).norm();
+        assert!(d < KEEP_TOL, "point {} off by {d}", p.name);
+    }
+    // Written and read back, the same corner.
+    let mut f = common::load("double_wishbone.toml");
+    f.geometry = b.clone();
+    let r = common::round_trip(&f, &["[points]"]);
+    assert_eq!(common::at(&r.geometry, 0.0)[Metric::Toe], d1[Metric::Toe]);
+}
+
+#[test]
+fn a_shim_under_the_upper_arm_moves_its_brackets_keeps_the_parts_and_changes_camber() {
+    let g = common::load("double_wishbone.toml").geometry;
+    let shim = Adjuster::shim(
+        &g,
+        "camber plate",
+        &["uca_front", "uca_rear"],
+        Vector3::new(0.0, 2.0, 0.0),
+    )
+    .expect("a shim");
+    let b = adjusted(&g, &[(shim, 1.5)], &settings()).expect("adjusts");
+    for n in ["uca_front", "uca_rear"] {
+        let id = g.point_id(n).unwrap();
+        let d = b.point(id) - g.point(id);
+        assert!((d - Vector3::new(0.0, 1.5, 0.0)).norm() < 1e-12, "{n}: {d}");
+    }
+    for j in 0..g.rods().len() {
+        assert!((b.rod_length(j) - g.rod_length(j)).abs() < KEEP_TOL, "rod {j}");
+    }
+    let (d0, d1) = (common::at(&g, 0.0), common::at(&b, 0.0));
+    assert!((d1[Metric::WheelCentreZ] - d0[Metric::WheelCentreZ]).abs() < KEEP_TOL);
+    // The upper arm's brackets outboard: the top of the wheel goes out.
+    assert!(d1[Metric::Camber] - d0[Metric::Camber] > 0.05);
+}
+
+#[test]
+fn bad_adjusters_are_refused_by_name() {
+    let g = common::load("double_wishbone.toml").geometry;
+    let e = Adjuster::length(&g, "toe link").unwrap_err().to_string();
+    assert!(e.contains("toe link") && e.contains("tie rod"), "{e}");
+    let e = Adjuster::shim(&g, "plate", &["uca_outer"], Vector3::y())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("uca_outer") && e.contains("body"), "{e}");
+    let e = Adjuster::shim(&g, "plate", &["uca_front"], Vector3::zeros())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("plate") && e.contains("direction"), "{e}");
+    let a = Adjuster::length(&g, "tie rod").unwrap();
+    for bad in [f64::NAN, 1e308, f64::INFINITY] {
+        let e = adjusted(&g, &[(a.clone(), bad)], &settings())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("tie rod") && e.contains("±100"), "{e}");
+    }
+    // A turnbuckle the corner cannot be assembled with.
+    let e = adjusted(&g, &[(a, -90.0)], &settings())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("does not assemble"), "{e}");
+}
+
+/// Every metric's exact derivative along `a` at every step of the sweep
+/// against central differences of corners adjusted by ±h.
+fn check(file: &str, g: &Geometry, a: &Adjuster) -> usize {
+    let spec = sweep_spec();
+    let ws = hpopt::sensitivity::adjust::tangents(g, std::slice::from_ref(a), &settings())
+        .expect("tangents");
+    let (sw, _) = common::sweep(g, &spec);
+    let exact: Vec<MetricRow> = sw
+        .states
+        .iter()
+        .map(|st| {
+            let mut out = vec![MetricRow::nan(); 1];
+            ws.step(g, st, Groups::ALL, &mut out);
+            out[0]
+        })
+        .collect();
+    let rows = |mm: f64| {
+        let b = adjusted(g, &[(a.clone(), mm)], &settings()).expect("adjusts");
+        common::sweep(&b, &spec).1
+    };
+    let (up, dn) = (rows(H_MM), rows(-H_MM));
+    let mut checked = 0;
+    for (j, e) in exact.iter().enumerate() {
+        for m in Metric::ALL {
+            let (u, d) = (up[j][m], dn[j][m]);
+            if !(u.is_finite() && d.is_finite()) {
+                continue;
+            }
+            let fd = (u - d) / (2.0 * H_MM);
+            let x = e[m];
+            assert!(
+                (x - fd).abs() <= REL_TOL * fd.abs() + ABS_FLOOR,
+                "{file}, {}: d {m:?} at step {j}: exact {x:e}, central difference {fd:e}",
+                a.name()
+            );
+            checked += 1;
+        }
+    }
+    checked
+}
+
+#[test]
+fn every_metric_derivative_along_an_adjuster_matches_central_differences() {
+    let cases: [(&str, &dyn Fn(&Geometry) -> Adjuster); 7] = [
+        ("double_wishbone.toml", &|g| {
+            Adjuster::length(g, "tie rod").unwrap()
+        }),
+        ("double_wishbone.toml", &|g| {
+            Adjuster::shim(g, "camber plate", &["uca_front", "uca_rear"], Vector3::y()).unwrap()
+        }),
+        ("macpherson.toml", &|g| {
+            Adjuster::shim(g, "top mount plate", &["strut_top"], Vector3::new(1.0, 1.0, 0.0))
+                .unwrap()
+        }),
+        ("five_link.toml", &|g| {
+            Adjuster::length(g, "toe link").unwrap()
+        }),
+        ("fsae_front.toml", &|g| {
+            Adjuster::length(g, "pullrod").unwrap()
+        }),
+        ("fsae_front_arb.toml", &|g| {
+            Adjuster::length(g, "drop link").unwrap()
+        }),
+        ("fsae_front_tbar.toml", &|g| {
+            Adjuster::shim(g, "rocker shim", &["rocker_pivot", "rocker_axis"], Vector3::z()).unwrap()
+        }),
+    ];
+    for (file, make) in cases {
+        let g = common::load(file).geometry;
+        let a = make(&g);
+        let n = check(file, &g, &a);
+        assert!(n > 100, "{file}: only {n} values checked");
+    }
+}
