@@ -159,8 +159,19 @@ pub enum Command {
         /// Geometry or study file (TOML).
         config: PathBuf,
         /// A move, COORDINATE=DELTA in mm, e.g. A5.z=+5 (repeatable).
-        #[arg(long = "move", value_name = "POINT.AXIS=MM", required = true)]
+        #[arg(long = "move", value_name = "POINT.AXIS=MM", required_unless_present_any = ["adjust", "shim"])]
         moves: Vec<String>,
+        /// A part lengthened, its design pose solved again: a `[[links]]`
+        /// rod, a pushrod or pullrod, or "drop link", e.g. "tie rod=+1.5"
+        /// (a turnbuckle; repeatable). Every moving point is re-placed and
+        /// written to relocated_geometry.toml.
+        #[arg(long = "adjust", value_name = "PART=MM")]
+        adjust: Vec<String>,
+        /// A shim: body points moved together along a direction, the parts
+        /// kept and the design pose solved again, e.g.
+        /// "uca_front,uca_rear@0,1,0=+1.5" (a camber plate; repeatable).
+        #[arg(long = "shim", value_name = "POINTS@X,Y,Z=MM")]
+        shim: Vec<String>,
         /// Output folder [default: results/<config stem>_relocated/]; replaced whole.
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,

@@ -49,7 +49,10 @@ fn a_tie_rod_turnbuckle_lengthens_its_rod_turns_the_wheel_and_keeps_the_rest() {
     assert!((b.rod_length(joint) - g.rod_length(joint) - 1.0).abs() < KEEP_TOL);
     for j in 0..g.rods().len() {
         if j != joint {
-            assert!((b.rod_length(j) - g.rod_length(j)).abs() < KEEP_TOL, "rod {j}");
+            assert!(
+                (b.rod_length(j) - g.rod_length(j)).abs() < KEEP_TOL,
+                "rod {j}"
+            );
         }
     }
     for p in g.points() {
@@ -97,8 +100,12 @@ fn a_tie_rod_turnbuckle_lengthens_its_rod_turns_the_wheel_and_keeps_the_rest() {
         }
     }
     // Undone, the corner is the original to the solve's closure.
-    let back = adjusted(&b, &[(Adjuster::length(&b, "tie rod").unwrap(), -1.0)], &settings())
-        .expect("adjusts back");
+    let back = adjusted(
+        &b,
+        &[(Adjuster::length(&b, "tie rod").unwrap(), -1.0)],
+        &settings(),
+    )
+    .expect("adjusts back");
     for p in g.points() {
         let id = g.point_id(&p.name).expect("a point");
         let d = (back.point(id) - g.point(id)).norm();
@@ -128,7 +135,10 @@ fn a_shim_under_the_upper_arm_moves_its_brackets_keeps_the_parts_and_changes_cam
         assert!((d - Vector3::new(0.0, 1.5, 0.0)).norm() < 1e-12, "{n}: {d}");
     }
     for j in 0..g.rods().len() {
-        assert!((b.rod_length(j) - g.rod_length(j)).abs() < KEEP_TOL, "rod {j}");
+        assert!(
+            (b.rod_length(j) - g.rod_length(j)).abs() < KEEP_TOL,
+            "rod {j}"
+        );
     }
     let (d0, d1) = (common::at(&g, 0.0), common::at(&b, 0.0));
     assert!((d1[Metric::WheelCentreZ] - d0[Metric::WheelCentreZ]).abs() < KEEP_TOL);
@@ -214,8 +224,13 @@ fn every_metric_derivative_along_an_adjuster_matches_central_differences() {
             Adjuster::shim(g, "camber plate", &["uca_front", "uca_rear"], Vector3::y()).unwrap()
         }),
         ("macpherson.toml", &|g| {
-            Adjuster::shim(g, "top mount plate", &["strut_top"], Vector3::new(1.0, 1.0, 0.0))
-                .unwrap()
+            Adjuster::shim(
+                g,
+                "top mount plate",
+                &["strut_top"],
+                Vector3::new(1.0, 1.0, 0.0),
+            )
+            .unwrap()
         }),
         ("five_link.toml", &|g| {
             Adjuster::length(g, "toe link").unwrap()
@@ -227,7 +242,13 @@ fn every_metric_derivative_along_an_adjuster_matches_central_differences() {
             Adjuster::length(g, "drop link").unwrap()
         }),
         ("fsae_front_tbar.toml", &|g| {
-            Adjuster::shim(g, "rocker shim", &["rocker_pivot", "rocker_axis"], Vector3::z()).unwrap()
+            Adjuster::shim(
+                g,
+                "rocker shim",
+                &["rocker_pivot", "rocker_axis"],
+                Vector3::z(),
+            )
+            .unwrap()
         }),
     ];
     for (file, make) in cases {
@@ -236,4 +257,110 @@ fn every_metric_derivative_along_an_adjuster_matches_central_differences() {
         let n = check(file, &g, &a);
         assert!(n > 100, "{file}: only {n} values checked");
     }
+}
+
+#[test]
+fn relocate_adjusts_a_turnbuckle_and_writes_the_re_placed_corner_back() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let config = common::config_path("double_wishbone.toml");
+    let before = std::fs::read(&config).expect("reads");
+    let o = common::hpopt(
+        dir.path(),
+        &[
+            "relocate",
+            config.to_str().unwrap(),
+            "--adjust",
+            "tie rod=+1.0",
+            "--out",
+            "out",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    assert!(common::stdout(&o).contains("adjuster tie rod (length) +1.000 mm"));
+    let out = dir.path().join("out");
+    // The corner written back is the library's adjusted corner.
+    let g = common::load("double_wishbone.toml").geometry;
+    let a = Adjuster::length(&g, "tie rod").unwrap();
+    let want = adjusted(&g, &[(a.clone(), 1.0)], &settings()).unwrap();
+    let text = std::fs::read_to_string(out.join("relocated_geometry.toml")).expect("written");
+    let back = common::parse(&text).expect("reads back").geometry;
+    let Adjuster::Length { joint, .. } = a else {
+        unreachable!()
+    };
+    assert!((back.rod_length(joint) - g.rod_length(joint) - 1.0).abs() < KEEP_TOL);
+    for p in g.points() {
+        let id = g.point_id(&p.name).unwrap();
+        assert!(
+            (back.point(id) - want.point(id)).norm() < 1e-12,
+            "{}",
+            p.name
+        );
+    }
+    let (t, w) = (common::at(&back, 0.0), common::at(&want, 0.0));
+    assert!((t[Metric::Toe] - w[Metric::Toe]).abs() < KEEP_TOL);
+    let s = common::read_json(&out.join("summary.json"));
+    let adj = &s["adjusters"][0];
+    assert_eq!(adj["name"], "tie rod");
+    assert!(
+        (adj["candidate_length_mm"].as_f64().unwrap() - g.rod_length(joint) - 1.0).abs() < 1e-9
+    );
+    let toe = &s["metrics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["name"] == "toe")
+        .expect("toe in the summary")["relocated"];
+    assert!(
+        (toe.as_f64().unwrap() - w[Metric::Toe]).abs() < 1e-9,
+        "{toe}"
+    );
+    // Every point the adjuster moved is listed; no study to repeat.
+    let joints = std::fs::read_to_string(out.join("joints.csv")).unwrap();
+    for p in ["tierod_outer", "wheel_centre", "lca_outer", "uca_outer"] {
+        assert!(joints.contains(p), "{p} not in joints.csv");
+    }
+    assert!(!out.join("study.toml").exists());
+    assert_eq!(
+        std::fs::read(&config).unwrap(),
+        before,
+        "the input is untouched"
+    );
+    // Bad adjusters: exit 2 naming the culprit and what is valid.
+    common::refused(
+        dir.path(),
+        &[
+            "relocate",
+            config.to_str().unwrap(),
+            "--adjust",
+            "tie rdo=+1",
+            "--out",
+            "bad",
+        ],
+        &["tie rdo", "tie rod"],
+    );
+    common::refused(
+        dir.path(),
+        &[
+            "relocate",
+            config.to_str().unwrap(),
+            "--shim",
+            "uca_front@0,1=+1",
+            "--out",
+            "bad",
+        ],
+        &["--shim", "3"],
+    );
+    common::refused(
+        dir.path(),
+        &[
+            "relocate",
+            config.to_str().unwrap(),
+            "--adjust",
+            "tie rod=+1e308",
+            "--out",
+            "bad",
+        ],
+        &["tie rod", "±100"],
+    );
+    assert!(!dir.path().join("bad").exists());
 }

@@ -6,6 +6,7 @@ use super::error::{ctx, optimise as optimise_error, solve, AnalysisError};
 use super::Posed;
 use crate::config::{GeometryFile, StudyFile, SweepMethod};
 use crate::geometry::{Coordinate, Geometry};
+use crate::kinematics::adjust::Adjuster;
 use crate::optimise::measures::{AxleMeasure, StudyMetric};
 use crate::optimise::outcome::RunOutcome;
 use crate::optimise::pareto::Front;
@@ -214,6 +215,87 @@ pub fn parse_move(geo: &Geometry, s: &str, flag: &str) -> Result<(Coordinate, f6
     Ok((c, d))
 }
 
+/// The amount of an adjustment (`=MM` after its target), mm.
+fn adjustment_amount(
+    amount: &str,
+    bad: &dyn Fn(String) -> AnalysisError,
+) -> Result<f64, AnalysisError> {
+    let d: f64 = amount.trim().parse().map_err(|_| {
+        bad(format!(
+            "`{}` is not a number",
+            crate::conventions::clip(amount)
+        ))
+    })?;
+    if !(d.is_finite() && d.abs() <= crate::kinematics::adjust::MAX_ADJUSTMENT_MM) {
+        return Err(bad(format!(
+            "the adjustment must be a finite number within ±{} mm",
+            crate::kinematics::adjust::MAX_ADJUSTMENT_MM
+        )));
+    }
+    Ok(d)
+}
+
+/// Parses `--adjust "tie rod=+1.5"`: a part of `geo` lengthened by a
+/// number of mm.
+pub fn parse_length_adjuster(geo: &Geometry, s: &str) -> Result<(Adjuster, f64), AnalysisError> {
+    let shown = crate::conventions::clip(s);
+    let bad = |why: String| {
+        AnalysisError::Input(format!(
+            "--adjust {shown}: {why}; expected PART=MM, like \"tie rod=+1.5\" (the part's name as the geometry file gives it)"
+        ))
+    };
+    let (name, d) = s.rsplit_once('=').ok_or_else(|| bad("no `=`".into()))?;
+    let a = Adjuster::length(geo, name.trim()).map_err(|e| bad(e.to_string()))?;
+    Ok((a, adjustment_amount(d, &bad)?))
+}
+
+/// Parses `--shim "uca_front,uca_rear@0,1,0=+1.5"`: body points of `geo`
+/// moved together along a direction by a number of mm.
+pub fn parse_shim(geo: &Geometry, s: &str) -> Result<(Adjuster, f64), AnalysisError> {
+    let shown = crate::conventions::clip(s);
+    let bad = |why: String| {
+        AnalysisError::Input(format!(
+            "--shim {shown}: {why}; expected POINTS@X,Y,Z=MM, like \"uca_front,uca_rear@0,1,0=+1.5\" (body points, a direction in the file's frame)"
+        ))
+    };
+    let (target, d) = s.rsplit_once('=').ok_or_else(|| bad("no `=`".into()))?;
+    let (points, dir) = target
+        .rsplit_once('@')
+        .ok_or_else(|| bad("no `@` before the direction".into()))?;
+    let comps: Vec<&str> = dir.split(',').collect();
+    let v: Vec<f64> = comps
+        .iter()
+        .map(|c| c.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| {
+            bad(format!(
+                "direction `{}` is not three numbers",
+                crate::conventions::clip(dir)
+            ))
+        })?;
+    if v.len() != 3 {
+        return Err(bad(format!(
+            "the direction has {} components, not 3",
+            v.len()
+        )));
+    }
+    let names: Vec<&str> = points.split(',').map(str::trim).collect();
+    let a = Adjuster::shim(
+        geo,
+        &format!(
+            "shim {} along ({}, {}, {})",
+            names.join("+"),
+            v[0],
+            v[1],
+            v[2]
+        ),
+        &names,
+        nalgebra::Vector3::new(v[0], v[1], v[2]),
+    )
+    .map_err(|e| bad(e.to_string()))?;
+    Ok((a, adjustment_amount(d, &bad)?))
+}
+
 /// A hand relocation of `study`'s geometry: each coordinate moved by its
 /// delta (repeated coordinates add up), evaluated like an optimum;
 /// `path` names the input in messages, `rack` is the geometry file's
@@ -221,6 +303,7 @@ pub fn parse_move(geo: &Geometry, s: &str, flag: &str) -> Result<(Coordinate, f6
 pub fn relocate(
     mut study: Study,
     moves: &[(Coordinate, f64)],
+    adjustments: &[(Adjuster, f64)],
     path: &std::path::Path,
     rack: Option<crate::kinematics::SweepSpec>,
 ) -> Result<RunResult, AnalysisError> {
@@ -236,19 +319,48 @@ pub fn relocate(
         .map(|&(c, d)| Variable::relative(&study.geometry, c, d.min(0.0), d.max(0.0)))
         .collect();
     let (problem, baseline) = evaluate_baseline(&study).map_err(optimise_error(path))?;
-    let x: Vec<f64> = study
+    // The adjusters first (the design pose solved again), then the moves
+    // on the adjusted corner.
+    let mut adjusted_study = study.clone();
+    if !adjustments.is_empty() {
+        adjusted_study.geometry = crate::kinematics::adjust::adjusted(
+            &study.geometry,
+            adjustments,
+            &crate::kinematics::NewtonSettings::default(),
+        )
+        .map_err(|e| AnalysisError::Input(format!("{}: {e}", ctx(path))))?;
+        adjusted_study.variables = parsed
+            .iter()
+            .map(|&(c, d)| Variable::relative(&adjusted_study.geometry, c, d.min(0.0), d.max(0.0)))
+            .collect();
+    }
+    let adjusted_problem = if adjustments.is_empty() {
+        None
+    } else {
+        Some(
+            crate::optimise::StudyProblem::new(&adjusted_study)
+                .map_err(crate::optimise::OptimiseError::Baseline)
+                .map_err(optimise_error(path))?,
+        )
+    };
+    let x: Vec<f64> = adjusted_study
         .variables
         .iter()
         .zip(&parsed)
         .map(|(v, (_, d))| v.baseline + d)
         .collect();
-    let relocated = problem.solve_with(&x, true).map_err(|e| {
-        AnalysisError::Input(format!(
-            "{}: the relocated geometry cannot be evaluated: {e}",
-            ctx(path)
-        ))
-    })?;
+    let relocated = adjusted_problem
+        .as_ref()
+        .unwrap_or(&problem)
+        .solve_with(&x, true)
+        .map_err(|e| {
+            AnalysisError::Input(format!(
+                "{}: the relocated geometry cannot be evaluated: {e}",
+                ctx(path)
+            ))
+        })?;
     let mut outcome = RunOutcome::new(&study, &baseline, &relocated, None);
+    outcome.add_adjusters(adjustments, &baseline.geometry, &relocated.geometry);
     add_axle_side_effects(
         &mut outcome,
         &study,
@@ -257,6 +369,7 @@ pub fn relocate(
         rack,
         path,
     )?;
+    drop(adjusted_problem);
     drop(problem);
     Ok(RunResult {
         pictures: pictures(path, outcome.label, &baseline.geometry, &relocated.geometry)?,

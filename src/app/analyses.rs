@@ -109,7 +109,13 @@ pub fn run(path: &Path, out: Option<&Path>, dump_qp: Option<&Path>) -> Result<u8
     Ok(r.exit_code())
 }
 
-pub fn relocate(config: &Path, moves: &[String], out: Option<&Path>) -> Result<u8, Error> {
+pub fn relocate(
+    config: &Path,
+    moves: &[String],
+    adjust: &[String],
+    shims: &[String],
+    out: Option<&Path>,
+) -> Result<u8, Error> {
     let (study, inputs, rack) = match load::study_or_geometry(config)? {
         StudyOrGeometry::Study(sf) => {
             let read = sf.inputs();
@@ -125,7 +131,14 @@ pub fn relocate(config: &Path, moves: &[String], out: Option<&Path>) -> Result<u
         .iter()
         .map(|m| analysis::run::parse_move(&study.geometry, m, "--move"))
         .collect::<Result<Vec<_>, _>>()?;
-    let r = analysis::relocate(study, &parsed, config, rack)?;
+    let mut adjustments = Vec::new();
+    for a in adjust {
+        adjustments.push(analysis::run::parse_length_adjuster(&study.geometry, a)?);
+    }
+    for a in shims {
+        adjustments.push(analysis::run::parse_shim(&study.geometry, a)?);
+    }
+    let r = analysis::relocate(study, &parsed, &adjustments, config, rack)?;
     let mut files = r.data_files()?;
     pages::run_pages(&r, &mut files)?;
     let dir = output_dir(config, out, "_relocated");

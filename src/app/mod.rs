@@ -32,9 +32,13 @@ pub fn run(cli: Cli) -> Result<u8, Error> {
             out,
             dump_qp,
         } => analyses::run(&study, out.as_deref(), dump_qp.as_deref()),
-        Command::Relocate { config, moves, out } => {
-            analyses::relocate(&config, &moves, out.as_deref())
-        }
+        Command::Relocate {
+            config,
+            moves,
+            adjust,
+            shim,
+            out,
+        } => analyses::relocate(&config, &moves, &adjust, &shim, out.as_deref()),
         Command::Study {
             file,
             out,

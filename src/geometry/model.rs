@@ -491,7 +491,13 @@ impl Geometry {
         self.s.rods[..self.s.links]
             .iter()
             .position(|r| r.name == name)
-            .or_else(|| self.s.pushrods.iter().find(|p| p.name == name).map(|p| p.joint))
+            .or_else(|| {
+                self.s
+                    .pushrods
+                    .iter()
+                    .find(|p| p.name == name)
+                    .map(|p| p.joint)
+            })
     }
 
     /// The names [`Geometry::length_adjuster`] knows.

@@ -112,7 +112,9 @@ impl Adjuster {
 /// Why an adjustment cannot be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum AdjustError {
-    #[error("adjuster \"{name}\": no link, pushrod or drop link of that name (the geometry's: {known})")]
+    #[error(
+        "adjuster \"{name}\": no link, pushrod or drop link of that name (the geometry's: {known})"
+    )]
     Unknown { name: String, known: String },
     #[error("shim \"{shim}\": point \"{point}\": {why}")]
     ShimPoint {
@@ -122,9 +124,13 @@ pub enum AdjustError {
     },
     #[error("shim \"{0}\": its direction must be a finite non-zero vector")]
     Direction(String),
-    #[error("adjuster \"{name}\" = {value} mm: must be a finite number within ±{MAX_ADJUSTMENT_MM} mm")]
+    #[error(
+        "adjuster \"{name}\" = {value} mm: must be a finite number within ±{MAX_ADJUSTMENT_MM} mm"
+    )]
     Amount { name: String, value: String },
-    #[error("adjuster \"{name}\": the part would be {length} mm long; it must stay longer than 1 mm")]
+    #[error(
+        "adjuster \"{name}\": the part would be {length} mm long; it must stay longer than 1 mm"
+    )]
     TooShort { name: String, length: String },
     #[error("the adjusted corner does not assemble at design: {0}")]
     Solve(String),
@@ -188,7 +194,13 @@ pub fn adjusted(
     let spec = replaced(&g, &st);
     let out = Geometry::new(spec)?;
     // The re-placed points keep every part's length.
-    for (j, (a, b)) in out.design().joints.iter().zip(&g.design().joints).enumerate() {
+    for (j, (a, b)) in out
+        .design()
+        .joints
+        .iter()
+        .zip(&g.design().joints)
+        .enumerate()
+    {
         if let (JointDesign::Distance(a), JointDesign::Distance(b)) = (a, b) {
             if (a.length - b.length).abs() > CLOSURE_TOL_MM {
                 return Err(AdjustError::Solve(format!(

@@ -78,6 +78,18 @@ pub struct JointOutcome {
     pub candidate: [f64; 3],
 }
 
+/// An adjuster of a relocation ([`crate::kinematics::adjust`]): its name,
+/// kind (`length` or `shim`) and amount, mm, and for a length the part's
+/// length before and after.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct AdjusterOutcome {
+    pub name: String,
+    pub kind: &'static str,
+    pub amount_mm: f64,
+    pub baseline_length_mm: Option<f64>,
+    pub candidate_length_mm: Option<f64>,
+}
+
 /// The objective, baseline and candidate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ObjectiveOutcome {
@@ -106,10 +118,59 @@ pub struct RunOutcome {
     pub constraints: Vec<ConstraintOutcome>,
     pub metrics: Vec<MetricOutcome>,
     pub joints: Vec<JointOutcome>,
+    /// A relocation's adjusters (empty otherwise).
+    pub adjusters: Vec<AdjusterOutcome>,
     pub result: Option<OptimisationResult>,
 }
 
 impl RunOutcome {
+    /// Records a relocation's adjusters and lists every point they moved
+    /// (the knuckle's, the arms', the rockers' re-placed; a shim's) among
+    /// the joints, so the summary shows every point that changed.
+    pub fn add_adjusters(
+        &mut self,
+        adjustments: &[(crate::kinematics::adjust::Adjuster, f64)],
+        baseline: &crate::geometry::Geometry,
+        candidate: &crate::geometry::Geometry,
+    ) {
+        use crate::kinematics::adjust::Adjuster;
+        for (a, mm) in adjustments {
+            let (kind, lengths) = match a {
+                Adjuster::Length { joint, .. } => (
+                    "length",
+                    (
+                        Some(baseline.rod_length(*joint)),
+                        Some(candidate.rod_length(*joint)),
+                    ),
+                ),
+                Adjuster::Shim { .. } => ("shim", (None, None)),
+            };
+            self.adjusters.push(AdjusterOutcome {
+                name: a.name().to_string(),
+                kind,
+                amount_mm: *mm,
+                baseline_length_mm: lengths.0,
+                candidate_length_mm: lengths.1,
+            });
+        }
+        if adjustments.is_empty() {
+            return;
+        }
+        for p in baseline.points() {
+            let Some(id) = baseline.point_id(&p.name) else {
+                continue;
+            };
+            let (b, c) = (baseline.point(id), candidate.point(id));
+            if b != c && !self.joints.iter().any(|j| j.point == p.name) {
+                self.joints.push(JointOutcome {
+                    point: p.name.clone(),
+                    baseline: [b.x, b.y, b.z],
+                    candidate: [c.x, c.y, c.z],
+                });
+            }
+        }
+    }
+
     /// The outcome of `candidate` against `baseline` for `study`;
     /// `result` and `method` for an optimisation, `None` for a relocation.
     pub fn new(
@@ -232,6 +293,7 @@ impl RunOutcome {
             constraints,
             metrics,
             joints,
+            adjusters: Vec::new(),
             result: run.map(|(r, _)| r.clone()),
         }
     }
@@ -377,7 +439,7 @@ impl Serialize for RunOutcome {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         use serde::ser::Error;
         let label = self.label;
-        let mut st = s.serialize_struct("RunOutcome", 16)?;
+        let mut st = s.serialize_struct("RunOutcome", 17)?;
         st.serialize_field("study", &self.study)?;
         st.serialize_field(
             "kind",
@@ -455,6 +517,9 @@ impl Serialize for RunOutcome {
                 f: |x, s, l| x.ser(s, l),
             },
         )?;
+        if !self.adjusters.is_empty() {
+            st.serialize_field("adjusters", &self.adjusters)?;
+        }
         st.serialize_field("optimiser", &self.result)?;
         st.end()
     }

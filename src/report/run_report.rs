@@ -169,6 +169,34 @@ impl RunResult {
                 }
             );
         }
+        for a in &o.adjusters {
+            let _ = writeln!(
+                s,
+                "  adjuster {} ({}) {:+.3} mm{}",
+                a.name,
+                a.kind,
+                a.amount_mm,
+                match (a.baseline_length_mm, a.candidate_length_mm) {
+                    (Some(b), Some(c)) => format!(": {b:.3} -> {c:.3} mm long"),
+                    _ => String::new(),
+                }
+            );
+        }
+        let moved = o
+            .joints
+            .iter()
+            .filter(|j| {
+                !o.variables
+                    .iter()
+                    .any(|v| v.coordinate.starts_with(&format!("{}.", j.point)))
+            })
+            .count();
+        if moved > 0 {
+            let _ = writeln!(
+                s,
+                "  {moved} more point(s) moved by the adjusters (joints.csv)"
+            );
+        }
         for c in &o.constraints {
             let _ = writeln!(
                 s,
@@ -282,6 +310,21 @@ impl RunResult {
                 v.upper,
                 variable_note(o, v)
             );
+        }
+        if !o.adjusters.is_empty() {
+            let _ = writeln!(s, "\n## Adjusters (the design pose solved again, every moving point re-placed)\n\n| adjuster | kind | amount (mm) | length before (mm) | length after (mm) |\n|---|---|---:|---:|---:|");
+            for a in &o.adjusters {
+                let l = |v: Option<f64>| v.map(|v| format!("{v:.3}")).unwrap_or_else(|| "-".into());
+                let _ = writeln!(
+                    s,
+                    "| {} | {} | {:+.3} | {} | {} |",
+                    a.name,
+                    a.kind,
+                    a.amount_mm,
+                    l(a.baseline_length_mm),
+                    l(a.candidate_length_mm)
+                );
+            }
         }
         if !o.constraints.is_empty() {
             let _ = writeln!(s, "\n## Constraints\n\n| metric | baseline | {} | min | max | verdict |\n|---|---:|---:|---:|---:|---|", o.label);
@@ -457,6 +500,10 @@ impl RunResult {
             ("geometry.toml".into(), base_geo.into_bytes()),
             (format!("{}_geometry.toml", o.label), cand_geo.into_bytes()),
         ];
+        // A relocation by adjusters alone has no variables: no study to repeat.
+        if st.variables.is_empty() {
+            files.retain(|(n, _)| n != "study.toml");
+        }
         files.extend(pareto_files);
         if let crate::optimise::measures::StudyMetric::Robust(r) = &st.objective.metric {
             files.push((

@@ -52,8 +52,10 @@ pub fn tangents(
                 v
             })
             .collect();
-        let refs: Vec<(&[Vector3<f64>], Vector3<f64>)> =
-            shims.iter().map(|v| (v.as_slice(), Vector3::zeros())).collect();
+        let refs: Vec<(&[Vector3<f64>], Vector3<f64>)> = shims
+            .iter()
+            .map(|v| (v.as_slice(), Vector3::zeros()))
+            .collect();
         let mut design: Design<Dual<LANES>> =
             Design::seeded_along(geo.mechanism(), geo.design(), &refs);
         for (k, a) in chunk.iter().enumerate() {
@@ -63,13 +65,12 @@ pub fn tangents(
                 Adjuster::Shim { .. } => design.freeze_parts(k),
             }
         }
-        let motions = design_motions(geo, &st, &design, chunk.len()).ok_or_else(|| {
-            SolveError::Design {
+        let motions =
+            design_motions(geo, &st, &design, chunk.len()).ok_or_else(|| SolveError::Design {
                 element: "an adjuster".into(),
                 error: "a stage is singular at design (a dead point)".into(),
                 singular: true,
-            }
-        })?;
+            })?;
         for (twists, shim) in motions.iter().zip(&shims) {
             seeds.push(replacement_rates(geo, twists, shim));
         }
