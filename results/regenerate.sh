@@ -21,6 +21,7 @@ done
 $hp sensitivity configs/five_link.toml
 $hp run configs/a5_b5_relocation.toml
 $hp relocate configs/a5_b5_relocation.toml --move A5.z=+5 --move B5.z=-5
+$hp relocate configs/fsae_front.toml --adjust "pullrod=+2.0" --adjust "tie rod=-0.5" --out results/fsae_front_adjusted
 $hp run configs/min_camber.toml
 $hp run configs/dw_bump_steer.toml
 $hp run configs/macpherson_camber.toml

@@ -364,3 +364,50 @@ fn relocate_adjusts_a_turnbuckle_and_writes_the_re_placed_corner_back() {
     );
     assert!(!dir.path().join("bad").exists());
 }
+
+#[test]
+fn the_committed_adjusted_formula_student_front_is_the_librarys() {
+    // results/fsae_front_adjusted/ (results/regenerate.sh): the pullrod
+    // 2 mm longer, the tie rod 0.5 mm shorter.
+    let g = common::load("fsae_front.toml").geometry;
+    let adj = [
+        (Adjuster::length(&g, "pullrod").unwrap(), 2.0),
+        (Adjuster::length(&g, "tie rod").unwrap(), -0.5),
+    ];
+    let b = adjusted(&g, &adj, &settings()).expect("adjusts");
+    let d = common::at(&b, 0.0);
+    let s = common::read_json(&common::repo().join("results/fsae_front_adjusted/summary.json"));
+    let metric = |name: &str| {
+        s["metrics"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|m| m["name"] == name)
+            .unwrap_or_else(|| panic!("{name} in the summary"))["relocated"]
+            .as_f64()
+            .unwrap()
+    };
+    for (name, m) in [
+        ("spring_length", Metric::SpringLength),
+        ("wheel_rate", Metric::WheelRate),
+        ("toe", Metric::Toe),
+        ("camber", Metric::Camber),
+    ] {
+        assert!(
+            (metric(name) - d[m]).abs() < 1e-9,
+            "{name}: {} against {}",
+            metric(name),
+            d[m]
+        );
+    }
+    // Both written lengths are the adjusted ones.
+    let lengths: Vec<f64> = s["adjusters"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|a| {
+            a["candidate_length_mm"].as_f64().unwrap() - a["baseline_length_mm"].as_f64().unwrap()
+        })
+        .collect();
+    assert!((lengths[0] - 2.0).abs() < 1e-9 && (lengths[1] + 0.5).abs() < 1e-9);
+}
