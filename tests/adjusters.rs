@@ -214,9 +214,12 @@ fn check(file: &str, g: &Geometry, a: &Adjuster) -> usize {
     checked
 }
 
+/// An adjuster of a loaded geometry.
+type MakeAdjuster = dyn Fn(&Geometry) -> Adjuster;
+
 #[test]
 fn every_metric_derivative_along_an_adjuster_matches_central_differences() {
-    let cases: [(&str, &dyn Fn(&Geometry) -> Adjuster); 7] = [
+    let cases: [(&str, &MakeAdjuster); 7] = [
         ("double_wishbone.toml", &|g| {
             Adjuster::length(g, "tie rod").unwrap()
         }),

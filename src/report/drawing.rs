@@ -247,7 +247,7 @@ fn mechanism_segments(geo: &Geometry, pl: &Placement<f64>, row: &MetricRow) -> V
     if let (Some((lever, _, _)), Some(t)) = (geo.anti_roll_bar(), geo.t_bar()) {
         // A T-bar: its shaft (pitched with the lever), and the lever from
         // the shaft to this side's end.
-        let on = |id: crate::geometry::PointId| lever_point(&pl, lever.body, id);
+        let on = |id: crate::geometry::PointId| lever_point(pl, lever.body, id);
         let (s0, s1) = (on(t.shaft[0]), on(t.shaft[1]));
         segs.push(seg(s0, s1, Style::Rack));
         segs.push(seg(
