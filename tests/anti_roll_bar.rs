@@ -135,28 +135,22 @@ fn the_twist_in_roll_is_twice_the_arm_rate_and_the_stiffness_that_of_the_rolled_
 fn a_u_bar_does_not_twist_in_heave_and_reads_alike_on_the_mirror_image() {
     // In heave both arms turn alike: the mirror image's arm angle at the
     // same travel equals this one's (their difference, the twist, is 0).
-    let g = geometry();
-    let m = g.mirrored().expect("mirror");
     let spec = SweepSpec {
         min: -25.0,
         max: 25.0,
         steps: 11,
     };
-    let (_, a) = common::sweep(&g, &spec);
-    let (_, b) = common::sweep(&m, &spec);
-    for (x, y) in a.iter().zip(&b) {
-        for metric in [
+    common::check_mirror_reads_alike(
+        &geometry(),
+        &spec,
+        &[
             Metric::ArbArmAngle,
             Metric::ArbRollTwist,
             Metric::ArbRollStiffness,
             Metric::ArbRollShare,
-        ] {
-            assert!(
-                (x[metric] - y[metric]).abs() <= MIRROR_REL_TOL * x[metric].abs().max(1.0),
-                "{metric:?}"
-            );
-        }
-    }
+        ],
+        MIRROR_REL_TOL,
+    );
 }
 
 #[test]

@@ -232,23 +232,17 @@ fn the_t_bar_reads_alike_on_the_mirror_image() {
         max: 25.0,
         steps: 11,
     };
-    let (_, a) = common::sweep(&g, &spec);
-    let (_, b) = common::sweep(&m, &spec);
-    for (x, y) in a.iter().zip(&b) {
-        for metric in [
+    common::check_mirror_reads_alike(
+        &g,
+        &spec,
+        &[
             Metric::ArbArmAngle,
             Metric::ArbRollTwist,
             Metric::ArbRollStiffness,
             Metric::ArbRollShare,
-        ] {
-            assert!(
-                (x[metric] - y[metric]).abs() <= MIRROR_REL_TOL * x[metric].abs().max(1.0),
-                "{metric:?}: {} against {}",
-                x[metric],
-                y[metric]
-            );
-        }
-    }
+        ],
+        MIRROR_REL_TOL,
+    );
 }
 
 #[test]

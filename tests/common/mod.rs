@@ -239,6 +239,30 @@ pub fn sweep(
     (ws, rows)
 }
 
+/// `g` and its mirror image (solved afresh) read alike over `spec` in
+/// every one of `metrics`: |a − b| ≤ tol·max(|a|, 1).
+pub fn check_mirror_reads_alike(
+    g: &Geometry,
+    spec: &hpopt::kinematics::SweepSpec,
+    metrics: &[hpopt::metrics::Metric],
+    tol: f64,
+) {
+    let m = g.mirrored().expect("mirror");
+    let (_, a) = sweep(g, spec);
+    let (_, b) = sweep(&m, spec);
+    for (x, y) in a.iter().zip(&b) {
+        for &metric in metrics {
+            assert!(
+                (x[metric] - y[metric]).abs() <= tol * x[metric].abs().max(1.0),
+                "{metric:?} at {:+}: {} against the mirror's {}",
+                x[hpopt::metrics::Metric::Travel],
+                x[metric],
+                y[metric]
+            );
+        }
+    }
+}
+
 /// The metrics of `g` at one travel (mm).
 pub fn at(g: &Geometry, travel: f64) -> hpopt::metrics::MetricRow {
     let spec = hpopt::kinematics::SweepSpec {
