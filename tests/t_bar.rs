@@ -359,3 +359,40 @@ fn the_committed_sweep_is_the_librarys() {
         }
     }
 }
+
+#[test]
+fn in_k_and_c_the_t_bar_adds_its_roll_stiffness_to_the_springs_roll_rate() {
+    // configs/fsae_kc.toml on the T-bar corner: the roll rate (wheel free)
+    // is the springs' (the committed K&C of the same corner without a
+    // bar) plus the bar's kinematic roll stiffness at design; a T-bar does
+    // not twist in heave, so the wheel and ride rates are the same.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let text = common::text("fsae_kc.toml").replace(
+        "geometry = \"fsae_front.toml\"",
+        &format!(
+            "geometry = {:?}",
+            common::config_path("fsae_front_tbar.toml")
+                .to_str()
+                .unwrap()
+        ),
+    );
+    std::fs::write(dir.path().join("kc.toml"), text).expect("written");
+    let o = common::hpopt(dir.path(), &["kc", "kc.toml", "--out", "out"]);
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let got = common::read_json(&dir.path().join("out/summary.json"));
+    let base = common::read_json(&common::repo().join("results/fsae_kc/summary.json"));
+    let free = |s: &serde_json::Value, key: &str| s["compliances"][0][key].as_f64().expect(key);
+    let bar = common::at(&geometry(), 0.0)[Metric::ArbRollStiffness];
+    let want = free(&base, "roll_rate") + bar;
+    assert!(
+        (free(&got, "roll_rate") - want).abs() <= 1e-9 * want,
+        "{} against {want}",
+        free(&got, "roll_rate")
+    );
+    for key in ["wheel_rate", "ride_rate", "lateral_toe", "lateral_camber"] {
+        assert!(
+            (free(&got, key) - free(&base, key)).abs() <= 1e-9 * free(&base, key).abs(),
+            "{key}"
+        );
+    }
+}
