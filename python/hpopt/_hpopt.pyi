@@ -80,6 +80,17 @@ class Geometry:
     def with_points(self, moves: Mapping[str, Union[float, _Point]]) -> "Geometry":
         """A moved copy: ``{"A5": (x, y, z)}`` or ``{"A5.z": 1059.5}`` (mm);
         link lengths follow, static camber and toe are kept."""
+    def adjusted(
+        self,
+        lengths: Optional[Mapping[str, float]] = None,
+        shims: Optional[Sequence[Tuple[Sequence[str], _Point, float]]] = None,
+    ) -> "Geometry":
+        """The corner with adjusters set and its design pose solved again
+        (``hpopt relocate --adjust/--shim``): ``lengths`` lengthens parts by
+        name (``{"tie rod": 1.0}``, mm), ``shims`` moves body points along a
+        direction (``[(["uca_front", "uca_rear"], (0, 1, 0), 1.5)]``, mm);
+        every moving point is re-placed, the wheel's axis turned with the
+        knuckle."""
     def to_toml(self) -> str:
         """Its geometry file (TOML: points, elements, sweeps), as hpopt
         writes one; ``from_toml`` reads it back to the same bits."""

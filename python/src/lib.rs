@@ -441,6 +441,61 @@ impl PyGeometry {
         })
     }
 
+    /// The corner with adjusters set and its design pose solved again, as
+    /// `hpopt relocate --adjust/--shim` sets them: `lengths` lengthens
+    /// parts by name (`{"tie rod": 1.0}`, mm: a `[[links]]` rod, a pushrod
+    /// or pullrod, "drop link"), `shims` moves body points together along
+    /// a direction (`[(["uca_front", "uca_rear"], (0, 1, 0), 1.5)]`, mm).
+    /// Every moving point is re-placed and the wheel's axis turned with the
+    /// knuckle.
+    #[pyo3(signature = (lengths=None, shims=None))]
+    fn adjusted(
+        &self,
+        py: Python<'_>,
+        lengths: Option<&Bound<'_, PyDict>>,
+        shims: Option<Vec<(Vec<String>, Bound<'_, PyAny>, f64)>>,
+    ) -> PyResult<PyGeometry> {
+        use hpopt::kinematics::adjust::{adjusted, Adjuster};
+        let g = &self.file.geometry;
+        let mut set = Vec::new();
+        for (k, v) in lengths.into_iter().flat_map(|d| d.iter()) {
+            let name: String = k
+                .extract()
+                .map_err(|_| input(format!("adjusted: the part {k} is not a name")))?;
+            let mm: f64 = v.extract().map_err(|_| {
+                input(format!("adjusted: {name:?}: {v} is not a length change in mm"))
+            })?;
+            let a = Adjuster::length(g, &name).map_err(|e| input(format!("adjusted: {e}")))?;
+            set.push((a, mm));
+        }
+        for (k, (points, dir, mm)) in shims.into_iter().flatten().enumerate() {
+            let [x, y, z] = xyz(&dir).ok_or_else(|| {
+                input(format!(
+                    "adjusted: shims[{k}]: {dir} is not a direction; expected (x, y, z): three finite numbers"
+                ))
+            })?;
+            let names: Vec<&str> = points.iter().map(String::as_str).collect();
+            let a = Adjuster::shim(
+                g,
+                &format!("shims[{k}]"),
+                &names,
+                nalgebra::Vector3::new(x, y, z),
+            )
+            .map_err(|e| input(format!("adjusted: {e}")))?;
+            set.push((a, mm));
+        }
+        let settings = hpopt::kinematics::NewtonSettings::default();
+        let geometry = py
+            .detach(|| adjusted(g, &set, &settings))
+            .map_err(|e| input(format!("adjusted: {e}")))?;
+        Ok(PyGeometry {
+            file: GeometryFile {
+                geometry,
+                ..self.file.clone()
+            },
+        })
+    }
+
     /// The exact bump sweep: a dict of 1-D arrays keyed by catalogue name
     /// (`travel_mm`, `camber_deg`, …), one value per step. `travel` and
     /// `steps` replace the file's `[sweep]`; `rack` holds the rack at that

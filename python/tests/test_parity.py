@@ -19,6 +19,8 @@ import pytest
 import hpopt
 from conftest import ROOT
 
+FSAE_FRONT = "configs/fsae_front.toml"
+
 CONFIGS = sorted(p.relative_to(ROOT).as_posix() for p in (ROOT / "configs").glob("*.toml"))
 FOREIGN = sorted(
     p.relative_to(ROOT).as_posix()
@@ -187,3 +189,27 @@ def test_kc_matches_the_cli(cli, config):
     c = r.compliances
     assert set(c) == {"wheel_free", "patch_held"}
     assert c["wheel_free"]["wheel_rate"] > 0 and c["patch_held"]["wheel_rate"] is None
+
+
+def test_adjusted_is_the_cli_relocation(cli):
+    """Geometry.adjusted re-places the corner as `hpopt relocate --adjust`
+    writes it back: the same points, bit for bit, and the same design toe."""
+    code, err, out = cli(
+        "relocate", FSAE_FRONT, "--adjust", "pullrod=+2.0", "--adjust", "tie rod=-0.5"
+    )
+    assert code == 0, err
+    written = hpopt.load(out / "relocated_geometry.toml")
+    geo = hpopt.load(FSAE_FRONT).adjusted(lengths={"pullrod": 2.0, "tie rod": -0.5})
+    assert geo.points == written.points
+    s = json.loads((out / "summary.json").read_text())
+    toe = next(m for m in s["metrics"] if m["name"] == "toe")["relocated"]
+    assert abs(geo.sweep()["toe_deg"][30] - toe) < 1e-9
+    # A shim of the upper arm's brackets, and refusals by name.
+    shimmed = hpopt.load(FSAE_FRONT).adjusted(
+        shims=[(["upper_front_chassis", "upper_rear_chassis"], (0, 1, 0), 1.5)]
+    )
+    assert shimmed.points["upper_front_chassis"][1] == 245.0 + 1.5
+    with pytest.raises(hpopt.InputError, match="tie rdo"):
+        geo.adjusted(lengths={"tie rdo": 1.0})
+    with pytest.raises(hpopt.InputError, match="body"):
+        geo.adjusted(shims=[(["upper_upright"], (0, 1, 0), 1.0)])
