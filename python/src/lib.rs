@@ -463,7 +463,9 @@ impl PyGeometry {
                 .extract()
                 .map_err(|_| input(format!("adjusted: the part {k} is not a name")))?;
             let mm: f64 = v.extract().map_err(|_| {
-                input(format!("adjusted: {name:?}: {v} is not a length change in mm"))
+                input(format!(
+                    "adjusted: {name:?}: {v} is not a length change in mm"
+                ))
             })?;
             let a = Adjuster::length(g, &name).map_err(|e| input(format!("adjusted: {e}")))?;
             set.push((a, mm));

@@ -148,14 +148,13 @@ impl Inputs<'_> {
     }
 
     fn shares(&self, pct: &[f64]) -> Vec<Share> {
-        let geo = &self.analysis.geometry;
         let mut v: Vec<Share> = self
             .analysis
             .bands
             .iter()
             .zip(pct)
             .map(|(b, p)| Share {
-                coordinate: geo.coordinate_name(b.coordinate),
+                coordinate: self.analysis.band_name(b),
                 percent: *p,
             })
             .collect();

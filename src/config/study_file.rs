@@ -398,8 +398,16 @@ pub fn study_from_parts(
                 .analysis
                 .bands
                 .iter()
-                .map(|b| (b.coordinate, b.sigma()))
-                .collect(),
+                .map(|b| match b.on {
+                    crate::study::tolerance::Toleranced::Coordinate(c) => Ok((c, b.sigma())),
+                    crate::study::tolerance::Toleranced::Length { .. } => Err(ConfigError::invalid(
+                        path,
+                        "robust.tolerances",
+                        &source,
+                        "a robust objective takes bands on points only (a part's length band is for `hpopt tolerance`)",
+                    )),
+                })
+                .collect::<Result<_, _>>()?,
             source,
             text,
         }));

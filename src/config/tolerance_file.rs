@@ -28,7 +28,7 @@ use crate::geometry::Coordinate;
 use crate::metrics::Metric;
 use crate::optimise::measures::{Curve, StudyMetric};
 use crate::study::tolerance::{
-    measure_value, Band, Distribution, Spec, ToleranceAnalysis, MAX_SAMPLES,
+    measure_value, Band, Distribution, Spec, ToleranceAnalysis, Toleranced, MAX_SAMPLES,
 };
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -53,7 +53,12 @@ pub struct RawTolerances {
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawBand {
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub points: Vec<String>,
+    /// Parts whose length is toleranced, by name (a link, a pushrod or
+    /// pullrod, "drop link").
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub lengths: Vec<String>,
     pub band: f64,
     #[serde(default = "default_distribution")]
     pub distribution: String,
@@ -261,23 +266,46 @@ fn bands_from_raw(
                 "expected \"normal\" (3σ = band) or \"uniform\" (±band)",
             )
         })?;
-        if b.points.is_empty() || b.points.len() > 1000 {
+        if (b.points.is_empty() && b.lengths.is_empty()) || b.points.len() > 1000 {
             return Err(ConfigError::invalid(
                 path,
                 format!("bands[{i}].points"),
                 b.points.len(),
-                "expected 1 to 1000 entries: \"*\", point names or coordinates",
+                "expected 1 to 1000 entries: \"*\", point names or coordinates (or `lengths`: parts by name)",
             ));
+        }
+        for (k, name) in b.lengths.iter().enumerate() {
+            let geo = &gfile.geometry;
+            let joint = geo.length_adjuster(name).ok_or_else(|| {
+                ConfigError::invalid(
+                    path,
+                    format!("bands[{i}].lengths[{k}]"),
+                    name,
+                    format!(
+                        "a part by its name: one of {}",
+                        geo.length_adjusters().join(", ")
+                    ),
+                )
+            })?;
+            let band = Band {
+                on: Toleranced::Length { joint },
+                band: b.band,
+                distribution,
+            };
+            match bands.iter_mut().find(|x| x.on == band.on) {
+                Some(x) => *x = band,
+                None => bands.push(band),
+            }
         }
         for (k, item) in b.points.iter().enumerate() {
             let key = format!("bands[{i}].points[{k}]");
             for c in coordinates_of(path, &key, item, gfile)? {
                 let band = Band {
-                    coordinate: c,
+                    on: Toleranced::Coordinate(c),
                     band: b.band,
                     distribution,
                 };
-                match bands.iter_mut().find(|x| x.coordinate == c) {
+                match bands.iter_mut().find(|x| x.on == band.on) {
                     Some(x) => *x = band,
                     None => bands.push(band),
                 }

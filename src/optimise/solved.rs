@@ -59,10 +59,36 @@ impl Solved {
         coordinates: &[Coordinate],
         groups: Groups,
     ) -> Result<Solved, Rejection> {
+        Solved::as_built_with_lengths(geometry, sweep, settings, coordinates, &[], groups)
+    }
+
+    /// As [`Solved::as_built`] with, after the coordinates, one variable
+    /// per distance joint of `lengths` (its length, mm;
+    /// [`TangentWorkspace::as_built_with_lengths`]). Its entry of
+    /// `coordinates` is a placeholder (the wheel centre's x): not a
+    /// coordinate to move.
+    pub fn as_built_with_lengths(
+        geometry: Geometry,
+        sweep: &crate::kinematics::SweepSpec,
+        settings: &NewtonSettings,
+        coordinates: &[Coordinate],
+        lengths: &[usize],
+        groups: Groups,
+    ) -> Result<Solved, Rejection> {
         let geo = &geometry;
         let mut ws = SweepWorkspace::new();
         ws.solve(geo, sweep, settings)?;
-        let tangents = TangentWorkspace::as_built(geo, coordinates);
+        let tangents = TangentWorkspace::as_built_with_lengths(geo, coordinates, lengths);
+        let placeholder = Coordinate {
+            point: geo.wheel().centre,
+            axis: crate::geometry::Axis::X,
+        };
+        let lanes: Vec<Coordinate> = coordinates
+            .iter()
+            .copied()
+            .chain(lengths.iter().map(|_| placeholder))
+            .collect();
+        let coordinates = &lanes[..];
         let mut sens = CurveSensitivities::default();
         sens.compute_with(geo, &ws.states, coordinates, &tangents, groups);
         let mut rows = Vec::new();
@@ -71,8 +97,13 @@ impl Solved {
         let design = evaluate_state(geo, &dstate);
         let mut design_tangents = vec![MetricRow::nan(); coordinates.len()];
         tangents.step(geo, &dstate, groups, &mut design_tangents);
+        let n = coordinates.len() - lengths.len();
         Ok(Solved {
-            x: coordinates.iter().map(|c| geo.coordinate(*c)).collect(),
+            x: coordinates[..n]
+                .iter()
+                .map(|c| geo.coordinate(*c))
+                .chain(lengths.iter().map(|j| geo.rod_length(*j)))
+                .collect(),
             coordinates: coordinates.to_vec(),
             ties: Vec::new(),
             geometry,

@@ -115,6 +115,41 @@ impl TangentWorkspace {
         ws
     }
 
+    /// As [`TangentWorkspace::as_built`] with, after the coordinates, one
+    /// direction per distance joint of `lengths`: the part made longer
+    /// (its end points where they are), the design pose solved again as
+    /// built. d(metric)/d(mm of the part's length).
+    pub fn as_built_with_lengths(
+        geo: &Geometry,
+        coordinates: &[Coordinate],
+        lengths: &[usize],
+    ) -> TangentWorkspace {
+        let placeholder = Coordinate {
+            point: geo.wheel().centre,
+            axis: crate::geometry::Axis::X,
+        };
+        let dirs: Vec<Direction> = coordinates
+            .iter()
+            .copied()
+            .chain(lengths.iter().map(|_| placeholder))
+            .map(Direction::Coordinate)
+            .collect();
+        let mut ws = TangentWorkspace::new(geo, &dirs);
+        for (c, chunk) in ws.chunks.iter_mut().enumerate() {
+            for k in 0..LANES {
+                chunk.design.freeze_parts(k);
+            }
+            for k in 0..chunk.len {
+                let i = c * LANES + k;
+                if i >= coordinates.len() {
+                    chunk.design.clear_lane(k);
+                    chunk.design.seed_length(lengths[i - coordinates.len()], k);
+                }
+            }
+        }
+        ws
+    }
+
     /// The number of directions.
     pub fn len(&self) -> usize {
         self.count

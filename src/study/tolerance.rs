@@ -65,10 +65,21 @@ impl Distribution {
     }
 }
 
-/// A tolerance band on one coordinate.
+/// What a band tolerances.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Toleranced {
+    /// A hard-point coordinate (the point off, the parts to drawing).
+    Coordinate(Coordinate),
+    /// The length of a part, distance joint `joint` (a link, a pushrod or
+    /// pullrod, the drop link: [`Geometry::length_adjuster`]): the part
+    /// off its drawing length, its end points where they are.
+    Length { joint: usize },
+}
+
+/// A tolerance band on one coordinate or one part's length.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Band {
-    pub coordinate: Coordinate,
+    pub on: Toleranced,
     /// ± band, mm.
     pub band: f64,
     pub distribution: Distribution,
@@ -218,9 +229,84 @@ pub fn measure_value(
 }
 
 impl ToleranceAnalysis {
-    /// The toleranced coordinates.
+    /// The toleranced coordinates, in band order.
     pub fn coordinates(&self) -> Vec<Coordinate> {
-        self.bands.iter().map(|b| b.coordinate).collect()
+        self.bands
+            .iter()
+            .filter_map(|b| match b.on {
+                Toleranced::Coordinate(c) => Some(c),
+                Toleranced::Length { .. } => None,
+            })
+            .collect()
+    }
+
+    /// The toleranced parts' joints, in band order.
+    pub fn lengths(&self) -> Vec<usize> {
+        self.bands
+            .iter()
+            .filter_map(|b| match b.on {
+                Toleranced::Length { joint } => Some(joint),
+                Toleranced::Coordinate(_) => None,
+            })
+            .collect()
+    }
+
+    /// Each band's lane in [`ToleranceAnalysis::linear`]'s derivatives:
+    /// the coordinates first, then the lengths.
+    fn lanes(&self) -> Vec<usize> {
+        let n = self.coordinates().len();
+        let (mut c, mut l) = (0, n);
+        self.bands
+            .iter()
+            .map(|b| match b.on {
+                Toleranced::Coordinate(_) => {
+                    c += 1;
+                    c - 1
+                }
+                Toleranced::Length { .. } => {
+                    l += 1;
+                    l - 1
+                }
+            })
+            .collect()
+    }
+
+    /// The band's name: a coordinate (`A5.z`) or `length of "tie rod"`.
+    pub fn band_name(&self, b: &Band) -> String {
+        match b.on {
+            Toleranced::Coordinate(c) => self.geometry.coordinate_name(c),
+            Toleranced::Length { joint } => {
+                let name = self
+                    .geometry
+                    .length_adjusters()
+                    .into_iter()
+                    .find(|n| self.geometry.length_adjuster(n) == Some(joint))
+                    .unwrap_or("a part");
+                format!("length of \"{name}\"")
+            }
+        }
+    }
+
+    /// The mechanism as built with draws `d` (one per band, in band order).
+    fn built(&self, d: &[f64]) -> Option<Geometry> {
+        let mut moves = Vec::new();
+        let mut parts = Vec::new();
+        for (b, d) in self.bands.iter().zip(d) {
+            match b.on {
+                Toleranced::Coordinate(c) => moves.push((c, self.geometry.coordinate(c) + d)),
+                Toleranced::Length { joint } => {
+                    parts.push((joint, self.geometry.rod_length(joint) + d))
+                }
+            }
+        }
+        let mut g = self.geometry.as_built(&moves).ok()?;
+        for (joint, length) in parts {
+            if !(length > 0.0) {
+                return None;
+            }
+            g = g.with_part_length(joint, length);
+        }
+        Some(g)
     }
 
     /// Checks the specs are Monte Carlo-evaluable curve measures.
@@ -241,21 +327,29 @@ impl ToleranceAnalysis {
     pub fn linear(&self) -> Result<Linear, ToleranceError> {
         let geo = &self.geometry;
         let coords = self.coordinates();
+        let lengths = self.lengths();
         let available = Metric::available_for(geo);
         // The specs' values and gradients by the optimiser's own formulas.
-        let solved = Solved::as_built(
+        let solved = Solved::as_built_with_lengths(
             geo.clone(),
             &self.sweep,
             &NewtonSettings::default(),
             &coords,
+            &lengths,
             Groups::of(&available),
         )
         .map_err(|e| ToleranceError::Nominal(e.to_string()))?;
-        let sig: Vec<f64> = self.bands.iter().map(Band::sigma).collect();
+        // σ per derivative lane (coordinates, then lengths); the shares are
+        // given back in band order.
+        let lanes = self.lanes();
+        let mut sig = vec![0.0; self.bands.len()];
+        for (b, &l) in self.bands.iter().zip(&lanes) {
+            sig[l] = b.sigma();
+        }
         let mut sigma = vec![MetricRow::nan(); solved.rows.len()];
         for (j, out) in sigma.iter_mut().enumerate() {
             for &m in &available {
-                let v: f64 = (0..coords.len())
+                let v: f64 = (0..sig.len())
                     .map(|k| (solved.sens.at(j, k)[m] * sig[k]).powi(2))
                     .sum();
                 out.0[m.index()] = v.sqrt();
@@ -264,9 +358,15 @@ impl ToleranceAnalysis {
         let contributions = |g: &[f64]| -> (f64, Vec<f64>) {
             let parts: Vec<f64> = g.iter().zip(&sig).map(|(g, s)| (g * s).powi(2)).collect();
             let total: f64 = parts.iter().sum();
-            let pct = parts
+            let pct = lanes
                 .iter()
-                .map(|p| if total > 0.0 { 100.0 * p / total } else { 0.0 })
+                .map(|&l| {
+                    if total > 0.0 {
+                        100.0 * parts[l] / total
+                    } else {
+                        0.0
+                    }
+                })
                 .collect();
             (total.sqrt(), pct)
         };
@@ -320,18 +420,9 @@ impl ToleranceAnalysis {
     /// Sample i: its exact sweep's record (NaN when it does not assemble).
     pub fn sample(&self, i: u64, ws: &mut SampleWorkspace) -> Vec<f64> {
         let mut rng = SplitMix64::for_sample(self.seed, i);
-        let moves: Vec<(Coordinate, f64)> = self
-            .bands
-            .iter()
-            .map(|b| {
-                (
-                    b.coordinate,
-                    self.geometry.coordinate(b.coordinate) + b.draw(&mut rng),
-                )
-            })
-            .collect();
+        let draws: Vec<f64> = self.bands.iter().map(|b| b.draw(&mut rng)).collect();
         let mut out = vec![f64::NAN; self.record_len()];
-        let Ok(geo) = self.geometry.as_built(&moves) else {
+        let Some(geo) = self.built(&draws) else {
             return out;
         };
         let s = NewtonSettings::default();
@@ -457,10 +548,10 @@ mod tests {
         let v = x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / N as f64;
         assert!(m.abs() < TOL && (v - 1.0).abs() < TOL, "mean {m}, var {v}");
         let band = Band {
-            coordinate: Coordinate {
+            on: Toleranced::Coordinate(Coordinate {
                 point: crate::geometry::PointId(0),
                 axis: crate::geometry::Axis::X,
-            },
+            }),
             band: 0.5,
             distribution: Distribution::Uniform,
         };
