@@ -46,6 +46,9 @@ create_exception!(
 );
 
 /// The Python exception of a library error, with the CLI's message.
+/// A shim as Python gives it: body point names, a direction, mm.
+type Shim<'py> = (Vec<String>, Bound<'py, PyAny>, f64);
+
 fn py_err(e: impl Into<hpopt::Error>) -> PyErr {
     let e: hpopt::Error = e.into();
     if let hpopt::Error::Analysis(a) = &e {
@@ -453,7 +456,7 @@ impl PyGeometry {
         &self,
         py: Python<'_>,
         lengths: Option<&Bound<'_, PyDict>>,
-        shims: Option<Vec<(Vec<String>, Bound<'_, PyAny>, f64)>>,
+        shims: Option<Vec<Shim<'_>>>,
     ) -> PyResult<PyGeometry> {
         use hpopt::kinematics::adjust::{adjusted, Adjuster};
         let g = &self.file.geometry;
