@@ -201,3 +201,27 @@ fn a_length_band_the_file_gets_wrong_is_refused_by_name() {
     let s = std::fs::read_to_string(dir.path().join("out/summary.json")).unwrap();
     assert!(s.contains("length of \\\"toe link\\\""), "{s}");
 }
+
+#[test]
+fn a_robust_objective_refuses_a_length_band_by_name() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    std::fs::write(dir.path().join("t.toml"), BANDS).unwrap();
+    let study = common::text("robust_camber.toml").replace(
+        "geometry = \"five_link.toml\"",
+        &format!(
+            "geometry = {:?}",
+            common::config_path("five_link.toml").to_str().unwrap()
+        ),
+    );
+    let study = study.replace(
+        "tolerances = \"tolerances.toml\"",
+        "tolerances = \"t.toml\"",
+    );
+    std::fs::write(dir.path().join("s.toml"), study).unwrap();
+    common::refused(
+        dir.path(),
+        &["run", "s.toml", "--out", "out"],
+        &["s.toml", "robust.tolerances", "bands on points only"],
+    );
+    assert!(!dir.path().join("out").exists());
+}
