@@ -129,8 +129,18 @@ fn a_shim_under_the_upper_arm_moves_its_brackets_keeps_the_parts_and_changes_cam
     )
     .expect("a shim");
     let b = adjusted(&g, &[(shim, 1.5)], &settings()).expect("adjusts");
+    // A point named twice is shimmed once.
+    let twice = Adjuster::shim(
+        &g,
+        "camber plate",
+        &["uca_front", "uca_rear", "uca_front"],
+        Vector3::new(0.0, 2.0, 0.0),
+    )
+    .expect("a shim");
+    let c = adjusted(&g, &[(twice, 1.5)], &settings()).expect("adjusts");
     for n in ["uca_front", "uca_rear"] {
         let id = g.point_id(n).unwrap();
+        assert_eq!(c.point(id), b.point(id), "{n}");
         let d = b.point(id) - g.point(id);
         assert!((d - Vector3::new(0.0, 1.5, 0.0)).norm() < 1e-12, "{n}: {d}");
     }

@@ -92,7 +92,9 @@ impl Adjuster {
                         .into(),
                 });
             }
-            points.push(id);
+            if !points.contains(&id) {
+                points.push(id);
+            }
         }
         if points.is_empty() {
             return Err(AdjustError::ShimPoint {
