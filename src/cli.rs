@@ -155,10 +155,14 @@ pub enum Command {
     /// CONFIG is a geometry file or a study file (whose sweep, objective
     /// and constraints are then reported). Writes the same files as `run`,
     /// with baseline and relocated columns, to results/<config stem>_relocated/ (or DIR).
+    /// With --adjust or --shim it sets a built car's adjusters instead of (or
+    /// as well as) moving points: the design pose is solved again and every
+    /// moving point re-placed.
     Relocate {
         /// Geometry or study file (TOML).
         config: PathBuf,
-        /// A move, COORDINATE=DELTA in mm, e.g. A5.z=+5 (repeatable).
+        /// A move, COORDINATE=DELTA in mm, e.g. A5.z=+5 (repeatable; needed
+        /// unless --adjust or --shim is given).
         #[arg(long = "move", value_name = "POINT.AXIS=MM", required_unless_present_any = ["adjust", "shim"])]
         moves: Vec<String>,
         /// A part lengthened, its design pose solved again: a `[[links]]`

@@ -25,6 +25,14 @@ const H_MM: f64 = 1e-3;
 /// ~1e-16·|m|/h.
 const REL_TOL: f64 = 1e-5;
 const ABS_FLOOR: f64 = 2e-7;
+/// The same world positions reached by two solves (different design
+/// poses to start from), mm or deg.
+const SAME_SWEEP_TOL: f64 = 1e-8;
+/// A shim's move, a file's round trip and summary.json's shortest
+/// round-trip numbers: rounding only.
+const ROUNDING: f64 = 1e-12;
+/// summary.json's numbers against the library's (the same arithmetic).
+const SUMMARY_TOL: f64 = 1e-9;
 
 fn settings() -> NewtonSettings {
     NewtonSettings::default()
@@ -92,7 +100,7 @@ fn a_tie_rod_turnbuckle_lengthens_its_rod_turns_the_wheel_and_keeps_the_rest() {
             Metric::SpringLength,
         ] {
             assert!(
-                (x[metric] - y[metric]).abs() < 1e-8,
+                (x[metric] - y[metric]).abs() < SAME_SWEEP_TOL,
                 "{metric:?}: {} against {}",
                 x[metric],
                 y[metric]
@@ -142,7 +150,10 @@ fn a_shim_under_the_upper_arm_moves_its_brackets_keeps_the_parts_and_changes_cam
         let id = g.point_id(n).unwrap();
         assert_eq!(c.point(id), b.point(id), "{n}");
         let d = b.point(id) - g.point(id);
-        assert!((d - Vector3::new(0.0, 1.5, 0.0)).norm() < 1e-12, "{n}: {d}");
+        assert!(
+            (d - Vector3::new(0.0, 1.5, 0.0)).norm() < ROUNDING,
+            "{n}: {d}"
+        );
     }
     for j in 0..g.rods().len() {
         assert!(
@@ -304,7 +315,7 @@ fn relocate_adjusts_a_turnbuckle_and_writes_the_re_placed_corner_back() {
     for p in g.points() {
         let id = g.point_id(&p.name).unwrap();
         assert!(
-            (back.point(id) - want.point(id)).norm() < 1e-12,
+            (back.point(id) - want.point(id)).norm() < ROUNDING,
             "{}",
             p.name
         );
@@ -315,7 +326,8 @@ fn relocate_adjusts_a_turnbuckle_and_writes_the_re_placed_corner_back() {
     let adj = &s["adjusters"][0];
     assert_eq!(adj["name"], "tie rod");
     assert!(
-        (adj["candidate_length_mm"].as_f64().unwrap() - g.rod_length(joint) - 1.0).abs() < 1e-9
+        (adj["candidate_length_mm"].as_f64().unwrap() - g.rod_length(joint) - 1.0).abs()
+            < SUMMARY_TOL
     );
     let toe = &s["metrics"]
         .as_array()
@@ -324,7 +336,7 @@ fn relocate_adjusts_a_turnbuckle_and_writes_the_re_placed_corner_back() {
         .find(|m| m["name"] == "toe")
         .expect("toe in the summary")["relocated"];
     assert!(
-        (toe.as_f64().unwrap() - w[Metric::Toe]).abs() < 1e-9,
+        (toe.as_f64().unwrap() - w[Metric::Toe]).abs() < SUMMARY_TOL,
         "{toe}"
     );
     // Every point the adjuster moved is listed; no study to repeat.
@@ -407,7 +419,7 @@ fn the_committed_adjusted_formula_student_front_is_the_librarys() {
         ("camber", Metric::Camber),
     ] {
         assert!(
-            (metric(name) - d[m]).abs() < 1e-9,
+            (metric(name) - d[m]).abs() < SUMMARY_TOL,
             "{name}: {} against {}",
             metric(name),
             d[m]
@@ -422,5 +434,5 @@ fn the_committed_adjusted_formula_student_front_is_the_librarys() {
             a["candidate_length_mm"].as_f64().unwrap() - a["baseline_length_mm"].as_f64().unwrap()
         })
         .collect();
-    assert!((lengths[0] - 2.0).abs() < 1e-9 && (lengths[1] + 0.5).abs() < 1e-9);
+    assert!((lengths[0] - 2.0).abs() < SUMMARY_TOL && (lengths[1] + 0.5).abs() < SUMMARY_TOL);
 }

@@ -30,6 +30,9 @@ const HAND_REL_TOL: f64 = 1e-12;
 const MIRROR_REL_TOL: f64 = 1e-9;
 /// Committed figures, to their printed digits.
 const PRINTED: f64 = 1e-4;
+/// The committed CSV's 9 decimals; the same numbers through hpopt kc's
+/// summary.json (the same arithmetic in another order).
+const FILE_TOL: f64 = 1e-9;
 
 const RATE_NM_PER_DEG: f64 = 130.0;
 
@@ -353,7 +356,7 @@ fn the_committed_sweep_is_the_librarys() {
         let col = common::column(&h, &file, metric.info().header);
         for (v, r) in col.iter().zip(&rows) {
             assert!(
-                (v - r[metric]).abs() <= 1e-9 * r[metric].abs().max(1.0),
+                (v - r[metric]).abs() <= FILE_TOL * r[metric].abs().max(1.0),
                 "{metric:?}"
             );
         }
@@ -385,13 +388,13 @@ fn in_k_and_c_the_t_bar_adds_its_roll_stiffness_to_the_springs_roll_rate() {
     let bar = common::at(&geometry(), 0.0)[Metric::ArbRollStiffness];
     let want = free(&base, "roll_rate") + bar;
     assert!(
-        (free(&got, "roll_rate") - want).abs() <= 1e-9 * want,
+        (free(&got, "roll_rate") - want).abs() <= FILE_TOL * want,
         "{} against {want}",
         free(&got, "roll_rate")
     );
     for key in ["wheel_rate", "ride_rate", "lateral_toe", "lateral_camber"] {
         assert!(
-            (free(&got, key) - free(&base, key)).abs() <= 1e-9 * free(&base, key).abs(),
+            (free(&got, key) - free(&base, key)).abs() <= FILE_TOL * free(&base, key).abs(),
             "{key}"
         );
     }

@@ -18,6 +18,9 @@ const FD_ABS_FLOOR: f64 = 1e-9;
 /// curvature a ±0.3 mm band leaves.
 const MC_LINEAR_REL: f64 = 0.05;
 const H_MM: f64 = 1e-3;
+/// A band's share of the spec's variance against the differences', in %
+/// (the differences' own error, ~1e-5 relative of each part).
+const SHARE_TOL_PCT: f64 = 1e-3;
 
 const BANDS: &str = r#"
 name = "five_link_lengths"
@@ -135,7 +138,7 @@ fn the_linear_sigma_of_a_length_band_is_the_as_built_central_difference() {
         let want = 100.0 * p / total;
         let got = lin.spec_contributions[0][k];
         assert!(
-            (got - want).abs() < 1e-3,
+            (got - want).abs() < SHARE_TOL_PCT,
             "band {k}: {got} % against {want} %"
         );
     }

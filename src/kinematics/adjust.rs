@@ -21,7 +21,7 @@
 use crate::geometry::AxisSpec;
 use crate::geometry::{Coordinate, Geometry, GeometryError, PointId, WheelAxis};
 use crate::kinematics::{KinematicState, NewtonSettings};
-use crate::mechanism::{Axis, JointDesign, Motion, Placement, Role, Twist};
+use crate::mechanism::{Axis, JointDesign, Motion, Placement, Pose, Role, Twist};
 use nalgebra::Vector3;
 
 /// Largest adjustment accepted, mm.
@@ -265,11 +265,15 @@ pub fn replacement_rates(
     twists: &[Twist<f64>],
     shim: &[Vector3<f64>],
 ) -> (Vec<Vector3<f64>>, Vector3<f64>) {
-    let st = KinematicState::placeholder(g);
+    // At design every body is at its design pose.
+    let poses: Vec<Pose<f64>> = g.design().origins[..twists.len()]
+        .iter()
+        .map(|o| Pose::design(*o))
+        .collect();
     let pl = Placement {
         mech: g.mechanism(),
         design: g.design(),
-        poses: &st.poses[..twists.len()],
+        poses: &poses,
         rack: 0.0,
     };
     let m = Motion {

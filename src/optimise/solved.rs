@@ -79,14 +79,14 @@ impl Solved {
         let mut ws = SweepWorkspace::new();
         ws.solve(geo, sweep, settings)?;
         let tangents = TangentWorkspace::as_built_with_lengths(geo, coordinates, lengths);
-        let placeholder = Coordinate {
-            point: geo.wheel().centre,
-            axis: crate::geometry::Axis::X,
-        };
         let lanes: Vec<Coordinate> = coordinates
             .iter()
             .copied()
-            .chain(lengths.iter().map(|_| placeholder))
+            .chain(
+                lengths
+                    .iter()
+                    .map(|_| crate::sensitivity::tangent::lane_placeholder(geo)),
+            )
             .collect();
         let coordinates = &lanes[..];
         let mut sens = CurveSensitivities::default();

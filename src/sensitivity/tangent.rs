@@ -60,11 +60,8 @@ impl TangentWorkspace {
                     .iter()
                     .map(|d| match d {
                         Direction::Coordinate(c) => *c,
-                        // A placeholder coordinate whose lane is cleared below.
-                        _ => Coordinate {
-                            point: geo.wheel().centre,
-                            axis: crate::geometry::Axis::X,
-                        },
+                        // A placeholder whose lane is cleared below.
+                        _ => lane_placeholder(geo),
                     })
                     .collect();
                 let mut design = Design::<D>::seeded(geo.mechanism(), geo.design(), &coords);
@@ -102,17 +99,7 @@ impl TangentWorkspace {
     /// the strut's axis on the knuckle, a hinge's bearing) do not follow
     /// the moved points.
     pub fn as_built(geo: &Geometry, coordinates: &[Coordinate]) -> TangentWorkspace {
-        let dirs: Vec<Direction> = coordinates
-            .iter()
-            .map(|c| Direction::Coordinate(*c))
-            .collect();
-        let mut ws = TangentWorkspace::new(geo, &dirs);
-        for chunk in &mut ws.chunks {
-            for k in 0..LANES {
-                chunk.design.freeze_parts(k);
-            }
-        }
-        ws
+        TangentWorkspace::as_built_with_lengths(geo, coordinates, &[])
     }
 
     /// As [`TangentWorkspace::as_built`] with, after the coordinates, one
@@ -124,14 +111,10 @@ impl TangentWorkspace {
         coordinates: &[Coordinate],
         lengths: &[usize],
     ) -> TangentWorkspace {
-        let placeholder = Coordinate {
-            point: geo.wheel().centre,
-            axis: crate::geometry::Axis::X,
-        };
         let dirs: Vec<Direction> = coordinates
             .iter()
             .copied()
-            .chain(lengths.iter().map(|_| placeholder))
+            .chain(lengths.iter().map(|_| lane_placeholder(geo)))
             .map(Direction::Coordinate)
             .collect();
         let mut ws = TangentWorkspace::new(geo, &dirs);
@@ -237,6 +220,16 @@ impl TangentWorkspace {
             }
             base += ch.len;
         }
+    }
+}
+
+/// The coordinate a lane that is not a coordinate's is seeded along
+/// before it is cleared and seeded as it should be (travel, rack travel, a
+/// part's length): the wheel centre's x.
+pub(crate) fn lane_placeholder(geo: &Geometry) -> Coordinate {
+    Coordinate {
+        point: geo.wheel().centre,
+        axis: crate::geometry::Axis::X,
     }
 }
 
