@@ -157,7 +157,7 @@ fn ackermann_and_the_extremes_equal_the_sweep_and_their_gradients_central_differ
                     (g[k] - fd).abs() <= REL_TOL * fd.abs() + ABS_FLOOR,
                     "d {} / d {}: exact {:e}, central difference {fd:e}",
                     m.name(),
-                    st.geometry.coordinate_name(st.variables[k].coordinate),
+                    st.variable_name(k),
                     g[k]
                 );
             }

@@ -96,9 +96,7 @@ fn check(geometry: &str, body: &str, extra: &[&str], offsets: &[f64]) {
                 assert!(
                     (g[k] - fd).abs() <= REL_TOL * fd.abs() + ABS_FLOOR,
                     "{geometry}: d {name} / d {}: exact {:e}, central difference {fd:e}",
-                    study
-                        .geometry
-                        .coordinate_name(study.variables[k].coordinate),
+                    study.variable_name(k),
                     g[k]
                 );
             }

@@ -849,16 +849,12 @@ impl PyStudy {
         }
     }
 
-    /// The coordinates it moves (`NAME.axis`), in variable order.
+    /// What each variable moves, in variable order: a coordinate
+    /// (`NAME.axis`) or an adjuster (`length of "tie rod"`).
     #[getter]
     fn variables(&self) -> Vec<String> {
-        let g = &self.file.study.geometry;
-        self.file
-            .study
-            .variables
-            .iter()
-            .map(|v| g.coordinate_name(v.coordinate))
-            .collect()
+        let s = &self.file.study;
+        (0..s.variables.len()).map(|i| s.variable_name(i)).collect()
     }
 
     /// The variables' baseline values, mm.

@@ -186,6 +186,7 @@ pub fn relocation_study(g: &GeometryFile) -> Result<Study, AnalysisError> {
         constraints: Vec::new(),
         solver: SolverSettings::default(),
         ties: Vec::new(),
+        adjusters: Vec::new(),
     })
 }
 

@@ -113,6 +113,14 @@ pub fn bound_study_from_parts(
     path: &Path,
     mut sf: StudyFile,
 ) -> Result<BoundStudyFile, ConfigError> {
+    if let Some(a) = sf.study.adjusters.first() {
+        return Err(ConfigError::invalid(
+            &sf.path,
+            "variables",
+            a.label(),
+            "a bound study's cases move hard points: remove the adjuster variables from the study it repeats (or set them first with `hpopt relocate --adjust`)",
+        ));
+    }
     if let Some(m) = &raw.solver {
         sf.study.solver.method = SolverMethod::parse(m).ok_or_else(|| {
             ConfigError::invalid(

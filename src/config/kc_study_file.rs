@@ -302,12 +302,13 @@ fn study_error(path: &Path, raw: &RawKcStudy, e: KcStudyError) -> ConfigError {
         KcStudyError::Rate { index, why, .. } => {
             ConfigError::invalid(path, format!("rates[{index}]"), &raw.rates[index].name, why)
         }
-        KcStudyError::Point { index, why, .. } => ConfigError::invalid(
-            path,
-            format!("variables[{index}].point"),
-            &raw.variables[index].point,
-            why,
-        ),
+        KcStudyError::Point { index, why, .. } => {
+            let (k, v) = raw
+                .variables
+                .get(index)
+                .map_or(("point", String::new()), |v| v.written());
+            ConfigError::invalid(path, format!("variables[{index}].{k}"), v, why)
+        }
         KcStudyError::Constraint { index, why, .. } => ConfigError::invalid(
             path,
             format!("kc_constraints[{index}]"),

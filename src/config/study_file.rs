@@ -6,6 +6,8 @@
 //! [sweep]                         # optional: overrides the geometry's sweep
 //! [objective]  metric = "camber", measure = "rms" | "range" | "gain" | "abs" | "value"
 //! [[variables]] point = "A5.z", bounds = [-5.0, 5.0]   # mm, relative to baseline
+//! [[variables]] adjust = "tie rod", bounds = [-2.0, 2.0] # a part's length, mm from as drawn
+//! [[variables]] shim = ["uca_front", "uca_rear"], direction = [0, 1, 0], bounds = [-3.0, 3.0]
 //! [[constraints]] metric = "ride_height_change", min = -1.0, max = 1.0
 //! [[constraints]] metric = "caster", change = [-0.25, 0.25]  # relative to the baseline
 //! [solver] method = "auto" | "lbfgs" | "qp", max_iterations, max_outer_iterations,
@@ -16,6 +18,7 @@ use super::geometry_file::{sweep_spec, GeometryFile, Sweeps};
 use super::raw::RawSweep;
 use super::text::{check_name, parse_toml, read_text};
 use super::{load_geometry, ConfigError, SweepMethod};
+use crate::kinematics::adjust::Adjuster;
 use crate::optimise::measures::{
     Articulation, AxleMeasure, LinkLength, PlaneDistance, PointCoordinate, StudyMetric,
     TargetCurve, TargetShape, Term, WeightedSum,
@@ -145,11 +148,50 @@ fn default_measure() -> String {
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawVariable {
-    pub point: String,
+    /// A hard-point coordinate: `point = "A5.z"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub point: Option<String>,
+    /// A part's length (a turnbuckle): `adjust = "tie rod"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub adjust: Option<String>,
+    /// A shim of body points: `shim = ["uca_front", "uca_rear"]` with
+    /// `direction = [0, 1, 0]` and an optional `name`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shim: Option<Vec<String>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub direction: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
     pub bounds: Vec<f64>,
     /// Coordinates that follow this one: `tied = [{ point = "B5.z", factor = -1.0 }]`.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub tied: Vec<RawTie>,
+}
+
+impl RawVariable {
+    /// A coordinate variable's table.
+    pub fn point(point: String, bounds: Vec<f64>, tied: Vec<RawTie>) -> RawVariable {
+        RawVariable {
+            point: Some(point),
+            adjust: None,
+            shim: None,
+            direction: None,
+            name: None,
+            bounds,
+            tied,
+        }
+    }
+
+    /// The key naming what it moves (`point`, `adjust` or `shim`) and the
+    /// value written there.
+    pub fn written(&self) -> (&'static str, String) {
+        match (&self.point, &self.adjust, &self.shim) {
+            (Some(p), _, _) => ("point", p.clone()),
+            (None, Some(a), _) => ("adjust", a.clone()),
+            (None, None, Some(s)) => ("shim", format!("{s:?}")),
+            (None, None, None) => ("point", String::new()),
+        }
+    }
 }
 
 /// A coordinate tied to a variable: it moves by `factor` times the
@@ -425,12 +467,10 @@ pub fn study_from_parts(
     }
     let geo = &gfile.geometry;
     let mut variables = Vec::with_capacity(raw.variables.len());
+    let mut adjusters: Vec<Adjuster> = Vec::new();
     let mut ties: Vec<(usize, crate::geometry::Coordinate, f64, String)> = Vec::new();
     for (i, v) in raw.variables.iter().enumerate() {
-        let key = format!("variables[{i}].point");
-        let c = geo
-            .parse_coordinate(&v.point)
-            .map_err(|e| ConfigError::invalid(path, &key, &v.point, e))?;
+        let target = variable_target(path, i, v, geo, &adjusters)?;
         let b = &v.bounds;
         let bkey = format!("variables[{i}].bounds");
         if b.len() != 2 || !b.iter().all(|x| x.is_finite() && x.abs() <= 1000.0) {
@@ -452,6 +492,31 @@ pub fn study_from_parts(
                 "the box must contain the baseline: expected lower ≤ 0 ≤ upper",
             ));
         }
+        let c = match target {
+            Ok(c) => c,
+            Err(a) => {
+                let max = crate::kinematics::adjust::MAX_ADJUSTMENT_MM;
+                if b.iter().any(|x| x.abs() > max) {
+                    return Err(ConfigError::invalid(
+                        path,
+                        &bkey,
+                        b,
+                        format!("an adjuster's box is mm from the part as drawn, within ±{max}"),
+                    ));
+                }
+                if !v.tied.is_empty() {
+                    return Err(ConfigError::invalid(
+                        path,
+                        format!("variables[{i}].tied"),
+                        v.tied.len(),
+                        "coordinates follow a coordinate variable (`point`), not an adjuster",
+                    ));
+                }
+                variables.push(Variable::adjuster(adjusters.len(), b[0], b[1]));
+                adjusters.push(a);
+                continue;
+            }
+        };
         variables.push(Variable::relative(geo, c, b[0], b[1]));
         for (t, tie) in v.tied.iter().enumerate() {
             let tkey = format!("variables[{i}].tied[{t}].point");
@@ -499,7 +564,7 @@ pub fn study_from_parts(
         });
     }
     let solver = solver_settings(path, &raw.solver.clone().unwrap_or_default())?;
-    let mut study = Study::new(
+    let mut study = Study::with_adjusters(
         raw.name.clone(),
         gfile.geometry.clone(),
         sw.sweep,
@@ -508,6 +573,7 @@ pub fn study_from_parts(
             written: (raw.objective.metric.clone(), raw.objective.measure.clone()),
         },
         variables,
+        adjusters,
         constraints,
         solver,
     )
@@ -1075,18 +1141,82 @@ fn resolve_baseline(
     Ok(())
 }
 
+/// What variable `i` of the file moves: a coordinate (`Ok`) or an
+/// adjuster (`Err`), refused by its key when it names nothing valid or
+/// an adjuster already in `earlier`.
+fn variable_target(
+    path: &Path,
+    i: usize,
+    v: &RawVariable,
+    geo: &crate::geometry::Geometry,
+    earlier: &[Adjuster],
+) -> Result<Result<crate::geometry::Coordinate, Adjuster>, ConfigError> {
+    let given = [v.point.is_some(), v.adjust.is_some(), v.shim.is_some()];
+    if given.iter().filter(|g| **g).count() != 1 {
+        return Err(ConfigError::invalid(
+            path,
+            format!("variables[{i}]"),
+            format!("point = {:?}, adjust = {:?}, shim = {:?}", v.point, v.adjust, v.shim),
+            "give exactly one of `point = \"A5.z\"` (a coordinate), `adjust = \"tie rod\"` (a part's length) or `shim = [\"p1\", …]` with `direction` (body points moved together)",
+        ));
+    }
+    if v.shim.is_none() && (v.direction.is_some() || v.name.is_some()) {
+        let (k, val) = if v.direction.is_some() {
+            ("direction", format!("{:?}", v.direction))
+        } else {
+            ("name", format!("{:?}", v.name))
+        };
+        return Err(ConfigError::invalid(
+            path,
+            format!("variables[{i}].{k}"),
+            val,
+            "`direction` and `name` belong to a `shim` variable",
+        ));
+    }
+    let a = if let Some(p) = &v.point {
+        let key = format!("variables[{i}].point");
+        return geo
+            .parse_coordinate(p)
+            .map(Ok)
+            .map_err(|e| ConfigError::invalid(path, &key, p, e));
+    } else if let Some(part) = &v.adjust {
+        let key = format!("variables[{i}].adjust");
+        Adjuster::length(geo, part)
+            .map_err(|e| ConfigError::invalid(path, &key, part, e.to_string()))?
+    } else {
+        let points = v.shim.clone().unwrap_or_default();
+        let key = format!("variables[{i}].shim");
+        let d = v.direction.clone().unwrap_or_default();
+        if d.len() != 3 || !d.iter().all(|x| x.is_finite()) || d.iter().all(|x| *x == 0.0) {
+            return Err(ConfigError::invalid(path, format!("variables[{i}].direction"), format!("{d:?}"), "a shim needs `direction = [x, y, z]`: three finite numbers, not all 0 (any length: it is made unit), in the geometry's frame"));
+        }
+        let name = v.name.clone().unwrap_or_else(|| points.join("+"));
+        let refs: Vec<&str> = points.iter().map(|s| s.as_str()).collect();
+        Adjuster::shim(geo, &name, &refs, nalgebra::Vector3::new(d[0], d[1], d[2]))
+            .map_err(|e| ConfigError::invalid(path, &key, format!("{points:?}"), e.to_string()))?
+    };
+    let (k, val) = v.written();
+    if earlier.iter().any(|b| b.same_as(&a)) {
+        return Err(ConfigError::invalid(
+            path,
+            format!("variables[{i}].{k}"),
+            val,
+            "this adjuster is already a variable; each may appear once",
+        ));
+    }
+    Ok(Err(a))
+}
+
 /// A study error with the file's key.
 fn study_error(path: &Path, raw: &RawStudy, e: StudyError) -> ConfigError {
     match e {
-        StudyError::Variable { index, why, .. } => ConfigError::invalid(
-            path,
-            format!("variables[{index}].point"),
-            raw.variables
+        StudyError::Variable { index, why, .. } => {
+            let (k, v) = raw
+                .variables
                 .get(index)
-                .map(|v| v.point.as_str())
-                .unwrap_or(""),
-            why,
-        ),
+                .map_or(("point", String::new()), |v| v.written());
+            ConfigError::invalid(path, format!("variables[{index}].{k}"), v, why)
+        }
         StudyError::Constraint { index, why, .. } => {
             let c = raw.constraints.get(index);
             ConfigError::invalid(

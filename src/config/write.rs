@@ -9,8 +9,9 @@ use super::raw::{
 };
 use super::study_file::{RawConstraint, RawObjective, RawSolver, RawStudy, RawTerm, RawVariable};
 use crate::geometry::{AxisSpec, Axle, Geometry, MountSpec, Mounting};
+use crate::kinematics::adjust::Adjuster;
 use crate::kinematics::SweepSpec;
-use crate::optimise::Study;
+use crate::optimise::{Study, Target};
 
 fn name(s: &str) -> RawPoint {
     RawPoint(toml::Value::String(s.to_string()))
@@ -243,10 +244,9 @@ pub fn study_to_raw(study: &Study, geometry: &str) -> RawStudy {
             .variables
             .iter()
             .enumerate()
-            .map(|(i, v)| RawVariable {
-                point: geo.coordinate_name(v.coordinate),
-                bounds: vec![v.lower - v.baseline, v.upper - v.baseline],
-                tied: study
+            .map(|(i, v)| {
+                let bounds = vec![v.lower - v.baseline, v.upper - v.baseline];
+                let tied = study
                     .ties
                     .iter()
                     .filter(|t| t.variable == i)
@@ -254,7 +254,13 @@ pub fn study_to_raw(study: &Study, geometry: &str) -> RawStudy {
                         point: geo.coordinate_name(t.coordinate),
                         factor: t.factor,
                     })
-                    .collect(),
+                    .collect();
+                match v.target {
+                    Target::Coordinate(c) => {
+                        RawVariable::point(geo.coordinate_name(c), bounds, tied)
+                    }
+                    Target::Adjuster(k) => adjuster_to_raw(&study.adjusters[k], geo, bounds),
+                }
             })
             .collect(),
         constraints: study
@@ -382,4 +388,29 @@ fn constraint_to_raw(c: &crate::optimise::Constraint, geo: &Geometry) -> RawCons
         _ => {}
     }
     r
+}
+
+/// An adjuster variable's table: `adjust = "tie rod"` or `shim = […]`
+/// with its direction and name.
+fn adjuster_to_raw(a: &Adjuster, geo: &Geometry, bounds: Vec<f64>) -> RawVariable {
+    let mut v = RawVariable::point(String::new(), bounds, Vec::new());
+    v.point = None;
+    match a {
+        Adjuster::Length { name, .. } => v.adjust = Some(name.clone()),
+        Adjuster::Shim {
+            name,
+            points,
+            direction,
+        } => {
+            v.shim = Some(
+                points
+                    .iter()
+                    .map(|p| geo.point_name(*p).to_string())
+                    .collect(),
+            );
+            v.direction = Some(direction.iter().copied().collect());
+            v.name = Some(name.clone());
+        }
+    }
+    v
 }

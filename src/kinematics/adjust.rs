@@ -51,6 +51,35 @@ impl Adjuster {
         }
     }
 
+    /// Whether it sets the same thing as `other` (a part's length; a shim
+    /// of the same points along the same direction).
+    pub fn same_as(&self, other: &Adjuster) -> bool {
+        match (self, other) {
+            (Adjuster::Length { joint: j, .. }, Adjuster::Length { joint: k, .. }) => j == k,
+            (
+                Adjuster::Shim {
+                    points: p,
+                    direction: d,
+                    ..
+                },
+                Adjuster::Shim {
+                    points: q,
+                    direction: e,
+                    ..
+                },
+            ) => p == q && (d - e).norm() < 1e-12,
+            _ => false,
+        }
+    }
+
+    /// How summaries name it: `length of "tie rod"`, `shim "camber plate"`.
+    pub fn label(&self) -> String {
+        match self {
+            Adjuster::Length { name, .. } => format!("length of \"{name}\""),
+            Adjuster::Shim { name, .. } => format!("shim \"{name}\""),
+        }
+    }
+
     /// A length adjuster by the element's name.
     pub fn length(geo: &Geometry, name: &str) -> Result<Adjuster, AdjustError> {
         match geo.length_adjuster(name) {

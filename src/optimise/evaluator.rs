@@ -5,10 +5,11 @@
 use super::measures::{Articulation, AxleMeasure, Kind, Robust, StudyMetric};
 use super::problem::{Evaluation, Limits, Problem};
 use super::ride_height::{ride_height_change, SpringPreload};
-use super::study::Study;
-use crate::geometry::Coordinate;
+use super::study::{Study, Target};
+use crate::geometry::{Coordinate, Geometry};
 use crate::kinematics::{KinematicState, NewtonSettings, SweepWorkspace};
 use crate::metrics::{evaluate_groups, Groups, MetricRow};
+use crate::sensitivity::adjust::Seed;
 use crate::sensitivity::{CurveSensitivities, Direction, TangentWorkspace};
 use std::cell::RefCell;
 
@@ -55,10 +56,15 @@ impl<'a> StudyProblem<'a> {
                 .collect(),
             // The variables' coordinates, then the tied ones (folded into
             // their variables' derivatives after each solve).
+            // An adjuster's lane is not a coordinate's: a placeholder.
             coords: study
                 .variables
                 .iter()
-                .map(|v| v.coordinate)
+                .map(|v| {
+                    v.coordinate().unwrap_or_else(|| {
+                        crate::sensitivity::tangent::lane_placeholder(&study.geometry)
+                    })
+                })
                 .chain(study.ties.iter().map(|t| t.coordinate))
                 .collect(),
             groups: Groups::of(&study.needed()),
@@ -85,15 +91,15 @@ impl<'a> StudyProblem<'a> {
     /// with `full`, all of them.
     fn solve_inner(&self, x: &[f64], ride_height: bool, full: bool) -> Result<Solved, Rejection> {
         let study = self.study;
-        let geo = study.geometry_at(x)?;
+        let adjusted = study.adjusted_at(x)?;
+        let geo = study.moved(adjusted.as_ref().unwrap_or(&study.geometry), x)?;
         let mut ws = self.ws.borrow_mut();
         ws.solve(&geo, &study.sweep, &self.settings)?;
-        let dirs: Vec<Direction> = self
-            .coords
-            .iter()
-            .map(|c| Direction::Coordinate(*c))
-            .collect();
-        let tangents = TangentWorkspace::new(&geo, &dirs);
+        let seeds = match &adjusted {
+            None => Vec::new(),
+            Some(a) => crate::sensitivity::adjust::seeds(a, &study.adjusters, &self.settings)?,
+        };
+        let tangents = self.tangents(&geo, &seeds, false);
         let mut sens = CurveSensitivities::default();
         sens.compute_with(&geo, &ws.states, &self.coords, &tangents, self.groups);
         let mut rows = Vec::with_capacity(study.sweep.steps);
@@ -116,7 +122,7 @@ impl<'a> StudyProblem<'a> {
                 &geo,
                 &dstate,
                 pre,
-                &self.coords,
+                &self.tangents(&geo, &seeds, true),
                 &self.settings,
             )?),
             _ => None,
@@ -175,10 +181,20 @@ impl<'a> StudyProblem<'a> {
             }
             _ => None,
         };
+        let adjuster_rates = study
+            .variables
+            .iter()
+            .enumerate()
+            .filter_map(|(i, v)| match v.target {
+                Target::Adjuster(k) => Some((i, seeds[k].0.clone())),
+                Target::Coordinate(_) => None,
+            })
+            .collect();
         Ok(Solved {
             robust,
             articulation,
             axle,
+            adjuster_rates,
             x: x.to_vec(),
             coordinates: self.coords[..study.variables.len()].to_vec(),
             ties: study
@@ -193,6 +209,39 @@ impl<'a> StudyProblem<'a> {
             sens,
             ride_height,
         })
+    }
+
+    /// The tangent directions of the variables in their order, then the
+    /// ties' (with `travel`, wheel travel first): a coordinate variable's
+    /// and a tie's along the coordinate, an adjuster's along what it does
+    /// to the adjusted corner per mm (`seeds`, by adjuster: every point's
+    /// velocity and the spin axis' rate), which the coordinate moves then
+    /// carry unchanged.
+    fn tangents(&self, geo: &Geometry, seeds: &[Seed], travel: bool) -> TangentWorkspace {
+        let lead = travel.then_some(Direction::Travel);
+        if self.study.adjusters.is_empty() {
+            let dirs: Vec<Direction> = lead
+                .into_iter()
+                .chain(self.coords.iter().map(|c| Direction::Coordinate(*c)))
+                .collect();
+            return TangentWorkspace::new(geo, &dirs);
+        }
+        let mut ws = TangentWorkspace::new(geo, &[]);
+        let mut run: Vec<Direction> = lead.into_iter().collect();
+        for (v, c) in self.study.variables.iter().zip(&self.coords) {
+            match v.target {
+                Target::Coordinate(_) => run.push(Direction::Coordinate(*c)),
+                Target::Adjuster(k) => {
+                    ws = ws
+                        .then(TangentWorkspace::new(geo, &run))
+                        .then(TangentWorkspace::along(geo, &seeds[k..=k]));
+                    run.clear();
+                }
+            }
+        }
+        let n = self.study.variables.len();
+        run.extend(self.coords[n..].iter().map(|c| Direction::Coordinate(*c)));
+        ws.then(TangentWorkspace::new(geo, &run))
     }
 
     /// The derivatives in the variables from those in the variables' and
@@ -343,13 +392,8 @@ impl Problem for StudyProblem<'_> {
             .variables
             .iter()
             .zip(x)
-            .map(|(v, x)| {
-                format!(
-                    "{}={:.4}",
-                    self.study.geometry.coordinate_name(v.coordinate),
-                    x
-                )
-            })
+            .enumerate()
+            .map(|(i, (_, x))| format!("{}={:.4}", self.study.variable_name(i), x))
             .collect::<Vec<_>>()
             .join(", ")
     }

@@ -242,14 +242,28 @@ impl KcStudy {
             });
         }
         if let Some(s) = &kinematic {
+            for (index, v) in s.variables.iter().enumerate() {
+                if v.coordinate().is_none() {
+                    return Err(KcStudyError::Point {
+                        index,
+                        name: s.variable_name(index),
+                        why: "a K&C study moves points and rates; an adjuster is a variable of `hpopt optimise` (or set it first with `hpopt relocate --adjust`)".into(),
+                    });
+                }
+            }
             if let AxisSpec::Point { name: Some(a), .. } = &geometry.spec().wheel.axis {
                 let centre = geometry.spec().wheel.centre;
-                for (index, v) in s.variables.iter().enumerate() {
-                    let p = geometry.point_name(v.coordinate.point);
+                for (index, c) in s
+                    .variables
+                    .iter()
+                    .filter_map(|v| v.coordinate())
+                    .enumerate()
+                {
+                    let p = geometry.point_name(c.point);
                     if p == a || p == centre {
                         return Err(KcStudyError::Point {
                             index,
-                            name: geometry.coordinate_name(v.coordinate),
+                            name: geometry.coordinate_name(c),
                             why: format!("it moves the wheel's spin axis (given by the point `{a}`), which the K&C derivatives hold fixed; give the axis by angles ([wheel] camber_deg, toe_deg) to move it"),
                         });
                     }
@@ -453,9 +467,12 @@ impl<'a> KcProblem<'a> {
             .kinematic
             .iter()
             .flat_map(|s| &s.variables)
-            .map(|v| Parameter::Coordinate {
-                point: v.coordinate.point.index(),
-                axis: v.coordinate.axis.index(),
+            // Every variable of a K&C study's kinematics is a coordinate
+            // (adjusters are refused when it is built).
+            .filter_map(|v| v.coordinate())
+            .map(|c| Parameter::Coordinate {
+                point: c.point.index(),
+                axis: c.axis.index(),
             })
             .chain(st.rates.iter().map(|r| Parameter::Rate(r.rate)))
             .collect();
@@ -561,9 +578,14 @@ impl Problem for KcProblem<'_> {
         let mut parts: Vec<String> = st
             .kinematic
             .iter()
-            .flat_map(|s| &s.variables)
+            .flat_map(|s| {
+                s.variables
+                    .iter()
+                    .enumerate()
+                    .map(move |(i, _)| s.variable_name(i))
+            })
             .zip(x)
-            .map(|(v, x)| format!("{}={x:.4}", st.geometry.coordinate_name(v.coordinate)))
+            .map(|(v, x)| format!("{v}={x:.4}"))
             .collect();
         parts.extend(
             st.rates

@@ -43,7 +43,7 @@ pub use outcome::RunOutcome;
 pub use problem::{Evaluation, Limits, Problem, Structure, Value};
 pub use result::{Convergence, OptimisationResult, Reported, Status, Ties, TIE};
 pub use settings::{SolverMethod, SolverSettings};
-pub use study::{Constraint, Objective, Study, StudyError, Variable};
+pub use study::{Constraint, Objective, Study, StudyError, Target, Variable};
 
 pub use observer::{Observer, QpDump, QpRecorder};
 

@@ -11,7 +11,7 @@ use super::evaluator::Solved;
 use super::measures::{StudyMetric, SUMMARY_METRICS};
 use super::result::{OptimisationResult, Status};
 use super::settings::SolverMethod;
-use super::study::Study;
+use super::study::{Study, Target};
 use serde::ser::{SerializeStruct, Serializer};
 use serde::Serialize;
 
@@ -189,8 +189,9 @@ impl RunOutcome {
             .variables
             .iter()
             .zip(&candidate.x)
-            .map(|(v, &x)| VariableOutcome {
-                coordinate: geo.coordinate_name(v.coordinate),
+            .enumerate()
+            .map(|(i, (v, &x))| VariableOutcome {
+                coordinate: study.variable_name(i),
                 baseline: v.baseline,
                 candidate: x,
                 lower: v.lower,
@@ -247,7 +248,11 @@ impl RunOutcome {
                 })
             })
             .collect();
-        let mut points: Vec<_> = study.variables.iter().map(|v| v.coordinate.point).collect();
+        let mut points: Vec<_> = study
+            .variables
+            .iter()
+            .filter_map(|v| v.coordinate().map(|c| c.point))
+            .collect();
         points.sort();
         points.dedup();
         let joints = points
@@ -262,7 +267,7 @@ impl RunOutcome {
             })
             .collect();
         let obj = &study.objective;
-        RunOutcome {
+        let mut out = RunOutcome {
             study: study.name.clone(),
             label,
             geometry: geo.name().to_string(),
@@ -295,7 +300,20 @@ impl RunOutcome {
             joints,
             adjusters: Vec::new(),
             result: run.map(|(r, _)| r.clone()),
-        }
+        };
+        // Each adjuster variable's amount, the part's length and every
+        // point it moved.
+        let amounts: Vec<(crate::kinematics::adjust::Adjuster, f64)> = study
+            .variables
+            .iter()
+            .zip(&candidate.x)
+            .filter_map(|(v, &x)| match v.target {
+                Target::Adjuster(k) => Some((study.adjusters[k].clone(), x)),
+                Target::Coordinate(_) => None,
+            })
+            .collect();
+        out.add_adjusters(&amounts, &baseline.geometry, &candidate.geometry);
+        out
     }
 
     /// The optimisation's status, or `None` for a relocation.

@@ -10,10 +10,10 @@
 //! d(−z*)/dp = (∂F_w/∂p)/(dF_w/dz), with
 //! ∂F_w/∂p = −k·(∂L/∂p)·MR + (F0 + k·(L_base(0) − L))·∂MR/∂p at z*.
 
-use crate::geometry::{Coordinate, Geometry};
+use crate::geometry::Geometry;
 use crate::kinematics::{KinematicState, NewtonSettings, SolveError};
 use crate::metrics::{evaluate_state, Group, Groups, Metric, MetricRow};
-use crate::sensitivity::{Direction, TangentWorkspace};
+use crate::sensitivity::TangentWorkspace;
 
 /// Newton iterations for z*, and the relative load tolerance.
 const MAX_ITERATIONS: usize = 30;
@@ -75,18 +75,16 @@ pub enum RideHeightError {
     Solve(#[from] SolveError),
 }
 
-/// The static ride-height change and its gradient for `coords`.
+/// The static ride-height change and its gradient along the directions
+/// of `ws` after its first, which must be wheel travel.
 pub fn ride_height_change(
     geo: &Geometry,
     design: &KinematicState,
     pre: &SpringPreload,
-    coords: &[Coordinate],
+    ws: &TangentWorkspace,
     s: &NewtonSettings,
 ) -> Result<(f64, Vec<f64>), RideHeightError> {
-    let mut dirs = vec![Direction::Travel];
-    dirs.extend(coords.iter().map(|c| Direction::Coordinate(*c)));
-    let ws = TangentWorkspace::new(geo, &dirs);
-    let mut tangents = vec![MetricRow::nan(); dirs.len()];
+    let mut tangents = vec![MetricRow::nan(); ws.len()];
     let groups = Groups(Group::Spring.bit());
     let mut st = *design;
     let mut z = 0.0;

@@ -17,6 +17,8 @@ pub enum Rejection {
     Solve(#[from] SolveError),
     #[error("{0}")]
     RideHeight(#[from] RideHeightError),
+    #[error("{0}")]
+    Adjust(#[from] crate::kinematics::adjust::AdjustError),
 }
 
 /// A solved candidate: everything needed to compute any study metric.
@@ -45,6 +47,9 @@ pub struct Solved {
     /// Each axle metric of the study ([`super::axle`]) by its name, with
     /// its value and exact gradient.
     pub axle: Vec<(String, f64, Vec<f64>)>,
+    /// Each adjuster variable's index with every point's velocity along
+    /// it, mm/mm (its entry of `coordinates` is a placeholder).
+    pub adjuster_rates: Vec<(usize, Vec<nalgebra::Vector3<f64>>)>,
 }
 
 impl Solved {
@@ -115,16 +120,34 @@ impl Solved {
             robust: None,
             articulation: Vec::new(),
             axle: Vec::new(),
+            adjuster_rates: Vec::new(),
         })
     }
 
     /// d/d(variable k) of a function of the points whose partial in
     /// coordinate c is `partial(c)`: the variable's own coordinate plus
-    /// every coordinate tied to it, times its factor.
+    /// every coordinate tied to it, times its factor; an adjuster's, every
+    /// point's partials times the point's velocity along it.
     pub fn coordinate_gradient(&self, partial: impl Fn(Coordinate) -> f64) -> Vec<f64> {
         let mut g: Vec<f64> = self.coordinates.iter().map(|c| partial(*c)).collect();
         for &(k, c, f) in &self.ties {
             g[k] += f * partial(c);
+        }
+        // An adjuster moves every point at its velocity.
+        for (k, v) in &self.adjuster_rates {
+            g[*k] = 0.0;
+            for (i, v) in v.iter().enumerate() {
+                for axis in crate::geometry::Axis::ALL {
+                    let d = v[axis.index()];
+                    if d != 0.0 {
+                        let c = Coordinate {
+                            point: crate::geometry::PointId(i),
+                            axis,
+                        };
+                        g[*k] += d * partial(c);
+                    }
+                }
+            }
         }
         g
     }

@@ -4,15 +4,28 @@
 
 use super::measures::StudyMetric;
 use super::settings::{SettingsError, SolverSettings};
-use crate::geometry::{Coordinate, Geometry, GeometryError};
+use super::solved::Rejection;
+use crate::geometry::{Coordinate, Geometry};
+use crate::kinematics::adjust::Adjuster;
 use crate::kinematics::SweepSpec;
 use crate::metrics::Metric;
 
-/// One design variable: a hard-point coordinate within absolute bounds.
+/// What a design variable moves.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub enum Target {
+    /// A hard-point coordinate (mm).
+    Coordinate(Coordinate),
+    /// The amount (mm) of adjuster `k` of [`Study::adjusters`] (a part's
+    /// length, a shim; [`crate::kinematics::adjust`]), 0 as drawn.
+    Adjuster(usize),
+}
+
+/// One design variable: a hard-point coordinate or an adjuster's amount
+/// within absolute bounds.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Variable {
-    pub coordinate: Coordinate,
-    /// The baseline value, mm.
+    pub target: Target,
+    /// The baseline value, mm (an adjuster's is 0).
     pub baseline: f64,
     /// Absolute bounds, mm.
     pub lower: f64,
@@ -25,10 +38,29 @@ impl Variable {
     pub fn relative(geo: &Geometry, coordinate: Coordinate, lo: f64, hi: f64) -> Variable {
         let b = geo.coordinate(coordinate);
         Variable {
-            coordinate,
+            target: Target::Coordinate(coordinate),
             baseline: b,
             lower: b + lo,
             upper: b + hi,
+        }
+    }
+
+    /// A variable setting adjuster `k` of the study within [lo, hi] mm of
+    /// the part as drawn.
+    pub fn adjuster(k: usize, lo: f64, hi: f64) -> Variable {
+        Variable {
+            target: Target::Adjuster(k),
+            baseline: 0.0,
+            lower: lo,
+            upper: hi,
+        }
+    }
+
+    /// The coordinate it moves, `None` for an adjuster.
+    pub fn coordinate(&self) -> Option<Coordinate> {
+        match self.target {
+            Target::Coordinate(c) => Some(c),
+            Target::Adjuster(_) => None,
         }
     }
 }
@@ -97,6 +129,13 @@ pub struct Study {
     pub solver: SolverSettings,
     /// Coordinates tied to variables (none unless [`Study::with_ties`]).
     pub ties: Vec<Tie>,
+    /// The adjusters the [`Target::Adjuster`] variables set
+    /// ([`Study::with_adjusters`]). A candidate is the baseline geometry
+    /// with the adjusters set first (the design pose solved again,
+    /// [`crate::kinematics::adjust::adjusted`]) and then every coordinate
+    /// variable's move from its baseline made on that adjusted corner (as
+    /// `hpopt relocate --adjust … --move …`).
+    pub adjusters: Vec<Adjuster>,
 }
 
 impl Study {
@@ -108,12 +147,13 @@ impl Study {
         objective: Objective,
         constraints: Vec<Constraint>,
     ) -> Result<Study, StudyError> {
-        let s = Study::new(
+        let s = Study::with_adjusters(
             name,
             self.geometry.clone(),
             self.sweep,
             objective,
             self.variables.clone(),
+            self.adjusters.clone(),
             constraints,
             self.solver,
         )?;
@@ -141,7 +181,12 @@ impl Study {
             if let Some(why) = self.geometry.immovable_reason(c) {
                 return Err(bad(why));
             }
-            if self.variables.iter().any(|v| v.coordinate == c)
+            if let Some(Target::Adjuster(_)) = self.variables.get(variable).map(|v| v.target) {
+                return Err(bad(
+                    "a coordinate follows a coordinate variable, not an adjuster".into(),
+                ));
+            }
+            if self.variables.iter().any(|v| v.coordinate() == Some(c))
                 || out.iter().any(|t| t.coordinate == c)
             {
                 return Err(bad(format!(
@@ -175,23 +220,103 @@ impl Study {
         constraints: Vec<Constraint>,
         solver: SolverSettings,
     ) -> Result<Study, StudyError> {
+        Study::with_adjusters(
+            name,
+            geometry,
+            sweep,
+            objective,
+            variables,
+            Vec::new(),
+            constraints,
+            solver,
+        )
+    }
+
+    /// As [`Study::new`] with the adjusters that [`Target::Adjuster`]
+    /// variables set: each set by exactly one variable, whose box (mm from
+    /// the part as drawn) contains 0 and stays within ±
+    /// [`crate::kinematics::adjust::MAX_ADJUSTMENT_MM`].
+    #[allow(clippy::too_many_arguments)]
+    pub fn with_adjusters(
+        name: String,
+        geometry: Geometry,
+        sweep: SweepSpec,
+        objective: Objective,
+        variables: Vec<Variable>,
+        adjusters: Vec<Adjuster>,
+        constraints: Vec<Constraint>,
+        solver: SolverSettings,
+    ) -> Result<Study, StudyError> {
         if variables.is_empty() {
             return Err(StudyError::NoVariables);
         }
+        for (k, a) in adjusters.iter().enumerate() {
+            let users = variables
+                .iter()
+                .filter(|v| v.target == Target::Adjuster(k))
+                .count();
+            if users != 1 {
+                return Err(StudyError::Variable {
+                    index: k,
+                    name: a.name().to_string(),
+                    why: format!("adjuster {k} is set by {users} variables; each by one"),
+                });
+            }
+            if adjusters[..k].iter().any(|b| b.same_as(a)) {
+                return Err(StudyError::Variable {
+                    index: k,
+                    name: a.name().to_string(),
+                    why: "this adjuster is already a variable; each may appear once".into(),
+                });
+            }
+        }
         for (i, v) in variables.iter().enumerate() {
-            let name = geometry.coordinate_name(v.coordinate);
+            let c = match v.target {
+                Target::Coordinate(c) => c,
+                Target::Adjuster(k) => {
+                    let name = adjusters.get(k).map_or("", |a| a.name()).to_string();
+                    let bad = |why: String| StudyError::Variable {
+                        index: i,
+                        name: name.clone(),
+                        why,
+                    };
+                    if k >= adjusters.len() {
+                        return Err(bad("no such adjuster".into()));
+                    }
+                    let max = crate::kinematics::adjust::MAX_ADJUSTMENT_MM;
+                    if !(v.lower.is_finite()
+                        && v.upper.is_finite()
+                        && v.lower < v.upper
+                        && v.lower >= -max
+                        && v.upper <= max)
+                    {
+                        return Err(bad(format!(
+                            "bounds [{}, {}] must be finite with lower < upper, within ±{max} mm",
+                            v.lower, v.upper
+                        )));
+                    }
+                    if !(v.baseline == 0.0 && v.lower <= 0.0 && 0.0 <= v.upper) {
+                        return Err(bad(format!(
+                            "an adjuster's baseline is 0 (as drawn) and its box [{}, {}] must contain it",
+                            v.lower, v.upper
+                        )));
+                    }
+                    continue;
+                }
+            };
+            let name = geometry.coordinate_name(c);
             let bad = |why: String| StudyError::Variable {
                 index: i,
                 name: name.clone(),
                 why,
             };
-            if v.coordinate.point.index() >= geometry.points().len() {
+            if c.point.index() >= geometry.points().len() {
                 return Err(bad("no such point in the geometry".into()));
             }
-            if let Some(why) = geometry.immovable_reason(v.coordinate) {
+            if let Some(why) = geometry.immovable_reason(c) {
                 return Err(bad(why));
             }
-            if variables[..i].iter().any(|w| w.coordinate == v.coordinate) {
+            if variables[..i].iter().any(|w| w.coordinate() == Some(c)) {
                 return Err(bad(
                     "this coordinate is already a variable; each may appear once".into(),
                 ));
@@ -208,11 +333,11 @@ impl Study {
                     v.lower, v.upper, v.baseline
                 )));
             }
-            if (v.baseline - geometry.coordinate(v.coordinate)).abs() > 1e-9 {
+            if (v.baseline - geometry.coordinate(c)).abs() > 1e-9 {
                 return Err(bad(format!(
                     "the baseline {} is not the geometry's value {}",
                     v.baseline,
-                    geometry.coordinate(v.coordinate)
+                    geometry.coordinate(c)
                 )));
             }
         }
@@ -261,25 +386,77 @@ impl Study {
             constraints,
             solver,
             ties: Vec::new(),
+            adjusters,
         })
     }
 
     /// The geometry at the variables' values `x`.
-    pub fn geometry_at(&self, x: &[f64]) -> Result<Geometry, GeometryError> {
+    pub fn geometry_at(&self, x: &[f64]) -> Result<Geometry, Rejection> {
+        let adjusted = self.adjusted_at(x)?;
+        self.moved(adjusted.as_ref().unwrap_or(&self.geometry), x)
+    }
+
+    /// The baseline geometry with the adjusters set as `x` says, `None`
+    /// when the study has none.
+    pub fn adjusted_at(&self, x: &[f64]) -> Result<Option<Geometry>, Rejection> {
+        if self.adjusters.is_empty() {
+            return Ok(None);
+        }
+        let amounts: Vec<(Adjuster, f64)> = self
+            .variables
+            .iter()
+            .zip(x)
+            .filter_map(|(v, &x)| match v.target {
+                Target::Adjuster(k) => Some((self.adjusters[k].clone(), x)),
+                Target::Coordinate(_) => None,
+            })
+            .collect();
+        Ok(Some(crate::kinematics::adjust::adjusted(
+            &self.geometry,
+            &amounts,
+            &crate::kinematics::NewtonSettings::default(),
+        )?))
+    }
+
+    /// `base` (the baseline geometry, or it adjusted by
+    /// [`Study::adjusted_at`]) with every coordinate variable and tie moved
+    /// from its baseline by what `x` says.
+    pub fn moved(&self, base: &Geometry, x: &[f64]) -> Result<Geometry, Rejection> {
+        // Without adjusters `base` is the baseline: the values as they are.
+        let plain = self.adjusters.is_empty();
         let moves: Vec<(Coordinate, f64)> = self
             .variables
             .iter()
             .zip(x)
-            .map(|(v, &x)| (v.coordinate, x))
+            .filter_map(|(v, &x)| {
+                v.coordinate().map(|c| {
+                    if plain {
+                        (c, x)
+                    } else {
+                        (c, base.coordinate(c) + (x - v.baseline))
+                    }
+                })
+            })
             .chain(self.ties.iter().map(|t| {
                 let v = &self.variables[t.variable];
-                (
-                    t.coordinate,
-                    t.baseline + t.factor * (x[t.variable] - v.baseline),
-                )
+                let from = if plain {
+                    t.baseline
+                } else {
+                    base.coordinate(t.coordinate)
+                };
+                (t.coordinate, from + t.factor * (x[t.variable] - v.baseline))
             }))
             .collect();
-        self.geometry.with_coordinates(&moves)
+        Ok(base.with_coordinates(&moves)?)
+    }
+
+    /// Variable `i`'s name: its coordinate's (`A5.z`) or its adjuster's
+    /// label (`length of "tie rod"`).
+    pub fn variable_name(&self, i: usize) -> String {
+        match self.variables[i].target {
+            Target::Coordinate(c) => self.geometry.coordinate_name(c),
+            Target::Adjuster(k) => self.adjusters[k].label(),
+        }
     }
 
     /// The baseline values of the variables.

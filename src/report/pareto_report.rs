@@ -42,7 +42,8 @@ impl ParetoData<'_> {
             self.study
                 .variables
                 .iter()
-                .map(|v| format!("{}_mm", self.study.geometry.coordinate_name(v.coordinate))),
+                .enumerate()
+                .map(|(i, _)| format!("{}_mm", self.study.variable_name(i))),
         );
         h
     }

@@ -32,6 +32,20 @@ pub fn tangents(
     adjusters: &[Adjuster],
     settings: &NewtonSettings,
 ) -> Result<TangentWorkspace, SolveError> {
+    Ok(TangentWorkspace::along(
+        geo,
+        &seeds(geo, adjusters, settings)?,
+    ))
+}
+
+/// What each adjuster does to `geo` per mm: every point's velocity and the
+/// spin axis' rate (v, ȧ) of the re-placed corner
+/// ([`replacement_rates`]), in the adjusters' order.
+pub fn seeds(
+    geo: &Geometry,
+    adjusters: &[Adjuster],
+    settings: &NewtonSettings,
+) -> Result<Vec<Seed>, SolveError> {
     let st = KinematicState::design(geo, settings)?;
     let n = geo.points().len();
     let mut seeds = Vec::with_capacity(adjusters.len());
@@ -75,5 +89,9 @@ pub fn tangents(
             seeds.push(replacement_rates(geo, twists, shim));
         }
     }
-    Ok(TangentWorkspace::along(geo, &seeds))
+    Ok(seeds)
 }
+
+/// One direction of design change: a velocity per point, mm/mm, and the
+/// spin axis' rate, 1/mm.
+pub type Seed = (Vec<Vector3<f64>>, Vector3<f64>);

@@ -133,6 +133,14 @@ impl TangentWorkspace {
         ws
     }
 
+    /// The directions of `self` followed by those of `other` (both of the
+    /// same geometry).
+    pub fn then(mut self, other: TangentWorkspace) -> TangentWorkspace {
+        self.chunks.extend(other.chunks);
+        self.count += other.count;
+        self
+    }
+
     /// The number of directions.
     pub fn len(&self) -> usize {
         self.count
@@ -311,7 +319,7 @@ impl TangentWorkspace {
     /// The directions of `seeds`: lane k moves every point p of the table
     /// as p + ε·v_p and the spin axis as a + ε·ȧ (`seeds[k] = (v, ȧ)`),
     /// everything derived following ([`Design::seeded_along`]).
-    pub(crate) fn along(geo: &Geometry, seeds: &[(Vec<Vector3<f64>>, Vector3<f64>)]) -> Self {
+    pub fn along(geo: &Geometry, seeds: &[(Vec<Vector3<f64>>, Vector3<f64>)]) -> Self {
         let chunks = seeds
             .chunks(LANES)
             .map(|c| {

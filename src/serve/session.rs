@@ -334,8 +334,10 @@ impl Session {
         let (name, base) = self.target_study(k)?;
         let mut study = base.clone();
         study.geometry = geo.clone();
+        // An adjuster's amount is from the part as drawn: it stays.
         for v in &mut study.variables {
-            let d = geo.coordinate(v.coordinate) - v.baseline;
+            let Some(c) = v.coordinate() else { continue };
+            let d = geo.coordinate(c) - v.baseline;
             v.baseline += d;
             v.lower += d;
             v.upper += d;
@@ -346,11 +348,13 @@ impl Session {
         let (_, solved) = evaluate_baseline(&study).map_err(unsolvable)?;
         let value = solved.value(&study.objective.metric);
         let mut gradient: BTreeMap<String, [f64; 3]> = BTreeMap::new();
+        // A point's gradient: an adjuster moves no one point.
         for (v, g) in study.variables.iter().zip(&value.gradient) {
+            let Some(c) = v.coordinate() else { continue };
             let e = gradient
-                .entry(geo.point_name(v.coordinate.point).to_string())
+                .entry(geo.point_name(c.point).to_string())
                 .or_insert([0.0; 3]);
-            e[v.coordinate.axis.index()] = *g;
+            e[c.axis.index()] = *g;
         }
         Ok(Target {
             name: name.clone(),
@@ -444,7 +448,7 @@ impl Session {
         let mut iterates = Vec::with_capacity(seen.list.len());
         for (x, objective) in &seen.list {
             iterates.push(Iterate {
-                points: point_map(&at(&moved.study, x).map_err(unsolvable)?),
+                points: point_map(&moved.study.geometry_at(x).map_err(unsolvable)?),
                 objective: *objective,
             });
         }
@@ -518,24 +522,6 @@ impl Session {
             files: files.into_iter().map(|(n, _)| n).collect(),
         })
     }
-}
-
-/// The geometry of a study at variables `x` (ties follow).
-fn at(study: &Study, x: &[f64]) -> Result<Geometry, crate::geometry::GeometryError> {
-    let mut set: Vec<(Coordinate, f64)> = study
-        .variables
-        .iter()
-        .zip(x)
-        .map(|(v, x)| (v.coordinate, *x))
-        .collect();
-    for t in &study.ties {
-        let v = &study.variables[t.variable];
-        set.push((
-            t.coordinate,
-            t.baseline + t.factor * (x[t.variable] - v.baseline),
-        ));
-    }
-    study.geometry.with_coordinates(&set)
 }
 
 /// Keeps every iterate an optimisation reports.

@@ -61,10 +61,8 @@ impl CaseOutcome {
             index,
             kind: kind.clone(),
             label: kind.label(&bs.base),
-            variables: study
-                .variables
-                .iter()
-                .map(|v| study.geometry.coordinate_name(v.coordinate))
+            variables: (0..study.variables.len())
+                .map(|i| study.variable_name(i))
                 .collect(),
             status: CaseStatus::Solved(Status::Unsolved),
             objective_baseline: f64::NAN,
@@ -82,7 +80,6 @@ impl CaseOutcome {
 /// Runs case `index`.
 pub fn run_case(bs: &BoundStudy, index: usize) -> CaseOutcome {
     let study = case_study(&bs.base, &bs.cases[index]);
-    let geo = &study.geometry;
     let mut out = CaseOutcome::unsolved(bs, index, &study);
     match optimise(&study) {
         Err(e) => out.status = CaseStatus::Failed(e),
@@ -96,8 +93,8 @@ pub fn run_case(bs: &BoundStudy, index: usize) -> CaseOutcome {
                 .iter()
                 .map(|c| run.optimum.value(&c.metric).value)
                 .collect();
-            for (v, x) in study.variables.iter().zip(&r.x) {
-                let name = geo.coordinate_name(v.coordinate);
+            for (i, (v, x)) in study.variables.iter().zip(&r.x).enumerate() {
+                let name = study.variable_name(i);
                 if *x <= v.lower {
                     out.active_bounds.push(format!("{name}@lower"));
                 } else if *x >= v.upper {
@@ -116,7 +113,9 @@ pub fn run_case(bs: &BoundStudy, index: usize) -> CaseOutcome {
                 .variables
                 .iter()
                 .zip(&r.x)
-                .map(|(v, x)| (v.coordinate, *x))
+                // A bound study's variables are coordinates (its file
+                // refuses adjusters).
+                .filter_map(|(v, x)| v.coordinate().map(|c| (c, *x)))
                 .collect();
         }
     }

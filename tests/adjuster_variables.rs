@@ -1,0 +1,265 @@
+//! Adjusters as study variables (`[[variables]] adjust = "tie rod"`,
+//! `shim = [...]`): a candidate is the corner with its adjusters set (the
+//! design pose solved again) and then its coordinate moves made on it, as
+//! `hpopt relocate --adjust … --move …` builds it. The exact gradient of
+//! every study metric in a mix of adjuster and coordinate variables
+//! matches central differences of re-solved candidates on four layouts, at
+//! the baseline and away from it; an adjuster at 0 is the plain study; the
+//! optimiser uses it; the files say what they did; bad tables are refused
+//! by key.
+
+mod common;
+
+use hpopt::config::parse_study;
+use hpopt::kinematics::adjust::{adjusted, Adjuster};
+use hpopt::kinematics::NewtonSettings;
+use hpopt::optimise::measures::{StudyMetric, SUMMARY_METRICS};
+use hpopt::optimise::{Problem, StudyProblem};
+
+/// Central-difference step, mm (of a coordinate or of an adjustment).
+const H_MM: f64 = 1e-4;
+/// Central differences of whole re-solved candidates: truncation
+/// ~h²·f‴/6, rounding ~1e-16·|m|/h, the adjusted corner's own solve and
+/// the ride height's inner Newton solve (load to 1e-12) add ~1e-9.
+const REL_TOL: f64 = 1e-5;
+const ABS_FLOOR: f64 = 2e-7;
+/// Two ways to the same geometry (the same solves, other arithmetic order).
+const SAME_TOL: f64 = 1e-9;
+
+/// A study on `geometry` with the variables `vars` (TOML tables' bodies)
+/// and every summary metric plus `extra` (TOML constraint bodies) as slack
+/// constraints, so the study needs their derivatives.
+fn study_text(geometry: &str, vars: &[&str], extra: &[&str]) -> (String, Vec<String>) {
+    let g = common::load(geometry).geometry;
+    let mut s = String::from(
+        "[sweep]\ntravel = [-40.0, 40.0]\nsteps = 9\n[objective]\nmetric = \"camber\"\nmeasure = \"rms\"\n",
+    );
+    for v in vars {
+        s += &format!("[[variables]]\n{v}\n");
+    }
+    let mut names = Vec::new();
+    for n in SUMMARY_METRICS {
+        let m = StudyMetric::parse(n).expect("known metric");
+        if m.unavailable(&g).is_none() {
+            s += &format!("[[constraints]]\nmetric = \"{n}\"\nmax = 1e6\n");
+            names.push(n.to_string());
+        }
+    }
+    for e in extra {
+        s += &format!("[[constraints]]\n{e}\nmax = 1e6\n");
+    }
+    (s, names)
+}
+
+/// Every constraint's and the objective's gradient at the baseline and at
+/// `offsets` from it against central differences.
+fn check(geometry: &str, vars: &[&str], extra: &[&str], offsets: &[f64]) {
+    let (body, _) = study_text(geometry, vars, extra);
+    let dir = tempfile::tempdir().expect("temp dir");
+    let p = common::study_on(dir.path(), "grad", geometry, &body);
+    let sf = parse_study(&std::fs::read_to_string(&p).expect("written"), &p).expect("valid study");
+    let study = &sf.study;
+    assert!(!study.adjusters.is_empty(), "{geometry}: adjusters parsed");
+    let pr = StudyProblem::new(study).expect("baseline assembles");
+    for offs in [vec![0.0; offsets.len()], offsets.to_vec()] {
+        let x: Vec<f64> = study
+            .baseline()
+            .iter()
+            .zip(&offs)
+            .map(|(b, o)| b + o)
+            .collect();
+        let e = pr.evaluate(&x).expect("solves");
+        let values = |x: &[f64]| {
+            let e = pr.evaluate(x).expect("solves");
+            std::iter::once(e.objective.value)
+                .chain(e.constraints.iter().map(|c| c.value))
+                .collect::<Vec<f64>>()
+        };
+        let grads: Vec<&Vec<f64>> = std::iter::once(&e.objective.gradient)
+            .chain(e.constraints.iter().map(|c| &c.gradient))
+            .collect();
+        let mut checked = 0;
+        for k in 0..x.len() {
+            let (mut up, mut dn) = (x.clone(), x.clone());
+            up[k] += H_MM;
+            dn[k] -= H_MM;
+            let (vu, vd) = (values(&up), values(&dn));
+            for (f, g) in grads.iter().enumerate() {
+                let fd = (vu[f] - vd[f]) / (2.0 * H_MM);
+                if !fd.is_finite() {
+                    continue;
+                }
+                let name = if f == 0 {
+                    "camber rms".to_string()
+                } else {
+                    study.constraints[f - 1].metric.name()
+                };
+                assert!(
+                    (g[k] - fd).abs() <= REL_TOL * fd.abs() + ABS_FLOOR,
+                    "{geometry} at {offs:?}: d {name} / d {}: exact {:e}, central difference {fd:e}",
+                    study.variable_name(k),
+                    g[k]
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked > 20 * x.len(), "{geometry}: {checked} checked");
+    }
+}
+
+#[test]
+fn double_wishbone_tie_rod_and_camber_plate_with_a_point_and_its_tie() {
+    check(
+        "double_wishbone.toml",
+        &[
+            "adjust = \"tie rod\"\nbounds = [-3.0, 3.0]",
+            "point = \"tierod_inner.z\"\nbounds = [-10.0, 10.0]\ntied = [{ point = \"tierod_inner.x\", factor = 0.5 }]",
+            "shim = [\"uca_front\", \"uca_rear\"]\ndirection = [0.0, 1.0, 0.0]\nname = \"camber plate\"\nbounds = [-3.0, 3.0]",
+            // A point the tie-rod adjuster re-places: its move is made on
+            // top of the adjustment.
+            "point = \"tierod_outer.y\"\nbounds = [-5.0, 5.0]",
+        ],
+        &[
+            "metric = \"ride_height_change\"",
+            "metric = \"link_length\"\nlink = \"tie rod\"",
+            "metric = \"point\"\npoint = \"uca_outer.z\"",
+            "metric = \"plane\"\npoint = \"lca_spring\"\nnormal = [0.0, 0.0, 1.0]\nthrough = [0.0, 0.0, 100.0]",
+        ],
+        &[0.8, 1.5, -1.2, 0.7],
+    );
+}
+
+#[test]
+fn five_link_toe_link_and_spring_link_lengths() {
+    check(
+        "five_link.toml",
+        &[
+            "adjust = \"toe link\"\nbounds = [-3.0, 3.0]",
+            "adjust = \"upper front\"\nbounds = [-3.0, 3.0]",
+            "point = \"A5.z\"\nbounds = [-10.0, 10.0]",
+        ],
+        &[
+            "metric = \"ride_height_change\"",
+            "metric = \"link_length\"\nlink = \"upper front\"",
+        ],
+        &[-0.6, 1.1, 2.0],
+    );
+}
+
+#[test]
+fn formula_student_pullrod_length_with_rocker_points() {
+    check(
+        "fsae_front.toml",
+        &[
+            "adjust = \"pullrod\"\nbounds = [-5.0, 5.0]",
+            "point = \"rocker_spring.x\"\nbounds = [-8.0, 8.0]",
+            // On the rocker the pullrod adjuster turns.
+            "point = \"pushrod_rocker.z\"\nbounds = [-8.0, 8.0]",
+        ],
+        &["metric = \"motion_ratio_instantaneous\""],
+        &[1.7, -2.0, 1.0],
+    );
+}
+
+#[test]
+fn macpherson_top_mount_plate() {
+    check(
+        "macpherson.toml",
+        &[
+            "shim = [\"strut_top\"]\ndirection = [1.0, 0.0, 0.0]\nname = \"caster plate\"\nbounds = [-5.0, 5.0]",
+            "point = \"lca_outer.z\"\nbounds = [-5.0, 5.0]",
+        ],
+        &[],
+        &[2.0, -1.0],
+    );
+}
+
+/// The candidate is the relocation: the baseline adjusted by the amounts,
+/// then the coordinate moves made on the adjusted corner.
+#[test]
+fn a_candidate_is_the_adjusted_corner_with_the_moves_on_it() {
+    let (body, _) = study_text(
+        "double_wishbone.toml",
+        &[
+            "point = \"tierod_outer.y\"\nbounds = [-5.0, 5.0]",
+            "adjust = \"tie rod\"\nbounds = [-3.0, 3.0]",
+        ],
+        &[],
+    );
+    let dir = tempfile::tempdir().expect("temp dir");
+    let p = common::study_on(dir.path(), "c", "double_wishbone.toml", &body);
+    let sf = parse_study(&std::fs::read_to_string(&p).expect("written"), &p).expect("valid");
+    let study = &sf.study;
+    let g = &study.geometry;
+    let c = g.parse_coordinate("tierod_outer.y").expect("coordinate");
+    let x = [study.baseline()[0] + 1.25, -0.75];
+    let got = study.geometry_at(&x).expect("builds");
+    let a = Adjuster::length(g, "tie rod").expect("adjuster");
+    let adj = adjusted(g, &[(a, -0.75)], &NewtonSettings::default()).expect("adjusts");
+    let want = adj
+        .with_coordinates(&[(c, adj.coordinate(c) + 1.25)])
+        .expect("moves");
+    for p in g.points() {
+        let id = g.point_id(&p.name).expect("point");
+        assert!(
+            (got.point(id) - want.point(id)).norm() < SAME_TOL,
+            "{}: {:?} against {:?}",
+            p.name,
+            got.point(id),
+            want.point(id)
+        );
+    }
+    // The adjuster moved the outer joint with the knuckle, and the move is
+    // on top: not the variable's value.
+    assert!((adj.coordinate(c) - g.coordinate(c)).abs() > 1e-3);
+    assert!((got.coordinate(c) - (adj.coordinate(c) + 1.25)).abs() < SAME_TOL);
+}
+
+/// An adjuster variable at 0 leaves the study as it was: values and the
+/// coordinates' gradients are the plain study's.
+#[test]
+fn an_adjuster_at_zero_is_the_plain_study() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let plain_vars = ["point = \"tierod_inner.z\"\nbounds = [-10.0, 10.0]"];
+    let both = [plain_vars[0], "adjust = \"tie rod\"\nbounds = [-3.0, 3.0]"];
+    let extra = ["metric = \"ride_height_change\""];
+    let load = |name: &str, vars: &[&str]| {
+        let (body, _) = study_text("double_wishbone.toml", vars, &extra);
+        let p = common::study_on(dir.path(), name, "double_wishbone.toml", &body);
+        parse_study(&std::fs::read_to_string(&p).expect("written"), &p).expect("valid")
+    };
+    let (a, b) = (load("plain", &plain_vars), load("both", &both));
+    let (pa, pb) = (
+        StudyProblem::new(&a.study).expect("assembles"),
+        StudyProblem::new(&b.study).expect("assembles"),
+    );
+    let x = a.study.baseline()[0] + 2.5;
+    let (ea, eb) = (
+        pa.evaluate(&[x]).expect("solves"),
+        pb.evaluate(&[x, 0.0]).expect("solves"),
+    );
+    for (va, vb) in std::iter::once((&ea.objective, &eb.objective))
+        .chain(ea.constraints.iter().zip(&eb.constraints))
+    {
+        assert!(
+            (va.value - vb.value).abs() <= SAME_TOL * va.value.abs().max(1.0),
+            "{} against {}",
+            va.value,
+            vb.value
+        );
+        assert!(
+            (va.gradient[0] - vb.gradient[0]).abs() <= SAME_TOL * va.gradient[0].abs().max(1.0),
+            "{:?} against {:?}",
+            va.gradient,
+            vb.gradient
+        );
+    }
+    // The tie rod's length does move toe: its gradient is not zero.
+    let toe = b
+        .study
+        .constraints
+        .iter()
+        .position(|c| c.metric.name().starts_with("toe"))
+        .expect("a toe constraint");
+    assert!(eb.constraints[toe].gradient[1].abs() > 1e-3);
+}
