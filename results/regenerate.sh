@@ -31,6 +31,7 @@ $hp run configs/packaging.toml
 $hp run configs/robust_camber.toml
 $hp run configs/fsae_motion_ratio.toml
 $hp run configs/fsae_ackermann.toml
+$hp run configs/fsae_setup.toml
 $hp study configs/bound_study.toml
 $hp tolerance configs/five_link.toml --tolerances configs/tolerances.toml
 $hp sweep configs/hmmwv_front.toml

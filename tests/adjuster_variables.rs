@@ -263,3 +263,209 @@ fn an_adjuster_at_zero_is_the_plain_study() {
         .expect("a toe constraint");
     assert!(eb.constraints[toe].gradient[1].abs() > 1e-3);
 }
+
+/// `hpopt run configs/fsae_setup.toml`: the optimum sets static toe and the
+/// coil-over's length by the two turnbuckles (checked on the written
+/// geometry by an independent solve), the written geometry is the
+/// baseline adjusted by the reported amounts with the reported move on
+/// it, the written study repeats the study, and the committed folder is
+/// this run's.
+#[test]
+fn the_shipped_setup_study_sets_toe_and_the_coil_over_by_its_adjusters() {
+    use hpopt::metrics::Metric;
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("setup");
+    let cfg = common::config_path("fsae_setup.toml");
+    let o = common::hpopt(
+        dir.path(),
+        &[
+            "run",
+            cfg.to_str().expect("utf-8"),
+            "--out",
+            out.to_str().expect("utf-8"),
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    let s = common::read_json(&out.join("summary.json"));
+    assert_eq!(s["status"], "converged");
+    let vars = s["variables"].as_array().expect("variables");
+    let names: Vec<&str> = vars
+        .iter()
+        .map(|v| v["coordinate"].as_str().expect("name"))
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "length of \"tie rod\"",
+            "length of \"pullrod\"",
+            "tie_rod_rack.z"
+        ]
+    );
+    let x: Vec<f64> = vars
+        .iter()
+        .map(|v| v["optimum"].as_f64().expect("number"))
+        .collect();
+    // The written corner, solved afresh: toe and the coil-over where the
+    // constraints hold them (feasibility tolerance of the solver).
+    let opt = hpopt::config::load_geometry(&out.join("optimum_geometry.toml"))
+        .expect("the optimum reads back")
+        .geometry;
+    let d = common::at(&opt, 0.0);
+    let feas = 1e-6;
+    assert!(
+        d[Metric::Toe] >= 0.09 - feas && d[Metric::Toe] <= 0.11 + feas,
+        "toe {}",
+        d[Metric::Toe]
+    );
+    assert!(
+        d[Metric::SpringLength] >= 169.0 - feas && d[Metric::SpringLength] <= 169.5 + feas,
+        "coil-over {}",
+        d[Metric::SpringLength]
+    );
+    // The baseline adjusted by the amounts, then the rack clevis moved.
+    let base = common::load("fsae_front.toml").geometry;
+    let amounts = [
+        (Adjuster::length(&base, "tie rod").expect("adjuster"), x[0]),
+        (Adjuster::length(&base, "pullrod").expect("adjuster"), x[1]),
+    ];
+    let adj = adjusted(&base, &amounts, &NewtonSettings::default()).expect("adjusts");
+    let c = base.parse_coordinate("tie_rod_rack.z").expect("coordinate");
+    let want = adj
+        .with_coordinates(&[(c, adj.coordinate(c) + (x[2] - base.coordinate(c)))])
+        .expect("moves");
+    for p in base.points() {
+        let id = base.point_id(&p.name).expect("point");
+        assert!(
+            (opt.point(id) - want.point(id)).norm() < SAME_TOL,
+            "{}: written {:?}, rebuilt {:?}",
+            p.name,
+            opt.point(id),
+            want.point(id)
+        );
+    }
+    // The pullrod is longer by its amount (no point move touches it).
+    let Adjuster::Length { joint, .. } = amounts[1].0 else {
+        panic!("a length")
+    };
+    assert!((opt.rod_length(joint) - base.rod_length(joint) - x[1]).abs() < SAME_TOL);
+    // The written study is this study.
+    let again = parse_study(
+        &std::fs::read_to_string(out.join("study.toml")).expect("study.toml"),
+        &out.join("study.toml"),
+    )
+    .expect("the written study reads back");
+    let sf = hpopt::config::load_study(&cfg).expect("the shipped study");
+    assert_eq!(again.study.variables, sf.study.variables);
+    assert_eq!(again.study.adjusters, sf.study.adjusters);
+    // The committed folder is this run's.
+    let committed = common::read_json(&common::repo().join("results/fsae_setup/summary.json"));
+    for (a, b) in committed["variables"]
+        .as_array()
+        .expect("variables")
+        .iter()
+        .zip(vars)
+    {
+        let (a, b) = (
+            a["optimum"].as_f64().expect("n"),
+            b["optimum"].as_f64().expect("n"),
+        );
+        assert!((a - b).abs() < SAME_TOL, "committed {a}, run {b}");
+    }
+}
+
+/// Bad adjuster variables are refused by key with exit 2.
+#[test]
+fn bad_adjuster_variables_are_refused_by_key() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let cases: &[(&str, &[&str])] = &[
+        ("adjust = \"steering arm\"\nbounds = [-1.0, 1.0]", &["variables[0].adjust", "steering arm", "tie rod"]),
+        ("point = \"tierod_inner.z\"\nadjust = \"tie rod\"\nbounds = [-1.0, 1.0]", &["variables[0]", "exactly one of"]),
+        ("adjust = \"tie rod\"\nbounds = [-101.0, 1.0]", &["variables[0].bounds", "±100"]),
+        ("adjust = \"tie rod\"\nbounds = [1.0, 2.0]", &["variables[0].bounds", "contain the baseline"]),
+        ("adjust = \"tie rod\"\nbounds = [-1.0, 1.0]\ntied = [{ point = \"lca_outer.z\" }]", &["variables[0].tied", "not an adjuster"]),
+        ("shim = [\"uca_front\"]\nbounds = [-1.0, 1.0]", &["variables[0].direction", "three finite numbers"]),
+        ("shim = [\"uca_outer\"]\ndirection = [0.0, 1.0, 0.0]\nbounds = [-1.0, 1.0]", &["variables[0].shim", "uca_outer", "moves with the suspension"]),
+        ("adjust = \"tie rod\"\ndirection = [0.0, 1.0, 0.0]\nbounds = [-1.0, 1.0]", &["variables[0].direction", "belong to a `shim`"]),
+        ("adjust = \"tie rod\"\nbounds = [-1.0, 1.0]\n[[variables]]\nadjust = \"tie rod\"\nbounds = [-2.0, 2.0]", &["variables[1].adjust", "already a variable"]),
+    ];
+    for (i, (vars, needles)) in cases.iter().enumerate() {
+        let body =
+            format!("[objective]\nmetric = \"camber\"\nmeasure = \"rms\"\n[[variables]]\n{vars}\n");
+        let p = common::study_on(
+            dir.path(),
+            &format!("bad{i}"),
+            "double_wishbone.toml",
+            &body,
+        );
+        let out = dir.path().join(format!("out{i}"));
+        let err = common::refused(
+            dir.path(),
+            &[
+                "run",
+                p.to_str().expect("utf-8"),
+                "--out",
+                out.to_str().expect("utf-8"),
+            ],
+            needles,
+        );
+        assert!(
+            err.contains(&format!("bad{i}.toml")),
+            "names the file: {err}"
+        );
+        assert!(!out.exists(), "no folder after a refusal");
+    }
+}
+
+/// A bound study and a K&C study refuse a study with adjuster variables,
+/// naming what to do instead.
+#[test]
+fn bound_and_kc_studies_refuse_adjusters() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let body = "[objective]\nmetric = \"camber\"\nmeasure = \"rms\"\n[[variables]]\nadjust = \"tie rod\"\nbounds = [-1.0, 1.0]\n";
+    let p = common::study_on(dir.path(), "adj", "double_wishbone.toml", body);
+    let bs = dir.path().join("bs.toml");
+    std::fs::write(
+        &bs,
+        format!(
+            "name = \"bs\"\nstudy = {:?}\n[boxes]\nsizes = [1.0, 2.0]\n",
+            p.to_str().expect("utf-8")
+        ),
+    )
+    .expect("written");
+    common::refused(
+        dir.path(),
+        &[
+            "study",
+            bs.to_str().expect("utf-8"),
+            "--out",
+            dir.path().join("o").to_str().expect("utf-8"),
+        ],
+        &["adj.toml", "variables", "tie rod", "relocate --adjust"],
+    );
+    // A K&C study: the same table in its kinematic variables.
+    let kc = dir.path().join("kcs.toml");
+    let hmmwv = common::config_path("hmmwv_kc.toml");
+    std::fs::write(
+        &kc,
+        format!(
+            "kc = {:?}\nname = \"kcs\"\n[objective]\ncompliance = \"lateral_toe\"\nrig = \"patch_held\"\nsense = \"max\"\n[[variables]]\nadjust = \"tie rod\"\nbounds = [-1.0, 1.0]\n",
+            hmmwv.to_str().expect("utf-8")
+        ),
+    )
+    .expect("written");
+    common::refused(
+        dir.path(),
+        &[
+            "run",
+            kc.to_str().expect("utf-8"),
+            "--out",
+            dir.path().join("k").to_str().expect("utf-8"),
+        ],
+        &[
+            "kcs.toml",
+            "variables[0].adjust",
+            "tie rod",
+            "K&C study moves points and rates",
+        ],
+    );
+}

@@ -177,7 +177,8 @@ impl RunResult {
                 a.kind,
                 a.amount_mm,
                 match (a.baseline_length_mm, a.candidate_length_mm) {
-                    (Some(b), Some(c)) => format!(": {b:.3} -> {c:.3} mm long"),
+                    (Some(b), Some(c)) =>
+                        format!(": {b:.3} -> {c:.3} mm long (point moves included)"),
                     _ => String::new(),
                 }
             );
@@ -259,8 +260,13 @@ impl RunResult {
         );
         let _ = writeln!(
             s,
-            "Geometry: {} ({} {} corner, frame {}). Units mm, deg, N. Sweep {:+.1} to {:+.1} mm in {} steps (RMS and range measures depend on these steps). The design pose is kept: moving hard points keeps static camber and toe; link lengths follow.\n",
-            o.geometry, o.family, o.side, o.frame, o.sweep.0, o.sweep.1, o.sweep.2
+            "Geometry: {} ({} {} corner, frame {}). Units mm, deg, N. Sweep {:+.1} to {:+.1} mm in {} steps (RMS and range measures depend on these steps). {}\n",
+            o.geometry, o.family, o.side, o.frame, o.sweep.0, o.sweep.1, o.sweep.2,
+            if o.adjusters.is_empty() {
+                "The design pose is kept: moving hard points keeps static camber and toe; link lengths follow."
+            } else {
+                "The adjusters are set first, the design pose solved again (static camber and toe follow them); the hard-point moves are then made on the adjusted corner, keeping its pose; link lengths follow."
+            }
         );
         match &o.result {
             Some(r) => {
@@ -312,7 +318,7 @@ impl RunResult {
             );
         }
         if !o.adjusters.is_empty() {
-            let _ = writeln!(s, "\n## Adjusters (the design pose solved again, every moving point re-placed)\n\n| adjuster | kind | amount (mm) | length before (mm) | length after (mm) |\n|---|---|---:|---:|---:|");
+            let _ = writeln!(s, "\n## Adjusters (the design pose solved again, every moving point re-placed)\n\n| adjuster | kind | amount (mm) | length before (mm) | length after, point moves included (mm) |\n|---|---|---:|---:|---:|");
             for a in &o.adjusters {
                 let l = |v: Option<f64>| v.map(|v| format!("{v:.3}")).unwrap_or_else(|| "-".into());
                 let _ = writeln!(
