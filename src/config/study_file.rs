@@ -442,11 +442,12 @@ pub fn study_from_parts(
                 .iter()
                 .map(|b| match b.on {
                     crate::study::tolerance::Toleranced::Coordinate(c) => Ok((c, b.sigma())),
-                    crate::study::tolerance::Toleranced::Length { .. } => Err(ConfigError::invalid(
+                    crate::study::tolerance::Toleranced::Length { .. }
+                    | crate::study::tolerance::Toleranced::Shim { .. } => Err(ConfigError::invalid(
                         path,
                         "robust.tolerances",
                         &source,
-                        "a robust objective takes bands on points only (a part's length band is for `hpopt tolerance`)",
+                        "a robust objective takes bands on points only (a part's length band and a shim band are for `hpopt tolerance`)",
                     )),
                 })
                 .collect::<Result<_, _>>()?,

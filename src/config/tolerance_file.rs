@@ -10,6 +10,14 @@
 //! points = ["*"]                    # "*" every movable hard point, a point "A5", a coordinate "A5.z"
 //! band = 0.5                        # ± mm
 //! distribution = "normal"           # 3σ = band; or "uniform" on ±band
+//! [[bands]]                         # a part's length off its drawing
+//! lengths = ["toe link"]
+//! band = 0.2
+//! [[bands]]                         # body points off together: a shim, one draw
+//! shim = ["uca_front", "uca_rear"]
+//! direction = [0.0, 1.0, 0.0]
+//! name = "camber plate"
+//! band = 0.3
 //! [[specs]]                         # a sample passes when every spec holds
 //! metric = "toe_range"              # a study metric (value at design, _rms, _range, _abs)
 //! max = 0.5
@@ -25,6 +33,7 @@ use super::raw::RawSweep;
 use super::text::{check_name, parse_toml, read_text};
 use super::ConfigError;
 use crate::geometry::Coordinate;
+use crate::kinematics::adjust::Adjuster;
 use crate::metrics::Metric;
 use crate::optimise::measures::{Curve, StudyMetric};
 use crate::study::tolerance::{
@@ -59,6 +68,14 @@ pub struct RawBand {
     /// pullrod, "drop link").
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub lengths: Vec<String>,
+    /// Body points off together along `direction` by one draw (a shim's
+    /// or a plate's thickness), with an optional `name`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub shim: Vec<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub direction: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
     pub band: f64,
     #[serde(default = "default_distribution")]
     pub distribution: String,
@@ -161,10 +178,12 @@ pub fn tolerances_from_raw(
         super::study_file::exact_sweep(path, raw.sweep.as_ref(), gfile, "a tolerance analysis")?;
     let (samples, seed) = samples_and_seed(&raw, path)?;
     let geo = &gfile.geometry;
+    let (bands, shims) = bands_from_raw(&raw.bands, path, gfile)?;
     let mut analysis = ToleranceAnalysis {
         geometry: geo.clone(),
         sweep: sw.sweep,
-        bands: bands_from_raw(&raw.bands, path, gfile)?,
+        bands,
+        shims,
         specs: Vec::new(),
         curves: curves_from_raw(raw.curves.as_deref(), path, geo)?,
         seed,
@@ -238,7 +257,7 @@ fn bands_from_raw(
     raw: &[RawBand],
     path: &Path,
     gfile: &GeometryFile,
-) -> Result<Vec<Band>, ConfigError> {
+) -> Result<(Vec<Band>, Vec<Adjuster>), ConfigError> {
     if raw.is_empty() || raw.len() > 1000 {
         return Err(ConfigError::invalid(
             path,
@@ -248,6 +267,7 @@ fn bands_from_raw(
         ));
     }
     let mut bands: Vec<Band> = Vec::new();
+    let mut shims: Vec<Adjuster> = Vec::new();
     for (i, b) in raw.iter().enumerate() {
         let bkey = format!("bands[{i}].band");
         if !(b.band.is_finite() && b.band > 0.0 && b.band <= 100.0) {
@@ -266,12 +286,33 @@ fn bands_from_raw(
                 "expected \"normal\" (3σ = band) or \"uniform\" (±band)",
             )
         })?;
+        if !b.shim.is_empty() || b.direction.is_some() || b.name.is_some() {
+            let shim = shim_band(path, i, b, gfile)?;
+            if let Some(k) = shims.iter().position(|s| s.same_as(&shim)) {
+                return Err(ConfigError::invalid(
+                    path,
+                    format!("bands[{i}].shim"),
+                    format!("{:?}", b.shim),
+                    format!(
+                        "the same shim as an earlier band's ({}): give each shim once",
+                        shims[k].label()
+                    ),
+                ));
+            }
+            bands.push(Band {
+                on: Toleranced::Shim { shim: shims.len() },
+                band: b.band,
+                distribution,
+            });
+            shims.push(shim);
+            continue;
+        }
         if (b.points.is_empty() && b.lengths.is_empty()) || b.points.len() > 1000 {
             return Err(ConfigError::invalid(
                 path,
                 format!("bands[{i}].points"),
                 b.points.len(),
-                "expected 1 to 1000 entries: \"*\", point names or coordinates (or `lengths`: parts by name)",
+                "expected 1 to 1000 entries: \"*\", point names or coordinates (or `lengths`: parts by name; or `shim`: body points off together, with `direction`)",
             ));
         }
         for (k, name) in b.lengths.iter().enumerate() {
@@ -312,7 +353,57 @@ fn bands_from_raw(
             }
         }
     }
-    Ok(bands)
+    Ok((bands, shims))
+}
+
+/// Band `i`'s shim: its body points, its direction (unit), its name.
+fn shim_band(
+    path: &Path,
+    i: usize,
+    b: &RawBand,
+    gfile: &GeometryFile,
+) -> Result<Adjuster, ConfigError> {
+    if !b.points.is_empty() || !b.lengths.is_empty() {
+        return Err(ConfigError::invalid(
+            path,
+            format!("bands[{i}]"),
+            format!("points = {:?}, lengths = {:?}, shim = {:?}", b.points, b.lengths, b.shim),
+            "a shim band is its own table: `shim = [\"p1\", …]` with `direction` (and an optional `name`), no `points` or `lengths`",
+        ));
+    }
+    if b.shim.is_empty() {
+        return Err(ConfigError::invalid(
+            path,
+            format!("bands[{i}].shim"),
+            "[]",
+            "`direction` and `name` belong to a shim band: give its body points, `shim = [\"p1\", …]`",
+        ));
+    }
+    let d = b.direction.clone().unwrap_or_default();
+    if d.len() != 3 || !d.iter().all(|x| x.is_finite()) || d.iter().all(|x| *x == 0.0) {
+        return Err(ConfigError::invalid(
+            path,
+            format!("bands[{i}].direction"),
+            format!("{d:?}"),
+            "a shim band needs `direction = [x, y, z]`: three finite numbers, not all 0 (any length: it is made unit), in the geometry's frame",
+        ));
+    }
+    let name = b.name.clone().unwrap_or_else(|| b.shim.join("+"));
+    let refs: Vec<&str> = b.shim.iter().map(|s| s.as_str()).collect();
+    Adjuster::shim(
+        &gfile.geometry,
+        &name,
+        &refs,
+        nalgebra::Vector3::new(d[0], d[1], d[2]),
+    )
+    .map_err(|e| {
+        ConfigError::invalid(
+            path,
+            format!("bands[{i}].shim"),
+            format!("{:?}", b.shim),
+            e.to_string(),
+        )
+    })
 }
 
 /// The curves whose envelopes are reported (default camber, toe and

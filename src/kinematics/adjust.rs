@@ -52,7 +52,7 @@ impl Adjuster {
     }
 
     /// Whether it sets the same thing as `other` (a part's length; a shim
-    /// of the same points along the same direction).
+    /// of the same points, in any order, along the same direction).
     pub fn same_as(&self, other: &Adjuster) -> bool {
         match (self, other) {
             (Adjuster::Length { joint: j, .. }, Adjuster::Length { joint: k, .. }) => j == k,
@@ -67,7 +67,12 @@ impl Adjuster {
                     direction: e,
                     ..
                 },
-            ) => p == q && (d - e).norm() < 1e-12,
+            ) => {
+                let (mut p, mut q) = (p.clone(), q.clone());
+                p.sort();
+                q.sort();
+                p == q && (d - e).norm() < 1e-12
+            }
             _ => false,
         }
     }

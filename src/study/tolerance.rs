@@ -32,6 +32,7 @@
 //! the samples that pass every spec (a sample that does not assemble fails).
 
 use crate::geometry::{Coordinate, Geometry};
+use crate::kinematics::adjust::Adjuster;
 use crate::kinematics::{KinematicState, NewtonSettings, SweepSpec, SweepWorkspace};
 use crate::metrics::{evaluate, Groups, Metric, MetricRow, StepInput};
 use crate::optimise::measures::{Curve, Measure, StudyMetric};
@@ -74,6 +75,10 @@ pub enum Toleranced {
     /// pullrod, the drop link: [`Geometry::length_adjuster`]): the part
     /// off its drawing length, its end points where they are.
     Length { joint: usize },
+    /// Shim `shim` of [`ToleranceAnalysis::shims`]: its body points off
+    /// together along its direction by one draw (a plate's thickness; the
+    /// parts to drawing), a correlated band.
+    Shim { shim: usize },
 }
 
 /// A tolerance band on one coordinate or one part's length.
@@ -122,6 +127,9 @@ pub struct ToleranceAnalysis {
     pub geometry: Geometry,
     pub sweep: SweepSpec,
     pub bands: Vec<Band>,
+    /// The shims the [`Toleranced::Shim`] bands move (each an
+    /// [`Adjuster::Shim`]).
+    pub shims: Vec<Adjuster>,
     pub specs: Vec<Spec>,
     /// The curves Monte Carlo records (camber, toe, roll centre by default).
     pub curves: Vec<Metric>,
@@ -229,46 +237,50 @@ pub fn measure_value(
 }
 
 impl ToleranceAnalysis {
-    /// The toleranced coordinates, in band order.
-    pub fn coordinates(&self) -> Vec<Coordinate> {
-        self.bands
-            .iter()
-            .filter_map(|b| match b.on {
-                Toleranced::Coordinate(c) => Some(c),
-                Toleranced::Length { .. } => None,
-            })
-            .collect()
-    }
-
-    /// The toleranced parts' joints, in band order.
-    pub fn lengths(&self) -> Vec<usize> {
-        self.bands
-            .iter()
-            .filter_map(|b| match b.on {
-                Toleranced::Length { joint } => Some(joint),
-                Toleranced::Coordinate(_) => None,
-            })
-            .collect()
-    }
-
-    /// Each band's lane in [`ToleranceAnalysis::linear`]'s derivatives:
-    /// the coordinates first, then the lengths.
-    fn lanes(&self) -> Vec<usize> {
-        let n = self.coordinates().len();
-        let (mut c, mut l) = (0, n);
-        self.bands
-            .iter()
-            .map(|b| match b.on {
-                Toleranced::Coordinate(_) => {
-                    c += 1;
-                    c - 1
+    /// The linear method's derivative lanes and each band on them: the
+    /// point bands' coordinates, then every coordinate a shim moves (its
+    /// points' along its direction), then the parts' lengths; band b's
+    /// derivative is Σ w·(lane l's) over its `(l, w)`.
+    #[allow(clippy::type_complexity)]
+    fn lane_plan(&self) -> (Vec<Coordinate>, Vec<usize>, Vec<Vec<(usize, f64)>>) {
+        let mut coords = Vec::new();
+        let mut lengths = Vec::new();
+        let mut plan = vec![Vec::new(); self.bands.len()];
+        for (b, p) in self.bands.iter().zip(plan.iter_mut()) {
+            if let Toleranced::Coordinate(c) = b.on {
+                p.push((coords.len(), 1.0));
+                coords.push(c);
+            }
+        }
+        for (b, p) in self.bands.iter().zip(plan.iter_mut()) {
+            if let Toleranced::Shim { shim } = b.on {
+                if let Some(Adjuster::Shim {
+                    points, direction, ..
+                }) = self.shims.get(shim)
+                {
+                    for point in points {
+                        for axis in crate::geometry::Axis::ALL {
+                            let w = direction[axis.index()];
+                            if w != 0.0 {
+                                p.push((coords.len(), w));
+                                coords.push(Coordinate {
+                                    point: *point,
+                                    axis,
+                                });
+                            }
+                        }
+                    }
                 }
-                Toleranced::Length { .. } => {
-                    l += 1;
-                    l - 1
-                }
-            })
-            .collect()
+            }
+        }
+        let n = coords.len();
+        for (b, p) in self.bands.iter().zip(plan.iter_mut()) {
+            if let Toleranced::Length { joint } = b.on {
+                p.push((n + lengths.len(), 1.0));
+                lengths.push(joint);
+            }
+        }
+        (coords, lengths, plan)
     }
 
     /// The band's name: a coordinate (`A5.z`) or `length of "tie rod"`.
@@ -284,18 +296,48 @@ impl ToleranceAnalysis {
                     .unwrap_or("a part");
                 format!("length of \"{name}\"")
             }
+            Toleranced::Shim { shim } => self
+                .shims
+                .get(shim)
+                .map_or_else(|| "a shim".to_string(), |a| a.label()),
         }
     }
 
     /// The mechanism as built with draws `d` (one per band, in band order).
     fn built(&self, d: &[f64]) -> Option<Geometry> {
-        let mut moves = Vec::new();
+        let mut moves: Vec<(Coordinate, f64)> = Vec::new();
         let mut parts = Vec::new();
+        // A coordinate a point band and a shim both move is off by both.
+        let mut add = |c: Coordinate, d: f64| match moves.iter_mut().find(|m| m.0 == c) {
+            Some(m) => m.1 += d,
+            None => moves.push((c, self.geometry.coordinate(c) + d)),
+        };
         for (b, d) in self.bands.iter().zip(d) {
             match b.on {
-                Toleranced::Coordinate(c) => moves.push((c, self.geometry.coordinate(c) + d)),
+                Toleranced::Coordinate(c) => add(c, *d),
                 Toleranced::Length { joint } => {
                     parts.push((joint, self.geometry.rod_length(joint) + d))
+                }
+                Toleranced::Shim { shim } => {
+                    if let Some(Adjuster::Shim {
+                        points, direction, ..
+                    }) = self.shims.get(shim)
+                    {
+                        for point in points {
+                            for axis in crate::geometry::Axis::ALL {
+                                let w = direction[axis.index()];
+                                if w != 0.0 {
+                                    add(
+                                        Coordinate {
+                                            point: *point,
+                                            axis,
+                                        },
+                                        w * d,
+                                    );
+                                }
+                            }
+                        }
+                    }
                 }
             }
         }
@@ -326,8 +368,7 @@ impl ToleranceAnalysis {
     /// the contributions, from the as-built sensitivities.
     pub fn linear(&self) -> Result<Linear, ToleranceError> {
         let geo = &self.geometry;
-        let coords = self.coordinates();
-        let lengths = self.lengths();
+        let (coords, lengths, plan) = self.lane_plan();
         let available = Metric::available_for(geo);
         // The specs' values and gradients by the optimiser's own formulas.
         let solved = Solved::as_built_with_lengths(
@@ -339,34 +380,29 @@ impl ToleranceAnalysis {
             Groups::of(&available),
         )
         .map_err(|e| ToleranceError::Nominal(e.to_string()))?;
-        // σ per derivative lane (coordinates, then lengths); the shares are
-        // given back in band order.
-        let lanes = self.lanes();
-        let mut sig = vec![0.0; self.bands.len()];
-        for (b, &l) in self.bands.iter().zip(&lanes) {
-            sig[l] = b.sigma();
-        }
+        // Each band's derivative from its lanes (`lane_plan`), σ per band;
+        // the shares in band order.
+        let sig: Vec<f64> = self.bands.iter().map(|b| b.sigma()).collect();
+        let on_band = |lane: &dyn Fn(usize) -> f64, b: usize| -> f64 {
+            plan[b].iter().map(|&(l, w)| w * lane(l)).sum()
+        };
         let mut sigma = vec![MetricRow::nan(); solved.rows.len()];
         for (j, out) in sigma.iter_mut().enumerate() {
             for &m in &available {
                 let v: f64 = (0..sig.len())
-                    .map(|k| (solved.sens.at(j, k)[m] * sig[k]).powi(2))
+                    .map(|b| (on_band(&|l| solved.sens.at(j, l)[m], b) * sig[b]).powi(2))
                     .sum();
                 out.0[m.index()] = v.sqrt();
             }
         }
         let contributions = |g: &[f64]| -> (f64, Vec<f64>) {
-            let parts: Vec<f64> = g.iter().zip(&sig).map(|(g, s)| (g * s).powi(2)).collect();
+            let parts: Vec<f64> = (0..sig.len())
+                .map(|b| (on_band(&|l| g[l], b) * sig[b]).powi(2))
+                .collect();
             let total: f64 = parts.iter().sum();
-            let pct = lanes
+            let pct = parts
                 .iter()
-                .map(|&l| {
-                    if total > 0.0 {
-                        100.0 * parts[l] / total
-                    } else {
-                        0.0
-                    }
-                })
+                .map(|p| if total > 0.0 { 100.0 * p / total } else { 0.0 })
                 .collect();
             (total.sqrt(), pct)
         };
