@@ -416,32 +416,174 @@ fn bad_adjuster_variables_are_refused_by_key() {
     }
 }
 
-/// A bound study and a K&C study refuse a study with adjuster variables,
-/// naming what to do instead.
+/// The base study of the bound-study tests: bump steer on the double
+/// wishbone by the rack clevis height and the tie rod's turnbuckle.
+const BASE: &str = "[sweep]\ntravel = [-60.0, 60.0]\nsteps = 13\n[objective]\nmetric = \"toe\"\nmeasure = \"rms\"\n[[variables]]\npoint = \"tierod_inner.z\"\nbounds = [-3.0, 3.0]\n[[variables]]\nadjust = \"tie rod\"\nbounds = [-1.0, 1.0]\n[[constraints]]\nmetric = \"toe\"\nmin = 0.15\nmax = 0.2\n";
+
+/// `hpopt run` of a study on the double wishbone with `vars`: its
+/// optimum's objective.
+fn run_objective(dir: &std::path::Path, name: &str, vars: &str) -> f64 {
+    let body = format!(
+        "[sweep]\ntravel = [-60.0, 60.0]\nsteps = 13\n[objective]\nmetric = \"toe\"\nmeasure = \"rms\"\n{vars}[[constraints]]\nmetric = \"toe\"\nmin = 0.15\nmax = 0.2\n"
+    );
+    let p = common::study_on(dir, name, "double_wishbone.toml", &body);
+    let out = dir.join(format!("{name}_out"));
+    let o = common::hpopt(
+        dir,
+        &[
+            "run",
+            p.to_str().expect("utf-8"),
+            "--out",
+            out.to_str().expect("utf-8"),
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+    common::read_json(&out.join("summary.json"))["objective"]["optimum"]
+        .as_f64()
+        .expect("a number")
+}
+
+/// A bound study takes adjusters as subset candidates (`{ adjust = … }`,
+/// `{ shim = … }`) and widens a base study's adjuster in its boxes; each
+/// case's optimum is that of the same study run on its own, and shards
+/// merge into the one run's files.
 #[test]
-fn bound_and_kc_studies_refuse_adjusters() {
+fn a_bound_study_takes_adjusters_as_candidates_and_in_its_boxes() {
     let dir = tempfile::tempdir().expect("temp dir");
-    let body = "[objective]\nmetric = \"camber\"\nmeasure = \"rms\"\n[[variables]]\nadjust = \"tie rod\"\nbounds = [-1.0, 1.0]\n";
-    let p = common::study_on(dir.path(), "adj", "double_wishbone.toml", body);
-    let bs = dir.path().join("bs.toml");
+    let d = dir.path();
+    let p = common::study_on(d, "base", "double_wishbone.toml", BASE);
+    let bs = d.join("bs.toml");
     std::fs::write(
         &bs,
         format!(
-            "name = \"bs\"\nstudy = {:?}\n[boxes]\nsizes = [1.0, 2.0]\n",
+            "name = \"bs\"\nstudy = {:?}\n[boxes]\nsizes = [0.5, 2.0]\n[subsets]\ncandidates = [\"tierod_inner.z\", {{ adjust = \"tie rod\" }}, {{ shim = [\"uca_front\", \"uca_rear\"], direction = [0.0, 1.0, 0.0], name = \"camber plate\" }}]\nsizes = [1, 2]\nbounds = [-2.0, 2.0]\n",
             p.to_str().expect("utf-8")
         ),
     )
     .expect("written");
-    common::refused(
-        dir.path(),
-        &[
-            "study",
-            bs.to_str().expect("utf-8"),
-            "--out",
-            dir.path().join("o").to_str().expect("utf-8"),
-        ],
-        &["adj.toml", "variables", "tie rod", "relocate --adjust"],
+    let b = bs.to_str().expect("utf-8");
+    let o = common::hpopt(d, &["study", b, "--out", "whole"]);
+    assert!(
+        matches!(o.status.code(), Some(0 | 1)),
+        "{}",
+        common::stderr(&o)
     );
+    let (h, rows) = common::read_csv_loose(&d.join("whole/cases.csv"));
+    assert_eq!(rows.len(), 2 + 3 + 3);
+    let col = |n: &str| h.iter().position(|c| c == n).expect("a column");
+    let (kind, vars, hw, opt, status) = (
+        col("kind"),
+        col("variables"),
+        col("half_width_mm"),
+        col("objective_optimum"),
+        col("status"),
+    );
+    // A case by its variables ("; "-separated: the names have spaces), a
+    // box by its half-width.
+    let case = |label: &str| -> &Vec<String> {
+        rows.iter()
+            .find(|r| {
+                (r[kind] == "subset" && r[vars] == label)
+                    || label
+                        .strip_prefix("box ")
+                        .is_some_and(|w| r[hw].parse::<f64>().ok() == w.parse().ok())
+            })
+            .unwrap_or_else(|| panic!("a case {label}: {rows:?}"))
+    };
+    let optimum = |r: &Vec<String>| r[opt].parse::<f64>().expect("a number");
+    // Each case against the same study on its own.
+    let checks = [
+        (
+            "length of \"tie rod\"",
+            "[[variables]]\nadjust = \"tie rod\"\nbounds = [-2.0, 2.0]\n",
+        ),
+        (
+            "tierod_inner.z; length of \"tie rod\"",
+            "[[variables]]\npoint = \"tierod_inner.z\"\nbounds = [-2.0, 2.0]\n[[variables]]\nadjust = \"tie rod\"\nbounds = [-2.0, 2.0]\n",
+        ),
+        (
+            "length of \"tie rod\"; shim \"camber plate\"",
+            "[[variables]]\nadjust = \"tie rod\"\nbounds = [-2.0, 2.0]\n[[variables]]\nshim = [\"uca_front\", \"uca_rear\"]\ndirection = [0.0, 1.0, 0.0]\nname = \"camber plate\"\nbounds = [-2.0, 2.0]\n",
+        ),
+        (
+            "box 0.5",
+            "[[variables]]\npoint = \"tierod_inner.z\"\nbounds = [-0.5, 0.5]\n[[variables]]\nadjust = \"tie rod\"\nbounds = [-0.5, 0.5]\n",
+        ),
+    ];
+    for (k, (label, vars)) in checks.iter().enumerate() {
+        let want = run_objective(d, &format!("alone{k}"), vars);
+        let got = optimum(case(label));
+        assert!(
+            (got - want).abs() <= SAME_TOL,
+            "{label}: {got} in the bound study, {want} on its own"
+        );
+    }
+    // The turnbuckle moves toe: the cases with it reach the toe window the
+    // clevis alone cannot.
+    let alone = case("tierod_inner.z");
+    assert!(
+        alone[status] != "converged"
+            || optimum(alone) > optimum(case("tierod_inner.z; length of \"tie rod\"")),
+        "{alone:?}"
+    );
+    // Names with spaces: the lists are "; "-separated.
+    let csv = std::fs::read_to_string(d.join("whole/cases.csv")).expect("cases.csv");
+    assert!(
+        csv.contains("tierod_inner.z; length of \"\"tie rod\"\""),
+        "{csv}"
+    );
+    // Shards merge into the one run's files.
+    for k in 0..2 {
+        let o = common::hpopt(
+            d,
+            &[
+                "study",
+                b,
+                "--shard",
+                &format!("{k}/2"),
+                "--out",
+                &format!("s{k}"),
+            ],
+        );
+        assert!(
+            matches!(o.status.code(), Some(0 | 1)),
+            "{}",
+            common::stderr(&o)
+        );
+    }
+    let o = common::hpopt(d, &["merge", "s1", "s0", "--out", "merged"]);
+    assert!(
+        matches!(o.status.code(), Some(0 | 1)),
+        "{}",
+        common::stderr(&o)
+    );
+    for f in ["cases.csv", "tradeoff.csv", "subsets_ranked.csv"] {
+        let a = std::fs::read(d.join("whole").join(f)).expect("whole");
+        let m = std::fs::read(d.join("merged").join(f)).expect("merged");
+        assert!(a == m, "{f} differs between one run and the merged shards");
+    }
+    // A shard whose optimum names other variables is refused by name.
+    let cj = d.join("s1/cases.json");
+    let text = std::fs::read_to_string(&cj).expect("cases.json");
+    assert!(text.contains("length of \\\"tie rod\\\""), "{text}");
+    std::fs::write(
+        &cj,
+        text.replace("length of \\\"tie rod\\\"", "length of \\\"toe rod\\\""),
+    )
+    .expect("edited");
+    common::refused(
+        d,
+        &["merge", "s0", "s1", "--out", "bad"],
+        &["s1", "case 1", "toe rod", "edited by hand"],
+    );
+    assert!(!d.join("bad").exists());
+}
+
+/// A K&C study refuses a study with adjuster variables, naming what to do
+/// instead.
+#[test]
+fn a_kc_study_refuses_adjusters() {
+    let dir = tempfile::tempdir().expect("temp dir");
     // A K&C study: the same table in its kinematic variables.
     let kc = dir.path().join("kcs.toml");
     let hmmwv = common::config_path("hmmwv_kc.toml");

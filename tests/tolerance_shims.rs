@@ -116,18 +116,21 @@ fn the_linear_sigma_of_a_shim_band_is_the_as_built_central_difference() {
     ];
     let s = [0.6 / 3.0, 0.2 / 3f64.sqrt(), 0.3 / 3.0];
     let mut checked = 0;
-    for j in 0..spec.steps {
+    assert_eq!(lin.sigma.len(), spec.steps);
+    for (j, row) in lin.sigma.iter().enumerate() {
         for m in [
             Metric::Camber,
             Metric::Toe,
             Metric::RollCentreHeight,
             Metric::WheelCentreY,
         ] {
-            let fd = (0..3)
-                .map(|b| (d[b][j][m] * s[b]).powi(2))
+            let fd = d
+                .iter()
+                .zip(s)
+                .map(|(d, s)| (d[j][m] * s).powi(2))
                 .sum::<f64>()
                 .sqrt();
-            let got = lin.sigma[j][m];
+            let got = row[m];
             assert!(
                 (got - fd).abs() <= FD_REL_TOL * fd + FD_ABS_FLOOR,
                 "{m:?} at step {j}: linear σ {got} against differences {fd}"

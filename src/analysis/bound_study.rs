@@ -240,7 +240,8 @@ impl BoundStudyResult {
             .filter(|o| o.objective_optimum.is_finite())
             .max_by(|a, b| hw(a).total_cmp(&hw(b)))
             .and_then(|o| {
-                base.with_coordinates(&o.optimum)
+                case_study(&self.study.base, &o.kind)
+                    .geometry_at(&o.optimum)
                     .ok()
                     .map(|g| (o.label.clone(), g))
             });
@@ -372,19 +373,27 @@ pub(crate) fn case_of(
         .cases
         .get(c.index)
         .ok_or_else(|| bad("beyond the study's cases".into()))?;
-    let geo = &bs.base.geometry;
     let Some(st) = status_of(&c.status) else {
         return Ok(run_cases(bs, &[c.index], 1, &|| {})?.remove(0));
     };
+    let study = case_study(&bs.base, kind);
+    let names: Vec<String> = (0..study.variables.len())
+        .map(|i| study.variable_name(i))
+        .collect();
+    // The optimum names the case's variables in their order, or none.
+    let given: Vec<&String> = c.optimum.iter().map(|(n, _)| n).collect();
+    if !c.optimum.is_empty() && given != names.iter().collect::<Vec<_>>() {
+        return Err(bad(format!(
+            "its optimum names {given:?}, not the case's variables {names:?} (a shard edited by hand, or of another study?); run the shard again"
+        )));
+    }
     let mut optimum = Vec::with_capacity(c.optimum.len());
     for (name, v) in &c.optimum {
-        let coord = geo.parse_coordinate(name).map_err(bad)?;
         if !v.is_finite() {
             return Err(bad(format!("the optimum of {name} is not a finite number")));
         }
-        optimum.push((coord, *v));
+        optimum.push(*v);
     }
-    let study = case_study(&bs.base, kind);
     let finite = |what: &str, v: Option<f64>| -> Result<f64, AnalysisError> {
         match v {
             Some(x) if x.is_finite() => Ok(x),

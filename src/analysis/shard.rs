@@ -184,7 +184,6 @@ impl StudyShard {
         wall_time_s: f64,
         threads: usize,
     ) -> StudyShard {
-        let geo = &bs.base.geometry;
         StudyShard {
             info: StudyShardInfo {
                 kind: "study".into(),
@@ -209,9 +208,10 @@ impl StudyShard {
                     iterations: o.iterations,
                     evaluations: o.evaluations,
                     optimum: o
-                        .optimum
+                        .variables
                         .iter()
-                        .map(|(c, v)| (geo.coordinate_name(*c), *v))
+                        .cloned()
+                        .zip(o.optimum.iter().copied())
                         .collect(),
                 })
                 .collect(),

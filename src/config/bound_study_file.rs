@@ -19,7 +19,7 @@ use super::text::{check_name, parse_toml, read_text};
 use super::ConfigError;
 use crate::geometry::Coordinate;
 use crate::optimise::SolverMethod;
-use crate::study::{binomial, combinations, BoundStudy, CaseKind};
+use crate::study::{binomial, combinations, BoundStudy, Candidate, CaseKind};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -51,12 +51,35 @@ pub struct RawBoxes {
 #[serde(deny_unknown_fields)]
 pub struct RawSubsets {
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub candidates: Option<Vec<String>>,
+    pub candidates: Option<Vec<RawCandidate>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sizes: Option<Vec<i64>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub list: Option<Vec<Vec<String>>>,
+    pub list: Option<Vec<Vec<RawCandidate>>>,
     pub bounds: Vec<f64>,
+}
+
+/// A candidate: a coordinate `"A5.z"`, or an adjuster as a study
+/// variable's table gives it: `{ adjust = "toe link" }`, `{ shim =
+/// ["uca_front", "uca_rear"], direction = [0, 1, 0], name = "camber plate" }`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(untagged)]
+pub enum RawCandidate {
+    Coordinate(String),
+    Adjuster(RawAdjusterCandidate),
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawAdjusterCandidate {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub adjust: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shim: Option<Vec<String>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub direction: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
 }
 
 /// Largest number of cases a bound study may hold.
@@ -70,6 +93,42 @@ pub struct BoundStudyFile {
     pub bound_study: BoundStudy,
 }
 
+/// The candidate at `key`: a movable coordinate or an adjuster of the
+/// study's geometry.
+fn candidate(
+    path: &Path,
+    sf: &StudyFile,
+    key: &str,
+    c: &RawCandidate,
+) -> Result<Candidate, ConfigError> {
+    match c {
+        RawCandidate::Coordinate(s) => Ok(Candidate::Coordinate(coordinate(path, sf, key, s)?)),
+        RawCandidate::Adjuster(a) => {
+            let v = super::study_file::RawVariable {
+                point: None,
+                adjust: a.adjust.clone(),
+                shim: a.shim.clone(),
+                direction: a.direction.clone(),
+                name: a.name.clone(),
+                bounds: Vec::new(),
+                tied: Vec::new(),
+            };
+            match super::study_file::variable_target(path, key, &v, &sf.study.geometry, &[])? {
+                Ok(c) => Ok(Candidate::Coordinate(c)),
+                Err(a) => Ok(Candidate::Adjuster(a)),
+            }
+        }
+    }
+}
+
+/// A candidate as the file names it (in messages).
+fn candidate_name(sf: &StudyFile, c: &Candidate) -> String {
+    match c {
+        Candidate::Coordinate(c) => sf.study.geometry.coordinate_name(*c),
+        Candidate::Adjuster(a) => a.label(),
+    }
+}
+
 fn coordinate(path: &Path, sf: &StudyFile, key: &str, s: &str) -> Result<Coordinate, ConfigError> {
     let geo = &sf.study.geometry;
     let c = geo
@@ -79,6 +138,14 @@ fn coordinate(path: &Path, sf: &StudyFile, key: &str, s: &str) -> Result<Coordin
         return Err(ConfigError::invalid(path, key, s, why));
     }
     Ok(c)
+}
+
+fn same_candidate(a: &Candidate, b: &Candidate) -> bool {
+    match (a, b) {
+        (Candidate::Coordinate(a), Candidate::Coordinate(b)) => a == b,
+        (Candidate::Adjuster(a), Candidate::Adjuster(b)) => a.same_as(b),
+        _ => false,
+    }
 }
 
 fn too_many(path: &Path, key: &str, n: u64) -> ConfigError {
@@ -113,14 +180,6 @@ pub fn bound_study_from_parts(
     path: &Path,
     mut sf: StudyFile,
 ) -> Result<BoundStudyFile, ConfigError> {
-    if let Some(a) = sf.study.adjusters.first() {
-        return Err(ConfigError::invalid(
-            &sf.path,
-            "variables",
-            a.label(),
-            "a bound study's cases move hard points: remove the adjuster variables from the study it repeats (or set them first with `hpopt relocate --adjust`)",
-        ));
-    }
     if let Some(m) = &raw.solver {
         sf.study.solver.method = SolverMethod::parse(m).ok_or_else(|| {
             ConfigError::invalid(
@@ -201,12 +260,12 @@ pub fn bound_study_from_parts(
         let mut cands = Vec::new();
         for (i, c) in s.candidates.iter().flatten().enumerate() {
             let key = format!("subsets.candidates[{i}]");
-            let c = coordinate(path, &sf, &key, c)?;
-            if cands.contains(&c) {
+            let c = candidate(path, &sf, &key, c)?;
+            if cands.iter().any(|d| same_candidate(d, &c)) {
                 return Err(ConfigError::invalid(
                     path,
                     key,
-                    sf.study.geometry.coordinate_name(c),
+                    candidate_name(&sf, &c),
                     "each candidate may appear once",
                 ));
             }
@@ -232,9 +291,10 @@ pub fn bound_study_from_parts(
                     count.saturating_add(cases.len() as u64),
                 ));
             }
-            for sub in combinations(&cands, *k as usize) {
+            let picks: Vec<usize> = (0..cands.len()).collect();
+            for sub in combinations(&picks, *k as usize) {
                 cases.push(CaseKind::Subset {
-                    coordinates: sub,
+                    candidates: sub.iter().map(|&i| cands[i].clone()).collect(),
                     lower: b[0],
                     upper: b[1],
                 });
@@ -243,13 +303,13 @@ pub fn bound_study_from_parts(
         for (i, l) in s.list.iter().flatten().enumerate() {
             let mut sub = Vec::new();
             for (k, c) in l.iter().enumerate() {
-                let c = coordinate(path, &sf, &format!("subsets.list[{i}][{k}]"), c)?;
-                if sub.contains(&c) {
+                let c = candidate(path, &sf, &format!("subsets.list[{i}][{k}]"), c)?;
+                if sub.iter().any(|d| same_candidate(d, &c)) {
                     return Err(ConfigError::invalid(
                         path,
                         format!("subsets.list[{i}]"),
-                        l,
-                        "a subset names each coordinate once",
+                        candidate_name(&sf, &c),
+                        "a subset names each candidate once",
                     ));
                 }
                 sub.push(c);
@@ -259,11 +319,11 @@ pub fn bound_study_from_parts(
                     path,
                     format!("subsets.list[{i}]"),
                     l,
-                    "a subset needs at least one coordinate",
+                    "a subset needs at least one candidate",
                 ));
             }
             cases.push(CaseKind::Subset {
-                coordinates: sub,
+                candidates: sub,
                 lower: b[0],
                 upper: b[1],
             });

@@ -471,7 +471,7 @@ pub fn study_from_parts(
     let mut adjusters: Vec<Adjuster> = Vec::new();
     let mut ties: Vec<(usize, crate::geometry::Coordinate, f64, String)> = Vec::new();
     for (i, v) in raw.variables.iter().enumerate() {
-        let target = variable_target(path, i, v, geo, &adjusters)?;
+        let target = variable_target(path, &format!("variables[{i}]"), v, geo, &adjusters)?;
         let b = &v.bounds;
         let bkey = format!("variables[{i}].bounds");
         if b.len() != 2 || !b.iter().all(|x| x.is_finite() && x.abs() <= 1000.0) {
@@ -1142,12 +1142,12 @@ fn resolve_baseline(
     Ok(())
 }
 
-/// What variable `i` of the file moves: a coordinate (`Ok`) or an
-/// adjuster (`Err`), refused by its key when it names nothing valid or
-/// an adjuster already in `earlier`.
-fn variable_target(
+/// What the variable table at key `at` (`variables[3]`) moves: a
+/// coordinate (`Ok`) or an adjuster (`Err`), refused by its key when it
+/// names nothing valid or an adjuster already in `earlier`.
+pub(crate) fn variable_target(
     path: &Path,
-    i: usize,
+    at: &str,
     v: &RawVariable,
     geo: &crate::geometry::Geometry,
     earlier: &[Adjuster],
@@ -1156,7 +1156,7 @@ fn variable_target(
     if given.iter().filter(|g| **g).count() != 1 {
         return Err(ConfigError::invalid(
             path,
-            format!("variables[{i}]"),
+            at.to_string(),
             format!("point = {:?}, adjust = {:?}, shim = {:?}", v.point, v.adjust, v.shim),
             "give exactly one of `point = \"A5.z\"` (a coordinate), `adjust = \"tie rod\"` (a part's length) or `shim = [\"p1\", …]` with `direction` (body points moved together)",
         ));
@@ -1169,27 +1169,27 @@ fn variable_target(
         };
         return Err(ConfigError::invalid(
             path,
-            format!("variables[{i}].{k}"),
+            format!("{at}.{k}"),
             val,
             "`direction` and `name` belong to a `shim` variable",
         ));
     }
     let a = if let Some(p) = &v.point {
-        let key = format!("variables[{i}].point");
+        let key = format!("{at}.point");
         return geo
             .parse_coordinate(p)
             .map(Ok)
             .map_err(|e| ConfigError::invalid(path, &key, p, e));
     } else if let Some(part) = &v.adjust {
-        let key = format!("variables[{i}].adjust");
+        let key = format!("{at}.adjust");
         Adjuster::length(geo, part)
             .map_err(|e| ConfigError::invalid(path, &key, part, e.to_string()))?
     } else {
         let points = v.shim.clone().unwrap_or_default();
-        let key = format!("variables[{i}].shim");
+        let key = format!("{at}.shim");
         let d = v.direction.clone().unwrap_or_default();
         if d.len() != 3 || !d.iter().all(|x| x.is_finite()) || d.iter().all(|x| *x == 0.0) {
-            return Err(ConfigError::invalid(path, format!("variables[{i}].direction"), format!("{d:?}"), "a shim needs `direction = [x, y, z]`: three finite numbers, not all 0 (any length: it is made unit), in the geometry's frame"));
+            return Err(ConfigError::invalid(path, format!("{at}.direction"), format!("{d:?}"), "a shim needs `direction = [x, y, z]`: three finite numbers, not all 0 (any length: it is made unit), in the geometry's frame"));
         }
         let name = v.name.clone().unwrap_or_else(|| points.join("+"));
         let refs: Vec<&str> = points.iter().map(|s| s.as_str()).collect();
@@ -1200,7 +1200,7 @@ fn variable_target(
     if earlier.iter().any(|b| b.same_as(&a)) {
         return Err(ConfigError::invalid(
             path,
-            format!("variables[{i}].{k}"),
+            format!("{at}.{k}"),
             val,
             "this adjuster is already a variable; each may appear once",
         ));

@@ -51,6 +51,18 @@ impl BoundStudyResult {
             ]
             .map(String::from),
         );
+        // Names are space-separated, or "; "-separated throughout when one
+        // has a space (an adjuster: `length of "toe link"`).
+        let sep = if self
+            .outcomes
+            .iter()
+            .flat_map(|o| &o.variables)
+            .any(|v| v.contains(char::is_whitespace))
+        {
+            "; "
+        } else {
+            " "
+        };
         csv(
             &header,
             self.outcomes.iter().map(|o| {
@@ -62,7 +74,7 @@ impl BoundStudyResult {
                     (o.index + 1).to_string(),
                     kind.to_string(),
                     hw,
-                    o.variables.join(" "),
+                    o.variables.join(sep),
                     o.status.name().to_string(),
                     f9(o.objective_baseline),
                     f9(o.objective_optimum),
@@ -77,7 +89,7 @@ impl BoundStudyResult {
                         .map(|k| o.constraints.get(k).map(|v| f9(*v)).unwrap_or_default()),
                 );
                 rec.extend([
-                    o.active_bounds.join(" "),
+                    o.active_bounds.join(sep),
                     f9(o.largest_move),
                     o.iterations.to_string(),
                     o.evaluations.to_string(),

@@ -12,6 +12,6 @@ mod cases;
 pub mod parallel;
 mod runner;
 
-pub use cases::{binomial, case_study, combinations, BoundStudy, CaseKind};
+pub use cases::{binomial, case_study, combinations, BoundStudy, Candidate, CaseKind};
 pub use runner::{run_case, run_cases, CaseOutcome, CaseStatus, RunError, MAX_THREADS};
 pub mod tolerance;

@@ -2,7 +2,6 @@
 //! each finished case (the command-line tool draws a progress bar with it).
 
 use super::cases::{case_study, BoundStudy, CaseKind};
-use crate::geometry::Coordinate;
 use crate::optimise::{optimise, OptimiseError, Status, Study};
 
 pub use super::parallel::{RunError, MAX_THREADS};
@@ -47,8 +46,9 @@ pub struct CaseOutcome {
     pub largest_move: f64,
     pub iterations: usize,
     pub evaluations: usize,
-    /// The optimum's coordinates (empty when the case could not run).
-    pub optimum: Vec<(Coordinate, f64)>,
+    /// The optimum's variables, in the case's order (`variables`), mm;
+    /// empty when the case could not run.
+    pub optimum: Vec<f64>,
 }
 
 impl CaseOutcome {
@@ -109,14 +109,7 @@ pub fn run_case(bs: &BoundStudy, index: usize) -> CaseOutcome {
                 .fold(0.0, f64::max);
             out.iterations = r.iterations;
             out.evaluations = r.evaluations;
-            out.optimum = study
-                .variables
-                .iter()
-                .zip(&r.x)
-                // A bound study's variables are coordinates (its file
-                // refuses adjusters).
-                .filter_map(|(v, x)| v.coordinate().map(|c| (c, *x)))
-                .collect();
+            out.optimum = r.x.clone();
         }
     }
     out
