@@ -38,6 +38,9 @@ pub struct RollSummary {
     pub frame: &'static str,
     /// The side of the corner in the file (its mirror is the other).
     pub corner_side: &'static str,
+    /// The other corner's name when `[axle] other` gives it (else the
+    /// corner's mirror image is the other wheel).
+    pub other_corner: Option<String>,
     pub roll_deg: [f64; 2],
     pub steps: usize,
     /// Camber to ground of the wheel going into bump per degree of roll.
@@ -77,6 +80,7 @@ fn summary(
             family: geo.family().name(),
             frame: geo.frame().name(),
             corner_side: geo.side().name(),
+            other_corner: None,
             roll_deg: [roll.min, roll.max],
             steps: roll.steps,
             roll_camber_deg_per_deg: design[Metric::RollCamber],
@@ -100,13 +104,17 @@ pub fn roll_sweep(file: &GeometryFile) -> Result<RollResult, AnalysisError> {
     let path = &file.path;
     let s = NewtonSettings::default();
     let design = KinematicState::design(geo, &s).map_err(solve(path))?;
-    let steps = roll::sweep(geo, &file.roll, &s).map_err(|source| AnalysisError::Roll {
-        context: ctx(path),
-        source: Box::new(source),
-    })?;
+    let other = file.other.as_ref().map(|o| &o.geometry);
+    let steps =
+        roll::sweep_axle(geo, other, &file.roll, &s).map_err(|source| AnalysisError::Roll {
+            context: ctx(path),
+            source: Box::new(source),
+        })?;
     let design = evaluate_state(geo, &design);
+    let mut summary = summary(geo, &file.roll, &steps, &design);
+    summary.other_corner = other.map(|o| o.name().to_string());
     Ok(RollResult {
-        summary: summary(geo, &file.roll, &steps, &design),
+        summary,
         picture: Posed::design(geo.name(), geo).map_err(solve(path))?,
         geometry: geo.clone(),
         roll: file.roll,

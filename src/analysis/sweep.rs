@@ -10,7 +10,7 @@ use crate::config::{GeometryFile, SweepMethod};
 use crate::geometry::Geometry;
 use crate::kinematics::velocity_method::{self, VelocityStep};
 use crate::kinematics::{GridWorkspace, KinematicState, NewtonSettings, SweepSpec, SweepWorkspace};
-use crate::metrics::axle_steer::{axle_steer, AxleData, AxleSteerRow};
+use crate::metrics::axle_steer::{axle_steer, AxleData, AxleSteerRow, OtherWheel};
 use crate::metrics::{
     evaluate_all, evaluate_groups, evaluate_state, sweep_metrics, velocity, Groups, Metric,
     MetricRow,
@@ -437,16 +437,44 @@ pub fn sweep(file: &GeometryFile, o: &SweepOptions) -> Result<SweepResult, Analy
     let (mut steer, mut axle, mut grid) = (None, None, None);
     if let Some(rack) = &file.rack {
         let r = steer_rows(file, rack)?;
-        // The other wheel at s is this corner at −s (mirrored): the rack
-        // sweep over the mirrored range, read backwards.
+        // The other wheel at s: this corner at −s (mirrored), or the given
+        // corner at ±s (its rack's sense): a sweep over the reversed range
+        // read backwards when the sign is −.
         let opposite = SweepSpec {
             min: -rack.max,
             max: -rack.min,
             steps: rack.steps,
         };
-        let mut o = steer_rows(file, &opposite)?;
-        o.reverse();
-        axle = Some(axle_steer(geo, &AxleData::of(geo, &design), &r, &o));
+        let (of, sense) = match &file.other {
+            None => (file.clone(), -1.0),
+            Some(o) => (
+                GeometryFile {
+                    path: o.path.clone(),
+                    geometry: o.geometry.clone(),
+                    other: None,
+                    ..file.clone()
+                },
+                o.rack_sense,
+            ),
+        };
+        let mut o = steer_rows(&of, if sense < 0.0 { &opposite } else { rack })?;
+        if sense < 0.0 {
+            o.reverse();
+        }
+        let (data, other) = match &file.other {
+            None => (AxleData::of(geo, &design), OtherWheel::Mirror),
+            Some(c) => {
+                let st = KinematicState::design(&c.geometry, &NewtonSettings::default())
+                    .map_err(solve(&c.path))?;
+                (
+                    AxleData::with_other(geo, &design, &evaluate_state(&c.geometry, &st)),
+                    OtherWheel::Given {
+                        sense: c.rack_sense,
+                    },
+                )
+            }
+        };
+        axle = Some(axle_steer(geo, &data, &r, &o, other));
         steer = Some(r);
         grid = Some(grid_rows(file, rack)?);
     }

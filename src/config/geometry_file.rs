@@ -58,6 +58,106 @@ pub struct GeometryFile {
     pub method: SweepMethod,
     /// Roll angles of `hpopt roll`, degrees.
     pub roll: SweepSpec,
+    /// The axle's other corner when `[axle] other` gives it (else the
+    /// axle is this corner and its mirror image).
+    pub other: Option<OtherCorner>,
+}
+
+/// The axle's other corner, given by its own geometry file.
+#[derive(Debug, Clone)]
+pub struct OtherCorner {
+    pub path: PathBuf,
+    pub geometry: Geometry,
+    /// +1 when its rack's direction is this corner's, −1 when it is the
+    /// reverse (a mirrored file's): its rack travel is this sign × this
+    /// corner's, the same rack displacement.
+    pub rack_sense: f64,
+}
+
+/// Largest angle between the two corners' rack directions, rad.
+pub const RACK_PARALLEL_TOL_RAD: f64 = 1e-6;
+
+/// The other corner of `[axle] other` (relative to `path`), checked to
+/// share the axle with `geo`: the same frame, the opposite side, one rack
+/// (both or neither, parallel directions, the same c-factor) and the same
+/// vehicle. Its own `[axle]` table is not followed.
+fn other_corner(path: &Path, other: &str, geo: &Geometry) -> Result<OtherCorner, ConfigError> {
+    let key = "axle.other";
+    let p = path
+        .parent()
+        .map_or_else(|| PathBuf::from(other), |d| d.join(other));
+    let bad = |why: String| ConfigError::invalid(path, key, other, why);
+    if let (Ok(a), Ok(b)) = (std::fs::canonicalize(path), std::fs::canonicalize(&p)) {
+        if a == b {
+            return Err(bad("names this very file: give the other corner's file (or remove [axle] for this corner and its mirror image)".into()));
+        }
+    }
+    let mut raw: RawGeometryFile = parse_toml(&read_text(&p)?, &p)?;
+    raw.axle = None;
+    let g = from_raw(&raw, &p)?.geometry;
+    if g.frame() != geo.frame() {
+        return Err(bad(format!(
+            "the other corner is in the {} frame and this one in the {}: give both in one frame",
+            g.frame().name(),
+            geo.frame().name()
+        )));
+    }
+    if g.side() == geo.side() {
+        return Err(bad(format!(
+            "both corners are {} corners: the other must be on the other side of the car",
+            geo.side().name()
+        )));
+    }
+    let rack_sense = match (geo.rack(), g.rack()) {
+        (None, None) => 1.0,
+        (Some(a), Some(b)) => {
+            let c = a.direction.dot(&b.direction);
+            if a.direction.cross(&b.direction).norm() > RACK_PARALLEL_TOL_RAD {
+                return Err(bad(format!(
+                    "the two corners disagree on the rack: its direction is {:?} here and {:?} in the other file (one rack moves both tie rods along one line)",
+                    [a.direction.x, a.direction.y, a.direction.z],
+                    [b.direction.x, b.direction.y, b.direction.z]
+                )));
+            }
+            c.signum()
+        }
+        (a, _) => {
+            return Err(bad(format!(
+                "the two corners disagree on the rack: {} has a [rack] and {} has none",
+                if a.is_some() {
+                    "this corner"
+                } else {
+                    "the other corner"
+                },
+                if a.is_some() { "the other" } else { "this one" }
+            )))
+        }
+    };
+    let same = |a: Option<f64>, b: Option<f64>| match (a, b) {
+        (None, None) => true,
+        (Some(a), Some(b)) => (a - b).abs() <= 1e-9 * a.abs().max(1.0),
+        _ => false,
+    };
+    if !same(geo.c_factor(), g.c_factor()) {
+        return Err(bad(format!(
+            "the two corners disagree on the rack: [steering] c_factor is {:?} here and {:?} in the other file",
+            geo.c_factor(),
+            g.c_factor()
+        )));
+    }
+    let wheelbase = |x: &Geometry| x.vehicle().map(|v| v.wheelbase);
+    if !same(wheelbase(geo), wheelbase(&g)) {
+        return Err(bad(format!(
+            "the two corners disagree on the vehicle: [vehicle] wheelbase is {:?} here and {:?} in the other file",
+            wheelbase(geo),
+            wheelbase(&g)
+        )));
+    }
+    Ok(OtherCorner {
+        path: p,
+        geometry: g,
+        rack_sense,
+    })
 }
 
 /// The default sweep: ±100 mm in 201 steps.
@@ -96,6 +196,7 @@ pub fn from_spec(spec: GeometrySpec, path: &Path) -> Result<GeometryFile, Config
         rack: None,
         method: SweepMethod::Exact,
         roll: DEFAULT_ROLL,
+        other: None,
     })
 }
 
@@ -374,6 +475,10 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
         geometry.rack().is_some(),
     )?;
     let roll = roll_of(raw, path)?;
+    let other = match &raw.axle {
+        None => None,
+        Some(a) => Some(other_corner(path, &a.other, &geometry)?),
+    };
     Ok(GeometryFile {
         path: path.to_path_buf(),
         geometry,
@@ -381,6 +486,7 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
         rack: sw.rack,
         method: sw.method,
         roll,
+        other,
     })
 }
 

@@ -50,6 +50,9 @@ pub struct RawGeometryFile {
     pub sweep: Option<RawSweep>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub roll: Option<RawRoll>,
+    /// The axle's other corner, given (default: this corner's mirror).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axle: Option<RawAxle>,
     /// Where an imported geometry came from (informational).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub provenance: Option<RawProvenance>,
@@ -289,6 +292,14 @@ pub struct RawSweep {
     pub method: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub step_mm: Option<f64>,
+}
+
+/// `[axle] other = "right.toml"`: the geometry file of the axle's other
+/// corner (relative to this file).
+#[derive(Debug, Clone, Deserialize, Serialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct RawAxle {
+    pub other: String,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize, Default)]

@@ -205,6 +205,7 @@ pub fn geometry_to_raw(
             angle: Some(vec![r.min, r.max]),
             steps: Some(r.steps as i64),
         }),
+        axle: None,
         provenance: None,
     }
 }

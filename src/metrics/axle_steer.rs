@@ -70,6 +70,8 @@ pub struct AxleData {
     pub rear_axle: f64,
     /// This corner's steer angle at design (straight ahead), deg.
     pub steer0: f64,
+    /// The other wheel's at design, deg (−`steer0` for the mirror image).
+    pub other_steer0: f64,
 }
 
 impl AxleData {
@@ -93,18 +95,56 @@ impl AxleData {
             track: 2.0 * n.dot(&ax.outward).abs(),
             rear_axle: wc.dot(&ax.forward) - wheelbase.unwrap_or(f64::NAN),
             steer0: design[Metric::SteerAngle],
+            other_steer0: -design[Metric::SteerAngle],
+        }
+    }
+
+    /// The axle of `geo` and a given other corner (`[axle] other`) whose
+    /// design rows are `design` and `other_design`: the track between the
+    /// two design contact points, the other wheel's own design steer angle.
+    pub fn with_other(geo: &Geometry, design: &MetricRow, other_design: &MetricRow) -> AxleData {
+        let ax = geo.axes();
+        let n = |r: &MetricRow| {
+            nalgebra::Vector3::new(
+                r[Metric::ContactPointX],
+                r[Metric::ContactPointY],
+                r[Metric::ContactPointZ],
+            )
+        };
+        AxleData {
+            track: (n(design) - n(other_design)).dot(&ax.outward).abs(),
+            other_steer0: other_design[Metric::SteerAngle],
+            ..AxleData::of(geo, design)
         }
     }
 }
 
-/// The axle's rows: `rows[j]` this corner at rack s_j, `opposite[j]` this
-/// corner at −s_j (both from the steering sweep at design height).
+/// The axle's other wheel in [`axle_steer`]'s `opposite` rows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum OtherWheel {
+    /// This corner's mirror image: `opposite[j]` is this corner at −s_j.
+    Mirror,
+    /// A given corner: `opposite[j]` is that corner at `sense`·s_j of its
+    /// own rack (`sense` = ±1, its rack direction against this one's).
+    Given { sense: f64 },
+}
+
+/// The axle's rows: `rows[j]` this corner at rack s_j, `opposite[j]` the
+/// other wheel's row at the same rack displacement as `other` says (both
+/// from the steering sweep at design height).
 pub fn axle_steer(
     geo: &Geometry,
     data: &AxleData,
     rows: &[MetricRow],
     opposite: &[MetricRow],
+    other: OtherWheel,
 ) -> Vec<AxleSteerRow> {
+    // The other wheel's steer angle (+ left) and its rate per mm of this
+    // corner's rack travel.
+    let (steer_sign, rate_sign) = match other {
+        OtherWheel::Mirror => (-1.0, 1.0),
+        OtherWheel::Given { sense } => (1.0, sense),
+    };
     let ax = geo.axes();
     let left_side = ax.outward.dot(&geo.frame().left()) > 0.0;
     // σ: the sign that makes the steering-wheel angle + with the mean steer.
@@ -113,14 +153,14 @@ pub fn axle_steer(
         .zip(opposite)
         .min_by(|a, b| a.0[Metric::Rack].abs().total_cmp(&b.0[Metric::Rack].abs()));
     let sigma = match centre {
-        Some((r, o)) if r[Metric::SteerRate] + o[Metric::SteerRate] < 0.0 => -1.0,
+        Some((r, o)) if r[Metric::SteerRate] + rate_sign * o[Metric::SteerRate] < 0.0 => -1.0,
         _ => 1.0,
     };
     rows.iter()
         .zip(opposite)
         .map(|(r, o)| {
             let s = r[Metric::Rack];
-            let (this, other) = (r[Metric::SteerAngle], -o[Metric::SteerAngle]);
+            let (this, other) = (r[Metric::SteerAngle], steer_sign * o[Metric::SteerAngle]);
             let (left, right) = if left_side {
                 (this, other)
             } else {
@@ -133,7 +173,7 @@ pub fn axle_steer(
                 (toe_other, toe_this)
             };
             let mean = 0.5 * (left + right);
-            let mean_rate = 0.5 * (r[Metric::SteerRate] + o[Metric::SteerRate]);
+            let mean_rate = 0.5 * (r[Metric::SteerRate] + rate_sign * o[Metric::SteerRate]);
             let (hwa, ratio) = match data.c_factor {
                 Some(c) => (sigma * 360.0 * s / c, sigma * 360.0 / c / mean_rate),
                 None => (f64::NAN, f64::NAN),
@@ -151,11 +191,20 @@ pub fn axle_steer(
             };
             let (pct, err, circle) = match data.wheelbase {
                 Some(l) => {
-                    let (pct, err) = ackermann(this, other, data.steer0, data.track, l, left_side);
+                    let (pct, err) = ackermann(
+                        this,
+                        other,
+                        data.steer0,
+                        data.other_steer0,
+                        data.track,
+                        l,
+                        left_side,
+                    );
                     let circle = turning_circle(
                         this,
                         other,
                         data.steer0,
+                        data.other_steer0,
                         forward(r),
                         forward(o),
                         data.rear_axle,
@@ -182,32 +231,35 @@ pub fn axle_steer(
         .collect()
 }
 
-/// Each wheel's steer angle from straight ahead, (left, right), deg.
-fn deltas<R: Real>(this: R, other: R, steer0: R, left_side: bool) -> (R, R) {
+/// Each wheel's steer angle from straight ahead, (left, right), deg:
+/// `steer0` this corner's at design, `other0` the other's.
+fn deltas<R: Real>(this: R, other: R, steer0: R, other0: R, left_side: bool) -> (R, R) {
     if left_side {
-        (this - steer0, other + steer0)
+        (this - steer0, other - other0)
     } else {
-        (other + steer0, this - steer0)
+        (other - other0, this - steer0)
     }
 }
 
 /// Ackermann percentage and error (deg) at one rack position, generic so a
 /// study differentiates it exactly: `this` this corner's steer angle at s,
 /// `other` the other wheel's (−δ(−s), the mirror image at −s), `steer0`
-/// this corner's at design (deg), `track` the track between the design
-/// contact points and `wheelbase` (mm); definitions in the module notes.
+/// this corner's at design and `other0` the other's (−`steer0` for the
+/// mirror image) (deg), `track` the track between the design contact
+/// points and `wheelbase` (mm); definitions in the module notes.
 /// NaN where undefined: at the centre, or an outer angle past the ideal's
 /// range (cot δo ≤ T/L).
 pub fn ackermann<R: Real>(
     this: R,
     other: R,
     steer0: R,
+    other0: R,
     track: R,
     wheelbase: f64,
     left_side: bool,
 ) -> (R, R) {
     let nan = (R::cst(f64::NAN), R::cst(f64::NAN));
-    let (dl, dr) = deltas(this, other, steer0, left_side);
+    let (dl, dr) = deltas(this, other, steer0, other0, left_side);
     let sum = (dl + dr).re();
     let (inner, outer) = if sum > 0.0 {
         (dl.abs(), dr.abs())
@@ -230,21 +282,23 @@ pub fn ackermann<R: Real>(
 }
 
 /// The turning circle (mm, kerb to kerb) at one rack position, generic:
-/// `this`, `other`, `steer0` as for [`ackermann`]; `forward_this` the
+/// `this`, `other`, `steer0`, `other0` as for [`ackermann`]; `forward_this` the
 /// forward coordinate of this corner's contact point at s, `forward_other`
 /// that of this corner at −s (the other wheel's: a mirror image keeps the
 /// forward coordinate), `rear_axle` the rear axle line's. NaN at the
 /// centre.
+#[allow(clippy::too_many_arguments)]
 pub fn turning_circle<R: Real>(
     this: R,
     other: R,
     steer0: R,
+    other0: R,
     forward_this: R,
     forward_other: R,
     rear_axle: R,
     left_side: bool,
 ) -> R {
-    let (dl, dr) = deltas(this, other, steer0, left_side);
+    let (dl, dr) = deltas(this, other, steer0, other0, left_side);
     let sum = (dl + dr).re();
     let turning_left = sum > 0.0;
     let outer = if turning_left { dr.abs() } else { dl.abs() };

@@ -205,9 +205,12 @@ fn roll_centre(
     Some((rc, (rc - right.contact).dot(n)))
 }
 
-/// Continuation of the two wheel solves (own corner at +s and at −s).
+/// Continuation of the two wheel solves (own corner at +s and at −s; or,
+/// with a given `other` corner, this corner in `plus` and the other in
+/// `minus`, each at its own wheel's travel).
 struct Pair<'a> {
     geo: &'a Geometry,
+    other: Option<&'a Geometry>,
     settings: &'a NewtonSettings,
     plus: KinematicState,
     minus: KinematicState,
@@ -230,6 +233,30 @@ impl Pair<'_> {
                 source,
             }
         };
+        if let Some(og) = self.other {
+            // This corner at its wheel's travel, the other at the other's.
+            let (t_this, t_other) = if self.own_left { (-s, s) } else { (s, -s) };
+            let (n_this, n_other) = if self.own_left {
+                ("left", "right")
+            } else {
+                ("right", "left")
+            };
+            self.plus
+                .advance(self.geo, t_this, self.settings)
+                .map_err(fail(n_this, t_this))?;
+            self.minus
+                .advance(og, t_other, self.settings)
+                .map_err(fail(n_other, t_other))?;
+            let this = axle_wheel(self.geo, &self.plus, false);
+            let other = axle_wheel(og, &self.minus, false);
+            let (left, right) = if self.own_left {
+                (this, other)
+            } else {
+                (other, this)
+            };
+            let (n, phi) = road(self.geo, &left, &right);
+            return Ok((left, right, n, phi));
+        }
         // The left wheel is the corner at −s, the right one at +s.
         self.minus
             .advance(self.geo, -s, self.settings)
@@ -250,7 +277,24 @@ pub fn sweep(
     spec: &SweepSpec,
     settings: &NewtonSettings,
 ) -> Result<Vec<RollStep>, RollError> {
+    sweep_axle(geo, None, spec, settings)
+}
+
+/// As [`sweep`] for the axle of `geo` and a given `other` corner (the
+/// opposite side's own geometry, `[axle] other`; `None`: the mirror
+/// image): the left wheel at travel −s and the right one at +s, each its
+/// own corner's solve, the road plane through both contact points.
+pub fn sweep_axle(
+    geo: &Geometry,
+    other: Option<&Geometry>,
+    spec: &SweepSpec,
+    settings: &NewtonSettings,
+) -> Result<Vec<RollStep>, RollError> {
     let design = KinematicState::design(geo, settings).map_err(RollError::Design)?;
+    let other_design = match other {
+        Some(og) => KinematicState::design(og, settings).map_err(RollError::Design)?,
+        None => design,
+    };
     let own_left = geo.axes().outward.dot(&geo.frame().left()) > 0.0;
     let ax = geo.axes();
     let d = geo.design();
@@ -275,9 +319,10 @@ pub fn sweep(
     for pass in [up, down] {
         let mut pair = Pair {
             geo,
+            other,
             settings,
             plus: design,
-            minus: design,
+            minus: other_design,
             own_left,
         };
         let (mut s_prev, mut phi_prev, mut slope) = (0.0, 0.0, slope0);

@@ -113,6 +113,7 @@ pub fn axle_values(
                     this,
                     other,
                     steer0,
+                    -steer0,
                     input(3, data.track),
                     wheelbase,
                     left_side,
@@ -127,6 +128,7 @@ pub fn axle_values(
                 this,
                 other,
                 steer0,
+                -steer0,
                 input(4, contact(&plus[0]).dot(&fwd)),
                 input(5, contact(&minus[0]).dot(&fwd)),
                 input(6, data.rear_axle),
@@ -170,6 +172,12 @@ pub fn axle_at_full_rack(
         &crate::kinematics::KinematicState::design(geo, &settings)?,
     );
     let data = AxleData::of(geo, &design);
-    let out = crate::metrics::axle_steer::axle_steer(geo, &data, &plus, &minus);
+    let out = crate::metrics::axle_steer::axle_steer(
+        geo,
+        &data,
+        &plus,
+        &minus,
+        crate::metrics::axle_steer::OtherWheel::Mirror,
+    );
     Ok(out[0])
 }
