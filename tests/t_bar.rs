@@ -399,3 +399,175 @@ fn in_k_and_c_the_t_bar_adds_its_roll_stiffness_to_the_springs_roll_rate() {
         );
     }
 }
+
+/// The T-bar corner with a third spring on the shaft: from the lever's hub
+/// (on the shaft, 200 mm below the pivot) forward to a seat on the body.
+const THIRD_SPRING: &str =
+    "\n[heave_spring]\npoint = \"tbar_hub\"\nbody = \"heave_seat\"\nrate = 40.0\n";
+/// The invented seat: 180 mm ahead of the hub, 30 mm higher.
+const SEAT: [f64; 3] = [50.0, 0.0, 111.36];
+/// The spring's length and ratios against the independent lever, mm or -.
+const SPRING_TOL: f64 = 1e-7;
+/// Central differences of lengths at 1e-3 mm of travel.
+const FD_TOL: f64 = 1e-6;
+
+fn with_third_spring(extra: &str) -> String {
+    let text = common::text("fsae_front_tbar.toml").replace(
+        "[points]\n",
+        &format!(
+            "[points]\nheave_seat = [{}, {}, {}]\n",
+            SEAT[0], SEAT[1], SEAT[2]
+        ),
+    );
+    assert!(text.contains("heave_seat"), "the seat is added");
+    format!("{text}{extra}")
+}
+
+#[test]
+fn a_third_spring_on_the_t_bar_follows_the_levers_pitch_in_heave_and_not_in_roll() {
+    let g = common::parse(&with_third_spring(THIRD_SPRING))
+        .expect("the third spring reads")
+        .geometry;
+    let h = g.heave_spring().expect("a heave spring");
+    assert!(h.seat.is_some());
+    let t = Lever::of(&g);
+    let hub0 = g.point(g.point_id("tbar_hub").expect("hub"));
+    let seat = Vector3::from(SEAT);
+    // The independent spring length at travel s in heave: the lever's pitch
+    // by bisection on this side's drop link, the hub pitched with it.
+    let length = |s: f64| {
+        let end = link_end(&g, s);
+        let f = |th: f64| (t.end(&t.q0, th, 0.0) - end).norm() - t.length;
+        let th = common::bisect(f, -0.5, 0.5);
+        (t.end(&hub0, th, 0.0) - seat).norm()
+    };
+    let spec = SweepSpec {
+        min: -25.0,
+        max: 25.0,
+        steps: 11,
+    };
+    let (_, rows) = common::sweep(&g, &spec);
+    for (j, row) in rows.iter().enumerate() {
+        let s = spec.value(j);
+        let l = length(s);
+        assert!(
+            (row[Metric::HeaveSpringLength] - l).abs() < SPRING_TOL,
+            "at {s:+}: {} against {l}",
+            row[Metric::HeaveSpringLength]
+        );
+        let h_mm = 1e-3;
+        let ratio = -(length(s + h_mm) - length(s - h_mm)) / (2.0 * h_mm);
+        assert!(
+            (row[Metric::HeaveSpringHeaveRatio] - ratio).abs() < FD_TOL,
+            "at {s:+}: heave ratio {} against {ratio}",
+            row[Metric::HeaveSpringHeaveRatio]
+        );
+        assert!(
+            (row[Metric::HeaveSpringWheelRate] - 40.0 * ratio * ratio / 2.0).abs() < 1e-5,
+            "at {s:+}: wheel rate {}",
+            row[Metric::HeaveSpringWheelRate]
+        );
+        // In roll about this heave position (this wheel +δ, the other −δ):
+        // both links solve the lever's pitch and turn; the hub does not
+        // move to first order.
+        let rolled = |d: f64| {
+            let (th, psi) = t.solve(
+                &link_end(&g, s + d),
+                &hpopt::conventions::mirror(&link_end(&g, s - d)),
+            );
+            (t.end(&hub0, th, psi) - seat).norm()
+        };
+        let roll_ratio = -(rolled(h_mm) - rolled(-h_mm)) / (2.0 * h_mm);
+        assert!(
+            roll_ratio.abs() < FD_TOL && row[Metric::HeaveSpringRollRatio] == 0.0,
+            "at {s:+}: roll ratio {roll_ratio}"
+        );
+    }
+    // The spring works: it shortens in bump.
+    assert!(rows[10][Metric::HeaveSpringHeaveRatio].abs() > 0.1);
+    // It reads back from the file hpopt writes.
+    let f = common::parse(&with_third_spring(THIRD_SPRING)).expect("reads");
+    let back = common::round_trip(&f, &["[heave_spring]", "body = \"heave_seat\""]);
+    assert_eq!(back.geometry.heave_spring(), g.heave_spring());
+}
+
+#[test]
+fn the_third_springs_study_gradients_are_exact() {
+    use hpopt::optimise::{Problem, StudyProblem};
+    let dir = tempfile::tempdir().expect("temp dir");
+    let gp = dir.path().join("tbar.toml");
+    std::fs::write(&gp, with_third_spring(THIRD_SPRING)).expect("written");
+    let body = "[sweep]\ntravel = [-25.0, 25.0]\nsteps = 11\n[objective]\nmetric = \"heave_spring_heave_ratio\"\nmeasure = \"rms\"\n[[variables]]\npoint = \"tbar_hub.z\"\nbounds = [-10.0, 10.0]\n[[variables]]\npoint = \"heave_seat.x\"\nbounds = [-10.0, 10.0]\n[[variables]]\npoint = \"rocker_arb.y\"\nbounds = [-5.0, 5.0]\n[[constraints]]\nmetric = \"heave_spring_length\"\nmax = 1e6\n[[constraints]]\nmetric = \"heave_spring_wheel_rate\"\nmax = 1e6\n[[constraints]]\nmetric = \"heave_spring_length_range\"\nmax = 1e6\n";
+    let p = common::study_on(dir.path(), "third", gp.to_str().expect("utf-8"), body);
+    let sf = hpopt::config::load_study(&p).expect("a valid study");
+    let pr = StudyProblem::new(&sf.study).expect("assembles");
+    let x = sf.study.baseline();
+    let e = pr.evaluate(&x).expect("solves");
+    let h = 1e-4;
+    for k in 0..x.len() {
+        let (mut up, mut dn) = (x.clone(), x.clone());
+        up[k] += h;
+        dn[k] -= h;
+        let (u, d) = (
+            pr.evaluate(&up).expect("solves"),
+            pr.evaluate(&dn).expect("solves"),
+        );
+        let pairs = std::iter::once((&e.objective, u.objective.value, d.objective.value)).chain(
+            e.constraints
+                .iter()
+                .zip(u.constraints.iter().zip(&d.constraints))
+                .map(|(c, (a, b))| (c, a.value, b.value)),
+        );
+        for (f, (v, a, b)) in pairs.enumerate() {
+            let fd = (a - b) / (2.0 * h);
+            assert!(
+                (v.gradient[k] - fd).abs() <= 1e-5 * fd.abs() + 1e-7,
+                "function {f}, variable {k}: exact {}, central difference {fd}",
+                v.gradient[k]
+            );
+        }
+    }
+}
+
+#[test]
+fn a_third_spring_the_file_gets_wrong_is_refused_by_name() {
+    let cases: [(&str, &[&str]); 4] = [
+        (
+            "\n[heave_spring]\npoint = \"tbar_end\"\nbody = \"heave_seat\"\n",
+            &["heave_spring.point", "tbar_end", "tbar_hub"],
+        ),
+        (
+            "\n[heave_spring]\npoint = \"tbar_pivot\"\nbody = \"heave_seat\"\n",
+            &["heave_spring.point", "tbar_pivot", "off the pivot axis"],
+        ),
+        (
+            "\n[heave_spring]\npoint = \"tbar_hub\"\nother = \"rocker_arb\"\nbody = \"heave_seat\"\n",
+            &["heave_spring.other", "rocker_arb"],
+        ),
+        (
+            "\n[heave_spring]\npoint = \"tbar_hub\"\nbody = \"lower_upright\"\n",
+            &["heave_spring.body", "lower_upright", "body (chassis) point"],
+        ),
+    ];
+    for (extra, needles) in cases {
+        let e = common::parse(&with_third_spring(extra))
+            .expect_err("refused")
+            .to_string();
+        for n in needles {
+            assert!(e.contains(n), "`{n}` not in {e}");
+        }
+    }
+    // A seat on a geometry without a T-bar.
+    let arb = common::text("fsae_front_arb.toml");
+    let u = arb.replacen(
+        "point = \"rocker_heave\"",
+        "point = \"rocker_heave\"\nbody = \"spring_chassis\"",
+        1,
+    );
+    assert_ne!(u, arb, "the seat is added");
+    let e = common::parse(&u).expect_err("refused").to_string();
+    assert!(
+        e.contains("heave_spring.body") && e.contains("t_bar"),
+        "{e}"
+    );
+}

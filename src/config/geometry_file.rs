@@ -439,6 +439,7 @@ pub(crate) fn from_raw(raw: &RawGeometryFile, path: &Path) -> Result<GeometryFil
         heave_spring: raw.heave_spring.as_ref().map(|h| HeaveSpringSpec {
             point: h.point.clone(),
             other: h.other.clone().unwrap_or_else(|| h.point.clone()),
+            body: h.body.clone(),
             rate: h.rate,
         }),
         rack,

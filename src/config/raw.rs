@@ -210,6 +210,10 @@ pub struct RawHeaveSpring {
     /// The rocker point whose mirror image is its other end (default: `point`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub other: Option<String>,
+    /// On a T-bar: its seat on the body (a chassis point), `point` then a
+    /// point of the T-bar's shaft.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub body: Option<String>,
     /// N/mm.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rate: Option<f64>,

@@ -147,7 +147,8 @@ pub fn geometry_to_raw(
         }),
         heave_spring: spec.heave_spring.as_ref().map(|h| RawHeaveSpring {
             point: h.point.clone(),
-            other: (h.other != h.point).then(|| h.other.clone()),
+            other: (h.other != h.point && h.body.is_none()).then(|| h.other.clone()),
+            body: h.body.clone(),
             rate: h.rate,
         }),
         rack: spec.rack.as_ref().map(|r| RawRack {

@@ -776,12 +776,15 @@ fn driveshaft(
 /// The third spring: both ends rocker points (a `[[rockers]]` point, not
 /// the anti-roll bar's arm), apart across the car.
 fn heave_spring(
-    b: &Builder,
+    b: &mut Builder,
     spec: &GeometrySpec,
 ) -> Result<Option<super::HeaveSpring>, GeometryError> {
     let Some(h) = &spec.heave_spring else {
         return Ok(None);
     };
+    if let Some(body) = &h.body {
+        return t_bar_heave_spring(b, spec, h, body);
+    }
     let end = |key: &'static str, name: &str| -> Result<PointId, GeometryError> {
         let id = b.id(&format!("heave_spring.{key}"), name)?;
         let on_rocker = spec
@@ -812,6 +815,87 @@ fn heave_spring(
     Ok(Some(super::HeaveSpring {
         point,
         other,
+        seat: None,
+        rate: h.rate,
+    }))
+}
+
+/// A T-bar's third spring: from a point of the T-bar's shaft off its
+/// pivot axis (it pitches with the lever in heave and, on the shaft's
+/// axis, stays where it is when the lever turns in roll) to a seat on the
+/// body.
+fn t_bar_heave_spring(
+    b: &mut Builder,
+    spec: &GeometrySpec,
+    h: &crate::geometry::HeaveSpringSpec,
+    body: &str,
+) -> Result<Option<super::HeaveSpring>, GeometryError> {
+    let bad = |key: &'static str, name: &str, why: String| GeometryError::HeaveSpringSeat {
+        key,
+        name: crate::conventions::clip(name),
+        why,
+    };
+    let bar = spec.anti_roll_bar.as_ref();
+    let shaft = bar.and_then(|a| a.shaft.as_ref());
+    let Some(shaft) = shaft else {
+        return Err(bad(
+            "body",
+            body,
+            "a heave spring with a `body` seat is a T-bar's third spring: the geometry needs `[anti_roll_bar] kind = \"t_bar\"` (between two rockers give `point` and `other` instead)".into(),
+        ));
+    };
+    if h.other != h.point {
+        return Err(bad(
+            "other",
+            &h.other,
+            "a T-bar's third spring runs from its `point` on the shaft to its `body` seat; `other` belongs to a spring between the rockers".into(),
+        ));
+    }
+    let on_axis = bar.is_some_and(|a| a.axis.contains(&h.point));
+    if !shaft.contains(&h.point) || on_axis {
+        return Err(bad(
+            "point",
+            &h.point,
+            format!(
+                "a T-bar's third spring acts on its shaft: `point` is one of `anti_roll_bar.shaft` off the pivot axis ({})",
+                shaft
+                    .iter()
+                    .filter(|p| !bar.is_some_and(|a| a.axis.contains(p)))
+                    .cloned()
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        ));
+    }
+    let point = b.id("heave_spring.point", &h.point)?;
+    let seat = b.id("heave_spring.body", body)?;
+    if let Some(r) = b
+        .role(seat)
+        .filter(|r| *r != Role::Body && *r != Role::Unused)
+    {
+        return Err(bad(
+            "body",
+            body,
+            format!(
+                "the third spring's seat is a body (chassis) point, not a {} point",
+                r.name()
+            ),
+        ));
+    }
+    b.assign(seat, Role::Body, "the third spring's seat".into())?;
+    let (p, q) = (b.pos(point), b.pos(seat));
+    if (p - q).norm() < MIN_DISTANCE_MM {
+        return Err(GeometryError::HeaveSpringLength(arr(&p)));
+    }
+    if let Some(k) = h.rate {
+        if !(k.is_finite() && k > 0.0 && k <= MAX_RATE_N_PER_MM) {
+            return Err(GeometryError::HeaveSpringRate(k));
+        }
+    }
+    Ok(Some(super::HeaveSpring {
+        point,
+        other: point,
+        seat: Some(seat),
         rate: h.rate,
     }))
 }
@@ -1089,7 +1173,7 @@ impl Geometry {
         let spring = spring(&mut b, &spec, el.links, el.strut.is_some())?;
         let given_axis = given_steering_axis(&mut b, &spec)?;
         let driveshaft = driveshaft(&mut b, &spec, &w.axes)?;
-        let heave_spring = heave_spring(&b, &spec)?;
+        let heave_spring = heave_spring(&mut b, &spec)?;
         let t_bar = t_bar(&b, &spec, &rockers, &pushrods)?;
         // Roles are final: build the point table.
         let points: Vec<HardPoint> = spec

@@ -81,6 +81,9 @@ pub struct Driveshaft {
 pub struct HeaveSpring {
     pub point: PointId,
     pub other: PointId,
+    /// A T-bar's third spring: its seat on the body (`point` on the
+    /// T-bar's shaft axis, `other` = `point`, unused).
+    pub seat: Option<PointId>,
     /// N/mm.
     pub rate: Option<f64>,
 }

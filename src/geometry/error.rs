@@ -189,6 +189,12 @@ pub enum GeometryError {
     TBarDeadPoint { link: [f64; 3], end: [f64; 3] },
     #[error("`heave_spring`: its two ends meet at {0:?} (a point on the centre plane mirrored onto itself); the spring needs a non-zero length across the car")]
     HeaveSpringLength([f64; 3]),
+    #[error("`heave_spring.{key}` = \"{name}\": {why}")]
+    HeaveSpringSeat {
+        key: &'static str,
+        name: String,
+        why: String,
+    },
     #[error(
         "`heave_spring.rate` = {0:?}: must be a finite number in (0, {MAX_RATE_N_PER_MM:e}] N/mm"
     )]

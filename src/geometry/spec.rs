@@ -117,6 +117,9 @@ pub struct HeaveSpringSpec {
     /// The rocker point whose mirror image is its other end (on the other
     /// rocker); the same point when not given.
     pub other: String,
+    /// A T-bar's third spring: its seat on the body (`point` a point of
+    /// the T-bar's shaft, `other` unused).
+    pub body: Option<String>,
     /// Its rate, N/mm (optional).
     pub rate: Option<f64>,
 }

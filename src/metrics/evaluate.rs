@@ -478,8 +478,16 @@ impl<'a, S: Real> Step<'a, S> {
         } = *self;
         if let Some(h) = geo.heave_spring() {
             let (p, v_p) = pl.point_and_velocity(h.point, &motion);
-            let (q, v_q) = pl.point_and_velocity(h.other, &motion);
-            let v = super::heave_spring::values(&p, &v_p, &q, &v_q, h.rate);
+            let v = match h.seat {
+                Some(seat) => {
+                    let (q, _) = pl.point_and_velocity(seat, &motion);
+                    super::heave_spring::to_seat(&p, &v_p, &q, h.rate)
+                }
+                None => {
+                    let (q, v_q) = pl.point_and_velocity(h.other, &motion);
+                    super::heave_spring::values(&p, &v_p, &q, &v_q, h.rate)
+                }
+            };
             out.set(Metric::HeaveSpringLength, v.length);
             out.set(Metric::HeaveSpringHeaveRatio, v.heave_ratio);
             out.set(Metric::HeaveSpringRollRatio, v.roll_ratio);

@@ -1,4 +1,5 @@
-//! The third (heave) spring across the axle, between the two rockers.
+//! The third (heave) spring across the axle, between the two rockers (or
+//! on a T-bar's shaft, [`to_seat`]).
 //!
 //! It runs from P, a point of this corner's rocker, to M(Q), the mirror
 //! image (y → −y in the file's frame, the axle's centre plane) of a point Q
@@ -48,6 +49,29 @@ pub fn values<S: Real>(
         length,
         heave_ratio,
         roll_ratio,
+        wheel_rate: rate.map(|k| heave_ratio * heave_ratio * S::cst(0.5 * k)),
+    }
+}
+
+/// A T-bar's third spring, from P (a point of the T-bar's shaft, which
+/// pitches with the lever) to its seat B on the body, `v_p` P's velocity
+/// per mm of travel in heave: L = |P − B|, heave ratio −u·v_P. In roll
+/// the lever does not pitch and P, on the shaft's axis, does not move as
+/// the lever turns about it (`TBar::twist_rate`): the roll ratio is 0.
+#[inline]
+pub fn to_seat<S: Real>(
+    p: &Vector3<S>,
+    v_p: &Vector3<S>,
+    seat: &Vector3<S>,
+    rate: Option<f64>,
+) -> HeaveSpringValues<S> {
+    let d = p - seat;
+    let length = norm(&d);
+    let heave_ratio = -dot(&d, v_p) / length;
+    HeaveSpringValues {
+        length,
+        heave_ratio,
+        roll_ratio: S::cst(0.0),
         wheel_rate: rate.map(|k| heave_ratio * heave_ratio * S::cst(0.5 * k)),
     }
 }

@@ -272,9 +272,15 @@ fn mechanism_segments(geo: &Geometry, pl: &Placement<f64>, row: &MetricRow) -> V
     if let Some(h) = geo.heave_spring() {
         // This corner's half of the third spring: to its middle, between
         // this rocker's point and the mirror image of the other.
-        let (p, q) = (pl.point(h.point), pl.point(h.other));
-        let mq = crate::conventions::mirror(&q);
-        segs.push(seg(p, (p + mq) * 0.5, Style::Spring));
+        let p = pl.point(h.point);
+        match h.seat {
+            // A T-bar's: from its shaft to its seat.
+            Some(seat) => segs.push(seg(p, pl.point(seat), Style::Spring)),
+            None => {
+                let mq = crate::conventions::mirror(&pl.point(h.other));
+                segs.push(seg(p, (p + mq) * 0.5, Style::Spring));
+            }
+        }
     }
     if let Some(d) = geo.driveshaft() {
         segs.push(seg(pl.point(d.inboard), pl.point(d.outboard), Style::Strut));
