@@ -807,17 +807,23 @@ fn heave_spring(
     if (p - mirrored).norm() < MIN_DISTANCE_MM {
         return Err(GeometryError::HeaveSpringLength(arr(&p)));
     }
-    if let Some(k) = h.rate {
-        if !(k.is_finite() && k > 0.0 && k <= MAX_RATE_N_PER_MM) {
-            return Err(GeometryError::HeaveSpringRate(k));
-        }
-    }
+    heave_spring_rate(h.rate)?;
     Ok(Some(super::HeaveSpring {
         point,
         other,
         seat: None,
         rate: h.rate,
     }))
+}
+
+/// A heave spring's rate, if given: finite in (0, [`MAX_RATE_N_PER_MM`]].
+fn heave_spring_rate(rate: Option<f64>) -> Result<(), GeometryError> {
+    match rate {
+        Some(k) if !(k.is_finite() && k > 0.0 && k <= MAX_RATE_N_PER_MM) => {
+            Err(GeometryError::HeaveSpringRate(k))
+        }
+        _ => Ok(()),
+    }
 }
 
 /// A T-bar's third spring: from a point of the T-bar's shaft off its
@@ -887,11 +893,7 @@ fn t_bar_heave_spring(
     if (p - q).norm() < MIN_DISTANCE_MM {
         return Err(GeometryError::HeaveSpringLength(arr(&p)));
     }
-    if let Some(k) = h.rate {
-        if !(k.is_finite() && k > 0.0 && k <= MAX_RATE_N_PER_MM) {
-            return Err(GeometryError::HeaveSpringRate(k));
-        }
-    }
+    heave_spring_rate(h.rate)?;
     Ok(Some(super::HeaveSpring {
         point,
         other: point,

@@ -77,6 +77,27 @@ impl Adjuster {
         }
     }
 
+    /// The coordinates a shim moves and by how much per mm of it (its
+    /// direction's non-zero components on each of its points); none for a
+    /// length.
+    pub fn coordinate_rates(&self) -> Vec<(Coordinate, f64)> {
+        let Adjuster::Shim {
+            points, direction, ..
+        } = self
+        else {
+            return Vec::new();
+        };
+        points
+            .iter()
+            .flat_map(|p| {
+                Axis::ALL.into_iter().filter_map(move |axis| {
+                    let w = direction[axis.index()];
+                    (w != 0.0).then_some((Coordinate { point: *p, axis }, w))
+                })
+            })
+            .collect()
+    }
+
     /// How summaries name it: `length of "tie rod"`, `shim "camber plate"`.
     pub fn label(&self) -> String {
         match self {
@@ -195,17 +216,12 @@ pub fn adjusted(
                 Some(l) => l.1 += mm,
                 None => lengths.push((*joint, *mm)),
             },
-            Adjuster::Shim {
-                points, direction, ..
-            } => {
-                for p in points {
-                    for axis in Axis::ALL {
-                        let c = Coordinate { point: *p, axis };
-                        let d = mm * direction[axis.index()];
-                        match moves.iter_mut().find(|m| m.0 == c) {
-                            Some(m) => m.1 += d,
-                            None => moves.push((c, geo.coordinate(c) + d)),
-                        }
+            Adjuster::Shim { .. } => {
+                for (c, w) in a.coordinate_rates() {
+                    let d = mm * w;
+                    match moves.iter_mut().find(|m| m.0 == c) {
+                        Some(m) => m.1 += d,
+                        None => moves.push((c, geo.coordinate(c) + d)),
                     }
                 }
             }

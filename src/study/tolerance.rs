@@ -237,6 +237,13 @@ pub fn measure_value(
 }
 
 impl ToleranceAnalysis {
+    /// The coordinates shim `shim` moves, per mm of it.
+    fn shim_rates(&self, shim: usize) -> Vec<(Coordinate, f64)> {
+        self.shims
+            .get(shim)
+            .map_or_else(Vec::new, Adjuster::coordinate_rates)
+    }
+
     /// The linear method's derivative lanes and each band on them: the
     /// point bands' coordinates, then every coordinate a shim moves (its
     /// points' along its direction), then the parts' lengths; band b's
@@ -254,22 +261,9 @@ impl ToleranceAnalysis {
         }
         for (b, p) in self.bands.iter().zip(plan.iter_mut()) {
             if let Toleranced::Shim { shim } = b.on {
-                if let Some(Adjuster::Shim {
-                    points, direction, ..
-                }) = self.shims.get(shim)
-                {
-                    for point in points {
-                        for axis in crate::geometry::Axis::ALL {
-                            let w = direction[axis.index()];
-                            if w != 0.0 {
-                                p.push((coords.len(), w));
-                                coords.push(Coordinate {
-                                    point: *point,
-                                    axis,
-                                });
-                            }
-                        }
-                    }
+                for (c, w) in self.shim_rates(shim) {
+                    p.push((coords.len(), w));
+                    coords.push(c);
                 }
             }
         }
@@ -319,24 +313,8 @@ impl ToleranceAnalysis {
                     parts.push((joint, self.geometry.rod_length(joint) + d))
                 }
                 Toleranced::Shim { shim } => {
-                    if let Some(Adjuster::Shim {
-                        points, direction, ..
-                    }) = self.shims.get(shim)
-                    {
-                        for point in points {
-                            for axis in crate::geometry::Axis::ALL {
-                                let w = direction[axis.index()];
-                                if w != 0.0 {
-                                    add(
-                                        Coordinate {
-                                            point: *point,
-                                            axis,
-                                        },
-                                        w * d,
-                                    );
-                                }
-                            }
-                        }
+                    for (c, w) in self.shim_rates(shim) {
+                        add(c, w * d);
                     }
                 }
             }
