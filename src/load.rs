@@ -149,10 +149,11 @@ pub fn geometry_and_inputs(path: &Path) -> Result<(GeometryFile, Vec<PathBuf>), 
         g.sweep = sf.study.sweep;
         return Ok((g, inputs));
     }
-    Ok((
-        geometry_of_kind(path, found, "a geometry file")?,
-        vec![path.to_path_buf()],
-    ))
+    let g = geometry_of_kind(path, found, "a geometry file")?;
+    let mut inputs = vec![path.to_path_buf()];
+    // The axle's other corner is read too.
+    inputs.extend(g.other.as_ref().map(|o| o.path.clone()));
+    Ok((g, inputs))
 }
 
 fn geometry_for(path: &Path, wanted: &'static str) -> Result<GeometryFile, LoadError> {
@@ -364,7 +365,9 @@ pub fn study_or_geometry_and_inputs(
     let found = study_or_geometry(path)?;
     let inputs = match &found {
         StudyOrGeometry::Study(sf) => sf.inputs(),
-        StudyOrGeometry::Geometry(_) => vec![path.to_path_buf()],
+        StudyOrGeometry::Geometry(g) => std::iter::once(path.to_path_buf())
+            .chain(g.other.as_ref().map(|o| o.path.clone()))
+            .collect(),
     };
     Ok((found, inputs))
 }

@@ -368,3 +368,32 @@ fn corners_that_disagree_are_refused_by_name() {
         ],
     );
 }
+
+/// The other corner's file is an input: an output folder holding it is
+/// refused (even with --force) and the file kept.
+#[test]
+fn the_other_corners_file_is_an_input() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let res = d.join("res");
+    std::fs::create_dir(&res).expect("created");
+    let g = common::load("fsae_front_arb.toml").geometry;
+    write_corner(&res, "right.toml", &g.mirrored().expect("mirror"), "");
+    let before = std::fs::read(res.join("right.toml")).expect("written");
+    let text = common::text("fsae_front_arb.toml");
+    std::fs::write(
+        d.join("left.toml"),
+        format!("{text}\n[axle]\nother = \"res/right.toml\"\n"),
+    )
+    .expect("written");
+    for cmd in ["sweep", "roll"] {
+        let o = common::hpopt(d, &[cmd, "left.toml", "--out", "res", "--force"]);
+        assert_eq!(o.status.code(), Some(2), "{cmd}: {}", common::stderr(&o));
+        assert!(
+            common::stderr(&o).contains("right.toml"),
+            "{}",
+            common::stderr(&o)
+        );
+        assert_eq!(std::fs::read(res.join("right.toml")).expect("kept"), before);
+    }
+}

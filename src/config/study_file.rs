@@ -269,8 +269,8 @@ pub struct StudyFile {
 
 impl StudyFile {
     /// Every file reading this study read: the study, its geometry (an
-    /// imported file's source too, when it is one) and a robust objective's
-    /// tolerances. No output may replace or delete one of them.
+    /// imported file's source too, when it is one, and the axle's other
+    /// corner) and a robust objective's tolerances. No output may replace or delete one of them.
     pub fn inputs(&self) -> Vec<PathBuf> {
         let mut v = vec![self.path.clone(), self.geometry_file.path.clone()];
         let named = geometry_path(&self.path, &self.raw.geometry);
@@ -280,6 +280,8 @@ impl StudyFile {
         if let Some(rr) = &self.raw.robust {
             v.push(geometry_path(&self.path, &rr.tolerances));
         }
+        // The axle's other corner ([axle] other) is read too.
+        v.extend(self.geometry_file.other.as_ref().map(|o| o.path.clone()));
         v
     }
 }
