@@ -132,12 +132,18 @@ fn an_asymmetric_other_corner_gives_the_hand_calculation() {
     let f = common::load("fsae_front_arb.toml");
     let g = &f.geometry;
     // The right corner: the mirror image with its steering arm 4 mm longer
-    // forward and its outer tie-rod joint 2 mm lower.
+    // forward, its outer tie-rod joint 2 mm lower and its wheel centre 5 mm
+    // farther out (a wider track on that side).
     let m = g.mirrored().expect("mirror");
     let cx = m.parse_coordinate("tie_rod_upright.x").expect("c");
     let cz = m.parse_coordinate("tie_rod_upright.z").expect("c");
+    let wy = m.parse_coordinate("wheel_centre.y").expect("c");
     let right = m
-        .with_coordinates(&[(cx, m.coordinate(cx) + 4.0), (cz, m.coordinate(cz) - 2.0)])
+        .with_coordinates(&[
+            (cx, m.coordinate(cx) + 4.0),
+            (cz, m.coordinate(cz) - 2.0),
+            (wy, m.coordinate(wy) - 5.0),
+        ])
         .expect("moves");
     let p = axle(d, &right);
     run(d, &["sweep", p.to_str().expect("utf-8"), "--out", "s"]);
@@ -163,6 +169,14 @@ fn an_asymmetric_other_corner_gives_the_hand_calculation() {
         )
     };
     let track = (contact(&d0) - contact(&d1)).y.abs();
+    // The summary's track is the two corners' (5 mm more than the mirror's).
+    let s = common::read_json(&d.join("s/summary.json"));
+    let reported = s["axle_steer"]["track_mm"].as_f64().expect("a track");
+    assert!(
+        (reported - track).abs() < 1e-9,
+        "{reported} against {track}"
+    );
+    assert!((track - 2.0 * contact(&d0).y.abs() - 5.0).abs() < 1e-9);
     let l = g.vehicle().expect("a vehicle").wheelbase;
     let mut checked = 0;
     for (j, row) in rows.iter().enumerate() {

@@ -124,6 +124,9 @@ pub struct SweepResult {
     pub steer: Option<Vec<MetricRow>>,
     /// Both wheels on the rack, at the steps of `steer`.
     pub axle: Option<Vec<AxleSteerRow>>,
+    /// What the axle table was computed with (its track: the corner and
+    /// its mirror, or the two given corners).
+    pub axle_data: Option<AxleData>,
     pub grid: Option<Vec<MetricRow>>,
     pub compare: Option<Compare>,
     /// The design, solved for the drawings.
@@ -291,7 +294,7 @@ fn summary(r: &SweepResult) -> SweepSummary {
             Vec::new()
         },
         axle_steer: r.axle.as_ref().map(|rows| {
-            let data = AxleData::of(geo, &r.design);
+            let data = r.axle_data.unwrap_or_else(|| AxleData::of(geo, &r.design));
             let centre = rows
                 .iter()
                 .min_by(|a, b| a.rack_mm.abs().total_cmp(&b.rack_mm.abs()));
@@ -434,7 +437,7 @@ pub fn sweep(file: &GeometryFile, o: &SweepOptions) -> Result<SweepResult, Analy
             )
         }
     };
-    let (mut steer, mut axle, mut grid) = (None, None, None);
+    let (mut steer, mut axle, mut grid, mut axle_data) = (None, None, None, None);
     if let Some(rack) = &file.rack {
         let r = steer_rows(file, rack)?;
         // The other wheel at s: this corner at −s (mirrored), or the given
@@ -475,6 +478,7 @@ pub fn sweep(file: &GeometryFile, o: &SweepOptions) -> Result<SweepResult, Analy
             }
         };
         axle = Some(axle_steer(geo, &data, &r, &o, other));
+        axle_data = Some(data);
         steer = Some(r);
         grid = Some(grid_rows(file, rack)?);
     }
@@ -510,6 +514,7 @@ pub fn sweep(file: &GeometryFile, o: &SweepOptions) -> Result<SweepResult, Analy
         design,
         steer,
         axle,
+        axle_data,
         grid,
         compare,
         picture,
