@@ -117,6 +117,8 @@ test("drag A5 up 5 mm: the page's camber curve is the library's sweep of the mov
 
   // The camber values as the page prints them.
   await page.click("#plot-camber_deg summary");
+  // The table is drawn by the details' toggle event, which fires after the click.
+  await page.waitForFunction(() => document.querySelectorAll("#plot-camber_deg table.values tr").length > 1);
   const printed = await page.$$eval("#plot-camber_deg table.values tr", rows =>
     rows.slice(1).map(r => [...r.children].map(c => c.textContent)));
   assert.equal(printed.length, 201);
