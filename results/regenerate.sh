@@ -39,5 +39,7 @@ $hp kc configs/hmmwv_kc.toml
 $hp kc configs/fsae_kc.toml
 $hp kc configs/macpherson_kc.toml
 $hp run configs/hmmwv_kc_study.toml
+$hp run configs/hmmwv_lateral_toe.toml
+$hp study configs/hmmwv_kc_bound_study.toml
 # sensitivity.csv is large and regenerated on demand, not committed.
 rm -f results/five_link_sensitivity/sensitivity.csv

@@ -395,6 +395,19 @@ pub fn bound_study(path: &Path) -> Result<BoundStudyFile, LoadError> {
     }
     let raw = read_raw_bound_study(path)?;
     let spath = geometry_path(path, &raw.study);
+    // A K&C study (`kc = …`) is repeated as one; any other as a study.
+    if matches!(kind(&spath), Ok(Kind::KcStudy)) {
+        let ks = match kc_study(&spath) {
+            Ok(k) => k,
+            Err(LoadError::Config(e)) => {
+                return Err(named_by(path, "study", &raw.study, *e).into());
+            }
+            Err(e) => return Err(e),
+        };
+        return Ok(config::kc_bound_study_from_parts(
+            raw, path, ks.file, ks.inputs,
+        )?);
+    }
     let sf = match study(&spath) {
         Ok(sf) => sf,
         Err(LoadError::Config(e)) => {

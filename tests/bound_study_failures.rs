@@ -22,7 +22,7 @@ fn a_case_that_could_not_run_is_listed_not_ranked_with_a_nan() {
     let mut outcomes = run_cases(bs, &[first_subset, first_subset + 1], 1, &|| {}).expect("runs");
     assert!(outcomes.iter().all(|o| o.objective_optimum.is_finite()));
     let failed_label = outcomes[1].label.clone();
-    outcomes[1].status = CaseStatus::Failed(OptimiseError::Setup(StudyError::NoVariables));
+    outcomes[1].status = CaseStatus::Failed(OptimiseError::Setup(StudyError::NoVariables).into());
     outcomes[1].objective_optimum = f64::NAN;
     outcomes[1].objective_baseline = f64::NAN;
     let r = BoundStudyResult::new(bs, outcomes, 0.0, 1);

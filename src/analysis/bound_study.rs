@@ -9,14 +9,19 @@ use super::shard::{check_cover, plans_of, ShardPlan, StudyShard, StudyShardCase}
 use super::Posed;
 use crate::clock::Stopwatch;
 use crate::config::BoundStudyFile;
+use crate::optimise::kc_study::KcProblem;
 use crate::optimise::{evaluate_baseline, Status};
 use crate::study::parallel::threads_used;
-use crate::study::{case_study, run_cases, BoundStudy, CaseKind, CaseOutcome, CaseStatus};
+use crate::study::{run_cases, Base, BoundStudy, CaseKind, CaseOutcome, CaseStatus};
 use serde::Serialize;
 
-/// The improvement of a case's optimum over its baseline, %.
-pub fn improvement(o: &CaseOutcome) -> f64 {
-    100.0 * (o.objective_baseline - o.objective_optimum) / o.objective_baseline
+/// The improvement of a case's optimum over its baseline, % of the
+/// baseline's magnitude: positive when the optimum is lower, or higher for a
+/// maximised objective (`maximise`).
+pub fn improvement(o: &CaseOutcome, maximise: bool) -> f64 {
+    let gain = o.objective_baseline - o.objective_optimum;
+    let gain = if maximise { -gain } else { gain };
+    100.0 * gain / o.objective_baseline.abs()
 }
 
 /// One point of the trade-off curve.
@@ -53,6 +58,9 @@ pub struct BoundStudySummary {
     pub base_study: String,
     pub objective: String,
     pub unit: &'static str,
+    /// The objective is maximised (a K&C output, `sense = "max"`).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub maximised: bool,
     pub baseline: f64,
     pub cases: usize,
     pub converged: usize,
@@ -110,19 +118,36 @@ impl BoundStudyResult {
             b.status
                 .is_converged()
                 .cmp(&a.status.is_converged())
-                .then(a.objective_optimum.total_cmp(&b.objective_optimum))
+                .then(self.minimised(a).total_cmp(&self.minimised(b)))
                 .then(a.label.cmp(&b.label))
         });
         v
     }
 
+    /// A case's improvement over its baseline, % ([`improvement`]).
+    pub fn improvement(&self, o: &CaseOutcome) -> f64 {
+        improvement(o, self.study.base.maximise())
+    }
+
+    /// A case's optimum as the optimiser minimised it (negated when the
+    /// objective is maximised): lower is better.
+    fn minimised(&self, o: &CaseOutcome) -> f64 {
+        if self.study.base.maximise() {
+            -o.objective_optimum
+        } else {
+            o.objective_optimum
+        }
+    }
+
     fn summarise(&self, wall_time_s: f64, threads: usize) -> BoundStudySummary {
         let base = &self.study.base;
+        let (objective, unit) = base.objective();
         BoundStudySummary {
             name: self.study.name.clone(),
-            base_study: base.name.clone(),
-            objective: base.objective.metric.name(),
-            unit: base.objective.metric.unit(),
+            base_study: base.name().to_string(),
+            objective,
+            unit,
+            maximised: base.maximise(),
             baseline: self
                 .outcomes
                 .iter()
@@ -142,7 +167,7 @@ impl BoundStudyResult {
                 .map(|(h, o)| TradeoffPoint {
                     half_width_mm: *h,
                     optimum: o.objective_optimum,
-                    improvement_pct: improvement(o),
+                    improvement_pct: self.improvement(o),
                     status: o.status.name(),
                 })
                 .collect(),
@@ -155,7 +180,7 @@ impl BoundStudyResult {
                     variables: o.label.clone(),
                     size: o.variables.len(),
                     optimum: o.objective_optimum,
-                    improvement_pct: improvement(o),
+                    improvement_pct: self.improvement(o),
                     status: o.status.name(),
                 })
                 .collect(),
@@ -211,6 +236,7 @@ impl BoundStudyResult {
                 base_study: String::new(),
                 objective: String::new(),
                 unit: "",
+                maximised: false,
                 baseline: f64::NAN,
                 cases: 0,
                 converged: 0,
@@ -228,7 +254,7 @@ impl BoundStudyResult {
 
     /// The baseline and the optimum of the widest box that ran.
     fn draw(&self) -> Vec<Posed> {
-        let base = &self.study.base.geometry;
+        let base = self.study.base.geometry();
         let hw = |o: &CaseOutcome| match o.kind {
             CaseKind::Box { half_width } => half_width,
             _ => 0.0,
@@ -240,9 +266,10 @@ impl BoundStudyResult {
             .filter(|o| o.objective_optimum.is_finite())
             .max_by(|a, b| hw(a).total_cmp(&hw(b)))
             .and_then(|o| {
-                case_study(&self.study.base, &o.kind)
+                self.study
+                    .base
+                    .case(&o.kind)
                     .geometry_at(&o.optimum)
-                    .ok()
                     .map(|g| (o.label.clone(), g))
             });
         let mut v: Vec<Posed> = Posed::design("baseline", base).into_iter().collect();
@@ -271,7 +298,20 @@ pub fn bound_study(
     o: &BoundStudyOptions,
 ) -> Result<BoundStudyOutput, AnalysisError> {
     let bs = &bf.bound_study;
-    evaluate_baseline(&bs.base).map_err(optimise_error(&bf.study_file.path))?;
+    match &bs.base {
+        Base::Kinematic(s) => {
+            evaluate_baseline(s).map_err(optimise_error(&bf.study_path))?;
+        }
+        Base::Kc(k) => {
+            let bad = |e: String| {
+                AnalysisError::Input(format!("{}: the baseline: {e}", bf.study_path.display()))
+            };
+            KcProblem::new(k)
+                .map_err(bad)?
+                .solve_with(&k.baseline(), false)
+                .map_err(bad)?;
+        }
+    }
     let t0 = Stopwatch::start();
     let plan = o.shard.unwrap_or(ShardPlan {
         shard: 0,
@@ -376,10 +416,8 @@ pub(crate) fn case_of(
     let Some(st) = status_of(&c.status) else {
         return Ok(run_cases(bs, &[c.index], 1, &|| {})?.remove(0));
     };
-    let study = case_study(&bs.base, kind);
-    let names: Vec<String> = (0..study.variables.len())
-        .map(|i| study.variable_name(i))
-        .collect();
+    let study = bs.base.case(kind);
+    let names = study.variable_names();
     // The optimum names the case's variables in their order, or none.
     let given: Vec<&String> = c.optimum.iter().map(|(n, _)| n).collect();
     if !c.optimum.is_empty() && given != names.iter().collect::<Vec<_>>() {

@@ -26,14 +26,16 @@ fn json<T: serde::Serialize>(v: &T) -> Result<Vec<u8>, AnalysisError> {
     serde_json::to_vec_pretty(v).map_err(|e| AnalysisError::Input(e.to_string()))
 }
 
-/// The fingerprint of a bound study's inputs: the bound-study, study and
-/// geometry files' text as they are now.
+/// The fingerprint of a bound study's inputs: the text of the bound-study
+/// file and of every file its study reads (geometry, an axle's other
+/// corner, a K&C file and its bushings' data) as they are now.
 pub fn study_fingerprint(bf: &BoundStudyFile) -> Result<String, AnalysisError> {
-    Ok(fingerprint(&[
-        &read_text(&bf.path)?,
-        &read_text(&bf.study_file.path)?,
-        &read_text(&bf.study_file.geometry_file.path)?,
-    ]))
+    let mut texts = vec![read_text(&bf.path)?];
+    for p in &bf.study_inputs {
+        texts.push(read_text(p)?);
+    }
+    let parts: Vec<&str> = texts.iter().map(String::as_str).collect();
+    Ok(fingerprint(&parts))
 }
 
 /// A tolerance analysis's inputs: the tolerance file of `geometry` (any

@@ -82,7 +82,7 @@ pub fn study(
     };
     let output = analysis::bound_study(&bf, &o)?;
     pb.finish_and_clear();
-    let mut read = bf.study_file.inputs();
+    let mut read = bf.study_inputs.clone();
     read.push(file.to_path_buf());
     let inputs = paths(&read);
     match output {
@@ -153,7 +153,7 @@ pub fn merge(dirs: &[PathBuf], out: Option<&Path>) -> Result<u8, Error> {
             let mut files = result.data_files()?;
             pages::bound_study_pages(&result, &mut files)?;
             let dir = dir_of(out, &file.bound_study.name, None);
-            let mut read = file.study_file.inputs();
+            let mut read = file.study_inputs.clone();
             read.push(file.path.clone());
             read.extend(dirs.iter().cloned());
             let inputs = paths(&read);

@@ -155,6 +155,69 @@ pub struct KcStudy {
     pub solver: SolverSettings,
 }
 
+/// The rate `n` of the compliant model `base` (built from `spec`) as a
+/// variable with factor bounds [lo, hi]; `Err` says why it cannot be one.
+pub fn rate_variable(
+    base: &Compliant,
+    spec: &ComplianceSpec,
+    n: &str,
+    lo: f64,
+    hi: f64,
+) -> Result<RateVariable, String> {
+    let Some(k) = base.rate_names.iter().position(|r| r == n) else {
+        let names: Vec<&str> = base
+            .rate_names
+            .iter()
+            .filter(|r| *r != "spring.rate")
+            .map(String::as_str)
+            .collect();
+        return Err(format!(
+            "no such bushing or link rate; expected one of {}",
+            names.join(", ")
+        ));
+    };
+    if n == "spring.rate" {
+        return Err("the spring rate is not a study variable (the kinematic study's ride height reads it); vary bushing rates".into());
+    }
+    if n.contains(".coupling_") {
+        return Err("a bushing's coupling entry is not a study variable (a factor on it alone can make the bushing's stiffness indefinite); vary the rates of its axes".into());
+    }
+    let b = base.values.rates[k];
+    if b <= 0.0 {
+        return Err("that axis is free (stiffness 0): a factor cannot move it; give it a rate in [[bushings]] of the K&C file first".into());
+    }
+    if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo <= hi && lo <= 1.0 && hi >= 1.0 && hi <= 1e3) {
+        return Err(format!(
+            "factor = [{}, {}]: expected 0 < lower <= 1 <= upper <= 1000 (a factor on the baseline rate)",
+            crate::conventions::short(lo),
+            crate::conventions::short(hi)
+        ));
+    }
+    let bushing = spec.bushings.iter().enumerate().find_map(|(i, b)| {
+        BUSHING_RATES
+            .iter()
+            .position(|r| format!("{}.{r}", b.name()) == n)
+            .map(|axis| RateOf::Bushing { bushing: i, axis })
+    });
+    let link = || {
+        spec.links
+            .iter()
+            .position(|l| crate::compliance::Coil::link_rate_name(&l.link) == n)
+            .map(RateOf::Link)
+    };
+    let of = bushing
+        .or_else(link)
+        .ok_or_else(|| "not a rate of the K&C file's bushings or compliant links".to_string())?;
+    Ok(RateVariable {
+        name: n.to_string(),
+        rate: k,
+        of,
+        baseline_rate: b,
+        lower: lo,
+        upper: hi,
+    })
+}
+
 impl KcStudy {
     /// Validates a K&C study. `rates` are (name, lower, upper factor);
     /// `kinematic` moves the points of `geometry` (its constraints come
@@ -171,75 +234,18 @@ impl KcStudy {
         solver: SolverSettings,
     ) -> Result<KcStudy, KcStudyError> {
         let base = Compliant::new(&geometry, &spec)?;
-        let mut out = Vec::with_capacity(rates.len());
+        let mut out: Vec<RateVariable> = Vec::with_capacity(rates.len());
         for (index, (n, lo, hi)) in rates.iter().enumerate() {
             let bad = |why: String| KcStudyError::Rate {
                 index,
                 name: crate::conventions::clip(n),
                 why,
             };
-            let Some(k) = base.rate_names.iter().position(|r| r == n) else {
-                let names: Vec<&str> = base
-                    .rate_names
-                    .iter()
-                    .filter(|r| *r != "spring.rate")
-                    .map(String::as_str)
-                    .collect();
-                return Err(bad(format!(
-                    "no such bushing or link rate; expected one of {}",
-                    names.join(", ")
-                )));
-            };
-            if n == "spring.rate" {
-                return Err(bad("the spring rate is not a study variable (the kinematic study's ride height reads it); vary bushing rates".into()));
-            }
-            if n.contains(".coupling_") {
-                return Err(bad("a bushing's coupling entry is not a study variable (a factor on it alone can make the bushing's stiffness indefinite); vary the rates of its axes".into()));
-            }
-            let b = base.values.rates[k];
-            if b <= 0.0 {
-                return Err(bad("that axis is free (stiffness 0): a factor cannot move it; give it a rate in [[bushings]] of the K&C file first".into()));
-            }
-            if !(lo.is_finite()
-                && hi.is_finite()
-                && *lo > 0.0
-                && lo <= hi
-                && *lo <= 1.0
-                && *hi >= 1.0
-                && *hi <= 1e3)
-            {
-                return Err(bad(format!(
-                    "factor = [{}, {}]: expected 0 < lower <= 1 <= upper <= 1000 (a factor on the baseline rate)",
-                    crate::conventions::short(*lo),
-                    crate::conventions::short(*hi)
-                )));
-            }
-            if out.iter().any(|r: &RateVariable| r.rate == k) {
+            let r = rate_variable(&base, &spec, n, *lo, *hi).map_err(bad)?;
+            if out.iter().any(|o| o.rate == r.rate) {
                 return Err(bad("given twice".into()));
             }
-            let bushing = spec.bushings.iter().enumerate().find_map(|(i, b)| {
-                BUSHING_RATES
-                    .iter()
-                    .position(|r| format!("{}.{r}", b.name()) == *n)
-                    .map(|axis| RateOf::Bushing { bushing: i, axis })
-            });
-            let link = || {
-                spec.links
-                    .iter()
-                    .position(|l| crate::compliance::Coil::link_rate_name(&l.link) == *n)
-                    .map(RateOf::Link)
-            };
-            let of = bushing.or_else(link).ok_or_else(|| {
-                bad("not a rate of the K&C file's bushings or compliant links".into())
-            })?;
-            out.push(RateVariable {
-                name: n.clone(),
-                rate: k,
-                of,
-                baseline_rate: b,
-                lower: *lo,
-                upper: *hi,
-            });
+            out.push(r);
         }
         if let Some(s) = &kinematic {
             for (index, v) in s.variables.iter().enumerate() {

@@ -4,8 +4,8 @@
 
 use super::error::{json, ReportError};
 use super::format::{csv, fixed};
-use crate::analysis::bound_study::{improvement, BoundStudyResult};
-use crate::study::CaseKind;
+use crate::analysis::bound_study::BoundStudyResult;
+use crate::study::{Base, CaseKind};
 use std::fmt::Write;
 
 fn f9(v: f64) -> String {
@@ -31,13 +31,12 @@ impl BoundStudyResult {
         ]
         .map(String::from)
         .to_vec();
-        header.extend(base.constraints.iter().map(|c| {
+        let constraints = base.constraints();
+        header.extend(constraints.iter().map(|(name, unit)| {
             format!(
                 "{}_{}",
-                c.metric.name(),
-                c.metric
-                    .unit()
-                    .replace('/', "_per_")
+                name,
+                unit.replace('/', "_per_")
                     .replace('-', "ratio")
                     .replace('%', "pct")
             )
@@ -78,14 +77,14 @@ impl BoundStudyResult {
                     o.status.name().to_string(),
                     f9(o.objective_baseline),
                     f9(o.objective_optimum),
-                    if improvement(o).is_finite() {
-                        fixed(improvement(o), 6)
+                    if self.improvement(o).is_finite() {
+                        fixed(self.improvement(o), 6)
                     } else {
                         String::new()
                     },
                 ];
                 rec.extend(
-                    (0..base.constraints.len())
+                    (0..constraints.len())
                         .map(|k| o.constraints.get(k).map(|v| f9(*v)).unwrap_or_default()),
                 );
                 rec.extend([
@@ -113,7 +112,7 @@ impl BoundStudyResult {
                 vec![
                     f9(*hw),
                     f9(o.objective_optimum),
-                    fixed(improvement(o), 6),
+                    fixed(self.improvement(o), 6),
                     f9(o.largest_move),
                     o.status.name().to_string(),
                 ]
@@ -138,7 +137,7 @@ impl BoundStudyResult {
                     o.label.clone(),
                     o.variables.len().to_string(),
                     f9(o.objective_optimum),
-                    fixed(improvement(o), 6),
+                    fixed(self.improvement(o), 6),
                     o.status.name().to_string(),
                 ]
             }),
@@ -152,8 +151,8 @@ impl BoundStudyResult {
         if let (Some(first), Some(last)) = (s.tradeoff.first(), s.tradeoff.last()) {
             let _ = writeln!(
                 t,
-                "Trade-off: {} ({}) falls from {:.4} at baseline to {:.4} with ±{} mm ({:.1} %) and {:.4} with ±{} mm ({:.1} %).",
-                s.objective, s.unit, s.baseline, first.optimum, first.half_width_mm, first.improvement_pct, last.optimum, last.half_width_mm, last.improvement_pct
+                "Trade-off: {} ({}) {} from {:.4} at baseline to {:.4} with ±{} mm ({:.1} %) and {:.4} with ±{} mm ({:.1} %).",
+                s.objective, s.unit, if s.maximised { "rises" } else { "falls" }, s.baseline, first.optimum, first.half_width_mm, first.improvement_pct, last.optimum, last.half_width_mm, last.improvement_pct
             );
         }
         let max = s.subsets_ranked.iter().map(|r| r.size).max().unwrap_or(0);
@@ -173,16 +172,25 @@ impl BoundStudyResult {
     pub fn markdown(&self) -> String {
         let s = &self.summary;
         let base = &self.study.base;
+        let sweep = match base.sweep() {
+            Some(w) => format!(
+                "sweep {:+.1} to {:+.1} mm in {} steps",
+                w.min, w.max, w.steps
+            ),
+            None => "no kinematic sweep: only rates move".to_string(),
+        };
+        let kind = match base {
+            Base::Kinematic(_) => "Base study",
+            Base::Kc(_) => "Base K&C study",
+        };
         let mut t = format!(
-            "# hpopt bound study: {}\n\nBase study: {} (objective {}, {} constraints, solver {}; sweep {:+.1} to {:+.1} mm in {} steps). {} cases.\n\n",
+            "# hpopt bound study: {}\n\n{kind}: {} (objective {}{}, {} constraints, solver {}; {sweep}). {} cases.\n\n",
             s.name,
             s.base_study,
             s.objective,
-            base.constraints.len(),
-            base.method().name(),
-            base.sweep.min,
-            base.sweep.max,
-            base.sweep.steps,
+            if s.maximised { ", maximised" } else { "" },
+            base.constraints().len(),
+            base.method_name(),
             s.cases
         );
         t.push_str(&self.answer());

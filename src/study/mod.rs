@@ -1,5 +1,6 @@
-//! Parameter bound studies: one optimisation study repeated over box sizes
-//! and over subsets of candidate coordinates, cases in parallel (rayon,
+//! Parameter bound studies: one optimisation study (or K&C study) repeated
+//! over box sizes and over subsets of candidate coordinates (adjusters,
+//! bushing rates), cases in parallel (rayon,
 //! with the `parallel` feature; in order without it).
 //!
 //! It answers the designer's question: how much of the objective can be won
@@ -12,6 +13,10 @@ mod cases;
 pub mod parallel;
 mod runner;
 
-pub use cases::{binomial, case_study, combinations, BoundStudy, Candidate, CaseKind};
-pub use runner::{run_case, run_cases, CaseOutcome, CaseStatus, RunError, MAX_THREADS};
+pub use cases::{
+    binomial, case_study, combinations, kc_case_study, Base, BoundStudy, Candidate, CaseKind,
+};
+pub use runner::{
+    run_case, run_cases, CaseError, CaseOutcome, CaseStatus, RunError, MAX_THREADS,
+};
 pub mod tolerance;

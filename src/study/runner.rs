@@ -1,10 +1,20 @@
 //! Runs the cases of a bound study in parallel (rayon); a callback reports
 //! each finished case (the command-line tool draws a progress bar with it).
 
-use super::cases::{case_study, BoundStudy, CaseKind};
-use crate::optimise::{optimise, OptimiseError, Status, Study};
+use super::cases::{Base, BoundStudy, CaseKind};
+use crate::optimise::kc_study::{optimise_kc, KcObjective, KcStudyError};
+use crate::optimise::{optimise, OptimiseError, Status};
 
 pub use super::parallel::{RunError, MAX_THREADS};
+
+/// Why a case could not run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CaseError {
+    #[error(transparent)]
+    Study(#[from] OptimiseError),
+    #[error(transparent)]
+    Kc(#[from] KcStudyError),
+}
 
 /// How a case ended.
 #[derive(Debug, Clone, PartialEq)]
@@ -12,7 +22,7 @@ pub enum CaseStatus {
     /// The optimisation ran and ended with this status.
     Solved(Status),
     /// The case could not run.
-    Failed(OptimiseError),
+    Failed(CaseError),
 }
 
 impl CaseStatus {
@@ -42,7 +52,9 @@ pub struct CaseOutcome {
     pub constraints: Vec<f64>,
     /// Coordinates at a bound, with the side: `A5.z@upper`.
     pub active_bounds: Vec<String>,
-    /// Largest |move| of any variable at the optimum, mm.
+    /// Largest |move| of any length variable at the optimum (a point, an
+    /// adjuster), mm; a rate's factor is not a length (0 when only rates
+    /// move).
     pub largest_move: f64,
     pub iterations: usize,
     pub evaluations: usize,
@@ -55,15 +67,13 @@ impl CaseOutcome {
     /// Case `index` before it is solved: what it is (kind, label, its
     /// variables' names), no numbers yet. Both a run and a shard read back
     /// start from it.
-    pub fn unsolved(bs: &BoundStudy, index: usize, study: &Study) -> CaseOutcome {
+    pub fn unsolved(bs: &BoundStudy, index: usize, study: &Base) -> CaseOutcome {
         let kind = &bs.cases[index];
         CaseOutcome {
             index,
             kind: kind.clone(),
-            label: kind.label(&bs.base),
-            variables: (0..study.variables.len())
-                .map(|i| study.variable_name(i))
-                .collect(),
+            label: bs.base.label(kind),
+            variables: study.variable_names(),
             status: CaseStatus::Solved(Status::Unsolved),
             objective_baseline: f64::NAN,
             objective_optimum: f64::NAN,
@@ -79,37 +89,85 @@ impl CaseOutcome {
 
 /// Runs case `index`.
 pub fn run_case(bs: &BoundStudy, index: usize) -> CaseOutcome {
-    let study = case_study(&bs.base, &bs.cases[index]);
+    let study = bs.base.case(&bs.cases[index]);
     let mut out = CaseOutcome::unsolved(bs, index, &study);
-    match optimise(&study) {
-        Err(e) => out.status = CaseStatus::Failed(e),
-        Ok(run) => {
-            let r = &run.result;
-            out.status = CaseStatus::Solved(r.status);
-            out.objective_baseline = run.baseline.value(&study.objective.metric).value;
-            out.objective_optimum = run.optimum.value(&study.objective.metric).value;
-            out.constraints = study
-                .constraints
+    // (status, objective at baseline and optimum, constraints, x, counts)
+    let solved = match &study {
+        Base::Kinematic(s) => optimise(s).map_err(CaseError::from).map(|run| {
+            let r = run.result;
+            (
+                r.status,
+                run.baseline.value(&s.objective.metric).value,
+                run.optimum.value(&s.objective.metric).value,
+                s.constraints
+                    .iter()
+                    .map(|c| run.optimum.value(&c.metric).value)
+                    .collect::<Vec<f64>>(),
+                r.x,
+                r.iterations,
+                r.evaluations,
+            )
+        }),
+        Base::Kc(k) => optimise_kc(k, &mut ()).map_err(CaseError::from).map(|run| {
+            let kinematic = |s: &crate::optimise::kc_study::KcSolved, m| -> f64 {
+                s.kinematic.as_ref().map_or(f64::NAN, |q| q.value(m).value)
+            };
+            let objective = |s: &crate::optimise::kc_study::KcSolved| -> f64 {
+                match (&k.objective, &k.kinematic) {
+                    (KcObjective::Compliance { function, .. }, _) => {
+                        s.value(function).map_or(f64::NAN, |v| v.value)
+                    }
+                    (KcObjective::Kinematic, Some(st)) => kinematic(s, &st.objective.metric),
+                    (KcObjective::Kinematic, None) => f64::NAN,
+                }
+            };
+            let mut constraints: Vec<f64> = k
+                .kinematic
                 .iter()
-                .map(|c| run.optimum.value(&c.metric).value)
+                .flat_map(|st| &st.constraints)
+                .map(|c| kinematic(&run.optimum, &c.metric))
                 .collect();
-            for (i, (v, x)) in study.variables.iter().zip(&r.x).enumerate() {
-                let name = study.variable_name(i);
-                if *x <= v.lower {
+            constraints.extend(
+                k.constraints
+                    .iter()
+                    .map(|c| run.optimum.value(&c.function).map_or(f64::NAN, |v| v.value)),
+            );
+            (
+                run.result.status,
+                objective(&run.baseline),
+                objective(&run.optimum),
+                constraints,
+                run.result.x,
+                run.result.iterations,
+                run.result.evaluations,
+            )
+        }),
+    };
+    match solved {
+        Err(e) => out.status = CaseStatus::Failed(e),
+        Ok((status, base, opt, constraints, x, iterations, evaluations)) => {
+            out.status = CaseStatus::Solved(status);
+            out.objective_baseline = base;
+            out.objective_optimum = opt;
+            out.constraints = constraints;
+            let bounds = study.bounds();
+            let baseline = study.baseline();
+            for ((name, (lo, hi, _)), v) in out.variables.iter().zip(&bounds).zip(&x) {
+                if *v <= *lo {
                     out.active_bounds.push(format!("{name}@lower"));
-                } else if *x >= v.upper {
+                } else if *v >= *hi {
                     out.active_bounds.push(format!("{name}@upper"));
                 }
             }
-            out.largest_move = study
-                .variables
+            out.largest_move = bounds
                 .iter()
-                .zip(&r.x)
-                .map(|(v, x)| (x - v.baseline).abs())
+                .zip(x.iter().zip(&baseline))
+                .filter(|((_, _, mm), _)| *mm)
+                .map(|(_, (v, b))| (v - b).abs())
                 .fold(0.0, f64::max);
-            out.iterations = r.iterations;
-            out.evaluations = r.evaluations;
-            out.optimum = r.x.clone();
+            out.iterations = iterations;
+            out.evaluations = evaluations;
+            out.optimum = x;
         }
     }
     out
