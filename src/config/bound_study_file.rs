@@ -147,7 +147,12 @@ fn candidate(
                     return Err(ConfigError::invalid(path, key, s, "the K&C study moves no points (it has no [[variables]]), so a case has no kinematic sweep to hold them; add a point variable to the K&C study, or use rate candidates `{ rate = \"…\" }`"));
                 }
             }
-            Ok(Candidate::Coordinate(coordinate(path, cx.geometry, key, s)?))
+            Ok(Candidate::Coordinate(coordinate(
+                path,
+                cx.geometry,
+                key,
+                s,
+            )?))
         }
         RawCandidate::Table(a) if a.rate.is_some() => {
             let n = a.rate.as_deref().unwrap_or_default();
@@ -155,7 +160,12 @@ fn candidate(
                 return Err(ConfigError::invalid(path, format!("{key}.rate"), n, "a rate candidate needs a K&C study (`study = ` a file with `kc = …`); this study has no bushings"));
             };
             if a.adjust.is_some() || a.shim.is_some() || a.direction.is_some() || a.name.is_some() {
-                return Err(ConfigError::invalid(path, key, n, "a rate candidate is `{ rate = \"NAME\" }` alone"));
+                return Err(ConfigError::invalid(
+                    path,
+                    key,
+                    n,
+                    "a rate candidate is `{ rate = \"NAME\" }` alone",
+                ));
             }
             let Some([lo, hi]) = cx.factor else {
                 return Err(ConfigError::invalid(path, "subsets.factor", "missing", "rate candidates need `factor = [lower, upper]` in [subsets]: the factor on the baseline rate, 0 < lower <= 1 <= upper <= 1000"));
@@ -411,7 +421,11 @@ fn cases(raw: &RawBoundStudy, path: &Path, cx: &Context) -> Result<Vec<CaseKind>
         {
             return Err(ConfigError::invalid(path, "subsets.bounds", b, "expected [lower, upper] in mm relative to the baseline, lower < upper, containing 0, within ±1000"));
         }
-        let b = if b.is_empty() { vec![0.0, 0.0] } else { b.clone() };
+        let b = if b.is_empty() {
+            vec![0.0, 0.0]
+        } else {
+            b.clone()
+        };
         let mut cands = Vec::new();
         for (i, c) in s.candidates.iter().flatten().enumerate() {
             let key = format!("subsets.candidates[{i}]");

@@ -15,8 +15,8 @@ mod tolerance_file;
 pub mod write;
 
 pub use bound_study_file::{
-    bound_study_from_parts, kc_bound_study_from_parts, load_bound_study, read_raw_bound_study, BoundStudyFile, RawBoundStudy,
-    RawBoxes, RawSubsets, MAX_CASES,
+    bound_study_from_parts, kc_bound_study_from_parts, load_bound_study, read_raw_bound_study,
+    BoundStudyFile, RawBoundStudy, RawBoxes, RawSubsets, MAX_CASES,
 };
 pub use error::ConfigError;
 pub use geometry_file::{

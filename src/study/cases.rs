@@ -75,14 +75,13 @@ impl Base {
             Base::Kinematic(s) => kinematic(s),
             Base::Kc(k) => {
                 let mut v = k.kinematic.as_ref().map(kinematic).unwrap_or_default();
-                v.extend(
-                    k.constraints
-                        .iter()
-                        .map(|c| {
-                            let f = c.function;
-                            (format!("{}_{}", f.output.name(), f.rig.name()), f.output.unit())
-                        }),
-                );
+                v.extend(k.constraints.iter().map(|c| {
+                    let f = c.function;
+                    (
+                        format!("{}_{}", f.output.name(), f.rig.name()),
+                        f.output.unit(),
+                    )
+                }));
                 v
             }
         }
@@ -107,8 +106,9 @@ impl Base {
     /// The variables' names in their order: a study's, then a K&C study's
     /// rates (`lower arm bushing.rotational_y`).
     pub fn variable_names(&self) -> Vec<String> {
-        let kinematic =
-            |s: &Study| -> Vec<String> { (0..s.variables.len()).map(|i| s.variable_name(i)).collect() };
+        let kinematic = |s: &Study| -> Vec<String> {
+            (0..s.variables.len()).map(|i| s.variable_name(i)).collect()
+        };
         match self {
             Base::Kinematic(s) => kinematic(s),
             Base::Kc(k) => {
@@ -123,7 +123,10 @@ impl Base {
     /// on a rate is not).
     pub fn bounds(&self) -> Vec<(f64, f64, bool)> {
         let kinematic = |s: &Study| -> Vec<(f64, f64, bool)> {
-            s.variables.iter().map(|v| (v.lower, v.upper, true)).collect()
+            s.variables
+                .iter()
+                .map(|v| (v.lower, v.upper, true))
+                .collect()
         };
         match self {
             Base::Kinematic(s) => kinematic(s),
@@ -291,7 +294,11 @@ pub fn case_study(base: &Study, kind: &CaseKind) -> Study {
                     }
                     Candidate::Adjuster(a) => {
                         s.adjusters.push(a.clone());
-                        Some(Variable::adjuster(s.adjusters.len() - 1, cap(*lower), cap(*upper)))
+                        Some(Variable::adjuster(
+                            s.adjusters.len() - 1,
+                            cap(*lower),
+                            cap(*upper),
+                        ))
                     }
                     // A rate is the K&C study's ([`kc_case_study`]).
                     Candidate::Rate(_) => None,

@@ -16,7 +16,5 @@ mod runner;
 pub use cases::{
     binomial, case_study, combinations, kc_case_study, Base, BoundStudy, Candidate, CaseKind,
 };
-pub use runner::{
-    run_case, run_cases, CaseError, CaseOutcome, CaseStatus, RunError, MAX_THREADS,
-};
+pub use runner::{run_case, run_cases, CaseError, CaseOutcome, CaseStatus, RunError, MAX_THREADS};
 pub mod tolerance;
