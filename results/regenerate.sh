@@ -37,6 +37,7 @@ $hp tolerance configs/five_link.toml --tolerances configs/tolerances.toml
 $hp sweep configs/hmmwv_front.toml
 $hp kc configs/hmmwv_kc.toml
 $hp kc configs/fsae_kc.toml
+$hp kc configs/fsae_arb_kc.toml
 $hp kc configs/macpherson_kc.toml
 $hp run configs/hmmwv_kc_study.toml
 $hp run configs/hmmwv_lateral_toe.toml

@@ -126,6 +126,17 @@ fn bad_kc_input_exits_2_naming_it() {
     let bushing = |t: &str, r: &str| {
         format!("[[bushings]]\narm = \"lower arm\"\ntranslational = {t}\nrotational = {r}\n")
     };
+    // The T-bar front with a third spring from its shaft to a body seat.
+    let tbar = write(
+        dir.path(),
+        "tbar.toml",
+        &format!(
+            "{}\n[heave_spring]\npoint = \"tbar_hub\"\nbody = \"heave_seat\"\nrate = 40.0\n",
+            std::fs::read_to_string(config_path("fsae_front_tbar.toml"))
+                .unwrap()
+                .replace("[points]\n", "[points]\nheave_seat = [50.0, 0.0, 111.36]\n")
+        ),
+    );
     let cases = [
         (
             format!(
@@ -157,14 +168,15 @@ fn bad_kc_input_exits_2_naming_it() {
         ),
         (format!("{head}[kc]\ncorner_load = -1.0\n"), "kc.corner_load"),
         (format!("{head}[kc]\ncorner_load = 1e308\n"), "kc.corner_load"),
-        // A geometry whose rocker carries a heave spring to the other
-        // corner's: K&C models one corner, so it refuses by name.
+        // A T-bar's third spring: its lever is shared by the two corners,
+        // and K&C models one, so it refuses by name (a heave spring between
+        // the rockers it models: tests/kc_heave.rs).
         (
             format!(
                 "geometry = {:?}\nname = \"x\"\n[kc]\ncorner_load = 700.0\n",
-                config_path("fsae_front_arb.toml").display().to_string()
+                tbar.display().to_string()
             ),
-            "heave spring",
+            "T-bar's third spring",
         ),
         (
             format!(

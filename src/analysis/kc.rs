@@ -18,7 +18,7 @@
 use super::error::AnalysisError;
 use crate::compliance::kc::Compliances;
 use crate::compliance::{
-    CoilKind, ComplianceError, Compliant, Equilibrium, Load, Part, Rig, Setup,
+    CoilKind, ComplianceError, Compliant, Equilibrium, Load, Motion, Part, Rig, Setup,
 };
 use crate::kinematics::{NewtonSettings, SweepSpec};
 use crate::load::KcInputs;
@@ -324,9 +324,20 @@ pub fn kc(inputs: &KcInputs) -> Result<KcResult, AnalysisError> {
     for (test, input, values, load_of) in &cases {
         for r in Rig::ALL {
             let base = m.base_load(r);
-            let solved = march(&m, values, r, &|_| Setup::new(&m, r, None), &|v| {
-                base.plus(&load_of(v))
-            })
+            // The in-phase lateral force and the aligning torque move the
+            // other corner against this one (a heave spring's antisymmetric
+            // case, [`crate::compliance::mirror`]); braking and traction with it.
+            let motion = match *test {
+                "lateral" | "aligning" => Motion::Antisymmetric,
+                _ => Motion::Symmetric,
+            };
+            let solved = march(
+                &m,
+                values,
+                r,
+                &|_| Setup::new(&m, r, None).moving(motion),
+                &|v| base.plus(&load_of(v)),
+            )
             .map_err(&e)?;
             let scale = if *test == "aligning" { 1e-3 } else { 1.0 };
             let rows = solved
@@ -476,7 +487,12 @@ fn steer_test(
     let corner = m.corner();
     let setups: Vec<Setup> = values
         .iter()
-        .map(|&r| Setup::new(m, Rig::WheelFree, Some(0.0)).with_rack(m, r))
+        // The rack steers both wheels one way: antisymmetric.
+        .map(|&r| {
+            Setup::new(m, Rig::WheelFree, Some(0.0))
+                .moving(Motion::Antisymmetric)
+                .with_rack(m, r)
+        })
         .collect::<Result<_, _>>()
         .map_err(&e)?;
     let of = |v: f64| values.iter().position(|x| *x == v).unwrap_or(0);

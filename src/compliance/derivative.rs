@@ -24,7 +24,7 @@ use super::kc::{read, Compliances, Readouts};
 use super::load::Load;
 use super::placed::{BodyPose, Placed};
 use super::tangent::Lu;
-use super::Compliant;
+use super::{Compliant, Motion};
 use crate::math::{Dir, Dual, Real};
 use nalgebra::{DMatrix, DVector};
 
@@ -186,10 +186,11 @@ impl Compliant {
     pub fn derivatives_along(
         &self,
         rig: Rig,
+        motion: Motion,
         units: &[Load],
         params: &[Parameter],
     ) -> Result<(Readouts, Vec<Readouts>), ComplianceError> {
-        let setup = Setup::new(self, rig, None);
+        let setup = Setup::new(self, rig, None).moving(motion);
         let load = self.base_load(rig);
         let eq = self.solve(&setup, &load, &self.start(&setup, &load))?;
         let sys = self.preload_system()?;
@@ -250,13 +251,29 @@ impl Compliant {
         rig: Rig,
         params: &[Parameter],
     ) -> Result<(Compliances, Vec<Compliances>), ComplianceError> {
-        let (d, dd) = self.derivatives_along(rig, &self.units(), params)?;
-        let value = self.assemble(rig, &d, 0);
+        let one = |motion: Motion| -> Result<(Compliances, Vec<Compliances>), ComplianceError> {
+            let (d, dd) = self.derivatives_along(rig, motion, &self.units(), params)?;
+            let value = self.assemble(rig, &d, 0);
+            Ok((
+                value,
+                dd.iter()
+                    .zip(params)
+                    .map(|(x, &p)| self.assemble_derivative(rig, &d, x, p))
+                    .collect(),
+            ))
+        };
+        // With a heave spring each output from its own test's motion, as
+        // [`Compliant::compliances`].
+        if self.heave.is_none() {
+            return one(Motion::Symmetric);
+        }
+        let (va, da) = one(Motion::Antisymmetric)?;
+        let (vs, ds) = one(Motion::Symmetric)?;
         Ok((
-            value,
-            dd.iter()
-                .zip(params)
-                .map(|(x, &p)| self.assemble_derivative(rig, &d, x, p))
+            Compliances::split(&va, &vs),
+            da.iter()
+                .zip(&ds)
+                .map(|(a, s)| Compliances::split(a, s))
                 .collect(),
         ))
     }

@@ -35,7 +35,7 @@ use super::load::Load;
 use super::placed::{BodyPose, On, Placed, Wrenches};
 use super::rotation::log;
 pub use super::tangent::{Tangent, Unknowns, LANES};
-use super::{Compliant, Height, Part};
+use super::{Compliant, Height, Motion, Part};
 use crate::math::{Dual, Real};
 use crate::mechanism::pose::cayley;
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -95,6 +95,11 @@ impl Setup {
                 travel: t,
             }));
         }
+        // The heave spring, the other corner the mirror image (symmetric):
+        // [`Setup::moving`] turns it.
+        if let Some(h) = &m.heave {
+            s.extra.push(Part::Mirror(h.moving(Motion::Symmetric)));
+        }
         s
     }
 
@@ -121,7 +126,18 @@ impl Setup {
     }
 
     pub fn rows(&self) -> usize {
-        self.extra.len()
+        self.extra.iter().map(Part::rows).sum()
+    }
+
+    /// The same with the other corner moving as `motion` (it matters only
+    /// with a heave spring, [`super::mirror`]).
+    pub fn moving(mut self, motion: Motion) -> Setup {
+        for p in self.extra.iter_mut() {
+            if let Part::Mirror(h) = p {
+                *h = h.moving(motion);
+            }
+        }
+        self
     }
 }
 

@@ -36,7 +36,7 @@ use super::error::ComplianceError;
 use super::load::Load;
 use super::placed::{On, Placed};
 use super::tangent::Lu;
-use super::Compliant;
+use super::{Compliant, Motion};
 use crate::math::{Dual, Real};
 use crate::metrics::wheel;
 use nalgebra::Vector3;
@@ -255,12 +255,26 @@ impl Compliant {
     }
 
     /// The K&C outputs (module docs) in `rig`, at the loaded design.
+    ///
+    /// With a heave spring the other corner moves with this one in the
+    /// symmetric tests (vertical, braking, traction) and against it in the
+    /// antisymmetric ones (in-phase lateral force, aligning torque, roll):
+    /// each output comes from its own test's motion ([`Compliances::split`]).
     pub fn compliances(&self, rig: Rig) -> Result<Compliances, ComplianceError> {
-        let setup = Setup::new(self, rig, None);
-        let load = self.base_load(rig);
-        let eq = self.solve(&setup, &load, &self.start(&setup, &load))?;
-        let d = self.derivatives(&setup, &load, &eq, &self.units())?;
-        Ok(self.assemble(rig, &d, eq.iterations))
+        let one = |motion: Motion| -> Result<Compliances, ComplianceError> {
+            let setup = Setup::new(self, rig, None).moving(motion);
+            let load = self.base_load(rig);
+            let eq = self.solve(&setup, &load, &self.start(&setup, &load))?;
+            let d = self.derivatives(&setup, &load, &eq, &self.units())?;
+            Ok(self.assemble(rig, &d, eq.iterations))
+        };
+        match self.heave {
+            None => one(Motion::Symmetric),
+            Some(_) => Ok(Compliances::split(
+                &one(Motion::Antisymmetric)?,
+                &one(Motion::Symmetric)?,
+            )),
+        }
     }
 
     /// The outputs from the readouts' derivatives `d` per unit load.
@@ -404,6 +418,29 @@ impl Compliant {
 }
 
 impl Compliances {
+    /// The outputs of a corner with a heave spring: those of the symmetric
+    /// tests (braking and traction toe, the longitudinal compliance, the
+    /// wheel-centre rates along x and z, the wheel and ride rates) from
+    /// `sym`, the other corner moving as this one's mirror image; the rest
+    /// (lateral and aligning-torque compliances, the lateral rates, the
+    /// wheel-centre rate along y, the roll rates from the wheel rate in
+    /// roll) from `anti`, the other corner moving the opposite way.
+    pub fn split(anti: &Compliances, sym: &Compliances) -> Compliances {
+        Compliances {
+            braking_toe: sym.braking_toe,
+            traction_toe: sym.traction_toe,
+            longitudinal_compliance: sym.longitudinal_compliance,
+            wheel_centre_rate: [
+                sym.wheel_centre_rate[0],
+                anti.wheel_centre_rate[1],
+                sym.wheel_centre_rate[2],
+            ],
+            wheel_rate: sym.wheel_rate,
+            ride_rate: sym.ride_rate,
+            ..anti.clone()
+        }
+    }
+
     /// Every output times `k` (a derivative per another unit).
     pub fn scaled(&self, k: f64) -> Compliances {
         let o = |v: Option<f64>| v.map(|x| x * k);

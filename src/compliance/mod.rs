@@ -6,7 +6,8 @@
 //! * one file per element kind, each with its test against central
 //!   differences: the rigid joints [`ball`], [`rod`], [`hinge`],
 //!   [`strut`], [`aligned`], [`height`] (rows and reactions); the compliant [`bushing`] (the law),
-//!   [`coil`] (the spring) and [`stop`] (its bump and rebound stops);
+//!   [`coil`] (the spring), [`stop`] (its bump and rebound stops) and
+//!   [`mirror`] (a heave spring between the two rockers);
 //!   [`part`] dispatches over them.
 //! * [`data`]: the design data (hard points, stiffnesses, preloads) the
 //!   elements read by index, plain or seeded with derivatives.
@@ -35,6 +36,7 @@ pub mod height;
 pub mod hinge;
 pub mod kc;
 pub mod load;
+pub mod mirror;
 pub mod model;
 pub mod part;
 pub mod placed;
@@ -56,6 +58,7 @@ pub use error::ComplianceError;
 pub use height::Height;
 pub use hinge::Hinge;
 pub use load::Load;
+pub use mirror::{MirrorSpring, Motion};
 pub use model::{
     coupling_name, BushingAt, BushingFrame, BushingSpec, ComplianceSpec, Compliant, CouplingSpec,
     CurveSpec, LinkRate, StopSpec, BUSHING_AXES,

@@ -245,6 +245,9 @@ pub struct Compliant {
     pub tyre_lateral_rate: Option<f64>,
     /// The geometry's anti-roll bar, in the roll rate ([`super::bar`]).
     pub bar: Option<super::bar::Bar>,
+    /// The heave spring between the two rockers ([`super::mirror`]), in
+    /// the setups (symmetric or antisymmetric), not in [`Compliant::parts`].
+    pub heave: Option<super::MirrorSpring>,
     /// The rack's unit direction, if the corner has a rack.
     pub rack_direction: Option<Vector3<f64>>,
     /// Hard points (the geometry's table), stiffnesses and preloads.
@@ -268,6 +271,7 @@ impl Compliant {
         };
         let (bodies, mut parts, rod) = arms(geo, spec, &mut values)?;
         let corner_load = spring_parts(geo, spec, &mut values, &mut parts)?;
+        let heave = heave_part(geo, &mut values)?;
         if let (Some(st), Some(rod)) = (geo.strut(), rod) {
             seat_on_rod(st, rod, &mut parts);
         }
@@ -281,7 +285,7 @@ impl Compliant {
                 )));
             }
         }
-        let rate_names = rate_names(&parts);
+        let rate_names = rate_names(&parts, heave.as_ref());
         let rows = parts.iter().map(Part::rows).sum();
         let origins = bodies.iter().map(|b| b.origin).collect();
         let mut m = Compliant {
@@ -299,6 +303,7 @@ impl Compliant {
             tyre_vertical_rate: spec.tyre_vertical_rate,
             tyre_lateral_rate: spec.tyre_lateral_rate,
             bar: super::bar::Bar::of(geo)?,
+            heave,
             rack_direction: geo.rack().filter(|r| r.is_rack()).map(|r| r.direction),
             values,
             rate_names,
@@ -365,8 +370,10 @@ impl Compliant {
                 _ => Vec::new(),
             })
             .collect();
+        // Nor does the heave spring (at its free length at design).
+        let heave = self.heave.as_ref().map(|h| h.rate);
         let slots: Vec<usize> = (0..self.values.rates.len())
-            .filter(|&i| self.values.rates[i] > 0.0 && !coupled.contains(&i))
+            .filter(|&i| self.values.rates[i] > 0.0 && !coupled.contains(&i) && Some(i) != heave)
             .collect();
         let (np, m, ne) = (slots.len(), self.rows, 6 * nb);
         let mut g = DMatrix::zeros(ne, np + m);
@@ -461,9 +468,9 @@ fn unsupported(what: &str) -> ComplianceError {
 
 /// Refuses the layouts K&C does not model yet.
 fn supported(geo: &Geometry) -> Result<(), ComplianceError> {
-    if geo.heave_spring().is_some() {
+    if geo.heave_spring().is_some_and(|h| h.seat.is_some()) {
         return Err(unsupported(
-            "a heave spring (it couples the two corners; K&C models one)",
+            "a T-bar's third spring (its lever is shared by the two corners; K&C models one corner, so a heave spring between the two rockers only)",
         ));
     }
     let bodies = 1 + geo.arms().len() + geo.rockers().len();
@@ -1023,10 +1030,52 @@ fn spring_parts(
     Ok(corner_load)
 }
 
+/// The heave spring's rate's name.
+pub const HEAVE_RATE: &str = "heave_spring.rate";
+
+/// The heave spring between the two rockers (none without a rate: it then
+/// carries nothing); its rate the next stiffness, with no preload.
+fn heave_part(
+    geo: &Geometry,
+    values: &mut Values,
+) -> Result<Option<super::MirrorSpring>, ComplianceError> {
+    let Some(h) = geo.heave_spring() else {
+        return Ok(None);
+    };
+    let Some(rate) = h.rate else {
+        return Ok(None);
+    };
+    if !(rate > 0.0 && rate.is_finite()) {
+        return Err(ComplianceError::Input(format!(
+            "[heave_spring] rate = {rate}: expected a positive finite N/mm"
+        )));
+    }
+    let on = on_of(geo, h.point)?;
+    if on_of(geo, h.other)? != on {
+        return Err(unsupported(&format!(
+            "heave spring points `{}` and `{}` on different bodies (both are on this corner's rocker)",
+            geo.point_name(h.point),
+            geo.point_name(h.other)
+        )));
+    }
+    let m = super::MirrorSpring {
+        name: "heave spring".into(),
+        on,
+        p: h.point.index(),
+        q: h.other.index(),
+        rate: values.rates.len(),
+        motion: super::Motion::Symmetric,
+    };
+    values.rates.push(rate);
+    values.preloads.push(0.0);
+    Ok(Some(m))
+}
+
 /// Each stiffness's name, in the order of the design data's stiffnesses:
 /// a bushing's six, a compliant link's axial rate, the spring's rate.
-fn rate_names(parts: &[Part]) -> Vec<String> {
+fn rate_names(parts: &[Part], heave: Option<&super::MirrorSpring>) -> Vec<String> {
     let mut named: Vec<(usize, String)> = Vec::new();
+    named.extend(heave.map(|h| (h.rate, HEAVE_RATE.to_string())));
     for p in parts {
         match p {
             Part::Bushing(b) => {

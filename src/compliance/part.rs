@@ -1,11 +1,12 @@
 //! Every element kind of a compliant model, dispatched in one place: the
 //! rigid joints ([`Ball`], [`Rod`], [`Hinge`], [`Strut`], [`Aligned`], [`Height`]) with their
 //! constraint rows and reactions, and the compliant elements ([`Bushing`],
-//! [`Coil`], [`Stop`]) with their wrenches and energy.
+//! [`Coil`], [`Stop`], the heave spring [`MirrorSpring`]) with their
+//! wrenches and energy.
 
 use super::data::Data;
 use super::placed::{Placed, Wrenches};
-use super::{Aligned, Ball, Bushing, Coil, Height, Hinge, Rod, Stop, Strut};
+use super::{Aligned, Ball, Bushing, Coil, Height, Hinge, MirrorSpring, Rod, Stop, Strut};
 use crate::math::Real;
 
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -20,6 +21,7 @@ pub enum Part {
     Bushing(Bushing),
     Coil(Coil),
     Stop(Stop),
+    Mirror(MirrorSpring),
 }
 
 impl Part {
@@ -32,7 +34,7 @@ impl Part {
             Part::Strut(_) => Strut::ROWS,
             Part::Aligned(_) => Aligned::ROWS,
             Part::Height(_) => Height::ROWS,
-            Part::Bushing(_) | Part::Coil(_) | Part::Stop(_) => 0,
+            Part::Bushing(_) | Part::Coil(_) | Part::Stop(_) | Part::Mirror(_) => 0,
         }
     }
 
@@ -47,6 +49,7 @@ impl Part {
             Part::Bushing(p) => &p.name,
             Part::Coil(p) => &p.name,
             Part::Stop(p) => &p.name,
+            Part::Mirror(p) => &p.name,
         }
     }
 
@@ -71,6 +74,7 @@ impl Part {
             Part::Bushing(p) => p.add(pl, d, w),
             Part::Coil(p) => p.add(pl, d, w),
             Part::Stop(p) => p.add(pl, d, w),
+            Part::Mirror(p) => p.add(pl, d, w),
         }
     }
 
@@ -80,6 +84,7 @@ impl Part {
             Part::Bushing(p) => p.energy(pl, d),
             Part::Coil(p) => p.energy(pl, d),
             Part::Stop(p) => p.energy(pl, d),
+            Part::Mirror(p) => p.energy(pl, d),
             _ => 0.0,
         }
     }
