@@ -411,3 +411,87 @@ fn the_other_corners_file_is_an_input() {
         assert_eq!(std::fs::read(res.join("right.toml")).expect("kept"), before);
     }
 }
+
+/// The roll camber and roll steer of two given corners at design, from
+/// their own twists ([`hpopt::metrics::roll::given_coefficients`]): with
+/// the mirror image for the other corner they are the catalogue's (1e-12);
+/// for an asymmetric right corner they are central differences of the
+/// exact roll sweep at ±0.01° (camber to ground of each wheel and the mean
+/// steer angle against the roll angle, 1e-7), the other wheel's roll
+/// camber differs from this one's, and `hpopt roll` prints them.
+#[test]
+fn an_asymmetric_axles_roll_camber_and_steer_are_its_own_corners() {
+    use hpopt::metrics::roll::{given_coefficients, sweep_axle};
+    let s = NewtonSettings::default();
+    let g = common::load("fsae_front_arb.toml").geometry;
+    let m = g.mirrored().expect("mirror");
+    let mirrored = given_coefficients(&g, &m, &s).expect("solves");
+    let design = common::at(&g, 0.0);
+    for (a, b, what) in [
+        (
+            mirrored.roll_camber,
+            design[Metric::RollCamber],
+            "roll camber",
+        ),
+        (
+            mirrored.other_roll_camber,
+            design[Metric::RollCamber],
+            "the mirror's roll camber",
+        ),
+        (mirrored.roll_steer, design[Metric::RollSteer], "roll steer"),
+    ] {
+        assert!(
+            (a - b).abs() <= 1e-12 * b.abs().max(1.0),
+            "{what}: {a} vs catalogue {b}"
+        );
+    }
+    // The right corner with its lower ball joint 3 mm higher and its outer
+    // tie-rod joint 2 mm lower.
+    let moves: Vec<_> = [("lower_upright.z", 3.0), ("tie_rod_upright.z", -2.0)]
+        .iter()
+        .map(|(n, d)| {
+            let c = m.parse_coordinate(n).expect("c");
+            (c, m.coordinate(c) + d)
+        })
+        .collect();
+    let right = m.with_coordinates(&moves).expect("moves");
+    let c = given_coefficients(&g, &right, &s).expect("solves");
+    let h = 0.01;
+    let spec = SweepSpec {
+        min: -h,
+        max: h,
+        steps: 3,
+    };
+    let steps = sweep_axle(&g, Some(&right), &spec, &s).expect("rolls");
+    let d = |f: &dyn Fn(&hpopt::metrics::roll::RollStep) -> f64| {
+        (f(&steps[2]) - f(&steps[0])) / (2.0 * h)
+    };
+    // This corner is the left one: its wheel goes into bump in negative roll.
+    let left = -d(&|r| r.camber_to_ground[0]);
+    let right_camber = d(&|r| r.camber_to_ground[1]);
+    let steer = d(&|r| 0.5 * (r.toe[1] - r.toe[0]));
+    for (a, b, what) in [
+        (c.roll_camber, left, "this corner's roll camber"),
+        (c.other_roll_camber, right_camber, "the other's roll camber"),
+        (c.roll_steer, steer, "roll steer"),
+    ] {
+        assert!(
+            (a - b).abs() <= 1e-7 * b.abs().max(1.0),
+            "{what}: exact {a}, differences {b}"
+        );
+    }
+    assert!((c.roll_camber - c.other_roll_camber).abs() > 1e-4, "{c:?}");
+    assert!((c.roll_steer - mirrored.roll_steer).abs() > 1e-4, "{c:?}");
+    // `hpopt roll` writes them.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let p = axle(dir.path(), &right);
+    run(
+        dir.path(),
+        &["roll", p.to_str().expect("utf-8"), "--out", "r"],
+    );
+    let j = common::read_json(&dir.path().join("r/summary.json"));
+    let f = |k: &str| j[k].as_f64().unwrap_or_else(|| panic!("{k} in {j}"));
+    assert!((f("roll_camber_deg_per_deg") - c.roll_camber).abs() <= 1e-12);
+    assert!((f("other_roll_camber_deg_per_deg") - c.other_roll_camber).abs() <= 1e-12);
+    assert!((f("roll_steer_deg_per_deg") - c.roll_steer).abs() <= 1e-12);
+}

@@ -43,8 +43,13 @@ pub struct RollSummary {
     pub other_corner: Option<String>,
     pub roll_deg: [f64; 2],
     pub steps: usize,
-    /// Camber to ground of the wheel going into bump per degree of roll.
+    /// Camber to ground of the wheel going into bump per degree of roll
+    /// (this corner's; with `[axle] other` from both corners' own twists,
+    /// [`roll::given_coefficients`]).
     pub roll_camber_deg_per_deg: f64,
+    /// The other corner's, when `[axle] other` gives it (the mirror's is
+    /// this corner's).
+    pub other_roll_camber_deg_per_deg: Option<f64>,
     /// Mean steer angle (+ left) per degree of roll (+ left side up).
     pub roll_steer_deg_per_deg: f64,
     /// The paper's Eq. (18) at design, mm above the road.
@@ -84,6 +89,7 @@ fn summary(
             roll_deg: [roll.min, roll.max],
             steps: roll.steps,
             roll_camber_deg_per_deg: design[Metric::RollCamber],
+            other_roll_camber_deg_per_deg: None,
             roll_steer_deg_per_deg: design[Metric::RollSteer],
             roll_centre_height_eq18_mm: design[Metric::RollCentreHeight],
             roll_centre_height_design_mm: steps
@@ -112,7 +118,16 @@ pub fn roll_sweep(file: &GeometryFile) -> Result<RollResult, AnalysisError> {
         })?;
     let design = evaluate_state(geo, &design);
     let mut summary = summary(geo, &file.roll, &steps, &design);
-    summary.other_corner = other.map(|o| o.name().to_string());
+    if let Some(og) = other {
+        let c = roll::given_coefficients(geo, og, &s).map_err(|source| AnalysisError::Roll {
+            context: ctx(path),
+            source: Box::new(source),
+        })?;
+        summary.other_corner = Some(og.name().to_string());
+        summary.roll_camber_deg_per_deg = c.roll_camber;
+        summary.other_roll_camber_deg_per_deg = Some(c.other_roll_camber);
+        summary.roll_steer_deg_per_deg = c.roll_steer;
+    }
     Ok(RollResult {
         summary,
         picture: Posed::design(geo.name(), geo).map_err(solve(path))?,

@@ -89,6 +89,92 @@ pub fn coefficients<S: Real>(
     )
 }
 
+/// Roll camber and roll steer at design of an axle of two given corners.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct AxleCoefficients {
+    /// Camber to ground per degree of roll of this corner's wheel going
+    /// into bump, deg/deg.
+    pub roll_camber: f64,
+    /// The same for the other corner's wheel.
+    pub other_roll_camber: f64,
+    /// The axle's mean steer angle (ISO 8855:2011 §7.1.3, + left) per
+    /// degree of roll (+ left side up), deg/deg.
+    pub roll_steer: f64,
+}
+
+/// [`AxleCoefficients`] of the axle of `geo` and a given `other` corner
+/// (`[axle] other`), exact, from each corner's own twist at design: the
+/// left wheel at travel −s and the right one at +s as in [`sweep_axle`],
+/// each wheel's contact point N, spin axis a and toe τ moving at
+/// σ·(Ṅ, ȧ = ω × a, τ̇) per unit s (σ = −1 left, +1 right). Then with
+/// Δ = N_L − N_R and n = f × Δ/|f × Δ|, φ = atan2(n·l, n·z), each wheel's
+/// camber to ground ε = −asin(a·n) and δ_m = (−τ_L + τ_R)/2 (a left
+/// wheel's toe-in steers it right), differentiated in s with dual numbers;
+/// a wheel's roll camber is dε/dφ with its own bump (−dε_L/dφ for the
+/// left). With the mirror image for `other` they are the catalogue's
+/// `roll_camber` and `roll_steer` (tested).
+pub fn given_coefficients(
+    geo: &Geometry,
+    other: &Geometry,
+    settings: &NewtonSettings,
+) -> Result<AxleCoefficients, RollError> {
+    use crate::math::Dual;
+    type D = Dual<1>;
+    let own_left = geo.axes().outward.dot(&geo.frame().left()) > 0.0;
+    let s = D::variable(0.0, 0);
+    // (N(s), a(s), τ(s)) of a wheel to first order in s.
+    let linear = |g: &Geometry, sigma: f64| -> Result<(Vector3<D>, Vector3<D>, D), RollError> {
+        let st = KinematicState::design(g, settings).map_err(RollError::Design)?;
+        let ax = g.axes();
+        let a = st.pose().direction(&g.design().spin_axis);
+        let a_dot = st.bump().angular.cross(&a);
+        let w = wheel_centre(g, &st);
+        let n = wheel::lowest_point(&w, &a, &ax.up, g.wheel().radius);
+        let n_dot = wheel::lowest_point_rate(
+            &st.bump().velocity_of(&w, &st.pose().centre),
+            &a,
+            &a_dot,
+            &ax.up,
+            g.wheel().radius,
+        );
+        let (_, d_toe) = wheel::angle_changes(ax, &a, &a_dot);
+        let at = |p: f64, v: f64| D::cst(p) + s * D::cst(sigma * v);
+        let vec = |p: &Vector3<f64>, v: &Vector3<f64>| {
+            Vector3::new(at(p.x, v.x), at(p.y, v.y), at(p.z, v.z))
+        };
+        Ok((
+            vec(&n, &n_dot),
+            vec(&a, &a_dot),
+            at(wheel::toe(ax, &a), d_toe),
+        ))
+    };
+    let (this, that) = if own_left { (-1.0, 1.0) } else { (1.0, -1.0) };
+    let (this, that) = (linear(geo, this)?, linear(other, that)?);
+    let (left, right) = if own_left { (this, that) } else { (that, this) };
+    let (f, l, up) = (
+        geo.axes().forward.map(D::cst),
+        geo.frame().left().map(D::cst),
+        geo.axes().up.map(D::cst),
+    );
+    let c = f.cross(&(left.0 - right.0));
+    let n = c / dot(&c, &c).sqrt();
+    let phi = dot(&n, &l).atan2(dot(&n, &up));
+    let eps = |a: &Vector3<D>| -dot(a, &n).asin();
+    let rate = |v: D| v.eps[0] / phi.eps[0];
+    let (left_camber, right_camber) = (-rate(eps(&left.1)), rate(eps(&right.1)));
+    let mean_steer = (right.2 - left.2) * D::cst(0.5);
+    let (roll_camber, other_roll_camber) = if own_left {
+        (left_camber, right_camber)
+    } else {
+        (right_camber, left_camber)
+    };
+    Ok(AxleCoefficients {
+        roll_camber,
+        other_roll_camber,
+        roll_steer: rate(mean_steer),
+    })
+}
+
 /// One step of the opposite-travel sweep, in the geometry's frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RollStep {

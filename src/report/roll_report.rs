@@ -28,20 +28,33 @@ impl RollResult {
     pub fn text(&self) -> String {
         let s = &self.summary;
         let mut t = String::new();
+        let axle = match &s.other_corner {
+            None => format!("the {} corner and its mirror", s.corner_side),
+            Some(o) => format!("the {} corner and the given corner `{o}`", s.corner_side),
+        };
         let _ = writeln!(
             t,
-            "{}: {} axle (the {} corner and its mirror), frame {}, roll {:+.2}° to {:+.2}° in {} steps (+ left side up)",
-            s.geometry, s.family, s.corner_side, s.frame, s.roll_deg[0], s.roll_deg[1], s.steps
+            "{}: {} axle ({axle}), frame {}, roll {:+.2}° to {:+.2}° in {} steps (+ left side up)",
+            s.geometry, s.family, s.frame, s.roll_deg[0], s.roll_deg[1], s.steps
         );
+        let other = s
+            .other_roll_camber_deg_per_deg
+            .map(|c| format!(", the given corner's {}", fixed(c, 5)))
+            .unwrap_or_default();
         let _ = writeln!(
             t,
-            "at design: roll camber {} deg/deg (wheel going into bump), roll steer {} deg/deg (mean steer angle, + left)",
+            "at design: roll camber {} deg/deg (wheel going into bump{other}), roll steer {} deg/deg (mean steer angle, + left)",
             fixed(s.roll_camber_deg_per_deg, 5),
             fixed(s.roll_steer_deg_per_deg, 5)
         );
+        let eq18 = if s.other_corner.is_some() {
+            "Eq. 18 of this corner and its mirror"
+        } else {
+            "Eq. 18"
+        };
         let _ = write!(
             t,
-            "roll centre at design: {} mm above the road (Eq. 18: {} mm)",
+            "roll centre at design: {} mm above the road ({eq18}: {} mm)",
             s.roll_centre_height_design_mm
                 .map(|h| fixed(h, 4))
                 .unwrap_or_else(|| "not in the range".into()),
@@ -118,6 +131,10 @@ impl RollResult {
                 ("roll camber".into(), s.roll_camber_deg_per_deg),
                 ("roll steer".into(), s.roll_steer_deg_per_deg),
                 ("roll-centre height".into(), s.roll_centre_height_eq18_mm),
+                (
+                    "the other corner's roll camber".into(),
+                    s.other_roll_camber_deg_per_deg.unwrap_or(0.0),
+                ),
             ],
         )?;
         Ok(vec![
