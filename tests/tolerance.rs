@@ -130,23 +130,9 @@ fn linear_sigma_agrees_with_monte_carlo_within_5_percent() {
     let tf = shipped();
     let a = &tf.analysis;
     assert_eq!(tf.samples, 10_000);
-    let lin = a.linear().expect("linear");
-    let idx: Vec<u64> = (0..tf.samples as u64).collect();
-    let rec = a.run(&idx, 0).expect("runs");
+    let (lin, rec) = common::monte_carlo_agrees_with_linear(a, tf.samples, MC_LINEAR_REL, false);
     let steps = a.sweep.steps;
     let mut scratch = Vec::new();
-    for (ci, &m) in a.curves.iter().enumerate() {
-        for j in [0, steps / 2, steps - 1] {
-            let mc = hpopt::study::tolerance::stats(&rec, ci * steps + j, &mut scratch);
-            let l = lin.sigma[j][m];
-            assert!(
-                (mc.sigma / l - 1.0).abs() < MC_LINEAR_REL,
-                "{} at step {j}: MC σ {} vs linear σ {l}",
-                m.key(),
-                mc.sigma
-            );
-        }
-    }
     for (k, _) in a.specs.iter().enumerate() {
         let mc = hpopt::study::tolerance::stats(&rec, a.curves.len() * steps + k, &mut scratch);
         let l = lin.spec_sigma[k];

@@ -128,20 +128,12 @@ fn the_linear_sigma_of_a_length_band_is_the_as_built_central_difference() {
     assert_eq!(checked, 4 * 13);
     // Each band's share of the spec's variance, in band order (the
     // derivatives' lanes run coordinates first): by the differences.
-    let parts: Vec<f64> = spec_grad
+    let gs: Vec<(f64, f64)> = spec_grad
         .iter()
+        .copied()
         .zip([s_len, s_len, s_pt])
-        .map(|(g, s)| (g * s).powi(2))
         .collect();
-    let total: f64 = parts.iter().sum();
-    for (k, p) in parts.iter().enumerate() {
-        let want = 100.0 * p / total;
-        let got = lin.spec_contributions[0][k];
-        assert!(
-            (got - want).abs() < SHARE_TOL_PCT,
-            "band {k}: {got} % against {want} %"
-        );
-    }
+    common::shares_agree(&lin.spec_contributions[0], &gs, SHARE_TOL_PCT);
     assert_eq!(a.band_name(&a.bands[0]), "length of \"toe link\"");
     assert_eq!(a.band_name(&a.bands[2]), "A5.z");
 }
@@ -149,25 +141,7 @@ fn the_linear_sigma_of_a_length_band_is_the_as_built_central_difference() {
 #[test]
 fn monte_carlo_agrees_with_the_linear_sigma_for_length_bands() {
     let tf = file(BANDS).expect("loads");
-    let a = &tf.analysis;
-    let lin = a.linear().expect("linear");
-    let idx: Vec<u64> = (0..tf.samples as u64).collect();
-    let rec = a.run(&idx, 0).expect("runs");
-    let steps = a.sweep.steps;
-    let mut scratch = Vec::new();
-    for (ci, &m) in a.curves.iter().enumerate() {
-        for j in [0, steps / 2, steps - 1] {
-            let mc = hpopt::study::tolerance::stats(&rec, ci * steps + j, &mut scratch);
-            assert_eq!(mc.count, tf.samples, "every sample assembles");
-            let l = lin.sigma[j][m];
-            assert!(
-                (mc.sigma / l - 1.0).abs() < MC_LINEAR_REL,
-                "{} at step {j}: MC σ {} vs linear σ {l}",
-                m.key(),
-                mc.sigma
-            );
-        }
-    }
+    common::monte_carlo_agrees_with_linear(&tf.analysis, tf.samples, MC_LINEAR_REL, true);
 }
 
 #[test]

@@ -147,40 +147,14 @@ fn the_linear_sigma_of_a_shim_band_is_the_as_built_central_difference() {
         (pt_up.1[Metric::Camber] - pt_dn.1[Metric::Camber]) / (2.0 * H_MM),
         (len_up.1[Metric::Camber] - len_dn.1[Metric::Camber]) / (2.0 * H_MM),
     ];
-    let parts: Vec<f64> = grads.iter().zip(s).map(|(g, s)| (g * s).powi(2)).collect();
-    let total: f64 = parts.iter().sum();
-    for (k, p) in parts.iter().enumerate() {
-        let want = 100.0 * p / total;
-        let got = lin.spec_contributions[0][k];
-        assert!(
-            (got - want).abs() < SHARE_TOL_PCT,
-            "band {k}: {got} % against {want} %"
-        );
-    }
+    let gs: Vec<(f64, f64)> = grads.iter().copied().zip(s.iter().copied()).collect();
+    common::shares_agree(&lin.spec_contributions[0], &gs, SHARE_TOL_PCT);
 }
 
 #[test]
 fn monte_carlo_agrees_with_the_linear_sigma_for_a_shim_band() {
     let tf = file(BANDS).expect("loads");
-    let a = &tf.analysis;
-    let lin = a.linear().expect("linear");
-    let idx: Vec<u64> = (0..tf.samples as u64).collect();
-    let rec = a.run(&idx, 0).expect("runs");
-    let steps = a.sweep.steps;
-    let mut scratch = Vec::new();
-    for (ci, &m) in a.curves.iter().enumerate() {
-        for j in [0, steps / 2, steps - 1] {
-            let mc = hpopt::study::tolerance::stats(&rec, ci * steps + j, &mut scratch);
-            assert_eq!(mc.count, tf.samples, "every sample assembles");
-            let l = lin.sigma[j][m];
-            assert!(
-                (mc.sigma / l - 1.0).abs() < MC_LINEAR_REL,
-                "{} at step {j}: MC σ {} vs linear σ {l}",
-                m.key(),
-                mc.sigma
-            );
-        }
-    }
+    common::monte_carlo_agrees_with_linear(&tf.analysis, tf.samples, MC_LINEAR_REL, true);
 }
 
 #[test]

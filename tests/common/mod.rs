@@ -565,3 +565,55 @@ pub fn check_sigma_by_differences(
     assert_eq!(checked, outputs.len());
     checked
 }
+
+/// Monte Carlo against linear σ: every sample of `a` (`samples` of them)
+/// is run, and each curve's σ at its first, middle and last step agrees
+/// with the linear σ to `rel` (relative; `every` asks that every sample
+/// assembles). Returns the records, for further checks.
+pub fn monte_carlo_agrees_with_linear(
+    a: &hpopt::study::tolerance::ToleranceAnalysis,
+    samples: usize,
+    rel: f64,
+    every: bool,
+) -> (hpopt::study::tolerance::Linear, Vec<Vec<f64>>) {
+    let lin = a.linear().expect("linear");
+    let idx: Vec<u64> = (0..samples as u64).collect();
+    let rec = a.run(&idx, 0).expect("runs");
+    let steps = a.sweep.steps;
+    let mut scratch = Vec::new();
+    for (ci, &m) in a.curves.iter().enumerate() {
+        for j in [0, steps / 2, steps - 1] {
+            let mc = hpopt::study::tolerance::stats(&rec, ci * steps + j, &mut scratch);
+            if every {
+                assert_eq!(mc.count, samples, "every sample assembles");
+            }
+            let l = lin.sigma[j][m];
+            assert!(
+                (mc.sigma / l - 1.0).abs() < rel,
+                "{} at step {j}: MC σ {} vs linear σ {l}",
+                m.key(),
+                mc.sigma
+            );
+        }
+    }
+    (lin, rec)
+}
+
+/// Each band's share of a spec's variance (`got`, %, in band order)
+/// against (gradient × σ)² of each band over their sum, to `tol` %.
+pub fn shares_agree(got: &[f64], gradients_and_sigmas: &[(f64, f64)], tol: f64) {
+    let parts: Vec<f64> = gradients_and_sigmas
+        .iter()
+        .map(|(g, s)| (g * s).powi(2))
+        .collect();
+    let total: f64 = parts.iter().sum();
+    assert_eq!(got.len(), parts.len(), "one share per band");
+    for (k, p) in parts.iter().enumerate() {
+        let want = 100.0 * p / total;
+        assert!(
+            (got[k] - want).abs() < tol,
+            "band {k}: {} % against {want} %",
+            got[k]
+        );
+    }
+}
