@@ -273,7 +273,7 @@ pub fn bound_study_from_parts(
         study_inputs: sf.inputs(),
         bound_study: BoundStudy {
             name: raw.name,
-            base: Base::Kinematic(sf.study),
+            base: Base::Kinematic(Box::new(sf.study)),
             cases,
         },
     })

@@ -186,14 +186,7 @@ pub fn rate_variable(
     if b <= 0.0 {
         return Err("that axis is free (stiffness 0): a factor cannot move it; give it a rate in [[bushings]] of the K&C file first".into());
     }
-    if !(lo.is_finite()
-        && hi.is_finite()
-        && lo > 0.0
-        && lo <= hi
-        && lo <= 1.0
-        && hi >= 1.0
-        && hi <= 1e3)
-    {
+    if !(lo.is_finite() && lo > 0.0 && lo <= 1.0 && (1.0..=1e3).contains(&hi)) {
         return Err(format!(
             "factor = [{}, {}]: expected 0 < lower <= 1 <= upper <= 1000 (a factor on the baseline rate)",
             crate::conventions::short(lo),

@@ -20,7 +20,7 @@ pub enum Candidate {
 /// targets, [`crate::optimise::kc_study`]).
 #[derive(Debug, Clone)]
 pub enum Base {
-    Kinematic(Study),
+    Kinematic(Box<Study>),
     Kc(Box<KcStudy>),
 }
 
@@ -160,7 +160,7 @@ impl Base {
     /// The study of one case.
     pub fn case(&self, kind: &CaseKind) -> Base {
         match self {
-            Base::Kinematic(s) => Base::Kinematic(case_study(s, kind)),
+            Base::Kinematic(s) => Base::Kinematic(Box::new(case_study(s, kind))),
             Base::Kc(k) => Base::Kc(Box::new(kc_case_study(k, kind))),
         }
     }
