@@ -128,6 +128,9 @@ pub struct KcResult {
     /// The geometry's anti-roll bar in the roll rate ([`crate::compliance::bar`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub anti_roll_bar: Option<BarRow>,
+    /// The heave spring between the rockers ([`crate::compliance::mirror`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub heave_spring: Option<HeaveRow>,
     pub bushings: Vec<BushingRow>,
     /// The links compliant along their length (`[[compliant_links]]`).
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -154,6 +157,17 @@ pub struct BarRow {
 }
 
 /// How the roll rate takes an anti-roll bar.
+/// The heave spring of a K&C run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HeaveRow {
+    /// k₃, N/mm.
+    pub rate_n_per_mm: f64,
+    pub note: &'static str,
+}
+
+/// How K&C treats a heave spring.
+pub const HEAVE_NOTE: &str = "in the corner's equilibrium at its free length (no preload): the other corner moves as this one's mirror image in the vertical, braking and traction tests and the opposite way in the lateral and aligning-torque tests, the steer sweep and the roll rate; one corner carries half its energy";
+
 pub const BAR_NOTE: &str = "in the roll rate: the springs and the bar in parallel, the tyres in series (K = ½t²k_w + K_bar; with tyres K·K_t/(K + K_t), K_t = ½t²k_t); the single-corner lateral, longitudinal and aligning tests do not load the bar";
 
 /// The bushing law in words (the README and every summary state it).
@@ -455,6 +469,10 @@ pub fn kc(inputs: &KcInputs) -> Result<KcResult, AnalysisError> {
         anti_roll_bar: m.bar.as_ref().map(|b| BarRow {
             roll_stiffness_nm_per_deg: b.roll_stiffness(),
             note: BAR_NOTE,
+        }),
+        heave_spring: m.heave.as_ref().map(|h| HeaveRow {
+            rate_n_per_mm: m.values.rates[h.rate],
+            note: HEAVE_NOTE,
         }),
         bushings,
         compliant_links,

@@ -102,6 +102,9 @@ impl KcResult {
         if let Some(b) = &self.anti_roll_bar {
             let _ = writeln!(t, "{}", bar_line(b));
         }
+        if let Some(h) = &self.heave_spring {
+            let _ = writeln!(t, "{}", heave_line(h));
+        }
         for b in &self.bushings {
             let _ = writeln!(
                 t,
@@ -171,6 +174,9 @@ impl KcResult {
         let _ = writeln!(m, "Law: {}.\n", self.law);
         if let Some(b) = &self.anti_roll_bar {
             let _ = writeln!(m, "{}.\n", bar_line(b));
+        }
+        if let Some(h) = &self.heave_spring {
+            let _ = writeln!(m, "{}.\n", heave_line(h));
         }
         m.push_str("| output | unit | wheel free | patch held |\n|---|---|---:|---:|\n");
         for (name, unit, v) in lines(&self.compliances) {
@@ -333,6 +339,15 @@ impl KcResult {
         }
         Ok(files)
     }
+}
+
+/// The heave spring's line of the summaries.
+fn heave_line(h: &crate::analysis::kc::HeaveRow) -> String {
+    format!(
+        "heave spring: {} N/mm between the two rockers, {}",
+        fixed(h.rate_n_per_mm, 3),
+        h.note
+    )
 }
 
 /// The anti-roll bar's line of the summaries.
