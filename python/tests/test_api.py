@@ -262,6 +262,8 @@ def test_run_refuses_what_is_not_a_study():
 GEOMETRIES = [c for c in sorted(p.relative_to(ROOT).as_posix() for p in (ROOT / "configs").glob("*.toml"))
               if c not in ("configs/bound_study.toml", "configs/hmmwv_kc.toml", "configs/hmmwv_kc_study.toml",
                            "configs/fsae_kc.toml", "configs/macpherson_kc.toml",
+                           "configs/fsae_arb_kc.toml", "configs/hmmwv_lateral_toe.toml",
+                           "configs/hmmwv_kc_bound_study.toml",
                            "configs/tolerances.toml")]
 
 

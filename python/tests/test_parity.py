@@ -163,7 +163,8 @@ def test_tolerance_matches_the_cli(cli):
         assert env.to_pandas().shape == (len(env["travel_mm"]), 7)
 
 
-@pytest.mark.parametrize("config", ["configs/hmmwv_kc.toml", "configs/fsae_kc.toml", "configs/macpherson_kc.toml"])
+@pytest.mark.parametrize("config", ["configs/hmmwv_kc.toml", "configs/fsae_kc.toml", "configs/macpherson_kc.toml",
+                                    "configs/fsae_arb_kc.toml"])
 def test_kc_matches_the_cli(cli, config):
     """``hpopt.kc`` is ``hpopt kc``: summary.json the same f64s, every test's
     columns kc.csv's rows cell for cell (9 decimals), the compliances by rig."""

@@ -569,7 +569,7 @@ fn derivatives_of(
     let ps: Vec<Parameter> = params.iter().map(|p| p.0).collect();
     let mut out = Vec::new();
     for rig in Rig::ALL {
-        let (_, d) = m.compliance_derivatives(rig, &ps)?;
+        let (value, d) = m.compliance_derivatives(rig, &ps)?;
         for ((_, name, per, scale), c) in params.iter().zip(d) {
             out.push(KcDerivative {
                 rig,
@@ -577,6 +577,20 @@ fn derivatives_of(
                 per,
                 outputs: c.scaled(*scale),
             });
+        }
+        // The tyre's rates, closed form (they enter the series formulas only).
+        for (name, c) in crate::compliance::kc::TYRE_RATES
+            .iter()
+            .zip(m.tyre_derivatives(&value))
+        {
+            if let Some(c) = c {
+                out.push(KcDerivative {
+                    rig,
+                    parameter: name.to_string(),
+                    per: "N/mm",
+                    outputs: c,
+                });
+            }
         }
     }
     Ok(out)

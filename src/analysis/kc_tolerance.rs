@@ -65,11 +65,33 @@ pub struct RateTolerance {
 /// must not be free), `prefix*` (the prefix's rates that are not free) or
 /// `*`; a name that selects nothing or a rate in two bands is refused,
 /// naming the key.
+/// Every stiffness a rate band may spread: the model's (its
+/// [`Compliant::rate_names`]) and the tyre's rates it has
+/// ([`crate::compliance::kc::TYRE_RATES`]), with their values (N/mm, or
+/// N·mm/rad inside).
+fn stiffnesses(m: &Compliant) -> Vec<(String, f64)> {
+    let mut v: Vec<(String, f64)> = m
+        .rate_names
+        .iter()
+        .cloned()
+        .zip(m.values.rates.iter().copied())
+        .collect();
+    for (name, rate) in crate::compliance::kc::TYRE_RATES
+        .iter()
+        .zip([m.tyre_vertical_rate, m.tyre_lateral_rate])
+    {
+        v.extend(rate.map(|r| (name.to_string(), r)));
+    }
+    v
+}
+
 fn selected(
     path: &Path,
     m: &Compliant,
     bands: &[RateBand],
 ) -> Result<Vec<(usize, usize)>, Box<ConfigError>> {
+    let all = stiffnesses(m);
+    let names: Vec<&str> = all.iter().map(|(n, _)| n.as_str()).collect();
     let bad =
         |key: String, v: &str, what: String| Box::new(ConfigError::invalid(path, &key, v, &what));
     let mut out: Vec<(usize, usize)> = Vec::new();
@@ -77,18 +99,16 @@ fn selected(
         for (j, pattern) in band.rates.iter().enumerate() {
             let key = format!("rate_bands[{b}].rates[{j}]");
             let hits: Vec<usize> = match pattern.strip_suffix('*') {
-                Some(prefix) => (0..m.rate_names.len())
+                Some(prefix) => (0..all.len())
                     // A prefix takes the axes' and links' rates; a bushing's
                     // coupling entries only by their own names.
                     .filter(|&k| {
-                        let n = &m.rate_names[k];
-                        n.starts_with(prefix)
-                            && m.values.rates[k] > 0.0
-                            && !n.contains(".coupling_")
+                        let (n, r) = &all[k];
+                        n.starts_with(prefix) && *r > 0.0 && !n.contains(".coupling_")
                     })
                     .collect(),
-                None => match m.rate_names.iter().position(|n| n == pattern) {
-                    Some(k) if m.values.rates[k] != 0.0 => vec![k],
+                None => match names.iter().position(|n| n == pattern) {
+                    Some(k) if all[k].1 != 0.0 => vec![k],
                     Some(_) => {
                         return Err(bad(
                             key,
@@ -109,7 +129,7 @@ fn selected(
                     pattern,
                     format!(
                         "no stiffness of the model by that name or prefix; expected one of {} (or a `prefix*`, `*`)",
-                        m.rate_names.join(", ")
+                        names.join(", ")
                     ),
                 ));
             }
@@ -121,7 +141,7 @@ fn selected(
                             pattern,
                             format!(
                                 "`{}` is in rate_bands[{other}] too; give each rate one band",
-                                m.rate_names[k]
+                                names[k]
                             ),
                         ));
                     }
@@ -236,12 +256,13 @@ pub fn rate_tolerance<'a>(
             sigma: point_bands[b].sigma_mm(),
         })
         .collect();
+    let all = stiffnesses(m);
     let rates: Vec<RateSigma> = chosen
         .iter()
         .map(|&(k, b)| {
-            let name = m.rate_names[k].clone();
+            let name = all[k].0.clone();
             let (unit, scale) = crate::compliance::model::rate_unit(&name);
-            let nominal = m.values.rates[k] / scale;
+            let nominal = all[k].1 / scale;
             RateSigma {
                 unit,
                 sigma: nominal.abs() * bands[b].sigma_fraction(),

@@ -418,6 +418,29 @@ impl Compliant {
 }
 
 impl Compliances {
+    /// Every output 0 (+0.0) where this one has a value, none where it has
+    /// none: the derivative of what a parameter does not move.
+    pub fn zero_like(&self) -> Compliances {
+        let o = |v: Option<f64>| v.map(|_| 0.0);
+        Compliances {
+            rig: self.rig,
+            lateral_toe: 0.0,
+            lateral_camber: 0.0,
+            aligning_torque_toe: 0.0,
+            braking_toe: 0.0,
+            traction_toe: 0.0,
+            longitudinal_compliance: 0.0,
+            wheel_centre_rate: self.wheel_centre_rate.map(o),
+            wheel_rate: o(self.wheel_rate),
+            ride_rate: o(self.ride_rate),
+            patch_lateral_rate: o(self.patch_lateral_rate),
+            lateral_rate_with_tyre: o(self.lateral_rate_with_tyre),
+            roll_rate: o(self.roll_rate),
+            roll_rate_with_tyres: o(self.roll_rate_with_tyres),
+            iterations: self.iterations,
+        }
+    }
+
     /// The outputs of a corner with a heave spring: those of the symmetric
     /// tests (braking and traction toe, the longitudinal compliance, the
     /// wheel-centre rates along x and z, the wheel and ride rates) from
@@ -466,6 +489,40 @@ impl Compliances {
 
 /// N·mm/rad → N·m/deg.
 const NM_DEG: f64 = std::f64::consts::PI / 180.0 / 1e3;
+
+/// The tyre's rates as derivative parameters (their names).
+pub const TYRE_RATES: [&str; 2] = ["tyre.vertical_rate", "tyre.lateral_rate"];
+
+impl Compliant {
+    /// The outputs' exact derivatives in the tyre's vertical and lateral
+    /// rates (N/mm), each `None` without that rate, from the outputs
+    /// `value` of one rig. The tyre enters only the series formulas, so
+    /// they are closed form, every other output's 0:
+    ///
+    /// * ride rate w·t/(w + t): w²/(w + t)²;
+    /// * roll rate with the tyres K·K_t/(K + K_t), K the springs' (and
+    ///   bar's) roll rate, K_t = ½·T²·t (T the track): K²/(K + K_t)²·½·T²;
+    /// * lateral rate with the tyre 1/(c + 1/k): (1/k²)/(c + 1/k)².
+    pub fn tyre_derivatives(&self, value: &Compliances) -> [Option<Compliances>; 2] {
+        let zero = value.zero_like();
+        let vertical = self.tyre_vertical_rate.map(|t| {
+            let half_t2 = 0.5 * self.track().powi(2) * NM_DEG;
+            Compliances {
+                ride_rate: value.wheel_rate.map(|w| w * w / ((w + t) * (w + t))),
+                roll_rate_with_tyres: value.roll_rate.map(|k| {
+                    let kt = half_t2 * t;
+                    k * k / ((k + kt) * (k + kt)) * half_t2
+                }),
+                ..zero.clone()
+            }
+        });
+        let lateral = self.tyre_lateral_rate.map(|k| Compliances {
+            lateral_rate_with_tyre: value.lateral_rate_with_tyre.map(|l| (l / k) * (l / k)),
+            ..zero.clone()
+        });
+        [vertical, lateral]
+    }
+}
 
 impl Compliant {
     /// The axle's roll rates, N·m/deg, from this corner's wheel and ride
