@@ -183,12 +183,16 @@ pub enum Command {
     /// Repeat an optimisation over box sizes and subsets of joints, in parallel.
     ///
     /// Answers how much of the objective can be won for how much hard-point
-    /// movement, and which joints are worth moving. Writes results/<name>/
+    /// movement, and which joints are worth moving. The study repeated may
+    /// be a K&C study (`kc = …`): its candidates are then hard points and
+    /// bushing or link rates (`{ rate = "…" }` within `[subsets] factor`),
+    /// e.g. configs/hmmwv_kc_bound_study.toml. Writes results/<name>/
     /// (or DIR): cases.csv, tradeoff.csv, subsets_ranked.csv, summary.md,
     /// summary.json, tradeoff.svg, subsets.svg, report.html. Shows a
     /// progress bar on stderr when it is a terminal.
     Study {
-        /// Bound-study file (TOML), e.g. configs/bound_study.toml.
+        /// Bound-study file (TOML), e.g. configs/bound_study.toml or
+        /// configs/hmmwv_kc_bound_study.toml.
         file: PathBuf,
         /// Output folder [default: results/<name>/]; replaced whole.
         #[arg(long, value_name = "DIR")]
