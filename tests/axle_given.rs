@@ -87,16 +87,28 @@ fn the_mirror_given_as_a_file_is_the_mirror() {
         run(d, &args);
         assert!(d.join(out).exists());
     }
+    // Every table, the catalogue's with the other corner at each step
+    // (roll camber and steer, the bar, the heave spring) among them; the
+    // steered tables at the centre (steered, one rack turns the given
+    // corner the physical way, and the mirror image the mirrored way:
+    // `an_axle_of_given_corners_rolls_steered_on_one_rack`).
     for (a, b, file) in [
         ("given", "mirror", "axle_steer.csv"),
+        ("given", "mirror", "sweep.csv"),
+        ("given", "mirror", "steer.csv"),
+        ("given", "mirror", "grid.csv"),
         ("given_roll", "mirror_roll", "roll.csv"),
     ] {
         let (ha, ra) = csv(&d.join(a).join(file));
         let (hb, rb) = csv(&d.join(b).join(file));
         assert_eq!(ha, hb);
         assert_eq!(ra.len(), rb.len());
+        let rack = ha.iter().position(|c| c == "rack_mm");
         let mut compared = 0;
         for (x, y) in ra.iter().zip(&rb) {
+            if file != "axle_steer.csv" && rack.is_some_and(|k| x[k] != 0.0) {
+                continue;
+            }
             for (k, (u, v)) in x.iter().zip(y).enumerate() {
                 if u.is_nan() && v.is_nan() {
                     continue;
@@ -109,7 +121,7 @@ fn the_mirror_given_as_a_file_is_the_mirror() {
                 compared += 1;
             }
         }
-        assert!(compared > 100, "{file}: {compared}");
+        assert!(compared > 50, "{file}: {compared}");
     }
     let s = common::read_json(&d.join("given_roll/summary.json"));
     assert!(s["other_corner"].is_string(), "{s}");
@@ -494,4 +506,413 @@ fn an_asymmetric_axles_roll_camber_and_steer_are_its_own_corners() {
     assert!((f("roll_camber_deg_per_deg") - c.roll_camber).abs() <= 1e-12);
     assert!((f("other_roll_camber_deg_per_deg") - c.other_roll_camber).abs() <= 1e-12);
     assert!((f("roll_steer_deg_per_deg") - c.roll_steer).abs() <= 1e-12);
+}
+
+/// The metrics of `g` solved at `travel` mm (its state and row).
+fn solved(g: &Geometry, travel: f64) -> hpopt::kinematics::KinematicState {
+    let mut ws = SweepWorkspace::new();
+    let spec = SweepSpec {
+        min: travel,
+        max: travel,
+        steps: 1,
+    };
+    ws.solve(g, &spec, &NewtonSettings::default())
+        .expect("solves");
+    ws.states[0].clone()
+}
+
+/// The right corner of the Formula Student front made asymmetric: lower
+/// ball joint +3 mm, outer tie-rod joint −2 mm, the bar's arm end 10 mm
+/// lower, the heave spring's rocker end 4 mm forward (the bar's hinge
+/// line kept: one tube).
+fn asymmetric_right() -> Geometry {
+    let g = common::load("fsae_front_arb.toml").geometry;
+    let m = g.mirrored().expect("mirror");
+    let moves: Vec<_> = [
+        ("lower_upright.z", 3.0),
+        ("tie_rod_upright.z", -2.0),
+        ("arb_arm.z", -10.0),
+        ("rocker_heave.x", 4.0),
+    ]
+    .iter()
+    .map(|(n, d)| {
+        let c = m.parse_coordinate(n).expect("c");
+        (c, m.coordinate(c) + d)
+    })
+    .collect();
+    m.with_coordinates(&moves).expect("moves")
+}
+
+/// Central differences of the axle's own definitions, at three heave
+/// positions, against the catalogue evaluated with the given other
+/// corner: roll camber and roll steer (the road plane of the two contact
+/// points), the U-bar's twist in roll (this arm's turn about the bar's
+/// line less the other's) and the roll stiffness and share it gives
+/// (rate × (dθ/dφ)²; the springs' (k_w + k_w,other)·(ds/dφ)²), the heave
+/// spring from this rocker's point to the other corner's (its length and
+/// −dL/ds in heave and in roll).
+#[test]
+fn an_asymmetric_axles_catalogue_is_its_two_corners_own() {
+    use hpopt::metrics::evaluate_state_with;
+    use hpopt::metrics::partner::Partner;
+    use nalgebra::Vector3;
+    let g = common::load("fsae_front_arb.toml").geometry;
+    let right = asymmetric_right();
+    let (arm, _, rate) = g.anti_roll_bar().expect("a bar");
+    let k_bar = rate.expect("a rate");
+    let (arm_r, _, _) = right.anti_roll_bar().expect("a bar");
+    let axis = |x: &Geometry, r: &hpopt::geometry::Rocker| {
+        let p = |k: usize| x.design().points[r.axis[k].index()];
+        (p(1) - p(0)).normalize()
+    };
+    let (u, u_r) = (axis(&g, arm), axis(&right, arm_r));
+    // Each arm's turn about this corner's bar axis, deg (ArbArmAngle is
+    // + as its own bump turns it, about its own axis).
+    let turn = |r: &hpopt::geometry::Rocker, row: &MetricRow, ax: &Vector3<f64>| {
+        row[Metric::ArbArmAngle] * r.sense * ax.dot(&u)
+    };
+    let heave = |x: &Geometry, st: &hpopt::kinematics::KinematicState| {
+        let id = x.point_id("rocker_heave").expect("point");
+        st.placement(x).point(id)
+    };
+    let row = |x: &Geometry, t: f64| {
+        let st = solved(x, t);
+        let r = evaluate_state_with(x, &st, None);
+        let a = st.pose().direction(&x.design().spin_axis);
+        let n = Vector3::new(
+            r[Metric::ContactPointX],
+            r[Metric::ContactPointY],
+            r[Metric::ContactPointZ],
+        );
+        (st, r, a, n)
+    };
+    let h = 0.01;
+    let mut checked = 0;
+    for t in [-20.0, 0.0, 15.0] {
+        let partner = Partner::of_state(&right, &solved(&right, t));
+        let exact = evaluate_state_with(&g, &solved(&g, t), Some(&partner));
+        // This (left) wheel at t + s, the right one at t − s: φ, each
+        // wheel's camber to ground, the mean steer, the bar's twist and
+        // the heave spring's length at ±h.
+        let at = |s: f64| {
+            let (sl, rl, al, nl) = row(&g, t + s);
+            let (sr, rr, ar, nr) = row(&right, t - s);
+            let normal = Vector3::x().cross(&(nl - nr)).normalize();
+            let phi = normal.y.atan2(normal.z);
+            let eps = |a: &Vector3<f64>| -(a.dot(&normal)).asin().to_degrees();
+            let steer = 0.5 * (rr[Metric::Toe] - rl[Metric::Toe]);
+            let twist = turn(arm, &rl, &u) - turn(arm_r, &rr, &u_r);
+            let length = (heave(&g, &sl) - heave(&right, &sr)).norm();
+            (phi, eps(&al), eps(&ar), steer, twist, length)
+        };
+        let (p, m) = (at(h), at(-h));
+        let d_phi_deg = (p.0 - m.0).to_degrees();
+        // This (left) wheel goes into bump as s grows, which rolls the
+        // body right side up (φ falls): roll camber is per degree of the
+        // roll that puts this wheel into bump.
+        let roll_camber = -(p.1 - m.1) / d_phi_deg;
+        let roll_steer = (p.3 - m.3) / d_phi_deg;
+        let twist_per_mm = (p.4 - m.4) / (2.0 * h) * arm.sense;
+        let bar = k_bar * ((p.4 - m.4) / d_phi_deg).powi(2);
+        let per_rad = 2.0 * h / (p.0 - m.0);
+        let (kw, kw_r) = (
+            exact[Metric::WheelRate],
+            common::at(&right, t)[Metric::WheelRate],
+        );
+        let springs = (kw + kw_r) * per_rad * per_rad / 1000.0 / 57.29577951308232;
+        let share = 100.0 * bar / (bar + springs);
+        let roll_ratio = -(p.5 - m.5) / (2.0 * h);
+        // Heave: both wheels at t ± h.
+        let hl =
+            |s: f64| (heave(&g, &solved(&g, t + s)) - heave(&right, &solved(&right, t + s))).norm();
+        let heave_ratio = -(hl(h) - hl(-h)) / (2.0 * h);
+        let length = hl(0.0);
+        for (metric, fd, tol) in [
+            (Metric::RollCamber, roll_camber, 1e-7),
+            (Metric::RollSteer, roll_steer, 1e-7),
+            (Metric::ArbRollTwist, twist_per_mm, 1e-7),
+            (Metric::ArbRollStiffness, bar, 1e-6),
+            (Metric::ArbRollShare, share, 1e-6),
+            (Metric::HeaveSpringLength, length, 1e-9),
+            (Metric::HeaveSpringHeaveRatio, heave_ratio, 1e-7),
+            (Metric::HeaveSpringRollRatio, roll_ratio, 1e-7),
+            (
+                Metric::HeaveSpringWheelRate,
+                30.0 * heave_ratio * heave_ratio / 2.0,
+                1e-6,
+            ),
+        ] {
+            let e = exact[metric];
+            assert!(
+                (e - fd).abs() <= tol * fd.abs().max(1.0),
+                "{metric:?} at {t:+} mm: exact {e}, differences {fd}"
+            );
+            checked += 1;
+        }
+        // The axle is not the mirror image's: each differs from the
+        // corner-and-mirror value (this wheel's roll camber except at
+        // design, where the two contact points and their rises are the
+        // mirror's: the right wheel's centre, on the ground, keeps them).
+        let mirror = common::at(&g, t);
+        for m in [
+            Metric::RollCamber,
+            Metric::RollSteer,
+            Metric::ArbRollTwist,
+            Metric::HeaveSpringRollRatio,
+        ] {
+            if m == Metric::RollCamber && t == 0.0 {
+                continue;
+            }
+            assert!(
+                (exact[m] - mirror[m]).abs() > 1e-4,
+                "{m:?} at {t:+}: {} given, {} mirror",
+                exact[m],
+                mirror[m]
+            );
+        }
+    }
+    assert_eq!(checked, 27);
+}
+
+/// `hpopt sweep` on an axle of two given corners writes the catalogue of
+/// the two (sweep.csv's rows are the library's with the other corner at
+/// each step).
+#[test]
+fn hpopt_sweep_writes_the_two_corners_catalogue() {
+    use hpopt::metrics::evaluate_all_with;
+    use hpopt::metrics::partner::Partner;
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let g = common::load("fsae_front_arb.toml").geometry;
+    let right = asymmetric_right();
+    let p = axle(d, &right);
+    let f = load_geometry(&p).expect("loads");
+    let right = &f.other.as_ref().expect("other").geometry;
+    run(d, &["sweep", p.to_str().expect("utf-8"), "--out", "s"]);
+    let (hd, rows) = csv(&d.join("s/sweep.csv"));
+    let (ws, _) = common::sweep(&g, &f.sweep);
+    let (wr, _) = common::sweep(right, &f.sweep);
+    let partners: Vec<Partner> = wr
+        .states
+        .iter()
+        .map(|st| Partner::of_state(right, st))
+        .collect();
+    let mut lib = Vec::new();
+    evaluate_all_with(&g, &ws.states, Some(&partners), &mut lib);
+    let mut compared = 0;
+    for m in [
+        Metric::RollCamber,
+        Metric::RollSteer,
+        Metric::ArbRollTwist,
+        Metric::ArbRollStiffness,
+        Metric::ArbRollShare,
+        Metric::HeaveSpringRollRatio,
+        Metric::HeaveSpringHeaveRatio,
+    ] {
+        let k = hd
+            .iter()
+            .position(|c| c == m.info().header)
+            .unwrap_or_else(|| panic!("{m:?} in {hd:?}"));
+        for (row, l) in rows.iter().zip(&lib) {
+            assert!(
+                (row[k] - l[m]).abs() <= HAND_TOL * l[m].abs().max(1.0),
+                "{m:?}: written {}, library {}",
+                row[k],
+                l[m]
+            );
+            compared += 1;
+        }
+    }
+    assert_eq!(compared, 7 * f.sweep.steps);
+    // The summary's design values are the same axle's.
+    let j = common::read_json(&d.join("s/summary.json"));
+    let design = j["design"]
+        .as_array()
+        .expect("design")
+        .iter()
+        .find(|v| v["metric"] == "roll_camber_deg_per_deg")
+        .expect("roll camber")["value"]
+        .as_f64()
+        .expect("number");
+    let c = hpopt::metrics::roll::given_coefficients(&g, right, &NewtonSettings::default())
+        .expect("solves");
+    assert!((design - c.roll_camber).abs() <= 1e-12, "{design} vs {c:?}");
+}
+
+/// Two corners that disagree on the bar or the heave spring are refused
+/// by name, with exit 2 and nothing written.
+#[test]
+fn corners_that_disagree_on_the_bar_or_heave_spring_are_refused() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let g = common::load("fsae_front_arb.toml").geometry;
+    let m = g.mirrored().expect("mirror");
+    let f = common::load("fsae_front_arb.toml");
+    let raw = hpopt::config::write::geometry_to_raw(&m, &f.sweep, f.rack.as_ref(), None);
+    let mirrored = hpopt::config::write::toml_text(&raw, "").expect("serialises");
+    let edit = |f: &dyn Fn(&mut toml::Table)| {
+        let mut t: toml::Table = mirrored.parse().expect("toml");
+        f(&mut t);
+        toml::to_string(&t).expect("serialises")
+    };
+    let left = common::text("fsae_front_arb.toml");
+    let check = |left: &str, right: &str, needles: &[&str]| {
+        std::fs::write(d.join("right.toml"), right).expect("written");
+        std::fs::write(
+            d.join("left.toml"),
+            format!("{left}\n[axle]\nother = \"right.toml\"\n"),
+        )
+        .expect("written");
+        let e = load_geometry(&d.join("left.toml"))
+            .expect_err("refused")
+            .to_string();
+        for n in needles {
+            assert!(e.contains(n), "`{n}` not in {e}");
+        }
+        let o = common::hpopt(d, &["sweep", "left.toml", "--out", "o"]);
+        assert_eq!(o.status.code(), Some(2), "{}", common::stderr(&o));
+        assert!(!d.join("o").exists());
+    };
+    check(
+        &left,
+        &edit(&|t| {
+            t.remove("anti_roll_bar");
+        }),
+        &["axle.other", "anti-roll bar", "drop link on each side"],
+    );
+    check(
+        &left,
+        &edit(&|t| {
+            t["anti_roll_bar"]
+                .as_table_mut()
+                .expect("table")
+                .insert("rate".into(), toml::Value::Float(25.0));
+        }),
+        &["axle.other", "anti-roll bar's rate", "20", "25"],
+    );
+    // The other bearing 5 mm higher: off the bar's line.
+    let c = m.parse_coordinate("arb_bearing.z").expect("c");
+    let tilted = m
+        .with_coordinates(&[(c, m.coordinate(c) + 5.0)])
+        .expect("moves");
+    let raw = hpopt::config::write::geometry_to_raw(&tilted, &f.sweep, f.rack.as_ref(), None);
+    check(
+        &left,
+        &hpopt::config::write::toml_text(&raw, "").expect("serialises"),
+        &["axle.other", "hinge point", "one tube"],
+    );
+    check(
+        &left,
+        &edit(&|t| {
+            t["spring"].as_table_mut().expect("table").remove("rate");
+        }),
+        &["axle.other", "springs", "both wheel rates"],
+    );
+    check(
+        &left,
+        &edit(&|t| {
+            t.remove("heave_spring");
+        }),
+        &["axle.other", "heave spring", "in both files"],
+    );
+    check(
+        &left,
+        &edit(&|t| {
+            t["heave_spring"]
+                .as_table_mut()
+                .expect("table")
+                .insert("rate".into(), toml::Value::Float(31.0));
+        }),
+        &["axle.other", "heave spring's rate"],
+    );
+    // A T-bar's lever is one for both corners.
+    let tbar = common::load("fsae_front_tbar.toml");
+    let raw = hpopt::config::write::geometry_to_raw(
+        &tbar.geometry.mirrored().expect("mirror"),
+        &tbar.sweep,
+        tbar.rack.as_ref(),
+        None,
+    );
+    check(
+        &common::text("fsae_front_tbar.toml"),
+        &hpopt::config::write::toml_text(&raw, "").expect("serialises"),
+        &["axle.other", "T-bar", "mirror image"],
+    );
+}
+
+/// Steered, the axle of two given corners is on one rack: at rack r the
+/// other corner is at its own rack travel (± r as its rack's sense), and
+/// grid.csv's roll camber and roll steer there are the central
+/// differences of the road plane of the two wheels (the mirror image as
+/// the other file; the corner-and-mirror catalogue steers its mirror the
+/// mirrored way, and differs).
+#[test]
+fn an_axle_of_given_corners_rolls_steered_on_one_rack() {
+    use hpopt::kinematics::GridWorkspace;
+    use nalgebra::Vector3;
+    let dir = tempfile::tempdir().expect("temp dir");
+    let g = common::load("fsae_front_arb.toml").geometry;
+    let m = g.mirrored().expect("mirror");
+    let p = axle(dir.path(), &m);
+    let f = load_geometry(&p).expect("loads");
+    let sense = f.other.as_ref().expect("other").rack_sense;
+    let r = 15.0;
+    let one = |v: f64| SweepSpec {
+        min: v,
+        max: v,
+        steps: 1,
+    };
+    let rows = hpopt::analysis::sweep::grid_rows(&f, &one(r)).expect("solves");
+    let k = (0..f.sweep.steps)
+        .find(|&j| f.sweep.value(j) == 0.0)
+        .expect("travel 0");
+    let exact = rows[k];
+    assert_eq!(exact[Metric::Rack], r);
+    let h = 0.01;
+    let wheel = |x: &Geometry, rack: f64, s: f64| {
+        let mut w = GridWorkspace::new();
+        w.solve(x, &one(s), &one(rack), &NewtonSettings::default())
+            .expect("solves");
+        let st = &w.states[0];
+        let mut row = Vec::new();
+        hpopt::metrics::evaluate_all(x, std::slice::from_ref(st), &mut row);
+        let n = Vector3::new(
+            row[0][Metric::ContactPointX],
+            row[0][Metric::ContactPointY],
+            row[0][Metric::ContactPointZ],
+        );
+        (
+            st.pose().direction(&x.design().spin_axis),
+            n,
+            row[0][Metric::Toe],
+        )
+    };
+    let at = |s: f64| {
+        let (al, nl, tl) = wheel(&g, r, s);
+        let (_, nr, tr) = wheel(&m, sense * r, -s);
+        let normal = Vector3::x().cross(&(nl - nr)).normalize();
+        (
+            normal.y.atan2(normal.z).to_degrees(),
+            -(al.dot(&normal)).asin().to_degrees(),
+            0.5 * (tr - tl),
+        )
+    };
+    let (a, b) = (at(h), at(-h));
+    let camber = -(a.1 - b.1) / (a.0 - b.0);
+    let steer = (a.2 - b.2) / (a.0 - b.0);
+    for (metric, fd) in [(Metric::RollCamber, camber), (Metric::RollSteer, steer)] {
+        assert!(
+            (exact[metric] - fd).abs() <= 1e-7 * fd.abs().max(1.0),
+            "{metric:?} at rack {r}: exact {}, differences {fd}",
+            exact[metric]
+        );
+    }
+    let plain = common::load("fsae_front_arb.toml");
+    let mirror = hpopt::analysis::sweep::grid_rows(&plain, &one(r)).expect("solves")[k];
+    assert!(
+        (mirror[Metric::RollSteer] - exact[Metric::RollSteer]).abs() > 1e-4,
+        "{} {}",
+        mirror[Metric::RollSteer],
+        exact[Metric::RollSteer]
+    );
 }

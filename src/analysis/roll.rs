@@ -8,8 +8,9 @@ use super::Posed;
 use crate::config::GeometryFile;
 use crate::geometry::Geometry;
 use crate::kinematics::{KinematicState, NewtonSettings, SweepSpec};
+use crate::metrics::partner::Partner;
 use crate::metrics::roll::{self, RollStep};
-use crate::metrics::{evaluate_state, Metric, MetricRow};
+use crate::metrics::{evaluate_state_with, Metric, MetricRow};
 use serde::Serialize;
 
 /// What a roll sweep computed.
@@ -116,7 +117,15 @@ pub fn roll_sweep(file: &GeometryFile) -> Result<RollResult, AnalysisError> {
             context: ctx(path),
             source: Box::new(source),
         })?;
-    let design = evaluate_state(geo, &design);
+    // The catalogue at design, with the given other corner when there is one.
+    let partner = match &file.other {
+        Some(o) => Some(Partner::of_state(
+            &o.geometry,
+            &KinematicState::design(&o.geometry, &s).map_err(solve(&o.path))?,
+        )),
+        None => None,
+    };
+    let design = evaluate_state_with(geo, &design, partner.as_ref());
     let mut summary = summary(geo, &file.roll, &steps, &design);
     if let Some(og) = other {
         let c = roll::given_coefficients(geo, og, &s).map_err(|source| AnalysisError::Roll {

@@ -11,9 +11,10 @@ use crate::geometry::Geometry;
 use crate::kinematics::velocity_method::{self, VelocityStep};
 use crate::kinematics::{GridWorkspace, KinematicState, NewtonSettings, SweepSpec, SweepWorkspace};
 use crate::metrics::axle_steer::{axle_steer, AxleData, AxleSteerRow, OtherWheel};
+use crate::metrics::partner::Partner;
 use crate::metrics::{
-    evaluate_all, evaluate_groups, evaluate_state, sweep_metrics, velocity, Groups, Metric,
-    MetricRow,
+    evaluate_all_with, evaluate_groups_with, evaluate_state, evaluate_state_with, velocity, Groups,
+    Metric, MetricRow,
 };
 use serde::Serialize;
 
@@ -347,85 +348,190 @@ pub fn bump_rows(
     groups: Groups,
 ) -> Result<Vec<MetricRow>, AnalysisError> {
     let geo = &file.geometry;
-    let s = NewtonSettings::default();
     let path = &file.path;
     let r = rack_mm.unwrap_or(0.0);
-    let mut ws = SweepWorkspace::new();
-    let mut rows = Vec::with_capacity(file.sweep.steps);
-    if r == 0.0 {
-        ws.solve(geo, &file.sweep, &s).map_err(solve(path))?;
-        evaluate_groups(geo, &ws.states, groups, &mut rows);
-        return Ok(rows);
+    if r != 0.0 {
+        use crate::config::MAX_RACK_MM;
+        if geo.rack().is_none() || !(r.is_finite() && r.abs() <= MAX_RACK_MM) {
+            return Err(AnalysisError::Input(format!(
+                "{}: rack {}: expected a rack travel in mm within ±{MAX_RACK_MM}{}",
+                ctx(path),
+                crate::conventions::short(r),
+                if geo.rack().is_none() {
+                    " of a geometry with a [rack] (this one has none: give no rack)"
+                } else {
+                    ""
+                }
+            )));
+        }
     }
-    use crate::config::MAX_RACK_MM;
-    if geo.rack().is_none() || !(r.is_finite() && r.abs() <= MAX_RACK_MM) {
-        return Err(AnalysisError::Input(format!(
-            "{}: rack {}: expected a rack travel in mm within ±{MAX_RACK_MM}{}",
-            ctx(path),
-            crate::conventions::short(r),
-            if geo.rack().is_none() {
-                " of a geometry with a [rack] (this one has none: give no rack)"
-            } else {
-                ""
-            }
-        )));
+    let ws = bump_states(geo, &file.sweep, r).map_err(solve(path))?;
+    let partners = match &file.other {
+        Some(o) => Some(partners(
+            &o.geometry,
+            &bump_states(&o.geometry, &file.sweep, o.rack_sense * r)
+                .map_err(solve(&o.path))?
+                .states,
+        )),
+        None => None,
+    };
+    let mut rows = Vec::with_capacity(file.sweep.steps);
+    evaluate_groups_with(geo, &ws.states, partners.as_deref(), groups, &mut rows);
+    Ok(rows)
+}
+
+/// The bump sweep `sweep` of `geo` with the rack at `r` mm (moved there
+/// at design height first, in 1 mm steps).
+fn bump_states(
+    geo: &Geometry,
+    sweep: &SweepSpec,
+    r: f64,
+) -> Result<SweepWorkspace, crate::kinematics::SolveError> {
+    let s = NewtonSettings::default();
+    let mut ws = SweepWorkspace::new();
+    if r == 0.0 {
+        ws.solve(geo, sweep, &s)?;
+        return Ok(ws);
     }
     let to = SweepSpec {
         min: r.min(0.0),
         max: r.max(0.0),
         steps: (r.abs().ceil() as usize + 1).max(2),
     };
-    ws.solve_rack(geo, &to, &s).map_err(solve(path))?;
+    ws.solve_rack(geo, &to, &s)?;
     let at = if r > 0.0 {
         ws.states.last()
     } else {
         ws.states.first()
     };
     let start = at.cloned().expect("a rack sweep has at least two steps");
-    ws.solve_from(geo, start, &file.sweep, &s)
-        .map_err(solve(path))?;
-    evaluate_groups(geo, &ws.states, groups, &mut rows);
-    Ok(rows)
+    ws.solve_from(geo, start, sweep, &s)?;
+    Ok(ws)
+}
+
+/// The axle's given other corner (`[axle] other`) at each of its own states.
+fn partners(other: &Geometry, states: &[KinematicState]) -> Vec<Partner> {
+    states
+        .iter()
+        .map(|st| Partner::of_state(other, st))
+        .collect()
+}
+
+/// `rack` as the given other corner travels it (its rack travel is
+/// `sense` × this corner's): the reversed range when `sense` is −1, whose
+/// steps are this one's read backwards.
+fn other_rack(rack: &SweepSpec, sense: f64) -> SweepSpec {
+    if sense < 0.0 {
+        SweepSpec {
+            min: -rack.max,
+            max: -rack.min,
+            steps: rack.steps,
+        }
+    } else {
+        *rack
+    }
 }
 
 /// The steering sweep over `rack` at design height: the rows of `steer.csv`.
 pub fn steer_rows(file: &GeometryFile, rack: &SweepSpec) -> Result<Vec<MetricRow>, AnalysisError> {
+    let s = NewtonSettings::default();
     let mut ws = SweepWorkspace::new();
-    ws.solve_rack(&file.geometry, rack, &NewtonSettings::default())
+    ws.solve_rack(&file.geometry, rack, &s)
         .map_err(solve(&file.path))?;
+    let partners = match &file.other {
+        Some(o) => {
+            let mut w = SweepWorkspace::new();
+            w.solve_rack(&o.geometry, &other_rack(rack, o.rack_sense), &s)
+                .map_err(solve(&o.path))?;
+            let mut p = partners(&o.geometry, &w.states);
+            if o.rack_sense < 0.0 {
+                p.reverse();
+            }
+            Some(p)
+        }
+        None => None,
+    };
     let mut r = Vec::with_capacity(rack.steps);
-    evaluate_all(&file.geometry, &ws.states, &mut r);
+    evaluate_all_with(&file.geometry, &ws.states, partners.as_deref(), &mut r);
     Ok(r)
 }
 
 /// The bump × rack grid of `file`'s sweep and `rack`: the rows of
 /// `grid.csv` (rack step i, travel step j at row i·steps + j).
 pub fn grid_rows(file: &GeometryFile, rack: &SweepSpec) -> Result<Vec<MetricRow>, AnalysisError> {
+    let s = NewtonSettings::default();
     let mut g = GridWorkspace::new();
-    g.solve(
-        &file.geometry,
-        &file.sweep,
-        rack,
-        &NewtonSettings::default(),
-    )
-    .map_err(solve(&file.path))?;
+    g.solve(&file.geometry, &file.sweep, rack, &s)
+        .map_err(solve(&file.path))?;
+    let partners = match &file.other {
+        Some(o) => {
+            let mut w = GridWorkspace::new();
+            w.solve(
+                &o.geometry,
+                &file.sweep,
+                &other_rack(rack, o.rack_sense),
+                &s,
+            )
+            .map_err(solve(&o.path))?;
+            let all = partners(&o.geometry, &w.states);
+            let steps = file.sweep.steps;
+            // Rack step i of this grid is the other's step i, or its
+            // step (R − 1 − i) on the reversed range.
+            Some(
+                (0..g.states.len())
+                    .map(|k| {
+                        let (i, j) = (k / steps, k % steps);
+                        let i = if o.rack_sense < 0.0 {
+                            rack.steps - 1 - i
+                        } else {
+                            i
+                        };
+                        all[i * steps + j]
+                    })
+                    .collect::<Vec<_>>(),
+            )
+        }
+        None => None,
+    };
     let mut r = Vec::with_capacity(g.states.len());
-    evaluate_all(&file.geometry, &g.states, &mut r);
+    evaluate_all_with(&file.geometry, &g.states, partners.as_deref(), &mut r);
     Ok(r)
+}
+
+/// The exact bump sweep of `file` and its design row, with the axle's
+/// given other corner when the file names one.
+fn exact_rows(file: &GeometryFile) -> Result<(Vec<MetricRow>, MetricRow), AnalysisError> {
+    let geo = &file.geometry;
+    let s = NewtonSettings::default();
+    let path = &file.path;
+    let design = KinematicState::design(geo, &s).map_err(solve(path))?;
+    let ws = bump_states(geo, &file.sweep, 0.0).map_err(solve(path))?;
+    let (partners, partner0) = match &file.other {
+        Some(o) => {
+            let w = bump_states(&o.geometry, &file.sweep, 0.0).map_err(solve(&o.path))?;
+            let d = KinematicState::design(&o.geometry, &s).map_err(solve(&o.path))?;
+            (
+                Some(partners(&o.geometry, &w.states)),
+                Some(Partner::of_state(&o.geometry, &d)),
+            )
+        }
+        None => (None, None),
+    };
+    let mut rows = Vec::with_capacity(file.sweep.steps);
+    evaluate_all_with(geo, &ws.states, partners.as_deref(), &mut rows);
+    Ok((rows, evaluate_state_with(geo, &design, partner0.as_ref())))
 }
 
 /// The sweep of a geometry file.
 pub fn sweep(file: &GeometryFile, o: &SweepOptions) -> Result<SweepResult, AnalysisError> {
     let geo = &file.geometry;
-    let s = NewtonSettings::default();
     let path = &file.path;
     let vel = |source| AnalysisError::VelocityMethod {
         context: ctx(path),
         source: Box::new(source),
     };
     // The exact sweep always runs: it says whether the travel is reachable.
-    let exact = sweep_metrics(geo, &file.sweep, &s).map_err(solve(path))?;
-    let design = evaluate_state(geo, &KinematicState::design(geo, &s).map_err(solve(path))?);
+    let (exact, design) = exact_rows(file)?;
     let (rows, velocity, method) = match file.method {
         SweepMethod::Exact => (exact.clone(), None, "exact".to_string()),
         SweepMethod::Velocity { step_mm } => {
@@ -443,11 +549,6 @@ pub fn sweep(file: &GeometryFile, o: &SweepOptions) -> Result<SweepResult, Analy
         // The other wheel at s: this corner at −s (mirrored), or the given
         // corner at ±s (its rack's sense): a sweep over the reversed range
         // read backwards when the sign is −.
-        let opposite = SweepSpec {
-            min: -rack.max,
-            max: -rack.min,
-            steps: rack.steps,
-        };
         let (of, sense) = match &file.other {
             None => (file.clone(), -1.0),
             Some(o) => (
@@ -460,7 +561,7 @@ pub fn sweep(file: &GeometryFile, o: &SweepOptions) -> Result<SweepResult, Analy
                 o.rack_sense,
             ),
         };
-        let mut o = steer_rows(&of, if sense < 0.0 { &opposite } else { rack })?;
+        let mut o = steer_rows(&of, &other_rack(rack, sense))?;
         if sense < 0.0 {
             o.reverse();
         }

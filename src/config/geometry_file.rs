@@ -153,11 +153,97 @@ fn other_corner(path: &Path, other: &str, geo: &Geometry) -> Result<OtherCorner,
             wheelbase(&g)
         )));
     }
+    axle_elements(geo, &g).map_err(bad)?;
     Ok(OtherCorner {
         path: p,
         geometry: g,
         rack_sense,
     })
+}
+
+/// Largest distance of the other corner's anti-roll-bar hinge points
+/// from this corner's hinge line, mm: a U-bar is one torsion tube.
+pub const BAR_LINE_TOL_MM: f64 = 1e-3;
+
+/// What the two corners of one axle share: one anti-roll bar (a U-bar,
+/// both arms on one hinge line, one rate), both wheel rates for the bar's
+/// share, one heave spring across the rockers.
+fn axle_elements(geo: &Geometry, g: &Geometry) -> Result<(), String> {
+    let which = |here: bool| {
+        if here {
+            ("this corner", "the other file")
+        } else {
+            ("the other file", "this corner")
+        }
+    };
+    match (geo.anti_roll_bar(), g.anti_roll_bar()) {
+        (None, None) => {}
+        (Some(_), None) | (None, Some(_)) => {
+            let (has, lacks) = which(geo.anti_roll_bar().is_some());
+            return Err(format!(
+                "the two corners disagree on the anti-roll bar: {has} has an [anti_roll_bar] and {lacks} none (a bar has a drop link on each side: give it in both files, or in neither)"
+            ));
+        }
+        (Some((a, _, ka)), Some((b, _, kb))) => {
+            if geo.t_bar().is_some() || g.t_bar().is_some() {
+                return Err("a T-bar's lever is shared by the two corners, and hpopt models it for the corner and its mirror image only: remove [axle] other, or use a U-bar".into());
+            }
+            if ka != kb {
+                return Err(format!(
+                    "the two corners disagree on the anti-roll bar's rate: {} here and {} in the other file (one bar has one rate)",
+                    ka.map_or("none".into(), |k| format!("{k} N·m/deg")),
+                    kb.map_or("none".into(), |k| format!("{k} N·m/deg"))
+                ));
+            }
+            let pt = |x: &Geometry, r: &crate::geometry::Rocker, k: usize| {
+                x.design().points[r.axis[k].index()]
+            };
+            let (p0, p1) = (pt(geo, a, 0), pt(geo, a, 1));
+            let u = (p1 - p0).normalize();
+            for k in 0..2 {
+                let q = pt(g, b, k);
+                let off = (q - p0) - u * (q - p0).dot(&u);
+                if !(off.norm() <= BAR_LINE_TOL_MM) {
+                    return Err(format!(
+                        "the two corners disagree on the anti-roll bar: the other file's hinge point {:?} is {:.4} mm off this corner's hinge line through {:?} and {:?} (a U-bar is one tube: both arms turn on one line, to {BAR_LINE_TOL_MM} mm)",
+                        [q.x, q.y, q.z],
+                        off.norm(),
+                        [p0.x, p0.y, p0.z],
+                        [p1.x, p1.y, p1.z]
+                    ));
+                }
+            }
+            let spring_rate = |x: &Geometry| x.spring().and_then(|s| s.rate).is_some();
+            if ka.is_some() && spring_rate(geo) != spring_rate(g) {
+                let (has, lacks) = which(spring_rate(geo));
+                return Err(format!(
+                    "the two corners disagree on the springs: {has}'s [spring] has a rate and {lacks}'s none (the bar's share of the axle's roll stiffness needs both wheel rates)"
+                ));
+            }
+        }
+    }
+    let across = |x: &Geometry| {
+        x.heave_spring()
+            .filter(|h| h.seat.is_none())
+            .map(|h| h.rate)
+    };
+    match (across(geo), across(g)) {
+        (None, None) => {}
+        (Some(a), Some(b)) => {
+            if a != b {
+                return Err(format!(
+                    "the two corners disagree on the heave spring's rate: {a:?} here and {b:?} in the other file (one spring has one rate)"
+                ));
+            }
+        }
+        (a, _) => {
+            let (has, lacks) = which(a.is_some());
+            return Err(format!(
+                "the two corners disagree on the heave spring: {has} has a [heave_spring] between the rockers and {lacks} none (the spring runs from this corner's point to the other corner's `other` point: give it in both files, or in neither)"
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The default sweep: ±100 mm in 201 steps.

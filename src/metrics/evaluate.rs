@@ -2,6 +2,7 @@
 //! `f64` gives the values, [`crate::math::Dual`] their exact derivatives.
 
 use super::catalogue::{Group, Groups, Metric, COUNT};
+use super::partner::Partner;
 use super::{anti, instant_centre, rocker, roll, roll_centre, spring, steering_axis, wheel};
 use crate::conventions::{CornerAxes, DEG_PER_RAD};
 use crate::geometry::{Axle, Design, Geometry, Mounting, SpringMount};
@@ -46,6 +47,9 @@ pub struct StepInput<'a, S: Real> {
     pub steers: Option<&'a [Twist<S>]>,
     /// The solve's largest constraint error, mm.
     pub error: f64,
+    /// The axle's other corner at this step when the geometry file gives
+    /// it (`[axle] other`); `None`: the corner's mirror image.
+    pub partner: Option<&'a Partner>,
 }
 
 impl<'a> StepInput<'a, f64> {
@@ -61,11 +65,16 @@ impl<'a> StepInput<'a, f64> {
             bumps: &st.bumps[..n],
             steers: st.steer().map(|_| &st.steers[..n]),
             error: st.error,
+            partner: None,
         }
     }
 }
 
-impl<S: Real> StepInput<'_, S> {
+impl<'a, S: Real> StepInput<'a, S> {
+    /// The same step of an axle whose other corner is `partner`.
+    pub fn with_partner(self, partner: Option<&'a Partner>) -> StepInput<'a, S> {
+        StepInput { partner, ..self }
+    }
     /// The knuckle's pose.
     pub fn pose(&self) -> &Pose<S> {
         &self.poses[0]
@@ -301,8 +310,8 @@ impl<'a, S: Real> Step<'a, S> {
         );
     }
 
-    /// Camber and steer per degree of body roll.
-    fn roll(&self, out: &mut Out<S>) {
+    /// This wheel and its rates per mm of travel, as the roll of an axle needs them.
+    fn motion(&self) -> roll::WheelMotion<S> {
         let Step {
             ax,
             bump,
@@ -312,12 +321,50 @@ impl<'a, S: Real> Step<'a, S> {
             r,
             n,
             a_dot,
-            dc,
             dt,
             ..
         } = *self;
-        let n_dot = wheel::lowest_point_rate(&bump.velocity_of(&w, &c), &a, &a_dot, &ax.up, r);
-        let (camber, steer) = roll::coefficients(ax, &a, (dc, dt), &n, &n_dot);
+        roll::WheelMotion {
+            contact: n,
+            contact_rate: wheel::lowest_point_rate(
+                &bump.velocity_of(&w, &c),
+                &a,
+                &a_dot,
+                &ax.up,
+                r,
+            ),
+            spin: a,
+            spin_rate: a_dot,
+            toe_rate: dt,
+        }
+    }
+
+    /// The roll of the axle of this wheel and the given other corner's
+    /// (`None` for the mirror image).
+    fn pair(&self) -> Option<roll::PairRoll<S>> {
+        let p = self.inp.partner?;
+        Some(roll::pair_coefficients(
+            self.geo,
+            &self.motion(),
+            &p.wheel.constant(),
+        ))
+    }
+
+    /// Camber and steer per degree of body roll.
+    fn roll(&self, out: &mut Out<S>) {
+        let (camber, steer) = match self.pair() {
+            Some(p) => (p.camber, p.steer),
+            None => {
+                let m = self.motion();
+                roll::coefficients(
+                    self.ax,
+                    &self.a,
+                    (self.dc, self.dt),
+                    &m.contact,
+                    &m.contact_rate,
+                )
+            }
+        };
         out.set(Metric::RollCamber, camber);
         out.set(Metric::RollSteer, steer);
     }
@@ -483,10 +530,20 @@ impl<'a, S: Real> Step<'a, S> {
                     let (q, _) = pl.point_and_velocity(seat, &motion);
                     super::heave_spring::to_seat(&p, &v_p, &q, h.rate)
                 }
-                None => {
-                    let (q, v_q) = pl.point_and_velocity(h.other, &motion);
-                    super::heave_spring::values(&p, &v_p, &q, &v_q, h.rate)
-                }
+                None => match self.inp.partner.and_then(|o| o.heave_end) {
+                    // The given other corner's end.
+                    Some((q, v_q)) => super::heave_spring::between(
+                        &p,
+                        &v_p,
+                        &q.map(S::cst),
+                        &v_q.map(S::cst),
+                        h.rate,
+                    ),
+                    None => {
+                        let (q, v_q) = pl.point_and_velocity(h.other, &motion);
+                        super::heave_spring::values(&p, &v_p, &q, &v_q, h.rate)
+                    }
+                },
             };
             out.set(Metric::HeaveSpringLength, v.length);
             out.set(Metric::HeaveSpringHeaveRatio, v.heave_ratio);
@@ -519,26 +576,50 @@ impl<'a, S: Real> Step<'a, S> {
         if let Some((arm, link, rate)) = geo.anti_roll_bar() {
             let ang = rocker::angle(inp, arm);
             out.set(Metric::ArbArmAngle, deg(ang));
-            let twist = match geo.t_bar() {
-                Some(t) => deg(t.twist_rate(&pl, &motion, arm, link)),
-                // A U-bar: this arm's angle less the mirror image's.
-                None => deg(rocker::angle_rate(inp, arm)) * S::cst(2.0),
-            };
+            let pair = self.pair();
+            let partner_arm = self.inp.partner.and_then(|p| p.arb_arm_spin);
+            let twist =
+                match (geo.t_bar(), partner_arm) {
+                    (Some(t), _) => deg(t.twist_rate(&pl, &motion, arm, link)),
+                    // A U-bar with the given other corner: this arm's turn about
+                    // the bar's line less the other arm's, the other wheel at the
+                    // opposite travel.
+                    (None, Some(other)) => deg(rocker::angle_rate(inp, arm)
+                        + rocker::turn_about(inp, arm, &other.map(S::cst))),
+                    // A U-bar: this arm's angle less the mirror image's.
+                    (None, None) => deg(rocker::angle_rate(inp, arm)) * S::cst(2.0),
+                };
             out.set(Metric::ArbRollTwist, twist);
             if let Some(k) = rate {
-                // Travel per radian of roll at this heave position, ds/dφ =
-                // y/z' ([`roll`]'s opposite travel: y the contact point's
-                // distance from the centre plane, z' its rise per mm).
-                let n_dot =
-                    wheel::lowest_point_rate(&bump.velocity_of(&w, &c), &a, &a_dot, &ax.up, r);
-                let per_rad = dot(&n, &o) / dot(&n_dot, &up);
+                // Travel per radian of roll at this heave position, ds/dφ:
+                // the pair's, or for the mirror image y/z' ([`roll`]'s
+                // opposite travel: y the contact point's distance from the
+                // centre plane, z' its rise per mm).
+                let per_rad = match &pair {
+                    Some(p) => p.travel_per_rad,
+                    None => {
+                        let n_dot = wheel::lowest_point_rate(
+                            &bump.velocity_of(&w, &c),
+                            &a,
+                            &a_dot,
+                            &ax.up,
+                            r,
+                        );
+                        dot(&n, &o) / dot(&n_dot, &up)
+                    }
+                };
                 // d twist / d roll, deg/deg.
                 let per_roll = twist * per_rad / S::cst(DEG_PER_RAD);
                 let bar = per_roll * per_roll * S::cst(k);
                 out.set(Metric::ArbRollStiffness, bar);
                 if let Some(kw) = wheel_rate {
-                    // Both springs: 2·k_w·(ds/dφ)² N·mm/rad², as N·m/deg.
-                    let springs = kw * per_rad * per_rad * S::cst(2.0 / DEG_PER_RAD / 1000.0);
+                    // Both springs, each wheel at ±s: (k_w + k_w,other)·(ds/dφ)²
+                    // N·mm/rad², as N·m/deg (the mirror's k_w is this one's).
+                    let both = match self.inp.partner {
+                        Some(p) => kw + S::cst(p.wheel_rate.unwrap_or(f64::NAN)),
+                        None => kw * S::cst(2.0),
+                    };
+                    let springs = both * per_rad * per_rad * S::cst(1.0 / DEG_PER_RAD / 1000.0);
                     out.set(Metric::ArbRollShare, bar / (bar + springs) * S::cst(100.0));
                 }
             }
@@ -737,6 +818,18 @@ pub fn evaluate_groups(
     groups: Groups,
     out: &mut Vec<MetricRow>,
 ) {
+    evaluate_groups_with(geo, states, None, groups, out)
+}
+
+/// As [`evaluate_groups`], the axle's other corner at each state given by
+/// `partners` (one per state; `None`: the corner's mirror image).
+pub fn evaluate_groups_with(
+    geo: &Geometry,
+    states: &[KinematicState],
+    partners: Option<&[Partner]>,
+    groups: Groups,
+    out: &mut Vec<MetricRow>,
+) {
     // Rows are filled with NaN, then `evaluate` writes the groups asked
     // for; a metric of those groups the geometry does not make available
     // is set back to NaN.
@@ -749,9 +842,14 @@ pub fn evaluate_groups(
         }
     }
     out.resize(states.len(), MetricRow::nan());
-    for (st, row) in states.iter().zip(out.iter_mut()) {
+    for (k, (st, row)) in states.iter().zip(out.iter_mut()).enumerate() {
         row.0 = [f64::NAN; COUNT];
-        evaluate(&StepInput::of_state(geo, st), groups, &mut row.0);
+        let partner = partners.map(|p| &p[k]);
+        evaluate(
+            &StepInput::of_state(geo, st).with_partner(partner),
+            groups,
+            &mut row.0,
+        );
         for &i in &unavailable[..n] {
             row.0[i] = f64::NAN;
         }
@@ -760,14 +858,38 @@ pub fn evaluate_groups(
 
 /// Every available metric of a solved state.
 pub fn evaluate_state(geo: &Geometry, st: &KinematicState) -> MetricRow {
+    evaluate_state_with(geo, st, None)
+}
+
+/// As [`evaluate_state`], the axle's other corner at this state `partner`.
+pub fn evaluate_state_with(
+    geo: &Geometry,
+    st: &KinematicState,
+    partner: Option<&Partner>,
+) -> MetricRow {
     let mut out = MetricRow::nan();
-    evaluate(&StepInput::of_state(geo, st), Groups::ALL, &mut out.0);
+    evaluate(
+        &StepInput::of_state(geo, st).with_partner(partner),
+        Groups::ALL,
+        &mut out.0,
+    );
     out
 }
 
 /// Evaluates every state into `out` (resized; no allocation once `out` has
 /// the capacity).
 pub fn evaluate_all(geo: &Geometry, states: &[KinematicState], out: &mut Vec<MetricRow>) {
+    evaluate_all_with(geo, states, None, out)
+}
+
+/// As [`evaluate_all`], the axle's other corner at each state given by
+/// `partners` (one per state; `None`: the corner's mirror image).
+pub fn evaluate_all_with(
+    geo: &Geometry,
+    states: &[KinematicState],
+    partners: Option<&[Partner]>,
+    out: &mut Vec<MetricRow>,
+) {
     // Rows are overwritten in place: every metric the geometry makes
     // available is written by `evaluate`, the others are set to NaN here.
     let mut unavailable = [0usize; COUNT];
@@ -779,8 +901,13 @@ pub fn evaluate_all(geo: &Geometry, states: &[KinematicState], out: &mut Vec<Met
         }
     }
     out.resize(states.len(), MetricRow::nan());
-    for (st, row) in states.iter().zip(out.iter_mut()) {
-        evaluate(&StepInput::of_state(geo, st), Groups::ALL, &mut row.0);
+    for (k, (st, row)) in states.iter().zip(out.iter_mut()).enumerate() {
+        let partner = partners.map(|p| &p[k]);
+        evaluate(
+            &StepInput::of_state(geo, st).with_partner(partner),
+            Groups::ALL,
+            &mut row.0,
+        );
         for &i in &unavailable[..n] {
             row.0[i] = f64::NAN;
         }

@@ -40,11 +40,31 @@ pub fn values<S: Real>(
     v_q: &Vector3<S>,
     rate: Option<f64>,
 ) -> HeaveSpringValues<S> {
-    let d = p - crate::conventions::mirror(q);
+    between(
+        p,
+        v_p,
+        &crate::conventions::mirror(q),
+        &crate::conventions::mirror(v_q),
+        rate,
+    )
+}
+
+/// From P on this corner's rocker and Q on the other corner's, with their
+/// velocities per mm of each corner's own travel (`values` with Q and its
+/// velocity already the other corner's: the mirror image's, or a given
+/// corner's, `[axle] other`).
+#[inline]
+pub fn between<S: Real>(
+    p: &Vector3<S>,
+    v_p: &Vector3<S>,
+    q: &Vector3<S>,
+    v_q: &Vector3<S>,
+    rate: Option<f64>,
+) -> HeaveSpringValues<S> {
+    let d = p - q;
     let length = norm(&d);
-    let mv = crate::conventions::mirror(v_q);
-    let heave_ratio = -dot(&d, &(v_p - mv)) / length;
-    let roll_ratio = -dot(&d, &(v_p + mv)) / length;
+    let heave_ratio = -dot(&d, &(v_p - v_q)) / length;
+    let roll_ratio = -dot(&d, &(v_p + v_q)) / length;
     HeaveSpringValues {
         length,
         heave_ratio,

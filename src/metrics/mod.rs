@@ -30,6 +30,7 @@ pub mod catalogue;
 pub mod evaluate;
 pub mod heave_spring;
 pub mod instant_centre;
+pub mod partner;
 pub mod rocker;
 pub mod roll;
 pub mod roll_centre;
@@ -40,5 +41,6 @@ pub mod wheel;
 
 pub use catalogue::{Group, Groups, Metric, COUNT};
 pub use evaluate::{
-    evaluate, evaluate_all, evaluate_groups, evaluate_state, sweep_metrics, MetricRow, StepInput,
+    evaluate, evaluate_all, evaluate_all_with, evaluate_groups, evaluate_groups_with,
+    evaluate_state, evaluate_state_with, sweep_metrics, MetricRow, StepInput,
 };

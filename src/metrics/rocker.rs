@@ -35,11 +35,18 @@ pub fn angle<S: Real>(inp: &StepInput<S>, r: &Rocker) -> S {
 /// The rocker's angle per mm of travel, rad/mm (its bump twist about its
 /// axis, signed like [`angle`]).
 pub fn angle_rate<S: Real>(inp: &StepInput<S>, r: &Rocker) -> S {
+    turn_about(inp, r, &inp.bumps[r.body].angular)
+}
+
+/// An angular velocity's component about the rocker's axis, signed like
+/// [`angle`] (another body's turn about the same hinge line: the other end
+/// of a U-bar).
+pub fn turn_about<S: Real>(inp: &StepInput<S>, r: &Rocker, angular: &Vector3<S>) -> S {
     let p = |k: usize| inp.design.points[r.axis[k].index()];
     let u0 = normalize(&(p(1) - p(0)));
     // The axis now (the hinge keeps it; turned for rounding's sake).
     let u = inp.poses[r.body].rot * u0;
-    dot(&inp.bumps[r.body].angular, &u) * S::cst(r.sense)
+    dot(angular, &u) * S::cst(r.sense)
 }
 
 /// The rod's angle to the plane of `arm`, radians.

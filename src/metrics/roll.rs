@@ -55,7 +55,7 @@ use super::wheel;
 use crate::conventions::DEG_PER_RAD;
 use crate::geometry::Geometry;
 use crate::kinematics::{KinematicState, NewtonSettings, SolveError, SweepSpec};
-use crate::math::{dot, Real};
+use crate::math::{cross, dot, Real};
 use nalgebra::{Vector2, Vector3};
 
 /// Roll-angle tolerance of the secant iteration, rad.
@@ -102,76 +102,147 @@ pub struct AxleCoefficients {
     pub roll_steer: f64,
 }
 
+/// A wheel's contact point N, outward spin axis a and their rates per mm
+/// of its own travel, with its toe's rate (rad/mm): what the roll of an
+/// axle needs of each wheel at a heave position.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelMotion<S> {
+    pub contact: Vector3<S>,
+    pub contact_rate: Vector3<S>,
+    pub spin: Vector3<S>,
+    pub spin_rate: Vector3<S>,
+    pub toe_rate: S,
+}
+
+impl WheelMotion<f64> {
+    /// The same as constants of another scalar.
+    pub fn constant<S: Real>(&self) -> WheelMotion<S> {
+        WheelMotion {
+            contact: self.contact.map(S::cst),
+            contact_rate: self.contact_rate.map(S::cst),
+            spin: self.spin.map(S::cst),
+            spin_rate: self.spin_rate.map(S::cst),
+            toe_rate: S::cst(self.toe_rate),
+        }
+    }
+
+    /// A solved state's wheel.
+    pub fn of_state(geo: &Geometry, st: &KinematicState) -> WheelMotion<f64> {
+        let ax = geo.axes();
+        let a = st.pose().direction(&geo.design().spin_axis);
+        let a_dot = st.bump().angular.cross(&a);
+        let w = wheel_centre(geo, st);
+        let r = geo.wheel().radius;
+        WheelMotion {
+            contact: wheel::lowest_point(&w, &a, &ax.up, r),
+            contact_rate: wheel::lowest_point_rate(
+                &st.bump().velocity_of(&w, &st.pose().centre),
+                &a,
+                &a_dot,
+                &ax.up,
+                r,
+            ),
+            spin: a,
+            spin_rate: a_dot,
+            toe_rate: wheel::angle_changes(ax, &a, &a_dot).1,
+        }
+    }
+}
+
+/// The roll of an axle of two wheels at a heave position
+/// ([`pair_coefficients`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PairRoll<S> {
+    /// Camber to ground per unit roll of this corner's wheel going into
+    /// bump, deg/deg.
+    pub camber: S,
+    /// The same for the other wheel.
+    pub other_camber: S,
+    /// The mean steer angle (ISO 8855:2011 §7.1.3, + left) per unit roll
+    /// (+ left side up), deg/deg.
+    pub steer: S,
+    /// This wheel's travel per radian of roll, ds/dφ, mm/rad.
+    pub travel_per_rad: S,
+}
+
+/// Roll camber and roll steer of the axle of `this` corner's wheel and
+/// the `other` one's, each at its own travel of this heave position:
+/// the left wheel goes to travel −s and the right one to +s as in
+/// [`sweep_axle`], so each wheel's N, a and toe τ move at σ·(Ṅ, ȧ, τ̇)
+/// per unit s (σ = −1 left, +1 right). With Δ = N_L − N_R, c = f × Δ,
+/// n = c/|c| the road normal and φ = atan2(c·l, c·z) the roll angle,
+/// first order in s:
+///
+/// * φ' = ((c'·l)(c·z) − (c·l)(c'·z)) / ((c·l)² + (c·z)²), c' = f × Δ';
+/// * n' = (c' − n (n·c'))/|c|, and each wheel's camber to ground
+///   ε = −asin(a·n) has ε' = −(a'·n + a·n')/√(1 − (a·n)²);
+/// * a wheel's roll camber is dε/dφ with its own bump (the left wheel's
+///   bump is −s: −ε_L'/φ'); the mean steer δ_m = (τ_R − τ_L)/2 (a left
+///   wheel's toe-in steers it right) has δ_m' = (τ̇_R + τ̇_L)/2.
+///
+/// With the corner's mirror image for `other` these are the catalogue's
+/// [`coefficients`] (tested at every step of a sweep).
+pub fn pair_coefficients<S: Real>(
+    geo: &Geometry,
+    this: &WheelMotion<S>,
+    other: &WheelMotion<S>,
+) -> PairRoll<S> {
+    let own_left = geo.axes().outward.dot(&geo.frame().left()) > 0.0;
+    let (left, right) = if own_left {
+        (this, other)
+    } else {
+        (other, this)
+    };
+    let (f, l, up) = (
+        geo.axes().forward.map(S::cst),
+        geo.frame().left().map(S::cst),
+        geo.axes().up.map(S::cst),
+    );
+    let c = cross(&f, &(left.contact - right.contact));
+    let c_dot = cross(&f, &(-left.contact_rate - right.contact_rate));
+    let (cl, cz) = (dot(&c, &l), dot(&c, &up));
+    let phi_dot = (dot(&c_dot, &l) * cz - cl * dot(&c_dot, &up)) / (cl * cl + cz * cz);
+    let size = dot(&c, &c).sqrt();
+    let n = c / size;
+    let n_dot = (c_dot - n * dot(&n, &c_dot)) / size;
+    let eps_dot = |a: &Vector3<S>, a_dot: Vector3<S>| {
+        let an = dot(a, &n);
+        -(dot(&a_dot, &n) + dot(a, &n_dot)) / (S::cst(1.0) - an * an).sqrt()
+    };
+    let left_camber = -eps_dot(&left.spin, -left.spin_rate) / phi_dot;
+    let right_camber = eps_dot(&right.spin, right.spin_rate) / phi_dot;
+    let (camber, other_camber) = if own_left {
+        (left_camber, right_camber)
+    } else {
+        (right_camber, left_camber)
+    };
+    PairRoll {
+        camber,
+        other_camber,
+        steer: (right.toe_rate + left.toe_rate) * S::cst(0.5) / phi_dot,
+        travel_per_rad: S::cst(1.0) / phi_dot,
+    }
+}
+
 /// [`AxleCoefficients`] of the axle of `geo` and a given `other` corner
-/// (`[axle] other`), exact, from each corner's own twist at design: the
-/// left wheel at travel −s and the right one at +s as in [`sweep_axle`],
-/// each wheel's contact point N, spin axis a and toe τ moving at
-/// σ·(Ṅ, ȧ = ω × a, τ̇) per unit s (σ = −1 left, +1 right). Then with
-/// Δ = N_L − N_R and n = f × Δ/|f × Δ|, φ = atan2(n·l, n·z), each wheel's
-/// camber to ground ε = −asin(a·n) and δ_m = (−τ_L + τ_R)/2 (a left
-/// wheel's toe-in steers it right), differentiated in s with dual numbers;
-/// a wheel's roll camber is dε/dφ with its own bump (−dε_L/dφ for the
-/// left). With the mirror image for `other` they are the catalogue's
-/// `roll_camber` and `roll_steer` (tested).
+/// (`[axle] other`), exact, from each corner's own twist at design
+/// ([`pair_coefficients`] of the two design states). With the mirror
+/// image for `other` they are the catalogue's `roll_camber` and
+/// `roll_steer` (tested).
 pub fn given_coefficients(
     geo: &Geometry,
     other: &Geometry,
     settings: &NewtonSettings,
 ) -> Result<AxleCoefficients, RollError> {
-    use crate::math::Dual;
-    type D = Dual<1>;
-    let own_left = geo.axes().outward.dot(&geo.frame().left()) > 0.0;
-    let s = D::variable(0.0, 0);
-    // (N(s), a(s), τ(s)) of a wheel to first order in s.
-    let linear = |g: &Geometry, sigma: f64| -> Result<(Vector3<D>, Vector3<D>, D), RollError> {
+    let wheel = |g: &Geometry| -> Result<WheelMotion<f64>, RollError> {
         let st = KinematicState::design(g, settings).map_err(RollError::Design)?;
-        let ax = g.axes();
-        let a = st.pose().direction(&g.design().spin_axis);
-        let a_dot = st.bump().angular.cross(&a);
-        let w = wheel_centre(g, &st);
-        let n = wheel::lowest_point(&w, &a, &ax.up, g.wheel().radius);
-        let n_dot = wheel::lowest_point_rate(
-            &st.bump().velocity_of(&w, &st.pose().centre),
-            &a,
-            &a_dot,
-            &ax.up,
-            g.wheel().radius,
-        );
-        let (_, d_toe) = wheel::angle_changes(ax, &a, &a_dot);
-        let at = |p: f64, v: f64| D::cst(p) + s * D::cst(sigma * v);
-        let vec = |p: &Vector3<f64>, v: &Vector3<f64>| {
-            Vector3::new(at(p.x, v.x), at(p.y, v.y), at(p.z, v.z))
-        };
-        Ok((
-            vec(&n, &n_dot),
-            vec(&a, &a_dot),
-            at(wheel::toe(ax, &a), d_toe),
-        ))
+        Ok(WheelMotion::of_state(g, &st))
     };
-    let (this, that) = if own_left { (-1.0, 1.0) } else { (1.0, -1.0) };
-    let (this, that) = (linear(geo, this)?, linear(other, that)?);
-    let (left, right) = if own_left { (this, that) } else { (that, this) };
-    let (f, l, up) = (
-        geo.axes().forward.map(D::cst),
-        geo.frame().left().map(D::cst),
-        geo.axes().up.map(D::cst),
-    );
-    let c = f.cross(&(left.0 - right.0));
-    let n = c / dot(&c, &c).sqrt();
-    let phi = dot(&n, &l).atan2(dot(&n, &up));
-    let eps = |a: &Vector3<D>| -dot(a, &n).asin();
-    let rate = |v: D| v.eps[0] / phi.eps[0];
-    let (left_camber, right_camber) = (-rate(eps(&left.1)), rate(eps(&right.1)));
-    let mean_steer = (right.2 - left.2) * D::cst(0.5);
-    let (roll_camber, other_roll_camber) = if own_left {
-        (left_camber, right_camber)
-    } else {
-        (right_camber, left_camber)
-    };
+    let p = pair_coefficients(geo, &wheel(geo)?, &wheel(other)?);
     Ok(AxleCoefficients {
-        roll_camber,
-        other_roll_camber,
-        roll_steer: rate(mean_steer),
+        roll_camber: p.camber,
+        other_roll_camber: p.other_camber,
+        roll_steer: p.steer,
     })
 }
 

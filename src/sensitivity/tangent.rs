@@ -206,6 +206,7 @@ impl TangentWorkspace {
                 bumps: &bumps[..n],
                 steers: steers.as_ref().map(|s| &s[..n]),
                 error: 0.0,
+                partner: None,
             };
             let mut vals = [D::new(f64::NAN, [f64::NAN; LANES]); COUNT];
             evaluate(&inp, groups, &mut vals);
