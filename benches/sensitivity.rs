@@ -25,7 +25,14 @@ fn bench(c: &mut Criterion) {
         "curve_sensitivities_201_steps_30_coordinates_all_metrics",
         |b| {
             b.iter(|| {
-                sens.compute_with(black_box(&geo), &ws.states, &coords, &tangents, Groups::ALL);
+                sens.compute_with(
+                    black_box(&geo),
+                    &ws.states,
+                    None,
+                    &coords,
+                    &tangents,
+                    Groups::ALL,
+                );
                 black_box(sens.values.len())
             })
         },
@@ -36,7 +43,7 @@ fn bench(c: &mut Criterion) {
         "curve_sensitivities_201_steps_30_coordinates_all_metrics_threads",
         |b| {
             b.iter(|| {
-                sens.compute_parallel(black_box(&geo), &ws.states, &coords, Groups::ALL);
+                sens.compute_parallel(black_box(&geo), &ws.states, None, &coords, Groups::ALL);
                 black_box(sens.values.len())
             })
         },
@@ -46,7 +53,14 @@ fn bench(c: &mut Criterion) {
     let camber = Groups::of(&[hpopt::metrics::Metric::Camber]);
     c.bench_function("curve_sensitivities_201_steps_30_coordinates_camber", |b| {
         b.iter(|| {
-            sens.compute_with(black_box(&geo), &ws.states, &coords, &tangents, camber);
+            sens.compute_with(
+                black_box(&geo),
+                &ws.states,
+                None,
+                &coords,
+                &tangents,
+                camber,
+            );
             black_box(sens.values.len())
         })
     });
@@ -54,7 +68,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             ws.solve(black_box(&geo), &file.sweep, &NewtonSettings::default())
                 .expect("solves");
-            sens.compute_with(&geo, &ws.states, &coords, &tangents, Groups::ALL);
+            sens.compute_with(&geo, &ws.states, None, &coords, &tangents, Groups::ALL);
             black_box(sens.values.len())
         })
     });

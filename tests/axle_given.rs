@@ -724,6 +724,35 @@ fn hpopt_sweep_writes_the_two_corners_catalogue() {
         }
     }
     assert_eq!(compared, 7 * f.sweep.steps);
+    // steer.csv's rows are grid.csv's at travel 0, rack step by rack step
+    // (the other corner on its reversed rack range, read backwards).
+    let (hs, steer) = csv(&d.join("s/steer.csv"));
+    let (hg, grid) = csv(&d.join("s/grid.csv"));
+    let k0 = (0..f.sweep.steps)
+        .find(|&j| f.sweep.value(j) == 0.0)
+        .expect("travel 0");
+    let mut compared = 0;
+    for m in [Metric::RollCamber, Metric::RollSteer, Metric::ArbRollTwist] {
+        let ks = hs
+            .iter()
+            .position(|c| c == m.info().header)
+            .expect("column");
+        let kg = hg
+            .iter()
+            .position(|c| c == m.info().header)
+            .expect("column");
+        for (i, row) in steer.iter().enumerate() {
+            let gr = &grid[i * f.sweep.steps + k0];
+            assert!(
+                (row[ks] - gr[kg]).abs() <= 1e-8 * row[ks].abs().max(1.0),
+                "{m:?} at rack step {i}: steer.csv {}, grid.csv {}",
+                row[ks],
+                gr[kg]
+            );
+            compared += 1;
+        }
+    }
+    assert!(compared > 30, "{compared}");
     // The summary's design values are the same axle's.
     let j = common::read_json(&d.join("s/summary.json"));
     let design = j["design"]
@@ -862,11 +891,18 @@ fn an_axle_of_given_corners_rolls_steered_on_one_rack() {
         max: v,
         steps: 1,
     };
-    let rows = hpopt::analysis::sweep::grid_rows(&f, &one(r)).expect("solves");
+    // Rack steps −r, 0, +r: the other corner's grid runs the reversed
+    // range (its rack points the other way), read backwards.
+    let racks = SweepSpec {
+        min: -r,
+        max: r,
+        steps: 3,
+    };
+    let rows = hpopt::analysis::sweep::grid_rows(&f, &racks).expect("solves");
     let k = (0..f.sweep.steps)
         .find(|&j| f.sweep.value(j) == 0.0)
         .expect("travel 0");
-    let exact = rows[k];
+    let exact = rows[2 * f.sweep.steps + k];
     assert_eq!(exact[Metric::Rack], r);
     let h = 0.01;
     let wheel = |x: &Geometry, rack: f64, s: f64| {
@@ -908,11 +944,153 @@ fn an_axle_of_given_corners_rolls_steered_on_one_rack() {
         );
     }
     let plain = common::load("fsae_front_arb.toml");
-    let mirror = hpopt::analysis::sweep::grid_rows(&plain, &one(r)).expect("solves")[k];
+    let mirror =
+        hpopt::analysis::sweep::grid_rows(&plain, &racks).expect("solves")[2 * f.sweep.steps + k];
     assert!(
         (mirror[Metric::RollSteer] - exact[Metric::RollSteer]).abs() > 1e-4,
         "{} {}",
         mirror[Metric::RollSteer],
         exact[Metric::RollSteer]
     );
+}
+
+/// A study, a sensitivity and a tolerance analysis of an axle of two
+/// given corners read the other corner's own solve at every step, held as
+/// given: the study's objective and constraints are the sweep's two-corner
+/// values, their exact gradients match central differences of the study
+/// moving this corner only, and `hpopt sensitivity`'s derivatives match
+/// central differences of the two-corner sweep.
+#[test]
+fn studies_and_sensitivities_of_a_given_axle_move_this_corner_only() {
+    use hpopt::metrics::evaluate_all_with;
+    use hpopt::metrics::partner::PartnerSweep;
+    use hpopt::optimise::problem::Problem;
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let p = axle(d, &asymmetric_right());
+    let f = load_geometry(&p).expect("loads");
+    let g = &f.geometry;
+    let other = &f.other.as_ref().expect("other").geometry;
+    let s = NewtonSettings::default();
+    let partners = PartnerSweep::solve(other, &f.sweep, &s).expect("solves");
+    let rows_of = |x: &Geometry| {
+        let (ws, _) = common::sweep(x, &f.sweep);
+        let mut rows = Vec::new();
+        evaluate_all_with(x, &ws.states, Some(&partners.steps), &mut rows);
+        rows
+    };
+    let study = common::study_on(
+        d,
+        "roll",
+        p.to_str().expect("utf-8"),
+        "[objective]\nmetric = \"roll_camber\"\nmeasure = \"rms\"\n\
+         [[variables]]\npoint = \"arb_arm.z\"\nbounds = [-5.0, 5.0]\n\
+         [[variables]]\npoint = \"lower_upright.z\"\nbounds = [-5.0, 5.0]\n\
+         [[variables]]\npoint = \"rocker_heave.x\"\nbounds = [-5.0, 5.0]\n\
+         [[constraints]]\nmetric = \"arb_roll_stiffness\"\nmin = 0.0\n\
+         [[constraints]]\nmetric = \"heave_spring_roll_ratio_max\"\nmax = 5.0\n\
+         [[constraints]]\nmetric = \"roll_steer\"\nmax = 5.0\n",
+    );
+    let sf = hpopt::config::load_study(&study).expect("loads");
+    assert!(sf.study.other.is_some());
+    let problem = hpopt::optimise::StudyProblem::new(&sf.study).expect("assembles");
+    let x0: Vec<f64> = sf.study.variables.iter().map(|v| v.baseline).collect();
+    let e0 = problem.evaluate(&x0).expect("evaluates");
+    // The values are the two-corner sweep's (and not the mirror's).
+    let rows = rows_of(g);
+    let design = rows
+        .iter()
+        .find(|r| r[Metric::Travel] == 0.0)
+        .expect("design");
+    let n = rows.len() as f64;
+    let rms = (rows
+        .iter()
+        .map(|r| (r[Metric::RollCamber] - design[Metric::RollCamber]).powi(2))
+        .sum::<f64>()
+        / n)
+        .sqrt();
+    assert!(
+        (e0.objective.value - rms).abs() <= 1e-12,
+        "{} vs {rms}",
+        e0.objective.value
+    );
+    assert!(
+        (e0.constraints[0].value - design[Metric::ArbRollStiffness]).abs() <= 1e-12,
+        "{} vs {}",
+        e0.constraints[0].value,
+        design[Metric::ArbRollStiffness]
+    );
+    let mirror = common::at(g, 0.0);
+    assert!((e0.constraints[0].value - mirror[Metric::ArbRollStiffness]).abs() > 1e-3);
+    // Exact gradients against central differences of the study.
+    let h = 1e-4;
+    for i in 0..x0.len() {
+        let at = |dx: f64| {
+            let mut x = x0.clone();
+            x[i] += dx;
+            problem.evaluate(&x).expect("evaluates")
+        };
+        let (a, b) = (at(h), at(-h));
+        let values = |e: &hpopt::optimise::problem::Evaluation| {
+            std::iter::once(e.objective.clone())
+                .chain(e.constraints.iter().cloned())
+                .collect::<Vec<_>>()
+        };
+        for (k, ((va, vb), v0)) in values(&a)
+            .iter()
+            .zip(values(&b))
+            .zip(values(&e0))
+            .enumerate()
+        {
+            let fd = (va.value - vb.value) / (2.0 * h);
+            assert!(
+                (v0.gradient[i] - fd).abs() <= 1e-6 * fd.abs().max(1.0),
+                "term {k}, variable {i}: exact {}, differences {fd}",
+                v0.gradient[i]
+            );
+        }
+    }
+    // The sensitivity analysis: d(metric)/d(coordinate) at every step.
+    let metrics = [
+        Metric::RollCamber,
+        Metric::ArbRollStiffness,
+        Metric::HeaveSpringRollRatio,
+    ];
+    let c = g.parse_coordinate("arb_arm.z").expect("c");
+    let (_, sens) =
+        hpopt::analysis::sensitivity::curve_sensitivities(&f, &metrics, &[c]).expect("solves");
+    let moved = |dx: f64| {
+        rows_of(
+            &g.with_coordinates(&[(c, g.coordinate(c) + dx)])
+                .expect("moves"),
+        )
+    };
+    let hh = 1e-3;
+    let (up, down) = (moved(hh), moved(-hh));
+    let mut compared = 0;
+    for j in 0..rows.len() {
+        for m in metrics {
+            let fd = (up[j][m] - down[j][m]) / (2.0 * hh);
+            let exact = sens.at(j, 0)[m];
+            assert!(
+                (exact - fd).abs() <= 1e-6 * fd.abs().max(1.0),
+                "{m:?} at step {j}: exact {exact}, differences {fd}"
+            );
+            compared += 1;
+        }
+    }
+    assert_eq!(compared, 3 * rows.len());
+    // A tolerance analysis's nominal is the same two-corner sweep.
+    let tol = d.join("tol.toml");
+    std::fs::write(
+        &tol,
+        "name = \"t\"\nsamples = 10\n[[bands]]\npoints = [\"arb_arm\"]\nband = 0.3\n",
+    )
+    .expect("written");
+    let tf = hpopt::config::load_tolerances(&tol, &f).expect("loads");
+    let lin = tf.analysis.linear().expect("linear");
+    for (a, b) in lin.nominal.iter().zip(&rows) {
+        assert!((a[Metric::RollCamber] - b[Metric::RollCamber]).abs() <= 1e-12);
+        assert!((a[Metric::ArbRollTwist] - b[Metric::ArbRollTwist]).abs() <= 1e-12);
+    }
 }

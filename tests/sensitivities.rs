@@ -159,7 +159,7 @@ fn threads_give_the_same_sensitivities_bit_for_bit() {
             .expect("solves");
         let (mut one, mut many) = (CurveSensitivities::default(), CurveSensitivities::default());
         one.compute(g, &ws.states, &coords, Groups::ALL);
-        many.compute_parallel(g, &ws.states, &coords, Groups::ALL);
+        many.compute_parallel(g, &ws.states, None, &coords, Groups::ALL);
         assert_eq!(one.steps, many.steps);
         assert_eq!(one.coordinates, many.coordinates);
         assert_eq!(one.values.len(), ws.states.len() * coords.len(), "{name}");

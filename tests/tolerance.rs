@@ -95,6 +95,7 @@ fn as_built_derivatives_match_central_differences() {
     sens.compute_with(
         &g,
         &sw.states,
+        None,
         &coords,
         &ws,
         hpopt::metrics::Groups::of(&metrics),

@@ -187,6 +187,10 @@ pub fn relocation_study(g: &GeometryFile) -> Result<Study, AnalysisError> {
         solver: SolverSettings::default(),
         ties: Vec::new(),
         adjusters: Vec::new(),
+        other: g
+            .other
+            .as_ref()
+            .map(|o| std::sync::Arc::new(o.geometry.clone())),
     })
 }
 

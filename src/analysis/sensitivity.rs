@@ -8,6 +8,7 @@ use super::Posed;
 use crate::config::GeometryFile;
 use crate::geometry::{Coordinate, Family, Geometry};
 use crate::kinematics::{NewtonSettings, SweepWorkspace};
+use crate::metrics::partner::{Partner, PartnerSweep};
 use crate::metrics::{Groups, Metric};
 use crate::sensitivity::paper_table::{table1, PaperTable};
 use crate::sensitivity::ranking::{rank, Influence};
@@ -122,6 +123,22 @@ impl Serialize for SensitivityResult {
     }
 }
 
+/// The axle's given other corner (`[axle] other`) at each step of
+/// `file`'s bump sweep, when the file names one.
+fn other_steps(
+    file: &GeometryFile,
+    s: &NewtonSettings,
+) -> Result<Option<Vec<Partner>>, AnalysisError> {
+    match &file.other {
+        Some(o) => Ok(Some(
+            PartnerSweep::solve(&o.geometry, &file.sweep, s)
+                .map_err(solve(&o.path))?
+                .steps,
+        )),
+        None => Ok(None),
+    }
+}
+
 /// The exact derivatives of `metrics` over `file`'s bump sweep with
 /// respect to `coordinates` (the numbers of `sensitivity.csv` for those
 /// metrics and coordinates): the travel of each step and the derivatives.
@@ -134,8 +151,15 @@ pub fn curve_sensitivities(
     let mut ws = SweepWorkspace::new();
     ws.solve(&file.geometry, &file.sweep, &s)
         .map_err(solve(&file.path))?;
+    let partners = other_steps(file, &s)?;
     let mut sens = CurveSensitivities::default();
-    sens.compute_parallel(&file.geometry, &ws.states, coordinates, Groups::of(metrics));
+    sens.compute_parallel(
+        &file.geometry,
+        &ws.states,
+        partners.as_deref(),
+        coordinates,
+        Groups::of(metrics),
+    );
     Ok((ws.states.iter().map(|st| st.travel).collect(), sens))
 }
 
@@ -154,8 +178,9 @@ pub fn sensitivity(
     let s = NewtonSettings::default();
     let mut ws = SweepWorkspace::new();
     ws.solve(geo, &file.sweep, &s).map_err(solve(path))?;
+    let partners = other_steps(file, &s)?;
     let mut sens = CurveSensitivities::default();
-    sens.compute_parallel(geo, &ws.states, &coords, Groups::ALL);
+    sens.compute_parallel(geo, &ws.states, partners.as_deref(), &coords, Groups::ALL);
     let (table, validation) = if geo.family() == Family::FiveLink {
         let t = table1(geo).map_err(|source| AnalysisError::VelocityMethod {
             context: ctx(path),

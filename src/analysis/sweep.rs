@@ -11,7 +11,7 @@ use crate::geometry::Geometry;
 use crate::kinematics::velocity_method::{self, VelocityStep};
 use crate::kinematics::{GridWorkspace, KinematicState, NewtonSettings, SweepSpec, SweepWorkspace};
 use crate::metrics::axle_steer::{axle_steer, AxleData, AxleSteerRow, OtherWheel};
-use crate::metrics::partner::Partner;
+use crate::metrics::partner::{Partner, PartnerSweep};
 use crate::metrics::{
     evaluate_all_with, evaluate_groups_with, evaluate_state, evaluate_state_with, velocity, Groups,
     Metric, MetricRow,
@@ -508,12 +508,8 @@ fn exact_rows(file: &GeometryFile) -> Result<(Vec<MetricRow>, MetricRow), Analys
     let ws = bump_states(geo, &file.sweep, 0.0).map_err(solve(path))?;
     let (partners, partner0) = match &file.other {
         Some(o) => {
-            let w = bump_states(&o.geometry, &file.sweep, 0.0).map_err(solve(&o.path))?;
-            let d = KinematicState::design(&o.geometry, &s).map_err(solve(&o.path))?;
-            (
-                Some(partners(&o.geometry, &w.states)),
-                Some(Partner::of_state(&o.geometry, &d)),
-            )
+            let p = PartnerSweep::solve(&o.geometry, &file.sweep, &s).map_err(solve(&o.path))?;
+            (Some(p.steps), Some(p.design))
         }
         None => (None, None),
     };

@@ -580,9 +580,13 @@ pub fn study_from_parts(
         constraints,
         solver,
     )
-    .map_err(|e| study_error(path, &raw, e))?;
-    // A study's axle metrics read the corner and its mirror image (the
-    // variables move both alike): not a given other corner.
+    .map_err(|e| study_error(path, &raw, e))?
+    // The catalogue's axle metrics read the given other corner's own
+    // solve, held as given.
+    .with_other(gfile.other.as_ref().map(|o| o.geometry.clone()));
+    // A study's axle measures (Ackermann, turning circle) solve the corner
+    // and its mirror image (the variables move both alike): not a given
+    // other corner.
     if let Some(o) = &gfile.other {
         for (i, m) in study.metrics().iter().enumerate() {
             if let StudyMetric::Axle(_) = m {

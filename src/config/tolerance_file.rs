@@ -187,6 +187,27 @@ pub fn tolerances_from_raw(
         specs: Vec::new(),
         curves: curves_from_raw(raw.curves.as_deref(), path, geo)?,
         seed,
+        other: match &gfile.other {
+            Some(o) => Some(std::sync::Arc::new(
+                crate::metrics::partner::PartnerSweep::solve(
+                    &o.geometry,
+                    &sw.sweep,
+                    &Default::default(),
+                )
+                .map_err(|e| {
+                    ConfigError::invalid(
+                        path,
+                        "sweep",
+                        format!("[{}, {}]", sw.sweep.min, sw.sweep.max),
+                        format!(
+                            "the axle's other corner ({}) does not reach this travel: {e}",
+                            o.path.display()
+                        ),
+                    )
+                })?,
+            )),
+            None => None,
+        },
     };
     if raw.specs.len() > 100 {
         return Err(ConfigError::invalid(

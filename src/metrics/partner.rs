@@ -12,7 +12,7 @@ use super::evaluate::StepInput;
 use super::roll::WheelMotion;
 use super::{evaluate, Groups, Metric, COUNT};
 use crate::geometry::Geometry;
-use crate::kinematics::KinematicState;
+use crate::kinematics::{KinematicState, NewtonSettings, SolveError, SweepSpec, SweepWorkspace};
 use crate::mechanism::Placement;
 use nalgebra::Vector3;
 
@@ -61,5 +61,37 @@ impl Partner {
             wheel_rate,
             heave_end,
         }
+    }
+}
+
+/// The other corner over a bump sweep and at design: what a study or a
+/// sensitivity of this corner's sweep reads of it (solved once: the
+/// variables move this corner only).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PartnerSweep {
+    /// At each step of the sweep.
+    pub steps: Vec<Partner>,
+    /// At design.
+    pub design: Partner,
+}
+
+impl PartnerSweep {
+    /// `other` solved over `sweep` and at design.
+    pub fn solve(
+        other: &Geometry,
+        sweep: &SweepSpec,
+        settings: &NewtonSettings,
+    ) -> Result<PartnerSweep, SolveError> {
+        let mut ws = SweepWorkspace::new();
+        ws.solve(other, sweep, settings)?;
+        let design = KinematicState::design(other, settings)?;
+        Ok(PartnerSweep {
+            steps: ws
+                .states
+                .iter()
+                .map(|st| Partner::of_state(other, st))
+                .collect(),
+            design: Partner::of_state(other, &design),
+        })
     }
 }

@@ -8,7 +8,8 @@ use super::ride_height::{ride_height_change, SpringPreload};
 use super::study::{Study, Target};
 use crate::geometry::{Coordinate, Geometry};
 use crate::kinematics::{KinematicState, NewtonSettings, SweepWorkspace};
-use crate::metrics::{evaluate_groups, Groups, MetricRow};
+use crate::metrics::partner::PartnerSweep;
+use crate::metrics::{evaluate_groups_with, Groups, MetricRow};
 use crate::sensitivity::adjust::Seed;
 use crate::sensitivity::{CurveSensitivities, Direction, TangentWorkspace};
 use std::cell::RefCell;
@@ -27,6 +28,8 @@ pub struct StudyProblem<'a> {
     groups: Groups,
     ride_height: bool,
     ws: RefCell<SweepWorkspace>,
+    /// The axle's given other corner over the study's sweep ([`Study::other`]).
+    partners: Option<PartnerSweep>,
 }
 
 impl<'a> StudyProblem<'a> {
@@ -70,6 +73,10 @@ impl<'a> StudyProblem<'a> {
             groups: Groups::of(&study.needed()),
             ride_height: study.needs_ride_height(),
             ws: RefCell::new(SweepWorkspace::new()),
+            partners: match &study.other {
+                Some(o) => Some(PartnerSweep::solve(o, &study.sweep, &settings)?),
+                None => None,
+            },
         })
     }
 
@@ -101,22 +108,48 @@ impl<'a> StudyProblem<'a> {
         };
         let tangents = self.tangents(&geo, &seeds, false);
         let mut sens = CurveSensitivities::default();
-        sens.compute_with(&geo, &ws.states, &self.coords, &tangents, self.groups);
+        sens.compute_with(
+            &geo,
+            &ws.states,
+            self.partners.as_ref().map(|p| &p.steps[..]),
+            &self.coords,
+            &tangents,
+            self.groups,
+        );
         let mut rows = Vec::with_capacity(study.sweep.steps);
         let values = if full {
             Groups::ALL
         } else {
             Groups(self.groups.0 | crate::metrics::Group::Input.bit())
         };
-        evaluate_groups(&geo, &ws.states, values, &mut rows);
+        let partners = self.partners.as_ref();
+        evaluate_groups_with(
+            &geo,
+            &ws.states,
+            partners.map(|p| &p.steps[..]),
+            values,
+            &mut rows,
+        );
         let dstate = KinematicState::design(&geo, &self.settings)?;
         let design = {
             let mut v = Vec::with_capacity(1);
-            evaluate_groups(&geo, std::slice::from_ref(&dstate), values, &mut v);
+            evaluate_groups_with(
+                &geo,
+                std::slice::from_ref(&dstate),
+                partners.map(|p| std::slice::from_ref(&p.design)),
+                values,
+                &mut v,
+            );
             v[0]
         };
         let mut design_tangents = vec![MetricRow::nan(); self.coords.len()];
-        tangents.step(&geo, &dstate, self.groups, &mut design_tangents);
+        tangents.step_with(
+            &geo,
+            &dstate,
+            partners.map(|p| &p.design),
+            self.groups,
+            &mut design_tangents,
+        );
         let ride_height = match (&self.pre, ride_height) {
             (Some(pre), true) => Some(ride_height_change(
                 &geo,
@@ -348,7 +381,14 @@ impl<'a> StudyProblem<'a> {
         let geo = self.study.geometry_at(x)?;
         let coords: Vec<Coordinate> = r.tolerances.iter().map(|t| t.0).collect();
         let groups = Groups::of(&r.base.metrics());
-        let s = Solved::as_built(geo, &self.study.sweep, &self.settings, &coords, groups)?;
+        let s = Solved::as_built(
+            geo,
+            &self.study.sweep,
+            &self.settings,
+            &coords,
+            groups,
+            self.partners.as_ref(),
+        )?;
         let g = s.value(&r.base).gradient;
         Ok(g.iter()
             .zip(&r.tolerances)

@@ -5,7 +5,8 @@
 use super::ride_height::RideHeightError;
 use crate::geometry::{Coordinate, Geometry, GeometryError};
 use crate::kinematics::{KinematicState, NewtonSettings, SolveError, SweepWorkspace};
-use crate::metrics::{evaluate_all, evaluate_state, Groups, Metric, MetricRow};
+use crate::metrics::partner::PartnerSweep;
+use crate::metrics::{evaluate_all_with, evaluate_state_with, Groups, Metric, MetricRow};
 use crate::sensitivity::{CurveSensitivities, TangentWorkspace};
 
 /// Why a candidate could not be evaluated: its geometry does not assemble.
@@ -63,8 +64,9 @@ impl Solved {
         settings: &NewtonSettings,
         coordinates: &[Coordinate],
         groups: Groups,
+        other: Option<&PartnerSweep>,
     ) -> Result<Solved, Rejection> {
-        Solved::as_built_with_lengths(geometry, sweep, settings, coordinates, &[], groups)
+        Solved::as_built_with_lengths(geometry, sweep, settings, coordinates, &[], groups, other)
     }
 
     /// As [`Solved::as_built`] with, after the coordinates, one variable
@@ -79,6 +81,7 @@ impl Solved {
         coordinates: &[Coordinate],
         lengths: &[usize],
         groups: Groups,
+        other: Option<&PartnerSweep>,
     ) -> Result<Solved, Rejection> {
         let geo = &geometry;
         let mut ws = SweepWorkspace::new();
@@ -95,13 +98,20 @@ impl Solved {
             .collect();
         let coordinates = &lanes[..];
         let mut sens = CurveSensitivities::default();
-        sens.compute_with(geo, &ws.states, coordinates, &tangents, groups);
+        let steps = other.map(|o| &o.steps[..]);
+        sens.compute_with(geo, &ws.states, steps, coordinates, &tangents, groups);
         let mut rows = Vec::new();
-        evaluate_all(geo, &ws.states, &mut rows);
+        evaluate_all_with(geo, &ws.states, steps, &mut rows);
         let dstate = KinematicState::design(geo, settings)?;
-        let design = evaluate_state(geo, &dstate);
+        let design = evaluate_state_with(geo, &dstate, other.map(|o| &o.design));
         let mut design_tangents = vec![MetricRow::nan(); coordinates.len()];
-        tangents.step(geo, &dstate, groups, &mut design_tangents);
+        tangents.step_with(
+            geo,
+            &dstate,
+            other.map(|o| &o.design),
+            groups,
+            &mut design_tangents,
+        );
         let n = coordinates.len() - lengths.len();
         Ok(Solved {
             x: coordinates[..n]

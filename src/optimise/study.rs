@@ -136,6 +136,12 @@ pub struct Study {
     /// variable's move from its baseline made on that adjusted corner (as
     /// `hpopt relocate --adjust … --move …`).
     pub adjusters: Vec<Adjuster>,
+    /// The axle's other corner when the geometry file gives it (`[axle]
+    /// other`): the catalogue's axle metrics (roll camber and steer, the
+    /// anti-roll bar's roll figures, the heave spring across the rockers)
+    /// read its own solve at each step, held as given (the variables move
+    /// this corner only). `None`: the corner's mirror image, moved alike.
+    pub other: Option<std::sync::Arc<Geometry>>,
 }
 
 impl Study {
@@ -159,6 +165,7 @@ impl Study {
         )?;
         Ok(Study {
             ties: self.ties.clone(),
+            other: self.other.clone(),
             ..s
         })
     }
@@ -387,7 +394,16 @@ impl Study {
             solver,
             ties: Vec::new(),
             adjusters,
+            other: None,
         })
+    }
+
+    /// The same study with the axle's other corner given ([`Study::other`]).
+    pub fn with_other(self, other: Option<Geometry>) -> Study {
+        Study {
+            other: other.map(std::sync::Arc::new),
+            ..self
+        }
     }
 
     /// The geometry at the variables' values `x`.

@@ -4,6 +4,7 @@
 use super::tangent::{Direction, TangentWorkspace};
 use crate::geometry::{Coordinate, Geometry};
 use crate::kinematics::KinematicState;
+use crate::metrics::partner::Partner;
 use crate::metrics::{Groups, MetricRow};
 
 /// d(metric)/d(coordinate), `values[j * coordinates.len() + k]` for step
@@ -30,22 +31,25 @@ impl CurveSensitivities {
         groups: Groups,
     ) {
         let ws = workspace(geo, coordinates);
-        self.compute_with(geo, states, coordinates, &ws, groups);
+        self.compute_with(geo, states, None, coordinates, &ws, groups);
     }
 
     /// As [`CurveSensitivities::compute`] with a prepared workspace (its
     /// directions must be `coordinates`).
+    /// With `partners`, the axle's given other corner at each state (one
+    /// per state; [`TangentWorkspace::step_with`]).
     pub fn compute_with(
         &mut self,
         geo: &Geometry,
         states: &[KinematicState],
+        partners: Option<&[Partner]>,
         coordinates: &[Coordinate],
         ws: &TangentWorkspace,
         groups: Groups,
     ) {
         let n = self.reset(states.len(), coordinates);
-        for (out, st) in self.values.chunks_mut(n.max(1)).zip(states) {
-            ws.step(geo, st, groups, out);
+        for (j, (out, st)) in self.values.chunks_mut(n.max(1)).zip(states).enumerate() {
+            ws.step_with(geo, st, partners.map(|p| &p[j]), groups, out);
         }
     }
 
@@ -58,6 +62,7 @@ impl CurveSensitivities {
         &mut self,
         geo: &Geometry,
         states: &[KinematicState],
+        partners: Option<&[Partner]>,
         coordinates: &[Coordinate],
         groups: Groups,
     ) {
@@ -70,11 +75,17 @@ impl CurveSensitivities {
                 self.values
                     .par_chunks_mut(n)
                     .zip(states.par_iter())
-                    .for_each(|(out, st)| ws.step(geo, st, groups, out));
+                    .enumerate()
+                    .for_each(|(j, (out, st))| {
+                        ws.step_with(geo, st, partners.map(|p| &p[j]), groups, out)
+                    });
             }
         }
         #[cfg(not(feature = "parallel"))]
-        self.compute(geo, states, coordinates, groups);
+        {
+            let ws = workspace(geo, coordinates);
+            self.compute_with(geo, states, partners, coordinates, &ws, groups);
+        }
     }
 
     /// Sized for `steps` × `coordinates`, every value NaN; returns the

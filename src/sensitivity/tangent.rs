@@ -19,6 +19,7 @@ use crate::geometry::{Coordinate, Design, Geometry};
 use crate::kinematics::KinematicState;
 use crate::math::{Dual, Real};
 use crate::mechanism::{Lu6, Motion, Pose, StageRows, Twist, MAX_BODIES, STAGE_ROWS};
+use crate::metrics::partner::Partner;
 use crate::metrics::{evaluate, Groups, MetricRow, StepInput, COUNT};
 use nalgebra::{Vector3, Vector6};
 
@@ -154,6 +155,20 @@ impl TangentWorkspace {
     /// direction: `out[k]` for direction k (metrics outside `groups` are
     /// left as they are). `out.len()` must be the number of directions.
     pub fn step(&self, geo: &Geometry, st: &KinematicState, groups: Groups, out: &mut [MetricRow]) {
+        self.step_with(geo, st, None, groups, out)
+    }
+
+    /// As [`TangentWorkspace::step`] for an axle whose other corner at
+    /// this step is `partner` (`[axle] other`; its values are constants:
+    /// the directions move this corner only).
+    pub fn step_with(
+        &self,
+        geo: &Geometry,
+        st: &KinematicState,
+        partner: Option<&Partner>,
+        groups: Groups,
+        out: &mut [MetricRow],
+    ) {
         let n = st.body_count();
         // Each stage's factors at the state: the same matrices the solve
         // factorised at its converged pose.
@@ -206,7 +221,7 @@ impl TangentWorkspace {
                 bumps: &bumps[..n],
                 steers: steers.as_ref().map(|s| &s[..n]),
                 error: 0.0,
-                partner: None,
+                partner,
             };
             let mut vals = [D::new(f64::NAN, [f64::NAN; LANES]); COUNT];
             evaluate(&inp, groups, &mut vals);

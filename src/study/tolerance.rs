@@ -34,6 +34,7 @@
 use crate::geometry::{Coordinate, Geometry};
 use crate::kinematics::adjust::Adjuster;
 use crate::kinematics::{KinematicState, NewtonSettings, SweepSpec, SweepWorkspace};
+use crate::metrics::partner::PartnerSweep;
 use crate::metrics::{evaluate, Groups, Metric, MetricRow, StepInput};
 use crate::optimise::measures::{Curve, Measure, StudyMetric};
 use crate::optimise::Solved;
@@ -134,6 +135,9 @@ pub struct ToleranceAnalysis {
     /// The curves Monte Carlo records (camber, toe, roll centre by default).
     pub curves: Vec<Metric>,
     pub seed: u64,
+    /// The axle's given other corner over the sweep (`[axle] other`),
+    /// held at nominal: the bands move this corner only.
+    pub other: Option<std::sync::Arc<PartnerSweep>>,
 }
 
 /// Largest number of Monte Carlo samples.
@@ -356,6 +360,7 @@ impl ToleranceAnalysis {
             &coords,
             &lengths,
             Groups::of(&available),
+            self.other.as_deref(),
         )
         .map_err(|e| ToleranceError::Nominal(e.to_string()))?;
         // Each band's derivative from its lanes (`lane_plan`), σ per band;
@@ -453,11 +458,21 @@ impl ToleranceAnalysis {
             return out;
         };
         ws.rows.resize(ws.sweep.states.len(), MetricRow::nan());
-        for (st, row) in ws.sweep.states.iter().zip(ws.rows.iter_mut()) {
-            evaluate(&StepInput::of_state(&geo, st), groups, &mut row.0);
+        let other = self.other.as_deref();
+        for (j, (st, row)) in ws.sweep.states.iter().zip(ws.rows.iter_mut()).enumerate() {
+            let partner = other.map(|o| &o.steps[j]);
+            evaluate(
+                &StepInput::of_state(&geo, st).with_partner(partner),
+                groups,
+                &mut row.0,
+            );
         }
         let mut drow = MetricRow::nan();
-        evaluate(&StepInput::of_state(&geo, &design), groups, &mut drow.0);
+        evaluate(
+            &StepInput::of_state(&geo, &design).with_partner(other.map(|o| &o.design)),
+            groups,
+            &mut drow.0,
+        );
         let steps = self.sweep.steps;
         for (c, &m) in self.curves.iter().enumerate() {
             for (j, row) in ws.rows.iter().enumerate() {
