@@ -374,25 +374,6 @@ fn corners_that_disagree_are_refused_by_name() {
         .expect_err("refused")
         .to_string();
     assert!(e.contains("names this very file"), "{e}");
-    // A study's axle metrics on a geometry with a given other corner.
-    std::fs::write(d.join("right.toml"), &mirrored).expect("written");
-    let study = common::study_on(
-        d,
-        "ack",
-        d.join("left.toml").to_str().expect("utf-8"),
-        "[objective]\nmetric = \"camber\"\nmeasure = \"rms\"\n[[variables]]\npoint = \"tie_rod_rack.y\"\nbounds = [-5.0, 5.0]\n[[constraints]]\nmetric = \"ackermann\"\nrack = 20.0\nmin = 50.0\n",
-    );
-    common::refused(
-        d,
-        &["run", study.to_str().expect("utf-8"), "--out", "st"],
-        &[
-            "ack.toml",
-            "constraints[0].metric",
-            "ackermann",
-            "mirror image",
-            "[axle] other",
-        ],
-    );
 }
 
 /// The other corner's file is an input: an output folder holding it is
@@ -1092,5 +1073,88 @@ fn studies_and_sensitivities_of_a_given_axle_move_this_corner_only() {
     for (a, b) in lin.nominal.iter().zip(&rows) {
         assert!((a[Metric::RollCamber] - b[Metric::RollCamber]).abs() <= 1e-12);
         assert!((a[Metric::ArbRollTwist] - b[Metric::ArbRollTwist]).abs() <= 1e-12);
+    }
+}
+
+/// A study's axle measures (Ackermann, the turning circle) on an axle of
+/// two given corners: this corner at rack travel +|s|, the other at its
+/// own rack travel, held as given. The values are `hpopt sweep`'s axle
+/// table's (the hand calculation of `an_asymmetric_other_corner_gives_the_hand_calculation`),
+/// and the exact gradients (this corner moving alone) match central
+/// differences of the study.
+#[test]
+fn a_given_axles_ackermann_and_turning_circle_in_a_study() {
+    use hpopt::optimise::problem::Problem;
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let p = axle(d, &asymmetric_right());
+    let f = load_geometry(&p).expect("loads");
+    let other = &f.other.as_ref().expect("other").geometry;
+    let study = common::study_on(
+        d,
+        "ack",
+        p.to_str().expect("utf-8"),
+        "[objective]\nmetric = \"camber\"\nmeasure = \"rms\"\n\
+         [[variables]]\npoint = \"tie_rod_rack.y\"\nbounds = [-5.0, 5.0]\n\
+         [[variables]]\npoint = \"tie_rod_upright.x\"\nbounds = [-5.0, 5.0]\n\
+         [[variables]]\npoint = \"wheel_centre.y\"\nbounds = [-5.0, 5.0]\n\
+         [[constraints]]\nmetric = \"ackermann\"\nrack = 20.0\nmin = -500.0\n\
+         [[constraints]]\nmetric = \"ackermann_error\"\nrack = 20.0\nmax = 50.0\n\
+         [[constraints]]\nmetric = \"turning_circle\"\nrack = 20.0\nmax = 1e6\n",
+    );
+    let sf = hpopt::config::load_study(&study).expect("a given axle's study loads");
+    let problem = hpopt::optimise::StudyProblem::new(&sf.study).expect("assembles");
+    let x0: Vec<f64> = sf.study.variables.iter().map(|v| v.baseline).collect();
+    let e0 = problem.evaluate(&x0).expect("evaluates");
+    let row =
+        hpopt::optimise::axle::axle_at_full_rack(&f.geometry, Some(other), 20.0).expect("solves");
+    assert_eq!(row.rack_mm, 20.0);
+    for (k, v) in [
+        row.ackermann_pct,
+        row.ackermann_error_deg,
+        row.turning_circle_mm,
+    ]
+    .iter()
+    .enumerate()
+    {
+        let e = e0.constraints[k].value;
+        assert!(
+            (e - v).abs() <= 1e-9 * v.abs().max(1.0),
+            "{k}: study {e}, table {v}"
+        );
+    }
+    // The table's row at +20 mm (hpopt sweep over ±30 mm in 1 mm steps).
+    run(d, &["sweep", p.to_str().expect("utf-8"), "--out", "s"]);
+    let (h, rows) = csv(&d.join("s/axle_steer.csv"));
+    let r = rows
+        .iter()
+        .find(|r| r[h.iter().position(|c| c == "rack_mm").expect("rack")] == 20.0)
+        .expect("a row at 20 mm");
+    let col = |n: &str| {
+        r[h.iter()
+            .position(|c| c == n)
+            .unwrap_or_else(|| panic!("{n}"))]
+    };
+    assert!((col("ackermann_pct") - row.ackermann_pct).abs() <= HAND_TOL * 100.0);
+    assert!((col("turning_circle_mm") - row.turning_circle_mm).abs() <= HAND_TOL * 1e5);
+    // Not the mirror's.
+    let mirror = hpopt::optimise::axle::axle_at_full_rack(&f.geometry, None, 20.0).expect("solves");
+    assert!((mirror.ackermann_pct - row.ackermann_pct).abs() > 1e-3);
+    let h = 1e-4;
+    for i in 0..x0.len() {
+        let at = |dx: f64| {
+            let mut x = x0.clone();
+            x[i] += dx;
+            problem.evaluate(&x).expect("evaluates")
+        };
+        let (a, b) = (at(h), at(-h));
+        for k in 0..3 {
+            let fd = (a.constraints[k].value - b.constraints[k].value) / (2.0 * h);
+            let exact = e0.constraints[k].gradient[i];
+            assert!(
+                (exact - fd).abs() <= 1e-6 * fd.abs().max(1.0),
+                "constraint {k}, variable {i}: exact {exact}, differences {fd}"
+            );
+        }
     }
 }

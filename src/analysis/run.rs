@@ -88,8 +88,10 @@ fn add_axle_side_effects(
         .chain(std::iter::once(study.objective.metric.name()))
         .collect();
     let (b, c) = (
-        crate::optimise::axle::axle_at_full_rack(baseline, s).map_err(solve(path))?,
-        crate::optimise::axle::axle_at_full_rack(candidate, s).map_err(solve(path))?,
+        crate::optimise::axle::axle_at_full_rack(baseline, study.other.as_deref(), s)
+            .map_err(solve(path))?,
+        crate::optimise::axle::axle_at_full_rack(candidate, study.other.as_deref(), s)
+            .map_err(solve(path))?,
     );
     for (quantity, vb, vc) in [
         (AxleQuantity::AckermannPct, b.ackermann_pct, c.ackermann_pct),

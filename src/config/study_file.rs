@@ -584,26 +584,6 @@ pub fn study_from_parts(
     // The catalogue's axle metrics read the given other corner's own
     // solve, held as given.
     .with_other(gfile.other.as_ref().map(|o| o.geometry.clone()));
-    // A study's axle measures (Ackermann, turning circle) solve the corner
-    // and its mirror image (the variables move both alike): not a given
-    // other corner.
-    if let Some(o) = &gfile.other {
-        for (i, m) in study.metrics().iter().enumerate() {
-            if let StudyMetric::Axle(_) = m {
-                let key = if i == 0 {
-                    "objective.metric".to_string()
-                } else {
-                    format!("constraints[{}].metric", i - 1)
-                };
-                return Err(ConfigError::invalid(
-                    path,
-                    key,
-                    m.name(),
-                    format!("a study's axle metrics take the corner and its mirror image, moved alike; this geometry gives its other corner ({}, [axle] other): run `hpopt sweep` for the axle of both, or study a geometry without [axle]", o.path.display()),
-                ));
-            }
-        }
-    }
     if !ties.is_empty() {
         for (k, &(_, c, f, ref key)) in ties.iter().enumerate() {
             let one = [(ties[k].0, c, f)];

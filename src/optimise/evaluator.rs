@@ -185,6 +185,7 @@ impl<'a> StudyProblem<'a> {
                 &design,
                 &design_tangents,
                 &axle_metrics,
+                study.other.as_deref(),
             )?
             .into_iter()
             .map(|(m, v, g)| (m, v, self.fold_gradient(&g)))
