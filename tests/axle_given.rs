@@ -1158,3 +1158,31 @@ fn a_given_axles_ackermann_and_turning_circle_in_a_study() {
         }
     }
 }
+
+/// `hpopt kc` on a geometry that gives its axle's other corner says what
+/// its model does with it (this corner, the other its mirror image, in the
+/// roll rate, the bar and the heave spring), and its numbers are the
+/// plain corner's.
+#[test]
+fn hpopt_kc_names_what_it_does_with_a_given_other_corner() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    axle(d, &asymmetric_right());
+    let kc = common::text("fsae_arb_kc.toml").replace(
+        "geometry = \"fsae_front_arb.toml\"",
+        "geometry = \"left.toml\"",
+    );
+    assert!(kc.contains("left.toml"));
+    std::fs::write(d.join("kc.toml"), kc).expect("written");
+    run(d, &["kc", "kc.toml", "--out", "k"]);
+    let j = common::read_json(&d.join("k/summary.json"));
+    let note = j["axle"].as_str().expect("an axle note");
+    assert!(note.contains("right.toml") && note.contains("mirror image"), "{note}");
+    let md = std::fs::read_to_string(d.join("k/summary.md")).expect("summary.md");
+    assert!(md.contains("Axle: the geometry gives its axle's other corner"), "{md}");
+    let plain = common::read_json(&common::repo().join("results/fsae_arb_kc/summary.json"));
+    assert!(plain.get("axle").is_none());
+    for k in ["compliances", "anti_roll_bar", "heave_spring"] {
+        assert_eq!(j[k], plain[k], "{k}");
+    }
+}

@@ -131,6 +131,11 @@ pub struct KcResult {
     /// The heave spring between the rockers ([`crate::compliance::mirror`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub heave_spring: Option<HeaveRow>,
+    /// When the geometry names its axle's other corner (`[axle] other`):
+    /// what the K&C model does with it (it models this corner, the other
+    /// its mirror image).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub axle: Option<String>,
     pub bushings: Vec<BushingRow>,
     /// The links compliant along their length (`[[compliant_links]]`).
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -473,6 +478,12 @@ pub fn kc(inputs: &KcInputs) -> Result<KcResult, AnalysisError> {
         heave_spring: m.heave.as_ref().map(|h| HeaveRow {
             rate_n_per_mm: m.values.rates[h.rate],
             note: HEAVE_NOTE,
+        }),
+        axle: inputs.geometry.other.as_ref().map(|o| {
+            format!(
+                "the geometry gives its axle's other corner ({}): the K&C model is of this corner, and its roll rate, the bar's and the heave spring take the other corner as this one's mirror image (hpopt sweep and hpopt roll read the given corner)",
+                o.path.display()
+            )
         }),
         bushings,
         compliant_links,

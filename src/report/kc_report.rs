@@ -105,6 +105,9 @@ impl KcResult {
         if let Some(h) = &self.heave_spring {
             let _ = writeln!(t, "{}", heave_line(h));
         }
+        if let Some(a) = &self.axle {
+            let _ = writeln!(t, "Axle: {a}");
+        }
         for b in &self.bushings {
             let _ = writeln!(
                 t,
@@ -177,6 +180,9 @@ impl KcResult {
         }
         if let Some(h) = &self.heave_spring {
             let _ = writeln!(m, "{}.\n", heave_line(h));
+        }
+        if let Some(a) = &self.axle {
+            let _ = writeln!(m, "Axle: {a}.\n");
         }
         m.push_str("| output | unit | wheel free | patch held |\n|---|---|---:|---:|\n");
         for (name, unit, v) in lines(&self.compliances) {
