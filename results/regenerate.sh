@@ -15,7 +15,8 @@ $hp sweep configs/three_link_irs.toml
 $hp sweep configs/fsae_front.toml
 $hp sweep configs/fsae_front_arb.toml
 $hp sweep configs/fsae_front_tbar.toml
-for g in five_link double_wishbone macpherson fsae_front; do
+$hp sweep configs/fsae_axle_right.toml
+for g in five_link double_wishbone macpherson fsae_front fsae_axle_right; do
   $hp roll configs/$g.toml
 done
 $hp sensitivity configs/five_link.toml

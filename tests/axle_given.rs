@@ -1177,9 +1177,15 @@ fn hpopt_kc_names_what_it_does_with_a_given_other_corner() {
     run(d, &["kc", "kc.toml", "--out", "k"]);
     let j = common::read_json(&d.join("k/summary.json"));
     let note = j["axle"].as_str().expect("an axle note");
-    assert!(note.contains("right.toml") && note.contains("mirror image"), "{note}");
+    assert!(
+        note.contains("right.toml") && note.contains("mirror image"),
+        "{note}"
+    );
     let md = std::fs::read_to_string(d.join("k/summary.md")).expect("summary.md");
-    assert!(md.contains("Axle: the geometry gives its axle's other corner"), "{md}");
+    assert!(
+        md.contains("Axle: the geometry gives its axle's other corner"),
+        "{md}"
+    );
     let plain = common::read_json(&common::repo().join("results/fsae_arb_kc/summary.json"));
     assert!(plain.get("axle").is_none());
     for k in ["compliances", "anti_roll_bar", "heave_spring"] {

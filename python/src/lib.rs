@@ -729,9 +729,43 @@ impl PyGeometry {
 
     /// Pickles as its geometry file's text (so geometries and results
     /// holding them travel to worker processes: Dask, multiprocessing).
-    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (String, PathBuf))> {
-        let f = py.get_type::<PyGeometry>().getattr("from_toml")?;
-        Ok((f, (self.to_toml()?, self.file.path.clone())))
+    /// With `[axle] other`, the other corner's text travels with it.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let text = self.to_toml()?;
+        let path = self.file.path.clone();
+        match &self.file.other {
+            None => {
+                let f = py.get_type::<PyGeometry>().getattr("from_toml")?;
+                Ok((f, (text, path).into_pyobject(py)?.into_any()))
+            }
+            Some(o) => {
+                let f = py.get_type::<PyGeometry>().getattr("_from_axle")?;
+                let other = PyGeometry {
+                    file: GeometryFile {
+                        path: o.path.clone(),
+                        geometry: o.geometry.clone(),
+                        other: None,
+                        ..self.file.clone()
+                    },
+                };
+                let args = (text, path, other.to_toml()?, o.path.clone());
+                Ok((f, args.into_pyobject(py)?.into_any()))
+            }
+        }
+    }
+
+    /// A geometry of an axle of two given corners from both files' texts
+    /// (how one with `[axle] other` unpickles).
+    #[staticmethod]
+    fn _from_axle(
+        text: &str,
+        path: PathBuf,
+        other_text: &str,
+        other_path: PathBuf,
+    ) -> PyResult<PyGeometry> {
+        let file = hpopt::config::parse_geometry(text, &path).map_err(py_err)?;
+        let file = hpopt::config::with_other_text(file, other_text, &other_path).map_err(py_err)?;
+        Ok(PyGeometry { file })
     }
 
     fn __repr__(&self) -> String {

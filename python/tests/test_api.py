@@ -274,7 +274,15 @@ def test_a_geometry_pickles_and_round_trips_its_file_bit_for_bit(config):
     geo = hpopt.load(config)
     back = pickle.loads(pickle.dumps(geo))
     text = hpopt.Geometry.from_toml(geo.to_toml())
-    for g in (back, text):
+    # A geometry with [axle] other pickles with its other corner; its TOML
+    # is the one corner (as every file hpopt writes), whose axle is its
+    # mirror image: the axle metrics differ.
+    axle = "[axle]" in (ROOT / config).read_text()
+    if axle:
+        assert "[axle]" not in geo.to_toml()
+        mirror = text.sweep()["roll_camber_deg_per_deg"]
+        assert np.max(np.abs(mirror - geo.sweep()["roll_camber_deg_per_deg"])) > 1e-5
+    for g in (back,) if axle else (back, text):
         assert g.points == geo.points and g.travel == geo.travel and g.family == geo.family
         a, b = geo.sweep(), g.sweep()
         assert list(a) == list(b)

@@ -96,6 +96,12 @@ pub struct SweepSummary {
     /// With a rack: both wheels on it.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub axle_steer: Option<AxleSteerSummary>,
+    /// The axle's other corner's name when `[axle] other` gives it: the
+    /// catalogue's axle metrics (roll camber and roll steer, the bar's
+    /// roll figures, the heave spring) and the axle table read its own
+    /// solve; else the corner's mirror image.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub other_corner: Option<String>,
 }
 
 /// The velocity-method runs of `compare`, with their metrics.
@@ -130,6 +136,8 @@ pub struct SweepResult {
     pub axle_data: Option<AxleData>,
     pub grid: Option<Vec<MetricRow>>,
     pub compare: Option<Compare>,
+    /// The axle's given other corner's name (`[axle] other`).
+    pub other_corner: Option<String>,
     /// The design, solved for the drawings.
     pub picture: Posed,
     pub summary: SweepSummary,
@@ -294,6 +302,7 @@ fn summary(r: &SweepResult) -> SweepSummary {
         } else {
             Vec::new()
         },
+        other_corner: r.other_corner.clone(),
         axle_steer: r.axle.as_ref().map(|rows| {
             let data = r.axle_data.unwrap_or_else(|| AxleData::of(geo, &r.design));
             let centre = rows
@@ -614,6 +623,7 @@ pub fn sweep(file: &GeometryFile, o: &SweepOptions) -> Result<SweepResult, Analy
         axle_data,
         grid,
         compare,
+        other_corner: file.other.as_ref().map(|o| o.geometry.name().to_string()),
         picture,
         summary: SweepSummary {
             geometry: String::new(),
@@ -631,6 +641,7 @@ pub fn sweep(file: &GeometryFile, o: &SweepOptions) -> Result<SweepResult, Analy
             velocity_method_drift: Vec::new(),
             coil_over_reversals: Vec::new(),
             axle_steer: None,
+            other_corner: None,
         },
     };
     r.summary = summary(&r);

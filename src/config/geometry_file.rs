@@ -92,9 +92,51 @@ fn other_corner(path: &Path, other: &str, geo: &Geometry) -> Result<OtherCorner,
             return Err(bad("names this very file: give the other corner's file (or remove [axle] for this corner and its mirror image)".into()));
         }
     }
-    let mut raw: RawGeometryFile = parse_toml(&read_text(&p)?, &p)?;
+    let g = corner_of_text(&read_text(&p)?, &p)?;
+    checked_other(path, other, geo, g, p)
+}
+
+/// The geometry of a corner's file text, its own `[axle]` not followed.
+fn corner_of_text(text: &str, path: &Path) -> Result<Geometry, ConfigError> {
+    let mut raw: RawGeometryFile = parse_toml(text, path)?;
     raw.axle = None;
-    let g = from_raw(&raw, &p)?.geometry;
+    Ok(from_raw(&raw, path)?.geometry)
+}
+
+/// `file` with its axle's other corner given by the text of that
+/// corner's geometry file (`other_path` names it in messages), checked as
+/// `[axle] other` checks it: for a geometry carried as text (a pickled
+/// one), whose other corner's file may not be on disk.
+pub fn with_other_text(
+    file: GeometryFile,
+    other_text: &str,
+    other_path: &Path,
+) -> Result<GeometryFile, ConfigError> {
+    let g = corner_of_text(other_text, other_path)?;
+    let shown = other_path.display().to_string();
+    let other = checked_other(
+        &file.path,
+        &shown,
+        &file.geometry,
+        g,
+        other_path.to_path_buf(),
+    )?;
+    Ok(GeometryFile {
+        other: Some(other),
+        ..file
+    })
+}
+
+/// The checks of [`other_corner`] on the other corner `g` read from `p`.
+fn checked_other(
+    path: &Path,
+    other: &str,
+    geo: &Geometry,
+    g: Geometry,
+    p: PathBuf,
+) -> Result<OtherCorner, ConfigError> {
+    let key = "axle.other";
+    let bad = |why: String| ConfigError::invalid(path, key, other, why);
     if g.frame() != geo.frame() {
         return Err(bad(format!(
             "the other corner is in the {} frame and this one in the {}: give both in one frame",

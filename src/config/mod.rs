@@ -20,8 +20,8 @@ pub use bound_study_file::{
 };
 pub use error::ConfigError;
 pub use geometry_file::{
-    from_spec, load_geometry, parse_geometry, GeometryFile, SweepMethod, DEFAULT_ROLL,
-    DEFAULT_SWEEP, MAX_RACK_MM, MAX_ROLL_DEG, MAX_STEPS, MAX_TRAVEL_MM,
+    from_spec, load_geometry, parse_geometry, with_other_text, GeometryFile, SweepMethod,
+    DEFAULT_ROLL, DEFAULT_SWEEP, MAX_RACK_MM, MAX_ROLL_DEG, MAX_STEPS, MAX_TRAVEL_MM,
 };
 pub use kc_file::{
     coupling_scale, curve_scale, load_kc, KcFile, KcRig, PointBand, RateBand, RawBushing,

@@ -62,6 +62,12 @@ impl SweepResult {
                 "the coil-over stops and reverses {at} of travel (installation ratio 0: a rocker at its dead point); the motion ratio is unbounded there (empty where it is exactly 0)"
             );
         }
+        if let Some(o) = &s.other_corner {
+            let _ = writeln!(
+                t,
+                "axle: this corner and the given other corner \"{o}\" ([axle] other), each its own solve: roll camber and roll steer, the anti-roll bar's roll figures, the heave spring and the rack table read both"
+            );
+        }
         if let Some(a) = &s.axle_steer {
             let mut line = format!("axle on the rack (track {} mm", fixed(a.track_mm, 1));
             if let Some(r) = a.steering_ratio_at_centre {
