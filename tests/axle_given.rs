@@ -1192,3 +1192,76 @@ fn hpopt_kc_names_what_it_does_with_a_given_other_corner() {
         assert_eq!(j[k], plain[k], "{k}");
     }
 }
+
+/// The shipped axle of two given corners (configs/fsae_axle_right.toml,
+/// the right corner as built on an axle with the drawn left one):
+/// `hpopt roll` and `hpopt sweep` reproduce the committed results, and
+/// the README's numbers are theirs.
+#[test]
+fn the_shipped_axle_reproduces_its_results_and_the_readme() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let d = dir.path();
+    let cfg = common::config_path("fsae_axle_right.toml");
+    let cfg = cfg.to_str().expect("utf-8");
+    run(d, &["roll", cfg, "--out", "r"]);
+    run(d, &["sweep", cfg, "--out", "s"]);
+    let committed = common::repo().join("results");
+    for (ours, theirs, file) in [
+        ("r", "fsae_axle_right_roll", "roll.csv"),
+        ("s", "fsae_axle_right_sweep", "sweep.csv"),
+        ("s", "fsae_axle_right_sweep", "axle_steer.csv"),
+    ] {
+        let (ha, a) = csv(&d.join(ours).join(file));
+        let (hb, b) = csv(&committed.join(theirs).join(file));
+        assert_eq!(ha, hb, "{file}");
+        assert_eq!(a.len(), b.len(), "{file}");
+        for (x, y) in a.iter().zip(&b) {
+            for (k, (u, v)) in x.iter().zip(y).enumerate() {
+                assert!(
+                    (u.is_nan() && v.is_nan()) || (u - v).abs() <= 1e-7 * v.abs().max(1.0),
+                    "{file} {}: {u} now, {v} committed",
+                    ha[k]
+                );
+            }
+        }
+    }
+    let j = common::read_json(&d.join("r/summary.json"));
+    let f = |k: &str| j[k].as_f64().unwrap_or_else(|| panic!("{k} in {j}"));
+    // The README's figures, to the digits it prints.
+    for (k, readme, tol) in [
+        ("roll_camber_deg_per_deg", 0.44847, 5e-6),
+        ("other_roll_camber_deg_per_deg", 0.42932, 5e-6),
+        ("roll_steer_deg_per_deg", -0.18957, 5e-6),
+        ("roll_centre_height_design_mm", 24.86, 5e-3),
+    ] {
+        assert!(
+            (f(k) - readme).abs() <= tol,
+            "{k}: {} against the README's {readme}",
+            f(k)
+        );
+    }
+    let range = j["roll_centre_y_range_mm"].as_array().expect("range");
+    assert!((range[0].as_f64().expect("n") + 272.0).abs() <= 0.5);
+    assert!((range[1].as_f64().expect("n") - 394.0).abs() <= 0.5);
+    let (h, rows) = csv(&d.join("s/sweep.csv"));
+    let design = rows
+        .iter()
+        .find(|r| r[0] == 0.0)
+        .expect("travel 0 is the first column's 0");
+    let col = |n: &str| {
+        design[h
+            .iter()
+            .position(|c| c == n)
+            .unwrap_or_else(|| panic!("{n}"))]
+    };
+    assert!((col("arb_roll_stiffness_nm_per_deg") - 140.04).abs() <= 5e-3);
+    assert!((col("arb_roll_share_pct") - 31.34).abs() <= 5e-3);
+    let s = common::read_json(&d.join("s/summary.json"));
+    assert!(
+        s["other_corner"]
+            .as_str()
+            .expect("named")
+            .contains("front left"),
+        "{s}"
+    );
+}
