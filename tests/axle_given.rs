@@ -43,6 +43,27 @@ fn csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     common::read_csv(path)
 }
 
+/// `left` with `[axle] other = "right.toml"` and `right` as that file
+/// (both written in `d`): refused with every one of `needles` in the
+/// message, and `hpopt sweep` exits 2 writing nothing.
+fn refused_axle(d: &Path, left: &str, right: &str, needles: &[&str]) {
+    std::fs::write(d.join("right.toml"), right).expect("written");
+    std::fs::write(
+        d.join("left.toml"),
+        format!("{left}\n[axle]\nother = \"right.toml\"\n"),
+    )
+    .expect("written");
+    let e = load_geometry(&d.join("left.toml"))
+        .expect_err("refused")
+        .to_string();
+    for n in needles {
+        assert!(e.contains(n), "`{n}` not in {e}");
+    }
+    let o = common::hpopt(d, &["sweep", "left.toml", "--out", "o"]);
+    assert_eq!(o.status.code(), Some(2), "{}", common::stderr(&o));
+    assert!(!d.join("o").exists());
+}
+
 fn run(dir: &Path, args: &[&str]) {
     let o = common::hpopt(dir, args);
     assert_eq!(o.status.code(), Some(0), "{args:?}: {}", common::stderr(&o));
@@ -313,23 +334,7 @@ fn corners_that_disagree_are_refused_by_name() {
     let g = common::load("fsae_front_arb.toml").geometry;
     let m = g.mirrored().expect("mirror");
     let left = common::text("fsae_front_arb.toml");
-    let check = |right_text: &str, needles: &[&str]| {
-        std::fs::write(d.join("right.toml"), right_text).expect("written");
-        std::fs::write(
-            d.join("left.toml"),
-            format!("{left}\n[axle]\nother = \"right.toml\"\n"),
-        )
-        .expect("written");
-        let e = load_geometry(&d.join("left.toml"))
-            .expect_err("refused")
-            .to_string();
-        for n in needles {
-            assert!(e.contains(n), "`{n}` not in {e}");
-        }
-        let o = common::hpopt(d, &["sweep", "left.toml", "--out", "o"]);
-        assert_eq!(o.status.code(), Some(2), "{}", common::stderr(&o));
-        assert!(!d.join("o").exists());
-    };
+    let check = |right_text: &str, needles: &[&str]| refused_axle(d, &left, right_text, needles);
     let raw = |g: &Geometry| {
         let f = common::load("fsae_front_arb.toml");
         let raw = hpopt::config::write::geometry_to_raw(g, &f.sweep, f.rack.as_ref(), None);
@@ -489,7 +494,7 @@ fn an_asymmetric_axles_roll_camber_and_steer_are_its_own_corners() {
     assert!((f("roll_steer_deg_per_deg") - c.roll_steer).abs() <= 1e-12);
 }
 
-/// The metrics of `g` solved at `travel` mm (its state and row).
+/// `g` solved at `travel` mm.
 fn solved(g: &Geometry, travel: f64) -> hpopt::kinematics::KinematicState {
     let mut ws = SweepWorkspace::new();
     let spec = SweepSpec {
@@ -499,7 +504,7 @@ fn solved(g: &Geometry, travel: f64) -> hpopt::kinematics::KinematicState {
     };
     ws.solve(g, &spec, &NewtonSettings::default())
         .expect("solves");
-    ws.states[0].clone()
+    ws.states[0]
 }
 
 /// The right corner of the Formula Student front made asymmetric: lower
@@ -766,23 +771,7 @@ fn corners_that_disagree_on_the_bar_or_heave_spring_are_refused() {
         toml::to_string(&t).expect("serialises")
     };
     let left = common::text("fsae_front_arb.toml");
-    let check = |left: &str, right: &str, needles: &[&str]| {
-        std::fs::write(d.join("right.toml"), right).expect("written");
-        std::fs::write(
-            d.join("left.toml"),
-            format!("{left}\n[axle]\nother = \"right.toml\"\n"),
-        )
-        .expect("written");
-        let e = load_geometry(&d.join("left.toml"))
-            .expect_err("refused")
-            .to_string();
-        for n in needles {
-            assert!(e.contains(n), "`{n}` not in {e}");
-        }
-        let o = common::hpopt(d, &["sweep", "left.toml", "--out", "o"]);
-        assert_eq!(o.status.code(), Some(2), "{}", common::stderr(&o));
-        assert!(!d.join("o").exists());
-    };
+    let check = |left: &str, right: &str, needles: &[&str]| refused_axle(d, left, right, needles);
     check(
         &left,
         &edit(&|t| {
