@@ -57,7 +57,7 @@ pub enum Command {
     /// at every travel step to DIR/sensitivity.csv (long form) and ranks the
     /// coordinates by their influence on --metric over the sweep.
     Sensitivity(SensitivityArgs),
-    /// Roll the axle made of the corner and its mirror (opposite wheel travel).
+    /// Roll the axle made of the corner and its mirror, or the given other corner of `[axle] other` (opposite wheel travel).
     ///
     /// For each roll angle of the file's `[roll] angle = [-3.0, 3.0], steps = 61`
     /// (that default otherwise; + left side up) finds the opposite travels

@@ -311,6 +311,9 @@ impl<'a, S: Real> Step<'a, S> {
     }
 
     /// This wheel and its rates per mm of travel, as the roll of an axle needs them.
+    // Kept out of line (as `pair`): only an axle of two given corners reads
+    // it, and inlined it slows the common evaluation.
+    #[inline(never)]
     fn motion(&self) -> roll::WheelMotion<S> {
         let Step {
             ax,
@@ -341,6 +344,7 @@ impl<'a, S: Real> Step<'a, S> {
 
     /// The roll of the axle of this wheel and the given other corner's
     /// (`None` for the mirror image).
+    #[inline(never)]
     fn pair(&self) -> Option<roll::PairRoll<S>> {
         let p = self.inp.partner?;
         Some(roll::pair_coefficients(
@@ -352,21 +356,35 @@ impl<'a, S: Real> Step<'a, S> {
 
     /// Camber and steer per degree of body roll.
     fn roll(&self, out: &mut Out<S>) {
-        let (camber, steer) = match self.pair() {
-            Some(p) => (p.camber, p.steer),
-            None => {
-                let m = self.motion();
-                roll::coefficients(
-                    self.ax,
-                    &self.a,
-                    (self.dc, self.dt),
-                    &m.contact,
-                    &m.contact_rate,
-                )
-            }
-        };
+        if self.inp.partner.is_some() {
+            return self.pair_roll(out);
+        }
+        let Step {
+            ax,
+            bump,
+            c,
+            w,
+            a,
+            r,
+            n,
+            a_dot,
+            dc,
+            dt,
+            ..
+        } = *self;
+        let n_dot = wheel::lowest_point_rate(&bump.velocity_of(&w, &c), &a, &a_dot, &ax.up, r);
+        let (camber, steer) = roll::coefficients(ax, &a, (dc, dt), &n, &n_dot);
         out.set(Metric::RollCamber, camber);
         out.set(Metric::RollSteer, steer);
+    }
+
+    /// [`Step::roll`] of an axle of two given corners.
+    #[inline(never)]
+    fn pair_roll(&self, out: &mut Out<S>) {
+        if let Some(p) = self.pair() {
+            out.set(Metric::RollCamber, p.camber);
+            out.set(Metric::RollSteer, p.steer);
+        }
     }
 
     /// The roll centre's height (Eq. 18).
@@ -519,6 +537,8 @@ impl<'a, S: Real> Step<'a, S> {
     }
 
     /// The heave (third) spring's length, ratios and wheel rate.
+    // Out of line: the less common elements keep the common evaluation small.
+    #[inline(never)]
     fn heave_spring(&self, out: &mut Out<S>) {
         let Step {
             geo, pl, motion, ..
@@ -555,6 +575,8 @@ impl<'a, S: Real> Step<'a, S> {
     }
 
     /// The anti-roll bar's arm angle, twist, roll stiffness and share.
+    // Out of line: the less common elements keep the common evaluation small.
+    #[inline(never)]
     fn anti_roll_bar(&self, wheel_rate: Option<S>, out: &mut Out<S>) {
         let Step {
             inp,

@@ -48,8 +48,12 @@ impl CurveSensitivities {
         groups: Groups,
     ) {
         let n = self.reset(states.len(), coordinates);
-        for (j, (out, st)) in self.values.chunks_mut(n.max(1)).zip(states).enumerate() {
-            ws.step_with(geo, st, partners.map(|p| &p[j]), groups, out);
+        let chunks = self.values.chunks_mut(n.max(1)).zip(states);
+        match partners {
+            None => chunks.for_each(|(out, st)| ws.step(geo, st, groups, out)),
+            Some(p) => chunks
+                .zip(p)
+                .for_each(|((out, st), p)| ws.step_with(geo, st, Some(p), groups, out)),
         }
     }
 
