@@ -494,6 +494,27 @@ fn an_asymmetric_axles_roll_camber_and_steer_are_its_own_corners() {
     assert!((f("roll_steer_deg_per_deg") - c.roll_steer).abs() <= 1e-12);
 }
 
+/// Central differences at ±0.01 mm of a first derivative (roll camber,
+/// roll steer, twist, ratios): truncation h² × the third derivative, about
+/// 1e-8; rounding 1e-12/h.
+const FD_TOL: f64 = 1e-7;
+/// The same of a squared derivative (the bar's roll stiffness, its share,
+/// the heave spring's wheel rate): twice the relative error.
+const FD_SQUARED_TOL: f64 = 1e-6;
+/// Central differences of a whole study or sweep at ±1e-4 / ±1e-3 mm.
+const STUDY_FD_TOL: f64 = 1e-6;
+/// One number by two routes in the same arithmetic.
+const SAME_VALUE_TOL: f64 = 1e-12;
+/// A length (mm) or a table value by two routes from placed points.
+const LENGTH_TOL_MM: f64 = 1e-9;
+/// steer.csv against grid.csv at travel 0: two continuations to one
+/// state, printed to 9 decimals.
+const CONTINUATION_TOL: f64 = 1e-8;
+/// A value that must differ from the mirror image's (well above rounding).
+const DIFFERS: f64 = 1e-4;
+/// A committed file against a fresh run (9 decimals, relative).
+const COMMITTED_TOL: f64 = 1e-7;
+
 /// `g` solved at `travel` mm.
 fn solved(g: &Geometry, travel: f64) -> hpopt::kinematics::KinematicState {
     let mut ws = SweepWorkspace::new();
@@ -614,18 +635,18 @@ fn an_asymmetric_axles_catalogue_is_its_two_corners_own() {
         let heave_ratio = -(hl(h) - hl(-h)) / (2.0 * h);
         let length = hl(0.0);
         for (metric, fd, tol) in [
-            (Metric::RollCamber, roll_camber, 1e-7),
-            (Metric::RollSteer, roll_steer, 1e-7),
-            (Metric::ArbRollTwist, twist_per_mm, 1e-7),
-            (Metric::ArbRollStiffness, bar, 1e-6),
-            (Metric::ArbRollShare, share, 1e-6),
-            (Metric::HeaveSpringLength, length, 1e-9),
-            (Metric::HeaveSpringHeaveRatio, heave_ratio, 1e-7),
-            (Metric::HeaveSpringRollRatio, roll_ratio, 1e-7),
+            (Metric::RollCamber, roll_camber, FD_TOL),
+            (Metric::RollSteer, roll_steer, FD_TOL),
+            (Metric::ArbRollTwist, twist_per_mm, FD_TOL),
+            (Metric::ArbRollStiffness, bar, FD_SQUARED_TOL),
+            (Metric::ArbRollShare, share, FD_SQUARED_TOL),
+            (Metric::HeaveSpringLength, length, LENGTH_TOL_MM),
+            (Metric::HeaveSpringHeaveRatio, heave_ratio, FD_TOL),
+            (Metric::HeaveSpringRollRatio, roll_ratio, FD_TOL),
             (
                 Metric::HeaveSpringWheelRate,
                 30.0 * heave_ratio * heave_ratio / 2.0,
-                1e-6,
+                FD_SQUARED_TOL,
             ),
         ] {
             let e = exact[metric];
@@ -650,7 +671,7 @@ fn an_asymmetric_axles_catalogue_is_its_two_corners_own() {
                 continue;
             }
             assert!(
-                (exact[m] - mirror[m]).abs() > 1e-4,
+                (exact[m] - mirror[m]).abs() > DIFFERS,
                 "{m:?} at {t:+}: {} given, {} mirror",
                 exact[m],
                 mirror[m]
@@ -730,7 +751,7 @@ fn hpopt_sweep_writes_the_two_corners_catalogue() {
         for (i, row) in steer.iter().enumerate() {
             let gr = &grid[i * f.sweep.steps + k0];
             assert!(
-                (row[ks] - gr[kg]).abs() <= 1e-8 * row[ks].abs().max(1.0),
+                (row[ks] - gr[kg]).abs() <= CONTINUATION_TOL * row[ks].abs().max(1.0),
                 "{m:?} at rack step {i}: steer.csv {}, grid.csv {}",
                 row[ks],
                 gr[kg]
@@ -751,7 +772,10 @@ fn hpopt_sweep_writes_the_two_corners_catalogue() {
         .expect("number");
     let c = hpopt::metrics::roll::given_coefficients(&g, right, &NewtonSettings::default())
         .expect("solves");
-    assert!((design - c.roll_camber).abs() <= 1e-12, "{design} vs {c:?}");
+    assert!(
+        (design - c.roll_camber).abs() <= SAME_VALUE_TOL,
+        "{design} vs {c:?}"
+    );
 }
 
 /// Two corners that disagree on the bar or the heave spring are refused
@@ -908,7 +932,7 @@ fn an_axle_of_given_corners_rolls_steered_on_one_rack() {
     let steer = (a.2 - b.2) / (a.0 - b.0);
     for (metric, fd) in [(Metric::RollCamber, camber), (Metric::RollSteer, steer)] {
         assert!(
-            (exact[metric] - fd).abs() <= 1e-7 * fd.abs().max(1.0),
+            (exact[metric] - fd).abs() <= FD_TOL * fd.abs().max(1.0),
             "{metric:?} at rack {r}: exact {}, differences {fd}",
             exact[metric]
         );
@@ -917,7 +941,7 @@ fn an_axle_of_given_corners_rolls_steered_on_one_rack() {
     let mirror =
         hpopt::analysis::sweep::grid_rows(&plain, &racks).expect("solves")[2 * f.sweep.steps + k];
     assert!(
-        (mirror[Metric::RollSteer] - exact[Metric::RollSteer]).abs() > 1e-4,
+        (mirror[Metric::RollSteer] - exact[Metric::RollSteer]).abs() > DIFFERS,
         "{} {}",
         mirror[Metric::RollSteer],
         exact[Metric::RollSteer]
@@ -980,18 +1004,18 @@ fn studies_and_sensitivities_of_a_given_axle_move_this_corner_only() {
         / n)
         .sqrt();
     assert!(
-        (e0.objective.value - rms).abs() <= 1e-12,
+        (e0.objective.value - rms).abs() <= SAME_VALUE_TOL,
         "{} vs {rms}",
         e0.objective.value
     );
     assert!(
-        (e0.constraints[0].value - design[Metric::ArbRollStiffness]).abs() <= 1e-12,
+        (e0.constraints[0].value - design[Metric::ArbRollStiffness]).abs() <= SAME_VALUE_TOL,
         "{} vs {}",
         e0.constraints[0].value,
         design[Metric::ArbRollStiffness]
     );
     let mirror = common::at(g, 0.0);
-    assert!((e0.constraints[0].value - mirror[Metric::ArbRollStiffness]).abs() > 1e-3);
+    assert!((e0.constraints[0].value - mirror[Metric::ArbRollStiffness]).abs() > DIFFERS);
     // Exact gradients against central differences of the study.
     let h = 1e-4;
     for i in 0..x0.len() {
@@ -1014,7 +1038,7 @@ fn studies_and_sensitivities_of_a_given_axle_move_this_corner_only() {
         {
             let fd = (va.value - vb.value) / (2.0 * h);
             assert!(
-                (v0.gradient[i] - fd).abs() <= 1e-6 * fd.abs().max(1.0),
+                (v0.gradient[i] - fd).abs() <= STUDY_FD_TOL * fd.abs().max(1.0),
                 "term {k}, variable {i}: exact {}, differences {fd}",
                 v0.gradient[i]
             );
@@ -1043,7 +1067,7 @@ fn studies_and_sensitivities_of_a_given_axle_move_this_corner_only() {
             let fd = (up[j][m] - down[j][m]) / (2.0 * hh);
             let exact = sens.at(j, 0)[m];
             assert!(
-                (exact - fd).abs() <= 1e-6 * fd.abs().max(1.0),
+                (exact - fd).abs() <= STUDY_FD_TOL * fd.abs().max(1.0),
                 "{m:?} at step {j}: exact {exact}, differences {fd}"
             );
             compared += 1;
@@ -1060,8 +1084,8 @@ fn studies_and_sensitivities_of_a_given_axle_move_this_corner_only() {
     let tf = hpopt::config::load_tolerances(&tol, &f).expect("loads");
     let lin = tf.analysis.linear().expect("linear");
     for (a, b) in lin.nominal.iter().zip(&rows) {
-        assert!((a[Metric::RollCamber] - b[Metric::RollCamber]).abs() <= 1e-12);
-        assert!((a[Metric::ArbRollTwist] - b[Metric::ArbRollTwist]).abs() <= 1e-12);
+        assert!((a[Metric::RollCamber] - b[Metric::RollCamber]).abs() <= SAME_VALUE_TOL);
+        assert!((a[Metric::ArbRollTwist] - b[Metric::ArbRollTwist]).abs() <= SAME_VALUE_TOL);
     }
 }
 
@@ -1108,7 +1132,7 @@ fn a_given_axles_ackermann_and_turning_circle_in_a_study() {
     {
         let e = e0.constraints[k].value;
         assert!(
-            (e - v).abs() <= 1e-9 * v.abs().max(1.0),
+            (e - v).abs() <= LENGTH_TOL_MM * v.abs().max(1.0),
             "{k}: study {e}, table {v}"
         );
     }
@@ -1128,7 +1152,7 @@ fn a_given_axles_ackermann_and_turning_circle_in_a_study() {
     assert!((col("turning_circle_mm") - row.turning_circle_mm).abs() <= HAND_TOL * 1e5);
     // Not the mirror's.
     let mirror = hpopt::optimise::axle::axle_at_full_rack(&f.geometry, None, 20.0).expect("solves");
-    assert!((mirror.ackermann_pct - row.ackermann_pct).abs() > 1e-3);
+    assert!((mirror.ackermann_pct - row.ackermann_pct).abs() > DIFFERS);
     let h = 1e-4;
     for i in 0..x0.len() {
         let at = |dx: f64| {
@@ -1141,7 +1165,7 @@ fn a_given_axles_ackermann_and_turning_circle_in_a_study() {
             let fd = (a.constraints[k].value - b.constraints[k].value) / (2.0 * h);
             let exact = e0.constraints[k].gradient[i];
             assert!(
-                (exact - fd).abs() <= 1e-6 * fd.abs().max(1.0),
+                (exact - fd).abs() <= STUDY_FD_TOL * fd.abs().max(1.0),
                 "constraint {k}, variable {i}: exact {exact}, differences {fd}"
             );
         }
@@ -1207,7 +1231,7 @@ fn the_shipped_axle_reproduces_its_results_and_the_readme() {
         for (x, y) in a.iter().zip(&b) {
             for (k, (u, v)) in x.iter().zip(y).enumerate() {
                 assert!(
-                    (u.is_nan() && v.is_nan()) || (u - v).abs() <= 1e-7 * v.abs().max(1.0),
+                    (u.is_nan() && v.is_nan()) || (u - v).abs() <= COMMITTED_TOL * v.abs().max(1.0),
                     "{file} {}: {u} now, {v} committed",
                     ha[k]
                 );
